@@ -1,0 +1,201 @@
+// The lit scene: the course's Phong model and its variants, one pipeline for every mode.
+// The CPU reference of the same maths is src/shading.rs: keep the two in sync.
+
+// Keep in sync with `FrameUniform` in src/render/uniforms.rs.
+struct Frame {
+    view_from_world: mat4x4<f32>,
+    clip_from_view: mat4x4<f32>,
+    eye: vec4<f32>,
+    light_position: vec4<f32>,
+    // Light colours, already in the working colour space.
+    ambient: vec4<f32>,
+    diffuse: vec4<f32>,
+    specular: vec4<f32>,
+    // kc, kl, kq, exponent n
+    attenuation_exponent: vec4<f32>,
+    mode: u32,
+    color_space: u32,
+    _pad: vec2<u32>,
+}
+
+// Keep in sync with `ObjectUniform` in src/render/uniforms.rs.
+struct Object {
+    world_from_object: mat4x4<f32>,
+    // Inverse-transpose of world_from_object: normals stay perpendicular under any scale.
+    world_from_object_normal: mat4x4<f32>,
+    // Solid colour, or the checker's `color`; working colour space.
+    color: vec4<f32>,
+    other: vec4<f32>,
+    cells: vec2<f32>,
+    material: u32,
+    opacity: f32,
+}
+
+// Keep in sync with `Shading` (src/scene/mod.rs) and `mode_index` (src/render/uniforms.rs).
+const MODE_PHONG: u32 = 0u;
+const MODE_BLINN_PHONG: u32 = 1u;
+const MODE_GOURAUD: u32 = 2u;
+const MODE_FLAT: u32 = 3u;
+const MODE_UNLIT: u32 = 4u;
+const MODE_NORMALS: u32 = 5u;
+const MODE_AMBIENT: u32 = 6u;
+const MODE_DIFFUSE: u32 = 7u;
+const MODE_SPECULAR: u32 = 8u;
+
+const SPACE_LINEAR: u32 = 0u;
+
+const MATERIAL_COLOR: u32 = 0u;
+const MATERIAL_TEXTURE: u32 = 1u;
+const MATERIAL_CHECKER: u32 = 2u;
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(1) @binding(0) var<uniform> object: Object;
+@group(1) @binding(1) var surface_texture: texture_2d<f32>;
+@group(1) @binding(2) var surface_sampler: sampler;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+}
+
+struct VertexOut {
+    @builtin(position) clip_position: vec4<f32>,
+    @location(0) world_position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    // Gouraud only: the light terms evaluated at the vertex.
+    @location(3) vertex_diffuse: vec3<f32>,
+    @location(4) vertex_specular: vec3<f32>,
+}
+
+fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
+    return select(pow((c + 0.055) / 1.055, vec3(2.4)), c / 12.92, c <= vec3(0.04045));
+}
+
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    return select(1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, c * 12.92, c <= vec3(0.0031308));
+}
+
+fn to_working(stored: vec3<f32>) -> vec3<f32> {
+    if frame.color_space == SPACE_LINEAR {
+        return srgb_to_linear(stored);
+    }
+    return stored;
+}
+
+fn to_stored(working: vec3<f32>) -> vec3<f32> {
+    let clamped = clamp(working, vec3(0.0), vec3(1.0));
+    if frame.color_space == SPACE_LINEAR {
+        return linear_to_srgb(clamped);
+    }
+    return clamped;
+}
+
+struct LightTerms {
+    ambient: vec3<f32>,
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+}
+
+fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
+    let to_light = frame.light_position.xyz - p;
+    let d = length(to_light);
+    let l = to_light / d;
+    let v = normalize(frame.eye.xyz - p);
+    let k = frame.attenuation_exponent;
+    let att = 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-6);
+    let n_dot_l = dot(n, l);
+    var terms = LightTerms(frame.ambient.rgb, att * frame.diffuse.rgb * max(n_dot_l, 0.0), vec3(0.0));
+    if n_dot_l > 0.0 {
+        var cosine: f32;
+        if blinn {
+            cosine = dot(n, normalize(l + v));
+        } else {
+            let r = 2.0 * n_dot_l * n - l;
+            cosine = dot(r, v);
+        }
+        if cosine > 0.0 {
+            terms.specular = att * frame.specular.rgb * pow(cosine, k.w);
+        }
+    }
+    return terms;
+}
+
+@vertex
+fn vs_main(in: VertexIn) -> VertexOut {
+    let world = object.world_from_object * vec4(in.position, 1.0);
+    let normal = normalize((object.world_from_object_normal * vec4(in.normal, 0.0)).xyz);
+    var out: VertexOut;
+    out.clip_position = frame.clip_from_view * frame.view_from_world * world;
+    out.world_position = world.xyz;
+    out.normal = normal;
+    out.uv = in.uv;
+    out.vertex_diffuse = vec3(0.0);
+    out.vertex_specular = vec3(0.0);
+    if frame.mode == MODE_GOURAUD {
+        let terms = light_terms(normal, world.xyz, false);
+        out.vertex_diffuse = terms.diffuse;
+        out.vertex_specular = terms.specular;
+    }
+    return out;
+}
+
+// C, the surface colour at (s, t), in the working colour space.
+fn surface_colour(uv: vec2<f32>, texel: vec3<f32>) -> vec3<f32> {
+    switch object.material {
+        case MATERIAL_TEXTURE: {
+            return to_working(texel);
+        }
+        case MATERIAL_CHECKER: {
+            let cell = floor(object.cells * uv);
+            if (cell.x + cell.y) - 2.0 * floor((cell.x + cell.y) / 2.0) >= 1.0 {
+                return object.other.rgb;
+            }
+            return object.color.rgb;
+        }
+        default: {
+            return object.color.rgb;
+        }
+    }
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    // Derivatives and texture sampling need uniform control flow: take them before any branch.
+    let face = normalize(cross(dpdx(in.world_position), dpdy(in.world_position)));
+    let texel = textureSample(surface_texture, surface_sampler, in.uv).rgb;
+
+    var n = normalize(in.normal);
+    if frame.mode == MODE_NORMALS {
+        return vec4(clamp(n * 0.5 + 0.5, vec3(0.0), vec3(1.0)), object.opacity);
+    }
+    if frame.mode == MODE_FLAT {
+        // The triangle's own normal, turned to the side the vertex normals face.
+        n = select(-face, face, dot(face, n) >= 0.0);
+    }
+    let c = surface_colour(in.uv, texel);
+    var working: vec3<f32>;
+    switch frame.mode {
+        case MODE_UNLIT: {
+            working = c;
+        }
+        case MODE_GOURAUD: {
+            working = frame.ambient.rgb * c + in.vertex_diffuse * c + in.vertex_specular;
+        }
+        case MODE_AMBIENT: {
+            working = frame.ambient.rgb * c;
+        }
+        case MODE_DIFFUSE: {
+            working = light_terms(n, in.world_position, false).diffuse * c;
+        }
+        case MODE_SPECULAR: {
+            working = light_terms(n, in.world_position, false).specular;
+        }
+        default: {
+            let t = light_terms(n, in.world_position, frame.mode == MODE_BLINN_PHONG);
+            working = t.ambient * c + t.diffuse * c + t.specular;
+        }
+    }
+    return vec4(to_stored(working), object.opacity);
+}

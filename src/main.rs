@@ -1,0 +1,25 @@
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(
+        env_logger::Env::default()
+            .default_filter_or("lightbench=warn,wgpu_core=error,wgpu_hal=off,naga=error"),
+    )
+    .init();
+    // A panic is a bug, but the user still gets one line and exit code 1, not a trace.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("error: internal error (please report it): {info}");
+        std::process::exit(1);
+    }));
+    match lightbench::cli::run(std::env::args_os()) {
+        Ok(Some(text)) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Ok(None) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            ExitCode::FAILURE
+        }
+    }
+}

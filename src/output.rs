@@ -1,0 +1,97 @@
+//! Writing images: PNG or JPEG by the file's extension, whole or not at all (a temporary file
+//! in the same folder, renamed over the target only once it is complete).
+
+use std::io::Write;
+use std::path::Path;
+
+use image::RgbaImage;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageFormat {
+    Png,
+    Jpeg { quality: u8 },
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("cannot tell the image format of {0}: name it .png, .jpg or .jpeg")]
+    UnknownFormat(String),
+    #[error("JPEG quality must be 1 to 100, got {0}")]
+    JpegQuality(u8),
+    #[error("cannot encode {path}: {message}")]
+    Encode { path: String, message: String },
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+}
+
+impl ImageFormat {
+    /// The format `path`'s extension names.
+    pub fn from_path(path: &Path, jpeg_quality: u8) -> Result<ImageFormat, OutputError> {
+        let extension = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match extension.as_deref() {
+            Some("png") => Ok(ImageFormat::Png),
+            Some("jpg" | "jpeg") if (1..=100).contains(&jpeg_quality) => Ok(ImageFormat::Jpeg {
+                quality: jpeg_quality,
+            }),
+            Some("jpg" | "jpeg") => Err(OutputError::JpegQuality(jpeg_quality)),
+            _ => Err(OutputError::UnknownFormat(path.display().to_string())),
+        }
+    }
+}
+
+/// Encodes `image` in `format` into memory.
+pub fn encode(image: &RgbaImage, format: ImageFormat) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    match format {
+        ImageFormat::Png => image
+            .write_to(
+                &mut std::io::Cursor::new(&mut bytes),
+                image::ImageFormat::Png,
+            )
+            .map_err(|e| e.to_string())?,
+        ImageFormat::Jpeg { quality } => {
+            // JPEG has no alpha.
+            let rgb = image::DynamicImage::ImageRgba8(image.clone()).to_rgb8();
+            image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, quality)
+                .encode_image(&rgb)
+                .map_err(|e| e.to_string())?
+        }
+    }
+    Ok(bytes)
+}
+
+/// Writes `bytes` to `path` atomically: either the whole file appears or nothing changes.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let error = |source| OutputError::Write {
+        path: path.display().to_string(),
+        source,
+    };
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let mut file = tempfile::Builder::new()
+        .prefix(".lightbench-")
+        .suffix(".part")
+        .tempfile_in(dir)
+        .map_err(error)?;
+    file.write_all(bytes).map_err(error)?;
+    file.as_file().sync_all().map_err(error)?;
+    file.persist(path).map_err(|e| error(e.error))?;
+    Ok(())
+}
+
+/// Encodes and writes `image` to `path`, whole or not at all.
+pub fn save_image(image: &RgbaImage, path: &Path, format: ImageFormat) -> Result<(), OutputError> {
+    let bytes = encode(image, format).map_err(|message| OutputError::Encode {
+        path: path.display().to_string(),
+        message,
+    })?;
+    write_atomically(path, &bytes)
+}

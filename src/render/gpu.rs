@@ -1,0 +1,81 @@
+//! Finding a GPU: any wgpu adapter will do (a real GPU, lavapipe or llvmpipe).
+
+use super::RenderError;
+
+/// An adapter with its device and queue.
+pub struct Gpu {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+}
+
+impl Gpu {
+    /// Opens the adapter `WGPU_BACKEND` (and `WGPU_POWER_PREF`, `WGPU_ADAPTER_NAME`) point to,
+    /// or the best one there is. With none, the error lists every adapter that was seen.
+    pub fn new() -> Result<Gpu, RenderError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
+        let adapter = pollster::block_on(async {
+            if let Some(name) = std::env::var("WGPU_ADAPTER_NAME")
+                .ok()
+                .filter(|n| !n.is_empty())
+            {
+                let wanted = name.to_lowercase();
+                instance
+                    .enumerate_adapters(backends)
+                    .await
+                    .into_iter()
+                    .find(|a| a.get_info().name.to_lowercase().contains(&wanted))
+            } else {
+                instance
+                    .request_adapter(&wgpu::RequestAdapterOptions {
+                        power_preference: wgpu::PowerPreference::from_env()
+                            .unwrap_or(wgpu::PowerPreference::HighPerformance),
+                        force_fallback_adapter: false,
+                        compatible_surface: None,
+                        apply_limit_buckets: false,
+                    })
+                    .await
+                    .ok()
+            }
+        });
+        let Some(adapter) = adapter else {
+            let seen: Vec<String> =
+                pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+                    .iter()
+                    .map(|a| describe(&a.get_info()))
+                    .collect();
+            return Err(RenderError::NoAdapter {
+                backends: format!("{backends:?}"),
+                seen: if seen.is_empty() {
+                    "none (install mesa-vulkan-drivers for lavapipe)".into()
+                } else {
+                    seen.join("; ")
+                },
+            });
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("lightbench"),
+            // The adapter's own limits: large captures need its full texture size.
+            required_limits: adapter.limits(),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(format!("{}: {e}", describe(&adapter.get_info()))))?;
+        log::info!("using {}", describe(&adapter.get_info()));
+        Ok(Gpu {
+            adapter,
+            device,
+            queue,
+        })
+    }
+
+    /// "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)"
+    pub fn describe(&self) -> String {
+        describe(&self.adapter.get_info())
+    }
+}
+
+fn describe(info: &wgpu::AdapterInfo) -> String {
+    format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+}

@@ -1,0 +1,197 @@
+//! What the renderer draws into: a colour texture (+ its multisampled twin) and a depth buffer,
+//! and the readback of the colour into an `RgbaImage`.
+
+use super::RenderError;
+
+/// The colour format everywhere: the bytes hold sRGB-encoded values (the shader encodes), which
+/// is what PNG files and egui want.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// A render target of a fixed size and sample count.
+pub struct Target {
+    pub width: u32,
+    pub height: u32,
+    /// Samples a pixel: 1 or 4.
+    pub msaa: u32,
+    /// The single-sample result; the texture the image is read from.
+    pub color: wgpu::Texture,
+    pub color_view: wgpu::TextureView,
+    /// With MSAA the pass draws here and resolves into `color`.
+    msaa_view: Option<wgpu::TextureView>,
+    depth_view: wgpu::TextureView,
+}
+
+impl Target {
+    /// Checks the size against the device (no texture may be 0 wide or above its limit).
+    pub fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), RenderError> {
+        let max = device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::Size { width, height, max });
+        }
+        Ok(())
+    }
+
+    pub fn new(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        msaa: u32,
+    ) -> Result<Target, RenderError> {
+        Target::check_size(device, width, height)?;
+        if !matches!(msaa, 1 | 4) {
+            return Err(RenderError::Msaa(msaa));
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color = texture(
+            "target colour",
+            COLOR_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let msaa_view = (msaa > 1).then(|| {
+            texture(
+                "target colour (multisampled)",
+                COLOR_FORMAT,
+                msaa,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&Default::default())
+        });
+        let depth_view = texture(
+            "target depth",
+            DEPTH_FORMAT,
+            msaa,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&Default::default());
+        Ok(Target {
+            width,
+            height,
+            msaa,
+            color_view: color.create_view(&Default::default()),
+            color,
+            msaa_view,
+            depth_view,
+        })
+    }
+
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+
+    /// The pass's attachments: draw into the multisampled texture and resolve, or draw directly.
+    pub(super) fn attachments(
+        &self,
+        clear: wgpu::Color,
+    ) -> (
+        wgpu::RenderPassColorAttachment<'_>,
+        wgpu::RenderPassDepthStencilAttachment<'_>,
+    ) {
+        let (view, resolve_target) = match &self.msaa_view {
+            Some(msaa) => (msaa, Some(&self.color_view)),
+            None => (&self.color_view, None),
+        };
+        (
+            wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    // The multisampled samples are not needed once resolved.
+                    store: if resolve_target.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
+                },
+            },
+            wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            },
+        )
+    }
+}
+
+/// Bytes of one row of `width` RGBA8 pixels, padded as texture-to-buffer copies need.
+pub fn padded_row_bytes(width: u32) -> u32 {
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    (width * 4).div_ceil(align) * align
+}
+
+/// Copies the whole colour texture of `target` back to the CPU.
+pub fn read_pixels(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<image::RgbaImage, RenderError> {
+    let (width, height) = (texture.width(), texture.height());
+    let row_bytes = padded_row_bytes(width);
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: row_bytes as u64 * height as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row_bytes),
+                rows_per_image: Some(height),
+            },
+        },
+        texture.size(),
+    );
+    queue.submit([encoder.finish()]);
+    let slice = buffer.slice(..);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        let _ = sender.send(result);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Gpu(format!("waiting for the readback: {e}")))?;
+    receiver
+        .recv()
+        .map_err(|_| RenderError::Gpu("the readback was dropped".into()))?
+        .map_err(|e| RenderError::Gpu(format!("mapping the readback: {e}")))?;
+    let mapped = slice
+        .get_mapped_range()
+        .map_err(|e| RenderError::Gpu(format!("reading the readback: {e}")))?;
+    let tight = (width * 4) as usize;
+    let mut pixels = Vec::with_capacity(tight * height as usize);
+    for row in mapped.chunks_exact(row_bytes as usize) {
+        pixels.extend_from_slice(&row[..tight]);
+    }
+    drop(mapped);
+    buffer.unmap();
+    Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the buffer holds every row"))
+}

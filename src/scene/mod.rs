@@ -1,0 +1,718 @@
+//! The lit scene as plain data: what the scene file holds, what the panels edit, what captures
+//! embed. It knows nothing of wgpu or egui.
+//!
+//! JSON rules: missing fields take the defaults (the course's scene), an unknown field is an
+//! error naming it, and every value is range-checked by [`Scene::validate`] with the field's
+//! path in the message.
+
+mod color;
+
+use std::path::Path;
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+pub use color::{Srgb, Srgba};
+
+/// The largest tessellation accepted for one object, in quads (2048 × 2048).
+pub const MAX_QUADS: u64 = 2048 * 2048;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scene {
+    pub camera: Camera,
+    pub light: Light,
+    pub shading: Shading,
+    pub color_space: ColorSpace,
+    pub normals: NormalSource,
+    /// Clear colour where no object is, written to the image as given.
+    pub background: Srgba,
+    pub objects: Vec<Object>,
+}
+
+/// A perspective camera, right-handed, looking from `eye` to `target`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    /// Vertical field of view; the aspect ratio is the image's.
+    pub fov_y_deg: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+/// The point light of the course: La, Ld, Ls, the specular exponent n and attenuation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Light {
+    pub position: Vec3,
+    pub ambient: Srgb,
+    pub diffuse: Srgb,
+    pub specular: Srgb,
+    /// n, the specular exponent: higher gives a smaller, sharper highlight.
+    pub exponent: f32,
+    /// [kc, kl, kq]: att = 1 / (kc + kl·d + kq·d²), d the distance to the light.
+    pub attenuation: [f32; 3],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shading {
+    /// Ambient + diffuse + specular per fragment, specular from R·V.
+    #[default]
+    Phong,
+    /// As Phong, specular from N·H with H the half vector.
+    BlinnPhong,
+    /// Phong terms per vertex, interpolated; texture sampled per fragment.
+    Gouraud,
+    /// One normal per triangle.
+    Flat,
+    /// The surface colour alone.
+    Unlit,
+    /// The world-space normal as a colour, N·0.5 + 0.5.
+    Normals,
+    Ambient,
+    Diffuse,
+    Specular,
+}
+
+impl Shading {
+    pub const ALL: [Shading; 9] = [
+        Shading::Phong,
+        Shading::BlinnPhong,
+        Shading::Gouraud,
+        Shading::Flat,
+        Shading::Unlit,
+        Shading::Normals,
+        Shading::Ambient,
+        Shading::Diffuse,
+        Shading::Specular,
+    ];
+}
+
+/// How colours are handled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ColorSpace {
+    /// Decode sRGB inputs, light in linear, encode the result once.
+    #[default]
+    Linear,
+    /// The course's arithmetic on stored values (byte / 255), written as is.
+    Gamma,
+}
+
+/// Where the vertex normals come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalSource {
+    /// The course's way: N = −(∂pos/∂s × ∂pos/∂t) by finite differences.
+    #[default]
+    FiniteDifference,
+    /// The exact normal of the surface.
+    Analytic,
+}
+
+/// One object of the scene: a parametric shape, its placement and its material.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ObjectFile", into = "ObjectFile")]
+pub struct Object {
+    pub shape: Shape,
+    pub visible: bool,
+    pub position: Vec3,
+    /// Rotation about x, then y, then z, in degrees.
+    pub rotation_deg: Vec3,
+    pub scale: Vec3,
+    /// 1 is opaque; below 1 the object blends over what is behind it.
+    pub opacity: f32,
+    /// Quads along s and along t.
+    pub segments: [u32; 2],
+    pub material: Material,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// A grid in the xz plane, normal up (+y), `size` along x and z.
+    Plane {
+        size: [f32; 2],
+    },
+    Sphere {
+        radius: f32,
+    },
+    /// A ring around the y axis.
+    Torus {
+        major_radius: f32,
+        minor_radius: f32,
+    },
+}
+
+const DEFAULT_PLANE_SIZE: [f32; 2] = [10.0, 10.0];
+const DEFAULT_SPHERE_RADIUS: f32 = 1.0;
+/// [major, minor]
+const DEFAULT_TORUS_RADII: [f32; 2] = [1.0, 0.35];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    Plane,
+    Sphere,
+    Torus,
+}
+
+impl Shape {
+    pub fn kind(&self) -> ShapeKind {
+        match self {
+            Shape::Plane { .. } => ShapeKind::Plane,
+            Shape::Sphere { .. } => ShapeKind::Sphere,
+            Shape::Torus { .. } => ShapeKind::Torus,
+        }
+    }
+}
+
+impl ShapeKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ShapeKind::Plane => "plane",
+            ShapeKind::Sphere => "sphere",
+            ShapeKind::Torus => "torus",
+        }
+    }
+
+    /// The shape with its default dimensions.
+    pub fn default_shape(self) -> Shape {
+        match self {
+            ShapeKind::Plane => Shape::Plane {
+                size: DEFAULT_PLANE_SIZE,
+            },
+            ShapeKind::Sphere => Shape::Sphere {
+                radius: DEFAULT_SPHERE_RADIUS,
+            },
+            ShapeKind::Torus => Shape::Torus {
+                major_radius: DEFAULT_TORUS_RADII[0],
+                minor_radius: DEFAULT_TORUS_RADII[1],
+            },
+        }
+    }
+
+    pub fn default_segments(self) -> [u32; 2] {
+        match self {
+            ShapeKind::Plane => [32, 32],
+            ShapeKind::Sphere | ShapeKind::Torus => [64, 32],
+        }
+    }
+
+    /// The fewest segments that still make the shape (a sphere needs 3 around and 2 down).
+    pub fn min_segments(self) -> [u32; 2] {
+        match self {
+            ShapeKind::Plane => [1, 1],
+            ShapeKind::Sphere => [3, 2],
+            ShapeKind::Torus => [3, 3],
+        }
+    }
+}
+
+/// The surface colour C.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Material {
+    Color(Srgb),
+    /// A PNG or JPEG path, relative to the scene file's folder, or `builtin:NAME`.
+    Texture(String),
+    Checker(Checker),
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material::Color(Srgb([200, 200, 200]))
+    }
+}
+
+/// `mod(floor(cells.x·s) + floor(cells.y·t), 2)` picks `color` (0) or `other` (1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Checker {
+    pub cells: [u32; 2],
+    pub color: Srgb,
+    pub other: Srgb,
+}
+
+impl Default for Checker {
+    fn default() -> Self {
+        Checker {
+            cells: [26, 10],
+            color: Srgb([0xe0, 0xa0, 0x30]),
+            other: Srgb::BLACK,
+        }
+    }
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            eye: Vec3::new(0.0, 3.0, 8.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y_deg: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
+    }
+}
+
+impl Default for Light {
+    fn default() -> Self {
+        Light {
+            position: Vec3::new(10.0, 0.0, 10.0),
+            ambient: Srgb([0x64, 0x64, 0x64]),
+            diffuse: Srgb::WHITE,
+            specular: Srgb::WHITE,
+            exponent: 20.0,
+            attenuation: [1.0, 0.0, 0.0],
+        }
+    }
+}
+
+impl Object {
+    /// An object of `kind` with every other field at its default.
+    pub fn new(kind: ShapeKind, position: Vec3, material: Material) -> Object {
+        Object {
+            shape: kind.default_shape(),
+            visible: true,
+            position,
+            rotation_deg: Vec3::ZERO,
+            scale: Vec3::ONE,
+            opacity: 1.0,
+            segments: kind.default_segments(),
+            material,
+        }
+    }
+
+    /// world_from_object: scale, then rotate about x, y, z, then translate.
+    pub fn world_from_object(&self) -> glam::Mat4 {
+        let r = self.rotation_deg * (std::f32::consts::PI / 180.0);
+        let rotation = glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x);
+        glam::Mat4::from_scale_rotation_translation(self.scale, rotation, self.position)
+    }
+}
+
+impl Default for Scene {
+    /// The course's scene: wooden floor, textured sphere, checkerboard torus.
+    fn default() -> Self {
+        Scene {
+            camera: Camera::default(),
+            light: Light::default(),
+            shading: Shading::default(),
+            color_space: ColorSpace::default(),
+            normals: NormalSource::default(),
+            background: Srgba([0, 0, 0, 255]),
+            objects: vec![
+                Object::new(
+                    ShapeKind::Plane,
+                    Vec3::new(0.0, -1.0, 0.0),
+                    Material::Texture("builtin:wood".into()),
+                ),
+                Object::new(
+                    ShapeKind::Sphere,
+                    Vec3::new(-1.5, 0.0, 0.0),
+                    Material::Texture("builtin:sphere".into()),
+                ),
+                Object::new(
+                    ShapeKind::Torus,
+                    Vec3::new(1.5, 0.0, 0.0),
+                    Material::Checker(Checker::default()),
+                ),
+            ],
+        }
+    }
+}
+
+/// What went wrong with a scene, in one line a person can act on.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("cannot read scene file {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    /// Malformed JSON, a wrong type or an unknown field.
+    #[error("{origin}{location}: {message}")]
+    Parse {
+        origin: String,
+        location: String,
+        message: String,
+    },
+    /// A value outside its range.
+    #[error("{origin}{field}: {message}")]
+    Invalid {
+        origin: String,
+        field: String,
+        message: String,
+    },
+}
+
+impl SceneError {
+    fn invalid(field: impl Into<String>, message: impl Into<String>) -> SceneError {
+        SceneError::Invalid {
+            origin: String::new(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Prefixes the message with the file it came from.
+    fn in_file(mut self, file: &Path) -> SceneError {
+        let prefix = format!("{}: ", file.display());
+        match &mut self {
+            SceneError::Parse { origin, .. } | SceneError::Invalid { origin, .. } => {
+                *origin = prefix
+            }
+            SceneError::Read { .. } => {}
+        }
+        self
+    }
+}
+
+impl Scene {
+    /// Parses and validates a scene from JSON text.
+    pub fn from_json(text: &str) -> Result<Scene, SceneError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let location = if path == "." {
+                format!("line {} column {}", inner.line(), inner.column())
+            } else {
+                format!("{path} (line {} column {})", inner.line(), inner.column())
+            };
+            // serde_json appends " at line L column C"; we already said where.
+            let message = inner.to_string();
+            let message = match message.rfind(" at line ") {
+                Some(i) => message[..i].to_string(),
+                None => message,
+            };
+            SceneError::Parse {
+                origin: String::new(),
+                location,
+                message,
+            }
+        })?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Reads, parses and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Scene::from_json(&text).map_err(|e| e.in_file(path))
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a scene always serialises")
+    }
+
+    /// Checks every value against its range; the error names the field and the value.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let c = &self.camera;
+        finite_vec("camera.eye", c.eye)?;
+        finite_vec("camera.target", c.target)?;
+        finite_vec("camera.up", c.up)?;
+        if !(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
+            return Err(SceneError::invalid(
+                "camera.fov_y_deg",
+                format!("must be between 0 and 180 degrees, got {}", c.fov_y_deg),
+            ));
+        }
+        positive("camera.near", c.near)?;
+        if !(c.far.is_finite() && c.far > c.near) {
+            return Err(SceneError::invalid(
+                "camera.far",
+                format!("must be greater than near ({}), got {}", c.near, c.far),
+            ));
+        }
+        let forward = c.target - c.eye;
+        if forward.length() < 1e-6 {
+            return Err(SceneError::invalid(
+                "camera.target",
+                format!(
+                    "must differ from the eye, got {:?} for both",
+                    c.eye.to_array()
+                ),
+            ));
+        }
+        if forward.normalize().cross(c.up).length() < 1e-4 {
+            return Err(SceneError::invalid(
+                "camera.up",
+                format!(
+                    "must not point along the view direction, got {:?}",
+                    c.up.to_array()
+                ),
+            ));
+        }
+
+        let l = &self.light;
+        finite_vec("light.position", l.position)?;
+        positive("light.exponent", l.exponent)?;
+        let [kc, kl, kq] = l.attenuation;
+        if !l.attenuation.iter().all(|k| k.is_finite() && *k >= 0.0) || kc + kl + kq <= 0.0 {
+            return Err(SceneError::invalid(
+                "light.attenuation",
+                format!("[kc, kl, kq] must be finite, >= 0 and not all 0, got [{kc}, {kl}, {kq}]"),
+            ));
+        }
+
+        for (i, object) in self.objects.iter().enumerate() {
+            object.validate(&format!("objects[{i}]"))?;
+        }
+        Ok(())
+    }
+}
+
+impl Object {
+    fn validate(&self, at: &str) -> Result<(), SceneError> {
+        finite_vec(&format!("{at}.position"), self.position)?;
+        finite_vec(&format!("{at}.rotation_deg"), self.rotation_deg)?;
+        if !self.scale.is_finite() || self.scale.min_element() <= 0.0 {
+            return Err(SceneError::invalid(
+                format!("{at}.scale"),
+                format!(
+                    "each component must be a finite number > 0, got {:?}",
+                    self.scale.to_array()
+                ),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.opacity) {
+            return Err(SceneError::invalid(
+                format!("{at}.opacity"),
+                format!("must be between 0 and 1, got {}", self.opacity),
+            ));
+        }
+        match self.shape {
+            Shape::Plane { size } => {
+                if !size.iter().all(|s| s.is_finite() && *s > 0.0) {
+                    return Err(SceneError::invalid(
+                        format!("{at}.size"),
+                        format!("each side must be a finite number > 0, got {size:?}"),
+                    ));
+                }
+            }
+            Shape::Sphere { radius } => positive(&format!("{at}.radius"), radius)?,
+            Shape::Torus {
+                major_radius,
+                minor_radius,
+            } => {
+                positive(&format!("{at}.major_radius"), major_radius)?;
+                positive(&format!("{at}.minor_radius"), minor_radius)?;
+            }
+        }
+        let kind = self.shape.kind();
+        let min = kind.min_segments();
+        let [s, t] = self.segments;
+        if s < min[0] || t < min[1] {
+            return Err(SceneError::invalid(
+                format!("{at}.segments"),
+                format!("a {} needs at least {min:?}, got [{s}, {t}]", kind.name()),
+            ));
+        }
+        if s as u64 * t as u64 > MAX_QUADS {
+            return Err(SceneError::invalid(
+                format!("{at}.segments"),
+                format!("[{s}, {t}] is more than {MAX_QUADS} quads"),
+            ));
+        }
+        match &self.material {
+            Material::Color(_) => {}
+            Material::Texture(path) => {
+                if path.trim().is_empty() {
+                    return Err(SceneError::invalid(
+                        format!("{at}.material.texture"),
+                        "must name a file or builtin:NAME, got \"\"",
+                    ));
+                }
+                if let Some(name) = path.strip_prefix("builtin:")
+                    && crate::assets::builtin_texture(name).is_none()
+                {
+                    return Err(SceneError::invalid(
+                        format!("{at}.material.texture"),
+                        format!(
+                            "no built-in texture \"{path}\" (there are {})",
+                            crate::assets::builtin_names()
+                        ),
+                    ));
+                }
+            }
+            Material::Checker(checker) => {
+                if checker.cells.contains(&0) {
+                    return Err(SceneError::invalid(
+                        format!("{at}.material.checker.cells"),
+                        format!("each count must be at least 1, got {:?}", checker.cells),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn finite_vec(field: &str, v: Vec3) -> Result<(), SceneError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            field,
+            format!("must be finite, got {:?}", v.to_array()),
+        ))
+    }
+}
+
+fn positive(field: &str, value: f32) -> Result<(), SceneError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            field,
+            format!("must be a finite number > 0, got {value}"),
+        ))
+    }
+}
+
+/// The object as it is written in a scene file: every shape's fields, the kind's alone allowed.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectFile {
+    kind: ShapeKind,
+    #[serde(default = "yes")]
+    visible: bool,
+    #[serde(default)]
+    position: Vec3,
+    #[serde(default)]
+    rotation_deg: Vec3,
+    #[serde(default = "ones")]
+    scale: Vec3,
+    #[serde(default = "one")]
+    opacity: f32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    size: Option<[f32; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    radius: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    major_radius: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    minor_radius: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    segments: Option<[u32; 2]>,
+    #[serde(default)]
+    material: Material,
+}
+
+fn yes() -> bool {
+    true
+}
+fn one() -> f32 {
+    1.0
+}
+fn ones() -> Vec3 {
+    Vec3::ONE
+}
+
+impl TryFrom<ObjectFile> for Object {
+    type Error = String;
+
+    fn try_from(file: ObjectFile) -> Result<Object, String> {
+        let kind = file.kind;
+        let foreign = |field: &str, takes: &str| {
+            format!(
+                "a {} has no field `{field}` (it takes {takes})",
+                kind.name()
+            )
+        };
+        let shape = match kind {
+            ShapeKind::Plane => {
+                for (name, v) in [
+                    ("radius", file.radius),
+                    ("major_radius", file.major_radius),
+                    ("minor_radius", file.minor_radius),
+                ] {
+                    if v.is_some() {
+                        return Err(foreign(name, "`size`"));
+                    }
+                }
+                Shape::Plane {
+                    size: file.size.unwrap_or(DEFAULT_PLANE_SIZE),
+                }
+            }
+            ShapeKind::Sphere => {
+                for (name, present) in [
+                    ("size", file.size.is_some()),
+                    ("major_radius", file.major_radius.is_some()),
+                    ("minor_radius", file.minor_radius.is_some()),
+                ] {
+                    if present {
+                        return Err(foreign(name, "`radius`"));
+                    }
+                }
+                Shape::Sphere {
+                    radius: file.radius.unwrap_or(DEFAULT_SPHERE_RADIUS),
+                }
+            }
+            ShapeKind::Torus => {
+                for (name, present) in [
+                    ("size", file.size.is_some()),
+                    ("radius", file.radius.is_some()),
+                ] {
+                    if present {
+                        return Err(foreign(name, "`major_radius` and `minor_radius`"));
+                    }
+                }
+                Shape::Torus {
+                    major_radius: file.major_radius.unwrap_or(DEFAULT_TORUS_RADII[0]),
+                    minor_radius: file.minor_radius.unwrap_or(DEFAULT_TORUS_RADII[1]),
+                }
+            }
+        };
+        Ok(Object {
+            shape,
+            visible: file.visible,
+            position: file.position,
+            rotation_deg: file.rotation_deg,
+            scale: file.scale,
+            opacity: file.opacity,
+            segments: file.segments.unwrap_or(kind.default_segments()),
+            material: file.material,
+        })
+    }
+}
+
+impl From<Object> for ObjectFile {
+    fn from(object: Object) -> ObjectFile {
+        let mut file = ObjectFile {
+            kind: object.shape.kind(),
+            visible: object.visible,
+            position: object.position,
+            rotation_deg: object.rotation_deg,
+            scale: object.scale,
+            opacity: object.opacity,
+            size: None,
+            radius: None,
+            major_radius: None,
+            minor_radius: None,
+            segments: Some(object.segments),
+            material: object.material,
+        };
+        match object.shape {
+            Shape::Plane { size } => file.size = Some(size),
+            Shape::Sphere { radius } => file.radius = Some(radius),
+            Shape::Torus {
+                major_radius,
+                minor_radius,
+            } => {
+                file.major_radius = Some(major_radius);
+                file.minor_radius = Some(minor_radius);
+            }
+        }
+        file
+    }
+}

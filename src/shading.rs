@@ -1,0 +1,171 @@
+//! The CPU reference of every shading mode: the same maths as `shaders/scene.wgsl`, line for
+//! line. Tests compare the renderer's pixels with it; keep the two in sync.
+
+use glam::Vec3;
+
+use crate::scene::{ColorSpace, Light, Shading, Srgb};
+
+/// sRGB decode, the exact IEC 61966-2-1 curve.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// sRGB encode, the exact IEC 61966-2-1 curve.
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// A stored (sRGB-encoded) value as the lighting works with it: linear, or as is for `gamma`.
+pub fn to_working(stored: Vec3, space: ColorSpace) -> Vec3 {
+    match space {
+        ColorSpace::Linear => stored.map(srgb_to_linear),
+        ColorSpace::Gamma => stored,
+    }
+}
+
+/// A lit colour as it is stored in the image: clamped to 0..1, then encoded once for `linear`.
+pub fn to_stored(working: Vec3, space: ColorSpace) -> Vec3 {
+    let clamped = working.clamp(Vec3::ZERO, Vec3::ONE);
+    match space {
+        ColorSpace::Linear => clamped.map(linear_to_srgb),
+        ColorSpace::Gamma => clamped,
+    }
+}
+
+pub fn color_to_working(color: Srgb, space: ColorSpace) -> Vec3 {
+    to_working(Vec3::from(color.to_unit()), space)
+}
+
+/// The light in the working colour space.
+#[derive(Clone, Copy, Debug)]
+pub struct Lighting {
+    pub position: Vec3,
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+    pub exponent: f32,
+    pub attenuation: [f32; 3],
+}
+
+impl Lighting {
+    pub fn new(light: &Light, space: ColorSpace) -> Lighting {
+        Lighting {
+            position: light.position,
+            ambient: color_to_working(light.ambient, space),
+            diffuse: color_to_working(light.diffuse, space),
+            specular: color_to_working(light.specular, space),
+            exponent: light.exponent,
+            attenuation: light.attenuation,
+        }
+    }
+}
+
+/// The light's contribution at one point, before the surface colour multiplies in:
+/// colour = ambient ⊙ C + diffuse ⊙ C + specular.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightTerms {
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+}
+
+/// The Phong (or Blinn-Phong) terms at world position `p` with unit normal `n`.
+pub fn light_terms(lighting: &Lighting, n: Vec3, p: Vec3, eye: Vec3, blinn: bool) -> LightTerms {
+    let to_light = lighting.position - p;
+    let d = to_light.length();
+    let l = to_light / d;
+    let v = (eye - p).normalize();
+    let [kc, kl, kq] = lighting.attenuation;
+    let att = 1.0 / (kc + kl * d + kq * d * d).max(1e-6);
+    let n_dot_l = n.dot(l);
+    let mut terms = LightTerms {
+        ambient: lighting.ambient,
+        diffuse: att * lighting.diffuse * n_dot_l.max(0.0),
+        specular: Vec3::ZERO,
+    };
+    if n_dot_l > 0.0 {
+        let cosine = if blinn {
+            n.dot((l + v).normalize())
+        } else {
+            let r = 2.0 * n_dot_l * n - l;
+            r.dot(v)
+        };
+        if cosine > 0.0 {
+            terms.specular = att * lighting.specular * cosine.powf(lighting.exponent);
+        }
+    }
+    terms
+}
+
+/// Everything a fragment's colour depends on.
+#[derive(Clone, Copy, Debug)]
+pub struct Fragment {
+    /// The surface colour C, in the working space.
+    pub surface: Vec3,
+    /// Unit normal (the face normal for `flat`).
+    pub normal: Vec3,
+    pub position: Vec3,
+}
+
+/// The stored colour (0..1, what the image holds) of a fragment shaded per fragment.
+/// `gouraud` is evaluated by [`gouraud_vertex`] and [`gouraud_fragment`].
+pub fn shade(
+    mode: Shading,
+    space: ColorSpace,
+    lighting: &Lighting,
+    eye: Vec3,
+    f: &Fragment,
+) -> Vec3 {
+    let terms = || {
+        light_terms(
+            lighting,
+            f.normal,
+            f.position,
+            eye,
+            mode == Shading::BlinnPhong,
+        )
+    };
+    let c = f.surface;
+    let working = match mode {
+        Shading::Phong | Shading::BlinnPhong | Shading::Flat | Shading::Gouraud => {
+            let t = terms();
+            t.ambient * c + t.diffuse * c + t.specular
+        }
+        Shading::Unlit => c,
+        Shading::Ambient => terms().ambient * c,
+        Shading::Diffuse => terms().diffuse * c,
+        Shading::Specular => terms().specular,
+        // Written as is: not a colour, so no colour handling.
+        Shading::Normals => {
+            return (f.normal * 0.5 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE);
+        }
+    };
+    to_stored(working, space)
+}
+
+/// Gouraud, per vertex: the light terms (without C), which the rasteriser interpolates.
+pub fn gouraud_vertex(lighting: &Lighting, eye: Vec3, normal: Vec3, position: Vec3) -> LightTerms {
+    light_terms(lighting, normal, position, eye, false)
+}
+
+/// Gouraud, per fragment: interpolated terms and the surface colour sampled here.
+pub fn gouraud_fragment(space: ColorSpace, terms: &LightTerms, surface: Vec3) -> Vec3 {
+    to_stored(
+        terms.ambient * surface + terms.diffuse * surface + terms.specular,
+        space,
+    )
+}
+
+/// The checkerboard: true where `other` shows.
+pub fn checker_is_other(cells: [u32; 2], uv: [f32; 2]) -> bool {
+    let sum = (cells[0] as f32 * uv[0]).floor() + (cells[1] as f32 * uv[1]).floor();
+    sum.rem_euclid(2.0) >= 1.0
+}
