@@ -87,6 +87,10 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => return Ok(Some(e.to_string())),
+        // Bare `lightbench`: say what there is to do.
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            return Ok(Some(e.to_string()));
+        }
         Err(e) => {
             // clap explains over several lines; keep the line that says what is wrong.
             let text = e.to_string();

@@ -1,6 +1,12 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // Mesa's Vulkan device-select layer probes for a Wayland display and complains on stderr
+    // when there is none; wgpu chooses the adapter itself, so the layer is not needed.
+    if std::env::var_os("NODEVICE_SELECT").is_none() {
+        // SAFETY: first thing in main, before any other thread exists.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+    }
     env_logger::Builder::from_env(
         env_logger::Env::default()
             .default_filter_or("lightbench=warn,wgpu_core=error,wgpu_hal=off,naga=error"),

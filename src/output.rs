@@ -20,11 +20,8 @@ pub enum OutputError {
     JpegQuality(u8),
     #[error("cannot encode {path}: {message}")]
     Encode { path: String, message: String },
-    #[error("cannot write {path}: {source}")]
-    Write {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error("cannot write {path}: {message}")]
+    Write { path: String, message: String },
 }
 
 impl ImageFormat {
@@ -68,14 +65,29 @@ pub fn encode(image: &RgbaImage, format: ImageFormat) -> Result<Vec<u8>, String>
 
 /// Writes `bytes` to `path` atomically: either the whole file appears or nothing changes.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let error = |source| OutputError::Write {
-        path: path.display().to_string(),
-        source,
+    let error = |e: std::io::Error| {
+        // tempfile appends the temporary file's name, which means nothing to the user.
+        let message = e.to_string();
+        let message = message
+            .split(" at path ")
+            .next()
+            .unwrap_or_default()
+            .to_string();
+        OutputError::Write {
+            path: path.display().to_string(),
+            message,
+        }
     };
     let dir = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),
     };
+    if !dir.is_dir() {
+        return Err(OutputError::Write {
+            path: path.display().to_string(),
+            message: format!("the folder {} does not exist", dir.display()),
+        });
+    }
     let mut file = tempfile::Builder::new()
         .prefix(".lightbench-")
         .suffix(".part")

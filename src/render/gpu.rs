@@ -13,41 +13,26 @@ impl Gpu {
     /// Opens the adapter `WGPU_BACKEND` (and `WGPU_POWER_PREF`, `WGPU_ADAPTER_NAME`) point to,
     /// or the best one there is. With none, the error lists every adapter that was seen.
     pub fn new() -> Result<Gpu, RenderError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
-        let adapter = pollster::block_on(async {
-            if let Some(name) = std::env::var("WGPU_ADAPTER_NAME")
-                .ok()
-                .filter(|n| !n.is_empty())
-            {
-                let wanted = name.to_lowercase();
-                instance
-                    .enumerate_adapters(backends)
-                    .await
-                    .into_iter()
-                    .find(|a| a.get_info().name.to_lowercase().contains(&wanted))
-            } else {
-                instance
-                    .request_adapter(&wgpu::RequestAdapterOptions {
-                        power_preference: wgpu::PowerPreference::from_env()
-                            .unwrap_or(wgpu::PowerPreference::HighPerformance),
-                        force_fallback_adapter: false,
-                        compatible_surface: None,
-                        apply_limit_buckets: false,
-                    })
-                    .await
-                    .ok()
+        // Without WGPU_BACKEND, the native APIs first: probing GL (EGL) only when they offer
+        // nothing keeps Mesa's start-up complaints off the terminal.
+        let adapter = match wgpu::Backends::from_env() {
+            Some(backends) => find_adapter(backends),
+            None => {
+                find_adapter(wgpu::Backends::PRIMARY).or_else(|| find_adapter(wgpu::Backends::GL))
             }
-        });
+        };
         let Some(adapter) = adapter else {
+            let instance = instance_for(wgpu::Backends::all());
             let seen: Vec<String> =
                 pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
                     .iter()
                     .map(|a| describe(&a.get_info()))
                     .collect();
             return Err(RenderError::NoAdapter {
-                backends: format!("{backends:?}"),
+                backends: format!(
+                    "{:?}",
+                    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all())
+                ),
                 seen: if seen.is_empty() {
                     "none (install mesa-vulkan-drivers for lavapipe)".into()
                 } else {
@@ -74,6 +59,43 @@ impl Gpu {
     pub fn describe(&self) -> String {
         describe(&self.adapter.get_info())
     }
+}
+
+fn instance_for(backends: wgpu::Backends) -> wgpu::Instance {
+    let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+    descriptor.backends = backends;
+    wgpu::Instance::new(descriptor)
+}
+
+/// The adapter `WGPU_ADAPTER_NAME` names (a part of its name), else the one wgpu prefers
+/// (`WGPU_POWER_PREF`, high performance by default).
+fn find_adapter(backends: wgpu::Backends) -> Option<wgpu::Adapter> {
+    let instance = instance_for(backends);
+    pollster::block_on(async {
+        match std::env::var("WGPU_ADAPTER_NAME")
+            .ok()
+            .filter(|n| !n.is_empty())
+        {
+            Some(name) => {
+                let wanted = name.to_lowercase();
+                instance
+                    .enumerate_adapters(backends)
+                    .await
+                    .into_iter()
+                    .find(|a| a.get_info().name.to_lowercase().contains(&wanted))
+            }
+            None => instance
+                .request_adapter(&wgpu::RequestAdapterOptions {
+                    power_preference: wgpu::PowerPreference::from_env()
+                        .unwrap_or(wgpu::PowerPreference::HighPerformance),
+                    force_fallback_adapter: false,
+                    compatible_surface: None,
+                    apply_limit_buckets: false,
+                })
+                .await
+                .ok(),
+        }
+    })
 }
 
 fn describe(info: &wgpu::AdapterInfo) -> String {

@@ -31,10 +31,13 @@ pub enum RenderError {
     Size { width: u32, height: u32, max: u32 },
     #[error("MSAA must be 1 or 4, got {0}")]
     Msaa(u32),
-    #[error(transparent)]
-    Texture(#[from] TextureError),
-    #[error("texture {path} is {width}x{height}, larger than this device's {max}x{max}")]
+    #[error("objects[{object}].material.texture: {source}")]
+    Texture { object: usize, source: TextureError },
+    #[error(
+        "objects[{object}].material.texture: {path} is {width}x{height}, larger than this device's {max}x{max}"
+    )]
     TextureTooLarge {
+        object: usize,
         path: String,
         width: u32,
         height: u32,
@@ -234,13 +237,17 @@ impl Renderer {
             .collect();
         let max = self.device.limits().max_texture_dimension_2d;
         let mut loaded = Vec::new();
-        for source in sources.iter().flatten() {
+        for (object, source) in sources.iter().enumerate() {
+            let Some(source) = source else { continue };
             if self.textures.contains_key(source) || loaded.iter().any(|(s, _)| s == source) {
                 continue;
             }
-            let image = source.load()?;
+            let image = source
+                .load()
+                .map_err(|source| RenderError::Texture { object, source })?;
             if image.width() > max || image.height() > max {
                 return Err(RenderError::TextureTooLarge {
+                    object,
                     path: source.to_string(),
                     width: image.width(),
                     height: image.height(),

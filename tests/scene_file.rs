@@ -1,0 +1,234 @@
+//! The scene file: defaults, round trips, and errors that name the field and the value.
+
+use lightbench::scene::{Material, Scene, Shading, Shape, Srgb};
+
+/// The example of the scene file format, as the README shows it.
+const COURSE_SCENE: &str = r##"{
+  "camera": { "eye": [0, 3, 8], "target": [0, 0, 0], "up": [0, 1, 0],
+              "fov_y_deg": 45, "near": 0.1, "far": 100 },
+  "light": { "position": [10, 0, 10], "ambient": "#646464", "diffuse": "#ffffff",
+             "specular": "#ffffff", "exponent": 20, "attenuation": [1, 0, 0] },
+  "shading": "phong",
+  "color_space": "linear",
+  "normals": "finite_difference",
+  "background": "#000000ff",
+  "objects": [
+    { "kind": "plane",  "visible": true, "position": [0, -1, 0], "size": [10, 10],
+      "material": { "texture": "builtin:wood" } },
+    { "kind": "sphere", "visible": true, "position": [-1.5, 0, 0], "radius": 1,
+      "segments": [64, 32], "material": { "texture": "builtin:sphere" } },
+    { "kind": "torus",  "visible": true, "position": [1.5, 0, 0], "major_radius": 1,
+      "minor_radius": 0.35, "segments": [64, 32],
+      "material": { "checker": { "cells": [26, 10], "color": "#e0a030", "other": "#000000" } } }
+  ]
+}"##;
+
+fn error_of(json: &str) -> String {
+    Scene::from_json(json)
+        .expect_err("the scene should be rejected")
+        .to_string()
+}
+
+#[test]
+fn the_documented_example_is_the_default_scene() {
+    assert_eq!(Scene::from_json(COURSE_SCENE).unwrap(), Scene::default());
+}
+
+#[test]
+fn an_empty_file_takes_every_default() {
+    assert_eq!(Scene::from_json("{}").unwrap(), Scene::default());
+    let scene = Scene::from_json(r#"{"light": {"exponent": 64}}"#).unwrap();
+    assert_eq!(scene.light.exponent, 64.0);
+    assert_eq!(scene.light.ambient, Srgb([100, 100, 100]));
+    assert_eq!(scene.objects.len(), 3, "objects not given: the course's");
+}
+
+#[test]
+fn objects_take_per_kind_defaults() {
+    let scene = Scene::from_json(r#"{"objects": [{"kind": "torus"}, {"kind": "plane"}]}"#).unwrap();
+    assert_eq!(
+        scene.objects[0].shape,
+        Shape::Torus {
+            major_radius: 1.0,
+            minor_radius: 0.35
+        }
+    );
+    assert_eq!(scene.objects[0].segments, [64, 32]);
+    assert_eq!(scene.objects[1].shape, Shape::Plane { size: [10.0, 10.0] });
+    assert!(scene.objects[1].visible);
+    assert_eq!(scene.objects[1].opacity, 1.0);
+}
+
+#[test]
+fn a_scene_survives_a_round_trip() {
+    let mut scene = Scene::default();
+    scene.shading = Shading::BlinnPhong;
+    scene.light.exponent = 123.25;
+    scene.light.diffuse = Srgb([1, 2, 3]);
+    scene.objects[1].opacity = 0.5;
+    scene.objects[1].rotation_deg = glam::Vec3::new(10.0, 20.0, 30.0);
+    scene.objects[2].material = Material::Color(Srgb([0xab, 0xcd, 0xef]));
+    let json = scene.to_json();
+    assert!(
+        json.contains("\"#abcdef\""),
+        "colours are written as hex: {json}"
+    );
+    assert_eq!(Scene::from_json(&json).unwrap(), scene);
+}
+
+#[test]
+fn unknown_fields_are_named() {
+    let e = error_of(r#"{"lihgt": {}}"#);
+    assert!(e.contains("unknown field `lihgt`"), "{e}");
+    let e = error_of(r#"{"light": {"exponnent": 3}}"#);
+    assert!(e.contains("light") && e.contains("`exponnent`"), "{e}");
+    let e = error_of(r#"{"objects": [{"kind": "sphere", "radious": 2}]}"#);
+    assert!(e.contains("objects[0]") && e.contains("`radious`"), "{e}");
+    let e =
+        error_of(r#"{"objects": [{"kind": "sphere", "material": {"checker": {"cols": [1, 2]}}}]}"#);
+    assert!(e.contains("`cols`"), "{e}");
+}
+
+#[test]
+fn fields_of_another_kind_are_rejected() {
+    let e = error_of(r#"{"objects": [{"kind": "plane", "radius": 2}]}"#);
+    assert!(
+        e.contains("objects[0]") && e.contains("a plane has no field `radius`"),
+        "{e}"
+    );
+    let e = error_of(r#"{"objects": [{"kind": "torus", "size": [1, 1]}]}"#);
+    assert!(e.contains("a torus has no field `size`"), "{e}");
+}
+
+#[test]
+fn wrong_types_name_the_field_and_the_value() {
+    let e = error_of(r#"{"light": {"exponent": "high"}}"#);
+    assert!(
+        e.contains("light.exponent") && e.contains("\"high\""),
+        "{e}"
+    );
+    let e = error_of(r#"{"shading": "toon"}"#);
+    assert!(e.contains("shading") && e.contains("toon"), "{e}");
+    let e = error_of(r##"{"light": {"ambient": "#12345"}}"##);
+    assert!(e.contains("light.ambient") && e.contains("#12345"), "{e}");
+    let e = error_of(r#"{"objects": [{"kind": "cube"}]}"#);
+    assert!(e.contains("objects[0]") && e.contains("cube"), "{e}");
+}
+
+#[test]
+fn malformed_json_says_where() {
+    let e = error_of("{\n  \"light\": {\n    \"exponent\": 20,,\n  }\n}");
+    assert!(e.contains("line 3"), "{e}");
+}
+
+#[test]
+fn out_of_range_values_name_the_field_and_the_value() {
+    let cases = [
+        (r#"{"light": {"exponent": 0}}"#, "light.exponent", "0"),
+        (r#"{"light": {"exponent": -2.5}}"#, "light.exponent", "-2.5"),
+        (r#"{"light": {"exponent": 1e40}}"#, "light.exponent", "inf"),
+        (
+            r#"{"light": {"attenuation": [0, 0, 0]}}"#,
+            "light.attenuation",
+            "[0, 0, 0]",
+        ),
+        (
+            r#"{"light": {"attenuation": [1, -1, 0]}}"#,
+            "light.attenuation",
+            "-1",
+        ),
+        (
+            r#"{"camera": {"fov_y_deg": 180}}"#,
+            "camera.fov_y_deg",
+            "180",
+        ),
+        (r#"{"camera": {"near": 0}}"#, "camera.near", "0"),
+        (r#"{"camera": {"near": 5, "far": 2}}"#, "camera.far", "2"),
+        (
+            r#"{"camera": {"eye": [0, 0, 0]}}"#,
+            "camera.target",
+            "[0.0, 0.0, 0.0]",
+        ),
+        (r#"{"camera": {"up": [0, -3, -8]}}"#, "camera.up", "-8"),
+        (
+            r#"{"objects": [{"kind": "sphere", "radius": -1}]}"#,
+            "objects[0].radius",
+            "-1",
+        ),
+        (
+            r#"{"objects": [{"kind": "torus", "minor_radius": 0}]}"#,
+            "objects[0].minor_radius",
+            "0",
+        ),
+        (
+            r#"{"objects": [{"kind": "plane", "size": [1, 0]}]}"#,
+            "objects[0].size",
+            "[1.0, 0.0]",
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "segments": [0, 10]}]}"#,
+            "objects[0].segments",
+            "[0, 10]",
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "segments": [3, 1]}]}"#,
+            "objects[0].segments",
+            "[3, 1]",
+        ),
+        (
+            r#"{"objects": [{"kind": "plane", "segments": [100000, 100000]}]}"#,
+            "objects[0].segments",
+            "100000",
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "opacity": 1.5}]}"#,
+            "objects[0].opacity",
+            "1.5",
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "scale": [1, 0, 1]}]}"#,
+            "objects[0].scale",
+            "0.0",
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere"}, {"kind": "sphere", "material": {"texture": "builtin:marble"}}]}"#,
+            "objects[1].material.texture",
+            "builtin:marble",
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "material": {"checker": {"cells": [0, 4]}}}]}"#,
+            "objects[0].material.checker.cells",
+            "[0, 4]",
+        ),
+    ];
+    for (json, field, value) in cases {
+        let e = error_of(json);
+        assert!(
+            e.starts_with(field),
+            "{json}: the error should start with {field}: {e}"
+        );
+        assert!(
+            e.contains(value),
+            "{json}: the error should show {value}: {e}"
+        );
+    }
+}
+
+#[test]
+fn load_names_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.json");
+    std::fs::write(&path, r#"{"light": {"exponent": -1}}"#).unwrap();
+    let e = Scene::load(&path).unwrap_err().to_string();
+    assert!(
+        e.starts_with(&format!("{}: light.exponent", path.display())),
+        "{e}"
+    );
+    let e = Scene::load(&dir.path().join("missing.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("cannot read scene file") && e.contains("missing.json"),
+        "{e}"
+    );
+}
