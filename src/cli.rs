@@ -33,7 +33,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE.json")]
     pub scene: Option<PathBuf>,
     /// Image size in pixels.
-    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
+    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size, allow_hyphen_values = true)]
     pub size: (u32, u32),
     /// Samples a pixel for antialiasing: 1 or 4.
     #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
