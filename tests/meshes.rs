@@ -7,47 +7,55 @@ use lightbench::scene::NormalSource;
 
 const SOURCES: [NormalSource; 2] = [NormalSource::FiniteDifference, NormalSource::Analytic];
 
-/// (name, surface, segments, the outward direction at a point)
-fn shapes() -> Vec<(
-    &'static str,
-    Box<dyn Surface>,
-    [u32; 2],
-    Box<dyn Fn(Vec3) -> Vec3>,
-)> {
+struct TestShape {
+    name: &'static str,
+    surface: Box<dyn Surface>,
+    segments: [u32; 2],
+    /// The outward direction at a point of the shape.
+    outward: fn(Vec3) -> Vec3,
+}
+
+fn shapes() -> Vec<TestShape> {
     vec![
-        (
-            "plane",
-            Box::new(PlaneSurface { size: [10.0, 6.0] }),
-            [8, 4],
-            Box::new(|_| Vec3::Y),
-        ),
-        (
-            "sphere",
-            Box::new(SphereSurface { radius: 1.5 }),
-            [64, 32],
-            Box::new(|p| p),
-        ),
-        (
-            "coarse sphere",
-            Box::new(SphereSurface { radius: 1.0 }),
-            [3, 2],
-            Box::new(|p| p),
-        ),
-        (
-            "torus",
-            Box::new(TorusSurface {
+        TestShape {
+            name: "plane",
+            surface: Box::new(PlaneSurface { size: [10.0, 6.0] }),
+            segments: [8, 4],
+            outward: |_| Vec3::Y,
+        },
+        TestShape {
+            name: "sphere",
+            surface: Box::new(SphereSurface { radius: 1.5 }),
+            segments: [64, 32],
+            outward: |p| p,
+        },
+        TestShape {
+            name: "coarse sphere",
+            surface: Box::new(SphereSurface { radius: 1.0 }),
+            segments: [3, 2],
+            outward: |p| p,
+        },
+        TestShape {
+            name: "torus",
+            surface: Box::new(TorusSurface {
                 major_radius: 1.0,
                 minor_radius: 0.35,
             }),
-            [64, 32],
-            Box::new(|p: Vec3| p - Vec3::new(p.x, 0.0, p.z).normalize()),
-        ),
+            segments: [64, 32],
+            outward: |p| p - Vec3::new(p.x, 0.0, p.z).normalize(),
+        },
     ]
 }
 
 #[test]
 fn vertex_and_index_counts() {
-    for (name, surface, segments, _) in shapes() {
+    for TestShape {
+        name,
+        surface,
+        segments,
+        ..
+    } in shapes()
+    {
         let mesh = mesh::grid(surface.as_ref(), segments, NormalSource::Analytic);
         let [ns, nt] = segments as [u32; 2];
         assert_eq!(
@@ -69,7 +77,13 @@ fn vertex_and_index_counts() {
 
 #[test]
 fn normals_are_unit_finite_and_outward_everywhere() {
-    for (name, surface, segments, outward) in shapes() {
+    for TestShape {
+        name,
+        surface,
+        segments,
+        outward,
+    } in shapes()
+    {
         for source in SOURCES {
             let mesh = mesh::grid(surface.as_ref(), segments, source);
             for (i, v) in mesh.vertices.iter().enumerate() {
@@ -92,7 +106,7 @@ fn normals_are_unit_finite_and_outward_everywhere() {
 #[test]
 fn finite_differences_match_the_analytic_normal_within_a_degree() {
     let limit = 1.0f64.to_radians();
-    for (name, surface, _, _) in shapes() {
+    for TestShape { name, surface, .. } in shapes() {
         // Away from the poles and seams, on a fine grid of parameters.
         for j in 1..50 {
             for i in 1..50 {
@@ -160,7 +174,13 @@ fn the_seam_is_duplicated_with_both_texture_coordinates() {
 /// Triangles face the way their normals point: counter-clockwise seen from outside.
 #[test]
 fn triangles_wind_counter_clockwise_from_outside() {
-    for (name, surface, segments, _) in shapes() {
+    for TestShape {
+        name,
+        surface,
+        segments,
+        ..
+    } in shapes()
+    {
         let Mesh { vertices, indices } =
             mesh::grid(surface.as_ref(), segments, NormalSource::Analytic);
         for tri in indices.chunks_exact(3) {

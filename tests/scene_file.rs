@@ -61,8 +61,10 @@ fn objects_take_per_kind_defaults() {
 
 #[test]
 fn a_scene_survives_a_round_trip() {
-    let mut scene = Scene::default();
-    scene.shading = Shading::BlinnPhong;
+    let mut scene = Scene {
+        shading: Shading::BlinnPhong,
+        ..Scene::default()
+    };
     scene.light.exponent = 123.25;
     scene.light.diffuse = Srgb([1, 2, 3]);
     scene.objects[1].opacity = 0.5;
