@@ -234,3 +234,19 @@ fn load_names_the_file() {
         "{e}"
     );
 }
+
+#[test]
+fn objects_scale_then_turn_about_x_then_y_then_z_then_move() {
+    use glam::Vec3;
+    let mut object = Scene::default().objects[1].clone();
+    object.position = Vec3::new(1.0, 2.0, 3.0);
+    object.scale = Vec3::new(2.0, 3.0, 4.0);
+    object.rotation_deg = Vec3::new(90.0, 0.0, 90.0);
+    let m = object.world_from_object();
+    // +y, scaled to 3, turned 90° about x to +z (3); the turn about z leaves +z alone.
+    let p = m.transform_point3(Vec3::Y) - object.position;
+    assert!(p.distance(Vec3::new(0.0, 0.0, 3.0)) < 1e-5, "{p}");
+    // +x, scaled to 2, stays on x under the turn about x, then goes to +y about z.
+    let p = m.transform_point3(Vec3::X) - object.position;
+    assert!(p.distance(Vec3::new(0.0, 2.0, 0.0)) < 1e-5, "{p}");
+}
