@@ -283,7 +283,18 @@ fn help_lists_the_render_command() {
 fn images_get_the_usual_file_permissions() {
     use std::os::unix::fs::PermissionsExt;
     let dir = tempfile::tempdir().unwrap();
-    assert!(lightbench(&["render", "--size", "8x8"], dir.path()).status.success());
-    let mode = std::fs::metadata(dir.path().join("render.png")).unwrap().permissions().mode();
-    assert_eq!(mode & 0o044, 0o044, "readable by group and others (mode {mode:o})");
+    assert!(
+        lightbench(&["render", "--size", "8x8"], dir.path())
+            .status
+            .success()
+    );
+    let mode = std::fs::metadata(dir.path().join("render.png"))
+        .unwrap()
+        .permissions()
+        .mode();
+    assert_eq!(
+        mode & 0o044,
+        0o044,
+        "readable by group and others (mode {mode:o})"
+    );
 }

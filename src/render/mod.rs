@@ -29,6 +29,15 @@ pub enum RenderError {
     Device(String),
     #[error("impossible size {width}x{height}: each side must be 1 to {max} on this device")]
     Size { width: u32, height: u32, max: u32 },
+    #[error(
+        "cannot allocate a {width}x{height} image with MSAA {msaa} on this device ({cause}); try --msaa 1 or a smaller size"
+    )]
+    Allocation {
+        width: u32,
+        height: u32,
+        msaa: u32,
+        cause: String,
+    },
     #[error("MSAA must be 1 or 4, got {0}")]
     Msaa(u32),
     #[error("objects[{object}].material.texture: {source}")]
@@ -499,9 +508,14 @@ impl Renderer {
 
     /// A target on this renderer's device; GPU out-of-memory is an error, not a panic.
     pub fn new_target(&self, width: u32, height: u32, msaa: u32) -> Result<Target, RenderError> {
-        self.guarded("allocating the image", || {
-            Target::new(&self.device, width, height, msaa)
-        })?
+        Target::check_size(&self.device, width, height)?;
+        self.guarded(|| Target::new(&self.device, width, height, msaa))
+            .map_err(|cause| RenderError::Allocation {
+                width,
+                height,
+                msaa,
+                cause,
+            })?
     }
 
     /// Renders into `target` and waits for the GPU.
@@ -513,7 +527,7 @@ impl Renderer {
         self.render(scene, target, &mut encoder);
         queue.submit([encoder.finish()]);
         if let Some(error) = pollster::block_on(scope.pop()) {
-            return Err(RenderError::Gpu(error.to_string()));
+            return Err(RenderError::Gpu(error_chain(&error)));
         }
         device
             .poll(wgpu::PollType::wait_indefinitely())
@@ -522,25 +536,32 @@ impl Renderer {
     }
 
     pub fn read(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
-        self.guarded("reading the image back", || {
-            read_pixels(&self.device, &self.queue, &target.color)
-        })?
+        self.guarded(|| read_pixels(&self.device, &self.queue, &target.color))
+            .map_err(|e| RenderError::Gpu(format!("reading the image back: {e}")))?
     }
 
-    /// Runs `work` with GPU out-of-memory and validation errors caught as [`RenderError::Gpu`].
-    fn guarded<T>(&self, what: &str, work: impl FnOnce() -> T) -> Result<T, RenderError> {
+    /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
+    fn guarded<T>(&self, work: impl FnOnce() -> T) -> Result<T, String> {
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = work();
-        let errors = [
-            pollster::block_on(validation.pop()),
-            pollster::block_on(oom.pop()),
-        ];
+        let validation = pollster::block_on(validation.pop());
+        // Running out of memory comes first: validation errors follow from it.
+        let errors = [pollster::block_on(oom.pop()), validation];
         match errors.into_iter().flatten().next() {
-            Some(error) => Err(RenderError::Gpu(format!("{what}: {error}"))),
+            Some(error) => Err(error_chain(&error)),
             None => Ok(value),
         }
     }
+}
+
+/// wgpu's message on one line ("Validation Error Caused by: In ...").
+fn error_chain(error: &wgpu::Error) -> String {
+    error
+        .to_string()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn upload_mesh(device: &wgpu::Device, mesh: &mesh::Mesh) -> GpuMesh {
