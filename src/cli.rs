@@ -1,4 +1,5 @@
-//! The command line: `lightbench render` draws a scene file to an image with no window.
+//! The command line: `lightbench` opens the workbench window; `lightbench render` draws a scene
+//! file to an image with no window.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -17,8 +18,14 @@ use crate::scene::{Scene, SceneError};
     about = "A lighting workbench: the Phong model, live and headless"
 )]
 pub struct Cli {
+    /// Open this scene file in the workbench window.
+    #[arg(long, value_name = "FILE.json")]
+    pub scene: Option<PathBuf>,
+    /// Print the window's frames per second while it draws.
+    #[arg(long)]
+    pub stats: bool,
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -60,6 +67,8 @@ pub enum CliError {
     Render(#[from] RenderError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error("{0}")]
+    Window(String),
 }
 
 /// "1280x720" → (1280, 720).
@@ -87,10 +96,6 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => return Ok(Some(e.to_string())),
-        // Bare `lightbench`: say what there is to do.
-        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-            return Ok(Some(e.to_string()));
-        }
         Err(e) => {
             // clap explains over several lines; keep the line that says what is wrong.
             let text = e.to_string();
@@ -101,7 +106,15 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
         }
     };
     match cli.command {
-        Command::Render(args) => render(&args).map(|()| None),
+        Some(Command::Render(args)) => render(&args).map(|()| None),
+        None => {
+            // A bad scene file stops here, with one line, before any window opens.
+            if let Some(path) = &cli.scene {
+                Scene::load(path)?;
+            }
+            crate::app::run(cli.scene, cli.stats).map_err(CliError::Window)?;
+            Ok(None)
+        }
     }
 }
 

@@ -16,6 +16,7 @@
 //! - [`render`]: wgpu: pipelines, GPU meshes and textures, targets, readback.
 //! - [`output`]: writing images to disk, whole or not at all.
 
+pub mod app;
 pub mod assets;
 pub mod cli;
 pub mod mesh;

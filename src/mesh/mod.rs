@@ -186,3 +186,40 @@ pub fn surface_of(shape: &Shape) -> Box<dyn Surface> {
 pub fn object_mesh(object: &Object, normals: NormalSource) -> Mesh {
     grid(surface_of(&object.shape).as_ref(), object.segments, normals)
 }
+
+/// Where a ray meets a front face of `mesh` (counter-clockwise towards the ray's origin), as
+/// the distance along `dir` (a unit vector), or None. Möller–Trumbore, brute force: for picking.
+pub fn ray_hit(
+    mesh: &Mesh,
+    world_from_object: glam::Mat4,
+    origin: glam::Vec3,
+    dir: glam::Vec3,
+) -> Option<f32> {
+    let positions: Vec<glam::Vec3> = mesh
+        .vertices
+        .iter()
+        .map(|v| world_from_object.transform_point3(glam::Vec3::from(v.position)))
+        .collect();
+    let mut nearest: Option<f32> = None;
+    for tri in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| positions[tri[k] as usize]);
+        let (e1, e2) = (b - a, c - a);
+        let p = dir.cross(e2);
+        let det = e1.dot(p);
+        if det < 1e-12 {
+            continue; // a back face, or seen edge-on
+        }
+        let s = origin - a;
+        let u = s.dot(p) / det;
+        let q = s.cross(e1);
+        let v = dir.dot(q) / det;
+        if u < 0.0 || v < 0.0 || u + v > 1.0 {
+            continue;
+        }
+        let t = e2.dot(q) / det;
+        if t > 0.0 && nearest.is_none_or(|n| t < n) {
+            nearest = Some(t);
+        }
+    }
+    nearest
+}

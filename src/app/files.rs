@@ -1,0 +1,37 @@
+//! The one seam to the system's file dialogs: tests replace it, so they never open one.
+
+use std::path::PathBuf;
+
+pub trait FileDialogs {
+    fn open_scene(&mut self) -> Option<PathBuf>;
+    fn save_scene(&mut self, suggested_name: &str) -> Option<PathBuf>;
+    fn open_texture(&mut self) -> Option<PathBuf>;
+}
+
+/// The desktop's dialogs, through rfd (the XDG portal on Linux: where there is none, the dialog
+/// returns at once with nothing chosen).
+pub struct NativeDialogs;
+
+impl FileDialogs for NativeDialogs {
+    fn open_scene(&mut self) -> Option<PathBuf> {
+        rfd::FileDialog::new()
+            .set_title("Open scene")
+            .add_filter("lightbench scene", &["json"])
+            .pick_file()
+    }
+
+    fn save_scene(&mut self, suggested_name: &str) -> Option<PathBuf> {
+        rfd::FileDialog::new()
+            .set_title("Save scene")
+            .add_filter("lightbench scene", &["json"])
+            .set_file_name(suggested_name)
+            .save_file()
+    }
+
+    fn open_texture(&mut self) -> Option<PathBuf> {
+        rfd::FileDialog::new()
+            .set_title("Load texture")
+            .add_filter("image", &["png", "jpg", "jpeg"])
+            .pick_file()
+    }
+}

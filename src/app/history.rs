@@ -1,0 +1,86 @@
+//! Undo and redo over edits of the scene. Moving the view (orbit, pan, zoom) is navigation,
+//! not an edit: it is never undone, and undoing an edit leaves the view where it is.
+
+use crate::scene::Scene;
+
+/// How many edits are kept.
+const DEPTH: usize = 200;
+
+pub struct History {
+    undo: Vec<Scene>,
+    redo: Vec<Scene>,
+    /// The scene as of the last edit that was recorded.
+    committed: Scene,
+}
+
+/// Whether two scenes differ by more than where the camera is.
+fn same_edit(a: &Scene, b: &Scene) -> bool {
+    let mut b = b.clone();
+    b.camera.eye = a.camera.eye;
+    b.camera.target = a.camera.target;
+    b.camera.up = a.camera.up;
+    *a == b
+}
+
+/// `scene` with the camera placed where `view` has it.
+fn with_view_of(mut scene: Scene, view: &Scene) -> Scene {
+    scene.camera.eye = view.camera.eye;
+    scene.camera.target = view.camera.target;
+    scene.camera.up = view.camera.up;
+    scene
+}
+
+impl History {
+    pub fn new(scene: &Scene) -> History {
+        History {
+            undo: Vec::new(),
+            redo: Vec::new(),
+            committed: scene.clone(),
+        }
+    }
+
+    /// Records `scene` as one edit if it changed since the last one. While `interacting` (a
+    /// drag is under way) nothing is recorded, so a whole drag becomes one step.
+    pub fn record(&mut self, scene: &Scene, interacting: bool) {
+        if interacting || same_edit(&self.committed, scene) {
+            return;
+        }
+        let previous = std::mem::replace(&mut self.committed, scene.clone());
+        self.undo.push(previous);
+        if self.undo.len() > DEPTH {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    /// Steps `scene` back one edit; true if there was one.
+    pub fn undo(&mut self, scene: &mut Scene) -> bool {
+        // An edit still in progress is recorded first, so undo takes back exactly that.
+        self.record(scene, false);
+        let Some(previous) = self.undo.pop() else {
+            return false;
+        };
+        self.redo
+            .push(std::mem::replace(&mut self.committed, previous));
+        *scene = with_view_of(self.committed.clone(), scene);
+        true
+    }
+
+    /// Steps `scene` forward one undone edit; true if there was one.
+    pub fn redo(&mut self, scene: &mut Scene) -> bool {
+        let Some(next) = self.redo.pop() else {
+            return false;
+        };
+        self.undo.push(std::mem::replace(&mut self.committed, next));
+        *scene = with_view_of(self.committed.clone(), scene);
+        true
+    }
+}

@@ -1,0 +1,625 @@
+//! The workbench window: the lit scene in a wgpu viewport beside live panels.
+//!
+//! [`Workbench`] holds the scene (the single source of truth), the undo history and what the
+//! user selected. Each frame the panels edit the scene in place and the viewport callback draws
+//! it; the renderer then writes only what changed (uniforms for lighting).
+
+mod files;
+mod history;
+mod navigation;
+mod panels;
+pub mod viewport;
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use egui::{Color32, Key, KeyboardShortcut, Modifiers, PointerButton, Rect, Sense, Stroke};
+use serde::{Deserialize, Serialize};
+
+pub use files::{FileDialogs, NativeDialogs};
+use history::History;
+use panels::PanelAction;
+
+use crate::assets::TextureSource;
+use crate::scene::{Camera, Material, Scene};
+
+/// What the window starts with.
+pub struct Options {
+    /// A scene file to open instead of the last session's scene.
+    pub scene: Option<PathBuf>,
+    pub dialogs: Box<dyn FileDialogs>,
+    /// Print frames per second to stdout, once a second while frames are drawn.
+    pub stats: bool,
+}
+
+/// What comes back at the next start (eframe persistence; egui keeps the panel layout).
+#[derive(Serialize, Deserialize)]
+struct Session {
+    scene: Scene,
+    scene_path: Option<PathBuf>,
+    home_camera: Camera,
+    msaa: u32,
+}
+
+const SESSION_KEY: &str = "lightbench session";
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Status {
+    pub text: String,
+    pub is_error: bool,
+}
+
+/// What a drag in the viewport does, decided when it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Drag {
+    Orbit,
+    Pan,
+    MoveLight,
+    RotateObject(usize),
+}
+
+pub struct Workbench {
+    pub scene: Scene,
+    /// The file the scene came from or was saved to: relative textures resolve against its folder.
+    pub scene_path: Option<PathBuf>,
+    /// Where "Reset view" puts the camera: the scene's own camera when it was opened.
+    home_camera: Camera,
+    history: History,
+    pub msaa: u32,
+    pub selected: Option<usize>,
+    pub status: Option<Status>,
+    /// Errors from the render thread (a texture that vanished from disk, say).
+    gpu_errors: Arc<Mutex<Option<String>>>,
+    dialogs: Box<dyn FileDialogs>,
+    /// Where the viewport was on screen last frame, in points (for tests and drops).
+    pub viewport_rect: Option<Rect>,
+    drag: Option<Drag>,
+    has_gpu: bool,
+    stats: Option<(Instant, u32)>,
+}
+
+impl Workbench {
+    pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Workbench {
+        let has_gpu = match &cc.wgpu_render_state {
+            Some(render_state) => {
+                viewport::install(render_state);
+                true
+            }
+            None => false,
+        };
+        let saved: Option<Session> = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY));
+        let mut app = Workbench {
+            scene: Scene::default(),
+            scene_path: None,
+            home_camera: Camera::default(),
+            history: History::new(&Scene::default()),
+            msaa: 4,
+            selected: None,
+            status: None,
+            gpu_errors: Arc::default(),
+            dialogs: options.dialogs,
+            viewport_rect: None,
+            drag: None,
+            has_gpu,
+            stats: options.stats.then(|| (Instant::now(), 0)),
+        };
+        if let Some(session) = saved.filter(|s| s.scene.validate().is_ok()) {
+            app.scene = session.scene;
+            app.scene_path = session.scene_path;
+            app.home_camera = session.home_camera;
+            app.msaa = if session.msaa == 1 { 1 } else { 4 };
+        }
+        if let Some(path) = options.scene {
+            app.open_scene(&path);
+        }
+        app.history = History::new(&app.scene);
+        app
+    }
+
+    fn base_dir(&self) -> PathBuf {
+        self.scene_path
+            .as_deref()
+            .and_then(Path::parent)
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."))
+    }
+
+    fn tell(&mut self, text: impl Into<String>) {
+        let text = text.into();
+        log::info!("{text}");
+        self.status = Some(Status {
+            text,
+            is_error: false,
+        });
+    }
+
+    fn fail(&mut self, text: impl Into<String>) {
+        let text = text.into();
+        log::error!("{text}");
+        self.status = Some(Status {
+            text,
+            is_error: true,
+        });
+    }
+
+    /// Opens a scene file, or says why not and keeps the current scene.
+    pub fn open_scene(&mut self, path: &Path) {
+        let loaded = Scene::load(path)
+            .map_err(|e| e.to_string())
+            .and_then(|scene| {
+                // Every texture must load before the scene replaces the current one.
+                let dir = path.parent().unwrap_or(Path::new("."));
+                for (i, object) in scene.objects.iter().enumerate() {
+                    if let Material::Texture(spec) = &object.material {
+                        TextureSource::resolve(spec, dir).load().map_err(|e| {
+                            format!("{}: objects[{i}].material.texture: {e}", path.display())
+                        })?;
+                    }
+                }
+                Ok(scene)
+            });
+        match loaded {
+            Ok(scene) => {
+                self.home_camera = scene.camera.clone();
+                self.scene = scene;
+                self.scene_path = Some(path.to_path_buf());
+                self.selected = None;
+                self.tell(format!("Opened {}", path.display()));
+            }
+            Err(e) => self.fail(format!("Cannot open the scene: {e}")),
+        }
+    }
+
+    /// Saves the scene; textures inside the file's folder are stored relative to it.
+    pub fn save_scene(&mut self, path: &Path) {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let mut scene = self.scene.clone();
+        for object in &mut scene.objects {
+            if let Material::Texture(spec) = &mut object.material
+                && let TextureSource::File(file) = TextureSource::resolve(spec, &self.base_dir())
+            {
+                let absolute = std::path::absolute(&file).unwrap_or(file);
+                let folder = std::path::absolute(dir).unwrap_or(dir.to_path_buf());
+                *spec = match absolute.strip_prefix(&folder) {
+                    Ok(relative) => relative.display().to_string(),
+                    Err(_) => absolute.display().to_string(),
+                };
+            }
+        }
+        match crate::output::write_atomically(path, scene.to_json().as_bytes()) {
+            Ok(()) => {
+                self.scene = scene;
+                self.scene_path = Some(path.to_path_buf());
+                self.history = History::new(&self.scene);
+                self.tell(format!("Saved {}", path.display()));
+            }
+            Err(e) => self.fail(format!("Cannot save the scene: {e}")),
+        }
+    }
+
+    /// Gives object `index` the texture at `path`, if it loads.
+    pub fn set_texture(&mut self, index: usize, path: &Path) {
+        let Some(object) = self.scene.objects.get_mut(index) else {
+            return;
+        };
+        let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
+        match TextureSource::File(absolute.clone()).load() {
+            Ok(image) => {
+                object.material = Material::Texture(absolute.display().to_string());
+                self.tell(format!(
+                    "Texture {} ({}x{})",
+                    path.display(),
+                    image.width(),
+                    image.height()
+                ));
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    pub fn undo(&mut self) {
+        if self.history.undo(&mut self.scene) {
+            self.selected = self.selected.filter(|&i| i < self.scene.objects.len());
+        }
+    }
+
+    pub fn redo(&mut self) {
+        if self.history.redo(&mut self.scene) {
+            self.selected = self.selected.filter(|&i| i < self.scene.objects.len());
+        }
+    }
+
+    pub fn reset_view(&mut self) {
+        self.scene.camera.eye = self.home_camera.eye;
+        self.scene.camera.target = self.home_camera.target;
+        self.scene.camera.up = self.home_camera.up;
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        let redo = [
+            KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
+            KeyboardShortcut::new(Modifiers::COMMAND, Key::Y),
+        ];
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        // Redo first: Ctrl+Shift+Z also matches Ctrl+Z when shift is ignored.
+        if redo
+            .iter()
+            .any(|s| ctx.input_mut(|i| i.consume_shortcut(s)))
+        {
+            self.redo();
+        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
+            self.undo();
+        }
+    }
+
+    /// Files dropped on the window: a scene opens; an image becomes the selected object's texture.
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        for path in dropped {
+            let extension = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            match extension.as_deref() {
+                Some("json") => self.open_scene(&path),
+                Some("png" | "jpg" | "jpeg") => match self.selected {
+                    Some(i) => self.set_texture(i, &path),
+                    None => self.fail("Select an object first, then drop the image on it"),
+                },
+                _ => self.fail(format!(
+                    "{}: drop a scene (.json) or an image (.png, .jpg)",
+                    path.display()
+                )),
+            }
+        }
+    }
+
+    fn top_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            if ui
+                .button("Open scene…")
+                .on_hover_text("Open a lightbench scene file (.json)")
+                .clicked()
+                && let Some(path) = self.dialogs.open_scene()
+            {
+                self.open_scene(&path);
+            }
+            if ui
+                .button("Save scene…")
+                .on_hover_text("Save the scene as a .json file")
+                .clicked()
+            {
+                let name = self
+                    .scene_path
+                    .as_deref()
+                    .and_then(Path::file_name)
+                    .map_or("scene.json".to_string(), |n| {
+                        n.to_string_lossy().into_owned()
+                    });
+                if let Some(path) = self.dialogs.save_scene(&name) {
+                    self.save_scene(&path);
+                }
+            }
+            ui.separator();
+            if ui
+                .add_enabled(self.history.can_undo(), egui::Button::new("Undo"))
+                .on_hover_text("Ctrl+Z")
+                .clicked()
+            {
+                self.undo();
+            }
+            if ui
+                .add_enabled(self.history.can_redo(), egui::Button::new("Redo"))
+                .on_hover_text("Ctrl+Shift+Z")
+                .clicked()
+            {
+                self.redo();
+            }
+            ui.separator();
+            if ui
+                .button("Reset view")
+                .on_hover_text("Put the camera back (or double-click the view)")
+                .clicked()
+            {
+                self.reset_view();
+            }
+            if ui
+                .button("Reset to course defaults")
+                .on_hover_text("The course's scene and light (undoable)")
+                .clicked()
+            {
+                self.scene = Scene::default();
+                self.home_camera = Camera::default();
+                self.selected = None;
+            }
+        });
+    }
+
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            egui::CollapsingHeader::new("Light")
+                .default_open(true)
+                .show(ui, |ui| panels::light_ui(ui, &mut self.scene));
+            egui::CollapsingHeader::new("Shading")
+                .default_open(true)
+                .show(ui, |ui| {
+                    panels::shading_ui(ui, &mut self.scene, &mut self.msaa)
+                });
+            let action = egui::CollapsingHeader::new("Objects")
+                .default_open(true)
+                .show(ui, |ui| {
+                    panels::objects_ui(ui, &mut self.scene, self.selected)
+                })
+                .body_returned
+                .flatten();
+            egui::CollapsingHeader::new("Camera")
+                .default_open(false)
+                .show(ui, |ui| panels::camera_ui(ui, &mut self.scene));
+            match action {
+                Some(PanelAction::Select(i)) => {
+                    self.selected = (i < self.scene.objects.len()).then_some(i)
+                }
+                Some(PanelAction::LoadTexture(i)) => {
+                    if let Some(path) = self.dialogs.open_texture() {
+                        self.set_texture(i, &path);
+                    }
+                }
+                None => {}
+            }
+        });
+    }
+
+    fn viewport(&mut self, ui: &mut egui::Ui) {
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Viewport"));
+        self.viewport_rect = Some(rect);
+        let ppp = ui.ctx().pixels_per_point();
+        let size = [
+            (rect.width() * ppp).round() as u32,
+            (rect.height() * ppp).round() as u32,
+        ];
+        // A minimised window or a collapsed viewport: nothing to draw.
+        if size[0] == 0 || size[1] == 0 {
+            return;
+        }
+        if !self.has_gpu {
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "No GPU: the viewport cannot draw",
+                egui::FontId::proportional(16.0),
+                Color32::LIGHT_RED,
+            );
+            return;
+        }
+        self.navigate(ui, rect, &response);
+
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(
+            rect,
+            viewport::ViewportCallback {
+                scene: self.scene.clone(),
+                base_dir: self.base_dir(),
+                size,
+                msaa: self.msaa,
+                errors: self.gpu_errors.clone(),
+            },
+        ));
+        self.overlays(ui, rect);
+    }
+
+    /// Orbit, pan, zoom, select, Ctrl-drag to turn the selection, drag the light marker.
+    fn navigate(&mut self, ui: &egui::Ui, rect: Rect, response: &egui::Response) {
+        let pointer = response.interact_pointer_pos().or(response.hover_pos());
+        if response.drag_started() {
+            let near_light = pointer
+                .zip(navigation::project(
+                    &self.scene,
+                    rect,
+                    self.scene.light.position,
+                ))
+                .is_some_and(|(p, l)| p.distance(l) < 14.0);
+            let ctrl = ui.input(|i| i.modifiers.command);
+            self.drag = Some(if response.dragged_by(PointerButton::Primary) {
+                match self.selected {
+                    Some(i) if ctrl => Drag::RotateObject(i),
+                    _ if near_light => Drag::MoveLight,
+                    _ => Drag::Orbit,
+                }
+            } else {
+                Drag::Pan
+            });
+        }
+        if response.dragged() {
+            let delta = response.drag_delta();
+            match self.drag {
+                Some(Drag::Orbit) => navigation::orbit(&mut self.scene.camera, delta),
+                Some(Drag::Pan) => navigation::pan(&mut self.scene.camera, delta, rect.height()),
+                Some(Drag::MoveLight) => {
+                    if let Some(p) =
+                        pointer.and_then(|p| navigation::dragged_light(&self.scene, rect, p))
+                    {
+                        self.scene.light.position = p;
+                    }
+                }
+                Some(Drag::RotateObject(i)) => {
+                    if let Some(object) = self.scene.objects.get_mut(i) {
+                        object.rotation_deg.y += delta.x * 0.5;
+                        object.rotation_deg.x += delta.y * 0.5;
+                    }
+                }
+                None => {}
+            }
+        }
+        if response.drag_stopped() {
+            self.drag = None;
+        }
+        if response.double_clicked() {
+            self.reset_view();
+        } else if response.clicked()
+            && let Some(p) = pointer
+        {
+            self.selected = navigation::pick(&self.scene, rect, p);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                navigation::zoom(&mut self.scene.camera, scroll);
+            }
+        }
+    }
+
+    /// The light's marker and the selection's outline, drawn over the image.
+    fn overlays(&self, ui: &egui::Ui, rect: Rect) {
+        let painter = ui.painter_at(rect);
+        if let Some(i) = self.selected.filter(|&i| i < self.scene.objects.len()) {
+            let corners = navigation::bounding_box(&self.scene, i)
+                .map(|c| navigation::project(&self.scene, rect, c));
+            let stroke = Stroke::new(1.5, Color32::from_rgb(80, 200, 255));
+            for (a, b) in [
+                (0, 1),
+                (2, 3),
+                (4, 5),
+                (6, 7),
+                (0, 2),
+                (1, 3),
+                (4, 6),
+                (5, 7),
+                (0, 4),
+                (1, 5),
+                (2, 6),
+                (3, 7),
+            ] {
+                if let (Some(a), Some(b)) = (corners[a], corners[b]) {
+                    painter.line_segment([a, b], stroke);
+                }
+            }
+        }
+        if let Some(light) = navigation::project(&self.scene, rect, self.scene.light.position) {
+            let colour = Color32::from_rgb(255, 220, 80);
+            painter.circle(light, 6.0, colour, Stroke::new(1.0, Color32::BLACK));
+            for k in 0..8 {
+                let angle = k as f32 * std::f32::consts::FRAC_PI_4;
+                let dir = egui::vec2(angle.cos(), angle.sin());
+                painter.line_segment(
+                    [light + dir * 9.0, light + dir * 13.0],
+                    Stroke::new(1.5, colour),
+                );
+            }
+        }
+    }
+
+    fn status_line(&mut self, ui: &mut egui::Ui) {
+        if let Some(e) = self
+            .gpu_errors
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take()
+        {
+            self.status = Some(Status {
+                text: e,
+                is_error: true,
+            });
+        }
+        ui.horizontal(|ui| {
+            match &self.status {
+                Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("⚠ {text}")),
+                Some(Status { text, .. }) => ui.label(text.as_str()),
+                None => ui.weak("Left drag: orbit · right drag: pan · wheel: zoom · click: select · Ctrl-drag: turn it · drag the sun marker: move the light"),
+            };
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                let name = self.scene_path.as_deref().map_or("course scene".to_string(), |p| p.display().to_string());
+                ui.weak(name);
+            });
+        });
+    }
+
+    fn count_frame(&mut self) {
+        if let Some((since, frames)) = &mut self.stats {
+            *frames += 1;
+            let elapsed = since.elapsed().as_secs_f64();
+            if elapsed >= 1.0 {
+                println!("{:.1} frames/s", *frames as f64 / elapsed);
+                *since = Instant::now();
+                *frames = 0;
+            }
+        }
+    }
+}
+
+impl eframe::App for Workbench {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.shortcuts(&ctx);
+        self.dropped_files(&ctx);
+        egui::Panel::top("toolbar").show(ui, |ui| self.top_bar(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
+        egui::Panel::right("panels")
+            .resizable(true)
+            .default_size(340.0)
+            .show(ui, |ui| self.side_panel(ui));
+        egui::CentralPanel::no_frame().show(ui, |ui| self.viewport(ui));
+        // A drag is one edit: record it when the button is released.
+        let interacting = ctx.input(|i| i.pointer.any_down());
+        self.history.record(&self.scene, interacting);
+        self.count_frame();
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        let session = Session {
+            scene: self.scene.clone(),
+            scene_path: self.scene_path.clone(),
+            home_camera: self.home_camera.clone(),
+            msaa: self.msaa,
+        };
+        eframe::set_value(storage, SESSION_KEY, &session);
+    }
+}
+
+/// Opens the workbench window and returns when it closes.
+pub fn run(scene: Option<PathBuf>, stats: bool) -> Result<(), String> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("lightbench")
+            .with_inner_size([1400.0, 900.0])
+            .with_drag_and_drop(true),
+        wgpu_options: wgpu_configuration(),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "lightbench",
+        options,
+        Box::new(move |cc| {
+            Ok(Box::new(Workbench::new(
+                cc,
+                Options {
+                    scene,
+                    dialogs: Box::new(NativeDialogs),
+                    stats,
+                },
+            )))
+        }),
+    )
+    .map_err(|e| format!("cannot open the window: {e}"))
+}
+
+/// egui's wgpu setup, asking for the adapter's own limits (large textures for captures).
+pub fn wgpu_configuration() -> egui_wgpu::WgpuConfiguration {
+    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.device_descriptor = Arc::new(|adapter| wgpu::DeviceDescriptor {
+        label: Some("lightbench workbench"),
+        required_limits: adapter.limits(),
+        ..Default::default()
+    });
+    egui_wgpu::WgpuConfiguration {
+        wgpu_setup: egui_wgpu::WgpuSetup::CreateNew(setup),
+        ..Default::default()
+    }
+}

@@ -1,0 +1,135 @@
+//! Turning pointer input into camera moves, picks and drags: orbit, pan, zoom, the ray under
+//! the pointer, and where things land on screen.
+
+use egui::{Pos2, Rect, Vec2};
+use glam::{Mat4, Quat, Vec3};
+
+use crate::mesh;
+use crate::render::uniforms;
+use crate::scene::{Camera, Scene, Shape};
+
+/// Radians of orbit per point of drag.
+const ORBIT_SPEED: f32 = 0.008;
+
+/// Orbits the eye round the target: horizontal drag turns about `up`, vertical tilts, stopping
+/// short of the poles so the view never flips.
+pub fn orbit(camera: &mut Camera, drag: Vec2) {
+    let up = camera.up.normalize();
+    let offset = camera.eye - camera.target;
+    let yawed = Quat::from_axis_angle(up, -drag.x * ORBIT_SPEED) * offset;
+    let right = yawed.cross(up).normalize_or_zero();
+    let angle_from_up = yawed.normalize().dot(up).clamp(-1.0, 1.0).acos();
+    let pitch = (drag.y * ORBIT_SPEED).clamp(
+        0.05 - angle_from_up,
+        std::f32::consts::PI - 0.05 - angle_from_up,
+    );
+    let pitched = Quat::from_axis_angle(right, -pitch) * yawed;
+    camera.eye = camera.target + if pitched.is_finite() { pitched } else { yawed };
+}
+
+/// Moves eye and target together so the point under the pointer follows it.
+pub fn pan(camera: &mut Camera, drag: Vec2, viewport_height_points: f32) {
+    let forward = camera.target - camera.eye;
+    let distance = forward.length();
+    let right = forward.cross(camera.up).normalize_or_zero();
+    let up = right.cross(forward).normalize_or_zero();
+    let per_point = 2.0 * distance * (camera.fov_y_deg.to_radians() / 2.0).tan()
+        / viewport_height_points.max(1.0);
+    let shift = (-drag.x * right + drag.y * up) * per_point;
+    camera.eye += shift;
+    camera.target += shift;
+}
+
+/// Moves the eye towards the target (scroll up) or away, by a factor per notch.
+pub fn zoom(camera: &mut Camera, scroll_points: f32) {
+    let offset = camera.eye - camera.target;
+    let factor = (-scroll_points * 0.002).exp();
+    let distance = (offset.length() * factor).clamp(camera.near * 2.0, camera.far * 0.5);
+    camera.eye = camera.target + offset.normalize() * distance;
+}
+
+fn clip_from_world(scene: &Scene, rect: Rect) -> Mat4 {
+    uniforms::clip_from_view(scene, rect.width() / rect.height()) * uniforms::view_from_world(scene)
+}
+
+/// The ray from the eye through the point `pos` of the viewport `rect`: (origin, unit direction).
+pub fn pointer_ray(scene: &Scene, rect: Rect, pos: Pos2) -> (Vec3, Vec3) {
+    let ndc_x = (pos.x - rect.left()) / rect.width() * 2.0 - 1.0;
+    let ndc_y = 1.0 - (pos.y - rect.top()) / rect.height() * 2.0;
+    let inverse = clip_from_world(scene, rect).inverse();
+    let near = inverse.project_point3(Vec3::new(ndc_x, ndc_y, 0.0));
+    let far = inverse.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
+    (near, (far - near).normalize())
+}
+
+/// Where a world point shows in the viewport, or None behind the eye.
+pub fn project(scene: &Scene, rect: Rect, world: Vec3) -> Option<Pos2> {
+    let clip = clip_from_world(scene, rect) * world.extend(1.0);
+    if clip.w <= scene.camera.near * 0.5 {
+        return None;
+    }
+    let ndc = clip.truncate() / clip.w;
+    Some(Pos2::new(
+        rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
+        rect.top() + (1.0 - ndc.y) / 2.0 * rect.height(),
+    ))
+}
+
+/// The visible object under the pointer, nearest first.
+pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
+    let (origin, dir) = pointer_ray(scene, rect, pos);
+    scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.visible)
+        .filter_map(|(i, o)| {
+            let hit = mesh::ray_hit(
+                &mesh::object_mesh(o, scene.normals),
+                o.world_from_object(),
+                origin,
+                dir,
+            )?;
+            Some((hit, i))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, i)| i)
+}
+
+/// The light moved to where the pointer is, in the plane through the light that faces the camera.
+pub fn dragged_light(scene: &Scene, rect: Rect, pos: Pos2) -> Option<Vec3> {
+    let (origin, dir) = pointer_ray(scene, rect, pos);
+    let normal = (scene.camera.target - scene.camera.eye).normalize();
+    let denominator = dir.dot(normal);
+    if denominator.abs() < 1e-6 {
+        return None;
+    }
+    let t = (scene.light.position - origin).dot(normal) / denominator;
+    (t > 0.0).then(|| origin + t * dir)
+}
+
+/// The corners of an object's bounding box in world space, for the selection outline.
+pub fn bounding_box(scene: &Scene, index: usize) -> [Vec3; 8] {
+    let object = &scene.objects[index];
+    let half = match object.shape {
+        Shape::Plane { size } => Vec3::new(size[0] / 2.0, 0.0, size[1] / 2.0),
+        Shape::Sphere { radius } => Vec3::splat(radius),
+        Shape::Torus {
+            major_radius,
+            minor_radius,
+        } => Vec3::new(
+            major_radius + minor_radius,
+            minor_radius,
+            major_radius + minor_radius,
+        ),
+    };
+    let world = object.world_from_object();
+    std::array::from_fn(|i| {
+        let corner = Vec3::new(
+            if i & 1 == 0 { -half.x } else { half.x },
+            if i & 2 == 0 { -half.y } else { half.y },
+            if i & 4 == 0 { -half.z } else { half.z },
+        );
+        world.transform_point3(corner)
+    })
+}

@@ -1,0 +1,232 @@
+//! The 3D viewport as an egui paint callback. In `prepare` the engine's renderer draws the scene
+//! into the workbench's own colour (+MSAA) and depth target at the viewport's size in physical
+//! pixels; `paint` only copies that image into egui's pass (which has no depth and one sample).
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+use crate::render::{Renderer, Target};
+use crate::scene::Scene;
+
+const COMPOSITE_WGSL: &str = include_str!("../../shaders/composite.wgsl");
+
+/// Long-lived GPU state of the viewport, kept in egui-wgpu's callback resources.
+pub struct ViewportResources {
+    renderer: Renderer,
+    target: Option<Target>,
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    /// Reads `target`'s colour; made again only when the target is.
+    bind_group: Option<wgpu::BindGroup>,
+    /// How many times the target was (re)allocated: once per new size.
+    pub target_allocations: u32,
+    /// Frames drawn, for `--stats`.
+    pub frames: u64,
+}
+
+impl ViewportResources {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        surface_format: wgpu::TextureFormat,
+    ) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("composite.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(COMPOSITE_WGSL.into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("composite"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("composite"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("composite"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                // The image holds encoded bytes; a surface that encodes itself gets them decoded.
+                entry_point: Some(if surface_format.is_srgb() {
+                    "fs_srgb_surface"
+                } else {
+                    "fs_main"
+                }),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: surface_format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("composite"),
+            // One texel a pixel: nearest keeps the bytes exactly as rendered.
+            mag_filter: wgpu::FilterMode::Nearest,
+            min_filter: wgpu::FilterMode::Nearest,
+            ..Default::default()
+        });
+        ViewportResources {
+            renderer: Renderer::new(device, queue),
+            target: None,
+            pipeline,
+            layout,
+            sampler,
+            bind_group: None,
+            target_allocations: 0,
+            frames: 0,
+        }
+    }
+
+    pub fn renderer(&self) -> &Renderer {
+        &self.renderer
+    }
+
+    /// The target at this size and sample count, made anew only when they change.
+    fn ensure_target(
+        &mut self,
+        device: &wgpu::Device,
+        size: [u32; 2],
+        msaa: u32,
+    ) -> Result<&Target, String> {
+        let fits = self
+            .target
+            .as_ref()
+            .is_some_and(|t| [t.width, t.height] == size && t.msaa == msaa);
+        if !fits {
+            self.target = None;
+            self.bind_group = None;
+            let target = self
+                .renderer
+                .new_target(size[0], size[1], msaa)
+                .map_err(|e| e.to_string())?;
+            self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("composite"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&target.color_view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
+                ],
+            }));
+            self.target = Some(target);
+            self.target_allocations += 1;
+        }
+        Ok(self.target.as_ref().expect("made above"))
+    }
+}
+
+/// One frame's request: what to draw and how big. Cheap to make: the scene is small.
+pub struct ViewportCallback {
+    pub scene: Scene,
+    pub base_dir: PathBuf,
+    /// In physical pixels, both at least 1.
+    pub size: [u32; 2],
+    pub msaa: u32,
+    /// Where a failure is reported to the UI (shown on the next frame).
+    pub errors: Arc<Mutex<Option<String>>>,
+}
+
+impl egui_wgpu::CallbackTrait for ViewportCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        _screen: &egui_wgpu::ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
+        resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(viewport) = resources.get_mut::<ViewportResources>() else {
+            return Vec::new();
+        };
+        let result = viewport
+            .renderer
+            .prepare(&self.scene, &self.base_dir)
+            .map_err(|e| e.to_string())
+            .and_then(|()| {
+                viewport
+                    .ensure_target(device, self.size, self.msaa)
+                    .map(|_| ())
+            });
+        match result {
+            Ok(()) => {
+                let target = viewport.target.as_ref().expect("ensured above");
+                viewport.renderer.render(&self.scene, target, encoder);
+                viewport.frames += 1;
+            }
+            // The last good image stays on screen; the UI shows why it is not updated.
+            Err(e) => {
+                log::error!("viewport: {e}");
+                *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+            }
+        }
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        let Some(viewport) = resources.get::<ViewportResources>() else {
+            return;
+        };
+        if let Some(bind_group) = &viewport.bind_group {
+            pass.set_pipeline(&viewport.pipeline);
+            pass.set_bind_group(0, bind_group, &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
+}
+
+/// Registers the viewport's GPU state with egui's renderer.
+pub fn install(render_state: &egui_wgpu::RenderState) {
+    let resources = ViewportResources::new(
+        &render_state.device,
+        &render_state.queue,
+        render_state.target_format,
+    );
+    render_state
+        .renderer
+        .write()
+        .callback_resources
+        .insert(resources);
+}
