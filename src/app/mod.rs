@@ -75,19 +75,16 @@ pub struct Workbench {
     /// Where the viewport was on screen last frame, in points (for tests and drops).
     pub viewport_rect: Option<Rect>,
     drag: Option<Drag>,
-    has_gpu: bool,
+    /// egui's GPU state, which holds the viewport's; None without wgpu.
+    render_state: Option<egui_wgpu::RenderState>,
     stats: Option<(Instant, u32)>,
 }
 
 impl Workbench {
     pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Workbench {
-        let has_gpu = match &cc.wgpu_render_state {
-            Some(render_state) => {
-                viewport::install(render_state);
-                true
-            }
-            None => false,
-        };
+        if let Some(render_state) = &cc.wgpu_render_state {
+            viewport::install(render_state);
+        }
         let saved: Option<Session> = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY));
         let mut app = Workbench {
             scene: Scene::default(),
@@ -101,7 +98,7 @@ impl Workbench {
             dialogs: options.dialogs,
             viewport_rect: None,
             drag: None,
-            has_gpu,
+            render_state: cc.wgpu_render_state.clone(),
             stats: options.stats.then(|| (Instant::now(), 0)),
         };
         if let Some(session) = saved.filter(|s| s.scene.validate().is_ok()) {
@@ -115,6 +112,16 @@ impl Workbench {
         }
         app.history = History::new(&app.scene);
         app
+    }
+
+    /// The GPU resources the viewport's renderer has made, and how often its target was
+    /// allocated: what a slider drag must leave alone.
+    pub fn viewport_counts(&self) -> Option<(crate::render::ResourceCounts, u32)> {
+        let renderer = self.render_state.as_ref()?.renderer.read();
+        let viewport = renderer
+            .callback_resources
+            .get::<viewport::ViewportResources>()?;
+        Some((viewport.renderer().counts(), viewport.target_allocations))
     }
 
     fn base_dir(&self) -> PathBuf {
@@ -390,7 +397,7 @@ impl Workbench {
         if size[0] == 0 || size[1] == 0 {
             return;
         }
-        if !self.has_gpu {
+        if self.render_state.is_none() {
             ui.painter().text(
                 rect.center(),
                 egui::Align2::CENTER_CENTER,
@@ -530,7 +537,7 @@ impl Workbench {
         }
         ui.horizontal(|ui| {
             match &self.status {
-                Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("⚠ {text}")),
+                Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("Error: {text}")),
                 Some(Status { text, .. }) => ui.label(text.as_str()),
                 None => ui.weak("Left drag: orbit · right drag: pan · wheel: zoom · click: select · Ctrl-drag: turn it · drag the sun marker: move the light"),
             };

@@ -101,7 +101,7 @@ pub fn light_ui(ui: &mut Ui, scene: &mut Scene) {
         0.05,
     );
     ui.horizontal(|ui| {
-        let hover = "att = 1 / (kc + kl·d + kq·d²), d the distance to the light: kc constant, kl linear, kq quadratic";
+        let hover = "att = 1 / (kc + kl·d + kq·d·d), d the distance to the light: kc constant, kl linear, kq quadratic";
         ui.label("Attenuation").on_hover_text(hover);
         let [kc, kl, kq] = &mut light.attenuation;
         for (name, k) in [("kc", kc), ("kl", kl), ("kq", kq)] {
@@ -146,11 +146,15 @@ const MODES: [(Shading, &str, &str); 9] = [
         "Normals",
         "The world-space normal N as a colour, N·0.5 + 0.5",
     ),
-    (Shading::Ambient, "Ambient only", "La ⊙ C alone"),
+    (
+        Shading::Ambient,
+        "Ambient only",
+        "La·C alone (per colour channel)",
+    ),
     (
         Shading::Diffuse,
         "Diffuse only",
-        "att · Ld ⊙ C · max(N·L, 0) alone",
+        "att · Ld·C · max(N·L, 0) alone",
     ),
     (
         Shading::Specular,
@@ -184,13 +188,13 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32) {
             );
     });
     ui.horizontal(|ui| {
-        ui.label("Normals");
+        ui.label("Normal source");
         ui.radio_value(
             &mut scene.normals,
             NormalSource::FiniteDifference,
             "finite difference",
         )
-        .on_hover_text("The course's way: N = −(∂pos/∂s × ∂pos/∂t), by small differences");
+        .on_hover_text("The course's way: N = −(dpos/ds × dpos/dt), by small differences");
         ui.radio_value(&mut scene.normals, NormalSource::Analytic, "analytic")
             .on_hover_text("The exact normal of the surface");
     });
@@ -300,7 +304,7 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
                 action = Some(PanelAction::Select(i));
             }
             if ui
-                .small_button("🗑")
+                .small_button("Remove")
                 .on_hover_text(format!("Remove {name}"))
                 .clicked()
             {

@@ -1,0 +1,420 @@
+//! The workbench window, driven as a user drives it: egui_kittest builds the real app on a
+//! wgpu adapter, finds controls by their labels and looks at the viewport's pixels.
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use image::RgbaImage;
+use lightbench::app::{FileDialogs, Options, Workbench};
+use lightbench::render::{Gpu, Renderer};
+use lightbench::scene::{Scene, Shading};
+
+/// Answers the file dialogs from a script; records what was asked.
+#[derive(Clone, Default)]
+struct Scripted {
+    answers: Arc<Mutex<Vec<Option<PathBuf>>>>,
+    asked: Arc<Mutex<Vec<String>>>,
+}
+
+impl Scripted {
+    fn answer(&self, path: Option<PathBuf>) {
+        self.answers.lock().unwrap().push(path);
+    }
+    fn next(&mut self, what: &str) -> Option<PathBuf> {
+        self.asked.lock().unwrap().push(what.to_string());
+        let mut answers = self.answers.lock().unwrap();
+        if answers.is_empty() {
+            None
+        } else {
+            answers.remove(0)
+        }
+    }
+}
+
+impl FileDialogs for Scripted {
+    fn open_scene(&mut self) -> Option<PathBuf> {
+        self.next("open scene")
+    }
+    fn save_scene(&mut self, _suggested: &str) -> Option<PathBuf> {
+        self.next("save scene")
+    }
+    fn open_texture(&mut self) -> Option<PathBuf> {
+        self.next("open texture")
+    }
+}
+
+fn workbench(dialogs: Scripted) -> Harness<'static, Workbench> {
+    let mut harness = Harness::builder()
+        .with_size([1000.0, 760.0])
+        .wgpu()
+        .build_eframe(move |cc| {
+            Workbench::new(
+                cc,
+                Options {
+                    scene: None,
+                    dialogs: Box::new(dialogs),
+                    stats: false,
+                },
+            )
+        });
+    harness.run();
+    harness
+}
+
+/// A click of the primary button at `pos`, as a mouse makes it.
+fn click_at(
+    harness: &mut Harness<'static, Workbench>,
+    pos: egui::Pos2,
+    modifiers: egui::Modifiers,
+) {
+    harness.event(egui::Event::PointerMoved(pos));
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers,
+        });
+        harness.step();
+    }
+    harness.run();
+}
+
+/// The viewport's part of the window as rendered.
+fn viewport_image(harness: &mut Harness<'static, Workbench>) -> RgbaImage {
+    let rect = harness
+        .state()
+        .viewport_rect
+        .expect("the viewport was laid out");
+    let window = harness.render().expect("the harness renders");
+    let ppp = 1.0; // the harness's pixels per point
+    let (x, y) = (
+        (rect.left() * ppp).round() as u32,
+        (rect.top() * ppp).round() as u32,
+    );
+    let (w, h) = (
+        (rect.width() * ppp).round() as u32,
+        (rect.height() * ppp).round() as u32,
+    );
+    image::imageops::crop_imm(&window, x, y, w, h).to_image()
+}
+
+/// `lightbench render` of the same scene at the same size, on an adapter of its own.
+fn reference_render(scene: &Scene, width: u32, height: u32) -> RgbaImage {
+    let gpu = Gpu::new().unwrap_or_else(|e| panic!("{e}"));
+    Renderer::new(&gpu.device, &gpu.queue)
+        .render_image(scene, Path::new("."), width, height, 4)
+        .unwrap()
+}
+
+fn max_difference(a: &RgbaImage, b: &RgbaImage) -> u8 {
+    assert_eq!(a.dimensions(), b.dimensions());
+    a.as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| x.abs_diff(*y))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Pixels of the specular highlight: near white.
+fn highlight_pixels(image: &RgbaImage) -> usize {
+    image
+        .pixels()
+        .filter(|p| p.0[..3].iter().all(|&c| c > 235))
+        .count()
+}
+
+/// Pixels of the torus's orange checks.
+fn orange_pixels(image: &RgbaImage) -> usize {
+    image
+        .pixels()
+        .filter(|p| p.0[0] > 150 && p.0[1] > 90 && p.0[2] < 80)
+        .count()
+}
+
+#[test]
+fn the_viewport_shows_what_lightbench_render_draws() {
+    let mut harness = workbench(Scripted::default());
+    let image = viewport_image(&mut harness);
+    assert!(
+        image.width() > 400 && image.height() > 300,
+        "viewport {}x{}",
+        image.width(),
+        image.height()
+    );
+    let reference = reference_render(
+        &harness.state().scene.clone(),
+        image.width(),
+        image.height(),
+    );
+    let diff = max_difference(&image, &reference);
+    assert!(
+        diff <= 1,
+        "the viewport differs from `lightbench render` by {diff}"
+    );
+}
+
+#[test]
+fn raising_the_exponent_shrinks_the_highlight() {
+    let mut harness = workbench(Scripted::default());
+    let before = highlight_pixels(&viewport_image(&mut harness));
+    harness
+        .get_by_label("Exponent n")
+        .set_value_accesskit(400.0);
+    harness.run();
+    assert_eq!(harness.state().scene.light.exponent, 400.0);
+    let after = highlight_pixels(&viewport_image(&mut harness));
+    assert!(
+        after > 0 && after * 2 < before,
+        "highlight: {before} pixels at n = 20, {after} at n = 400"
+    );
+}
+
+#[test]
+fn a_lighting_change_writes_uniforms_only() {
+    let mut harness = workbench(Scripted::default());
+    let first = viewport_image(&mut harness);
+    let (counts, allocations) = harness.state().viewport_counts().unwrap();
+    assert!(
+        counts.meshes == 3 && allocations == 1,
+        "{counts:?}, {allocations} targets"
+    );
+    for n in [30.0, 60.0, 120.0, 240.0] {
+        harness.get_by_label("Exponent n").set_value_accesskit(n);
+        harness.run();
+        viewport_image(&mut harness);
+    }
+    harness.get_by_label("Blinn-Phong").click();
+    harness.run();
+    let last = viewport_image(&mut harness);
+    assert!(max_difference(&first, &last) > 20, "the image changed");
+    assert_eq!(
+        harness.state().viewport_counts().unwrap(),
+        (counts, allocations),
+        "nothing but uniforms was written"
+    );
+}
+
+#[test]
+fn unlit_removes_the_shading() {
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Unlit").click();
+    harness.run();
+    assert_eq!(harness.state().scene.shading, Shading::Unlit);
+    let image = viewport_image(&mut harness);
+    let reference = reference_render(
+        &harness.state().scene.clone(),
+        image.width(),
+        image.height(),
+    );
+    assert!(
+        max_difference(&image, &reference) <= 1,
+        "the viewport shows the unlit scene"
+    );
+    // The torus's checks are exactly their colours: #e0a030 and black, not lit shades.
+    let exact = image
+        .pixels()
+        .filter(|p| p.0[..3] == [0xe0, 0xa0, 0x30])
+        .count();
+    assert!(
+        exact > 1000,
+        "only {exact} pixels of the torus show its colour exactly"
+    );
+}
+
+#[test]
+fn hiding_the_torus_removes_its_pixels_and_undo_brings_them_back() {
+    let mut harness = workbench(Scripted::default());
+    let shown = viewport_image(&mut harness);
+    assert!(orange_pixels(&shown) > 1000);
+    harness.get_by_label("Visible: Torus 3").click();
+    harness.run();
+    let hidden = viewport_image(&mut harness);
+    assert_eq!(orange_pixels(&hidden), 0, "the torus is gone");
+
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert!(harness.state().scene.objects[2].visible);
+    assert_eq!(
+        max_difference(&viewport_image(&mut harness), &shown),
+        0,
+        "undo restores the image"
+    );
+
+    harness.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    harness.run();
+    assert!(
+        !harness.state().scene.objects[2].visible,
+        "redo hides it again"
+    );
+}
+
+#[test]
+fn clicking_an_object_selects_it_and_ctrl_drag_turns_it() {
+    let mut harness = workbench(Scripted::default());
+    let rect = harness.state().viewport_rect.unwrap();
+    // The course's sphere sits left of centre.
+    let scene = harness.state().scene.clone();
+    let aspect = rect.width() / rect.height();
+    let clip = lightbench::render::uniforms::clip_from_view(&scene, aspect)
+        * lightbench::render::uniforms::view_from_world(&scene);
+    let ndc = clip.project_point3(scene.objects[1].position);
+    let at = egui::pos2(
+        rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
+        rect.top() + (1.0 - ndc.y) / 2.0 * rect.height(),
+    );
+    click_at(&mut harness, at, egui::Modifiers::NONE);
+    assert_eq!(harness.state().selected, Some(1), "the sphere is selected");
+    assert!(
+        harness.query_by_label("Radius").is_some(),
+        "its fields are shown"
+    );
+
+    let before = harness.state().scene.objects[1].rotation_deg;
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::COMMAND));
+    harness.drag_at(at);
+    harness.hover_at(at + egui::vec2(30.0, 0.0));
+    harness.hover_at(at + egui::vec2(60.0, 0.0));
+    harness.drop_at(at + egui::vec2(60.0, 0.0));
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run();
+    let after = harness.state().scene.objects[1].rotation_deg;
+    assert!(
+        after.y > before.y + 10.0,
+        "ctrl-drag turned the sphere: {before} -> {after}"
+    );
+    assert_eq!(
+        harness.state().scene.camera,
+        Scene::default().camera,
+        "and did not orbit"
+    );
+}
+
+#[test]
+fn orbiting_moves_the_eye_but_is_not_an_edit() {
+    let mut harness = workbench(Scripted::default());
+    let rect = harness.state().viewport_rect.unwrap();
+    let eye = harness.state().scene.camera.eye;
+    harness.drag_at(rect.center());
+    harness.hover_at(rect.center() + egui::vec2(80.0, 20.0));
+    harness.drop_at(rect.center() + egui::vec2(80.0, 20.0));
+    harness.run();
+    let moved = harness.state().scene.camera.eye;
+    assert!(moved.distance(eye) > 0.1, "the eye moved: {eye} -> {moved}");
+    let target = harness.state().scene.camera.target;
+    assert!(
+        (moved - target).length() - (eye - target).length() < 1e-3,
+        "orbit keeps the distance"
+    );
+    harness.get_by_label("Reset view").click();
+    harness.run();
+    assert_eq!(harness.state().scene.camera.eye, eye);
+}
+
+#[test]
+fn open_and_save_go_through_the_dialog_seam() {
+    let dir = tempfile::tempdir().unwrap();
+    let dialogs = Scripted::default();
+    let mut harness = workbench(dialogs.clone());
+
+    // A bad scene: a message, and the current scene stays.
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, r#"{"light": {"exponent": -1}}"#).unwrap();
+    dialogs.answer(Some(bad));
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    let status = harness.state().status.clone().expect("a message");
+    assert!(
+        status.is_error && status.text.contains("light.exponent"),
+        "{status:?}"
+    );
+    assert_eq!(harness.state().scene, Scene::default());
+    assert!(
+        harness.query_by_label_contains("light.exponent").is_some(),
+        "the message is on screen"
+    );
+
+    // A good one opens.
+    let good = dir.path().join("good.json");
+    std::fs::write(&good, r#"{"shading": "flat", "light": {"exponent": 7}}"#).unwrap();
+    dialogs.answer(Some(good.clone()));
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    assert_eq!(harness.state().scene.shading, Shading::Flat);
+    assert_eq!(harness.state().scene.light.exponent, 7.0);
+
+    // Save writes the scene file whole.
+    let saved = dir.path().join("saved.json");
+    dialogs.answer(Some(saved.clone()));
+    harness.get_by_label("Save scene…").click();
+    harness.run();
+    assert_eq!(Scene::load(&saved).unwrap().light.exponent, 7.0);
+
+    // An unwritable place: a message, nothing lost.
+    dialogs.answer(Some(dir.path().join("no/such/folder/x.json")));
+    harness.get_by_label("Save scene…").click();
+    harness.run();
+    assert!(harness.state().status.as_ref().unwrap().is_error);
+    assert_eq!(harness.state().scene.light.exponent, 7.0);
+    assert_eq!(
+        *dialogs.asked.lock().unwrap(),
+        ["open scene", "open scene", "save scene", "save scene"]
+    );
+}
+
+#[test]
+fn a_broken_texture_is_refused_with_a_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let corrupt = dir.path().join("corrupt.png");
+    std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\nnope").unwrap();
+    let dialogs = Scripted::default();
+    let mut harness = workbench(dialogs.clone());
+    harness.get_by_label("Sphere 2").click();
+    harness.run();
+    assert_eq!(harness.state().selected, Some(1));
+    dialogs.answer(Some(corrupt));
+    harness.get_by_label("Load texture…").click();
+    harness.run();
+    assert_eq!(*dialogs.asked.lock().unwrap(), ["open texture"]);
+    let status = harness.state().status.clone().unwrap();
+    assert!(
+        status.is_error && status.text.contains("corrupt.png"),
+        "{status:?}"
+    );
+    assert_eq!(
+        harness.state().scene,
+        Scene::default(),
+        "the sphere keeps its texture"
+    );
+}
+
+#[test]
+fn a_resize_reallocates_the_target_once() {
+    let mut harness = workbench(Scripted::default());
+    viewport_image(&mut harness);
+    let (_, before) = harness.state().viewport_counts().unwrap();
+    harness.set_size(egui::vec2(900.0, 600.0));
+    harness.run();
+    let resized = viewport_image(&mut harness);
+    harness.run();
+    viewport_image(&mut harness);
+    let (_, after) = harness.state().viewport_counts().unwrap();
+    let rect = harness.state().viewport_rect.unwrap();
+    assert_eq!(resized.width(), rect.width().round() as u32);
+    assert_eq!(after, before + 1, "one new target for one new size");
+}
+
+#[test]
+fn whole_window_snapshots() {
+    let mut harness = workbench(Scripted::default());
+    harness.snapshot("workbench_course_scene");
+    harness.get_by_label("Normals").click();
+    harness.run();
+    harness.snapshot("workbench_normals");
+}
