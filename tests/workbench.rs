@@ -82,13 +82,17 @@ fn click_at(
     harness.run();
 }
 
-/// The viewport's part of the window as rendered.
+/// The viewport's part of the window as rendered, without the markers drawn over it.
 fn viewport_image(harness: &mut Harness<'static, Workbench>) -> RgbaImage {
+    let markers = harness.state().show_markers;
+    harness.state_mut().show_markers = false;
+    harness.run();
     let rect = harness
         .state()
         .viewport_rect
         .expect("the viewport was laid out");
     let window = harness.render().expect("the harness renders");
+    harness.state_mut().show_markers = markers;
     let ppp = 1.0; // the harness's pixels per point
     let (x, y) = (
         (rect.left() * ppp).round() as u32,
@@ -417,4 +421,95 @@ fn whole_window_snapshots() {
     harness.get_by_label("Normals").click();
     harness.run();
     harness.snapshot("workbench_normals");
+}
+
+#[test]
+fn dragging_the_light_marker_moves_the_light_across_the_view() {
+    let mut harness = workbench(Scripted::default());
+    harness.state_mut().scene.light.position = glam::Vec3::new(0.0, 2.0, 0.0);
+    harness.run();
+    let rect = harness.state().viewport_rect.unwrap();
+    let scene = harness.state().scene.clone();
+    let clip = lightbench::render::uniforms::clip_from_view(&scene, rect.width() / rect.height())
+        * lightbench::render::uniforms::view_from_world(&scene);
+    let ndc = clip.project_point3(scene.light.position);
+    let at = egui::pos2(
+        rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
+        rect.top() + (1.0 - ndc.y) / 2.0 * rect.height(),
+    );
+    harness.drag_at(at);
+    harness.hover_at(at + egui::vec2(40.0, 0.0));
+    harness.hover_at(at + egui::vec2(80.0, 0.0));
+    harness.drop_at(at + egui::vec2(80.0, 0.0));
+    harness.run();
+    let after = harness.state().scene.clone();
+    let moved = after.light.position;
+    assert!(moved.x > 0.3, "the light went right: {moved}");
+    let forward = (scene.camera.target - scene.camera.eye).normalize();
+    let depth = |p: glam::Vec3| (p - scene.camera.eye).dot(forward);
+    assert!(
+        (depth(moved) - depth(scene.light.position)).abs() < 1e-3,
+        "in the plane facing the camera"
+    );
+    assert_eq!(
+        after.camera, scene.camera,
+        "dragging the light does not orbit"
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(
+        harness.state().scene.light.position,
+        scene.light.position,
+        "undo puts it back"
+    );
+}
+
+/// eframe's storage, in memory.
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_string(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn the_last_session_comes_back() {
+    use eframe::App;
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Exponent n").set_value_accesskit(77.0);
+    harness.get_by_label("Gouraud").click();
+    harness.get_by_label("1×").click();
+    harness.run();
+    let mut storage = MemoryStorage::default();
+    harness.state_mut().save(&mut storage);
+    let storage: &'static MemoryStorage = Box::leak(Box::new(storage));
+
+    let mut again = Harness::builder()
+        .with_size([1000.0, 760.0])
+        .wgpu()
+        .build_eframe(move |cc| {
+            cc.storage = Some(storage);
+            Workbench::new(
+                cc,
+                Options {
+                    scene: None,
+                    dialogs: Box::new(Scripted::default()),
+                    stats: false,
+                },
+            )
+        });
+    again.run();
+    let state = again.state();
+    assert_eq!(state.scene.light.exponent, 77.0);
+    assert_eq!(state.scene.shading, Shading::Gouraud);
+    assert_eq!(state.msaa, 1);
 }

@@ -68,6 +68,8 @@ pub struct Workbench {
     history: History,
     pub msaa: u32,
     pub selected: Option<usize>,
+    /// The light's marker and the selection's outline over the image.
+    pub show_markers: bool,
     pub status: Option<Status>,
     /// Errors from the render thread (a texture that vanished from disk, say).
     gpu_errors: Arc<Mutex<Option<String>>>,
@@ -93,6 +95,7 @@ impl Workbench {
             history: History::new(&Scene::default()),
             msaa: 4,
             selected: None,
+            show_markers: true,
             status: None,
             gpu_errors: Arc::default(),
             dialogs: options.dialogs,
@@ -338,6 +341,10 @@ impl Workbench {
             {
                 self.reset_view();
             }
+            ui.checkbox(&mut self.show_markers, "Markers")
+                .on_hover_text(
+                    "Show the light's marker and the selection's outline over the image",
+                );
             if ui
                 .button("Reset to course defaults")
                 .on_hover_text("The course's scene and light (undoable)")
@@ -419,14 +426,18 @@ impl Workbench {
                 errors: self.gpu_errors.clone(),
             },
         ));
-        self.overlays(ui, rect);
+        if self.show_markers {
+            self.overlays(ui, rect);
+        }
     }
 
     /// Orbit, pan, zoom, select, Ctrl-drag to turn the selection, drag the light marker.
     fn navigate(&mut self, ui: &egui::Ui, rect: Rect, response: &egui::Response) {
         let pointer = response.interact_pointer_pos().or(response.hover_pos());
         if response.drag_started() {
-            let near_light = pointer
+            // Decided where the button went down, not where the pointer is by now.
+            let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
+            let near_light = origin
                 .zip(navigation::project(
                     &self.scene,
                     rect,
@@ -509,16 +520,46 @@ impl Workbench {
                 }
             }
         }
-        if let Some(light) = navigation::project(&self.scene, rect, self.scene.light.position) {
-            let colour = Color32::from_rgb(255, 220, 80);
-            painter.circle(light, 6.0, colour, Stroke::new(1.0, Color32::BLACK));
-            for k in 0..8 {
-                let angle = k as f32 * std::f32::consts::FRAC_PI_4;
-                let dir = egui::vec2(angle.cos(), angle.sin());
-                painter.line_segment(
-                    [light + dir * 9.0, light + dir * 13.0],
-                    Stroke::new(1.5, colour),
-                );
+        let colour = Color32::from_rgb(255, 220, 80);
+        let inside = rect.shrink(14.0);
+        match navigation::project(&self.scene, rect, self.scene.light.position) {
+            Some(light) if inside.contains(light) => {
+                painter.circle(light, 6.0, colour, Stroke::new(1.0, Color32::BLACK));
+                for k in 0..8 {
+                    let angle = k as f32 * std::f32::consts::FRAC_PI_4;
+                    let dir = egui::vec2(angle.cos(), angle.sin());
+                    painter.line_segment(
+                        [light + dir * 9.0, light + dir * 13.0],
+                        Stroke::new(1.5, colour),
+                    );
+                }
+            }
+            // Out of view (the course's light is behind the camera): a hollow marker at the
+            // edge, pointing the way.
+            _ => {
+                if let Some(dir) =
+                    navigation::offscreen_direction(&self.scene, self.scene.light.position)
+                {
+                    let half = inside.size() / 2.0;
+                    let reach =
+                        (half.x / dir.x.abs().max(1e-6)).min(half.y / dir.y.abs().max(1e-6));
+                    let at = inside.center() + dir * reach;
+                    painter.circle_stroke(at, 6.0, Stroke::new(1.5, colour));
+                    painter
+                        .line_segment([at + dir * 8.0, at + dir * 13.0], Stroke::new(2.0, colour));
+                    let align = if dir.x > 0.0 {
+                        egui::Align2::RIGHT_CENTER
+                    } else {
+                        egui::Align2::LEFT_CENTER
+                    };
+                    painter.text(
+                        at - dir * 12.0,
+                        align,
+                        "light (out of view)",
+                        egui::FontId::proportional(12.0),
+                        colour,
+                    );
+                }
             }
         }
     }

@@ -75,6 +75,14 @@ pub fn project(scene: &Scene, rect: Rect, world: Vec3) -> Option<Pos2> {
     ))
 }
 
+/// Where an off-screen point lies, seen from the viewport's centre: a unit screen direction
+/// (y down), also for points behind the eye.
+pub fn offscreen_direction(scene: &Scene, world: Vec3) -> Option<Vec2> {
+    let view = uniforms::view_from_world(scene).transform_point3(world);
+    let dir = Vec2::new(view.x, -view.y);
+    (dir.length() > 1e-6).then(|| dir.normalized())
+}
+
 /// The visible object under the pointer, nearest first.
 pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
