@@ -513,3 +513,64 @@ fn the_last_session_comes_back() {
     assert_eq!(state.scene.shading, Shading::Gouraud);
     assert_eq!(state.msaa, 1);
 }
+
+/// A file dropped on the window, as the windowing layer hands it to egui.
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn drop_file(harness: &mut Harness<'static, Workbench>, path: &Path) {
+    harness
+        .input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(path.to_path_buf())));
+    harness.run();
+}
+
+#[test]
+fn dropped_files_open_scenes_and_give_textures() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = workbench(Scripted::default());
+
+    let red = dir.path().join("red.png");
+    RgbaImage::from_pixel(8, 8, image::Rgba([255, 0, 0, 255]))
+        .save(&red)
+        .unwrap();
+    drop_file(&mut harness, &red);
+    let status = harness.state().status.clone().unwrap();
+    assert!(
+        status.is_error && status.text.contains("Select an object"),
+        "{status:?}"
+    );
+
+    harness.get_by_label("Sphere 2").click();
+    harness.run();
+    drop_file(&mut harness, &red);
+    match &harness.state().scene.objects[1].material {
+        lightbench::scene::Material::Texture(path) => assert!(path.ends_with("red.png"), "{path}"),
+        other => panic!("the sphere should have the dropped texture, has {other:?}"),
+    }
+    let image = viewport_image(&mut harness);
+    let red_pixels = image
+        .pixels()
+        .filter(|p| p.0[0] > 60 && p.0[1] < 30 && p.0[2] < 30)
+        .count();
+    assert!(
+        red_pixels > 1000,
+        "the sphere is red now ({red_pixels} pixels)"
+    );
+
+    let scene = dir.path().join("dropped.json");
+    std::fs::write(&scene, r#"{"shading": "normals"}"#).unwrap();
+    drop_file(&mut harness, &scene);
+    assert_eq!(harness.state().scene.shading, Shading::Normals);
+    assert_eq!(harness.state().scene_path.as_deref(), Some(scene.as_path()));
+}

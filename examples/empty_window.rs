@@ -1,0 +1,51 @@
+//! The baseline for the workbench's frame rate: an eframe window of the same size with one
+//! slider and no scene. `cargo run --release --example empty_window` prints frames per second
+//! while something moves.
+
+use std::time::Instant;
+
+struct Empty {
+    value: f32,
+    since: Instant,
+    frames: u32,
+}
+
+impl eframe::App for Empty {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        egui::Panel::right("panel")
+            .default_size(340.0)
+            .show(ui, |ui| {
+                ui.add(
+                    egui::Slider::new(&mut self.value, 1.0..=1024.0)
+                        .logarithmic(true)
+                        .text("Exponent n"),
+                );
+            });
+        egui::CentralPanel::default().show(ui, |_| {});
+        self.frames += 1;
+        let elapsed = self.since.elapsed().as_secs_f64();
+        if elapsed >= 1.0 {
+            println!("{:.1} frames/s", self.frames as f64 / elapsed);
+            self.since = Instant::now();
+            self.frames = 0;
+        }
+    }
+}
+
+fn main() -> eframe::Result {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default().with_inner_size([1400.0, 900.0]),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "empty window",
+        options,
+        Box::new(|_| {
+            Ok(Box::new(Empty {
+                value: 20.0,
+                since: Instant::now(),
+                frames: 0,
+            }))
+        }),
+    )
+}
