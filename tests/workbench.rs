@@ -574,3 +574,30 @@ fn dropped_files_open_scenes_and_give_textures() {
     assert_eq!(harness.state().scene.shading, Shading::Normals);
     assert_eq!(harness.state().scene_path.as_deref(), Some(scene.as_path()));
 }
+
+#[test]
+fn a_collapsed_viewport_draws_nothing_and_survives() {
+    let mut harness = workbench(Scripted::default());
+    viewport_image(&mut harness);
+    let (_, allocations) = harness.state().viewport_counts().unwrap();
+    // Shorter than the toolbar and the status line: no room is left for the viewport.
+    harness.set_size(egui::vec2(1000.0, 20.0));
+    harness.run();
+    harness.render().expect("renders without the viewport");
+    let rect = harness.state().viewport_rect.unwrap();
+    assert!(
+        rect.width() < 1.0 || rect.height() < 1.0,
+        "collapsed: {rect:?}"
+    );
+    assert_eq!(
+        harness.state().viewport_counts().unwrap().1,
+        allocations,
+        "no target for an empty viewport"
+    );
+    harness.set_size(egui::vec2(1000.0, 760.0));
+    harness.run();
+    assert!(
+        orange_pixels(&viewport_image(&mut harness)) > 1000,
+        "and it comes back"
+    );
+}

@@ -44,6 +44,10 @@ struct Session {
 
 const SESSION_KEY: &str = "lightbench session";
 
+/// Said when a file dialog returns nothing: cancelled, or no dialog could be shown (rfd needs
+/// the desktop's file-chooser portal).
+const NO_FILE_CHOSEN: &str = "No file chosen. If no dialog appeared, drop the file on the window instead (or use --scene FILE)";
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Status {
     pub text: String,
@@ -298,9 +302,11 @@ impl Workbench {
                 .button("Open scene…")
                 .on_hover_text("Open a lightbench scene file (.json)")
                 .clicked()
-                && let Some(path) = self.dialogs.open_scene()
             {
-                self.open_scene(&path);
+                match self.dialogs.open_scene() {
+                    Some(path) => self.open_scene(&path),
+                    None => self.tell(NO_FILE_CHOSEN),
+                }
             }
             if ui
                 .button("Save scene…")
@@ -314,8 +320,9 @@ impl Workbench {
                     .map_or("scene.json".to_string(), |n| {
                         n.to_string_lossy().into_owned()
                     });
-                if let Some(path) = self.dialogs.save_scene(&name) {
-                    self.save_scene(&path);
+                match self.dialogs.save_scene(&name) {
+                    Some(path) => self.save_scene(&path),
+                    None => self.tell(NO_FILE_CHOSEN),
                 }
             }
             ui.separator();
@@ -381,11 +388,10 @@ impl Workbench {
                 Some(PanelAction::Select(i)) => {
                     self.selected = (i < self.scene.objects.len()).then_some(i)
                 }
-                Some(PanelAction::LoadTexture(i)) => {
-                    if let Some(path) = self.dialogs.open_texture() {
-                        self.set_texture(i, &path);
-                    }
-                }
+                Some(PanelAction::LoadTexture(i)) => match self.dialogs.open_texture() {
+                    Some(path) => self.set_texture(i, &path),
+                    None => self.tell(NO_FILE_CHOSEN),
+                },
                 None => {}
             }
         });
