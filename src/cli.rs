@@ -7,7 +7,10 @@ use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
 
-use crate::output::{self, ImageFormat, OutputError};
+use std::sync::atomic::AtomicBool;
+
+use crate::capture::CaptureSettings;
+use crate::output::{ImageFormat, OutputError};
 use crate::render::{Gpu, RenderError, Renderer};
 use crate::scene::{Scene, SceneError};
 
@@ -37,20 +40,34 @@ pub enum Command {
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
     /// Scene file (JSON); without it, the course's scene.
-    #[arg(long, value_name = "FILE.json")]
+    #[arg(long, value_name = "FILE.json", conflicts_with = "from")]
     pub scene: Option<PathBuf>,
-    /// Image size in pixels.
-    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size, allow_hyphen_values = true)]
-    pub size: (u32, u32),
-    /// Samples a pixel for antialiasing: 1 or 4.
-    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
-    pub msaa: u32,
+    /// Render again the scene and settings a lightbench PNG carries.
+    #[arg(long, value_name = "CAPTURE.png")]
+    pub from: Option<PathBuf>,
+    /// Image size in pixels, each side 1 to 65536 (beyond the GPU's limit it renders in tiles)
+    /// [default: 1280x720, or the capture's with --from].
+    #[arg(long, value_name = "WxH", value_parser = parse_size, allow_hyphen_values = true)]
+    pub size: Option<(u32, u32)>,
+    /// Samples a pixel for antialiasing: 1 or 4 [default: 4].
+    #[arg(long, value_parser = parse_msaa)]
+    pub msaa: Option<u32>,
+    /// Render N times larger and filter down: 1, 2 or 4 [default: 1].
+    #[arg(long, value_name = "N", value_parser = parse_supersample)]
+    pub supersample: Option<u32>,
+    /// Alpha 0 where no object is, instead of the background colour.
+    #[arg(long)]
+    pub transparent: bool,
     /// Output image: .png, .jpg or .jpeg. Written whole or not at all.
     #[arg(long, value_name = "FILE", default_value = "render.png")]
     pub out: PathBuf,
     /// JPEG quality, 1 to 100.
     #[arg(long, value_name = "Q", default_value_t = 90)]
     pub jpeg_quality: u8,
+    /// The side of a tile in rendered pixels, at least 16: smaller uses less GPU memory
+    /// [default: 2048, or the capture's with --from].
+    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..))]
+    pub tile: Option<u32>,
     /// Print the time of each stage.
     #[arg(long)]
     pub stats: bool,
@@ -67,6 +84,8 @@ pub enum CliError {
     Render(#[from] RenderError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(transparent)]
+    Capture(#[from] crate::capture::CaptureError),
     #[error("{0}")]
     Window(String),
 }
@@ -80,6 +99,15 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
         Some((0, _) | (_, 0)) => Err(format!("each side must be at least 1 pixel, got {text}")),
         Some(size) => Ok(size),
         None => Err(format!("expected WxH such as 1280x720, got \"{text}\"")),
+    }
+}
+
+fn parse_supersample(text: &str) -> Result<u32, String> {
+    match text {
+        "1" => Ok(1),
+        "2" => Ok(2),
+        "4" => Ok(4),
+        _ => Err(format!("must be 1, 2 or 4, got \"{text}\"")),
     }
 }
 
@@ -130,60 +158,133 @@ impl Stages {
         self.0.push((stage, now - self.1));
         self.1 = now;
     }
-    fn print(&self) {
+    /// Printed to stdout; a closed pipe (`| head`) is not an error worth a word.
+    fn print(&self, heading: &str) {
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(out, "{heading}");
         for (stage, time) in &self.0 {
-            println!("{stage:<9}{:>10.1} ms", time.as_secs_f64() * 1e3);
+            let _ = writeln!(out, "{stage:<9}{:>10.1} ms", time.as_secs_f64() * 1e3);
         }
         let total: Duration = self.0.iter().map(|(_, t)| *t).sum();
-        println!("{:<9}{:>10.1} ms", "total", total.as_secs_f64() * 1e3);
+        let _ = writeln!(out, "{:<9}{:>10.1} ms", "total", total.as_secs_f64() * 1e3);
     }
 }
 
 fn render(args: &RenderArgs) -> Result<(), CliError> {
     // Fail on a bad output name before any work is done.
     let format = ImageFormat::from_path(&args.out, args.jpeg_quality)?;
-    let (scene, base_dir) = match &args.scene {
-        Some(path) => (
-            Scene::load(path)?,
-            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-        ),
-        None => (Scene::default(), PathBuf::from(".")),
+    let (scene, base_dir, stored) = match (&args.scene, &args.from) {
+        (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
+        (None, Some(capture)) => {
+            let metadata = crate::capture::read_metadata(capture)?;
+            (metadata.scene, folder_of(capture), Some(metadata.capture))
+        }
+        (None, None) => (Scene::default(), PathBuf::from("."), None),
     };
-    let (width, height) = args.size;
+    // Given flags win; then what the capture stored; then the defaults.
+    let (width, height) = args
+        .size
+        .or(stored.as_ref().map(|s| (s.width, s.height)))
+        .unwrap_or((1280, 720));
+    let settings = CaptureSettings {
+        width,
+        height,
+        supersample: args
+            .supersample
+            .or(stored.as_ref().map(|s| s.supersample))
+            .unwrap_or(1),
+        msaa: args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4),
+        transparent: args.transparent || stored.as_ref().is_some_and(|s| s.transparent),
+        tile: args
+            .tile
+            .or(stored.as_ref().map(|s| s.tile))
+            .unwrap_or(crate::capture::DEFAULT_TILE),
+    };
+    settings.check()?;
     let mut stages = Stages::new();
 
     let gpu = Gpu::new()?;
-    crate::render::Target::check_size(&gpu.device, width, height)?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    renderer.warm_up(args.msaa);
+    renderer.warm_up(settings.msaa);
     stages.done("device");
 
     renderer.prepare(&scene, &base_dir)?;
-    let target = renderer.new_target(width, height, args.msaa)?;
     stages.done("scene");
 
-    renderer.submit_render(&scene, &target)?;
-    stages.done("render");
-
-    let image = renderer.read(&target)?;
-    stages.done("readback");
-
-    let bytes = output::encode(&image, format).map_err(|message| OutputError::Encode {
-        path: args.out.display().to_string(),
-        message,
-    })?;
-    stages.done("encode");
-
-    output::write_atomically(&args.out, &bytes)?;
-    stages.done("write");
+    let mut progress = Progress::new(&settings);
+    let times = crate::capture::capture_to_file(
+        &mut renderer,
+        &scene,
+        &base_dir,
+        &settings,
+        &args.out,
+        format,
+        &mut crate::capture::Control {
+            cancel: &AtomicBool::new(false),
+            progress: &mut |share| progress.show(share),
+        },
+    );
+    progress.clear();
+    let times = times?;
+    for (stage, seconds) in [
+        ("render", times.render),
+        ("readback", times.readback),
+        ("encode", times.encode),
+        ("write", times.write),
+    ] {
+        stages.0.push((stage, Duration::from_secs_f64(seconds)));
+    }
 
     if args.stats {
-        println!(
-            "{width}x{height}, MSAA {}x, on {}",
-            args.msaa,
+        stages.print(&format!(
+            "{width}x{height}, MSAA {}x, supersample {}x, {} tile{}, on {}",
+            settings.msaa,
+            settings.supersample,
+            times.tiles,
+            if times.tiles == 1 { "" } else { "s" },
             gpu.describe()
-        );
-        stages.print();
+        ));
     }
     Ok(())
+}
+
+fn folder_of(path: &Path) -> PathBuf {
+    path.parent().unwrap_or(Path::new(".")).to_path_buf()
+}
+
+/// A progress bar on a terminal for captures of several tiles; silent when stderr is not one.
+struct Progress {
+    shown: bool,
+    enabled: bool,
+}
+
+impl Progress {
+    fn new(settings: &CaptureSettings) -> Progress {
+        use std::io::IsTerminal;
+        let side = settings.width.max(settings.height) * settings.supersample;
+        Progress {
+            shown: false,
+            enabled: std::io::stderr().is_terminal() && side > settings.tile,
+        }
+    }
+
+    fn show(&mut self, share: f32) {
+        if self.enabled {
+            let filled = (share * 30.0).round() as usize;
+            eprint!(
+                "\rrendering [{}{}] {:3.0}%",
+                "#".repeat(filled),
+                " ".repeat(30 - filled),
+                share * 100.0
+            );
+            self.shown = true;
+        }
+    }
+
+    fn clear(&mut self) {
+        if self.shown {
+            eprint!("\r{}\r", " ".repeat(50));
+        }
+    }
 }

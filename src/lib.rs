@@ -18,6 +18,7 @@
 
 pub mod app;
 pub mod assets;
+pub mod capture;
 pub mod cli;
 pub mod mesh;
 pub mod output;

@@ -63,41 +63,76 @@ pub fn encode(image: &RgbaImage, format: ImageFormat) -> Result<Vec<u8>, String>
     Ok(bytes)
 }
 
+/// A file being written: a temporary file in the target's folder, renamed over the target by
+/// [`AtomicFile::commit`]. Dropped without a commit, it vanishes and the target is untouched.
+pub struct AtomicFile {
+    path: std::path::PathBuf,
+    file: tempfile::NamedTempFile,
+}
+
+fn write_error(path: &Path, e: std::io::Error) -> OutputError {
+    // tempfile appends the temporary file's name, which means nothing to the user.
+    let message = e.to_string();
+    let message = message
+        .split(" at path ")
+        .next()
+        .unwrap_or_default()
+        .to_string();
+    OutputError::Write {
+        path: path.display().to_string(),
+        message,
+    }
+}
+
+impl AtomicFile {
+    pub fn create(path: &Path) -> Result<AtomicFile, OutputError> {
+        let dir = match path.parent() {
+            Some(dir) if !dir.as_os_str().is_empty() => dir,
+            _ => Path::new("."),
+        };
+        if !dir.is_dir() {
+            return Err(OutputError::Write {
+                path: path.display().to_string(),
+                message: format!("the folder {} does not exist", dir.display()),
+            });
+        }
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(".lightbench-").suffix(".part");
+        // An image is not a secret: the usual permissions (0666 less the umask), not 0600.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let file = builder.tempfile_in(dir).map_err(|e| write_error(path, e))?;
+        Ok(AtomicFile {
+            path: path.to_path_buf(),
+            file,
+        })
+    }
+
+    pub fn as_file_mut(&mut self) -> &mut std::fs::File {
+        self.file.as_file_mut()
+    }
+
+    /// Flushes to disk and puts the file in place.
+    pub fn commit(self) -> Result<(), OutputError> {
+        let path = self.path;
+        self.file
+            .as_file()
+            .sync_all()
+            .map_err(|e| write_error(&path, e))?;
+        self.file
+            .persist(&path)
+            .map_err(|e| write_error(&path, e.error))?;
+        Ok(())
+    }
+}
+
 /// Writes `bytes` to `path` atomically: either the whole file appears or nothing changes.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let error = |e: std::io::Error| {
-        // tempfile appends the temporary file's name, which means nothing to the user.
-        let message = e.to_string();
-        let message = message
-            .split(" at path ")
-            .next()
-            .unwrap_or_default()
-            .to_string();
-        OutputError::Write {
-            path: path.display().to_string(),
-            message,
-        }
-    };
-    let dir = match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir,
-        _ => Path::new("."),
-    };
-    if !dir.is_dir() {
-        return Err(OutputError::Write {
-            path: path.display().to_string(),
-            message: format!("the folder {} does not exist", dir.display()),
-        });
-    }
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".lightbench-").suffix(".part");
-    // An image is not a secret: the usual permissions (0666 less the umask), not tempfile's 0600.
-    #[cfg(unix)]
-    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    let mut file = builder.tempfile_in(dir).map_err(error)?;
-    file.write_all(bytes).map_err(error)?;
-    file.as_file().sync_all().map_err(error)?;
-    file.persist(path).map_err(|e| error(e.error))?;
-    Ok(())
+    let mut file = AtomicFile::create(path)?;
+    file.as_file_mut()
+        .write_all(bytes)
+        .map_err(|e| write_error(path, e))?;
+    file.commit()
 }
 
 /// Encodes and writes `image` to `path`, whole or not at all.

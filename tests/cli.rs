@@ -152,7 +152,7 @@ fn bad_sizes_are_one_line_errors() {
         ("abc", &["abc", "WxH"]),
         ("12x", &["12x"]),
         ("-5x5", &["-5x5"]),
-        ("99999x10", &["99999x10", "16384"]),
+        ("99999x10", &["99999x10", "65536"]),
     ] {
         let out = lightbench(&["render", "--size", size], dir.path());
         assert_error(&out, words);

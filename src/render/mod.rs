@@ -448,7 +448,10 @@ impl Renderer {
         self.queue
             .write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
 
+        // Cleared premultiplied, so "over" blending keeps the whole image premultiplied;
+        // `read` turns it back into straight alpha.
         let [r, g, b, a] = scene.background.to_unit().map(f64::from);
+        let (r, g, b) = (r * a, g * a, b * a);
         let (color, depth) = target.attachments(wgpu::Color { r, g, b, a });
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
@@ -518,13 +521,29 @@ impl Renderer {
             })?
     }
 
+    /// The largest texture side this device takes.
+    pub fn max_texture_side(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
+    }
+
     /// Renders into `target` and waits for the GPU.
     pub fn submit_render(&mut self, scene: &Scene, target: &Target) -> Result<(), RenderError> {
+        let clip_from_view = uniforms::clip_from_view(scene, target.aspect());
+        self.submit_render_with_projection(scene, target, clip_from_view)
+    }
+
+    /// As [`Renderer::submit_render`] with a projection of the caller's (a tile of a capture).
+    pub fn submit_render_with_projection(
+        &mut self,
+        scene: &Scene,
+        target: &Target,
+        clip_from_view: glam::Mat4,
+    ) -> Result<(), RenderError> {
         let device = self.device.clone();
         let queue = self.queue.clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut encoder = device.create_command_encoder(&Default::default());
-        self.render(scene, target, &mut encoder);
+        self.render_with_projection(scene, target, clip_from_view, &mut encoder);
         queue.submit([encoder.finish()]);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Gpu(error_chain(&error)));
@@ -535,7 +554,15 @@ impl Renderer {
         Ok(())
     }
 
+    /// The target's image with straight alpha, as files want it.
     pub fn read(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
+        let mut image = self.read_premultiplied(target)?;
+        crate::capture::unpremultiply(&mut image);
+        Ok(image)
+    }
+
+    /// The target's image as rendered: premultiplied alpha.
+    pub fn read_premultiplied(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
         self.guarded(|| read_pixels(&self.device, &self.queue, &target.color))
             .map_err(|e| RenderError::Gpu(format!("reading the image back: {e}")))?
     }

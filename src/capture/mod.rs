@@ -1,0 +1,454 @@
+//! Captures: a scene rendered at any size, beyond the device's texture limit in tiles (each
+//! with its own offset projection), supersampled, with an opaque or transparent background,
+//! streamed into a PNG row band by row band, with the scene and the settings embedded so the
+//! capture can reproduce itself.
+
+use std::io::Write;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use glam::Mat4;
+use image::RgbaImage;
+use serde::{Deserialize, Serialize};
+
+use crate::assets::TextureSource;
+use crate::output::{ImageFormat, OutputError};
+use crate::render::{RenderError, Renderer, uniforms};
+use crate::scene::{Material, Scene, SceneError};
+
+/// The PNG text chunk (iTXt) keyword that holds a capture's [`Metadata`].
+pub const METADATA_KEYWORD: &str = "lightbench";
+/// The largest metadata chunk read back: a scene is a few kilobytes.
+pub const MAX_METADATA_BYTES: usize = 4 << 20;
+/// The largest side of a capture, in pixels.
+pub const MAX_SIDE: u32 = 65_536;
+/// The default side of a tile, in rendered pixels (before supersampling is filtered down).
+pub const DEFAULT_TILE: u32 = 2048;
+
+/// How a capture is made.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaptureSettings {
+    pub width: u32,
+    pub height: u32,
+    /// Rendered at this many times the size, then box-filtered down: 1, 2 or 4.
+    pub supersample: u32,
+    /// Samples a pixel on the GPU: 1 or 4.
+    pub msaa: u32,
+    /// Alpha 0 where no object is, instead of the scene's background.
+    pub transparent: bool,
+    /// The side of a tile, in rendered pixels (at most the device's limit is used). Kept so a
+    /// capture renders again exactly as it was split.
+    pub tile: u32,
+}
+
+/// What a capture's PNG carries: enough to render it again.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Metadata {
+    pub lightbench_version: String,
+    pub capture: CaptureSettings,
+    pub scene: Scene,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum CaptureError {
+    #[error("impossible size {width}x{height}: each side must be 1 to {MAX_SIDE}")]
+    Size { width: u32, height: u32 },
+    #[error("supersampling must be 1, 2 or 4, got {0}")]
+    Supersample(u32),
+    #[error("a tile must be at least 16 pixels, got {0}")]
+    Tile(u32),
+    #[error(
+        "a {width}x{height} JPEG would need {gib:.1} GiB at once; write a PNG (streamed in tiles) instead"
+    )]
+    JpegTooLarge { width: u32, height: u32, gib: f64 },
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("cancelled")]
+    Cancelled,
+    #[error("{path}: {message}")]
+    Metadata { path: String, message: String },
+}
+
+impl CaptureSettings {
+    pub fn check(&self) -> Result<(), CaptureError> {
+        if self.width == 0 || self.height == 0 || self.width > MAX_SIDE || self.height > MAX_SIDE {
+            return Err(CaptureError::Size {
+                width: self.width,
+                height: self.height,
+            });
+        }
+        if !matches!(self.supersample, 1 | 2 | 4) {
+            return Err(CaptureError::Supersample(self.supersample));
+        }
+        if self.tile < 16 {
+            return Err(CaptureError::Tile(self.tile));
+        }
+        Ok(())
+    }
+}
+
+/// One tile of the rendered (supersampled) image: where it is and its size, in rendered pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Tile {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Splits a `width`×`height` rendered image into bands of tiles no larger than `side`, each
+/// a multiple of `multiple` (the supersampling factor) so none straddles an output pixel.
+pub fn tiles(width: u32, height: u32, side: u32, multiple: u32) -> Vec<Vec<Tile>> {
+    let side = (side / multiple).max(1) * multiple;
+    (0..height.div_ceil(side))
+        .map(|row| {
+            let y = row * side;
+            (0..width.div_ceil(side))
+                .map(|column| {
+                    let x = column * side;
+                    Tile {
+                        x,
+                        y,
+                        width: side.min(width - x),
+                        height: side.min(height - y),
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The projection of one tile: the whole image's, moved and scaled in clip space so the tile's
+/// part of the view fills it. Pixel edges line up, so the tiles join without seams.
+pub fn tile_projection(whole: Mat4, width: u32, height: u32, tile: Tile) -> Mat4 {
+    let (w, h) = (width as f32, height as f32);
+    let (tw, th) = (tile.width as f32, tile.height as f32);
+    let (x0, y0) = (tile.x as f32, tile.y as f32);
+    let scale_x = w / tw;
+    let scale_y = h / th;
+    let offset_x = -(2.0 * x0 + tw - w) / tw;
+    let offset_y = (2.0 * y0 + th - h) / th;
+    let crop = Mat4::from_cols(
+        glam::Vec4::new(scale_x, 0.0, 0.0, 0.0),
+        glam::Vec4::new(0.0, scale_y, 0.0, 0.0),
+        glam::Vec4::new(0.0, 0.0, 1.0, 0.0),
+        glam::Vec4::new(offset_x, offset_y, 0.0, 1.0),
+    );
+    crop * whole
+}
+
+/// The renderer's images hold premultiplied colour (the background is cleared premultiplied and
+/// blending is "over"); files want straight alpha.
+pub fn unpremultiply(pixels: &mut [u8]) {
+    for p in pixels.chunks_exact_mut(4) {
+        let a = p[3] as u32;
+        if a == 0 {
+            p[..3].fill(0);
+        } else if a < 255 {
+            for c in &mut p[..3] {
+                *c = ((*c as u32 * 255 + a / 2) / a).min(255) as u8;
+            }
+        }
+    }
+}
+
+/// Averages `factor`×`factor` blocks of premultiplied RGBA: the supersampling filter.
+fn box_filter(pixels: &[u8], width: u32, height: u32, factor: u32) -> Vec<u8> {
+    if factor == 1 {
+        return pixels.to_vec();
+    }
+    let (out_w, out_h) = (width / factor, height / factor);
+    let mut out = vec![0u8; (out_w * out_h * 4) as usize];
+    let n = factor * factor;
+    for y in 0..out_h {
+        for x in 0..out_w {
+            let mut sum = [0u32; 4];
+            for dy in 0..factor {
+                let row = ((y * factor + dy) * width + x * factor) as usize * 4;
+                for dx in 0..factor as usize {
+                    for c in 0..4 {
+                        sum[c] += pixels[row + dx * 4 + c] as u32;
+                    }
+                }
+            }
+            let at = ((y * out_w + x) * 4) as usize;
+            for c in 0..4 {
+                out[at + c] = ((sum[c] + n / 2) / n) as u8;
+            }
+        }
+    }
+    out
+}
+
+/// The scene as it is embedded: texture paths made absolute, so `--from` finds them anywhere.
+fn portable(scene: &Scene, base_dir: &Path) -> Scene {
+    let mut scene = scene.clone();
+    for object in &mut scene.objects {
+        if let Material::Texture(spec) = &mut object.material
+            && let TextureSource::File(path) = TextureSource::resolve(spec, base_dir)
+        {
+            *spec = std::path::absolute(&path)
+                .unwrap_or(path)
+                .display()
+                .to_string();
+        }
+    }
+    scene
+}
+
+/// How a running capture is followed and stopped: `progress` gets the share done after each
+/// tile; setting `cancel` stops it before the next tile.
+pub struct Control<'a> {
+    pub cancel: &'a AtomicBool,
+    pub progress: &'a mut dyn FnMut(f32),
+}
+
+/// What a capture measured, stage by stage (seconds).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CaptureTimes {
+    pub render: f64,
+    pub readback: f64,
+    pub encode: f64,
+    pub write: f64,
+    pub tiles: usize,
+}
+
+/// Renders `scene` as `settings` say and hands each finished band of output rows (straight
+/// RGBA, `settings.width` wide) to `rows`, top to bottom.
+pub fn render_bands(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    settings: &CaptureSettings,
+    control: &mut Control<'_>,
+    rows: &mut dyn FnMut(&[u8]) -> Result<(), CaptureError>,
+    times: &mut CaptureTimes,
+) -> Result<(), CaptureError> {
+    settings.check()?;
+    let ss = settings.supersample;
+    let (width, height) = (settings.width * ss, settings.height * ss);
+    let mut scene = scene.clone();
+    if settings.transparent {
+        scene.background.0[3] = 0;
+    }
+    renderer.prepare(&scene, base_dir)?;
+    let whole = uniforms::clip_from_view(&scene, width as f32 / height as f32);
+    let bands = tiles(
+        width,
+        height,
+        settings.tile.min(renderer.max_texture_side()),
+        ss,
+    );
+    let total: usize = bands.iter().map(Vec::len).sum();
+    let mut done = 0;
+    let out_width = settings.width as usize;
+    for band in bands {
+        let band_height = (band[0].height / ss) as usize;
+        let mut band_pixels = vec![0u8; out_width * band_height * 4];
+        for tile in band {
+            if control.cancel.load(Ordering::Relaxed) {
+                return Err(CaptureError::Cancelled);
+            }
+            let started = std::time::Instant::now();
+            let target = renderer.new_target(tile.width, tile.height, settings.msaa)?;
+            let projection = tile_projection(whole, width, height, tile);
+            renderer.submit_render_with_projection(&scene, &target, projection)?;
+            times.render += started.elapsed().as_secs_f64();
+            let started = std::time::Instant::now();
+            let pixels = renderer.read_premultiplied(&target)?;
+            let filtered = box_filter(pixels.as_raw(), tile.width, tile.height, ss);
+            let (tile_w, tile_x) = ((tile.width / ss) as usize, (tile.x / ss) as usize);
+            for (row, line) in filtered.chunks_exact(tile_w * 4).enumerate() {
+                let at = (row * out_width + tile_x) * 4;
+                band_pixels[at..at + tile_w * 4].copy_from_slice(line);
+            }
+            times.readback += started.elapsed().as_secs_f64();
+            done += 1;
+            times.tiles += 1;
+            (control.progress)(done as f32 / total as f32);
+        }
+        unpremultiply(&mut band_pixels);
+        rows(&band_pixels)?;
+    }
+    Ok(())
+}
+
+/// Renders a capture into memory (for the window's gallery, JPEG, and tests).
+pub fn capture_image(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    settings: &CaptureSettings,
+) -> Result<RgbaImage, CaptureError> {
+    let mut pixels = Vec::with_capacity(settings.width as usize * settings.height as usize * 4);
+    render_bands(
+        renderer,
+        scene,
+        base_dir,
+        settings,
+        &mut Control {
+            cancel: &AtomicBool::new(false),
+            progress: &mut |_| {},
+        },
+        &mut |rows| {
+            pixels.extend_from_slice(rows);
+            Ok(())
+        },
+        &mut CaptureTimes::default(),
+    )?;
+    Ok(RgbaImage::from_raw(settings.width, settings.height, pixels).expect("every row arrived"))
+}
+
+/// Renders a capture straight into a file: a PNG streamed band by band with the metadata
+/// embedded (memory stays at one band of tiles), or a JPEG. Written whole or not at all.
+pub fn capture_to_file(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    settings: &CaptureSettings,
+    path: &Path,
+    format: ImageFormat,
+    control: &mut Control<'_>,
+) -> Result<CaptureTimes, CaptureError> {
+    settings.check()?;
+    let mut times = CaptureTimes::default();
+    let metadata = Metadata {
+        lightbench_version: env!("CARGO_PKG_VERSION").to_string(),
+        capture: settings.clone(),
+        scene: portable(scene, base_dir),
+    };
+    match format {
+        ImageFormat::Jpeg { .. } => {
+            let bytes = settings.width as f64 * settings.height as f64 * 4.0;
+            if bytes > (1u64 << 30) as f64 {
+                return Err(CaptureError::JpegTooLarge {
+                    width: settings.width,
+                    height: settings.height,
+                    gib: bytes / (1u64 << 30) as f64,
+                });
+            }
+            let image = capture_image(renderer, scene, base_dir, settings)?;
+            let started = std::time::Instant::now();
+            let encoded =
+                crate::output::encode(&image, format).map_err(|message| OutputError::Encode {
+                    path: path.display().to_string(),
+                    message,
+                })?;
+            times.encode = started.elapsed().as_secs_f64();
+            let started = std::time::Instant::now();
+            crate::output::write_atomically(path, &encoded)?;
+            times.write = started.elapsed().as_secs_f64();
+            Ok(times)
+        }
+        ImageFormat::Png => {
+            let write_error = |message: String| OutputError::Write {
+                path: path.display().to_string(),
+                message,
+            };
+            let mut file = crate::output::AtomicFile::create(path)?;
+            {
+                let mut encoder = png::Encoder::new(
+                    std::io::BufWriter::new(file.as_file_mut()),
+                    settings.width,
+                    settings.height,
+                );
+                encoder.set_color(png::ColorType::Rgba);
+                encoder.set_depth(png::BitDepth::Eight);
+                let json = serde_json::to_string(&metadata).expect("metadata serialises");
+                encoder
+                    .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
+                    .map_err(|e| write_error(e.to_string()))?;
+                let mut writer = encoder
+                    .write_header()
+                    .map_err(|e| write_error(e.to_string()))?;
+                let mut stream = writer
+                    .stream_writer()
+                    .map_err(|e| write_error(e.to_string()))?;
+                let mut encode = 0.0;
+                render_bands(
+                    renderer,
+                    scene,
+                    base_dir,
+                    settings,
+                    control,
+                    &mut |rows| {
+                        let started = std::time::Instant::now();
+                        stream
+                            .write_all(rows)
+                            .map_err(|e| write_error(e.to_string()))?;
+                        encode += started.elapsed().as_secs_f64();
+                        Ok(())
+                    },
+                    &mut times,
+                )?;
+                times.encode += encode;
+                let started = std::time::Instant::now();
+                stream.finish().map_err(|e| write_error(e.to_string()))?;
+                times.encode += started.elapsed().as_secs_f64();
+            }
+            let started = std::time::Instant::now();
+            file.commit()?;
+            times.write = started.elapsed().as_secs_f64();
+            Ok(times)
+        }
+    }
+}
+
+/// Reads the metadata a capture carries. A PNG without it, a truncated file or an oversized
+/// chunk is an error that says so.
+pub fn read_metadata(path: &Path) -> Result<Metadata, CaptureError> {
+    let error = |message: String| CaptureError::Metadata {
+        path: path.display().to_string(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
+    let mut decoder = png::Decoder::new_with_limits(
+        std::io::BufReader::new(file),
+        png::Limits {
+            bytes: MAX_METADATA_BYTES,
+        },
+    );
+    decoder.set_ignore_text_chunk(false);
+    let mut reader = decoder.read_info().map_err(|e| match e {
+        png::DecodingError::LimitsExceeded => error(format!(
+            "its metadata is larger than {} MiB",
+            MAX_METADATA_BYTES >> 20
+        )),
+        other => error(format!("not a readable PNG ({other})")),
+    })?;
+    let metadata_text = reader
+        .info()
+        .utf8_text
+        .iter()
+        .find(|c| c.keyword == METADATA_KEYWORD)
+        .map(|chunk| chunk.get_text());
+    // The image data must be whole too: read it through, a row at a time.
+    loop {
+        match reader.next_row() {
+            Ok(Some(_)) => {}
+            Ok(None) => break,
+            Err(e) => return Err(error(format!("the PNG is truncated or damaged ({e})"))),
+        }
+    }
+    let text = metadata_text
+        .ok_or_else(|| error("not a lightbench capture: it carries no lightbench metadata".into()))?
+        .map_err(|e| error(format!("unreadable metadata ({e})")))?;
+    if text.len() > MAX_METADATA_BYTES {
+        return Err(error(format!(
+            "its metadata is larger than {} MiB",
+            MAX_METADATA_BYTES >> 20
+        )));
+    }
+    let metadata: Metadata = serde_json::from_str(&text)
+        .map_err(|e| error(format!("malformed lightbench metadata: {e}")))?;
+    metadata
+        .scene
+        .validate()
+        .map_err(|e: SceneError| error(format!("its scene is invalid: {e}")))?;
+    metadata.capture.check().map_err(|e| error(e.to_string()))?;
+    Ok(metadata)
+}
