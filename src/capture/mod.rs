@@ -157,9 +157,9 @@ pub fn unpremultiply(pixels: &mut [u8]) {
 }
 
 /// Averages `factor`×`factor` blocks of premultiplied RGBA: the supersampling filter.
-fn box_filter(pixels: &[u8], width: u32, height: u32, factor: u32) -> Vec<u8> {
+fn box_filter(pixels: &[u8], width: u32, height: u32, factor: u32) -> std::borrow::Cow<'_, [u8]> {
     if factor == 1 {
-        return pixels.to_vec();
+        return pixels.into();
     }
     let (out_w, out_h) = (width / factor, height / factor);
     let mut out = vec![0u8; (out_w * out_h * 4) as usize];
@@ -181,7 +181,7 @@ fn box_filter(pixels: &[u8], width: u32, height: u32, factor: u32) -> Vec<u8> {
             }
         }
     }
-    out
+    out.into()
 }
 
 /// The scene as it is embedded: texture paths made absolute, so `--from` finds them anywhere.
@@ -358,6 +358,7 @@ pub fn capture_to_file(
                 );
                 encoder.set_color(png::ColorType::Rgba);
                 encoder.set_depth(png::BitDepth::Eight);
+                encoder.set_compression(png::Compression::Fast);
                 let json = serde_json::to_string(&metadata).expect("metadata serialises");
                 encoder
                     .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
