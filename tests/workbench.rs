@@ -43,6 +43,12 @@ impl FileDialogs for Scripted {
     fn open_texture(&mut self) -> Option<PathBuf> {
         self.next("open texture")
     }
+    fn save_image(&mut self, _suggested: &str) -> Option<PathBuf> {
+        self.next("save image")
+    }
+    fn pick_folder(&mut self) -> Option<PathBuf> {
+        self.next("pick folder")
+    }
 }
 
 fn workbench(dialogs: Scripted) -> Harness<'static, Workbench> {
@@ -56,6 +62,7 @@ fn workbench(dialogs: Scripted) -> Harness<'static, Workbench> {
                     scene: None,
                     dialogs: Box::new(dialogs),
                     stats: false,
+                    captures_dir: None,
                 },
             )
         });
@@ -504,6 +511,7 @@ fn the_last_session_comes_back() {
                     scene: None,
                     dialogs: Box::new(Scripted::default()),
                     stats: false,
+                    captures_dir: None,
                 },
             )
         });
@@ -599,5 +607,174 @@ fn a_collapsed_viewport_draws_nothing_and_survives() {
     assert!(
         orange_pixels(&viewport_image(&mut harness)) > 1000,
         "and it comes back"
+    );
+}
+
+/// Runs frames until the picture being taken is in the gallery.
+fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
+    for _ in 0..3000 {
+        harness.step();
+        if harness.state().job.is_none() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(harness.state().job.is_none(), "the capture finished");
+    harness.run();
+}
+
+fn workbench_keeping_captures_in(dir: &Path) -> Harness<'static, Workbench> {
+    let dir = dir.to_path_buf();
+    let mut harness = Harness::builder()
+        .with_size([1000.0, 760.0])
+        .wgpu()
+        .build_eframe(move |cc| {
+            Workbench::new(
+                cc,
+                Options {
+                    scene: None,
+                    dialogs: Box::new(Scripted::default()),
+                    stats: false,
+                    captures_dir: Some(dir),
+                },
+            )
+        });
+    harness.run();
+    harness
+}
+
+#[test]
+fn a_picture_is_the_scene_without_the_ui() {
+    let mut harness = workbench(Scripted::default());
+    // The viewport's size when the picture is taken (the gallery then takes some of its room).
+    let rect = harness.state().viewport_rect.unwrap();
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let shots = &harness.state().shots;
+    assert_eq!(shots.len(), 1);
+    let image = shots[0].image.clone();
+    assert_eq!(
+        image.dimensions(),
+        (rect.width().round() as u32, rect.height().round() as u32),
+        "the viewport's size"
+    );
+    let reference = reference_render(
+        &harness.state().scene.clone(),
+        image.width(),
+        image.height(),
+    );
+    assert!(
+        max_difference(&image, &reference) <= 2,
+        "the capture is `lightbench render` of the scene"
+    );
+    assert!(
+        harness.query_by_label("Capture 1").is_some(),
+        "its thumbnail is in the gallery"
+    );
+    harness.snapshot("workbench_gallery");
+}
+
+#[test]
+fn typed_size_and_transparency_go_into_the_picture() {
+    let mut harness = workbench(Scripted::default());
+    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(97, 61);
+    harness.get_by_label("transparent").click();
+    harness.run();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
+    wait_for_picture(&mut harness);
+    let shot = &harness.state().shots[0];
+    assert_eq!(shot.image.dimensions(), (97, 61));
+    assert_eq!(
+        shot.image.get_pixel(0, 0).0[3],
+        0,
+        "transparent where no object is"
+    );
+    assert!(shot.metadata.capture.transparent);
+}
+
+#[test]
+fn saving_deleting_and_restoring_captures() {
+    let dir = tempfile::tempdir().unwrap();
+    let dialogs = Scripted::default();
+    let mut harness = workbench(dialogs.clone());
+    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(64, 48);
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    harness.get_by_label("Capture 1").click();
+    harness.run();
+
+    // A failed save: a message, and the capture stays.
+    dialogs.answer(Some(dir.path().join("no/such/folder/x.png")));
+    harness.get_by_label("Save…").click();
+    harness.run();
+    assert!(harness.state().status.as_ref().unwrap().is_error);
+    assert_eq!(harness.state().shots.len(), 1, "the capture is kept");
+
+    // A good save writes a PNG that carries the scene.
+    let saved = dir.path().join("shot.png");
+    dialogs.answer(Some(saved.clone()));
+    harness.get_by_label("Save…").click();
+    harness.run();
+    assert_eq!(
+        lightbench::capture::read_metadata(&saved).unwrap().scene,
+        harness.state().scene
+    );
+
+    // Restore its scene after an edit.
+    harness
+        .get_by_label("Exponent n")
+        .set_value_accesskit(300.0);
+    harness.run();
+    harness.get_by_label("Restore scene").click();
+    harness.run();
+    assert_eq!(harness.state().scene.light.exponent, 20.0);
+
+    // Save all, numbered.
+    let folder = dir.path().join("all");
+    std::fs::create_dir(&folder).unwrap();
+    dialogs.answer(Some(folder.clone()));
+    harness.get_by_label("Save all…").click();
+    harness.run();
+    assert!(folder.join("capture-001.png").exists());
+
+    harness.get_by_label("Delete").click();
+    harness.run();
+    assert!(harness.state().shots.is_empty());
+}
+
+#[test]
+fn unsaved_captures_survive_a_restart() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = workbench_keeping_captures_in(dir.path());
+    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(40, 30);
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let image = harness.state().shots[0].image.clone();
+    drop(harness);
+
+    let again = workbench_keeping_captures_in(dir.path());
+    assert_eq!(again.state().shots.len(), 1);
+    assert_eq!(*again.state().shots[0].image, *image);
+}
+
+#[test]
+fn a_long_capture_can_be_cancelled_and_the_window_keeps_drawing() {
+    let mut harness = workbench(Scripted::default());
+    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(3840, 2160);
+    harness.state_mut().supersample = 4;
+    harness.run();
+    harness.get_by_label("Take a picture").click();
+    harness.step();
+    assert!(harness.state().job.is_some());
+    // The window draws while the capture renders.
+    harness.get_by_label("Unlit").click();
+    harness.step();
+    assert_eq!(harness.state().scene.shading, Shading::Unlit);
+    harness.get_by_label("Cancel").click();
+    wait_for_picture(&mut harness);
+    assert!(harness.state().shots.is_empty());
+    assert_eq!(
+        harness.state().status.as_ref().unwrap().text,
+        "Capture cancelled"
     );
 }

@@ -6,6 +6,8 @@ pub trait FileDialogs {
     fn open_scene(&mut self) -> Option<PathBuf>;
     fn save_scene(&mut self, suggested_name: &str) -> Option<PathBuf>;
     fn open_texture(&mut self) -> Option<PathBuf>;
+    fn save_image(&mut self, suggested_name: &str) -> Option<PathBuf>;
+    fn pick_folder(&mut self) -> Option<PathBuf>;
 }
 
 /// The desktop's dialogs, through rfd (the XDG portal on Linux: where there is none, the dialog
@@ -33,5 +35,20 @@ impl FileDialogs for NativeDialogs {
             .set_title("Load texture")
             .add_filter("image", &["png", "jpg", "jpeg"])
             .pick_file()
+    }
+
+    fn save_image(&mut self, suggested_name: &str) -> Option<PathBuf> {
+        rfd::FileDialog::new()
+            .set_title("Save capture")
+            .add_filter("PNG (keeps the scene)", &["png"])
+            .add_filter("JPEG", &["jpg", "jpeg"])
+            .set_file_name(suggested_name)
+            .save_file()
+    }
+
+    fn pick_folder(&mut self) -> Option<PathBuf> {
+        rfd::FileDialog::new()
+            .set_title("Save all captures to…")
+            .pick_folder()
     }
 }

@@ -5,6 +5,7 @@
 //! it; the renderer then writes only what changed (uniforms for lighting).
 
 mod files;
+pub mod gallery;
 mod history;
 mod navigation;
 mod panels;
@@ -14,7 +15,9 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use egui::{Color32, Key, KeyboardShortcut, Modifiers, PointerButton, Rect, Sense, Stroke};
+use egui::{
+    Color32, DragValue, Key, KeyboardShortcut, Modifiers, PointerButton, Rect, Sense, Stroke,
+};
 use serde::{Deserialize, Serialize};
 
 pub use files::{FileDialogs, NativeDialogs};
@@ -31,6 +34,26 @@ pub struct Options {
     pub dialogs: Box<dyn FileDialogs>,
     /// Print frames per second to stdout, once a second while frames are drawn.
     pub stats: bool,
+    /// Where captures not yet saved are kept across restarts; None keeps them in memory only.
+    pub captures_dir: Option<PathBuf>,
+}
+
+/// The capture presets, as the menu lists them.
+const PRESETS: [(u32, u32); 5] = [
+    (1280, 720),
+    (1920, 1080),
+    (3840, 2160),
+    (7680, 4320),
+    (2048, 2048),
+];
+
+/// What size a picture is taken at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PictureSize {
+    /// The viewport's size in pixels.
+    Viewport,
+    /// A preset or typed size.
+    Fixed(u32, u32),
 }
 
 /// What comes back at the next start (eframe persistence; egui keeps the panel layout).
@@ -83,6 +106,20 @@ pub struct Workbench {
     drag: Option<Drag>,
     /// egui's GPU state, which holds the viewport's; None without wgpu.
     render_state: Option<egui_wgpu::RenderState>,
+    /// The viewport's size in physical pixels last frame.
+    viewport_px: [u32; 2],
+    pub picture_size: PictureSize,
+    pub supersample: u32,
+    pub transparent: bool,
+    pub jpeg_quality: u8,
+    /// The gallery, oldest first.
+    pub shots: Vec<gallery::Shot>,
+    /// The capture being made.
+    pub job: Option<gallery::Job>,
+    /// The capture shown large.
+    pub viewing: Option<usize>,
+    captures_dir: Option<PathBuf>,
+    next_number: usize,
     stats: Option<(Instant, u32)>,
 }
 
@@ -106,6 +143,16 @@ impl Workbench {
             viewport_rect: None,
             drag: None,
             render_state: cc.wgpu_render_state.clone(),
+            viewport_px: [0, 0],
+            picture_size: PictureSize::Viewport,
+            supersample: 1,
+            transparent: false,
+            jpeg_quality: 90,
+            shots: Vec::new(),
+            job: None,
+            viewing: None,
+            captures_dir: options.captures_dir,
+            next_number: 1,
             stats: options.stats.then(|| (Instant::now(), 0)),
         };
         if let Some(session) = saved.filter(|s| s.scene.validate().is_ok()) {
@@ -116,6 +163,17 @@ impl Workbench {
         }
         if let Some(path) = options.scene {
             app.open_scene(&path);
+        }
+        if let Some(dir) = app.captures_dir.clone() {
+            let (shots, problems) = gallery::load_kept(&dir);
+            app.next_number = shots.len() + 1;
+            app.shots = shots;
+            if !problems.is_empty() {
+                app.fail(format!(
+                    "Some kept captures could not be read: {}",
+                    problems.join("; ")
+                ));
+            }
         }
         app.history = History::new(&app.scene);
         app
@@ -250,6 +308,310 @@ impl Workbench {
         self.scene.camera.up = self.home_camera.up;
     }
 
+    /// The capture settings the panel shows, for the size the picture will have.
+    pub fn picture_settings(&self) -> crate::capture::CaptureSettings {
+        let (width, height) = match self.picture_size {
+            PictureSize::Viewport => (self.viewport_px[0].max(1), self.viewport_px[1].max(1)),
+            PictureSize::Fixed(w, h) => (w, h),
+        };
+        crate::capture::CaptureSettings {
+            width,
+            height,
+            supersample: self.supersample,
+            msaa: self.msaa,
+            transparent: self.transparent,
+            tile: crate::capture::DEFAULT_TILE,
+        }
+    }
+
+    /// Starts a capture of the scene, without the UI, on a worker thread.
+    pub fn take_picture(&mut self, ctx: &egui::Context) {
+        if self.job.is_some() {
+            return self.fail("A picture is being taken: wait for it, or cancel it");
+        }
+        let Some(render_state) = &self.render_state else {
+            return self.fail("No GPU: no picture can be taken");
+        };
+        let settings = self.picture_settings();
+        if let Err(e) = settings.check() {
+            return self.fail(format!("Cannot take the picture: {e}"));
+        }
+        self.job = Some(gallery::Job::start(
+            render_state.device.clone(),
+            render_state.queue.clone(),
+            self.scene.clone(),
+            self.base_dir(),
+            settings,
+            ctx.clone(),
+        ));
+    }
+
+    /// Takes a finished capture into the gallery (and keeps it on disk until it is saved).
+    fn collect_picture(&mut self) {
+        let Some(outcome) = self.job.as_ref().and_then(|job| job.poll()) else {
+            return;
+        };
+        self.job = None;
+        match outcome {
+            Ok((image, metadata)) => {
+                let mut shot = gallery::Shot::new(image, metadata);
+                let description = shot.describe();
+                self.shots.push(shot);
+                let number = self.next_number;
+                self.next_number += 1;
+                if let Some(dir) = self.captures_dir.clone() {
+                    shot = self.shots.pop().expect("just pushed");
+                    let kept = gallery::keep(&mut shot, &dir, number);
+                    self.shots.push(shot);
+                    if let Err(e) = kept {
+                        return self.fail(format!("Captured {description}, but {e}"));
+                    }
+                }
+                self.tell(format!("Captured {description}"));
+            }
+            Err(e) if e == "cancelled" => self.tell("Capture cancelled"),
+            Err(e) => self.fail(format!("Cannot take the picture: {e}")),
+        }
+    }
+
+    /// Saves capture `index` where the dialog says; on failure it stays in the gallery.
+    pub fn save_shot(&mut self, index: usize, path: &Path) {
+        let Some(shot) = self.shots.get_mut(index) else {
+            return;
+        };
+        match gallery::save(shot, path, self.jpeg_quality) {
+            Ok(()) => {
+                shot.saved_to = Some(path.to_path_buf());
+                // Saved: no longer kept for the next session.
+                if let Some(kept) = shot.kept_at.take() {
+                    let _ = std::fs::remove_file(kept);
+                }
+                self.tell(format!("Saved {}", path.display()));
+            }
+            Err(e) => self.fail(format!("Cannot save the capture: {e}")),
+        }
+    }
+
+    /// Saves every capture into `folder` as capture-001.png, capture-002.png...
+    pub fn save_all(&mut self, folder: &Path) {
+        let mut failures = Vec::new();
+        for i in 0..self.shots.len() {
+            let path = folder.join(format!("capture-{:03}.png", i + 1));
+            self.save_shot(i, &path);
+            if self.status.as_ref().is_some_and(|s| s.is_error) {
+                failures.push(self.status.take().expect("checked").text);
+            }
+        }
+        match failures.first() {
+            None => self.tell(format!(
+                "Saved {} captures to {}",
+                self.shots.len(),
+                folder.display()
+            )),
+            Some(first) => self.fail(format!(
+                "{} of {} captures not saved: {first}",
+                failures.len(),
+                self.shots.len()
+            )),
+        }
+    }
+
+    pub fn delete_shot(&mut self, index: usize) {
+        if index < self.shots.len() {
+            let shot = self.shots.remove(index);
+            if let Some(kept) = shot.kept_at {
+                let _ = std::fs::remove_file(kept);
+            }
+            self.viewing = None;
+        }
+    }
+
+    fn capture_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            let name = ui
+                .label("Size")
+                .on_hover_text("The picture's size, whatever the window's");
+            let label = match self.picture_size {
+                PictureSize::Viewport => {
+                    format!("viewport ({}x{})", self.viewport_px[0], self.viewport_px[1])
+                }
+                PictureSize::Fixed(w, h) => format!("{w}x{h}"),
+            };
+            egui::ComboBox::from_id_salt("picture size")
+                .selected_text(label)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(
+                        &mut self.picture_size,
+                        PictureSize::Viewport,
+                        "viewport size",
+                    );
+                    for (w, h) in PRESETS {
+                        ui.selectable_value(
+                            &mut self.picture_size,
+                            PictureSize::Fixed(w, h),
+                            format!("{w}x{h}"),
+                        );
+                    }
+                })
+                .response
+                .labelled_by(name.id);
+        });
+        ui.horizontal(|ui| {
+            ui.label("Typed");
+            let (mut w, mut h) = match self.picture_size {
+                PictureSize::Fixed(w, h) => (w, h),
+                PictureSize::Viewport => (self.viewport_px[0].max(1), self.viewport_px[1].max(1)),
+            };
+            let max = crate::capture::MAX_SIDE;
+            let changed = ui
+                .add(DragValue::new(&mut w).range(1..=max).prefix("W "))
+                .changed()
+                | ui.add(DragValue::new(&mut h).range(1..=max).prefix("H "))
+                    .changed();
+            if changed {
+                self.picture_size = PictureSize::Fixed(w, h);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Supersample")
+                .on_hover_text("Render larger and filter down, on top of MSAA");
+            for (n, name) in [(1, "off"), (2, "2 × 2"), (4, "4 × 4")] {
+                ui.radio_value(&mut self.supersample, n, name);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Background");
+            ui.radio_value(&mut self.transparent, false, "opaque");
+            ui.radio_value(&mut self.transparent, true, "transparent")
+                .on_hover_text("Alpha 0 where no object is (straight alpha, no dark edges)");
+        });
+        ui.horizontal(|ui| {
+            let name = ui
+                .label("JPEG quality")
+                .on_hover_text("For captures saved as .jpg");
+            ui.add(DragValue::new(&mut self.jpeg_quality).range(1..=100))
+                .labelled_by(name.id);
+        });
+        match &self.job {
+            Some(job) => {
+                let share = job.progress();
+                let mut cancel = false;
+                ui.horizontal(|ui| {
+                    ui.add(
+                        egui::ProgressBar::new(share)
+                            .show_percentage()
+                            .desired_width(180.0),
+                    );
+                    cancel = ui.button("Cancel").clicked();
+                });
+                if cancel {
+                    job.cancel();
+                }
+            }
+            None => {
+                if ui
+                    .button("Take a picture")
+                    .on_hover_text("Capture the scene without the UI (Ctrl+P)")
+                    .clicked()
+                {
+                    self.take_picture(ui.ctx());
+                }
+            }
+        }
+    }
+
+    fn gallery_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.strong("Gallery");
+            if ui
+                .add_enabled(!self.shots.is_empty(), egui::Button::new("Save all…"))
+                .clicked()
+            {
+                match self.dialogs.pick_folder() {
+                    Some(folder) => self.save_all(&folder),
+                    None => self.tell(NO_FILE_CHOSEN),
+                }
+            }
+        });
+        egui::ScrollArea::horizontal().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for (i, shot) in self.shots.iter_mut().enumerate() {
+                    let response = shot
+                        .show(ui, gallery::THUMBNAIL, false)
+                        .on_hover_text(format!(
+                            "Capture {}: {} (click to see it large)",
+                            i + 1,
+                            shot.describe()
+                        ));
+                    response.widget_info(|| {
+                        egui::WidgetInfo::labeled(
+                            egui::Role::Image,
+                            true,
+                            format!("Capture {}", i + 1),
+                        )
+                    });
+                    if response.clicked() {
+                        self.viewing = Some(i);
+                    }
+                }
+            });
+        });
+    }
+
+    fn large_view(&mut self, ctx: &egui::Context) {
+        let Some(i) = self.viewing.filter(|&i| i < self.shots.len()) else {
+            self.viewing = None;
+            return;
+        };
+        let mut open = true;
+        let mut action = None;
+        egui::Window::new(format!("Capture {}", i + 1))
+            .open(&mut open)
+            .show(ctx, |ui| {
+                ui.label(self.shots[i].describe());
+                if let Some(saved) = &self.shots[i].saved_to {
+                    ui.weak(format!("saved as {}", saved.display()));
+                }
+                self.shots[i].show(ui, [720.0, 480.0], true);
+                ui.horizontal(|ui| {
+                    for name in ["Save…", "Copy", "Restore scene", "Delete"] {
+                        if ui.button(name).clicked() {
+                            action = Some(name);
+                        }
+                    }
+                });
+            });
+        match action {
+            Some("Save…") => match self
+                .dialogs
+                .save_image(&format!("capture-{:03}.png", i + 1))
+            {
+                Some(path) => self.save_shot(i, &path),
+                None => self.tell(NO_FILE_CHOSEN),
+            },
+            Some("Copy") => {
+                let image = &self.shots[i].image;
+                ctx.copy_image(egui::ColorImage::from_rgba_unmultiplied(
+                    [image.width() as usize, image.height() as usize],
+                    image.as_raw(),
+                ));
+                self.tell("Copied the capture to the clipboard");
+            }
+            Some("Restore scene") => {
+                self.scene = self.shots[i].metadata.scene.clone();
+                self.tell(format!(
+                    "Restored the scene of capture {} (undo takes it back)",
+                    i + 1
+                ));
+            }
+            Some("Delete") => self.delete_shot(i),
+            _ => {}
+        }
+        if !open {
+            self.viewing = None;
+        }
+    }
+
     fn shortcuts(&mut self, ctx: &egui::Context) {
         let redo = [
             KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
@@ -264,6 +626,10 @@ impl Workbench {
             self.redo();
         } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
             self.undo();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(Modifiers::COMMAND, Key::P)))
+        {
+            self.take_picture(ctx);
         }
     }
 
@@ -381,6 +747,9 @@ impl Workbench {
                 })
                 .body_returned
                 .flatten();
+            egui::CollapsingHeader::new("Capture")
+                .default_open(true)
+                .show(ui, |ui| self.capture_ui(ui));
             egui::CollapsingHeader::new("Camera")
                 .default_open(false)
                 .show(ui, |ui| panels::camera_ui(ui, &mut self.scene));
@@ -406,6 +775,7 @@ impl Workbench {
             (rect.width() * ppp).round() as u32,
             (rect.height() * ppp).round() as u32,
         ];
+        self.viewport_px = size;
         // A minimised window or a collapsed viewport: nothing to draw.
         if size[0] == 0 || size[1] == 0 {
             return;
@@ -614,12 +984,17 @@ impl eframe::App for Workbench {
         self.shortcuts(&ctx);
         self.dropped_files(&ctx);
         egui::Panel::top("toolbar").show(ui, |ui| self.top_bar(ui));
+        self.collect_picture();
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
+        if !self.shots.is_empty() {
+            egui::Panel::bottom("gallery").show(ui, |ui| self.gallery_ui(ui));
+        }
         egui::Panel::right("panels")
             .resizable(true)
             .default_size(340.0)
             .show(ui, |ui| self.side_panel(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| self.viewport(ui));
+        self.large_view(&ctx);
         // A drag is one edit: record it when the button is released.
         let interacting = ctx.input(|i| i.pointer.any_down());
         self.history.record(&self.scene, interacting);
@@ -657,6 +1032,7 @@ pub fn run(scene: Option<PathBuf>, stats: bool) -> Result<(), String> {
                     scene,
                     dialogs: Box::new(NativeDialogs),
                     stats,
+                    captures_dir: eframe::storage_dir("lightbench").map(|d| d.join("captures")),
                 },
             )))
         }),

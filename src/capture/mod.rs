@@ -277,12 +277,27 @@ pub fn render_bands(
     Ok(())
 }
 
-/// Renders a capture into memory (for the window's gallery, JPEG, and tests).
+/// Renders a capture into memory (for JPEG and tests).
 pub fn capture_image(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
     settings: &CaptureSettings,
+) -> Result<RgbaImage, CaptureError> {
+    let mut control = Control {
+        cancel: &AtomicBool::new(false),
+        progress: &mut |_| {},
+    };
+    capture_image_with(renderer, scene, base_dir, settings, &mut control)
+}
+
+/// As [`capture_image`], followed and cancellable (the window's captures).
+pub fn capture_image_with(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    settings: &CaptureSettings,
+    control: &mut Control<'_>,
 ) -> Result<RgbaImage, CaptureError> {
     let mut pixels = Vec::with_capacity(settings.width as usize * settings.height as usize * 4);
     render_bands(
@@ -290,10 +305,7 @@ pub fn capture_image(
         scene,
         base_dir,
         settings,
-        &mut Control {
-            cancel: &AtomicBool::new(false),
-            progress: &mut |_| {},
-        },
+        control,
         &mut |rows| {
             pixels.extend_from_slice(rows);
             Ok(())
@@ -316,11 +328,7 @@ pub fn capture_to_file(
 ) -> Result<CaptureTimes, CaptureError> {
     settings.check()?;
     let mut times = CaptureTimes::default();
-    let metadata = Metadata {
-        lightbench_version: env!("CARGO_PKG_VERSION").to_string(),
-        capture: settings.clone(),
-        scene: portable(scene, base_dir),
-    };
+    let metadata = metadata_for(scene, base_dir, settings);
     match format {
         ImageFormat::Jpeg { .. } => {
             let bytes = settings.width as f64 * settings.height as f64 * 4.0;
@@ -397,6 +405,46 @@ pub fn capture_to_file(
             Ok(times)
         }
     }
+}
+
+/// The metadata to embed for `scene` captured with `settings`.
+pub fn metadata_for(scene: &Scene, base_dir: &Path, settings: &CaptureSettings) -> Metadata {
+    Metadata {
+        lightbench_version: env!("CARGO_PKG_VERSION").to_string(),
+        capture: settings.clone(),
+        scene: portable(scene, base_dir),
+    }
+}
+
+/// A finished capture as PNG bytes, with its metadata.
+pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, image.width(), image.height());
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    let json = serde_json::to_string(metadata).expect("metadata serialises");
+    encoder
+        .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
+        .map_err(|e| e.to_string())?;
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer
+        .write_image_data(image.as_raw())
+        .map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())?;
+    Ok(bytes)
+}
+
+/// Reads a capture back: its pixels and its metadata.
+pub fn load_capture(path: &Path) -> Result<(RgbaImage, Metadata), CaptureError> {
+    let metadata = read_metadata(path)?;
+    let image = crate::assets::TextureSource::File(path.to_path_buf())
+        .load()
+        .map_err(|e| CaptureError::Metadata {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+    Ok((image, metadata))
 }
 
 /// Reads the metadata a capture carries. A PNG without it, a truncated file or an oversized
