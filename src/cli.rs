@@ -223,6 +223,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         &mut crate::capture::Control {
             cancel: &AtomicBool::new(false),
             progress: &mut |share| progress.show(share),
+            tap: &mut |_| {},
         },
     );
     progress.clear();

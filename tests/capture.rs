@@ -176,6 +176,7 @@ fn a_png_carries_its_scene_and_settings() {
         &mut capture::Control {
             cancel: &Default::default(),
             progress: &mut |_| {},
+            tap: &mut |_| {},
         },
     )
     .unwrap();

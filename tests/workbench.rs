@@ -610,17 +610,24 @@ fn a_collapsed_viewport_draws_nothing_and_survives() {
     );
 }
 
-/// Runs frames until the picture being taken is in the gallery.
+/// Runs frames until the background work (a capture, a save) is done.
 fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
     for _ in 0..3000 {
         harness.step();
-        if harness.state().job.is_none() {
+        if !harness.state().busy() {
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    assert!(harness.state().job.is_none(), "the capture finished");
+    assert!(!harness.state().busy(), "the background work finished");
     harness.run();
+}
+
+/// A capture's pixels, from its file.
+fn shot_pixels(harness: &Harness<'static, Workbench>, index: usize) -> RgbaImage {
+    image::open(&harness.state().shots[index].file)
+        .unwrap()
+        .to_rgba8()
 }
 
 fn workbench_keeping_captures_in(dir: &Path) -> Harness<'static, Workbench> {
@@ -650,9 +657,8 @@ fn a_picture_is_the_scene_without_the_ui() {
     let rect = harness.state().viewport_rect.unwrap();
     harness.get_by_label("Take a picture").click();
     wait_for_picture(&mut harness);
-    let shots = &harness.state().shots;
-    assert_eq!(shots.len(), 1);
-    let image = shots[0].image.clone();
+    assert_eq!(harness.state().shots.len(), 1);
+    let image = shot_pixels(&harness, 0);
     assert_eq!(
         image.dimensions(),
         (rect.width().round() as u32, rect.height().round() as u32),
@@ -682,14 +688,14 @@ fn typed_size_and_transparency_go_into_the_picture() {
     harness.run();
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
     wait_for_picture(&mut harness);
-    let shot = &harness.state().shots[0];
-    assert_eq!(shot.image.dimensions(), (97, 61));
+    let image = shot_pixels(&harness, 0);
+    assert_eq!(image.dimensions(), (97, 61));
     assert_eq!(
-        shot.image.get_pixel(0, 0).0[3],
+        image.get_pixel(0, 0).0[3],
         0,
         "transparent where no object is"
     );
-    assert!(shot.metadata.capture.transparent);
+    assert!(harness.state().shots[0].metadata.capture.transparent);
 }
 
 #[test]
@@ -706,7 +712,7 @@ fn saving_deleting_and_restoring_captures() {
     // A failed save: a message, and the capture stays.
     dialogs.answer(Some(dir.path().join("no/such/folder/x.png")));
     harness.get_by_label("Save…").click();
-    harness.run();
+    wait_for_picture(&mut harness);
     assert!(harness.state().status.as_ref().unwrap().is_error);
     assert_eq!(harness.state().shots.len(), 1, "the capture is kept");
 
@@ -714,7 +720,11 @@ fn saving_deleting_and_restoring_captures() {
     let saved = dir.path().join("shot.png");
     dialogs.answer(Some(saved.clone()));
     harness.get_by_label("Save…").click();
-    harness.run();
+    wait_for_picture(&mut harness);
+    assert_eq!(
+        harness.state().shots[0].saved_to.as_deref(),
+        Some(saved.as_path())
+    );
     assert_eq!(
         lightbench::capture::read_metadata(&saved).unwrap().scene,
         harness.state().scene
@@ -734,7 +744,7 @@ fn saving_deleting_and_restoring_captures() {
     std::fs::create_dir(&folder).unwrap();
     dialogs.answer(Some(folder.clone()));
     harness.get_by_label("Save all…").click();
-    harness.run();
+    wait_for_picture(&mut harness);
     assert!(folder.join("capture-001.png").exists());
 
     harness.get_by_label("Delete").click();
@@ -749,12 +759,17 @@ fn unsaved_captures_survive_a_restart() {
     harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(40, 30);
     harness.get_by_label("Take a picture").click();
     wait_for_picture(&mut harness);
-    let image = harness.state().shots[0].image.clone();
+    let image = shot_pixels(&harness, 0);
     drop(harness);
 
     let again = workbench_keeping_captures_in(dir.path());
     assert_eq!(again.state().shots.len(), 1);
-    assert_eq!(*again.state().shots[0].image, *image);
+    assert_eq!(max_difference(&shot_pixels(&again, 0), &image), 0);
+    assert_eq!(
+        *again.state().shots[0].preview,
+        image,
+        "a small capture is its own preview"
+    );
 }
 
 #[test]

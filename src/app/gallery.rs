@@ -1,5 +1,7 @@
 //! "Take a picture": captures of the scene without the UI, made on a worker thread with its
-//! own renderer on the window's device, kept in a gallery of thumbnails.
+//! own renderer on the window's device and streamed into a PNG file tile by tile, so a capture
+//! of any size never sits whole in memory. The gallery holds each capture's file, its metadata
+//! and a small preview.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -7,50 +9,60 @@ use std::sync::{Arc, Mutex, mpsc};
 
 use image::RgbaImage;
 
-use crate::capture::{self, CaptureSettings, Control, Metadata};
+use crate::capture::{self, CaptureSettings, Control, Metadata, Preview};
+use crate::output::ImageFormat;
 use crate::render::Renderer;
 use crate::scene::Scene;
 
 /// The thumbnail's box, in points: the image is fitted inside, aspect kept.
 pub const THUMBNAIL: [f32; 2] = [130.0, 100.0];
+/// The largest side of the preview kept in memory.
+const PREVIEW_SIDE: u32 = 1024;
+/// The largest image put on the clipboard or saved as JPEG (both need it whole in memory).
+pub const MAX_IN_MEMORY_PIXELS: u64 = 8192 * 8192;
 
 /// One capture in the gallery.
 pub struct Shot {
-    pub image: Arc<RgbaImage>,
+    /// The capture's PNG, with its metadata: the gallery's own copy.
+    pub file: PathBuf,
+    pub preview: Arc<RgbaImage>,
     pub metadata: Metadata,
-    /// Where the gallery keeps it until the user saves it (survives a restart).
-    pub kept_at: Option<PathBuf>,
     /// Where the user saved it last.
     pub saved_to: Option<PathBuf>,
     thumbnail: Option<egui::TextureHandle>,
     large: Option<egui::TextureHandle>,
 }
 
+type Outcome = Result<(RgbaImage, Metadata), String>;
+
 /// A capture being made.
 pub struct Job {
     cancel: Arc<AtomicBool>,
     progress: Arc<Mutex<f32>>,
-    result: mpsc::Receiver<Result<(RgbaImage, Metadata), String>>,
-    pub settings: CaptureSettings,
+    result: mpsc::Receiver<Outcome>,
+    pub file: PathBuf,
 }
 
 impl Job {
-    /// Starts rendering `scene` on a thread of its own; `ctx` is woken as tiles finish.
+    /// Starts rendering `scene` into `file` on a thread of its own; `ctx` is woken as tiles
+    /// finish.
     pub fn start(
         device: wgpu::Device,
         queue: wgpu::Queue,
         scene: Scene,
         base_dir: PathBuf,
         settings: CaptureSettings,
+        file: PathBuf,
         ctx: egui::Context,
     ) -> Job {
         let cancel = Arc::new(AtomicBool::new(false));
         let progress = Arc::new(Mutex::new(0.0));
         let (sender, result) = mpsc::channel();
-        let (thread_cancel, thread_progress, thread_settings) =
-            (cancel.clone(), progress.clone(), settings.clone());
+        let (thread_cancel, thread_progress, thread_file) =
+            (cancel.clone(), progress.clone(), file.clone());
         std::thread::spawn(move || {
             let mut renderer = Renderer::new(&device, &queue);
+            let mut preview = Preview::new(settings.width, settings.height, PREVIEW_SIDE);
             let mut report = |share: f32| {
                 *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) = share;
                 ctx.request_repaint();
@@ -58,18 +70,21 @@ impl Job {
             let mut control = Control {
                 cancel: &thread_cancel,
                 progress: &mut report,
+                tap: &mut |rows| preview.push(rows),
             };
-            let outcome = capture::capture_image_with(
+            let outcome = capture::capture_to_file(
                 &mut renderer,
                 &scene,
                 &base_dir,
-                &thread_settings,
+                &settings,
+                &thread_file,
+                ImageFormat::Png,
                 &mut control,
             )
-            .map(|image| {
+            .map(|_| {
                 (
-                    image,
-                    capture::metadata_for(&scene, &base_dir, &thread_settings),
+                    preview.image,
+                    capture::metadata_for(&scene, &base_dir, &settings),
                 )
             })
             .map_err(|e| e.to_string());
@@ -80,7 +95,7 @@ impl Job {
             cancel,
             progress,
             result,
-            settings,
+            file,
         }
     }
 
@@ -93,24 +108,52 @@ impl Job {
     }
 
     /// The finished capture, once there is one.
-    pub fn poll(&self) -> Option<Result<(RgbaImage, Metadata), String>> {
+    pub fn poll(&self) -> Option<Outcome> {
+        self.result.try_recv().ok()
+    }
+}
+
+/// Saving captures, on a thread of its own: the file names saved, or why not.
+pub struct SaveTask {
+    result: mpsc::Receiver<Vec<(PathBuf, Result<PathBuf, String>)>>,
+}
+
+impl SaveTask {
+    /// Saves each (capture file, destination) pair, in order.
+    pub fn start(pairs: Vec<(PathBuf, PathBuf)>, jpeg_quality: u8, ctx: egui::Context) -> SaveTask {
+        let (sender, result) = mpsc::channel();
+        std::thread::spawn(move || {
+            let outcomes = pairs
+                .into_iter()
+                .map(|(file, to)| {
+                    let outcome = save(&file, &to, jpeg_quality).map(|()| to);
+                    (file, outcome)
+                })
+                .collect();
+            let _ = sender.send(outcomes);
+            ctx.request_repaint();
+        });
+        SaveTask { result }
+    }
+
+    pub fn poll(&self) -> Option<Vec<(PathBuf, Result<PathBuf, String>)>> {
         self.result.try_recv().ok()
     }
 }
 
 impl Shot {
-    pub fn new(image: RgbaImage, metadata: Metadata) -> Shot {
+    pub fn new(file: PathBuf, preview: RgbaImage, metadata: Metadata) -> Shot {
         Shot {
-            image: Arc::new(image),
+            file,
+            preview: Arc::new(preview),
             metadata,
-            kept_at: None,
             saved_to: None,
             thumbnail: None,
             large: None,
         }
     }
 
-    /// The image scaled to fit `max` pixels a side, as an egui texture made once.
+    /// The preview scaled to fit `max` pixels a side, as an egui texture made once.
     fn texture(&mut self, ctx: &egui::Context, large: bool) -> egui::TextureHandle {
         let slot = if large {
             &mut self.large
@@ -118,21 +161,20 @@ impl Shot {
             &mut self.thumbnail
         };
         slot.get_or_insert_with(|| {
-            let max = if large { 1024 } else { 2 * THUMBNAIL[0] as u32 };
-            let image = &self.image;
-            let scaled = if image.width() > max || image.height() > max {
-                image::imageops::thumbnail(
-                    image.as_ref(),
-                    max.min(image.width()),
-                    (max * image.height() / image.width()).max(1).min(max),
-                )
+            let max = if large {
+                PREVIEW_SIDE
             } else {
-                image.as_ref().clone()
+                2 * THUMBNAIL[0] as u32
             };
-            let colour = egui::ColorImage::from_rgba_unmultiplied(
-                [scaled.width() as usize, scaled.height() as usize],
-                scaled.as_raw(),
+            let image = &self.preview;
+            let scale = (max as f32 / image.width().max(image.height()) as f32).min(1.0);
+            let (w, h) = (
+                ((image.width() as f32 * scale).round() as u32).max(1),
+                ((image.height() as f32 * scale).round() as u32).max(1),
             );
+            let scaled = image::imageops::thumbnail(image.as_ref(), w, h);
+            let colour =
+                egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], scaled.as_raw());
             ctx.load_texture(
                 if large {
                     "capture (large)"
@@ -146,10 +188,11 @@ impl Shot {
         .clone()
     }
 
-    /// Fitted in `size` points, aspect kept.
+    /// The capture fitted in `size` points, aspect kept.
     pub fn show(&mut self, ui: &mut egui::Ui, size: [f32; 2], large: bool) -> egui::Response {
         let texture = self.texture(ui.ctx(), large);
-        let (w, h) = (self.image.width() as f32, self.image.height() as f32);
+        let c = &self.metadata.capture;
+        let (w, h) = (c.width as f32, c.height as f32);
         let scale = (size[0] / w).min(size[1] / h);
         ui.add(
             egui::Image::new(&texture)
@@ -160,11 +203,15 @@ impl Shot {
 
     pub fn describe(&self) -> String {
         let c = &self.metadata.capture;
+        let supersample = if c.supersample == 1 {
+            "no supersampling".to_string()
+        } else {
+            format!("supersample {0}×{0}", c.supersample)
+        };
         format!(
-            "{}x{}, supersample {}x, {}",
+            "{}x{}, {supersample}, {}",
             c.width,
             c.height,
-            c.supersample,
             if c.transparent {
                 "transparent"
             } else {
@@ -172,52 +219,95 @@ impl Shot {
             }
         )
     }
+
+    /// The whole capture in memory, when it is small enough for that.
+    pub fn full_image(&self) -> Result<RgbaImage, String> {
+        let c = &self.metadata.capture;
+        if c.width as u64 * c.height as u64 > MAX_IN_MEMORY_PIXELS {
+            return Err(format!(
+                "{}x{} is too large to hold whole (at most 8192x8192)",
+                c.width, c.height
+            ));
+        }
+        crate::assets::TextureSource::File(self.file.clone())
+            .load()
+            .map_err(|e| e.to_string())
+    }
 }
 
-/// Keeps `shot` in `dir` (the app's data folder) until it is saved or deleted.
-pub fn keep(shot: &mut Shot, dir: &Path, number: usize) -> Result<(), String> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| format!("cannot keep the capture in {}: {e}", dir.display()))?;
-    let path = dir.join(format!("capture-{number:04}.png"));
-    let bytes = capture::png_bytes(&shot.image, &shot.metadata)?;
-    crate::output::write_atomically(&path, &bytes).map_err(|e| e.to_string())?;
-    shot.kept_at = Some(path);
-    Ok(())
+/// The name of the file for capture `number` in the gallery's folder.
+pub fn file_for(dir: &Path, number: usize) -> PathBuf {
+    dir.join(format!("capture-{number:04}.png"))
 }
 
-/// The captures kept in `dir` by an earlier session, oldest first. Unreadable ones are skipped
-/// (and named in the returned messages).
+/// Marks a kept capture as saved, so the next session does not bring it back; returns where
+/// the file is now.
+pub fn mark_saved(file: &Path) -> PathBuf {
+    let (Some(dir), Some(name)) = (file.parent(), file.file_name()) else {
+        return file.to_path_buf();
+    };
+    let name = name.to_string_lossy();
+    if name.starts_with(".saved-") {
+        return file.to_path_buf();
+    }
+    let renamed = dir.join(format!(".saved-{name}"));
+    match std::fs::rename(file, &renamed) {
+        Ok(()) => renamed,
+        Err(_) => file.to_path_buf(),
+    }
+}
+
+/// The captures an earlier session kept in `dir` and did not save, oldest first; those it
+/// saved are removed. Unreadable ones are named in the returned messages.
 pub fn load_kept(dir: &Path) -> (Vec<Shot>, Vec<String>) {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|e| e == "png"))
-                .collect()
-        })
-        .unwrap_or_default();
+    let mut paths: Vec<PathBuf> = Vec::new();
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with(".saved-") || name.starts_with(".lightbench-") {
+            let _ = std::fs::remove_file(&path);
+        } else if name.starts_with("capture-") && name.ends_with(".png") {
+            paths.push(path);
+        }
+    }
     paths.sort();
     let (mut shots, mut problems) = (Vec::new(), Vec::new());
     for path in paths {
-        match capture::load_capture(&path) {
-            Ok((image, metadata)) => {
-                let mut shot = Shot::new(image, metadata);
-                shot.kept_at = Some(path);
-                shots.push(shot);
-            }
+        match capture::read_metadata(&path)
+            .and_then(|metadata| Ok((capture::preview_from_file(&path, PREVIEW_SIDE)?, metadata)))
+        {
+            Ok((preview, metadata)) => shots.push(Shot::new(path, preview, metadata)),
             Err(e) => problems.push(e.to_string()),
         }
     }
     (shots, problems)
 }
 
-/// Writes `shot` to `path`: PNG (with its metadata) or JPEG, by the extension.
-pub fn save(shot: &Shot, path: &Path, jpeg_quality: u8) -> Result<(), String> {
-    let format =
-        crate::output::ImageFormat::from_path(path, jpeg_quality).map_err(|e| e.to_string())?;
-    let bytes = match format {
-        crate::output::ImageFormat::Png => capture::png_bytes(&shot.image, &shot.metadata)?,
-        jpeg => crate::output::encode(&shot.image, jpeg)?,
-    };
-    crate::output::write_atomically(path, &bytes).map_err(|e| e.to_string())
+/// Writes capture `file` to `to`: PNG (a copy, metadata included) or JPEG, by the extension.
+/// Written whole or not at all.
+pub fn save(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), String> {
+    match ImageFormat::from_path(to, jpeg_quality).map_err(|e| e.to_string())? {
+        ImageFormat::Png => {
+            let mut source = std::fs::File::open(file)
+                .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+            let mut out = crate::output::AtomicFile::create(to).map_err(|e| e.to_string())?;
+            std::io::copy(&mut source, out.as_file_mut())
+                .map_err(|e| format!("cannot write {}: {e}", to.display()))?;
+            out.commit().map_err(|e| e.to_string())
+        }
+        jpeg => {
+            let metadata = capture::read_metadata(file).map_err(|e| e.to_string())?;
+            let c = &metadata.capture;
+            if c.width as u64 * c.height as u64 > MAX_IN_MEMORY_PIXELS {
+                return Err(format!(
+                    "{}x{} is too large for JPEG here (at most 8192x8192); save it as PNG",
+                    c.width, c.height
+                ));
+            }
+            let image = crate::assets::TextureSource::File(file.to_path_buf())
+                .load()
+                .map_err(|e| e.to_string())?;
+            crate::output::save_image(&image, to, jpeg).map_err(|e| e.to_string())
+        }
+    }
 }

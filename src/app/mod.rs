@@ -118,7 +118,13 @@ pub struct Workbench {
     pub job: Option<gallery::Job>,
     /// The capture shown large.
     pub viewing: Option<usize>,
-    captures_dir: Option<PathBuf>,
+    /// Saving captures, in the background.
+    pub saving: Option<gallery::SaveTask>,
+    /// Where the gallery's captures live: the app's data folder (they survive a restart until
+    /// saved), or a folder of this session's.
+    capture_folder: PathBuf,
+    /// Holds the session's folder when there is no data folder; removed at exit.
+    _session_folder: Option<tempfile::TempDir>,
     next_number: usize,
     stats: Option<(Instant, u32)>,
 }
@@ -151,7 +157,9 @@ impl Workbench {
             shots: Vec::new(),
             job: None,
             viewing: None,
-            captures_dir: options.captures_dir,
+            saving: None,
+            capture_folder: PathBuf::new(),
+            _session_folder: None,
             next_number: 1,
             stats: options.stats.then(|| (Instant::now(), 0)),
         };
@@ -164,16 +172,44 @@ impl Workbench {
         if let Some(path) = options.scene {
             app.open_scene(&path);
         }
-        if let Some(dir) = app.captures_dir.clone() {
-            let (shots, problems) = gallery::load_kept(&dir);
-            app.next_number = shots.len() + 1;
-            app.shots = shots;
-            if !problems.is_empty() {
-                app.fail(format!(
-                    "Some kept captures could not be read: {}",
-                    problems.join("; ")
-                ));
+        let kept = options
+            .captures_dir
+            .filter(|dir| std::fs::create_dir_all(dir).is_ok());
+        match kept {
+            Some(dir) => {
+                let (shots, problems) = gallery::load_kept(&dir);
+                app.next_number = shots
+                    .iter()
+                    .filter_map(|s| {
+                        s.file
+                            .file_stem()?
+                            .to_str()?
+                            .strip_prefix("capture-")?
+                            .parse::<usize>()
+                            .ok()
+                    })
+                    .max()
+                    .unwrap_or(0)
+                    + 1;
+                app.shots = shots;
+                app.capture_folder = dir;
+                if !problems.is_empty() {
+                    app.fail(format!(
+                        "Some kept captures could not be read: {}",
+                        problems.join("; ")
+                    ));
+                }
             }
+            None => match tempfile::Builder::new()
+                .prefix("lightbench-captures-")
+                .tempdir()
+            {
+                Ok(folder) => {
+                    app.capture_folder = folder.path().to_path_buf();
+                    app._session_folder = Some(folder);
+                }
+                Err(e) => app.fail(format!("No folder for captures: {e}")),
+            },
         }
         app.history = History::new(&app.scene);
         app
@@ -336,92 +372,97 @@ impl Workbench {
         if let Err(e) = settings.check() {
             return self.fail(format!("Cannot take the picture: {e}"));
         }
+        let file = gallery::file_for(&self.capture_folder, self.next_number);
+        self.next_number += 1;
         self.job = Some(gallery::Job::start(
             render_state.device.clone(),
             render_state.queue.clone(),
             self.scene.clone(),
             self.base_dir(),
             settings,
+            file,
             ctx.clone(),
         ));
     }
 
-    /// Takes a finished capture into the gallery (and keeps it on disk until it is saved).
-    fn collect_picture(&mut self) {
-        let Some(outcome) = self.job.as_ref().and_then(|job| job.poll()) else {
-            return;
-        };
-        self.job = None;
-        match outcome {
-            Ok((image, metadata)) => {
-                let mut shot = gallery::Shot::new(image, metadata);
-                let description = shot.describe();
-                self.shots.push(shot);
-                let number = self.next_number;
-                self.next_number += 1;
-                if let Some(dir) = self.captures_dir.clone() {
-                    shot = self.shots.pop().expect("just pushed");
-                    let kept = gallery::keep(&mut shot, &dir, number);
+    /// Takes a finished capture into the gallery; reports a save that finished.
+    fn collect_background_work(&mut self) {
+        if let Some(outcome) = self.job.as_ref().and_then(|job| job.poll()) {
+            let file = self.job.take().expect("polled above").file;
+            match outcome {
+                Ok((preview, metadata)) => {
+                    let shot = gallery::Shot::new(file, preview, metadata);
+                    self.tell(format!("Captured {}", shot.describe()));
                     self.shots.push(shot);
-                    if let Err(e) = kept {
-                        return self.fail(format!("Captured {description}, but {e}"));
-                    }
                 }
-                self.tell(format!("Captured {description}"));
+                Err(e) if e == "cancelled" => self.tell("Capture cancelled"),
+                Err(e) => self.fail(format!("Cannot take the picture: {e}")),
             }
-            Err(e) if e == "cancelled" => self.tell("Capture cancelled"),
-            Err(e) => self.fail(format!("Cannot take the picture: {e}")),
+        }
+        if let Some(outcomes) = self.saving.as_ref().and_then(|task| task.poll()) {
+            self.saving = None;
+            let (mut saved, mut failures) = (Vec::new(), Vec::new());
+            for (file, outcome) in outcomes {
+                match outcome {
+                    Ok(to) => {
+                        let keeps_across_sessions = self._session_folder.is_none();
+                        if let Some(shot) = self.shots.iter_mut().find(|s| s.file == file) {
+                            shot.saved_to = Some(to.clone());
+                            if keeps_across_sessions {
+                                shot.file = gallery::mark_saved(&shot.file);
+                            }
+                        }
+                        saved.push(to);
+                    }
+                    Err(e) => failures.push(e),
+                }
+            }
+            match (saved.as_slice(), failures.first()) {
+                (_, Some(e)) => self.fail(format!(
+                    "Cannot save {} of {} captures (they stay in the gallery): {e}",
+                    failures.len(),
+                    failures.len() + saved.len()
+                )),
+                ([one], None) => self.tell(format!("Saved {}", one.display())),
+                (many, None) => self.tell(format!("Saved {} captures", many.len())),
+            }
         }
     }
 
-    /// Saves capture `index` where the dialog says; on failure it stays in the gallery.
-    pub fn save_shot(&mut self, index: usize, path: &Path) {
-        let Some(shot) = self.shots.get_mut(index) else {
-            return;
-        };
-        match gallery::save(shot, path, self.jpeg_quality) {
-            Ok(()) => {
-                shot.saved_to = Some(path.to_path_buf());
-                // Saved: no longer kept for the next session.
-                if let Some(kept) = shot.kept_at.take() {
-                    let _ = std::fs::remove_file(kept);
-                }
-                self.tell(format!("Saved {}", path.display()));
-            }
-            Err(e) => self.fail(format!("Cannot save the capture: {e}")),
+    /// Saves captures in the background: `(index, destination)` pairs. The gallery keeps them
+    /// either way; a failure says why.
+    pub fn save_shots(&mut self, ctx: &egui::Context, destinations: Vec<(usize, PathBuf)>) {
+        if self.saving.is_some() {
+            return self.fail("Captures are being saved: wait for that to finish");
         }
+        let pairs = destinations
+            .into_iter()
+            .filter_map(|(i, to)| Some((self.shots.get(i)?.file.clone(), to)))
+            .collect();
+        self.saving = Some(gallery::SaveTask::start(
+            pairs,
+            self.jpeg_quality,
+            ctx.clone(),
+        ));
     }
 
     /// Saves every capture into `folder` as capture-001.png, capture-002.png...
-    pub fn save_all(&mut self, folder: &Path) {
-        let mut failures = Vec::new();
-        for i in 0..self.shots.len() {
-            let path = folder.join(format!("capture-{:03}.png", i + 1));
-            self.save_shot(i, &path);
-            if self.status.as_ref().is_some_and(|s| s.is_error) {
-                failures.push(self.status.take().expect("checked").text);
-            }
-        }
-        match failures.first() {
-            None => self.tell(format!(
-                "Saved {} captures to {}",
-                self.shots.len(),
-                folder.display()
-            )),
-            Some(first) => self.fail(format!(
-                "{} of {} captures not saved: {first}",
-                failures.len(),
-                self.shots.len()
-            )),
-        }
+    pub fn save_all(&mut self, ctx: &egui::Context, folder: &Path) {
+        let destinations = (0..self.shots.len())
+            .map(|i| (i, folder.join(format!("capture-{:03}.png", i + 1))))
+            .collect();
+        self.save_shots(ctx, destinations);
+    }
+
+    /// Whether background work (a capture or a save) is still going.
+    pub fn busy(&self) -> bool {
+        self.job.is_some() || self.saving.is_some()
     }
 
     pub fn delete_shot(&mut self, index: usize) {
         if index < self.shots.len() {
             let shot = self.shots.remove(index);
-            if let Some(kept) = shot.kept_at {
-                let _ = std::fs::remove_file(kept);
-            }
+            let _ = std::fs::remove_file(&shot.file);
             self.viewing = None;
         }
     }
@@ -528,7 +569,7 @@ impl Workbench {
                 .clicked()
             {
                 match self.dialogs.pick_folder() {
-                    Some(folder) => self.save_all(&folder),
+                    Some(folder) => self.save_all(ui.ctx(), &folder),
                     None => self.tell(NO_FILE_CHOSEN),
                 }
             }
@@ -586,17 +627,19 @@ impl Workbench {
                 .dialogs
                 .save_image(&format!("capture-{:03}.png", i + 1))
             {
-                Some(path) => self.save_shot(i, &path),
+                Some(path) => self.save_shots(ctx, vec![(i, path)]),
                 None => self.tell(NO_FILE_CHOSEN),
             },
-            Some("Copy") => {
-                let image = &self.shots[i].image;
-                ctx.copy_image(egui::ColorImage::from_rgba_unmultiplied(
-                    [image.width() as usize, image.height() as usize],
-                    image.as_raw(),
-                ));
-                self.tell("Copied the capture to the clipboard");
-            }
+            Some("Copy") => match self.shots[i].full_image() {
+                Ok(image) => {
+                    ctx.copy_image(egui::ColorImage::from_rgba_unmultiplied(
+                        [image.width() as usize, image.height() as usize],
+                        image.as_raw(),
+                    ));
+                    self.tell("Copied the capture to the clipboard");
+                }
+                Err(e) => self.fail(format!("Cannot copy the capture: {e}")),
+            },
             Some("Restore scene") => {
                 self.scene = self.shots[i].metadata.scene.clone();
                 self.tell(format!(
@@ -984,7 +1027,7 @@ impl eframe::App for Workbench {
         self.shortcuts(&ctx);
         self.dropped_files(&ctx);
         egui::Panel::top("toolbar").show(ui, |ui| self.top_bar(ui));
-        self.collect_picture();
+        self.collect_background_work();
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
         if !self.shots.is_empty() {
             egui::Panel::bottom("gallery").show(ui, |ui| self.gallery_ui(ui));

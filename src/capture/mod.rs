@@ -205,6 +205,71 @@ fn portable(scene: &Scene, base_dir: &Path) -> Scene {
 pub struct Control<'a> {
     pub cancel: &'a AtomicBool,
     pub progress: &'a mut dyn FnMut(f32),
+    /// Sees every finished band of output rows (straight RGBA), e.g. to make a preview.
+    pub tap: &'a mut dyn FnMut(&[u8]),
+}
+
+impl Control<'_> {
+    /// Not cancellable, reporting nothing.
+    pub fn quiet<R>(work: impl FnOnce(&mut Control<'_>) -> R) -> R {
+        work(&mut Control {
+            cancel: &AtomicBool::new(false),
+            progress: &mut |_| {},
+            tap: &mut |_| {},
+        })
+    }
+}
+
+/// A small copy of an image made from its rows as they stream past (nearest sampling), so a
+/// capture of any size gets a thumbnail without ever being whole in memory.
+pub struct Preview {
+    source: (u32, u32),
+    pub image: RgbaImage,
+    /// The next source row to arrive.
+    row: u32,
+}
+
+impl Preview {
+    /// A preview of a `width`×`height` image, fitted in `max`×`max`.
+    pub fn new(width: u32, height: u32, max: u32) -> Preview {
+        let scale = (max as f64 / width.max(height) as f64).min(1.0);
+        let (w, h) = (
+            ((width as f64 * scale).round() as u32).max(1),
+            ((height as f64 * scale).round() as u32).max(1),
+        );
+        Preview {
+            source: (width, height),
+            image: RgbaImage::new(w, h),
+            row: 0,
+        }
+    }
+
+    /// Takes the next rows of the source, `width` pixels each.
+    pub fn push(&mut self, rows: &[u8]) {
+        let (width, height) = self.source;
+        let (w, h) = self.image.dimensions();
+        for line in rows.chunks_exact(width as usize * 4) {
+            let y = self.row;
+            self.row += 1;
+            // The preview rows whose centres fall in this source row.
+            let first = (y as u64 * h as u64).div_ceil(height as u64) as u32;
+            for py in first..h {
+                let source_row = ((2 * py as u64 + 1) * height as u64 / (2 * h as u64)) as u32;
+                if source_row != y {
+                    break;
+                }
+                for px in 0..w {
+                    let sx = ((2 * px as u64 + 1) * width as u64 / (2 * w as u64)) as usize;
+                    let pixel = &line[sx * 4..sx * 4 + 4];
+                    self.image.put_pixel(
+                        px,
+                        py,
+                        image::Rgba([pixel[0], pixel[1], pixel[2], pixel[3]]),
+                    );
+                }
+            }
+        }
+    }
 }
 
 /// What a capture measured, stage by stage (seconds).
@@ -272,6 +337,7 @@ pub fn render_bands(
             (control.progress)(done as f32 / total as f32);
         }
         unpremultiply(&mut band_pixels);
+        (control.tap)(&band_pixels);
         rows(&band_pixels)?;
     }
     Ok(())
@@ -284,11 +350,7 @@ pub fn capture_image(
     base_dir: &Path,
     settings: &CaptureSettings,
 ) -> Result<RgbaImage, CaptureError> {
-    let mut control = Control {
-        cancel: &AtomicBool::new(false),
-        progress: &mut |_| {},
-    };
-    capture_image_with(renderer, scene, base_dir, settings, &mut control)
+    Control::quiet(|control| capture_image_with(renderer, scene, base_dir, settings, control))
 }
 
 /// As [`capture_image`], followed and cancellable (the window's captures).
@@ -433,6 +495,30 @@ pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, Stri
         .map_err(|e| e.to_string())?;
     writer.finish().map_err(|e| e.to_string())?;
     Ok(bytes)
+}
+
+/// A preview of a capture's PNG (RGBA, 8 bits), fitted in `max`×`max`, read a row at a time.
+pub fn preview_from_file(path: &Path, max: u32) -> Result<RgbaImage, CaptureError> {
+    let error = |message: String| CaptureError::Metadata {
+        path: path.display().to_string(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|e| error(format!("not a readable PNG ({e})")))?;
+    let info = reader.info();
+    if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
+        return Err(error("not an RGBA capture".into()));
+    }
+    let mut preview = Preview::new(info.width, info.height, max);
+    while let Some(row) = reader
+        .next_row()
+        .map_err(|e| error(format!("the PNG is truncated or damaged ({e})")))?
+    {
+        preview.push(row.data());
+    }
+    Ok(preview.image)
 }
 
 /// Reads a capture back: its pixels and its metadata.
