@@ -793,3 +793,43 @@ fn a_long_capture_can_be_cancelled_and_the_window_keeps_drawing() {
         "Capture cancelled"
     );
 }
+
+#[test]
+fn dropping_or_opening_a_capture_restores_its_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let capture = dir.path().join("capture.png");
+    let made = std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
+        .args(["render", "--size", "32x24", "--out"])
+        .arg(&capture)
+        .arg("--scene")
+        .arg({
+            let scene = dir.path().join("s.json");
+            std::fs::write(
+                &scene,
+                r#"{"shading": "gouraud", "light": {"exponent": 5}}"#,
+            )
+            .unwrap();
+            scene
+        })
+        .output()
+        .unwrap();
+    assert!(made.status.success());
+
+    let dialogs = Scripted::default();
+    let mut harness = workbench(dialogs.clone());
+    drop_file(&mut harness, &capture);
+    assert_eq!(harness.state().scene.shading, Shading::Gouraud);
+    assert_eq!(harness.state().scene.light.exponent, 5.0);
+
+    harness.get_by_label("Reset to course defaults").click();
+    harness.run();
+    dialogs.answer(Some(capture));
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    assert_eq!(harness.state().scene.light.exponent, 5.0);
+    assert_eq!(
+        harness.state().scene_path,
+        None,
+        "a capture is not a scene file to save over"
+    );
+}

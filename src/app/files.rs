@@ -18,7 +18,7 @@ impl FileDialogs for NativeDialogs {
     fn open_scene(&mut self) -> Option<PathBuf> {
         rfd::FileDialog::new()
             .set_title("Open scene")
-            .add_filter("lightbench scene", &["json"])
+            .add_filter("lightbench scene or capture", &["json", "png"])
             .pick_file()
     }
 

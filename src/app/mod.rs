@@ -252,26 +252,37 @@ impl Workbench {
     }
 
     /// Opens a scene file, or says why not and keeps the current scene.
+    /// Opens a scene file, or the scene a lightbench capture (.png) carries; or says why not
+    /// and keeps the current scene.
     pub fn open_scene(&mut self, path: &Path) {
-        let loaded = Scene::load(path)
-            .map_err(|e| e.to_string())
-            .and_then(|scene| {
-                // Every texture must load before the scene replaces the current one.
-                let dir = path.parent().unwrap_or(Path::new("."));
-                for (i, object) in scene.objects.iter().enumerate() {
-                    if let Material::Texture(spec) = &object.material {
-                        TextureSource::resolve(spec, dir).load().map_err(|e| {
-                            format!("{}: objects[{i}].material.texture: {e}", path.display())
-                        })?;
-                    }
+        let is_capture = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        let read = if is_capture {
+            crate::capture::read_metadata(path)
+                .map(|m| m.scene)
+                .map_err(|e| e.to_string())
+        } else {
+            Scene::load(path).map_err(|e| e.to_string())
+        };
+        let loaded = read.and_then(|scene| {
+            // Every texture must load before the scene replaces the current one.
+            let dir = path.parent().unwrap_or(Path::new("."));
+            for (i, object) in scene.objects.iter().enumerate() {
+                if let Material::Texture(spec) = &object.material {
+                    TextureSource::resolve(spec, dir).load().map_err(|e| {
+                        format!("{}: objects[{i}].material.texture: {e}", path.display())
+                    })?;
                 }
-                Ok(scene)
-            });
+            }
+            Ok(scene)
+        });
         match loaded {
             Ok(scene) => {
                 self.home_camera = scene.camera.clone();
                 self.scene = scene;
-                self.scene_path = Some(path.to_path_buf());
+                // A capture is not a scene file: saving asks for a new name.
+                self.scene_path = (!is_capture).then(|| path.to_path_buf());
                 self.selected = None;
                 self.tell(format!("Opened {}", path.display()));
             }
@@ -693,9 +704,13 @@ impl Workbench {
                 .map(str::to_ascii_lowercase);
             match extension.as_deref() {
                 Some("json") => self.open_scene(&path),
+                // A lightbench capture brings its scene back.
+                Some("png") if crate::capture::read_metadata(&path).is_ok() => self.open_scene(&path),
                 Some("png" | "jpg" | "jpeg") => match self.selected {
                     Some(i) => self.set_texture(i, &path),
-                    None => self.fail("Select an object first, then drop the image on it"),
+                    None => self.fail(
+                        "Select an object first, then drop the image on it (a lightbench capture restores its scene)",
+                    ),
                 },
                 _ => self.fail(format!(
                     "{}: drop a scene (.json) or an image (.png, .jpg)",
