@@ -13,6 +13,8 @@ struct Frame {
     specular: vec4<f32>,
     // kc, kl, kq, exponent n
     attenuation_exponent: vec4<f32>,
+    // A tile's part of the image: clip.xy * crop.xy + crop.zw * clip.w; (1, 1, 0, 0) whole.
+    crop: vec4<f32>,
     mode: u32,
     color_space: u32,
     _pad: vec2<u32>,
@@ -127,7 +129,8 @@ fn vs_main(in: VertexIn) -> VertexOut {
     let world = object.world_from_object * vec4(in.position, 1.0);
     let normal = normalize((object.world_from_object_normal * vec4(in.normal, 0.0)).xyz);
     var out: VertexOut;
-    out.clip_position = frame.clip_from_view * frame.view_from_world * world;
+    let clip = frame.clip_from_view * frame.view_from_world * world;
+    out.clip_position = vec4(clip.xy * frame.crop.xy + frame.crop.zw * clip.w, clip.zw);
     out.world_position = world.xyz;
     out.normal = normal;
     out.uv = in.uv;

@@ -7,7 +7,6 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use glam::Mat4;
 use image::RgbaImage;
 use serde::{Deserialize, Serialize};
 
@@ -101,7 +100,9 @@ pub struct Tile {
 }
 
 /// Splits a `width`×`height` rendered image into bands of tiles no larger than `side`, each
-/// a multiple of `multiple` (the supersampling factor) so none straddles an output pixel.
+/// side a multiple of `multiple`. Captures use a multiple of the supersampling factor (no tile
+/// straddles an output pixel) and of 2: the GPU shades pixels in 2×2 quads for texture
+/// derivatives, and quads that line up across tiles pick the same mipmap levels.
 pub fn tiles(width: u32, height: u32, side: u32, multiple: u32) -> Vec<Vec<Tile>> {
     let side = (side / multiple).max(1) * multiple;
     (0..height.div_ceil(side))
@@ -120,25 +121,6 @@ pub fn tiles(width: u32, height: u32, side: u32, multiple: u32) -> Vec<Vec<Tile>
                 .collect()
         })
         .collect()
-}
-
-/// The projection of one tile: the whole image's, moved and scaled in clip space so the tile's
-/// part of the view fills it. Pixel edges line up, so the tiles join without seams.
-pub fn tile_projection(whole: Mat4, width: u32, height: u32, tile: Tile) -> Mat4 {
-    let (w, h) = (width as f32, height as f32);
-    let (tw, th) = (tile.width as f32, tile.height as f32);
-    let (x0, y0) = (tile.x as f32, tile.y as f32);
-    let scale_x = w / tw;
-    let scale_y = h / th;
-    let offset_x = -(2.0 * x0 + tw - w) / tw;
-    let offset_y = (2.0 * y0 + th - h) / th;
-    let crop = Mat4::from_cols(
-        glam::Vec4::new(scale_x, 0.0, 0.0, 0.0),
-        glam::Vec4::new(0.0, scale_y, 0.0, 0.0),
-        glam::Vec4::new(0.0, 0.0, 1.0, 0.0),
-        glam::Vec4::new(offset_x, offset_y, 0.0, 1.0),
-    );
-    crop * whole
 }
 
 /// The renderer's images hold premultiplied colour (the background is cleared premultiplied and
@@ -301,12 +283,11 @@ pub fn render_bands(
         scene.background.0[3] = 0;
     }
     renderer.prepare(&scene, base_dir)?;
-    let whole = uniforms::clip_from_view(&scene, width as f32 / height as f32);
     let bands = tiles(
         width,
         height,
         settings.tile.min(renderer.max_texture_side()),
-        ss,
+        ss.max(2),
     );
     let total: usize = bands.iter().map(Vec::len).sum();
     let mut done = 0;
@@ -320,8 +301,14 @@ pub fn render_bands(
             }
             let started = std::time::Instant::now();
             let target = renderer.new_target(tile.width, tile.height, settings.msaa)?;
-            let projection = tile_projection(whole, width, height, tile);
-            renderer.submit_render_with_projection(&scene, &target, projection)?;
+            let view = uniforms::View::tile(
+                &scene,
+                width,
+                height,
+                [tile.x, tile.y],
+                [tile.width, tile.height],
+            );
+            renderer.submit_render_view(&scene, &target, &view)?;
             times.render += started.elapsed().as_secs_f64();
             let started = std::time::Instant::now();
             let pixels = renderer.read_premultiplied(&target)?;

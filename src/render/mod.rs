@@ -417,20 +417,24 @@ impl Renderer {
     /// Records the drawing of `scene` into `target`. Call [`Renderer::prepare`] with the same
     /// scene first. Writes the frame uniform (camera and light) for this target's aspect.
     pub fn render(&mut self, scene: &Scene, target: &Target, encoder: &mut wgpu::CommandEncoder) {
-        let clip_from_view = uniforms::clip_from_view(scene, target.aspect());
-        self.render_with_projection(scene, target, clip_from_view, encoder);
+        self.render_view(
+            scene,
+            target,
+            &uniforms::View::whole(scene, target.aspect()),
+            encoder,
+        );
     }
 
-    /// As [`Renderer::render`] with a projection of the caller's (a tile of a larger image).
-    pub fn render_with_projection(
+    /// As [`Renderer::render`] for a part of the view (a tile of a larger image).
+    pub fn render_view(
         &mut self,
         scene: &Scene,
         target: &Target,
-        clip_from_view: glam::Mat4,
+        view: &uniforms::View,
         encoder: &mut wgpu::CommandEncoder,
     ) {
         self.ensure_pipelines(target.msaa);
-        let frame = FrameUniform::new(scene, clip_from_view);
+        let frame = FrameUniform::new(scene, view);
         self.queue
             .write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
 
@@ -514,22 +518,25 @@ impl Renderer {
 
     /// Renders into `target` and waits for the GPU.
     pub fn submit_render(&mut self, scene: &Scene, target: &Target) -> Result<(), RenderError> {
-        let clip_from_view = uniforms::clip_from_view(scene, target.aspect());
-        self.submit_render_with_projection(scene, target, clip_from_view)
+        self.submit_render_view(
+            scene,
+            target,
+            &uniforms::View::whole(scene, target.aspect()),
+        )
     }
 
-    /// As [`Renderer::submit_render`] with a projection of the caller's (a tile of a capture).
-    pub fn submit_render_with_projection(
+    /// As [`Renderer::submit_render`] for a part of the view (a tile of a capture).
+    pub fn submit_render_view(
         &mut self,
         scene: &Scene,
         target: &Target,
-        clip_from_view: glam::Mat4,
+        view: &uniforms::View,
     ) -> Result<(), RenderError> {
         let device = self.device.clone();
         let queue = self.queue.clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut encoder = device.create_command_encoder(&Default::default());
-        self.render_with_projection(scene, target, clip_from_view, &mut encoder);
+        self.render_view(scene, target, view, &mut encoder);
         queue.submit([encoder.finish()]);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Gpu(error_chain(&error)));

@@ -18,6 +18,8 @@ pub struct FrameUniform {
     pub specular: Vec4,
     /// kc, kl, kq, exponent
     pub attenuation_exponent: Vec4,
+    /// The tile's part of the image: clip.xy · crop.xy + crop.zw · clip.w. (1, 1, 0, 0) whole.
+    pub crop: Vec4,
     pub mode: u32,
     pub color_space: u32,
     pub _pad: [u32; 2],
@@ -36,7 +38,7 @@ pub struct ObjectUniform {
     pub opacity: f32,
 }
 
-const _: () = assert!(std::mem::size_of::<FrameUniform>() == 240);
+const _: () = assert!(std::mem::size_of::<FrameUniform>() == 256);
 const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 176);
 
 /// The shader's number for each mode (`MODE_*` in shaders/scene.wgsl).
@@ -66,20 +68,58 @@ pub fn view_from_world(scene: &Scene) -> Mat4 {
     glam::camera::rh::view::look_at_mat4(c.eye, c.target, c.up)
 }
 
+/// What part of the camera's view a render fills: all of it, or one tile of a larger image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// The whole image's projection.
+    pub clip_from_view: Mat4,
+    /// Scale and offset in clip space applied after it (see `FrameUniform::crop`). The crop is
+    /// applied in the shader, after the whole image's clip position is computed, so a tile's
+    /// vertices are the whole image's, bit for bit, before the crop.
+    pub crop: Vec4,
+}
+
+impl View {
+    /// The whole view, for an image of `aspect` = width / height.
+    pub fn whole(scene: &Scene, aspect: f32) -> View {
+        View {
+            clip_from_view: clip_from_view(scene, aspect),
+            crop: Vec4::new(1.0, 1.0, 0.0, 0.0),
+        }
+    }
+
+    /// The tile of `size` pixels at `origin` (from the top left) of a `width`×`height` image.
+    pub fn tile(scene: &Scene, width: u32, height: u32, origin: [u32; 2], size: [u32; 2]) -> View {
+        // In f64, rounded once: the crop is as exact as f32 allows.
+        let (w, h) = (width as f64, height as f64);
+        let (tw, th) = (size[0] as f64, size[1] as f64);
+        let (x0, y0) = (origin[0] as f64, origin[1] as f64);
+        View {
+            clip_from_view: clip_from_view(scene, width as f32 / height as f32),
+            crop: Vec4::new(
+                (w / tw) as f32,
+                (h / th) as f32,
+                (-(2.0 * x0 + tw - w) / tw) as f32,
+                ((2.0 * y0 + th - h) / th) as f32,
+            ),
+        }
+    }
+}
+
 impl FrameUniform {
-    /// `clip_from_view` is passed in so tiles can offset the projection.
-    pub fn new(scene: &Scene, clip_from_view: Mat4) -> FrameUniform {
+    pub fn new(scene: &Scene, view: &View) -> FrameUniform {
         let lighting = Lighting::new(&scene.light, scene.color_space);
         let [kc, kl, kq] = lighting.attenuation;
         FrameUniform {
             view_from_world: view_from_world(scene),
-            clip_from_view,
+            clip_from_view: view.clip_from_view,
             eye: scene.camera.eye.extend(1.0),
             light_position: lighting.position.extend(1.0),
             ambient: lighting.ambient.extend(1.0),
             diffuse: lighting.diffuse.extend(1.0),
             specular: lighting.specular.extend(1.0),
             attenuation_exponent: Vec4::new(kc, kl, kq, lighting.exponent),
+            crop: view.crop,
             mode: mode_index(scene.shading),
             color_space: match scene.color_space {
                 ColorSpace::Linear => 0,
