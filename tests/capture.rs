@@ -232,6 +232,10 @@ fn render_from_a_capture_reproduces_its_pixels() {
         "{}",
         String::from_utf8_lossy(&first.stderr)
     );
+    assert!(
+        first.stderr.is_empty(),
+        "no progress bar when stderr is not a terminal"
+    );
     let again = lightbench(
         &["render", "--from", "first.png", "--out", "again.png"],
         dir.path(),
