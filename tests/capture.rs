@@ -331,3 +331,28 @@ fn bad_capture_settings_are_errors() {
     );
     assert_eq!(out.status.code(), Some(1));
 }
+
+/// The streamed preview samples the source under each of its pixels' centres, every row filled.
+#[test]
+fn a_preview_is_made_from_rows_as_they_pass() {
+    let source = RgbaImage::from_fn(1070, 850, |x, y| {
+        image::Rgba([(x % 256) as u8, (y % 256) as u8, (x / 256) as u8, 255])
+    });
+    let mut preview = capture::Preview::new(1070, 850, 256);
+    assert_eq!(preview.image.dimensions(), (256, 203));
+    // In bands of uneven height, as tiles deliver them.
+    let row = 1070 * 4;
+    let raw = source.as_raw();
+    for band in [0..300, 300..301, 301..850] {
+        preview.push(&raw[band.start * row..band.end * row]);
+    }
+    for (px, py, pixel) in preview.image.enumerate_pixels() {
+        let sx = (2 * px + 1) * 1070 / (2 * 256);
+        let sy = (2 * py + 1) * 850 / (2 * 203);
+        assert_eq!(
+            pixel,
+            source.get_pixel(sx, sy),
+            "preview pixel ({px}, {py})"
+        );
+    }
+}

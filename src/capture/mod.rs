@@ -207,8 +207,9 @@ impl Control<'_> {
 pub struct Preview {
     source: (u32, u32),
     pub image: RgbaImage,
-    /// The next source row to arrive.
-    row: u32,
+    /// The next source row to arrive, and the next preview row to fill.
+    source_row: u32,
+    preview_row: u32,
 }
 
 impl Preview {
@@ -222,7 +223,8 @@ impl Preview {
         Preview {
             source: (width, height),
             image: RgbaImage::new(w, h),
-            row: 0,
+            source_row: 0,
+            preview_row: 0,
         }
     }
 
@@ -230,25 +232,22 @@ impl Preview {
     pub fn push(&mut self, rows: &[u8]) {
         let (width, height) = self.source;
         let (w, h) = self.image.dimensions();
+        // The source row under the centre of preview row `py` (and likewise for columns).
+        let source_row = |py: u32| ((2 * py as u64 + 1) * height as u64 / (2 * h as u64)) as u32;
         for line in rows.chunks_exact(width as usize * 4) {
-            let y = self.row;
-            self.row += 1;
-            // The preview rows whose centres fall in this source row.
-            let first = (y as u64 * h as u64).div_ceil(height as u64) as u32;
-            for py in first..h {
-                let source_row = ((2 * py as u64 + 1) * height as u64 / (2 * h as u64)) as u32;
-                if source_row != y {
-                    break;
-                }
+            let y = self.source_row;
+            self.source_row += 1;
+            while self.preview_row < h && source_row(self.preview_row) == y {
                 for px in 0..w {
                     let sx = ((2 * px as u64 + 1) * width as u64 / (2 * w as u64)) as usize;
                     let pixel = &line[sx * 4..sx * 4 + 4];
                     self.image.put_pixel(
                         px,
-                        py,
+                        self.preview_row,
                         image::Rgba([pixel[0], pixel[1], pixel[2], pixel[3]]),
                     );
                 }
+                self.preview_row += 1;
             }
         }
     }
