@@ -52,17 +52,28 @@ impl FileDialogs for Scripted {
 }
 
 fn workbench(dialogs: Scripted) -> Harness<'static, Workbench> {
+    workbench_with(dialogs, None, None)
+}
+
+/// The real app in a 1000x760 window, with scripted dialogs, where captures are kept (None: a
+/// folder of the session's) and what eframe's storage holds from an earlier session.
+fn workbench_with(
+    dialogs: Scripted,
+    captures_dir: Option<PathBuf>,
+    storage: Option<&'static dyn eframe::Storage>,
+) -> Harness<'static, Workbench> {
     let mut harness = Harness::builder()
         .with_size([1000.0, 760.0])
         .wgpu()
         .build_eframe(move |cc| {
+            cc.storage = storage;
             Workbench::new(
                 cc,
                 Options {
                     scene: None,
                     dialogs: Box::new(dialogs),
                     stats: false,
-                    captures_dir: None,
+                    captures_dir,
                 },
             )
         });
@@ -500,21 +511,7 @@ fn the_last_session_comes_back() {
     harness.state_mut().save(&mut storage);
     let storage: &'static MemoryStorage = Box::leak(Box::new(storage));
 
-    let mut again = Harness::builder()
-        .with_size([1000.0, 760.0])
-        .wgpu()
-        .build_eframe(move |cc| {
-            cc.storage = Some(storage);
-            Workbench::new(
-                cc,
-                Options {
-                    scene: None,
-                    dialogs: Box::new(Scripted::default()),
-                    stats: false,
-                    captures_dir: None,
-                },
-            )
-        });
+    let mut again = workbench_with(Scripted::default(), None, Some(storage));
     again.run();
     let state = again.state();
     assert_eq!(state.scene.light.exponent, 77.0);
@@ -631,23 +628,7 @@ fn shot_pixels(harness: &Harness<'static, Workbench>, index: usize) -> RgbaImage
 }
 
 fn workbench_keeping_captures_in(dir: &Path) -> Harness<'static, Workbench> {
-    let dir = dir.to_path_buf();
-    let mut harness = Harness::builder()
-        .with_size([1000.0, 760.0])
-        .wgpu()
-        .build_eframe(move |cc| {
-            Workbench::new(
-                cc,
-                Options {
-                    scene: None,
-                    dialogs: Box::new(Scripted::default()),
-                    stats: false,
-                    captures_dir: Some(dir),
-                },
-            )
-        });
-    harness.run();
-    harness
+    workbench_with(Scripted::default(), Some(dir.to_path_buf()), None)
 }
 
 #[test]

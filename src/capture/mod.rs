@@ -407,21 +407,13 @@ pub fn capture_to_file(
             };
             let mut file = crate::output::AtomicFile::create(path)?;
             {
-                let mut encoder = png::Encoder::new(
+                let mut writer = png_writer(
                     std::io::BufWriter::new(file.as_file_mut()),
                     settings.width,
                     settings.height,
-                );
-                encoder.set_color(png::ColorType::Rgba);
-                encoder.set_depth(png::BitDepth::Eight);
-                encoder.set_compression(png::Compression::Fast);
-                let json = serde_json::to_string(&metadata).expect("metadata serialises");
-                encoder
-                    .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
-                    .map_err(|e| write_error(e.to_string()))?;
-                let mut writer = encoder
-                    .write_header()
-                    .map_err(|e| write_error(e.to_string()))?;
+                    &metadata,
+                )
+                .map_err(write_error)?;
                 let mut stream = writer
                     .stream_writer()
                     .map_err(|e| write_error(e.to_string()))?;
@@ -464,10 +456,14 @@ pub fn metadata_for(scene: &Scene, base_dir: &Path, settings: &CaptureSettings) 
     }
 }
 
-/// A finished capture as PNG bytes, with its metadata.
-pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, String> {
-    let mut bytes = Vec::new();
-    let mut encoder = png::Encoder::new(&mut bytes, image.width(), image.height());
+/// A PNG writer for an RGBA image of `width`×`height` whose header carries `metadata`.
+fn png_writer<W: Write>(
+    out: W,
+    width: u32,
+    height: u32,
+    metadata: &Metadata,
+) -> Result<png::Writer<W>, String> {
+    let mut encoder = png::Encoder::new(out, width, height);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_compression(png::Compression::Fast);
@@ -475,7 +471,13 @@ pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, Stri
     encoder
         .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
         .map_err(|e| e.to_string())?;
-    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    encoder.write_header().map_err(|e| e.to_string())
+}
+
+/// A finished capture as PNG bytes, with its metadata.
+pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    let mut writer = png_writer(&mut bytes, image.width(), image.height(), metadata)?;
     writer
         .write_image_data(image.as_raw())
         .map_err(|e| e.to_string())?;
