@@ -1028,7 +1028,13 @@ impl Workbench {
             *frames += 1;
             let elapsed = since.elapsed().as_secs_f64();
             if elapsed >= 1.0 {
-                println!("{:.1} frames/s", *frames as f64 / elapsed);
+                use std::io::Write;
+                // A closed pipe is no reason to stop the window.
+                let _ = writeln!(
+                    std::io::stdout(),
+                    "{:.1} frames/s",
+                    *frames as f64 / elapsed
+                );
                 *since = Instant::now();
                 *frames = 0;
             }

@@ -21,8 +21,8 @@ pub struct ViewportResources {
     bind_group: Option<wgpu::BindGroup>,
     /// How many times the target was (re)allocated: once per new size.
     pub target_allocations: u32,
-    /// Frames drawn, for `--stats`.
-    pub frames: u64,
+    /// The last failure reported, so a lasting one is reported once.
+    last_error: Option<String>,
 }
 
 impl ViewportResources {
@@ -89,7 +89,7 @@ impl ViewportResources {
             sampler,
             bind_group: None,
             target_allocations: 0,
-            frames: 0,
+            last_error: None,
         }
     }
 
@@ -170,14 +170,18 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
             });
         match result {
             Ok(()) => {
+                viewport.last_error = None;
                 let target = viewport.target.as_ref().expect("ensured above");
                 viewport.renderer.render(&self.scene, target, encoder);
-                viewport.frames += 1;
             }
             // The last good image stays on screen; the UI shows why it is not updated.
             Err(e) => {
-                log::error!("viewport: {e}");
-                *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+                // Once per new error, not once per frame.
+                if viewport.last_error.as_ref() != Some(&e) {
+                    log::error!("viewport: {e}");
+                    *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
+                    viewport.last_error = Some(e);
+                }
             }
         }
         Vec::new()
