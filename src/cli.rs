@@ -102,21 +102,29 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     }
 }
 
-fn parse_supersample(text: &str) -> Result<u32, String> {
-    match text {
-        "1" => Ok(1),
-        "2" => Ok(2),
-        "4" => Ok(4),
-        _ => Err(format!("must be 1, 2 or 4, got \"{text}\"")),
+/// One of `allowed`, or an error that lists them ("must be 1, 2 or 4").
+fn parse_choice(text: &str, allowed: &[u32]) -> Result<u32, String> {
+    match text.parse::<u32>() {
+        Ok(n) if allowed.contains(&n) => Ok(n),
+        _ => {
+            let names: Vec<String> = allowed.iter().map(u32::to_string).collect();
+            let (last, rest) = names.split_last().expect("choices are given");
+            let list = if rest.is_empty() {
+                last.clone()
+            } else {
+                format!("{} or {last}", rest.join(", "))
+            };
+            Err(format!("must be {list}, got \"{text}\""))
+        }
     }
 }
 
+fn parse_supersample(text: &str) -> Result<u32, String> {
+    parse_choice(text, &[1, 2, 4])
+}
+
 fn parse_msaa(text: &str) -> Result<u32, String> {
-    match text {
-        "1" => Ok(1),
-        "4" => Ok(4),
-        _ => Err(format!("must be 1 or 4, got \"{text}\"")),
-    }
+    parse_choice(text, &[1, 4])
 }
 
 /// Parses `args` and runs the command. `Ok(Some(text))` is help or version text to print.

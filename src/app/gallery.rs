@@ -18,8 +18,8 @@ use crate::scene::Scene;
 pub const THUMBNAIL: [f32; 2] = [130.0, 100.0];
 /// The largest side of the preview kept in memory.
 const PREVIEW_SIDE: u32 = 1024;
-/// The largest image put on the clipboard or saved as JPEG (both need it whole in memory).
-pub const MAX_IN_MEMORY_PIXELS: u64 = 8192 * 8192;
+/// The largest image put on the clipboard (it needs the image whole in memory).
+pub const MAX_CLIPBOARD_PIXELS: u64 = 8192 * 8192;
 
 /// One capture in the gallery.
 pub struct Shot {
@@ -220,10 +220,10 @@ impl Shot {
         )
     }
 
-    /// The whole capture in memory, when it is small enough for that.
+    /// The whole capture in memory, when it is small enough for the clipboard.
     pub fn full_image(&self) -> Result<RgbaImage, String> {
         let c = &self.metadata.capture;
-        if c.width as u64 * c.height as u64 > MAX_IN_MEMORY_PIXELS {
+        if c.width as u64 * c.height as u64 > MAX_CLIPBOARD_PIXELS {
             return Err(format!(
                 "{}x{} is too large to hold whole (at most 8192x8192)",
                 c.width, c.height
@@ -297,13 +297,8 @@ pub fn save(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), String> {
         }
         jpeg => {
             let metadata = capture::read_metadata(file).map_err(|e| e.to_string())?;
-            let c = &metadata.capture;
-            if c.width as u64 * c.height as u64 > MAX_IN_MEMORY_PIXELS {
-                return Err(format!(
-                    "{}x{} is too large for JPEG here (at most 8192x8192); save it as PNG",
-                    c.width, c.height
-                ));
-            }
+            capture::check_jpeg_size(metadata.capture.width, metadata.capture.height)
+                .map_err(|e| e.to_string())?;
             let image = crate::assets::TextureSource::File(file.to_path_buf())
                 .load()
                 .map_err(|e| e.to_string())?;

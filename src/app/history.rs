@@ -14,12 +14,35 @@ pub struct History {
 }
 
 /// Whether two scenes differ by more than where the camera is.
+/// Called every frame: compares in place, no copy. The exhaustive patterns make a new field of
+/// `Scene` or `Camera` a compile error here until it is decided whether it is an edit.
 fn same_edit(a: &Scene, b: &Scene) -> bool {
-    let mut b = b.clone();
-    b.camera.eye = a.camera.eye;
-    b.camera.target = a.camera.target;
-    b.camera.up = a.camera.up;
-    *a == b
+    let Scene {
+        camera,
+        light,
+        shading,
+        color_space,
+        normals,
+        background,
+        objects,
+    } = a;
+    let crate::scene::Camera {
+        eye: _,
+        target: _,
+        up: _,
+        fov_y_deg,
+        near,
+        far,
+    } = camera;
+    *fov_y_deg == b.camera.fov_y_deg
+        && *near == b.camera.near
+        && *far == b.camera.far
+        && *light == b.light
+        && *shading == b.shading
+        && *color_space == b.color_space
+        && *normals == b.normals
+        && *background == b.background
+        && *objects == b.objects
 }
 
 /// `scene` with the camera placed where `view` has it.

@@ -379,14 +379,7 @@ pub fn capture_to_file(
     let metadata = metadata_for(scene, base_dir, settings);
     match format {
         ImageFormat::Jpeg { .. } => {
-            let bytes = settings.width as f64 * settings.height as f64 * 4.0;
-            if bytes > (1u64 << 30) as f64 {
-                return Err(CaptureError::JpegTooLarge {
-                    width: settings.width,
-                    height: settings.height,
-                    gib: bytes / (1u64 << 30) as f64,
-                });
-            }
+            check_jpeg_size(settings.width, settings.height)?;
             let image = capture_image(renderer, scene, base_dir, settings)?;
             let started = std::time::Instant::now();
             let encoded =
@@ -445,6 +438,16 @@ pub fn capture_to_file(
             Ok(times)
         }
     }
+}
+
+/// A JPEG is encoded from the whole image in memory: at most 1 GiB of RGBA pixels.
+pub fn check_jpeg_size(width: u32, height: u32) -> Result<(), CaptureError> {
+    let bytes = width as f64 * height as f64 * 4.0;
+    let gib = bytes / (1u64 << 30) as f64;
+    if gib > 1.0 {
+        return Err(CaptureError::JpegTooLarge { width, height, gib });
+    }
+    Ok(())
 }
 
 /// The metadata to embed for `scene` captured with `settings`.
@@ -507,18 +510,6 @@ pub fn preview_from_file(path: &Path, max: u32) -> Result<RgbaImage, CaptureErro
         preview.push(row.data());
     }
     Ok(preview.image)
-}
-
-/// Reads a capture back: its pixels and its metadata.
-pub fn load_capture(path: &Path) -> Result<(RgbaImage, Metadata), CaptureError> {
-    let metadata = read_metadata(path)?;
-    let image = crate::assets::TextureSource::File(path.to_path_buf())
-        .load()
-        .map_err(|e| CaptureError::Metadata {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-    Ok((image, metadata))
 }
 
 /// Reads the metadata a capture carries. A PNG without it, a truncated file or an oversized
