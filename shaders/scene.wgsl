@@ -13,11 +13,12 @@ struct Frame {
     specular: vec4<f32>,
     // kc, kl, kq, exponent n
     attenuation_exponent: vec4<f32>,
-    // A tile's part of the image: clip.xy * crop.xy + crop.zw * clip.w; (1, 1, 0, 0) whole.
-    crop: vec4<f32>,
+    // The whole image's size and this tile's origin in it, in pixels: (W, H, x, y).
+    image_origin: vec4<f32>,
     mode: u32,
     color_space: u32,
-    _pad: vec2<u32>,
+    // This tile's size in pixels (the whole image's when not tiled).
+    tile_size: vec2<f32>,
 }
 
 // Keep in sync with `ObjectUniform` in src/render/uniforms.rs.
@@ -124,13 +125,34 @@ fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
     return terms;
 }
 
+// The whole image's clip position moved into this tile. A vertex in front of the camera is
+// snapped to 1/256 pixel of the whole image first (the rasterizer's own grid on Mesa and
+// common GPUs), so each tile's rasterizer gets the whole image's positions shifted by whole
+// pixels and covers the same samples as an untiled render. Vertices behind the eye or far
+// outside the image get the exact affine crop.
+fn in_tile(clip: vec4<f32>) -> vec4<f32> {
+    let image = frame.image_origin.xy;
+    let origin = frame.image_origin.zw;
+    let tile = frame.tile_size;
+    let ndc = clip.xy / clip.w;
+    if clip.w > 0.0 && max(abs(ndc.x), abs(ndc.y)) < 64.0 {
+        let pixel = vec2((ndc.x * 0.5 + 0.5) * image.x, (0.5 - ndc.y * 0.5) * image.y);
+        let local = round(pixel * 256.0) / 256.0 - origin;
+        let tile_ndc = vec2(local.x / tile.x * 2.0 - 1.0, 1.0 - local.y / tile.y * 2.0);
+        return vec4(tile_ndc * clip.w, clip.zw);
+    }
+    let scale = image / tile;
+    let offset = vec2(image.x - 2.0 * origin.x - tile.x, 2.0 * origin.y + tile.y - image.y) / tile;
+    return vec4(clip.xy * scale + offset * clip.w, clip.zw);
+}
+
 @vertex
 fn vs_main(in: VertexIn) -> VertexOut {
     let world = object.world_from_object * vec4(in.position, 1.0);
     let normal = normalize((object.world_from_object_normal * vec4(in.normal, 0.0)).xyz);
     var out: VertexOut;
     let clip = frame.clip_from_view * frame.view_from_world * world;
-    out.clip_position = vec4(clip.xy * frame.crop.xy + frame.crop.zw * clip.w, clip.zw);
+    out.clip_position = in_tile(clip);
     out.world_position = world.xyz;
     out.normal = normal;
     out.uv = in.uv;
@@ -144,18 +166,35 @@ fn vs_main(in: VertexIn) -> VertexOut {
     return out;
 }
 
-// C, the surface colour at (s, t), in the working colour space.
-fn surface_colour(uv: vec2<f32>, texel: vec3<f32>) -> vec3<f32> {
+// How much of a pixel's footprint, `width` wide, centred on x, lies on the odd cells of a row
+// of unit cells: the box filter of the row's square wave, by its integral (the odd cells'
+// length in 0..t). Keep in sync with `shading::odd_share`.
+fn odd_share(x: f32, width: f32) -> f32 {
+    let a = x - 0.5 * width;
+    let b = x + 0.5 * width;
+    if floor(a) == floor(b) || width < 1e-6 {
+        // Within one cell: exactly 0 or 1.
+        return step(1.0, x - 2.0 * floor(x * 0.5));
+    }
+    let odd_a = floor(a * 0.5) + max(2.0 * fract(a * 0.5) - 1.0, 0.0);
+    let odd_b = floor(b * 0.5) + max(2.0 * fract(b * 0.5) - 1.0, 0.0);
+    return clamp((odd_b - odd_a) / width, 0.0, 1.0);
+}
+
+// C, the surface colour at (s, t), in the working colour space. `footprint` is the pixel's
+// extent in (s, t): the checkerboard is box-filtered over it, so its edges are smooth and a
+// hair's change of (s, t) (another tile of a capture) changes the colour by a hair.
+fn surface_colour(uv: vec2<f32>, footprint: vec2<f32>, texel: vec3<f32>) -> vec3<f32> {
     switch object.material {
         case MATERIAL_TEXTURE: {
             return to_working(texel);
         }
         case MATERIAL_CHECKER: {
-            let cell = floor(object.cells * uv);
-            if (cell.x + cell.y) - 2.0 * floor((cell.x + cell.y) / 2.0) >= 1.0 {
-                return object.other.rgb;
-            }
-            return object.color.rgb;
+            let cells = object.cells;
+            let a = odd_share(uv.x * cells.x, footprint.x * cells.x);
+            let b = odd_share(uv.y * cells.y, footprint.y * cells.y);
+            // The cells where exactly one of the two rows is odd show `other`.
+            return mix(object.color.rgb, object.other.rgb, a + b - 2.0 * a * b);
         }
         default: {
             return object.color.rgb;
@@ -168,6 +207,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Derivatives and texture sampling need uniform control flow: take them before any branch.
     let face = normalize(cross(dpdx(in.world_position), dpdy(in.world_position)));
     let texel = textureSample(surface_texture, surface_sampler, in.uv).rgb;
+    let footprint = fwidth(in.uv);
 
     var n = normalize(in.normal);
     if frame.mode == MODE_NORMALS {
@@ -177,7 +217,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         // The triangle's own normal, turned to the side the vertex normals face.
         n = select(-face, face, dot(face, n) >= 0.0);
     }
-    let c = surface_colour(in.uv, texel);
+    let c = surface_colour(in.uv, footprint, texel);
     var working: vec3<f32>;
     switch frame.mode {
         case MODE_UNLIT: {

@@ -164,6 +164,35 @@ pub fn gouraud_fragment(space: ColorSpace, terms: &LightTerms, surface: Vec3) ->
     )
 }
 
+/// How much of a footprint `width` wide centred on `x` lies on the odd cells of a row of unit
+/// cells (the box filter of the row's square wave). The shader's `odd_share`, line for line.
+pub fn odd_share(x: f32, width: f32) -> f32 {
+    let (a, b) = (x - 0.5 * width, x + 0.5 * width);
+    if a.floor() == b.floor() || width < 1e-6 {
+        // Within one cell: exactly 0 or 1.
+        return if x - 2.0 * (x * 0.5).floor() >= 1.0 {
+            1.0
+        } else {
+            0.0
+        };
+    }
+    // The odd cells' length in 0..t.
+    let odd = |t: f32| {
+        let half = t * 0.5;
+        half.floor() + (2.0 * (half - half.floor()) - 1.0).max(0.0)
+    };
+    ((odd(b) - odd(a)) / width).clamp(0.0, 1.0)
+}
+
+/// The share of a pixel's footprint (its extent in (s, t)) on which the checkerboard shows
+/// `other`: 0 or 1 inside a cell, between at its edges. The shader filters the same way.
+pub fn checker_other_share(cells: [u32; 2], uv: [f32; 2], footprint: [f32; 2]) -> f32 {
+    let [cs, ct] = cells.map(|c| c as f32);
+    let a = odd_share(uv[0] * cs, footprint[0] * cs);
+    let b = odd_share(uv[1] * ct, footprint[1] * ct);
+    a + b - 2.0 * a * b
+}
+
 /// The checkerboard: true where `other` shows.
 pub fn checker_is_other(cells: [u32; 2], uv: [f32; 2]) -> bool {
     let sum = (cells[0] as f32 * uv[0]).floor() + (cells[1] as f32 * uv[1]).floor();

@@ -91,3 +91,25 @@ fn relative_texture_paths_resolve_against_the_scene_folder() {
         TextureSource::Builtin("wood".into())
     );
 }
+
+/// The checkerboard's box filter: whole cells inside, the covered share across an edge, and
+/// the average over many cells.
+#[test]
+fn the_checker_filter_is_the_share_of_the_footprint_on_other() {
+    use lightbench::shading::{checker_other_share, odd_share};
+    // Inside cell 0 (even) and cell 1 (odd) of a row; no footprint at all is the hard checker.
+    assert_eq!(odd_share(0.5, 0.2), 0.0);
+    assert_eq!(odd_share(1.5, 0.2), 1.0);
+    assert_eq!(odd_share(1.5, 0.0), 1.0);
+    // Centred on the edge at 1: half on each side; a quarter past it, a quarter on cell 0.
+    assert!((odd_share(1.0, 0.5) - 0.5).abs() < 1e-6);
+    assert!((odd_share(1.125, 0.5) - 0.75).abs() < 1e-6);
+    // Ten cells wide: half of them odd.
+    assert!((odd_share(3.0, 10.0) - 0.5).abs() < 1e-6);
+    // Two axes: `other` where exactly one of the rows is odd.
+    let cells = [4, 2];
+    assert_eq!(checker_other_share(cells, [0.1, 0.1], [0.01, 0.01]), 0.0);
+    assert_eq!(checker_other_share(cells, [0.3, 0.1], [0.01, 0.01]), 1.0);
+    assert_eq!(checker_other_share(cells, [0.3, 0.7], [0.01, 0.01]), 0.0);
+    assert!((checker_other_share(cells, [0.25, 0.1], [0.02, 0.01]) - 0.5).abs() < 1e-5);
+}

@@ -40,31 +40,56 @@ fn difference(a: &RgbaImage, b: &RgbaImage) -> (u8, usize) {
     (worst, differing)
 }
 
-/// Tiles join without seams. Each tile's projection is the whole image's times a crop in clip
-/// space; f32 rounding of that product moves a vertex by a hair, which a few edge pixels show.
-/// Measured on lavapipe: at most 2/255, on under 0.1% of the pixels.
+/// Tiles join without seams. The shader snaps vertices to the whole image's pixel grid before
+/// moving them into a tile, and each tile is rendered with a margin, so tiles cover the very
+/// samples the untiled render covers. What is left is f32 rounding of interpolated attributes:
+/// 1/255 here and there, and texture filtering's fixed-point weights, which turn it into up to
+/// 4/255 at a few pixels per million (measured on lavapipe: at most 3 of 921,600 at 1280x720).
 #[test]
 fn a_tiled_capture_equals_the_untiled_render() {
     let mut renderer = renderer();
-    let scene = Scene::default();
-    for (width, height, supersample) in [(250, 150, 1), (97, 61, 2)] {
+    let mut orbited = Scene::default();
+    orbited.camera.eye = glam::Vec3::new(-4.5, 2.2, 3.1);
+    for (scene, width, height, supersample, msaa) in [
+        (&Scene::default(), 250, 150, 1, 4),
+        (&Scene::default(), 97, 61, 2, 4),
+        (&orbited, 301, 207, 1, 1),
+        (&orbited, 1280, 720, 1, 4),
+    ] {
         let settings = CaptureSettings {
             supersample,
+            msaa,
             ..settings(width, height)
         };
         let whole =
-            capture::capture_image(&mut renderer, &scene, Path::new("."), &settings).unwrap();
+            capture::capture_image(&mut renderer, scene, Path::new("."), &settings).unwrap();
         let small = CaptureSettings {
             tile: 64,
             ..settings.clone()
         };
-        let tiled = capture::capture_image(&mut renderer, &scene, Path::new("."), &small).unwrap();
+        let tiled = capture::capture_image(&mut renderer, scene, Path::new("."), &small).unwrap();
         let (worst, differing) = difference(&whole, &tiled);
-        let share = differing as f64 / (width * height) as f64;
+        let beyond_one = whole
+            .pixels()
+            .zip(tiled.pixels())
+            .filter(|(p, q)| p.0.iter().zip(q.0).any(|(a, b)| a.abs_diff(b) > 1))
+            .count();
+        let case = format!("{width}x{height} ss{supersample} msaa{msaa}");
         assert!(
-            worst <= 2 && share < 0.002,
-            "{width}x{height} ss{supersample}: max {worst}, {differing} pixels differ"
+            worst <= 4 && beyond_one <= (width * height).div_ceil(50_000) as usize,
+            "{case}: max {worst}, {differing} pixels differ, {beyond_one} by more than 1"
         );
+        // No seams: along the tile borders the images agree as well as anywhere.
+        for x in (64..width).step_by(64) {
+            for y in 0..height {
+                let (p, q) = (whole.get_pixel(x, y), tiled.get_pixel(x, y));
+                let d = p.0.iter().zip(q.0).map(|(a, b)| a.abs_diff(b)).max();
+                assert!(
+                    d <= Some(1),
+                    "{case}: seam at column {x}, row {y}: {p:?} vs {q:?}"
+                );
+            }
+        }
     }
 }
 

@@ -255,12 +255,10 @@ fn interpolate<T: Copy + std::ops::Mul<f32, Output = T> + std::ops::Add<Output =
 
 /// The colour the CPU reference gives a pixel, and a region id: pixels whose neighbours lie in
 /// another region are not compared.
-fn cpu_pixel(
-    scene: &Scene,
-    view: &CpuView,
-    texel: [u8; 3],
-    index: usize,
-) -> Option<([f32; 4], (usize, usize, i64))> {
+/// A pixel's expected colour, its region (object, triangle for `flat`, checker cell) and (s, t).
+type Expected = Option<([f32; 4], (usize, usize, i64), [f32; 2])>;
+
+fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Expected {
     let (t, hit) = view.hits[index]?;
     let m = &view.meshes[hit.object];
     let object = &scene.objects[hit.object];
@@ -311,7 +309,42 @@ fn cpu_pixel(
         };
         shading::shade(scene.shading, space, &lighting, eye, &fragment)
     };
-    Some((stored.extend(object.opacity).to_array(), region))
+    Some((
+        stored.extend(object.opacity).to_array(),
+        region,
+        [uv.x, uv.y],
+    ))
+}
+
+/// The shader box-filters the checkerboard over each pixel's footprint; the CPU reference is the
+/// hard checker, which it equals where the footprint lies in one cell. The footprint here is
+/// the (s, t) change to the farthest neighbour, doubled: at least twice the shader's.
+fn straddles_a_checker_edge(scene: &Scene, expected: &[Expected], w: i64, x: i64, y: i64) -> bool {
+    let Some((_, (object, _, _), uv)) = expected[(y * w + x) as usize] else {
+        return false;
+    };
+    let Material::Checker(checker) = &scene.objects[object].material else {
+        return false;
+    };
+    let mut footprint = [0.0f32; 2];
+    for (dx, dy) in [
+        (-1, -1),
+        (0, -1),
+        (1, -1),
+        (-1, 0),
+        (1, 0),
+        (-1, 1),
+        (0, 1),
+        (1, 1),
+    ] {
+        if let Some((_, _, n)) = expected[((y + dy) * w + x + dx) as usize] {
+            for axis in 0..2 {
+                footprint[axis] = footprint[axis].max(4.0 * (n[axis] - uv[axis]).abs());
+            }
+        }
+    }
+    let share = shading::checker_other_share(checker.cells, uv, footprint);
+    share != 0.0 && share != 1.0
 }
 
 /// Compares a GPU image with the CPU reference, pixel by pixel; returns how many it compared.
@@ -328,7 +361,7 @@ fn compare(scene: &Scene, view: &CpuView, texel: [u8; 3], image: &RgbaImage) -> 
     let (mut compared, mut worst, mut worst_at) = (0, 0u8, (0, 0));
     for y in 1..h - 1 {
         for x in 1..w - 1 {
-            let Some((colour, id)) = expected[(y * w + x) as usize] else {
+            let Some((colour, id, _)) = expected[(y * w + x) as usize] else {
                 continue;
             };
             // A change of region, or of depth within one (an object in front of itself).
@@ -339,7 +372,7 @@ fn compare(scene: &Scene, view: &CpuView, texel: [u8; 3], image: &RgbaImage) -> 
                     region(nx, ny) != Some(id) || (depth(nx, ny) - t).abs() > 0.02 * t
                 })
             });
-            if edge {
+            if edge || straddles_a_checker_edge(scene, &expected, w, x, y) {
                 continue;
             }
             let actual = image.get_pixel(x as u32, y as u32).0;
@@ -373,7 +406,7 @@ fn compare(scene: &Scene, view: &CpuView, texel: [u8; 3], image: &RgbaImage) -> 
             .save(out.join(format!("{name}-expected.png")))
             .unwrap();
         let (x, y) = worst_at;
-        let (colour, _) = expected[(y * w + x) as usize].unwrap();
+        let (colour, _, _) = expected[(y * w + x) as usize].unwrap();
         panic!(
             "{:?} {:?}: pixel ({x}, {y}) is {:?}, the formula gives {:?} (difference {worst}, at most {TOLERANCE}); images in {}",
             scene.shading,

@@ -99,6 +99,11 @@ pub struct Tile {
     pub height: u32,
 }
 
+/// Pixels rendered around each tile and thrown away: the rasterizer clips triangles at a
+/// render target's edges, and the new vertices it makes there move edges by a hair; with the
+/// margin, that happens outside the pixels kept.
+pub const TILE_MARGIN: u32 = 16;
+
 /// Splits a `width`×`height` rendered image into bands of tiles no larger than `side`, each
 /// side a multiple of `multiple`. Captures use a multiple of the supersampling factor (no tile
 /// straddles an output pixel) and of 2: the GPU shades pixels in 2×2 quads for texture
@@ -285,7 +290,9 @@ pub fn render_bands(
     let bands = tiles(
         width,
         height,
-        settings.tile.min(renderer.max_texture_side()),
+        settings
+            .tile
+            .min(renderer.max_texture_side() - 2 * TILE_MARGIN),
         ss.max(2),
     );
     let total: usize = bands.iter().map(Vec::len).sum();
@@ -299,18 +306,25 @@ pub fn render_bands(
                 return Err(CaptureError::Cancelled);
             }
             let started = std::time::Instant::now();
-            let target = renderer.new_target(tile.width, tile.height, settings.msaa)?;
+            let m = if total > 1 { TILE_MARGIN } else { 0 };
+            let (target_w, target_h) = (tile.width + 2 * m, tile.height + 2 * m);
+            let target = renderer.new_target(target_w, target_h, settings.msaa)?;
             let view = uniforms::View::tile(
                 &scene,
                 width,
                 height,
-                [tile.x, tile.y],
-                [tile.width, tile.height],
+                [tile.x as i32 - m as i32, tile.y as i32 - m as i32],
+                [target_w, target_h],
             );
             renderer.submit_render_view(&scene, &target, &view)?;
             times.render += started.elapsed().as_secs_f64();
             let started = std::time::Instant::now();
             let pixels = renderer.read_premultiplied(&target)?;
+            let pixels = if m == 0 {
+                pixels
+            } else {
+                image::imageops::crop_imm(&pixels, m, m, tile.width, tile.height).to_image()
+            };
             let filtered = box_filter(pixels.as_raw(), tile.width, tile.height, ss);
             let (tile_w, tile_x) = ((tile.width / ss) as usize, (tile.x / ss) as usize);
             for (row, line) in filtered.chunks_exact(tile_w * 4).enumerate() {

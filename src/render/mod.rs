@@ -420,7 +420,7 @@ impl Renderer {
         self.render_view(
             scene,
             target,
-            &uniforms::View::whole(scene, target.aspect()),
+            &uniforms::View::whole(scene, target.width, target.height),
             encoder,
         );
     }
@@ -521,7 +521,7 @@ impl Renderer {
         self.submit_render_view(
             scene,
             target,
-            &uniforms::View::whole(scene, target.aspect()),
+            &uniforms::View::whole(scene, target.width, target.height),
         )
     }
 

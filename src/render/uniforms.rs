@@ -18,11 +18,12 @@ pub struct FrameUniform {
     pub specular: Vec4,
     /// kc, kl, kq, exponent
     pub attenuation_exponent: Vec4,
-    /// The tile's part of the image: clip.xy · crop.xy + crop.zw · clip.w. (1, 1, 0, 0) whole.
-    pub crop: Vec4,
+    /// The whole image's size and this tile's origin in it, in pixels: (W, H, x, y).
+    pub image_origin: Vec4,
     pub mode: u32,
     pub color_space: u32,
-    pub _pad: [u32; 2],
+    /// This tile's size in pixels; the whole image's when not tiled.
+    pub tile_size: [f32; 2],
 }
 
 /// Keep in sync with `Object` in shaders/scene.wgsl.
@@ -69,39 +70,34 @@ pub fn view_from_world(scene: &Scene) -> Mat4 {
 }
 
 /// What part of the camera's view a render fills: all of it, or one tile of a larger image.
+///
+/// The shader snaps each vertex to 1/256 pixel of the *whole* image and only then moves it into
+/// the tile, so every tile's rasterizer sees the whole image's vertex positions shifted by
+/// whole pixels, and tiles agree with the untiled render on which samples each triangle covers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
     /// The whole image's projection.
     pub clip_from_view: Mat4,
-    /// Scale and offset in clip space applied after it (see `FrameUniform::crop`). The crop is
-    /// applied in the shader, after the whole image's clip position is computed, so a tile's
-    /// vertices are the whole image's, bit for bit, before the crop.
-    pub crop: Vec4,
+    /// The whole image's size in pixels.
+    pub image: [u32; 2],
+    /// The tile's top-left pixel in the whole image (it may start outside) and its size.
+    pub origin: [i32; 2],
+    pub size: [u32; 2],
 }
 
 impl View {
-    /// The whole view, for an image of `aspect` = width / height.
-    pub fn whole(scene: &Scene, aspect: f32) -> View {
-        View {
-            clip_from_view: clip_from_view(scene, aspect),
-            crop: Vec4::new(1.0, 1.0, 0.0, 0.0),
-        }
+    /// The whole view, as an image of `width`×`height` pixels.
+    pub fn whole(scene: &Scene, width: u32, height: u32) -> View {
+        View::tile(scene, width, height, [0, 0], [width, height])
     }
 
     /// The tile of `size` pixels at `origin` (from the top left) of a `width`×`height` image.
-    pub fn tile(scene: &Scene, width: u32, height: u32, origin: [u32; 2], size: [u32; 2]) -> View {
-        // In f64, rounded once: the crop is as exact as f32 allows.
-        let (w, h) = (width as f64, height as f64);
-        let (tw, th) = (size[0] as f64, size[1] as f64);
-        let (x0, y0) = (origin[0] as f64, origin[1] as f64);
+    pub fn tile(scene: &Scene, width: u32, height: u32, origin: [i32; 2], size: [u32; 2]) -> View {
         View {
             clip_from_view: clip_from_view(scene, width as f32 / height as f32),
-            crop: Vec4::new(
-                (w / tw) as f32,
-                (h / th) as f32,
-                (-(2.0 * x0 + tw - w) / tw) as f32,
-                ((2.0 * y0 + th - h) / th) as f32,
-            ),
+            image: [width, height],
+            origin,
+            size,
         }
     }
 }
@@ -119,13 +115,18 @@ impl FrameUniform {
             diffuse: lighting.diffuse.extend(1.0),
             specular: lighting.specular.extend(1.0),
             attenuation_exponent: Vec4::new(kc, kl, kq, lighting.exponent),
-            crop: view.crop,
+            image_origin: Vec4::new(
+                view.image[0] as f32,
+                view.image[1] as f32,
+                view.origin[0] as f32,
+                view.origin[1] as f32,
+            ),
             mode: mode_index(scene.shading),
             color_space: match scene.color_space {
                 ColorSpace::Linear => 0,
                 ColorSpace::Gamma => 1,
             },
-            _pad: [0; 2],
+            tile_size: view.size.map(|s| s as f32),
         }
     }
 }
