@@ -35,6 +35,35 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene to an image file, with no window and no display.
     Render(RenderArgs),
+    /// Render a contact sheet: a grid of cells that vary one field of the scene, or two.
+    Sweep(SweepArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SweepArgs {
+    /// Scene file (JSON); without it, the course's scene.
+    #[arg(long, value_name = "FILE.json")]
+    pub scene: Option<PathBuf>,
+    /// FIELD=V1,V2,...: a field of the scene file and its values. The first --vary changes
+    /// across each row, a second one down the rows. List fields take `;` between values:
+    /// light.position=0,5,5;5,5,0. Fields of light and camera may drop the prefix (exponent).
+    #[arg(long, value_name = "FIELD=VALUES", required = true)]
+    pub vary: Vec<String>,
+    /// Each cell's size in pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "320x240")]
+    pub cell: (u32, u32),
+    /// Samples a pixel for antialiasing: 1 or 4.
+    #[arg(long, value_parser = parse_msaa, default_value = "4")]
+    pub msaa: u32,
+    /// Output PNG (it carries the sweep and the scene). Written whole or not at all.
+    #[arg(long, value_name = "FILE.png", default_value = "sheet.png")]
+    pub out: PathBuf,
+    /// Cells rendered at once [default: the number of CPUs, at most 4].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub jobs: Option<u32>,
+    /// Print the time of each stage.
+    #[arg(long)]
+    pub stats: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -86,6 +115,8 @@ pub enum CliError {
     Output(#[from] OutputError),
     #[error(transparent)]
     Capture(#[from] crate::capture::CaptureError),
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
     #[error("{0}")]
     Window(String),
 }
@@ -133,9 +164,15 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => return Ok(Some(e.to_string())),
         Err(e) => {
-            // clap explains over several lines; keep the line that says what is wrong.
+            // clap explains over several lines; keep what says what is wrong (up to the first
+            // blank line: "required arguments were not provided: --vary <FIELD=VALUES>").
             let text = e.to_string();
-            let line = text.lines().next().unwrap_or("invalid arguments");
+            let what: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let line = what.join(" ");
             return Err(CliError::Usage(
                 line.trim_start_matches("error: ").to_string(),
             ));
@@ -143,6 +180,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
     };
     match cli.command {
         Some(Command::Render(args)) => render(&args).map(|()| None),
+        Some(Command::Sweep(args)) => sweep(&args).map(|()| None),
         None => {
             // A bad scene file stops here, with one line, before any window opens.
             if let Some(path) = &cli.scene {
@@ -220,7 +258,8 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     renderer.prepare(&scene, &base_dir)?;
     stages.done("scene");
 
-    let mut progress = Progress::new(&settings);
+    let side = settings.width.max(settings.height) * settings.supersample;
+    let mut progress = Progress::on_terminal(side > settings.tile);
     let times = crate::capture::capture_to_file(
         &mut renderer,
         &scene,
@@ -262,19 +301,99 @@ fn folder_of(path: &Path) -> PathBuf {
     path.parent().unwrap_or(Path::new(".")).to_path_buf()
 }
 
-/// A progress bar on a terminal for captures of several tiles; silent when stderr is not one.
+fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    use crate::sweep::{SweepSpec, Vary};
+    if ImageFormat::from_path(&args.out, 90)? != ImageFormat::Png {
+        return Err(CliError::Usage(format!(
+            "a sheet is written as PNG, which carries its sweep and scene; got {}",
+            args.out.display()
+        )));
+    }
+    if args.vary.len() > 2 {
+        return Err(CliError::Usage(format!(
+            "at most two --vary (across and down), got {}",
+            args.vary.len()
+        )));
+    }
+    let (scene, base_dir) = match &args.scene {
+        Some(path) => (Scene::load(path)?, folder_of(path)),
+        None => (Scene::default(), PathBuf::from(".")),
+    };
+    let spec = SweepSpec {
+        across: Vary::parse(&args.vary[0], &scene)?,
+        down: args
+            .vary
+            .get(1)
+            .map(|v| Vary::parse(v, &scene))
+            .transpose()?,
+        cell: [args.cell.0, args.cell.1],
+        msaa: args.msaa,
+    };
+    spec.check()?;
+    let mut stages = Stages::new();
+    let gpu = Gpu::new()?;
+    stages.done("device");
+
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get().min(4)),
+        |j| j as usize,
+    );
+    let mut progress = Progress::on_terminal(true);
+    let sheet = crate::sweep::render_sheet(
+        &gpu.device,
+        &gpu.queue,
+        &scene,
+        &base_dir,
+        &spec,
+        jobs,
+        &mut crate::capture::Control {
+            cancel: &AtomicBool::new(false),
+            progress: &mut |share| progress.show(share),
+            tap: &mut |_| {},
+        },
+    );
+    progress.clear();
+    let (sheet, times) = sheet?;
+    stages.done("cells");
+
+    let metadata = crate::sweep::metadata_for(&scene, &base_dir, &spec);
+    let bytes =
+        crate::capture::png_bytes(&sheet, &metadata).map_err(|message| OutputError::Encode {
+            path: args.out.display().to_string(),
+            message,
+        })?;
+    stages.done("encode");
+    crate::output::write_atomically(&args.out, &bytes)?;
+    stages.done("write");
+    if args.stats {
+        let count = spec.columns() * spec.rows();
+        stages.print(&format!(
+            "{count} cells of {}x{}, sheet {}x{}, {} at once ({:.1} ms a cell), on {}",
+            spec.cell[0],
+            spec.cell[1],
+            sheet.width(),
+            sheet.height(),
+            times.workers,
+            times.cells * 1e3 / count as f64,
+            gpu.describe()
+        ));
+    }
+    Ok(())
+}
+
+/// A progress bar on a terminal for long work; silent when stderr is not one.
 struct Progress {
     shown: bool,
     enabled: bool,
 }
 
 impl Progress {
-    fn new(settings: &CaptureSettings) -> Progress {
+    /// Shown when `wanted` (the work is long enough) and stderr is a terminal.
+    fn on_terminal(wanted: bool) -> Progress {
         use std::io::IsTerminal;
-        let side = settings.width.max(settings.height) * settings.supersample;
         Progress {
             shown: false,
-            enabled: std::io::stderr().is_terminal() && side > settings.tile,
+            enabled: wanted && std::io::stderr().is_terminal(),
         }
     }
 

@@ -16,6 +16,7 @@
 //! - [`shading`]: the CPU reference of the shader's maths.
 //! - [`render`]: wgpu: pipelines, GPU meshes and textures, targets, readback.
 //! - [`capture`]: any size in tiles, supersampling, transparency, PNGs that carry their scene.
+//! - [`sweep`]: contact sheets that vary one or two fields, with text drawn by lightbench.
 //! - [`app`]: the eframe window: viewport, panels, undo, gallery.
 //! - [`output`]: writing images to disk, whole or not at all.
 //! - [`cli`]: the command line.
@@ -29,3 +30,4 @@ pub mod output;
 pub mod render;
 pub mod scene;
 pub mod shading;
+pub mod sweep;

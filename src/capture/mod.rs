@@ -48,6 +48,9 @@ pub struct Metadata {
     pub lightbench_version: String,
     pub capture: CaptureSettings,
     pub scene: Scene,
+    /// A contact sheet's sweep; its cells render with `capture`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<crate::sweep::SweepSpec>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -470,6 +473,7 @@ pub fn metadata_for(scene: &Scene, base_dir: &Path, settings: &CaptureSettings) 
         lightbench_version: env!("CARGO_PKG_VERSION").to_string(),
         capture: settings.clone(),
         scene: portable(scene, base_dir),
+        sweep: None,
     }
 }
 

@@ -1,0 +1,592 @@
+//! Sweeps: a grid of renders that vary one field of the scene along a row, or two (across ×
+//! down), laid out as one labelled contact sheet that carries its spec and its scene.
+//!
+//! Fields are the scene file's paths (`light.exponent`, `shading`, `objects.2.opacity`); a
+//! field of `light` or `camera` may drop its prefix (`exponent`). Values are parsed against
+//! the field's current JSON value, then the scene is read back through its own parser and
+//! validation, so a value is accepted exactly when a scene file with it would be.
+
+pub mod text;
+
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+use image::{Rgba, RgbaImage};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::capture::{self, CaptureError, CaptureSettings, Control, Metadata};
+use crate::render::Renderer;
+use crate::scene::{Scene, SceneError};
+
+/// The most values one field may take in a sweep.
+pub const MAX_VALUES: usize = 64;
+/// Cell sides, in pixels.
+pub const MIN_CELL: u32 = 16;
+pub const MAX_CELL: u32 = 4096;
+/// The largest sheet, in pixels (1 GiB of RGBA): it is composed in memory.
+const MAX_SHEET_PIXELS: u64 = 1 << 28;
+
+const PAPER: [u8; 4] = [24, 24, 27, 255];
+const INK: [u8; 3] = [230, 230, 230];
+const FAINT_INK: [u8; 3] = [160, 160, 168];
+
+/// One varied field and the values it takes, in order, as they were given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vary {
+    /// The field's full path in the scene file.
+    pub field: String,
+    pub values: Vec<String>,
+}
+
+/// What a sweep renders: `across` varies along each row, `down` (if any) from row to row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    pub across: Vary,
+    pub down: Option<Vary>,
+    /// Each cell's size in pixels.
+    pub cell: [u32; 2],
+    pub msaa: u32,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error("--vary {0}: expected FIELD=VALUE,VALUE,... such as exponent=1,16,256")]
+    Syntax(String),
+    #[error("unknown field `{field}`; fields that can vary: {known}")]
+    UnknownField { field: String, known: String },
+    #[error("`{field}` is a group of fields; vary one of them: {known}")]
+    Group { field: String, known: String },
+    #[error("{field}={value}: {message}")]
+    Value {
+        field: String,
+        value: String,
+        message: String,
+    },
+    #[error("{0}")]
+    Spec(String),
+    #[error(transparent)]
+    Capture(#[from] CaptureError),
+}
+
+impl Vary {
+    /// Parses `FIELD=V1,V2,...` against `scene`. A field whose value is a list (a position, a
+    /// colour triple, attenuation) takes its values separated by `;`: `light.position=0,5,5;5,5,0`.
+    pub fn parse(text: &str, scene: &Scene) -> Result<Vary, SweepError> {
+        let syntax = || SweepError::Syntax(text.to_string());
+        let (field, values) = text.split_once('=').ok_or_else(syntax)?;
+        let json = scene_json(scene);
+        let (field, current) = resolve(field.trim(), &json)?;
+        let separator = if current.is_array() { ';' } else { ',' };
+        let values: Vec<String> = values
+            .split(separator)
+            .map(|v| v.trim().to_string())
+            .collect();
+        if values.iter().any(String::is_empty) {
+            return Err(syntax());
+        }
+        if values.len() > MAX_VALUES {
+            return Err(SweepError::Spec(format!(
+                "{field}: {} values, at most {MAX_VALUES}",
+                values.len()
+            )));
+        }
+        let vary = Vary { field, values };
+        // Every value must make a valid scene on its own.
+        for value in &vary.values {
+            scene_with(&json, &[(&vary.field, value)])?;
+        }
+        Ok(vary)
+    }
+}
+
+/// One cell of a sweep: where it sits, its scene, and the values that made it.
+#[derive(Clone, Debug)]
+pub struct Cell {
+    pub column: u32,
+    pub row: u32,
+    pub scene: Scene,
+    /// `field value` for each varied field.
+    pub label: Vec<String>,
+}
+
+impl SweepSpec {
+    pub fn columns(&self) -> u32 {
+        self.across.values.len() as u32
+    }
+
+    pub fn rows(&self) -> u32 {
+        self.down.as_ref().map_or(1, |d| d.values.len() as u32)
+    }
+
+    /// Checks the spec's own limits (the values were checked when parsed).
+    pub fn check(&self) -> Result<(), SweepError> {
+        let [w, h] = self.cell;
+        if !(MIN_CELL..=MAX_CELL).contains(&w) || !(MIN_CELL..=MAX_CELL).contains(&h) {
+            return Err(SweepError::Spec(format!(
+                "impossible cell size {w}x{h}: each side must be {MIN_CELL} to {MAX_CELL}"
+            )));
+        }
+        if !matches!(self.msaa, 1 | 4) {
+            return Err(SweepError::Spec(format!(
+                "MSAA must be 1 or 4, got {}",
+                self.msaa
+            )));
+        }
+        if let Some(down) = &self.down
+            && down.field == self.across.field
+        {
+            return Err(SweepError::Spec(format!(
+                "`{}` is varied twice; vary two different fields",
+                down.field
+            )));
+        }
+        Ok(())
+    }
+
+    /// Every cell's scene, row by row.
+    pub fn cells(&self, scene: &Scene) -> Result<Vec<Cell>, SweepError> {
+        self.check()?;
+        let json = scene_json(scene);
+        let down: Vec<Option<&String>> = match &self.down {
+            Some(d) => d.values.iter().map(Some).collect(),
+            None => vec![None],
+        };
+        let mut cells = Vec::new();
+        for (row, down_value) in down.iter().enumerate() {
+            for (column, across_value) in self.across.values.iter().enumerate() {
+                let mut edits = vec![(self.across.field.as_str(), across_value.as_str())];
+                if let (Some(d), Some(v)) = (&self.down, down_value) {
+                    edits.push((d.field.as_str(), v.as_str()));
+                }
+                cells.push(Cell {
+                    column: column as u32,
+                    row: row as u32,
+                    scene: scene_with(&json, &edits)?,
+                    label: edits.iter().map(|(f, v)| format!("{f} {v}")).collect(),
+                });
+            }
+        }
+        Ok(cells)
+    }
+
+    /// The capture settings each cell renders with.
+    pub fn cell_settings(&self) -> CaptureSettings {
+        CaptureSettings {
+            width: self.cell[0],
+            height: self.cell[1],
+            supersample: 1,
+            msaa: self.msaa,
+            transparent: false,
+            tile: capture::DEFAULT_TILE,
+        }
+    }
+
+    /// The varied fields, for the title: "light.exponent across × shading down".
+    fn describe(&self) -> String {
+        match &self.down {
+            Some(d) => format!("{} across × {} down", self.across.field, d.field),
+            None => format!("{} across", self.across.field),
+        }
+    }
+}
+
+/// The sheet's geometry, in pixels: a title, then rows of cells, each with its caption below.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    pub columns: u32,
+    pub rows: u32,
+    pub cell: [u32; 2],
+    /// Text size of the title and of the captions.
+    pub title_px: f32,
+    pub caption_px: f32,
+    pub margin: u32,
+    pub gap: u32,
+    pub title_lines: Vec<String>,
+    pub title_height: u32,
+    pub caption_height: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Layout {
+    pub fn new(font: &text::Font, spec: &SweepSpec, scene: &Scene, captions: &[Cell]) -> Layout {
+        let [cw, ch] = spec.cell;
+        let (columns, rows) = (spec.columns(), spec.rows());
+        // Text scales with the cells; captions shrink further if their longest line is wider
+        // than a cell.
+        let title_px = (ch as f32 / 12.0).clamp(12.0, 48.0).round();
+        let margin = title_px as u32;
+        let gap = (title_px / 2.0) as u32;
+        let widest = captions
+            .iter()
+            .flat_map(|c| c.label.iter())
+            .map(|l| font.width(l, title_px))
+            .fold(0.0, f32::max);
+        let caption_px = if widest > (cw - 4) as f32 {
+            (title_px * (cw - 4) as f32 / widest).floor().max(6.0)
+        } else {
+            title_px
+        };
+        let lines = if spec.down.is_some() { 2 } else { 1 };
+        let caption_height = (lines as f32 * font.line_height(caption_px)).ceil() as u32 + gap / 2;
+        let width = 2 * margin + columns * cw + (columns - 1) * gap;
+        let title_lines = title(font, spec, scene, title_px, (width - 2 * margin) as f32);
+        let title_height =
+            (title_lines.len() as f32 * font.line_height(title_px)).ceil() as u32 + gap;
+        let height = 2 * margin + title_height + rows * (ch + caption_height) + (rows - 1) * gap;
+        Layout {
+            columns,
+            rows,
+            cell: spec.cell,
+            title_px,
+            caption_px,
+            margin,
+            gap,
+            title_lines,
+            title_height,
+            caption_height,
+            width,
+            height,
+        }
+    }
+
+    /// The top-left pixel of a cell's image.
+    pub fn cell_origin(&self, column: u32, row: u32) -> (u32, u32) {
+        (
+            self.margin + column * (self.cell[0] + self.gap),
+            self.margin + self.title_height + row * (self.cell[1] + self.caption_height + self.gap),
+        )
+    }
+
+    fn check(&self) -> Result<(), SweepError> {
+        let pixels = self.width as u64 * self.height as u64;
+        if self.width > capture::MAX_SIDE
+            || self.height > capture::MAX_SIDE
+            || pixels > MAX_SHEET_PIXELS
+        {
+            return Err(SweepError::Spec(format!(
+                "a {}x{} sheet is too large (at most {} pixels a side and {} megapixels): use fewer values or smaller cells",
+                self.width,
+                self.height,
+                capture::MAX_SIDE,
+                MAX_SHEET_PIXELS >> 20
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The title: what varies, then every lighting setting that stays fixed, wrapped to `width`.
+fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32) -> Vec<String> {
+    let json = scene_json(scene);
+    let varied: Vec<&str> = std::iter::once(spec.across.field.as_str())
+        .chain(spec.down.as_ref().map(|d| d.field.as_str()))
+        .collect();
+    let mut items = vec![format!(
+        "lightbench sweep: {}, cells {}x{}, MSAA {}",
+        spec.describe(),
+        spec.cell[0],
+        spec.cell[1],
+        spec.msaa
+    )];
+    let fixed = [
+        "shading",
+        "color_space",
+        "normals",
+        "light.ambient",
+        "light.diffuse",
+        "light.specular",
+        "light.exponent",
+        "light.position",
+        "light.attenuation",
+    ];
+    let mut line = String::from("fixed:");
+    for field in fixed.iter().filter(|f| !varied.contains(f)) {
+        let Some(value) = lookup(&json, field) else {
+            continue;
+        };
+        let item = format!("{field} {}", show(value));
+        let candidate = format!("{line}  {item}");
+        if font.width(&candidate, px) > width && line != "fixed:" {
+            items.push(line);
+            line = format!("       {item}");
+        } else {
+            line = candidate;
+        }
+    }
+    items.push(line);
+    items
+}
+
+/// A JSON value as a label shows it: `#646464`, `20`, `10, 0, 10`.
+fn show(value: &Value) -> String {
+    match value {
+        Value::String(s) => s.clone(),
+        Value::Array(items) => items.iter().map(show).collect::<Vec<_>>().join(", "),
+        // 10.0 reads as 10, 0.25 as itself.
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if x.fract() == 0.0 && x.abs() < 1e15 => format!("{}", x as i64),
+            _ => n.to_string(),
+        },
+        other => other.to_string(),
+    }
+}
+
+/// What rendering a sweep measured.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SweepTimes {
+    /// Seconds spent in cells, summed over the workers.
+    pub cells: f64,
+    pub workers: usize,
+}
+
+/// Renders every cell (on `jobs` worker threads, each with its own renderer on `device`) and
+/// composes the sheet. `control` sees the share of cells done and may cancel.
+pub fn render_sheet(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    scene: &Scene,
+    base_dir: &Path,
+    spec: &SweepSpec,
+    jobs: usize,
+    control: &mut Control<'_>,
+) -> Result<(RgbaImage, SweepTimes), SweepError> {
+    let cells = spec.cells(scene)?;
+    let font = text::Font::default();
+    let layout = Layout::new(&font, spec, scene, &cells);
+    layout.check()?;
+    let settings = spec.cell_settings();
+    settings.check()?;
+    let mut sheet = blank_sheet(&font, &layout, &cells);
+
+    let workers = jobs.clamp(1, cells.len());
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let (sender, receiver) = mpsc::channel();
+    let mut times = SweepTimes {
+        cells: 0.0,
+        workers,
+    };
+    let outcome = std::thread::scope(|scope| {
+        for _ in 0..workers {
+            let sender = sender.clone();
+            let (cells, next, stop, settings) = (&cells, &next, &stop, &settings);
+            scope.spawn(move || {
+                let mut renderer = Renderer::new(device, queue);
+                loop {
+                    let index = next.fetch_add(1, Ordering::Relaxed);
+                    if index >= cells.len() || stop.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    let started = std::time::Instant::now();
+                    let image = capture::capture_image(
+                        &mut renderer,
+                        &cells[index].scene,
+                        base_dir,
+                        settings,
+                    );
+                    let seconds = started.elapsed().as_secs_f64();
+                    if sender.send((index, image, seconds)).is_err() {
+                        return;
+                    }
+                }
+            });
+        }
+        drop(sender);
+        let mut done = 0;
+        for (index, image, seconds) in receiver.iter() {
+            let image = match image {
+                Ok(image) => image,
+                Err(e) => {
+                    stop.store(true, Ordering::Relaxed);
+                    return Err(SweepError::from(e));
+                }
+            };
+            let cell = &cells[index];
+            let (x, y) = layout.cell_origin(cell.column, cell.row);
+            image::imageops::replace(&mut sheet, &image, x as i64, y as i64);
+            times.cells += seconds;
+            done += 1;
+            (control.progress)(done as f32 / cells.len() as f32);
+            if control.cancel.load(Ordering::Relaxed) {
+                stop.store(true, Ordering::Relaxed);
+                return Err(SweepError::Capture(CaptureError::Cancelled));
+            }
+        }
+        Ok(())
+    });
+    outcome?;
+    Ok((sheet, times))
+}
+
+/// The sheet before its cells: paper, the title, the captions.
+fn blank_sheet(font: &text::Font, layout: &Layout, cells: &[Cell]) -> RgbaImage {
+    let mut sheet = RgbaImage::from_pixel(layout.width, layout.height, Rgba(PAPER));
+    let line = font.line_height(layout.title_px);
+    for (i, text) in layout.title_lines.iter().enumerate() {
+        let ink = if i == 0 { INK } else { FAINT_INK };
+        let y = layout.margin as f32 + i as f32 * line;
+        font.draw(
+            &mut sheet,
+            layout.margin as f32,
+            y,
+            layout.title_px,
+            text,
+            ink,
+        );
+    }
+    let caption_line = font.line_height(layout.caption_px);
+    for cell in cells {
+        let (x, y) = layout.cell_origin(cell.column, cell.row);
+        let top = (y + layout.cell[1]) as f32 + layout.gap as f32 / 4.0;
+        for (i, text) in cell.label.iter().enumerate() {
+            let y = top + i as f32 * caption_line;
+            font.draw(&mut sheet, x as f32, y, layout.caption_px, text, INK);
+        }
+    }
+    sheet
+}
+
+/// What a sheet's PNG carries: the base scene, the cells' settings and the spec.
+pub fn metadata_for(scene: &Scene, base_dir: &Path, spec: &SweepSpec) -> Metadata {
+    Metadata {
+        sweep: Some(spec.clone()),
+        ..capture::metadata_for(scene, base_dir, &spec.cell_settings())
+    }
+}
+
+fn scene_json(scene: &Scene) -> Value {
+    serde_json::to_value(scene).expect("a scene always serialises")
+}
+
+/// The field `name` names (as given, or under `light.` or `camera.`) and its current value.
+fn resolve<'a>(name: &str, json: &'a Value) -> Result<(String, &'a Value), SweepError> {
+    let candidates = [
+        name.to_string(),
+        format!("light.{name}"),
+        format!("camera.{name}"),
+    ];
+    for path in candidates {
+        if let Some(value) = lookup(json, &path) {
+            if let Value::Object(fields) = value {
+                let known: Vec<String> = fields.keys().map(|k| format!("{path}.{k}")).collect();
+                return Err(SweepError::Group {
+                    field: path,
+                    known: known.join(", "),
+                });
+            }
+            return Ok((path, value));
+        }
+    }
+    Err(SweepError::UnknownField {
+        field: name.to_string(),
+        known: known_fields(json),
+    })
+}
+
+/// The leaves a person is likely to vary, for error messages.
+fn known_fields(json: &Value) -> String {
+    let mut known = Vec::new();
+    if let Value::Object(top) = json {
+        for (key, value) in top {
+            match value {
+                Value::Object(group) => {
+                    known.extend(group.keys().map(|k| format!("{key}.{k}")));
+                }
+                Value::Array(_) => known.push(format!("{key}.N.FIELD")),
+                _ => known.push(key.clone()),
+            }
+        }
+    }
+    format!(
+        "{} (light.* and camera.* may drop their prefix)",
+        known.join(", ")
+    )
+}
+
+fn lookup<'a>(json: &'a Value, path: &str) -> Option<&'a Value> {
+    path.split('.')
+        .try_fold(json, |value, segment| match value {
+            Value::Object(fields) => fields.get(segment),
+            Value::Array(items) => items.get(segment.parse::<usize>().ok()?),
+            _ => None,
+        })
+}
+
+fn lookup_mut<'a>(json: &'a mut Value, path: &str) -> Option<&'a mut Value> {
+    path.split('.')
+        .try_fold(json, |value, segment| match value {
+            Value::Object(fields) => fields.get_mut(segment),
+            Value::Array(items) => items.get_mut(segment.parse::<usize>().ok()?),
+            _ => None,
+        })
+}
+
+/// `text` as a JSON value of the same kind as `current`.
+fn convert(current: &Value, text: &str) -> Result<Value, String> {
+    match current {
+        Value::Number(_) => {
+            if let Ok(n) = text.parse::<i64>() {
+                return Ok(Value::from(n));
+            }
+            text.parse::<f64>()
+                .ok()
+                .and_then(serde_json::Number::from_f64)
+                .map(Value::Number)
+                .ok_or_else(|| "not a number".to_string())
+        }
+        Value::Bool(_) => text
+            .parse::<bool>()
+            .map(Value::Bool)
+            .map_err(|_| "expected true or false".to_string()),
+        Value::Array(items) => {
+            let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+            if parts.len() != items.len() {
+                return Err(format!(
+                    "expected {} values separated by commas (and `;` between the sweep's values)",
+                    items.len()
+                ));
+            }
+            parts
+                .iter()
+                .zip(items)
+                .map(|(part, item)| convert(item, part))
+                .collect::<Result<Vec<_>, _>>()
+                .map(Value::Array)
+        }
+        _ => Ok(Value::String(text.to_string())),
+    }
+}
+
+/// The scene `json` with each (field, value) set, through the scene file's parser and checks.
+fn scene_with(json: &Value, edits: &[(&str, &str)]) -> Result<Scene, SweepError> {
+    let mut json = json.clone();
+    for (field, value) in edits {
+        let error = |message: String| SweepError::Value {
+            field: field.to_string(),
+            value: value.to_string(),
+            message,
+        };
+        let slot = lookup_mut(&mut json, field).ok_or_else(|| error("no such field".into()))?;
+        *slot = convert(slot, value).map_err(error)?;
+    }
+    let text = json.to_string();
+    Scene::from_json(&text).map_err(|e| {
+        let (field, value) = edits.last().copied().unwrap_or_default();
+        let message = match e {
+            // The JSON was made here: its line and column mean nothing to the person.
+            SceneError::Parse { message, .. } => message,
+            SceneError::Invalid { field, message, .. } => format!("{field}: {message}"),
+            other => other.to_string(),
+        };
+        SweepError::Value {
+            field: field.to_string(),
+            value: value.to_string(),
+            message,
+        }
+    })
+}

@@ -1,0 +1,335 @@
+//! Sweeps and contact sheets: each cell is the plain render of its scene, the sheet's layout
+//! and embedded spec, labels, and clear errors for fields and values that do not exist.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use image::RgbaImage;
+use lightbench::capture::{self, Control};
+use lightbench::render::Gpu;
+use lightbench::scene::{Scene, Shading};
+use lightbench::sweep::{self, Layout, SweepError, SweepSpec, Vary, text::Font};
+
+fn gpu() -> Gpu {
+    Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"))
+}
+
+fn lightbench(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lightbench"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn spec(across: &str, down: Option<&str>, cell: [u32; 2]) -> SweepSpec {
+    let scene = Scene::default();
+    SweepSpec {
+        across: Vary::parse(across, &scene).unwrap(),
+        down: down.map(|d| Vary::parse(d, &scene).unwrap()),
+        cell,
+        msaa: 4,
+    }
+}
+
+fn sheet(gpu: &Gpu, spec: &SweepSpec, jobs: usize) -> RgbaImage {
+    Control::quiet(|control| {
+        sweep::render_sheet(
+            &gpu.device,
+            &gpu.queue,
+            &Scene::default(),
+            Path::new("."),
+            spec,
+            jobs,
+            control,
+        )
+    })
+    .unwrap()
+    .0
+}
+
+fn layout(spec: &SweepSpec) -> Layout {
+    let scene = Scene::default();
+    Layout::new(&Font::default(), spec, &scene, &spec.cells(&scene).unwrap())
+}
+
+fn crop(image: &RgbaImage, (x, y): (u32, u32), [w, h]: [u32; 2]) -> RgbaImage {
+    image::imageops::crop_imm(image, x, y, w, h).to_image()
+}
+
+/// Each cell is, pixel for pixel, `lightbench render` of that cell's scene at the cell size.
+#[test]
+fn a_cell_equals_a_single_render_of_its_scene() {
+    let gpu = gpu();
+    let spec = spec("exponent=1,64", Some("shading=phong,blinn_phong"), [97, 61]);
+    let sheet = sheet(&gpu, &spec, 2);
+    let layout = layout(&spec);
+    let dir = tempfile::tempdir().unwrap();
+    for cell in spec.cells(&Scene::default()).unwrap() {
+        let file = dir.path().join("cell.json");
+        std::fs::write(&file, cell.scene.to_json()).unwrap();
+        let out = lightbench(
+            &[
+                "render",
+                "--scene",
+                "cell.json",
+                "--size",
+                "97x61",
+                "--out",
+                "cell.png",
+            ],
+            dir.path(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let single = image::open(dir.path().join("cell.png")).unwrap().to_rgba8();
+        let origin = layout.cell_origin(cell.column, cell.row);
+        assert!(
+            crop(&sheet, origin, spec.cell) == single,
+            "cell {:?} differs from its render",
+            cell.label
+        );
+    }
+}
+
+#[test]
+fn cells_vary_what_the_spec_says_in_order() {
+    let spec = spec(
+        "exponent=1,4,16",
+        Some("shading=phong,blinn_phong"),
+        [64, 48],
+    );
+    let cells = spec.cells(&Scene::default()).unwrap();
+    assert_eq!(cells.len(), 6);
+    let c = &cells[4]; // second row, middle column
+    assert_eq!((c.column, c.row), (1, 1));
+    assert_eq!(c.scene.light.exponent, 4.0);
+    assert_eq!(c.scene.shading, Shading::BlinnPhong);
+    assert_eq!(c.label, ["light.exponent 4", "shading blinn_phong"]);
+    // Everything else is the base scene's.
+    let mut expected = Scene::default();
+    expected.light.exponent = 4.0;
+    expected.shading = Shading::BlinnPhong;
+    assert_eq!(c.scene, expected);
+
+    let positions = Vary::parse("light.position=0,5,5;5,5,0", &Scene::default()).unwrap();
+    assert_eq!(positions.values, ["0,5,5", "5,5,0"]);
+    let colours = Vary::parse("light.diffuse=#ff0000,#00ff00", &Scene::default()).unwrap();
+    assert_eq!(colours.values.len(), 2);
+}
+
+/// Width: margins, cells and gaps; height: margins, title, and per row a cell and its caption.
+#[test]
+fn the_sheet_is_laid_out_in_rows_and_columns_and_carries_its_spec() {
+    let gpu = gpu();
+    let spec = spec(
+        "exponent=2,8,32",
+        Some("color_space=linear,gamma"),
+        [80, 60],
+    );
+    let layout = layout(&spec);
+    assert_eq!((layout.columns, layout.rows), (3, 2));
+    assert_eq!(layout.width, 2 * layout.margin + 3 * 80 + 2 * layout.gap);
+    assert_eq!(
+        layout.height,
+        2 * layout.margin + layout.title_height + 2 * (60 + layout.caption_height) + layout.gap
+    );
+    let sheet = sheet(&gpu, &spec, 1);
+    assert_eq!(sheet.dimensions(), (layout.width, layout.height));
+    // Cells do not overlap and stay inside.
+    let (x, y) = layout.cell_origin(2, 1);
+    assert!(x + 80 + layout.margin == layout.width);
+    assert!(y + 60 + layout.caption_height + layout.margin == layout.height);
+
+    // The PNG carries the spec and the scene.
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightbench(
+        &[
+            "sweep",
+            "--vary",
+            "exponent=2,8,32",
+            "--vary",
+            "color_space=linear,gamma",
+            "--cell",
+            "80x60",
+            "--out",
+            "sheet.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = dir.path().join("sheet.png");
+    let written = image::open(&file).unwrap().to_rgba8();
+    assert!(
+        written == sheet,
+        "the command line's sheet is the library's"
+    );
+    let metadata = capture::read_metadata(&file).unwrap();
+    assert_eq!(metadata.sweep, Some(spec));
+    assert_eq!(metadata.scene, Scene::default());
+}
+
+/// Rendering the cells on several workers changes nothing.
+#[test]
+fn parallel_cells_give_the_same_sheet() {
+    let gpu = gpu();
+    let spec = spec("exponent=1,8,64,512", None, [48, 32]);
+    assert!(sheet(&gpu, &spec, 1) == sheet(&gpu, &spec, 3));
+}
+
+/// Labels are drawn: ink in every caption and the title, nothing drawn over the cells, and text
+/// rasterised at the size asked for (crisp at any cell size).
+#[test]
+fn labels_are_drawn_under_each_cell_at_the_cells_scale() {
+    let gpu = gpu();
+    let spec = spec("exponent=1,64", None, [160, 120]);
+    let layout = layout(&spec);
+    let sheet = sheet(&gpu, &spec, 1);
+    let ink = |x0: u32, y0: u32, w: u32, h: u32| {
+        (y0..y0 + h)
+            .flat_map(|y| (x0..x0 + w).map(move |x| (x, y)))
+            .filter(|&(x, y)| sheet.get_pixel(x, y).0[0] > 150)
+            .count()
+    };
+    for column in 0..2 {
+        let (x, y) = layout.cell_origin(column, 0);
+        assert!(
+            ink(x, y + 120, 160, layout.caption_height) > 50,
+            "caption {column}"
+        );
+    }
+    assert!(ink(0, 0, layout.width, layout.margin + layout.title_height) > 200);
+
+    let font = Font::default();
+    let extent = |px: f32| {
+        let mut image = RgbaImage::new(400, 100);
+        font.draw(
+            &mut image,
+            0.0,
+            0.0,
+            px,
+            "light.exponent 16",
+            [255, 255, 255],
+        );
+        let rows: Vec<u32> = (0..100)
+            .filter(|&y| (0..400).any(|x| image.get_pixel(x, y).0[0] > 128))
+            .collect();
+        rows.last().unwrap() - rows[0] + 1
+    };
+    let (small, large) = (extent(12.0), extent(48.0));
+    assert!(
+        (3.5..=4.5).contains(&(large as f32 / small as f32)),
+        "text at 48 px is {large} rows, at 12 px {small}"
+    );
+    assert!((font.width("abcd", 40.0) - 4.0 * font.width("abcd", 10.0)).abs() < 0.5);
+}
+
+#[test]
+fn bad_fields_and_values_are_clear_errors() {
+    let scene = Scene::default();
+    let error = |text: &str| Vary::parse(text, &scene).unwrap_err().to_string();
+    let e = error("exponnet=1,2");
+    assert!(
+        e.contains("unknown field `exponnet`") && e.contains("light.exponent"),
+        "{e}"
+    );
+    let e = error("exponent=1,abc");
+    assert!(
+        e.contains("light.exponent=abc") && e.contains("not a number"),
+        "{e}"
+    );
+    let e = error("shading=phong,glossy");
+    assert!(e.contains("glossy") && e.contains("blinn_phong"), "{e}");
+    let e = error("light.position=0,5;1,2,3");
+    assert!(
+        e.contains("light.position=0,5") && e.contains("expected 3 values"),
+        "{e}"
+    );
+    let e = error("light=1");
+    assert!(e.contains("group") && e.contains("light.exponent"), "{e}");
+    let e = error("exponent=-5");
+    assert!(e.contains("-5") && e.contains("exponent"), "{e}");
+    let e = error("light.diffuse=#ff0000,red");
+    assert!(e.contains("red"), "{e}");
+    let e = error("exponent");
+    assert!(e.contains("FIELD=VALUE"), "{e}");
+    assert!(matches!(
+        Vary::parse("exponent=1,,2", &scene),
+        Err(SweepError::Syntax(_))
+    ));
+
+    let mut spec = spec("exponent=1,2", None, [8, 8]);
+    assert!(
+        spec.check()
+            .unwrap_err()
+            .to_string()
+            .contains("cell size 8x8")
+    );
+    spec.cell = [64, 64];
+    spec.down = Some(spec.across.clone());
+    assert!(
+        spec.check()
+            .unwrap_err()
+            .to_string()
+            .contains("varied twice")
+    );
+}
+
+#[test]
+fn the_command_line_rejects_bad_sweeps_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, words) in [
+        (
+            vec!["sweep", "--vary", "exponnet=1,2"],
+            vec!["unknown field `exponnet`"],
+        ),
+        (
+            vec!["sweep", "--vary", "exponent=1,x"],
+            vec!["light.exponent=x", "not a number"],
+        ),
+        (
+            vec!["sweep", "--vary", "exponent=1", "--out", "s.jpg"],
+            vec!["PNG"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--vary",
+                "exponent=1",
+                "--vary",
+                "shading=phong",
+                "--vary",
+                "normals=analytic",
+            ],
+            vec!["at most two --vary"],
+        ),
+        (
+            vec!["sweep", "--vary", "exponent=1", "--cell", "8x8"],
+            vec!["8x8"],
+        ),
+        (vec!["sweep"], vec!["--vary"]),
+    ] {
+        let out = lightbench(&args, dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        for w in words {
+            assert!(
+                stderr.starts_with("error: ") && stderr.contains(w),
+                "{args:?}: {stderr}"
+            );
+        }
+    }
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing written"
+    );
+}
