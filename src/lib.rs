@@ -16,6 +16,7 @@
 //! - [`shading`]: the CPU reference of the shader's maths.
 //! - [`render`]: wgpu: pipelines, GPU meshes and textures, targets, readback.
 //! - [`capture`]: any size in tiles, supersampling, transparency, PNGs that carry their scene.
+//! - [`compare`]: 2 to 4 panes of one scene, each with its own exponent and shading.
 //! - [`sweep`]: contact sheets that vary one or two fields, with text drawn by lightbench.
 //! - [`app`]: the eframe window: viewport, panels, undo, gallery.
 //! - [`output`]: writing images to disk, whole or not at all.
@@ -25,6 +26,7 @@ pub mod app;
 pub mod assets;
 pub mod capture;
 pub mod cli;
+pub mod compare;
 pub mod mesh;
 pub mod output;
 pub mod render;

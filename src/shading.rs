@@ -198,3 +198,46 @@ pub fn checker_is_other(cells: [u32; 2], uv: [f32; 2]) -> bool {
     let sum = (cells[0] as f32 * uv[0]).floor() + (cells[1] as f32 * uv[1]).floor();
     sum.rem_euclid(2.0) >= 1.0
 }
+
+/// The specular lobe: the specular term [`light_terms`] gives (Ls = 1, no attenuation) when
+/// the eye is `angle_deg` away from the mirror direction: the angle between R and V for Phong,
+/// between N and H for Blinn-Phong. Computed through `light_terms` itself, on a surface at the
+/// origin facing +z, so the plot shows what the renderer does.
+pub fn specular_lobe(exponent: f32, blinn: bool, angle_deg: f32) -> f32 {
+    let theta = angle_deg.to_radians();
+    let at = |angle: f32| Vec3::new(angle.sin(), 0.0, angle.cos());
+    let (to_light, to_eye) = if blinn {
+        // L and V 10° either side of H, which is `angle` from N.
+        let spread = 10f32.to_radians();
+        (at(theta - spread), at(theta + spread))
+    } else {
+        // The light straight above: R = N, and V is `angle` from it.
+        (Vec3::Z, at(theta))
+    };
+    let lighting = Lighting {
+        position: to_light,
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ONE,
+        exponent,
+        attenuation: [1.0, 0.0, 0.0],
+    };
+    light_terms(&lighting, Vec3::Z, Vec3::ZERO, to_eye, blinn)
+        .specular
+        .x
+}
+
+/// Where the lobe falls to half its peak, in degrees from the mirror direction (bisection on
+/// [`specular_lobe`]): the highlight's half width.
+pub fn half_intensity_angle(exponent: f32, blinn: bool) -> f32 {
+    let (mut inside, mut outside) = (0.0f32, 90.0f32);
+    for _ in 0..40 {
+        let middle = 0.5 * (inside + outside);
+        if specular_lobe(exponent, blinn, middle) >= 0.5 {
+            inside = middle;
+        } else {
+            outside = middle;
+        }
+    }
+    0.5 * (inside + outside)
+}

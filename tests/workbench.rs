@@ -55,7 +55,7 @@ fn workbench(dialogs: Scripted) -> Harness<'static, Workbench> {
     workbench_with(dialogs, None, None)
 }
 
-/// The real app in a 1000x760 window, with scripted dialogs, where captures are kept (None: a
+/// The real app in a 1000x1000 window, with scripted dialogs, where captures are kept (None: a
 /// folder of the session's) and what eframe's storage holds from an earlier session.
 fn workbench_with(
     dialogs: Scripted,
@@ -63,7 +63,7 @@ fn workbench_with(
     storage: Option<&'static dyn eframe::Storage>,
 ) -> Harness<'static, Workbench> {
     let mut harness = Harness::builder()
-        .with_size([1000.0, 760.0])
+        .with_size([1000.0, 1000.0])
         .wgpu()
         .build_eframe(move |cc| {
             cc.storage = storage;

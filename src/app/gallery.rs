@@ -10,9 +10,11 @@ use std::sync::{Arc, Mutex, mpsc};
 use image::RgbaImage;
 
 use crate::capture::{self, CaptureSettings, Control, Metadata, Preview};
+use crate::compare::Compare;
 use crate::output::ImageFormat;
 use crate::render::Renderer;
 use crate::scene::Scene;
+use crate::sweep::SweepSpec;
 
 /// The thumbnail's box, in points: the image is fitted inside, aspect kept.
 pub const THUMBNAIL: [f32; 2] = [130.0, 100.0];
@@ -43,15 +45,30 @@ pub struct Job {
     pub file: PathBuf,
 }
 
+/// What a job makes.
+pub enum Work {
+    /// The scene, streamed into the PNG tile by tile.
+    Capture {
+        scene: Scene,
+        settings: CaptureSettings,
+    },
+    /// Compare mode's panes, labelled, as one image of `settings`' size.
+    Compare {
+        scene: Scene,
+        compare: Compare,
+        settings: CaptureSettings,
+    },
+    /// A contact sheet.
+    Sweep { scene: Scene, spec: SweepSpec },
+}
+
 impl Job {
-    /// Starts rendering `scene` into `file` on a thread of its own; `ctx` is woken as tiles
-    /// finish.
+    /// Starts `work` on a thread of its own, into `file`; `ctx` is woken as it progresses.
     pub fn start(
         device: wgpu::Device,
         queue: wgpu::Queue,
-        scene: Scene,
+        work: Work,
         base_dir: PathBuf,
-        settings: CaptureSettings,
         file: PathBuf,
         ctx: egui::Context,
     ) -> Job {
@@ -61,33 +78,19 @@ impl Job {
         let (thread_cancel, thread_progress, thread_file) =
             (cancel.clone(), progress.clone(), file.clone());
         std::thread::spawn(move || {
-            let mut renderer = Renderer::new(&device, &queue);
-            let mut preview = Preview::new(settings.width, settings.height, PREVIEW_SIDE);
             let mut report = |share: f32| {
                 *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) = share;
                 ctx.request_repaint();
             };
-            let mut control = Control {
-                cancel: &thread_cancel,
-                progress: &mut report,
-                tap: &mut |rows| preview.push(rows),
-            };
-            let outcome = capture::capture_to_file(
-                &mut renderer,
-                &scene,
+            let outcome = run(
+                &device,
+                &queue,
+                work,
                 &base_dir,
-                &settings,
                 &thread_file,
-                ImageFormat::Png,
-                &mut control,
-            )
-            .map(|_| {
-                (
-                    preview.image,
-                    capture::metadata_for(&scene, &base_dir, &settings),
-                )
-            })
-            .map_err(|e| e.to_string());
+                &thread_cancel,
+                &mut report,
+            );
             let _ = sender.send(outcome);
             ctx.request_repaint();
         });
@@ -111,6 +114,100 @@ impl Job {
     pub fn poll(&self) -> Option<Outcome> {
         self.result.try_recv().ok()
     }
+}
+
+/// Does a job's work: the preview and metadata of the PNG written to `file`.
+fn run(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    work: Work,
+    base_dir: &Path,
+    file: &Path,
+    cancel: &AtomicBool,
+    report: &mut dyn FnMut(f32),
+) -> Outcome {
+    let mut renderer = Renderer::new(device, queue);
+    // Images made whole in memory (panes, sheets) are written as one PNG.
+    let write = |image: &RgbaImage, metadata: Metadata| -> Outcome {
+        let bytes = capture::png_bytes(image, &metadata)?;
+        crate::output::write_atomically(file, &bytes).map_err(|e| e.to_string())?;
+        Ok((preview_of(image), metadata))
+    };
+    match work {
+        Work::Capture { scene, settings } => {
+            let mut preview = Preview::new(settings.width, settings.height, PREVIEW_SIDE);
+            let mut control = Control {
+                cancel,
+                progress: report,
+                tap: &mut |rows| preview.push(rows),
+            };
+            capture::capture_to_file(
+                &mut renderer,
+                &scene,
+                base_dir,
+                &settings,
+                file,
+                ImageFormat::Png,
+                &mut control,
+            )
+            .map_err(|e| e.to_string())?;
+            Ok((
+                preview.image,
+                capture::metadata_for(&scene, base_dir, &settings),
+            ))
+        }
+        Work::Compare {
+            scene,
+            compare,
+            settings,
+        } => {
+            let mut control = Control {
+                cancel,
+                progress: report,
+                tap: &mut |_| {},
+            };
+            let image = crate::compare::render_picture(
+                &mut renderer,
+                &scene,
+                base_dir,
+                &compare,
+                &settings,
+                &mut control,
+            )
+            .map_err(|e| e.to_string())?;
+            let metadata = Metadata {
+                compare: Some(compare),
+                ..capture::metadata_for(&scene, base_dir, &settings)
+            };
+            write(&image, metadata)
+        }
+        Work::Sweep { scene, spec } => {
+            let mut control = Control {
+                cancel,
+                progress: report,
+                tap: &mut |_| {},
+            };
+            let jobs = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
+            let (sheet, _) = crate::sweep::render_sheet(
+                device,
+                queue,
+                &scene,
+                base_dir,
+                &spec,
+                jobs,
+                &mut control,
+            )
+            .map_err(|e| e.to_string())?;
+            write(&sheet, crate::sweep::metadata_for(&scene, base_dir, &spec))
+        }
+    }
+}
+
+/// A copy of `image` fitted in the preview's size.
+fn preview_of(image: &RgbaImage) -> RgbaImage {
+    let mut preview = Preview::new(image.width(), image.height(), PREVIEW_SIDE);
+    preview.push(image.as_raw());
+    preview.image
 }
 
 /// Saving captures, on a thread of its own: the file names saved, or why not.
@@ -203,6 +300,17 @@ impl Shot {
 
     pub fn describe(&self) -> String {
         let c = &self.metadata.capture;
+        if let Some(spec) = &self.metadata.sweep {
+            return format!(
+                "a sweep of {} cells of {}x{}",
+                spec.columns() * spec.rows(),
+                spec.cell[0],
+                spec.cell[1]
+            );
+        }
+        if let Some(compare) = &self.metadata.compare {
+            return format!("{} panes in {}x{}", compare.panes.len(), c.width, c.height);
+        }
         let supersample = if c.supersample == 1 {
             "no supersampling".to_string()
         } else {

@@ -1,16 +1,25 @@
-//! Undo and redo over edits of the scene. Moving the view (orbit, pan, zoom) is navigation,
-//! not an edit: it is never undone, and undoing an edit leaves the view where it is.
+//! Undo and redo over edits of the scene and of compare mode's panes. Moving the view (orbit,
+//! pan, zoom) is navigation, not an edit: it is never undone, and undoing an edit leaves the
+//! view where it is.
 
+use crate::compare::Compare;
 use crate::scene::Scene;
 
 /// How many edits are kept.
 const DEPTH: usize = 200;
 
+/// What an edit changes: the scene and the panes.
+#[derive(Clone)]
+struct Snapshot {
+    scene: Scene,
+    compare: Compare,
+}
+
 pub struct History {
-    undo: Vec<Scene>,
-    redo: Vec<Scene>,
-    /// The scene as of the last edit that was recorded.
-    committed: Scene,
+    undo: Vec<Snapshot>,
+    redo: Vec<Snapshot>,
+    /// As of the last edit that was recorded.
+    committed: Snapshot,
 }
 
 /// Whether two scenes differ by more than where the camera is.
@@ -54,21 +63,30 @@ fn with_view_of(mut scene: Scene, view: &Scene) -> Scene {
 }
 
 impl History {
-    pub fn new(scene: &Scene) -> History {
+    pub fn new(scene: &Scene, compare: &Compare) -> History {
         History {
             undo: Vec::new(),
             redo: Vec::new(),
-            committed: scene.clone(),
+            committed: Snapshot {
+                scene: scene.clone(),
+                compare: compare.clone(),
+            },
         }
     }
 
-    /// Records `scene` as one edit if it changed since the last one. While `interacting` (a
-    /// drag is under way) nothing is recorded, so a whole drag becomes one step.
-    pub fn record(&mut self, scene: &Scene, interacting: bool) {
-        if interacting || same_edit(&self.committed, scene) {
+    /// Records `scene` and `compare` as one edit if they changed since the last one. While
+    /// `interacting` (a drag is under way) nothing is recorded, so a whole drag is one step.
+    pub fn record(&mut self, scene: &Scene, compare: &Compare, interacting: bool) {
+        if interacting
+            || (same_edit(&self.committed.scene, scene) && self.committed.compare == *compare)
+        {
             return;
         }
-        let previous = std::mem::replace(&mut self.committed, scene.clone());
+        let now = Snapshot {
+            scene: scene.clone(),
+            compare: compare.clone(),
+        };
+        let previous = std::mem::replace(&mut self.committed, now);
         self.undo.push(previous);
         if self.undo.len() > DEPTH {
             self.undo.remove(0);
@@ -84,26 +102,31 @@ impl History {
         !self.redo.is_empty()
     }
 
-    /// Steps `scene` back one edit; true if there was one.
-    pub fn undo(&mut self, scene: &mut Scene) -> bool {
+    /// Steps back one edit; true if there was one.
+    pub fn undo(&mut self, scene: &mut Scene, compare: &mut Compare) -> bool {
         // An edit still in progress is recorded first, so undo takes back exactly that.
-        self.record(scene, false);
+        self.record(scene, compare, false);
         let Some(previous) = self.undo.pop() else {
             return false;
         };
         self.redo
             .push(std::mem::replace(&mut self.committed, previous));
-        *scene = with_view_of(self.committed.clone(), scene);
+        self.restore(scene, compare);
         true
     }
 
-    /// Steps `scene` forward one undone edit; true if there was one.
-    pub fn redo(&mut self, scene: &mut Scene) -> bool {
+    /// Steps forward one undone edit; true if there was one.
+    pub fn redo(&mut self, scene: &mut Scene, compare: &mut Compare) -> bool {
         let Some(next) = self.redo.pop() else {
             return false;
         };
         self.undo.push(std::mem::replace(&mut self.committed, next));
-        *scene = with_view_of(self.committed.clone(), scene);
+        self.restore(scene, compare);
         true
+    }
+
+    fn restore(&self, scene: &mut Scene, compare: &mut Compare) {
+        *scene = with_view_of(self.committed.scene.clone(), scene);
+        *compare = self.committed.compare.clone();
     }
 }

@@ -7,8 +7,10 @@
 mod files;
 pub mod gallery;
 mod history;
+mod lobe;
 mod navigation;
 mod panels;
+pub mod sweep_dialog;
 pub mod viewport;
 
 use std::path::{Path, PathBuf};
@@ -25,6 +27,7 @@ use history::History;
 use panels::PanelAction;
 
 use crate::assets::TextureSource;
+use crate::compare::Compare;
 use crate::scene::{Camera, Material, Scene};
 
 /// What the window starts with.
@@ -63,6 +66,8 @@ struct Session {
     scene_path: Option<PathBuf>,
     home_camera: Camera,
     msaa: u32,
+    #[serde(default)]
+    compare: Compare,
 }
 
 const SESSION_KEY: &str = "lightbench session";
@@ -82,12 +87,28 @@ pub struct Status {
 enum Drag {
     Orbit,
     Pan,
-    MoveLight,
+    /// The light of this pane (the scene's, unless the pane has its own position).
+    MoveLight(usize),
     RotateObject(usize),
+}
+
+/// The pixel under the pointer, as the lobe plot marks it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hover {
+    pub pane: usize,
+    /// Degrees from the mirror direction: R to V (Phong), N to H (Blinn-Phong).
+    pub angle_deg: f32,
 }
 
 pub struct Workbench {
     pub scene: Scene,
+    /// Compare mode: panes of the scene, each with its own exponent and shading.
+    pub compare: Compare,
+    /// Where each pane was on screen last frame, in points (one rect unless comparing).
+    pub pane_rects: Vec<Rect>,
+    /// The lit pixel under the pointer, if any.
+    pub hover: Option<Hover>,
+    pub sweep: sweep_dialog::SweepDialog,
     /// The file the scene came from or was saved to: relative textures resolve against its folder.
     pub scene_path: Option<PathBuf>,
     /// Where "Reset view" puts the camera: the scene's own camera when it was opened.
@@ -137,9 +158,13 @@ impl Workbench {
         let saved: Option<Session> = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY));
         let mut app = Workbench {
             scene: Scene::default(),
+            compare: Compare::default(),
+            pane_rects: Vec::new(),
+            hover: None,
+            sweep: sweep_dialog::SweepDialog::default(),
             scene_path: None,
             home_camera: Camera::default(),
-            history: History::new(&Scene::default()),
+            history: History::new(&Scene::default(), &Compare::default()),
             msaa: 4,
             selected: None,
             show_markers: true,
@@ -168,6 +193,9 @@ impl Workbench {
             app.scene_path = session.scene_path;
             app.home_camera = session.home_camera;
             app.msaa = if session.msaa == 1 { 1 } else { 4 };
+            if (2..=crate::compare::MAX_PANES).contains(&session.compare.panes.len()) {
+                app.compare = session.compare;
+            }
         }
         if let Some(path) = options.scene {
             app.open_scene(&path);
@@ -211,7 +239,7 @@ impl Workbench {
                 Err(e) => app.fail(format!("No folder for captures: {e}")),
             },
         }
-        app.history = History::new(&app.scene);
+        app.history = History::new(&app.scene, &app.compare);
         app
     }
 
@@ -222,7 +250,7 @@ impl Workbench {
         let viewport = renderer
             .callback_resources
             .get::<viewport::ViewportResources>()?;
-        Some((viewport.renderer().counts(), viewport.target_allocations))
+        Some((viewport.renderer().counts(), viewport.target_allocations()))
     }
 
     fn base_dir(&self) -> PathBuf {
@@ -258,9 +286,14 @@ impl Workbench {
         let is_capture = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        // A picture of compare mode's panes brings them back too.
+        let mut panes = None;
         let read = if is_capture {
             crate::capture::read_metadata(path)
-                .map(|m| m.scene)
+                .map(|m| {
+                    panes = m.compare;
+                    m.scene
+                })
                 .map_err(|e| e.to_string())
         } else {
             Scene::load(path).map_err(|e| e.to_string())
@@ -281,6 +314,9 @@ impl Workbench {
             Ok(scene) => {
                 self.home_camera = scene.camera.clone();
                 self.scene = scene;
+                if let Some(compare) = panes {
+                    self.compare = compare;
+                }
                 // A capture is not a scene file: saving asks for a new name.
                 self.scene_path = (!is_capture).then(|| path.to_path_buf());
                 self.selected = None;
@@ -310,7 +346,7 @@ impl Workbench {
             Ok(()) => {
                 self.scene = scene;
                 self.scene_path = Some(path.to_path_buf());
-                self.history = History::new(&self.scene);
+                self.history = History::new(&self.scene, &self.compare);
                 self.tell(format!("Saved {}", path.display()));
             }
             Err(e) => self.fail(format!("Cannot save the scene: {e}")),
@@ -338,13 +374,13 @@ impl Workbench {
     }
 
     pub fn undo(&mut self) {
-        if self.history.undo(&mut self.scene) {
+        if self.history.undo(&mut self.scene, &mut self.compare) {
             self.selected = self.selected.filter(|&i| i < self.scene.objects.len());
         }
     }
 
     pub fn redo(&mut self) {
-        if self.history.redo(&mut self.scene) {
+        if self.history.redo(&mut self.scene, &mut self.compare) {
             self.selected = self.selected.filter(|&i| i < self.scene.objects.len());
         }
     }
@@ -385,12 +421,64 @@ impl Workbench {
         }
         let file = gallery::file_for(&self.capture_folder, self.next_number);
         self.next_number += 1;
+        // In compare mode, the picture is every pane, labelled.
+        let work = if self.compare.on {
+            gallery::Work::Compare {
+                scene: self.scene.clone(),
+                compare: self.compare.clone(),
+                settings,
+            }
+        } else {
+            gallery::Work::Capture {
+                scene: self.scene.clone(),
+                settings,
+            }
+        };
         self.job = Some(gallery::Job::start(
             render_state.device.clone(),
             render_state.queue.clone(),
-            self.scene.clone(),
+            work,
             self.base_dir(),
-            settings,
+            file,
+            ctx.clone(),
+        ));
+    }
+
+    /// The sweep dialog, when open; a sweep renders like a picture, into the gallery.
+    fn sweep_window(&mut self, ctx: &egui::Context) {
+        if !self.sweep.open {
+            return;
+        }
+        let progress = self.job.as_ref().map(gallery::Job::progress);
+        match sweep_dialog::show(ctx, &mut self.sweep, &self.scene, self.msaa, progress) {
+            Some(sweep_dialog::Request::Render(spec)) => self.start_sweep(ctx, spec),
+            Some(sweep_dialog::Request::Cancel) => {
+                if let Some(job) = &self.job {
+                    job.cancel();
+                }
+            }
+            None => {}
+        }
+    }
+
+    /// Starts rendering a contact sheet on a worker thread, into the gallery.
+    pub fn start_sweep(&mut self, ctx: &egui::Context, spec: crate::sweep::SweepSpec) {
+        if self.job.is_some() {
+            return self.fail("A picture is being taken: wait for it, or cancel it");
+        }
+        let Some(render_state) = &self.render_state else {
+            return self.fail("No GPU: no sweep can be rendered");
+        };
+        let file = gallery::file_for(&self.capture_folder, self.next_number);
+        self.next_number += 1;
+        self.job = Some(gallery::Job::start(
+            render_state.device.clone(),
+            render_state.queue.clone(),
+            gallery::Work::Sweep {
+                scene: self.scene.clone(),
+                spec,
+            },
+            self.base_dir(),
             file,
             ctx.clone(),
         ));
@@ -544,6 +632,13 @@ impl Workbench {
             ui.add(DragValue::new(&mut self.jpeg_quality).range(1..=100))
                 .labelled_by(name.id);
         });
+        if ui
+            .button("Sweep…")
+            .on_hover_text("A contact sheet that varies one or two fields, into the gallery")
+            .clicked()
+        {
+            self.sweep.open = true;
+        }
         match &self.job {
             Some(job) => {
                 let share = job.progress();
@@ -653,6 +748,9 @@ impl Workbench {
             },
             Some("Restore scene") => {
                 self.scene = self.shots[i].metadata.scene.clone();
+                if let Some(compare) = &self.shots[i].metadata.compare {
+                    self.compare = compare.clone();
+                }
                 self.tell(format!(
                     "Restored the scene of capture {} (undo takes it back)",
                     i + 1
@@ -790,13 +888,26 @@ impl Workbench {
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         egui::ScrollArea::vertical().show(ui, |ui| {
+            let per_pane = self.compare.on;
             egui::CollapsingHeader::new("Light")
                 .default_open(true)
-                .show(ui, |ui| panels::light_ui(ui, &mut self.scene));
+                .show(ui, |ui| panels::light_ui(ui, &mut self.scene, per_pane));
             egui::CollapsingHeader::new("Shading")
                 .default_open(true)
                 .show(ui, |ui| {
-                    panels::shading_ui(ui, &mut self.scene, &mut self.msaa)
+                    panels::shading_ui(ui, &mut self.scene, &mut self.msaa, per_pane)
+                });
+            egui::CollapsingHeader::new("Specular lobe")
+                .default_open(true)
+                .show(ui, |ui| {
+                    let curves = lobe::curves(&self.scene, &self.compare);
+                    let hover = self.hover.map(|h| (h.pane, h.angle_deg));
+                    lobe::lobe_ui(ui, &curves, hover);
+                });
+            egui::CollapsingHeader::new("Compare")
+                .default_open(true)
+                .show(ui, |ui| {
+                    panels::compare_ui(ui, &mut self.compare, &self.scene.light)
                 });
             let action = egui::CollapsingHeader::new("Objects")
                 .default_open(true)
@@ -836,6 +947,7 @@ impl Workbench {
         self.viewport_px = size;
         // A minimised window or a collapsed viewport: nothing to draw.
         if size[0] == 0 || size[1] == 0 {
+            self.pane_rects.clear();
             return;
         }
         if self.render_state.is_none() {
@@ -848,20 +960,103 @@ impl Workbench {
             );
             return;
         }
+        // Panes in whole physical pixels, split as a picture of them is.
+        let panes: Vec<(Rect, [u32; 2])> = if self.compare.on {
+            self.compare
+                .boxes(size[0], size[1])
+                .into_iter()
+                .map(|[x, y, w, h]| {
+                    let min = rect.min + egui::vec2(x as f32, y as f32) / ppp;
+                    (
+                        Rect::from_min_size(min, egui::vec2(w as f32, h as f32) / ppp),
+                        [w, h],
+                    )
+                })
+                .collect()
+        } else {
+            vec![(rect, size)]
+        };
+        self.pane_rects = panes.iter().map(|(r, _)| *r).collect();
         self.navigate(ui, rect, &response);
 
-        ui.painter().add(egui_wgpu::Callback::new_paint_callback(
-            rect,
-            viewport::ViewportCallback {
-                scene: self.scene.clone(),
-                base_dir: self.base_dir(),
-                size,
-                msaa: self.msaa,
-                errors: self.gpu_errors.clone(),
-            },
-        ));
+        for (i, (pane_rect, pane_size)) in panes.iter().enumerate() {
+            ui.painter().add(egui_wgpu::Callback::new_paint_callback(
+                *pane_rect,
+                viewport::ViewportCallback {
+                    pane: i,
+                    scene: self.pane_scene(i),
+                    base_dir: self.base_dir(),
+                    size: *pane_size,
+                    msaa: self.msaa,
+                    errors: self.gpu_errors.clone(),
+                },
+            ));
+        }
         if self.show_markers {
-            self.overlays(ui, rect);
+            for (i, pane_rect) in self.pane_rects.iter().enumerate() {
+                self.overlays(ui, &self.pane_scene(i), *pane_rect);
+            }
+        }
+        if self.compare.on {
+            self.pane_labels(ui);
+        }
+        self.hover = match response.hover_pos() {
+            Some(p) if self.drag.is_none() => {
+                let pane = self.pane_at(p);
+                navigation::mirror_angle(&self.pane_scene(pane), self.pane_rects[pane], p)
+                    .map(|angle_deg| Hover { pane, angle_deg })
+            }
+            _ => None,
+        };
+    }
+
+    /// The scene pane `i` shows: the scene itself unless comparing.
+    pub fn pane_scene(&self, i: usize) -> Scene {
+        match self.compare.panes.get(i).filter(|_| self.compare.on) {
+            Some(pane) => pane.scene(&self.scene),
+            None => self.scene.clone(),
+        }
+    }
+
+    /// The pane under `pos` (the first when none is).
+    fn pane_at(&self, pos: egui::Pos2) -> usize {
+        self.pane_rects
+            .iter()
+            .position(|r| r.contains(pos))
+            .unwrap_or(0)
+    }
+
+    /// Compare mode: each pane's name and values in its corner, in its colour, a key-coloured
+    /// bar along its top and a dark line between panes.
+    fn pane_labels(&self, ui: &mut egui::Ui) {
+        for (i, (pane, rect)) in self.compare.panes.iter().zip(&self.pane_rects).enumerate() {
+            let [r, g, b] = crate::compare::COLOURS[i];
+            let colour = Color32::from_rgb(r, g, b);
+            ui.painter().rect_stroke(
+                *rect,
+                0.0,
+                Stroke::new(1.0, Color32::from_gray(20)),
+                egui::StrokeKind::Inside,
+            );
+            ui.painter().line_segment(
+                [rect.left_top(), rect.right_top()],
+                Stroke::new(3.0, colour),
+            );
+            let label = egui::Label::new(
+                egui::RichText::new(pane.label(i))
+                    .color(colour)
+                    .background_color(Color32::from_black_alpha(170))
+                    .monospace(),
+            )
+            .selectable(false);
+            // Top left, whatever the panel's layout.
+            let at = Rect::from_min_max(rect.min + egui::vec2(6.0, 8.0), rect.max);
+            ui.scope_builder(
+                egui::UiBuilder::new()
+                    .max_rect(at)
+                    .layout(egui::Layout::top_down(egui::Align::Min)),
+                |ui| ui.add(label),
+            );
         }
     }
 
@@ -871,18 +1066,20 @@ impl Workbench {
         if response.drag_started() {
             // Decided where the button went down, not where the pointer is by now.
             let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
+            let pane = origin.map_or(0, |p| self.pane_at(p));
+            let pane_scene = self.pane_scene(pane);
             let near_light = origin
                 .zip(navigation::project(
-                    &self.scene,
-                    rect,
-                    self.scene.light.position,
+                    &pane_scene,
+                    self.pane_rects.get(pane).copied().unwrap_or(rect),
+                    pane_scene.light.position,
                 ))
                 .is_some_and(|(p, l)| p.distance(l) < 14.0);
             let ctrl = ui.input(|i| i.modifiers.command);
             self.drag = Some(if response.dragged_by(PointerButton::Primary) {
                 match self.selected {
                     Some(i) if ctrl => Drag::RotateObject(i),
-                    _ if near_light => Drag::MoveLight,
+                    _ if near_light => Drag::MoveLight(pane),
                     _ => Drag::Orbit,
                 }
             } else {
@@ -893,12 +1090,22 @@ impl Workbench {
             let delta = response.drag_delta();
             match self.drag {
                 Some(Drag::Orbit) => navigation::orbit(&mut self.scene.camera, delta),
-                Some(Drag::Pan) => navigation::pan(&mut self.scene.camera, delta, rect.height()),
-                Some(Drag::MoveLight) => {
+                Some(Drag::Pan) => {
+                    let height = self.pane_rects.first().map_or(rect.height(), Rect::height);
+                    navigation::pan(&mut self.scene.camera, delta, height)
+                }
+                Some(Drag::MoveLight(pane)) => {
+                    let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
+                    let pane_scene = self.pane_scene(pane);
                     if let Some(p) =
-                        pointer.and_then(|p| navigation::dragged_light(&self.scene, rect, p))
+                        pointer.and_then(|p| navigation::dragged_light(&pane_scene, pane_rect, p))
                     {
-                        self.scene.light.position = p;
+                        // A pane with a light of its own moves that one.
+                        let on = self.compare.on;
+                        match self.compare.panes.get_mut(pane) {
+                            Some(own) if on && own.position.is_some() => own.position = Some(p),
+                            _ => self.scene.light.position = p,
+                        }
                     }
                 }
                 Some(Drag::RotateObject(i)) => {
@@ -918,7 +1125,9 @@ impl Workbench {
         } else if response.clicked()
             && let Some(p) = pointer
         {
-            self.selected = navigation::pick(&self.scene, rect, p);
+            let pane = self.pane_at(p);
+            let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
+            self.selected = navigation::pick(&self.pane_scene(pane), pane_rect, p);
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -929,11 +1138,11 @@ impl Workbench {
     }
 
     /// The light's marker and the selection's outline, drawn over the image.
-    fn overlays(&self, ui: &egui::Ui, rect: Rect) {
+    fn overlays(&self, ui: &egui::Ui, scene: &Scene, rect: Rect) {
         let painter = ui.painter_at(rect);
-        if let Some(i) = self.selected.filter(|&i| i < self.scene.objects.len()) {
-            let corners = navigation::bounding_box(&self.scene, i)
-                .map(|c| navigation::project(&self.scene, rect, c));
+        if let Some(i) = self.selected.filter(|&i| i < scene.objects.len()) {
+            let corners =
+                navigation::bounding_box(scene, i).map(|c| navigation::project(scene, rect, c));
             let stroke = Stroke::new(1.5, Color32::from_rgb(80, 200, 255));
             for (a, b) in [
                 (0, 1),
@@ -956,7 +1165,7 @@ impl Workbench {
         }
         let colour = Color32::from_rgb(255, 220, 80);
         let inside = rect.shrink(14.0);
-        match navigation::project(&self.scene, rect, self.scene.light.position) {
+        match navigation::project(scene, rect, scene.light.position) {
             Some(light) if inside.contains(light) => {
                 painter.circle(light, 6.0, colour, Stroke::new(1.0, Color32::BLACK));
                 for k in 0..8 {
@@ -971,9 +1180,7 @@ impl Workbench {
             // Out of view (the course's light is behind the camera): a hollow marker at the
             // edge, pointing the way.
             _ => {
-                if let Some(dir) =
-                    navigation::offscreen_direction(&self.scene, self.scene.light.position)
-                {
+                if let Some(dir) = navigation::offscreen_direction(scene, scene.light.position) {
                     let half = inside.size() / 2.0;
                     let reach =
                         (half.x / dir.x.abs().max(1e-6)).min(half.y / dir.y.abs().max(1e-6));
@@ -1059,9 +1266,10 @@ impl eframe::App for Workbench {
             .show(ui, |ui| self.side_panel(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| self.viewport(ui));
         self.large_view(&ctx);
+        self.sweep_window(&ctx);
         // A drag is one edit: record it when the button is released.
         let interacting = ctx.input(|i| i.pointer.any_down());
-        self.history.record(&self.scene, interacting);
+        self.history.record(&self.scene, &self.compare, interacting);
         self.count_frame();
     }
 
@@ -1071,6 +1279,7 @@ impl eframe::App for Workbench {
             scene_path: self.scene_path.clone(),
             home_camera: self.home_camera.clone(),
             msaa: self.msaa,
+            compare: self.compare.clone(),
         };
         eframe::set_value(storage, SESSION_KEY, &session);
     }

@@ -6,7 +6,7 @@ use glam::{Mat4, Quat, Vec3};
 
 use crate::mesh;
 use crate::render::uniforms;
-use crate::scene::{Camera, Scene, Shape};
+use crate::scene::{Camera, Scene, Shading, Shape};
 
 /// Radians of orbit per point of drag.
 const ORBIT_SPEED: f32 = 0.008;
@@ -102,6 +102,48 @@ pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, i)| i)
+}
+
+/// At the surface under `pos`: how far the eye is from the mirror direction, in degrees (R to V
+/// for Phong and the other modes, N to H for Blinn-Phong), with the mesh's interpolated normal
+/// as the renderer uses it. None where no object is, or the surface faces away from the light.
+pub fn mirror_angle(scene: &Scene, rect: Rect, pos: Pos2) -> Option<f32> {
+    let (origin, dir) = pointer_ray(scene, rect, pos);
+    let (hit, object, mesh) = scene
+        .objects
+        .iter()
+        .filter(|o| o.visible)
+        .filter_map(|o| {
+            let mesh = mesh::object_mesh(o, scene.normals);
+            let hit = mesh::ray_hit_detail(&mesh, o.world_from_object(), origin, dir)?;
+            Some((hit, o, mesh))
+        })
+        .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
+    let corners = &mesh.indices[hit.triangle * 3..hit.triangle * 3 + 3];
+    let normal: Vec3 = corners
+        .iter()
+        .zip(hit.weights)
+        .map(|(&i, w)| Vec3::from(mesh.vertices[i as usize].normal) * w)
+        .sum();
+    let n = object
+        .world_from_object()
+        .inverse()
+        .transpose()
+        .transform_vector3(normal)
+        .normalize();
+    let p = origin + dir * hit.t;
+    let l = (scene.light.position - p).normalize();
+    let v = (scene.camera.eye - p).normalize();
+    let n_dot_l = n.dot(l);
+    if n_dot_l <= 0.0 {
+        return None;
+    }
+    let cosine = if scene.shading == Shading::BlinnPhong {
+        n.dot((l + v).normalize())
+    } else {
+        (2.0 * n_dot_l * n - l).dot(v)
+    };
+    Some(cosine.clamp(-1.0, 1.0).acos().to_degrees())
 }
 
 /// The light moved to where the pointer is, in the plane through the light that faces the camera.

@@ -4,6 +4,7 @@
 use egui::{DragValue, Slider, SliderClamping, Ui};
 use glam::Vec3;
 
+use crate::compare::{self, Arrangement, Compare};
 use crate::scene::{
     Checker, ColorSpace, Material, NormalSource, Object, Scene, Shading, Shape, ShapeKind, Srgb,
     Srgba,
@@ -54,8 +55,27 @@ fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f64) {
     });
 }
 
-/// Light: La, Ld, Ls, n, position, attenuation.
-pub fn light_ui(ui: &mut Ui, scene: &mut Scene) {
+/// The specular exponent: a logarithmic slider and a number, labelled `label`.
+fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
+    let hover = "n_s, the specular exponent: higher = smaller, sharper highlight";
+    ui.horizontal(|ui| {
+        let label = ui.label(label).on_hover_text(hover);
+        ui.add(
+            Slider::new(exponent, 1.0..=1024.0)
+                .logarithmic(true)
+                .show_value(false)
+                .clamping(SliderClamping::Never),
+        )
+        .on_hover_text(hover);
+        ui.add(DragValue::new(exponent).speed(0.5).range(0.001..=f32::MAX))
+            .labelled_by(label.id)
+            .on_hover_text(format!("{hover}; type any value above 0"));
+    });
+}
+
+/// Light: La, Ld, Ls, n, position, attenuation. With `per_pane` (compare mode) the exponent is
+/// each pane's and this one is shown disabled.
+pub fn light_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
     let light = &mut scene.light;
     colour(
         ui,
@@ -75,24 +95,11 @@ pub fn light_ui(ui: &mut Ui, scene: &mut Scene) {
         "Ls, the specular light: the highlight where the light's reflection meets the eye (R·V)",
         &mut light.specular,
     );
-    let hover = "n_s, the specular exponent: higher = smaller, sharper highlight";
-    ui.horizontal(|ui| {
-        let label = ui.label("Exponent n").on_hover_text(hover);
-        ui.add(
-            Slider::new(&mut light.exponent, 1.0..=1024.0)
-                .logarithmic(true)
-                .show_value(false)
-                .clamping(SliderClamping::Never),
-        )
-        .on_hover_text(hover);
-        ui.add(
-            DragValue::new(&mut light.exponent)
-                .speed(0.5)
-                .range(0.001..=f32::MAX),
-        )
-        .labelled_by(label.id)
-        .on_hover_text(format!("{hover}; type any value above 0"));
-    });
+    ui.add_enabled_ui(!per_pane, |ui| {
+        exponent_row(ui, "Exponent n", &mut light.exponent);
+    })
+    .response
+    .on_disabled_hover_text("Compare mode: each pane has its own exponent (Compare panel)");
     vec3(
         ui,
         "Position",
@@ -163,19 +170,24 @@ const MODES: [(Shading, &str, &str); 9] = [
     ),
 ];
 
-/// Shading mode, colour space, normal source, MSAA.
-pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32) {
-    egui::Grid::new("shading modes")
-        .num_columns(3)
-        .show(ui, |ui| {
-            for (i, (mode, name, hover)) in MODES.into_iter().enumerate() {
-                ui.radio_value(&mut scene.shading, mode, name)
-                    .on_hover_text(hover);
-                if i % 3 == 2 {
-                    ui.end_row();
+/// Shading mode, colour space, normal source, MSAA. With `per_pane` (compare mode) the mode is
+/// each pane's and these are shown disabled.
+pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool) {
+    ui.add_enabled_ui(!per_pane, |ui| {
+        egui::Grid::new("shading modes")
+            .num_columns(3)
+            .show(ui, |ui| {
+                for (i, (mode, name, hover)) in MODES.into_iter().enumerate() {
+                    ui.radio_value(&mut scene.shading, mode, name)
+                        .on_hover_text(hover);
+                    if i % 3 == 2 {
+                        ui.end_row();
+                    }
                 }
-            }
-        });
+            });
+    })
+    .response
+    .on_disabled_hover_text("Compare mode: each pane has its own shading mode (Compare panel)");
     ui.horizontal(|ui| {
         ui.label("Colours");
         ui.radio_value(&mut scene.color_space, ColorSpace::Linear, "linear")
@@ -205,6 +217,95 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32) {
         ui.radio_value(msaa, 4, "4×")
             .on_hover_text("Four samples a pixel: smooth edges");
     });
+}
+
+/// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
+/// and any light value of its own, colour-keyed to the pane.
+pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Light) {
+    ui.checkbox(&mut compare.on, "Compare panes").on_hover_text(
+        "Split the view into panes that share the scene, camera and light, each with its own exponent and shading",
+    );
+    if !compare.on {
+        return;
+    }
+    {
+        ui.horizontal(|ui| {
+            ui.label("Panes");
+            let mut count = compare.panes.len();
+            for n in 2..=compare::MAX_PANES {
+                ui.radio_value(&mut count, n, n.to_string());
+            }
+            compare.set_count(count);
+        });
+        ui.horizontal(|ui| {
+            ui.label("Arrangement");
+            ui.radio_value(
+                &mut compare.arrangement,
+                Arrangement::SideBySide,
+                "side by side",
+            );
+            ui.add_enabled_ui(compare.panes.len() > 2, |ui| {
+                ui.radio_value(&mut compare.arrangement, Arrangement::Grid, "2 × 2")
+            });
+        });
+        for (i, pane) in compare.panes.iter_mut().enumerate() {
+            let [r, g, b] = compare::COLOURS[i];
+            let key = egui::Color32::from_rgb(r, g, b);
+            let name = compare::NAMES[i];
+            ui.separator();
+            ui.colored_label(key, egui::RichText::new(format!("Pane {name}")).strong());
+            exponent_row(ui, &format!("{name} exponent n"), &mut pane.exponent);
+            ui.horizontal(|ui| {
+                let label = ui.label(format!("{name} shading"));
+                egui::ComboBox::from_id_salt(("pane shading", i))
+                    .selected_text(compare::shading_name(pane.shading))
+                    .show_ui(ui, |ui| {
+                        for (mode, mode_name, hover) in MODES {
+                            ui.selectable_value(&mut pane.shading, mode, mode_name)
+                                .on_hover_text(hover);
+                        }
+                    })
+                    .response
+                    .labelled_by(label.id);
+            });
+            ui.horizontal_wrapped(|ui| {
+                for (what, own, shared) in [
+                    ("La", &mut pane.ambient, light.ambient),
+                    ("Ld", &mut pane.diffuse, light.diffuse),
+                    ("Ls", &mut pane.specular, light.specular),
+                ] {
+                    let mut on = own.is_some();
+                    if ui
+                        .checkbox(&mut on, format!("{name} own {what}"))
+                        .on_hover_text(format!("This pane's own {what} instead of the light's"))
+                        .changed()
+                    {
+                        *own = on.then_some(shared);
+                    }
+                    if let Some(c) = own {
+                        egui::color_picker::color_edit_button_srgb(ui, &mut c.0);
+                    }
+                }
+            });
+            let mut on = pane.position.is_some();
+            if ui
+                .checkbox(&mut on, format!("{name} own light position"))
+                .on_hover_text("This pane's light sits elsewhere (drag its marker in the pane)")
+                .changed()
+            {
+                pane.position = on.then_some(light.position);
+            }
+            if let Some(p) = &mut pane.position {
+                vec3(
+                    ui,
+                    &format!("{name} light"),
+                    "This pane's light position",
+                    p,
+                    0.05,
+                );
+            }
+        }
+    }
 }
 
 /// Field of view, near and far, the camera's placement, background.

@@ -1,6 +1,8 @@
-//! The 3D viewport as an egui paint callback. In `prepare` the engine's renderer draws the scene
-//! into the workbench's own colour (+MSAA) and depth target at the viewport's size in physical
-//! pixels; `paint` only copies that image into egui's pass (which has no depth and one sample).
+//! The 3D viewport as egui paint callbacks, one per pane (one pane unless comparing). In
+//! `prepare` the engine's renderer draws the pane's scene into the pane's own colour (+MSAA)
+//! and depth target at its size in physical pixels; `paint` only copies that image into egui's
+//! pass (which has no depth and one sample). Each pane has its own renderer: their uniforms
+//! are written before the frame's commands run, so panes cannot share one.
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -12,15 +14,23 @@ const COMPOSITE_WGSL: &str = include_str!("../../shaders/composite.wgsl");
 
 /// Long-lived GPU state of the viewport, kept in egui-wgpu's callback resources.
 pub struct ViewportResources {
-    renderer: Renderer,
-    target: Option<Target>,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    /// Pane 0 is the single view's; the others are made when compare mode first needs them.
+    panes: Vec<PaneResources>,
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
+}
+
+/// One pane's renderer and image.
+struct PaneResources {
+    renderer: Renderer,
+    target: Option<Target>,
     /// Reads `target`'s colour; made again only when the target is.
     bind_group: Option<wgpu::BindGroup>,
     /// How many times the target was (re)allocated: once per new size.
-    pub target_allocations: u32,
+    target_allocations: u32,
     /// The last failure reported, so a lasting one is reported once.
     last_error: Option<String>,
 }
@@ -81,43 +91,63 @@ impl ViewportResources {
             min_filter: wgpu::FilterMode::Nearest,
             ..Default::default()
         });
-        ViewportResources {
-            renderer: Renderer::new(device, queue),
-            target: None,
+        let mut resources = ViewportResources {
+            device: device.clone(),
+            queue: queue.clone(),
+            panes: Vec::new(),
             pipeline,
             layout,
             sampler,
-            bind_group: None,
-            target_allocations: 0,
-            last_error: None,
-        }
+        };
+        resources.pane(0);
+        resources
     }
 
+    /// The single view's renderer (compare mode's first pane).
     pub fn renderer(&self) -> &Renderer {
-        &self.renderer
+        &self.panes[0].renderer
     }
 
-    /// The target at this size and sample count, made anew only when they change.
-    fn ensure_target(
-        &mut self,
-        device: &wgpu::Device,
-        size: [u32; 2],
-        msaa: u32,
-    ) -> Result<&Target, String> {
-        let fits = self
+    /// How many times any pane's target was (re)allocated.
+    pub fn target_allocations(&self) -> u32 {
+        self.panes.iter().map(|p| p.target_allocations).sum()
+    }
+
+    fn pane(&mut self, index: usize) -> &mut PaneResources {
+        while self.panes.len() <= index {
+            self.panes.push(PaneResources {
+                renderer: Renderer::new(&self.device, &self.queue),
+                target: None,
+                bind_group: None,
+                target_allocations: 0,
+                last_error: None,
+            });
+        }
+        &mut self.panes[index]
+    }
+
+    /// Pane `index`'s target at this size and sample count, made anew only when they change.
+    fn ensure_target(&mut self, index: usize, size: [u32; 2], msaa: u32) -> Result<(), String> {
+        let (device, layout, sampler) = (
+            self.device.clone(),
+            self.layout.clone(),
+            self.sampler.clone(),
+        );
+        let pane = self.pane(index);
+        let fits = pane
             .target
             .as_ref()
             .is_some_and(|t| [t.width, t.height] == size && t.msaa == msaa);
         if !fits {
-            self.target = None;
-            self.bind_group = None;
-            let target = self
+            pane.target = None;
+            pane.bind_group = None;
+            let target = pane
                 .renderer
                 .new_target(size[0], size[1], msaa)
                 .map_err(|e| e.to_string())?;
-            self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            pane.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("composite"),
-                layout: &self.layout,
+                layout: &layout,
                 entries: &[
                     wgpu::BindGroupEntry {
                         binding: 0,
@@ -125,19 +155,22 @@ impl ViewportResources {
                     },
                     wgpu::BindGroupEntry {
                         binding: 1,
-                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                        resource: wgpu::BindingResource::Sampler(&sampler),
                     },
                 ],
             }));
-            self.target = Some(target);
-            self.target_allocations += 1;
+            pane.target = Some(target);
+            pane.target_allocations += 1;
         }
-        Ok(self.target.as_ref().expect("made above"))
+        Ok(())
     }
 }
 
-/// One frame's request: what to draw and how big. Cheap to make: the scene is small.
+/// One frame's request for one pane: what to draw and how big. Cheap to make: the scene is
+/// small.
 pub struct ViewportCallback {
+    /// 0 for the single view; compare mode's panes are 0 to 3.
+    pub pane: usize,
     pub scene: Scene,
     pub base_dir: PathBuf,
     /// In physical pixels, both at least 1.
@@ -150,7 +183,7 @@ pub struct ViewportCallback {
 impl egui_wgpu::CallbackTrait for ViewportCallback {
     fn prepare(
         &self,
-        device: &wgpu::Device,
+        _device: &wgpu::Device,
         _queue: &wgpu::Queue,
         _screen: &egui_wgpu::ScreenDescriptor,
         encoder: &mut wgpu::CommandEncoder,
@@ -160,27 +193,25 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
             return Vec::new();
         };
         let result = viewport
+            .pane(self.pane)
             .renderer
             .prepare(&self.scene, &self.base_dir)
             .map_err(|e| e.to_string())
-            .and_then(|()| {
-                viewport
-                    .ensure_target(device, self.size, self.msaa)
-                    .map(|_| ())
-            });
+            .and_then(|()| viewport.ensure_target(self.pane, self.size, self.msaa));
+        let pane = viewport.pane(self.pane);
         match result {
             Ok(()) => {
-                viewport.last_error = None;
-                let target = viewport.target.as_ref().expect("ensured above");
-                viewport.renderer.render(&self.scene, target, encoder);
+                pane.last_error = None;
+                let target = pane.target.as_ref().expect("ensured above");
+                pane.renderer.render(&self.scene, target, encoder);
             }
             // The last good image stays on screen; the UI shows why it is not updated.
             Err(e) => {
                 // Once per new error, not once per frame.
-                if viewport.last_error.as_ref() != Some(&e) {
+                if pane.last_error.as_ref() != Some(&e) {
                     log::error!("viewport: {e}");
                     *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
-                    viewport.last_error = Some(e);
+                    pane.last_error = Some(e);
                 }
             }
         }
@@ -196,7 +227,11 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         let Some(viewport) = resources.get::<ViewportResources>() else {
             return;
         };
-        if let Some(bind_group) = &viewport.bind_group {
+        if let Some(bind_group) = viewport
+            .panes
+            .get(self.pane)
+            .and_then(|p| p.bind_group.as_ref())
+        {
             pass.set_pipeline(&viewport.pipeline);
             pass.set_bind_group(0, bind_group, &[]);
             pass.draw(0..3, 0..1);

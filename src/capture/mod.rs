@@ -51,6 +51,9 @@ pub struct Metadata {
     /// A contact sheet's sweep; its cells render with `capture`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<crate::sweep::SweepSpec>,
+    /// A picture of compare mode's panes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<crate::compare::Compare>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -474,6 +477,7 @@ pub fn metadata_for(scene: &Scene, base_dir: &Path, settings: &CaptureSettings) 
         capture: settings.clone(),
         scene: portable(scene, base_dir),
         sweep: None,
+        compare: None,
     }
 }
 

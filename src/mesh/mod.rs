@@ -187,6 +187,15 @@ pub fn object_mesh(object: &Object, normals: NormalSource) -> Mesh {
     grid(surface_of(&object.shape).as_ref(), object.segments, normals)
 }
 
+/// Where a ray meets a front face of a mesh: the distance along the ray, the triangle, and the
+/// hit's barycentric weights of the triangle's three corners.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayHit {
+    pub t: f32,
+    pub triangle: usize,
+    pub weights: [f32; 3],
+}
+
 /// Where a ray meets a front face of `mesh` (counter-clockwise towards the ray's origin), as
 /// the distance along `dir` (a unit vector), or None. Möller–Trumbore, brute force: for picking.
 pub fn ray_hit(
@@ -195,13 +204,23 @@ pub fn ray_hit(
     origin: glam::Vec3,
     dir: glam::Vec3,
 ) -> Option<f32> {
+    ray_hit_detail(mesh, world_from_object, origin, dir).map(|hit| hit.t)
+}
+
+/// As [`ray_hit`], with the triangle and the weights (to interpolate normals, say).
+pub fn ray_hit_detail(
+    mesh: &Mesh,
+    world_from_object: glam::Mat4,
+    origin: glam::Vec3,
+    dir: glam::Vec3,
+) -> Option<RayHit> {
     let positions: Vec<glam::Vec3> = mesh
         .vertices
         .iter()
         .map(|v| world_from_object.transform_point3(glam::Vec3::from(v.position)))
         .collect();
-    let mut nearest: Option<f32> = None;
-    for tri in mesh.indices.chunks_exact(3) {
+    let mut nearest: Option<RayHit> = None;
+    for (triangle, tri) in mesh.indices.chunks_exact(3).enumerate() {
         let [a, b, c] = [0, 1, 2].map(|k| positions[tri[k] as usize]);
         let (e1, e2) = (b - a, c - a);
         let p = dir.cross(e2);
@@ -217,8 +236,12 @@ pub fn ray_hit(
             continue;
         }
         let t = e2.dot(q) / det;
-        if t > 0.0 && nearest.is_none_or(|n| t < n) {
-            nearest = Some(t);
+        if t > 0.0 && nearest.is_none_or(|n| t < n.t) {
+            nearest = Some(RayHit {
+                t,
+                triangle,
+                weights: [1.0 - u - v, u, v],
+            });
         }
     }
     nearest

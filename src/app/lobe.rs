@@ -1,0 +1,158 @@
+//! The specular lobe plot: the specular term against the eye's angle from the mirror
+//! direction (R to V for Phong, N to H for Blinn-Phong), 0 to 90°, one curve per pane in the
+//! pane's colour (or one for the scene), each half-intensity angle marked and printed, and the
+//! angle at the pixel under the pointer marked too.
+
+use egui::{Color32, Ui};
+use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, Points, VLine};
+
+use crate::compare::{self, Compare};
+use crate::scene::{Scene, Shading};
+use crate::shading;
+
+/// One curve: whose it is and what it plots.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    pub name: String,
+    pub colour: Color32,
+    pub exponent: f32,
+    pub shading: Shading,
+}
+
+impl Curve {
+    /// Blinn-Phong measures N to H; every other lit mode uses Phong's R to V.
+    pub fn blinn(&self) -> bool {
+        self.shading == Shading::BlinnPhong
+    }
+
+    /// Whether the mode shows a specular highlight at all.
+    pub fn has_highlight(&self) -> bool {
+        !matches!(
+            self.shading,
+            Shading::Unlit | Shading::Normals | Shading::Ambient | Shading::Diffuse
+        )
+    }
+
+    /// The printed line: "A  Phong  n 10: half intensity at 21.0° (R·V)".
+    pub fn summary(&self) -> String {
+        if !self.has_highlight() {
+            return format!("{}: no highlight in this mode", self.name);
+        }
+        format!(
+            "{}: half intensity at {:.1}° ({})",
+            self.name,
+            shading::half_intensity_angle(self.exponent, self.blinn()),
+            if self.blinn() { "N·H" } else { "R·V" }
+        )
+    }
+}
+
+/// The curves to plot: one per pane when comparing, else the scene's own.
+pub fn curves(scene: &Scene, compare: &Compare) -> Vec<Curve> {
+    if compare.on {
+        compare
+            .panes
+            .iter()
+            .enumerate()
+            .map(|(i, pane)| {
+                let [r, g, b] = compare::COLOURS[i];
+                Curve {
+                    name: pane.label(i),
+                    colour: Color32::from_rgb(r, g, b),
+                    exponent: pane.exponent,
+                    shading: pane.shading,
+                }
+            })
+            .collect()
+    } else {
+        vec![Curve {
+            name: format!(
+                "{}  n {}",
+                compare::shading_name(scene.shading),
+                scene.light.exponent
+            ),
+            colour: Color32::from_rgb(255, 220, 80),
+            exponent: scene.light.exponent,
+            shading: scene.shading,
+        }]
+    }
+}
+
+/// The plot and, under it, each curve's half-intensity angle and the hovered pixel's angle.
+/// `hover`: the curve (pane) under the pointer and its angle in degrees.
+pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
+    Plot::new("specular lobe")
+        .height(170.0)
+        .legend(Legend::default())
+        .default_x_bounds(0.0, 90.0)
+        .default_y_bounds(0.0, 1.05)
+        .allow_zoom(false)
+        .allow_drag(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| [5.0, 15.0, 45.0]))
+        .x_axis_label("degrees from the mirror direction")
+        .y_axis_label("specular / Ls")
+        .show(ui, |plot| {
+            for curve in curves.iter().filter(|c| c.has_highlight()) {
+                let points: Vec<[f64; 2]> = (0..=360)
+                    .map(|k| {
+                        let angle = k as f32 * 0.25;
+                        let y = shading::specular_lobe(curve.exponent, curve.blinn(), angle);
+                        [angle as f64, y as f64]
+                    })
+                    .collect();
+                plot.line(
+                    Line::new(&curve.name, points)
+                        .color(curve.colour)
+                        .width(2.0),
+                );
+                let half = shading::half_intensity_angle(curve.exponent, curve.blinn());
+                plot.points(
+                    Points::new(&curve.name, vec![[half as f64, 0.5]])
+                        .shape(MarkerShape::Diamond)
+                        .radius(4.0)
+                        .color(curve.colour),
+                );
+            }
+            if let Some((i, angle)) = hover
+                && let Some(curve) = curves.get(i)
+                && angle <= 90.0
+            {
+                // No name: the legend lists the panes only.
+                plot.vline(
+                    VLine::new("", angle as f64)
+                        .color(curve.colour)
+                        .style(LineStyle::dashed_dense()),
+                );
+            }
+        });
+    for curve in curves {
+        ui.colored_label(curve.colour, curve.summary());
+    }
+    match hover.and_then(|(i, angle)| Some((curves.get(i)?, angle))) {
+        Some((curve, angle)) if curve.has_highlight() && angle > 90.0 => {
+            ui.colored_label(
+                curve.colour,
+                format!(
+                    "Pointer ({}): {angle:.0}° from the mirror direction: no highlight there",
+                    curve.name.split_whitespace().next().unwrap_or("")
+                ),
+            );
+        }
+        Some((curve, angle)) if curve.has_highlight() => {
+            let y = shading::specular_lobe(curve.exponent, curve.blinn(), angle);
+            ui.colored_label(
+                curve.colour,
+                format!(
+                    "Pointer ({}): {angle:.1}° from the mirror direction, {y:.2} of the peak",
+                    curve.name.split_whitespace().next().unwrap_or("")
+                ),
+            );
+        }
+        _ => {
+            ui.weak("Point at a lit surface to mark its angle on the plot");
+        }
+    }
+}

@@ -1,0 +1,267 @@
+//! Compare mode: the same scene, camera and light in 2 to 4 panes, each with its own specular
+//! exponent and shading mode (and, if wanted, its own light colours or position). The window
+//! shows the panes side by side or 2×2; a picture of them is one image with each pane labelled.
+
+use glam::Vec3;
+use image::RgbaImage;
+use serde::{Deserialize, Serialize};
+
+use crate::capture::{self, CaptureError, CaptureSettings, Control};
+use crate::render::Renderer;
+use crate::scene::{Scene, Shading, Srgb};
+use crate::sweep::text::Font;
+
+/// The panes' names and key colours (sRGB), in the window and in pictures.
+pub const NAMES: [&str; 4] = ["A", "B", "C", "D"];
+pub const COLOURS: [[u8; 3]; 4] = [
+    [255, 170, 60],
+    [90, 180, 255],
+    [120, 220, 110],
+    [235, 110, 220],
+];
+pub const MAX_PANES: usize = 4;
+
+/// One pane: what it sets instead of the scene's values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Pane {
+    pub exponent: f32,
+    pub shading: Shading,
+    /// Light values of this pane only; None takes the scene's.
+    pub ambient: Option<Srgb>,
+    pub diffuse: Option<Srgb>,
+    pub specular: Option<Srgb>,
+    pub position: Option<Vec3>,
+}
+
+impl Default for Pane {
+    fn default() -> Pane {
+        Pane {
+            exponent: 20.0,
+            shading: Shading::Phong,
+            ambient: None,
+            diffuse: None,
+            specular: None,
+            position: None,
+        }
+    }
+}
+
+impl Pane {
+    /// The scene as this pane shows it.
+    pub fn scene(&self, base: &Scene) -> Scene {
+        let mut scene = base.clone();
+        let light = &mut scene.light;
+        light.exponent = self.exponent;
+        light.ambient = self.ambient.unwrap_or(light.ambient);
+        light.diffuse = self.diffuse.unwrap_or(light.diffuse);
+        light.specular = self.specular.unwrap_or(light.specular);
+        light.position = self.position.unwrap_or(light.position);
+        scene.shading = self.shading;
+        scene
+    }
+
+    /// "A  Phong  n 20", then any light value this pane sets itself.
+    pub fn label(&self, index: usize) -> String {
+        let mut label = format!(
+            "{}  {}  n {}",
+            NAMES[index % MAX_PANES],
+            shading_name(self.shading),
+            trim_number(self.exponent)
+        );
+        for (name, value) in [
+            ("La", self.ambient),
+            ("Ld", self.diffuse),
+            ("Ls", self.specular),
+        ] {
+            if let Some(c) = value {
+                label += &format!("  {name} {c}");
+            }
+        }
+        if let Some(p) = self.position {
+            label += &format!(
+                "  light {}, {}, {}",
+                trim_number(p.x),
+                trim_number(p.y),
+                trim_number(p.z)
+            );
+        }
+        label
+    }
+}
+
+/// 20 → "20", 2.5 → "2.5".
+fn trim_number(x: f32) -> String {
+    let text = format!("{x:.2}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+pub fn shading_name(mode: Shading) -> &'static str {
+    match mode {
+        Shading::Phong => "Phong",
+        Shading::BlinnPhong => "Blinn-Phong",
+        Shading::Gouraud => "Gouraud",
+        Shading::Flat => "Flat",
+        Shading::Unlit => "Unlit",
+        Shading::Normals => "Normals",
+        Shading::Ambient => "Ambient only",
+        Shading::Diffuse => "Diffuse only",
+        Shading::Specular => "Specular only",
+    }
+}
+
+/// How the panes share the viewport.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Arrangement {
+    #[default]
+    SideBySide,
+    /// Two rows of two (with three panes, the last place stays empty).
+    Grid,
+}
+
+/// Compare mode's settings: on or off, the panes, their arrangement.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Compare {
+    pub on: bool,
+    pub panes: Vec<Pane>,
+    pub arrangement: Arrangement,
+}
+
+impl Default for Compare {
+    /// Two panes, a broad and a tight highlight.
+    fn default() -> Compare {
+        Compare {
+            on: false,
+            panes: vec![
+                Pane {
+                    exponent: 10.0,
+                    ..Pane::default()
+                },
+                Pane {
+                    exponent: 100.0,
+                    ..Pane::default()
+                },
+            ],
+            arrangement: Arrangement::SideBySide,
+        }
+    }
+}
+
+/// Exponents new panes start with, each a step sharper.
+const NEW_PANE_EXPONENTS: [f32; 4] = [10.0, 100.0, 400.0, 1000.0];
+
+impl Compare {
+    /// 2 to 4 panes: new ones start from the last, with a sharper exponent.
+    pub fn set_count(&mut self, count: usize) {
+        let count = count.clamp(2, MAX_PANES);
+        while self.panes.len() < count {
+            let mut pane = self.panes.last().cloned().unwrap_or_default();
+            pane.exponent = NEW_PANE_EXPONENTS[self.panes.len()];
+            self.panes.push(pane);
+        }
+        self.panes.truncate(count);
+    }
+
+    /// Columns × rows of the arrangement.
+    pub fn grid(&self) -> (u32, u32) {
+        let count = self.panes.len().max(1) as u32;
+        match self.arrangement {
+            Arrangement::Grid if count > 2 => (2, 2),
+            _ => (count, 1),
+        }
+    }
+
+    /// Each pane's box in a `width`×`height` image, in whole pixels: [x, y, w, h]. Columns and
+    /// rows share out the pixels; a pane has at least 1×1.
+    pub fn boxes(&self, width: u32, height: u32) -> Vec<[u32; 4]> {
+        let (columns, rows) = self.grid();
+        let edges =
+            |size: u32, parts: u32| -> Vec<u32> { (0..=parts).map(|i| size * i / parts).collect() };
+        let (xs, ys) = (edges(width, columns), edges(height, rows));
+        (0..self.panes.len() as u32)
+            .map(|i| {
+                let (c, r) = (i % columns, i / columns);
+                let (x, y) = (xs[c as usize], ys[r as usize]);
+                [
+                    x,
+                    y,
+                    (xs[c as usize + 1] - x).max(1),
+                    (ys[r as usize + 1] - y).max(1),
+                ]
+            })
+            .collect()
+    }
+}
+
+/// A picture of every pane, `settings`' size in all, each pane labelled in its colour in its
+/// top-left corner (text drawn by lightbench, sized to the picture).
+pub fn render_picture(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &std::path::Path,
+    compare: &Compare,
+    settings: &CaptureSettings,
+    control: &mut Control<'_>,
+) -> Result<RgbaImage, CaptureError> {
+    settings.check()?;
+    capture::check_jpeg_size(settings.width, settings.height)?;
+    let mut picture = RgbaImage::new(settings.width, settings.height);
+    let font = Font::default();
+    let boxes = compare.boxes(settings.width, settings.height);
+    for (i, (pane, [x, y, w, h])) in compare.panes.iter().zip(&boxes).enumerate() {
+        let pane_settings = CaptureSettings {
+            width: *w,
+            height: *h,
+            ..settings.clone()
+        };
+        let image = capture::capture_image(renderer, &pane.scene(scene), base_dir, &pane_settings)?;
+        image::imageops::replace(&mut picture, &image, *x as i64, *y as i64);
+        let px = (settings.height as f32 / 40.0).clamp(12.0, 64.0).round();
+        draw_label(
+            &font,
+            &mut picture,
+            [*x, *y, *w, *h],
+            px,
+            &pane.label(i),
+            COLOURS[i],
+        );
+        (control.progress)((i + 1) as f32 / boxes.len() as f32);
+        if control.cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err(CaptureError::Cancelled);
+        }
+    }
+    Ok(picture)
+}
+
+/// A pane's label: its text in the pane's colour on a dark plate, a key-coloured bar on top.
+fn draw_label(
+    font: &Font,
+    image: &mut RgbaImage,
+    [x, y, w, h]: [u32; 4],
+    px: f32,
+    text: &str,
+    colour: [u8; 3],
+) {
+    let pad = (px / 3.0).ceil() as u32;
+    let plate_w = ((font.width(text, px) as u32) + 2 * pad).min(w);
+    let plate_h = ((font.line_height(px) as u32) + 2 * pad).min(h);
+    for py in y..y + plate_h {
+        for qx in x..x + plate_w {
+            let p = image.get_pixel_mut(qx, py);
+            for c in &mut p.0[..3] {
+                *c = (*c as u32 * 2 / 5) as u8;
+            }
+            p.0[3] = 255;
+        }
+    }
+    let bar = (px / 8.0).ceil() as u32;
+    for py in y..(y + bar).min(y + h) {
+        for qx in x..x + w {
+            let p = image.get_pixel_mut(qx, py);
+            p.0 = [colour[0], colour[1], colour[2], 255];
+        }
+    }
+    font.draw(image, (x + pad) as f32, (y + pad) as f32, px, text, colour);
+}
