@@ -814,3 +814,206 @@ fn dropping_or_opening_a_capture_restores_its_scene() {
         "a capture is not a scene file to save over"
     );
 }
+
+/// The window's pixels inside `rect` (points; the harness draws one pixel a point).
+fn window_part(harness: &mut Harness<'static, Workbench>, rect: egui::Rect) -> RgbaImage {
+    let window = harness.render().expect("the harness renders");
+    let (x, y) = (rect.left().round() as u32, rect.top().round() as u32);
+    let (w, h) = (rect.width().round() as u32, rect.height().round() as u32);
+    image::imageops::crop_imm(&window, x, y, w, h).to_image()
+}
+
+/// Each pane shows its own scene, as `lightbench render` draws it, below its label.
+fn assert_panes_show_their_scenes(harness: &mut Harness<'static, Workbench>) {
+    let markers = harness.state().show_markers;
+    harness.state_mut().show_markers = false;
+    harness.run();
+    let rects = harness.state().pane_rects.clone();
+    for (i, rect) in rects.iter().enumerate() {
+        let image = window_part(harness, *rect);
+        let reference = reference_render(
+            &harness.state().pane_scene(i),
+            image.width(),
+            image.height(),
+        );
+        // Below the label and the key-coloured bar.
+        let top = 40;
+        let (w, h) = image.dimensions();
+        let cut =
+            |im: &RgbaImage| image::imageops::crop_imm(im, 1, top, w - 2, h - top - 1).to_image();
+        let diff = max_difference(&cut(&image), &cut(&reference));
+        assert!(diff <= 1, "pane {i} differs from its render by {diff}");
+    }
+    harness.state_mut().show_markers = markers;
+    harness.run();
+}
+
+#[test]
+fn compare_panes_show_their_own_exponents_and_orbit_together() {
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Compare panes").click();
+    harness.run();
+    assert!(harness.state().compare.on);
+    assert_eq!(harness.state().pane_rects.len(), 2);
+    // Labels in the panes' corners say their values.
+    harness.get_by_label("A  Phong  n 10");
+    harness.get_by_label("B  Phong  n 100");
+    harness
+        .get_by_label("B exponent n")
+        .set_value_accesskit(400.0);
+    harness.run();
+    assert_eq!(harness.state().compare.panes[1].exponent, 400.0);
+    harness.get_by_label("B  Phong  n 400");
+    assert_panes_show_their_scenes(&mut harness);
+    let rects = harness.state().pane_rects.clone();
+    let sharp = highlight_pixels(&window_part(&mut harness, rects[1]));
+    let broad = highlight_pixels(&window_part(&mut harness, rects[0]));
+    assert!(
+        broad > 2 * sharp,
+        "n 10: {broad} highlight pixels, n 400: {sharp}"
+    );
+
+    // Orbiting in pane B moves the shared camera: both panes follow.
+    let eye = harness.state().scene.camera.eye;
+    let b = harness.state().pane_rects[1];
+    harness.drag_at(b.center());
+    harness.hover_at(b.center() + egui::vec2(60.0, 15.0));
+    harness.drop_at(b.center() + egui::vec2(60.0, 15.0));
+    harness.run();
+    assert!(harness.state().scene.camera.eye.distance(eye) > 0.1);
+    assert_panes_show_their_scenes(&mut harness);
+
+    // 4 panes, 2 × 2; undo takes the edits of the panes back too.
+    harness.get_by_label("4").click();
+    harness.run();
+    harness.get_by_label("2 × 2 grid").click();
+    harness.run();
+    let rects = harness.state().pane_rects.clone();
+    assert_eq!(rects.len(), 4);
+    assert!(
+        (rects[0].top() - rects[1].top()).abs() < 0.5 && rects[2].top() > rects[0].bottom() - 1.0
+    );
+    harness.get_by_label("D  Phong  n 1000");
+    harness.state_mut().undo();
+    harness.run();
+    assert_eq!(harness.state().compare.panes.len(), 4);
+    assert_eq!(harness.state().pane_rects.len(), 4);
+    harness.state_mut().undo();
+    harness.state_mut().undo();
+    harness.run();
+    assert_eq!(harness.state().compare.panes.len(), 2);
+}
+
+#[test]
+fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() {
+    let mut harness = workbench(Scripted::default());
+    let half = |n: f32| 0.5f32.powf(1.0 / n).acos().to_degrees();
+    harness.get_by_label(&format!(
+        "Phong  n 20: half intensity at {:.1}° (R·V)",
+        half(20.0)
+    ));
+    harness.get_by_label("Compare panes").click();
+    harness.run();
+    harness.state_mut().compare.panes[1].shading = Shading::BlinnPhong;
+    harness.run();
+    harness.get_by_label(&format!(
+        "A  Phong  n 10: half intensity at {:.1}° (R·V)",
+        half(10.0)
+    ));
+    harness.get_by_label(&format!(
+        "B  Blinn-Phong  n 100: half intensity at {:.1}° (N·H)",
+        half(100.0)
+    ));
+
+    // Point at the brightest pixel of pane A's sphere: its angle is small, and marked.
+    let a = harness.state().pane_rects[0];
+    let image = window_part(&mut harness, a);
+    let (x, y, _) = image
+        .enumerate_pixels()
+        .filter(|(x, _, _)| *x < image.width() / 2)
+        .max_by_key(|(_, _, p)| p.0[0] as u32 + p.0[1] as u32 + p.0[2] as u32)
+        .unwrap();
+    harness.hover_at(a.min + egui::vec2(x as f32 + 0.5, y as f32 + 0.5));
+    harness.run();
+    let hover = harness
+        .state()
+        .hover
+        .expect("a lit surface under the pointer");
+    assert_eq!(hover.pane, 0);
+    assert!(hover.angle_deg < 10.0, "{hover:?}");
+    harness.get_by_label_contains("Pointer (A):");
+    // Off the objects, nothing is marked.
+    harness.hover_at(a.min + egui::vec2(20.0, 60.0));
+    harness.run();
+    assert_eq!(harness.state().hover, None);
+}
+
+#[test]
+fn a_picture_in_compare_mode_is_every_pane_labelled() {
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Compare panes").click();
+    harness.run();
+    let rect = harness.state().viewport_rect.unwrap();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
+    wait_for_picture(&mut harness);
+    let shot = &harness.state().shots[0];
+    assert_eq!(
+        shot.metadata.compare.as_ref(),
+        Some(&harness.state().compare)
+    );
+    let image = shot_pixels(&harness, 0);
+    assert_eq!(
+        image.dimensions(),
+        (rect.width().round() as u32, rect.height().round() as u32)
+    );
+    // Pane B's key colour along the top of its half.
+    let [r, g, b] = lightbench::compare::COLOURS[1];
+    assert_eq!(image.get_pixel(image.width() * 3 / 4, 0).0, [r, g, b, 255]);
+    // Restoring it brings the panes back.
+    harness.state_mut().compare.on = false;
+    harness.state_mut().compare.panes[0].exponent = 3.0;
+    harness.get_by_label("Capture 1").click();
+    harness.run();
+    harness.get_by_label("Restore scene").click();
+    harness.run();
+    assert!(harness.state().compare.on);
+    assert_eq!(harness.state().compare.panes[0].exponent, 10.0);
+}
+
+#[test]
+fn the_sweep_dialog_checks_its_values_and_renders_a_sheet_into_the_gallery() {
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Sweep…").click();
+    harness.run();
+    assert!(harness.state().sweep.open);
+    {
+        let dialog = &mut harness.state_mut().sweep;
+        dialog.across_values = "1,abc".into();
+        dialog.down_field.clear();
+        dialog.cell = [64, 48];
+    }
+    harness.run();
+    harness.get_by_label_contains("light.exponent=abc: not a number");
+    harness.state_mut().sweep.across_values = "1,16,256".into();
+    harness.state_mut().sweep.down_field = "shadng".into();
+    harness.run();
+    harness.get_by_label_contains("unknown field `shadng`");
+    harness.state_mut().sweep.down_field = "shading".into();
+    harness.state_mut().sweep.down_values = "phong,blinn_phong".into();
+    harness.run();
+    harness.get_by_label("Render sweep").click();
+    harness.run();
+    wait_for_picture(&mut harness);
+    let shot = &harness.state().shots[0];
+    let spec = shot
+        .metadata
+        .sweep
+        .clone()
+        .expect("a sheet carries its sweep");
+    assert_eq!(spec.across.field, "light.exponent");
+    assert_eq!(spec.across.values, ["1", "16", "256"]);
+    assert_eq!(spec.down.unwrap().values, ["phong", "blinn_phong"]);
+    assert_eq!(spec.cell, [64, 48]);
+    let sheet = shot_pixels(&harness, 0);
+    assert!(sheet.width() > 3 * 64 && sheet.height() > 2 * 48);
+}

@@ -13,6 +13,9 @@ use crate::shading;
 /// One curve: whose it is and what it plots.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
+    /// The legend's short name: the pane's letter.
+    pub key: String,
+    /// The pane's full label.
     pub name: String,
     pub colour: Color32,
     pub exponent: f32,
@@ -57,6 +60,7 @@ pub fn curves(scene: &Scene, compare: &Compare) -> Vec<Curve> {
             .map(|(i, pane)| {
                 let [r, g, b] = compare::COLOURS[i];
                 Curve {
+                    key: compare::NAMES[i].to_string(),
                     name: pane.label(i),
                     colour: Color32::from_rgb(r, g, b),
                     exponent: pane.exponent,
@@ -66,6 +70,7 @@ pub fn curves(scene: &Scene, compare: &Compare) -> Vec<Curve> {
             .collect()
     } else {
         vec![Curve {
+            key: format!("n {}", scene.light.exponent),
             name: format!(
                 "{}  n {}",
                 compare::shading_name(scene.shading),
@@ -103,14 +108,10 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
                         [angle as f64, y as f64]
                     })
                     .collect();
-                plot.line(
-                    Line::new(&curve.name, points)
-                        .color(curve.colour)
-                        .width(2.0),
-                );
+                plot.line(Line::new(&curve.key, points).color(curve.colour).width(2.0));
                 let half = shading::half_intensity_angle(curve.exponent, curve.blinn());
                 plot.points(
-                    Points::new(&curve.name, vec![[half as f64, 0.5]])
+                    Points::new(&curve.key, vec![[half as f64, 0.5]])
                         .shape(MarkerShape::Diamond)
                         .radius(4.0)
                         .color(curve.colour),
@@ -137,7 +138,7 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
                 curve.colour,
                 format!(
                     "Pointer ({}): {angle:.0}° from the mirror direction: no highlight there",
-                    curve.name.split_whitespace().next().unwrap_or("")
+                    curve.key
                 ),
             );
         }
@@ -147,7 +148,7 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
                 curve.colour,
                 format!(
                     "Pointer ({}): {angle:.1}° from the mirror direction, {y:.2} of the peak",
-                    curve.name.split_whitespace().next().unwrap_or("")
+                    curve.key
                 ),
             );
         }

@@ -245,7 +245,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
                 "side by side",
             );
             ui.add_enabled_ui(compare.panes.len() > 2, |ui| {
-                ui.radio_value(&mut compare.arrangement, Arrangement::Grid, "2 × 2")
+                ui.radio_value(&mut compare.arrangement, Arrangement::Grid, "2 × 2 grid")
             });
         });
         for (i, pane) in compare.panes.iter_mut().enumerate() {

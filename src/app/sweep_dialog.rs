@@ -167,8 +167,9 @@ fn field_row(ui: &mut Ui, what: &str, field: &mut String, values: &mut String, o
                 .hint_text(if optional { "(none)" } else { "exponent" }),
         )
         .labelled_by(label.id);
+        let common = ui.label("or");
         egui::ComboBox::from_id_salt((what, "common fields"))
-            .selected_text("common…")
+            .selected_text("a common one…")
             .show_ui(ui, |ui| {
                 if optional && ui.selectable_label(field.is_empty(), "(none)").clicked() {
                     field.clear();
@@ -180,7 +181,9 @@ fn field_row(ui: &mut Ui, what: &str, field: &mut String, values: &mut String, o
                         *values = example.to_string();
                     }
                 }
-            });
+            })
+            .response
+            .labelled_by(common.id);
     });
     ui.horizontal(|ui| {
         let label = ui.label(format!("{what} values"));

@@ -1,0 +1,149 @@
+//! Compare mode's panes and pictures, and the specular lobe the plot draws.
+
+use std::path::Path;
+
+use lightbench::capture::{self, CaptureSettings, Control};
+use lightbench::compare::{Arrangement, Compare, Pane};
+use lightbench::render::{Gpu, Renderer};
+use lightbench::scene::{Scene, Shading, Srgb};
+use lightbench::shading;
+
+/// The lobe comes from the shading code itself; its half-intensity angle is the closed form
+/// acos(0.5^(1/n)) for Phong (R·V) and for Blinn-Phong (N·H).
+#[test]
+fn the_half_intensity_angle_is_acos_of_half_to_the_one_over_n() {
+    for n in [1.0f32, 2.0, 5.0, 20.0, 100.0, 400.0, 1024.0] {
+        let expected = 0.5f32.powf(1.0 / n).acos().to_degrees();
+        for blinn in [false, true] {
+            let measured = shading::half_intensity_angle(n, blinn);
+            assert!(
+                (measured - expected).abs() < 0.02,
+                "n = {n}, blinn {blinn}: {measured}° against {expected}°"
+            );
+        }
+        assert!((shading::specular_lobe(n, false, 0.0) - 1.0).abs() < 1e-5);
+        assert!(shading::specular_lobe(n, false, 90.0) < 1e-3);
+        // Monotonic: the highlight only falls away from the mirror direction.
+        let samples: Vec<f32> = (0..=90)
+            .map(|a| shading::specular_lobe(n, true, a as f32))
+            .collect();
+        assert!(samples.windows(2).all(|w| w[1] <= w[0] + 1e-6), "n = {n}");
+    }
+}
+
+#[test]
+fn a_pane_sets_its_own_values_on_the_shared_scene() {
+    let scene = Scene::default();
+    let pane = Pane {
+        exponent: 64.0,
+        shading: Shading::BlinnPhong,
+        specular: Some(Srgb([255, 0, 0])),
+        ..Pane::default()
+    };
+    let shown = pane.scene(&scene);
+    assert_eq!(shown.light.exponent, 64.0);
+    assert_eq!(shown.shading, Shading::BlinnPhong);
+    assert_eq!(shown.light.specular, Srgb([255, 0, 0]));
+    assert_eq!(shown.light.diffuse, scene.light.diffuse);
+    assert_eq!(shown.camera, scene.camera);
+    assert_eq!(shown.objects, scene.objects);
+    assert_eq!(pane.label(2), "C  Blinn-Phong  n 64  Ls #ff0000");
+}
+
+#[test]
+fn panes_share_the_picture_side_by_side_or_two_by_two() {
+    let mut compare = Compare::default();
+    assert_eq!(compare.boxes(101, 50), [[0, 0, 50, 50], [50, 0, 51, 50]]);
+    compare.set_count(4);
+    assert_eq!(compare.panes.len(), 4);
+    assert!(compare.panes[3].exponent > compare.panes[2].exponent);
+    compare.arrangement = Arrangement::Grid;
+    assert_eq!(
+        compare.boxes(100, 60),
+        [
+            [0, 0, 50, 30],
+            [50, 0, 50, 30],
+            [0, 30, 50, 30],
+            [50, 30, 50, 30]
+        ]
+    );
+    compare.set_count(9);
+    assert_eq!(compare.panes.len(), 4);
+    compare.set_count(1);
+    assert_eq!(compare.panes.len(), 2);
+    // Two panes in a grid stay side by side.
+    assert_eq!(compare.grid(), (2, 1));
+}
+
+/// A picture of the panes: each pane is the capture of its own scene at its box (outside the
+/// label in its corner), and each label is drawn in the pane's colour.
+#[test]
+fn a_compare_picture_is_each_pane_rendered_and_labelled() {
+    let gpu = Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"));
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let scene = Scene::default();
+    let mut compare = Compare {
+        on: true,
+        ..Compare::default()
+    };
+    compare.set_count(3);
+    let settings = CaptureSettings {
+        width: 300,
+        height: 120,
+        supersample: 1,
+        msaa: 4,
+        transparent: false,
+        tile: capture::DEFAULT_TILE,
+    };
+    let picture = Control::quiet(|control| {
+        lightbench::compare::render_picture(
+            &mut renderer,
+            &scene,
+            Path::new("."),
+            &compare,
+            &settings,
+            control,
+        )
+    })
+    .unwrap();
+    assert_eq!(picture.dimensions(), (300, 120));
+    for (i, [x, y, w, h]) in compare.boxes(300, 120).into_iter().enumerate() {
+        let pane_settings = CaptureSettings {
+            width: w,
+            height: h,
+            ..settings.clone()
+        };
+        let alone = capture::capture_image(
+            &mut renderer,
+            &compare.panes[i].scene(&scene),
+            Path::new("."),
+            &pane_settings,
+        )
+        .unwrap();
+        // Below the label's plate (12 px text at this size, plus padding).
+        for py in 30..h {
+            for px in 0..w {
+                assert_eq!(
+                    picture.get_pixel(x + px, y + py),
+                    alone.get_pixel(px, py),
+                    "pane {i} at ({px}, {py})"
+                );
+            }
+        }
+        // The key colour's bar along the pane's top.
+        let [r, g, b] = lightbench::compare::COLOURS[i];
+        assert_eq!(picture.get_pixel(x + w / 2, y).0, [r, g, b, 255]);
+        // Ink of the label: pixels near the key colour in the corner.
+        let ink = (0..20)
+            .flat_map(|py| (0..60).map(move |px| (px, py)))
+            .filter(|&(px, py)| {
+                let p = picture.get_pixel(x + px, y + 3 + py).0;
+                p[..3]
+                    .iter()
+                    .zip([r, g, b])
+                    .all(|(a, b)| a.abs_diff(b) < 40)
+            })
+            .count();
+        assert!(ink > 10, "pane {i}'s label");
+    }
+}
