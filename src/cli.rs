@@ -42,19 +42,23 @@ pub enum Command {
 #[derive(clap::Args, Debug)]
 pub struct SweepArgs {
     /// Scene file (JSON); without it, the course's scene.
-    #[arg(long, value_name = "FILE.json")]
+    #[arg(long, value_name = "FILE.json", conflicts_with = "from")]
     pub scene: Option<PathBuf>,
+    /// Render again the sweep and scene a lightbench sheet carries (--vary, --cell and --msaa
+    /// given as well replace the stored ones).
+    #[arg(long, value_name = "SHEET.png")]
+    pub from: Option<PathBuf>,
     /// FIELD=V1,V2,...: a field of the scene file and its values. The first --vary changes
     /// across each row, a second one down the rows. List fields take `;` between values:
     /// light.position=0,5,5;5,5,0. Fields of light and camera may drop the prefix (exponent).
-    #[arg(long, value_name = "FIELD=VALUES", required = true)]
+    #[arg(long, value_name = "FIELD=VALUES", required_unless_present = "from")]
     pub vary: Vec<String>,
-    /// Each cell's size in pixels.
-    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "320x240")]
-    pub cell: (u32, u32),
-    /// Samples a pixel for antialiasing: 1 or 4.
-    #[arg(long, value_parser = parse_msaa, default_value = "4")]
-    pub msaa: u32,
+    /// Each cell's size in pixels [default: 320x240, or the sheet's with --from].
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub cell: Option<(u32, u32)>,
+    /// Samples a pixel for antialiasing: 1 or 4 [default: 4, or the sheet's with --from].
+    #[arg(long, value_parser = parse_msaa)]
+    pub msaa: Option<u32>,
     /// Output PNG (it carries the sweep and the scene). Written whole or not at all.
     #[arg(long, value_name = "FILE.png", default_value = "sheet.png")]
     pub out: PathBuf,
@@ -315,19 +319,47 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             args.vary.len()
         )));
     }
-    let (scene, base_dir) = match &args.scene {
-        Some(path) => (Scene::load(path)?, folder_of(path)),
-        None => (Scene::default(), PathBuf::from(".")),
+    let (scene, base_dir, stored) = match (&args.scene, &args.from) {
+        (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
+        (None, Some(sheet)) => {
+            let metadata = crate::capture::read_metadata(sheet)?;
+            let Some(spec) = metadata.sweep else {
+                return Err(CliError::Usage(format!(
+                    "{}: a capture, not a sweep sheet; render it with `lightbench render --from`",
+                    sheet.display()
+                )));
+            };
+            (metadata.scene, folder_of(sheet), Some(spec))
+        }
+        (None, None) => (Scene::default(), PathBuf::from("."), None),
     };
+    // Given flags win; then what the sheet stored; then the defaults.
+    let varied = match args.vary.as_slice() {
+        [] => None,
+        [across, down @ ..] => Some((
+            Vary::parse(across, &scene)?,
+            down.first().map(|d| Vary::parse(d, &scene)).transpose()?,
+        )),
+    };
+    let (across, down) = match (varied, &stored) {
+        (Some(v), _) => v,
+        (None, Some(spec)) => (spec.across.clone(), spec.down.clone()),
+        (None, None) => {
+            return Err(CliError::Usage(
+                "give --vary FIELD=VALUES, or --from SHEET.png".into(),
+            ));
+        }
+    };
+    let cell = args
+        .cell
+        .map(|(w, h)| [w, h])
+        .or(stored.as_ref().map(|s| s.cell))
+        .unwrap_or([320, 240]);
     let spec = SweepSpec {
-        across: Vary::parse(&args.vary[0], &scene)?,
-        down: args
-            .vary
-            .get(1)
-            .map(|v| Vary::parse(v, &scene))
-            .transpose()?,
-        cell: [args.cell.0, args.cell.1],
-        msaa: args.msaa,
+        across,
+        down,
+        cell,
+        msaa: args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4),
     };
     spec.check()?;
     let mut stages = Stages::new();

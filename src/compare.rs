@@ -32,6 +32,7 @@ pub struct Pane {
     pub diffuse: Option<Srgb>,
     pub specular: Option<Srgb>,
     pub position: Option<Vec3>,
+    pub attenuation: Option<[f32; 3]>,
 }
 
 impl Default for Pane {
@@ -43,6 +44,7 @@ impl Default for Pane {
             diffuse: None,
             specular: None,
             position: None,
+            attenuation: None,
         }
     }
 }
@@ -57,6 +59,7 @@ impl Pane {
         light.diffuse = self.diffuse.unwrap_or(light.diffuse);
         light.specular = self.specular.unwrap_or(light.specular);
         light.position = self.position.unwrap_or(light.position);
+        light.attenuation = self.attenuation.unwrap_or(light.attenuation);
         scene.shading = self.shading;
         scene
     }
@@ -84,6 +87,14 @@ impl Pane {
                 trim_number(p.x),
                 trim_number(p.y),
                 trim_number(p.z)
+            );
+        }
+        if let Some([kc, kl, kq]) = self.attenuation {
+            label += &format!(
+                "  att {}, {}, {}",
+                trim_number(kc),
+                trim_number(kl),
+                trim_number(kq)
             );
         }
         label

@@ -333,3 +333,40 @@ fn the_command_line_rejects_bad_sweeps_with_one_line() {
         "nothing written"
     );
 }
+
+/// A sheet renders itself again from what it carries; flags given as well replace the stored.
+#[test]
+fn sweep_from_a_sheet_reproduces_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let out = lightbench(args, dir.path());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    run(&[
+        "sweep",
+        "--vary",
+        "light.diffuse=#ff0000,#00ff00",
+        "--cell",
+        "64x48",
+        "--out",
+        "a.png",
+    ]);
+    run(&["sweep", "--from", "a.png", "--out", "b.png"]);
+    let [a, b] = ["a.png", "b.png"].map(|f| image::open(dir.path().join(f)).unwrap().to_rgba8());
+    assert!(a == b, "the same pixels");
+    run(&[
+        "sweep", "--from", "a.png", "--cell", "32x24", "--out", "c.png",
+    ]);
+    let c = capture::read_metadata(&dir.path().join("c.png")).unwrap();
+    assert_eq!(c.sweep.unwrap().cell, [32, 24]);
+
+    run(&["render", "--size", "40x30", "--out", "capture.png"]);
+    let out = lightbench(&["sweep", "--from", "capture.png"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("not a sweep sheet"), "{stderr}");
+}

@@ -1017,3 +1017,23 @@ fn the_sweep_dialog_checks_its_values_and_renders_a_sheet_into_the_gallery() {
     let sheet = shot_pixels(&harness, 0);
     assert!(sheet.width() > 3 * 64 && sheet.height() > 2 * 48);
 }
+
+/// A frame that changes nothing (the pointer crossing the panels) composites the last image
+/// again; an edit renders once.
+#[test]
+fn frames_that_change_nothing_render_nothing() {
+    let mut harness = workbench(Scripted::default());
+    harness.render().unwrap();
+    let before = harness.state().viewport_renders().unwrap();
+    assert!(before >= 1);
+    for y in [100.0, 200.0, 300.0, 400.0] {
+        harness.hover_at(egui::pos2(900.0, y));
+        harness.run();
+        harness.render().unwrap();
+    }
+    assert_eq!(harness.state().viewport_renders().unwrap(), before);
+    harness.get_by_label("Exponent n").set_value_accesskit(50.0);
+    harness.run();
+    harness.render().unwrap();
+    assert_eq!(harness.state().viewport_renders().unwrap(), before + 1);
+}

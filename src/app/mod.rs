@@ -253,6 +253,15 @@ impl Workbench {
         Some((viewport.renderer().counts(), viewport.target_allocations()))
     }
 
+    /// How many scenes the viewport has rendered: frames that change nothing render none.
+    pub fn viewport_renders(&self) -> Option<u64> {
+        let renderer = self.render_state.as_ref()?.renderer.read();
+        let viewport = renderer
+            .callback_resources
+            .get::<viewport::ViewportResources>()?;
+        Some(viewport.renders())
+    }
+
     fn base_dir(&self) -> PathBuf {
         self.scene_path
             .as_deref()

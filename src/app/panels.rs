@@ -304,6 +304,30 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
                     0.05,
                 );
             }
+            let mut on = pane.attenuation.is_some();
+            if ui
+                .checkbox(&mut on, format!("{name} own attenuation"))
+                .on_hover_text("This pane's own kc, kl, kq")
+                .changed()
+            {
+                pane.attenuation = on.then_some(light.attenuation);
+            }
+            if let Some(k) = &mut pane.attenuation {
+                ui.horizontal(|ui| {
+                    for (name, k) in ["kc", "kl", "kq"].into_iter().zip(k.iter_mut()) {
+                        ui.add(
+                            DragValue::new(k)
+                                .speed(0.005)
+                                .range(0.0..=1000.0)
+                                .prefix(format!("{name} ")),
+                        );
+                    }
+                });
+                // att needs a denominator above 0.
+                if k.iter().sum::<f32>() <= 0.0 {
+                    k[0] = 0.001;
+                }
+            }
         }
     }
 }

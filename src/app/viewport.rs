@@ -33,6 +33,11 @@ struct PaneResources {
     target_allocations: u32,
     /// The last failure reported, so a lasting one is reported once.
     last_error: Option<String>,
+    /// What the target holds: a frame that asks for the same (the pointer moved, a panel
+    /// changed) only composites it again.
+    drawn: Option<(Scene, [u32; 2], u32)>,
+    /// Scenes rendered into the target.
+    renders: u64,
 }
 
 impl ViewportResources {
@@ -108,6 +113,11 @@ impl ViewportResources {
         &self.panes[0].renderer
     }
 
+    /// How many scenes all panes have rendered (a frame that changes nothing renders none).
+    pub fn renders(&self) -> u64 {
+        self.panes.iter().map(|p| p.renders).sum()
+    }
+
     /// How many times any pane's target was (re)allocated.
     pub fn target_allocations(&self) -> u32 {
         self.panes.iter().map(|p| p.target_allocations).sum()
@@ -121,6 +131,8 @@ impl ViewportResources {
                 bind_group: None,
                 target_allocations: 0,
                 last_error: None,
+                drawn: None,
+                renders: 0,
             });
         }
         &mut self.panes[index]
@@ -192,6 +204,10 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         let Some(viewport) = resources.get_mut::<ViewportResources>() else {
             return Vec::new();
         };
+        let request = (self.scene.clone(), self.size, self.msaa);
+        if viewport.pane(self.pane).drawn.as_ref() == Some(&request) {
+            return Vec::new();
+        }
         let result = viewport
             .pane(self.pane)
             .renderer
@@ -204,10 +220,13 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                 pane.last_error = None;
                 let target = pane.target.as_ref().expect("ensured above");
                 pane.renderer.render(&self.scene, target, encoder);
+                pane.drawn = Some(request);
+                pane.renders += 1;
             }
             // The last good image stays on screen; the UI shows why it is not updated.
             Err(e) => {
                 // Once per new error, not once per frame.
+                pane.drawn = None;
                 if pane.last_error.as_ref() != Some(&e) {
                     log::error!("viewport: {e}");
                     *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
