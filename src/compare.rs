@@ -217,8 +217,14 @@ pub fn render_picture(
     control: &mut Control<'_>,
 ) -> Result<RgbaImage, CaptureError> {
     settings.check()?;
-    capture::check_jpeg_size(settings.width, settings.height)?;
-    let mut picture = RgbaImage::new(settings.width, settings.height);
+    capture::check_panes_size(settings.width, settings.height)?;
+    // A 2 × 2 grid of three panes leaves a place empty: dark, or clear when transparent.
+    let empty = if settings.transparent {
+        [0, 0, 0, 0]
+    } else {
+        [24, 24, 27, 255]
+    };
+    let mut picture = RgbaImage::from_pixel(settings.width, settings.height, image::Rgba(empty));
     let font = Font::default();
     let boxes = compare.boxes(settings.width, settings.height);
     for (i, (pane, [x, y, w, h])) in compare.panes.iter().zip(&boxes).enumerate() {
@@ -227,17 +233,12 @@ pub fn render_picture(
             height: *h,
             ..settings.clone()
         };
-        let image = capture::capture_image(renderer, &pane.scene(scene), base_dir, &pane_settings)?;
-        image::imageops::replace(&mut picture, &image, *x as i64, *y as i64);
+        let mut image =
+            capture::capture_image(renderer, &pane.scene(scene), base_dir, &pane_settings)?;
+        // Drawn on the pane's own image: a label longer than the pane is cut at its edge.
         let px = (settings.height as f32 / 40.0).clamp(12.0, 64.0).round();
-        draw_label(
-            &font,
-            &mut picture,
-            [*x, *y, *w, *h],
-            px,
-            &pane.label(i),
-            COLOURS[i],
-        );
+        draw_label(&font, &mut image, px, &pane.label(i), COLOURS[i]);
+        image::imageops::replace(&mut picture, &image, *x as i64, *y as i64);
         (control.progress)((i + 1) as f32 / boxes.len() as f32);
         if control.cancel.load(std::sync::atomic::Ordering::Relaxed) {
             return Err(CaptureError::Cancelled);
@@ -247,32 +248,25 @@ pub fn render_picture(
 }
 
 /// A pane's label: its text in the pane's colour on a dark plate, a key-coloured bar on top.
-fn draw_label(
-    font: &Font,
-    image: &mut RgbaImage,
-    [x, y, w, h]: [u32; 4],
-    px: f32,
-    text: &str,
-    colour: [u8; 3],
-) {
+fn draw_label(font: &Font, image: &mut RgbaImage, px: f32, text: &str, colour: [u8; 3]) {
+    let (w, h) = image.dimensions();
     let pad = (px / 3.0).ceil() as u32;
     let plate_w = ((font.width(text, px) as u32) + 2 * pad).min(w);
     let plate_h = ((font.line_height(px) as u32) + 2 * pad).min(h);
-    for py in y..y + plate_h {
-        for qx in x..x + plate_w {
-            let p = image.get_pixel_mut(qx, py);
+    for y in 0..plate_h {
+        for x in 0..plate_w {
+            let p = image.get_pixel_mut(x, y);
             for c in &mut p.0[..3] {
                 *c = (*c as u32 * 2 / 5) as u8;
             }
             p.0[3] = 255;
         }
     }
-    let bar = (px / 8.0).ceil() as u32;
-    for py in y..(y + bar).min(y + h) {
-        for qx in x..x + w {
-            let p = image.get_pixel_mut(qx, py);
-            p.0 = [colour[0], colour[1], colour[2], 255];
+    let bar = ((px / 8.0).ceil() as u32).min(h);
+    for y in 0..bar {
+        for x in 0..w {
+            image.put_pixel(x, y, image::Rgba([colour[0], colour[1], colour[2], 255]));
         }
     }
-    font.draw(image, (x + pad) as f32, (y + pad) as f32, px, text, colour);
+    font.draw(image, pad as f32, pad as f32, px, text, colour);
 }

@@ -147,3 +147,45 @@ fn a_compare_picture_is_each_pane_rendered_and_labelled() {
         assert!(ink > 10, "pane {i}'s label");
     }
 }
+
+/// Three panes in a 2 × 2 grid leave one place: dark and opaque (clear when transparent). A
+/// picture too large to compose in memory is a clear error.
+#[test]
+fn a_compare_picture_fills_the_empty_place_and_refuses_impossible_sizes() {
+    let gpu = Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"));
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut compare = Compare::default();
+    compare.set_count(3);
+    compare.arrangement = Arrangement::Grid;
+    let mut settings = CaptureSettings {
+        width: 64,
+        height: 48,
+        supersample: 1,
+        msaa: 1,
+        transparent: false,
+        tile: capture::DEFAULT_TILE,
+    };
+    let mut picture = |settings: &CaptureSettings| {
+        Control::quiet(|control| {
+            lightbench::compare::render_picture(
+                &mut renderer,
+                &Scene::default(),
+                Path::new("."),
+                &compare,
+                settings,
+                control,
+            )
+        })
+    };
+    let opaque = picture(&settings).unwrap();
+    assert_eq!(opaque.get_pixel(48, 36).0, [24, 24, 27, 255]);
+    settings.transparent = true;
+    assert_eq!(picture(&settings).unwrap().get_pixel(48, 36).0[3], 0);
+    settings.width = 40_000;
+    settings.height = 40_000;
+    let e = picture(&settings).unwrap_err().to_string();
+    assert!(
+        e.contains("40000x40000") && e.contains("smaller size"),
+        "{e}"
+    );
+}

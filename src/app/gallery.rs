@@ -43,6 +43,8 @@ pub struct Job {
     progress: Arc<Mutex<f32>>,
     result: mpsc::Receiver<Outcome>,
     pub file: PathBuf,
+    /// "picture" or "sweep", for messages.
+    pub what: &'static str,
 }
 
 /// What a job makes.
@@ -75,6 +77,10 @@ impl Job {
         let cancel = Arc::new(AtomicBool::new(false));
         let progress = Arc::new(Mutex::new(0.0));
         let (sender, result) = mpsc::channel();
+        let what = match work {
+            Work::Sweep { .. } => "sweep",
+            _ => "picture",
+        };
         let (thread_cancel, thread_progress, thread_file) =
             (cancel.clone(), progress.clone(), file.clone());
         std::thread::spawn(move || {
@@ -99,6 +105,7 @@ impl Job {
             progress,
             result,
             file,
+            what,
         }
     }
 

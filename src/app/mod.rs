@@ -496,14 +496,17 @@ impl Workbench {
     /// Takes a finished capture into the gallery; reports a save that finished.
     fn collect_background_work(&mut self) {
         if let Some(outcome) = self.job.as_ref().and_then(|job| job.poll()) {
-            let file = self.job.take().expect("polled above").file;
+            let job = self.job.take().expect("polled above");
+            let (file, what) = (job.file, job.what);
             match outcome {
                 Ok((preview, metadata)) => {
                     let shot = gallery::Shot::new(file, preview, metadata);
                     self.tell(format!("Captured {}", shot.describe()));
                     self.shots.push(shot);
                 }
+                Err(e) if e == "cancelled" && what == "sweep" => self.tell("Sweep cancelled"),
                 Err(e) if e == "cancelled" => self.tell("Capture cancelled"),
+                Err(e) if what == "sweep" => self.fail(format!("Cannot render the sweep: {e}")),
                 Err(e) => self.fail(format!("Cannot take the picture: {e}")),
             }
         }

@@ -68,6 +68,10 @@ pub enum CaptureError {
         "a {width}x{height} JPEG would need {gib:.1} GiB at once; write a PNG (streamed in tiles) instead"
     )]
     JpegTooLarge { width: u32, height: u32, gib: f64 },
+    #[error(
+        "a {width}x{height} picture of the panes would need {gib:.1} GiB at once (at most 1): choose a smaller size"
+    )]
+    PanesTooLarge { width: u32, height: u32, gib: f64 },
     #[error(transparent)]
     Render(#[from] RenderError),
     #[error(transparent)]
@@ -462,12 +466,24 @@ pub fn capture_to_file(
 
 /// A JPEG is encoded from the whole image in memory: at most 1 GiB of RGBA pixels.
 pub fn check_jpeg_size(width: u32, height: u32) -> Result<(), CaptureError> {
-    let bytes = width as f64 * height as f64 * 4.0;
-    let gib = bytes / (1u64 << 30) as f64;
-    if gib > 1.0 {
-        return Err(CaptureError::JpegTooLarge { width, height, gib });
+    match gib_over_one(width, height) {
+        Some(gib) => Err(CaptureError::JpegTooLarge { width, height, gib }),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// A picture of compare mode's panes is composed in memory: at most 1 GiB of RGBA pixels.
+pub fn check_panes_size(width: u32, height: u32) -> Result<(), CaptureError> {
+    match gib_over_one(width, height) {
+        Some(gib) => Err(CaptureError::PanesTooLarge { width, height, gib }),
+        None => Ok(()),
+    }
+}
+
+/// The GiB an RGBA image of this size needs, when that is over 1.
+fn gib_over_one(width: u32, height: u32) -> Option<f64> {
+    let gib = width as f64 * height as f64 * 4.0 / (1u64 << 30) as f64;
+    (gib > 1.0).then_some(gib)
 }
 
 /// The metadata to embed for `scene` captured with `settings`.

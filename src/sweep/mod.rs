@@ -136,6 +136,13 @@ impl SweepSpec {
                 self.msaa
             )));
         }
+        let cells = self.columns() as u64 * self.rows() as u64;
+        if cells * w as u64 * h as u64 > MAX_SHEET_PIXELS {
+            return Err(SweepError::Spec(format!(
+                "{cells} cells of {w}x{h} make a sheet over {} megapixels: use fewer values or smaller cells",
+                MAX_SHEET_PIXELS >> 20
+            )));
+        }
         if let Some(down) = &self.down
             && down.field == self.across.field
         {
