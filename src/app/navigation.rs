@@ -83,6 +83,31 @@ pub fn offscreen_direction(scene: &Scene, world: Vec3) -> Option<Vec2> {
     (dir.length() > 1e-6).then(|| dir.normalized())
 }
 
+/// An object's mesh for ray casts, kept between calls: hovering casts a ray on every pointer
+/// move, and tessellating the torus each time costs milliseconds. A few shapes are kept, the
+/// most recent first.
+fn object_mesh(object: &crate::scene::Object, scene: &Scene) -> std::rc::Rc<mesh::Mesh> {
+    use std::cell::RefCell;
+    use std::rc::Rc;
+    type Key = (String, [u32; 2], crate::scene::NormalSource);
+    thread_local! {
+        static MESHES: RefCell<Vec<(Key, Rc<mesh::Mesh>)>> = const { RefCell::new(Vec::new()) };
+    }
+    let key: Key = (format!("{:?}", object.shape), object.segments, scene.normals);
+    MESHES.with(|meshes| {
+        let mut meshes = meshes.borrow_mut();
+        let found = meshes.iter().position(|(k, _)| *k == key);
+        let entry = match found {
+            Some(i) => meshes.remove(i),
+            None => (key, Rc::new(mesh::object_mesh(object, scene.normals))),
+        };
+        let mesh = entry.1.clone();
+        meshes.insert(0, entry);
+        meshes.truncate(8);
+        mesh
+    })
+}
+
 /// The visible object under the pointer, nearest first.
 pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
@@ -93,7 +118,7 @@ pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
         .filter(|(_, o)| o.visible)
         .filter_map(|(i, o)| {
             let hit = mesh::ray_hit(
-                &mesh::object_mesh(o, scene.normals),
+                &object_mesh(o, scene),
                 o.world_from_object(),
                 origin,
                 dir,
@@ -114,7 +139,7 @@ pub fn mirror_angle(scene: &Scene, rect: Rect, pos: Pos2) -> Option<f32> {
         .iter()
         .filter(|o| o.visible)
         .filter_map(|o| {
-            let mesh = mesh::object_mesh(o, scene.normals);
+            let mesh = object_mesh(o, scene);
             let hit = mesh::ray_hit_detail(&mesh, o.world_from_object(), origin, dir)?;
             Some((hit, o, mesh))
         })
