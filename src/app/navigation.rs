@@ -93,7 +93,11 @@ fn object_mesh(object: &crate::scene::Object, scene: &Scene) -> std::rc::Rc<mesh
     thread_local! {
         static MESHES: RefCell<Vec<(Key, Rc<mesh::Mesh>)>> = const { RefCell::new(Vec::new()) };
     }
-    let key: Key = (format!("{:?}", object.shape), object.segments, scene.normals);
+    let key: Key = (
+        format!("{:?}", object.shape),
+        object.segments,
+        scene.normals,
+    );
     MESHES.with(|meshes| {
         let mut meshes = meshes.borrow_mut();
         let found = meshes.iter().position(|(k, _)| *k == key);
@@ -117,12 +121,7 @@ pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
         .enumerate()
         .filter(|(_, o)| o.visible)
         .filter_map(|(i, o)| {
-            let hit = mesh::ray_hit(
-                &object_mesh(o, scene),
-                o.world_from_object(),
-                origin,
-                dir,
-            )?;
+            let hit = mesh::ray_hit(&object_mesh(o, scene), o.world_from_object(), origin, dir)?;
             Some((hit, i))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
