@@ -1001,6 +1001,7 @@ fn the_sweep_dialog_checks_its_values_and_renders_a_sheet_into_the_gallery() {
     harness.state_mut().sweep.down_field = "shading".into();
     harness.state_mut().sweep.down_values = "phong,blinn_phong".into();
     harness.run();
+    harness.get_by_label("3 × 2 cells of 64x48");
     harness.get_by_label("Render sweep").click();
     harness.run();
     wait_for_picture(&mut harness);

@@ -458,7 +458,14 @@ impl Workbench {
             return;
         }
         let progress = self.job.as_ref().map(gallery::Job::progress);
-        match sweep_dialog::show(ctx, &mut self.sweep, &self.scene, self.msaa, progress) {
+        match sweep_dialog::show(
+            ctx,
+            &mut self.sweep,
+            &self.scene,
+            self.msaa,
+            self.compare.on,
+            progress,
+        ) {
             Some(sweep_dialog::Request::Render(spec)) => self.start_sweep(ctx, spec),
             Some(sweep_dialog::Request::Cancel) => {
                 if let Some(job) = &self.job {

@@ -78,6 +78,7 @@ pub fn show(
     dialog: &mut SweepDialog,
     scene: &Scene,
     msaa: u32,
+    comparing: bool,
     progress: Option<f32>,
 ) -> Option<Request> {
     let mut request = None;
@@ -119,6 +120,9 @@ pub fn show(
             ui.weak(
                 "Values are separated by commas; a list field (a position) takes ; between values.",
             );
+            if comparing {
+                ui.weak("The sweep varies the scene itself, not the compare panes.");
+            }
             let spec = dialog.spec(scene, msaa);
             match (&spec, progress) {
                 (_, Some(share)) => {
@@ -134,17 +138,19 @@ pub fn show(
                     });
                 }
                 (Ok(spec), None) => {
-                    let cells = spec.columns() * spec.rows();
-                    if ui
-                        .button("Render sweep")
-                        .on_hover_text(format!(
-                            "{cells} cells of {}x{}",
-                            spec.cell[0], spec.cell[1]
-                        ))
-                        .clicked()
-                    {
-                        request = Some(Request::Render(spec.clone()));
-                    }
+                    let summary = format!(
+                        "{} × {} cells of {}x{}",
+                        spec.columns(),
+                        spec.rows(),
+                        spec.cell[0],
+                        spec.cell[1]
+                    );
+                    ui.horizontal(|ui| {
+                        if ui.button("Render sweep").clicked() {
+                            request = Some(Request::Render(spec.clone()));
+                        }
+                        ui.weak(summary);
+                    });
                 }
                 (Err(e), None) => {
                     ui.add_enabled(false, egui::Button::new("Render sweep"));
