@@ -2,16 +2,18 @@
 //! their scene and render themselves again.
 
 use std::path::Path;
-use std::process::Command;
 
 use image::RgbaImage;
 use lightbench::capture::{self, CaptureSettings};
 use lightbench::output::ImageFormat;
-use lightbench::render::{Gpu, Renderer};
+use lightbench::render::Renderer;
 use lightbench::scene::{Material, Object, Scene, Shading, ShapeKind, Srgb};
 
+mod common;
+use common::lightbench;
+
 fn renderer() -> Renderer {
-    let gpu = Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"));
+    let gpu = common::gpu();
     Renderer::new(&gpu.device, &gpu.queue)
 }
 
@@ -224,14 +226,6 @@ fn a_png_carries_its_scene_and_settings() {
         (0, 0),
         "the streamed PNG holds the capture's pixels"
     );
-}
-
-fn lightbench(args: &[&str], dir: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lightbench"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
 }
 
 #[test]

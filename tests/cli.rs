@@ -2,15 +2,10 @@
 //! `error: ...`, exit code 1, and no file left behind.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn lightbench(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lightbench"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::lightbench;
 
 /// Asserts a failure: exit code 1, one line on stderr starting `error: ` and containing `words`.
 fn assert_error(output: &Output, words: &[&str]) {

@@ -4,9 +4,11 @@ use std::path::Path;
 
 use lightbench::capture::{self, CaptureSettings, Control};
 use lightbench::compare::{Arrangement, Compare, Pane};
-use lightbench::render::{Gpu, Renderer};
+use lightbench::render::Renderer;
 use lightbench::scene::{Scene, Shading, Srgb};
 use lightbench::shading;
+
+mod common;
 
 /// The lobe comes from the shading code itself; its half-intensity angle is the closed form
 /// acos(0.5^(1/n)) for Phong (R·V) and for Blinn-Phong (N·H).
@@ -79,7 +81,7 @@ fn panes_share_the_picture_side_by_side_or_two_by_two() {
 /// label in its corner), and each label is drawn in the pane's colour.
 #[test]
 fn a_compare_picture_is_each_pane_rendered_and_labelled() {
-    let gpu = Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"));
+    let gpu = common::gpu();
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
     let scene = Scene::default();
     let mut compare = Compare {
@@ -152,7 +154,7 @@ fn a_compare_picture_is_each_pane_rendered_and_labelled() {
 /// picture too large to compose in memory is a clear error.
 #[test]
 fn a_compare_picture_fills_the_empty_place_and_refuses_impossible_sizes() {
-    let gpu = Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"));
+    let gpu = common::gpu();
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
     let mut compare = Compare::default();
     compare.set_count(3);

@@ -13,7 +13,7 @@ use std::path::Path;
 use glam::{DVec3, Mat4, Vec3};
 use image::RgbaImage;
 use lightbench::mesh;
-use lightbench::render::{Gpu, Renderer, uniforms};
+use lightbench::render::{Renderer, uniforms};
 use lightbench::scene::{
     Camera, Checker, ColorSpace, Light, Material, NormalSource, Object, Scene, Shading, ShapeKind,
     Srgb, Srgba,
@@ -25,9 +25,8 @@ use lightbench::shading::{self, Fragment, LightTerms, Lighting};
 /// compared pixel of every mode within 1, most exact.
 const TOLERANCE: u8 = 1;
 
-fn gpu() -> Gpu {
-    Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"))
-}
+mod common;
+use common::gpu;
 
 /// A uniform 4x4 texture, so its colour is known at every sample whatever the filtering.
 fn uniform_texture(dir: &Path, color: [u8; 3]) -> String {

@@ -2,7 +2,6 @@
 //! and embedded spec, labels, and clear errors for fields and values that do not exist.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use image::RgbaImage;
 use lightbench::capture::{self, Control};
@@ -10,17 +9,8 @@ use lightbench::render::Gpu;
 use lightbench::scene::{Scene, Shading};
 use lightbench::sweep::{self, Layout, SweepError, SweepSpec, Vary, text::Font};
 
-fn gpu() -> Gpu {
-    Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"))
-}
-
-fn lightbench(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lightbench"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::{gpu, lightbench};
 
 fn spec(across: &str, down: Option<&str>, cell: [u32; 2]) -> SweepSpec {
     let scene = Scene::default();

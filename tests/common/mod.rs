@@ -1,0 +1,22 @@
+//! What several test binaries share: the binary as a user runs it, and the GPU adapter (a test
+//! that finds none fails and says what it saw).
+// Each test binary compiles its own copy and uses part of it.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use lightbench::render::Gpu;
+
+/// `lightbench ARGS` run in `dir`.
+pub fn lightbench(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lightbench"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+pub fn gpu() -> Gpu {
+    Gpu::new().unwrap_or_else(|e| panic!("a GPU test needs an adapter: {e}"))
+}
