@@ -305,14 +305,10 @@ fn folder_of(path: &Path) -> PathBuf {
     path.parent().unwrap_or(Path::new(".")).to_path_buf()
 }
 
-fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+/// The sweep a command asks for, with its base scene and folder: flags first, then what a
+/// sheet given with --from stored, then the defaults.
+fn sweep_spec(args: &SweepArgs) -> Result<(Scene, PathBuf, crate::sweep::SweepSpec), CliError> {
     use crate::sweep::{SweepSpec, Vary};
-    if ImageFormat::from_path(&args.out, 90)? != ImageFormat::Png {
-        return Err(CliError::Usage(format!(
-            "a sheet is written as PNG, which carries its sweep and scene; got {}",
-            args.out.display()
-        )));
-    }
     if args.vary.len() > 2 {
         return Err(CliError::Usage(format!(
             "at most two --vary (across and down), got {}",
@@ -333,7 +329,6 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         }
         (None, None) => (Scene::default(), PathBuf::from("."), None),
     };
-    // Given flags win; then what the sheet stored; then the defaults.
     let varied = match args.vary.as_slice() {
         [] => None,
         [across, down @ ..] => Some((
@@ -362,14 +357,25 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         msaa: args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4),
     };
     spec.check()?;
+    Ok((scene, base_dir, spec))
+}
+
+fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    // Fail on a bad output name before any work is done.
+    if ImageFormat::from_path(&args.out, 90)? != ImageFormat::Png {
+        return Err(CliError::Usage(format!(
+            "a sheet is written as PNG, which carries its sweep and scene; got {}",
+            args.out.display()
+        )));
+    }
+    let (scene, base_dir, spec) = sweep_spec(args)?;
     let mut stages = Stages::new();
     let gpu = Gpu::new()?;
     stages.done("device");
 
-    let jobs = args.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get().min(4)),
-        |j| j as usize,
-    );
+    let jobs = args
+        .jobs
+        .map_or_else(crate::sweep::default_jobs, |j| j as usize);
     let mut progress = Progress::on_terminal(true);
     let sheet = crate::sweep::render_sheet(
         &gpu.device,

@@ -69,7 +69,7 @@ impl Pane {
         let mut label = format!(
             "{}  {}  n {}",
             NAMES[index % MAX_PANES],
-            shading_name(self.shading),
+            self.shading.label(),
             trim_number(self.exponent)
         );
         for (name, value) in [
@@ -105,20 +105,6 @@ impl Pane {
 fn trim_number(x: f32) -> String {
     let text = format!("{x:.2}");
     text.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
-pub fn shading_name(mode: Shading) -> &'static str {
-    match mode {
-        Shading::Phong => "Phong",
-        Shading::BlinnPhong => "Blinn-Phong",
-        Shading::Gouraud => "Gouraud",
-        Shading::Flat => "Flat",
-        Shading::Unlit => "Unlit",
-        Shading::Normals => "Normals",
-        Shading::Ambient => "Ambient only",
-        Shading::Diffuse => "Diffuse only",
-        Shading::Specular => "Specular only",
-    }
 }
 
 /// How the panes share the viewport.
@@ -227,6 +213,7 @@ pub fn render_picture(
     let mut picture = RgbaImage::from_pixel(settings.width, settings.height, image::Rgba(empty));
     let font = Font::default();
     let boxes = compare.boxes(settings.width, settings.height);
+    let px = (settings.height as f32 / 40.0).clamp(12.0, 64.0).round();
     for (i, (pane, [x, y, w, h])) in compare.panes.iter().zip(&boxes).enumerate() {
         let pane_settings = CaptureSettings {
             width: *w,
@@ -236,7 +223,6 @@ pub fn render_picture(
         let mut image =
             capture::capture_image(renderer, &pane.scene(scene), base_dir, &pane_settings)?;
         // Drawn on the pane's own image: a label longer than the pane is cut at its edge.
-        let px = (settings.height as f32 / 40.0).clamp(12.0, 64.0).round();
         draw_label(&font, &mut image, px, &pane.label(i), COLOURS[i]);
         image::imageops::replace(&mut picture, &image, *x as i64, *y as i64);
         (control.progress)((i + 1) as f32 / boxes.len() as f32);

@@ -193,10 +193,9 @@ pub fn checker_other_share(cells: [u32; 2], uv: [f32; 2], footprint: [f32; 2]) -
     a + b - 2.0 * a * b
 }
 
-/// The checkerboard: true where `other` shows.
+/// The checkerboard: true where `other` shows (the filter with no footprint).
 pub fn checker_is_other(cells: [u32; 2], uv: [f32; 2]) -> bool {
-    let sum = (cells[0] as f32 * uv[0]).floor() + (cells[1] as f32 * uv[1]).floor();
-    sum.rem_euclid(2.0) >= 1.0
+    checker_other_share(cells, uv, [0.0; 2]) == 1.0
 }
 
 /// The specular lobe: the specular term [`light_terms`] gives (Ls = 1, no attenuation) when

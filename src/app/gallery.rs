@@ -194,14 +194,13 @@ fn run(
                 progress: report,
                 tap: &mut |_| {},
             };
-            let jobs = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
             let (sheet, _) = crate::sweep::render_sheet(
                 device,
                 queue,
                 &scene,
                 base_dir,
                 &spec,
-                jobs,
+                crate::sweep::default_jobs(),
                 &mut control,
             )
             .map_err(|e| e.to_string())?;

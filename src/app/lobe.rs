@@ -20,9 +20,23 @@ pub struct Curve {
     pub colour: Color32,
     pub exponent: f32,
     pub shading: Shading,
+    /// Where the lobe falls to half, in degrees: found once, marked and printed.
+    pub half_deg: f32,
 }
 
 impl Curve {
+    fn new(key: String, name: String, colour: Color32, exponent: f32, shading: Shading) -> Curve {
+        let blinn = shading == Shading::BlinnPhong;
+        Curve {
+            key,
+            name,
+            colour,
+            exponent,
+            shading,
+            half_deg: shading::half_intensity_angle(exponent, blinn),
+        }
+    }
+
     /// Blinn-Phong measures N to H; every other lit mode uses Phong's R to V.
     pub fn blinn(&self) -> bool {
         self.shading == Shading::BlinnPhong
@@ -44,7 +58,7 @@ impl Curve {
         format!(
             "{}: half intensity at {:.1}° ({})",
             self.name,
-            shading::half_intensity_angle(self.exponent, self.blinn()),
+            self.half_deg,
             if self.blinn() { "N·H" } else { "R·V" }
         )
     }
@@ -59,27 +73,23 @@ pub fn curves(scene: &Scene, compare: &Compare) -> Vec<Curve> {
             .enumerate()
             .map(|(i, pane)| {
                 let [r, g, b] = compare::COLOURS[i];
-                Curve {
-                    key: compare::NAMES[i].to_string(),
-                    name: pane.label(i),
-                    colour: Color32::from_rgb(r, g, b),
-                    exponent: pane.exponent,
-                    shading: pane.shading,
-                }
+                Curve::new(
+                    compare::NAMES[i].to_string(),
+                    pane.label(i),
+                    Color32::from_rgb(r, g, b),
+                    pane.exponent,
+                    pane.shading,
+                )
             })
             .collect()
     } else {
-        vec![Curve {
-            key: format!("n {}", scene.light.exponent),
-            name: format!(
-                "{}  n {}",
-                compare::shading_name(scene.shading),
-                scene.light.exponent
-            ),
-            colour: Color32::from_rgb(255, 220, 80),
-            exponent: scene.light.exponent,
-            shading: scene.shading,
-        }]
+        vec![Curve::new(
+            format!("n {}", scene.light.exponent),
+            format!("{}  n {}", scene.shading.label(), scene.light.exponent),
+            Color32::from_rgb(255, 220, 80),
+            scene.light.exponent,
+            scene.shading,
+        )]
     }
 }
 
@@ -109,9 +119,8 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
                     })
                     .collect();
                 plot.line(Line::new(&curve.key, points).color(curve.colour).width(2.0));
-                let half = shading::half_intensity_angle(curve.exponent, curve.blinn());
                 plot.points(
-                    Points::new(&curve.key, vec![[half as f64, 0.5]])
+                    Points::new(&curve.key, vec![[curve.half_deg as f64, 0.5]])
                         .shape(MarkerShape::Diamond)
                         .radius(4.0)
                         .color(curve.colour),

@@ -295,18 +295,16 @@ impl Workbench {
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("png"));
         // A picture of compare mode's panes brings them back too.
-        let mut panes = None;
         let read = if is_capture {
             crate::capture::read_metadata(path)
-                .map(|m| {
-                    panes = m.compare;
-                    m.scene
-                })
+                .map(|m| (m.scene, m.compare))
                 .map_err(|e| e.to_string())
         } else {
-            Scene::load(path).map_err(|e| e.to_string())
+            Scene::load(path)
+                .map(|scene| (scene, None))
+                .map_err(|e| e.to_string())
         };
-        let loaded = read.and_then(|scene| {
+        let loaded = read.and_then(|(scene, panes)| {
             // Every texture must load before the scene replaces the current one.
             let dir = path.parent().unwrap_or(Path::new("."));
             for (i, object) in scene.objects.iter().enumerate() {
@@ -316,10 +314,10 @@ impl Workbench {
                     })?;
                 }
             }
-            Ok(scene)
+            Ok((scene, panes))
         });
         match loaded {
-            Ok(scene) => {
+            Ok((scene, panes)) => {
                 self.home_camera = scene.camera.clone();
                 self.scene = scene;
                 if let Some(compare) = panes {

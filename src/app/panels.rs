@@ -122,52 +122,32 @@ pub fn light_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
     }
 }
 
-const MODES: [(Shading, &str, &str); 9] = [
+/// Each mode and what it does, for hover text.
+const MODES: [(Shading, &str); 9] = [
     (
         Shading::Phong,
-        "Phong",
         "Ambient + diffuse + specular per fragment, specular from R·V",
     ),
     (
         Shading::BlinnPhong,
-        "Blinn-Phong",
         "As Phong, specular from N·H, H the half vector between L and V",
     ),
     (
         Shading::Gouraud,
-        "Gouraud",
         "The Phong terms per vertex, interpolated across each triangle",
     ),
-    (
-        Shading::Flat,
-        "Flat",
-        "One normal per triangle: the facets show",
-    ),
+    (Shading::Flat, "One normal per triangle: the facets show"),
     (
         Shading::Unlit,
-        "Unlit",
         "The surface colour C alone: the scene before lighting",
     ),
     (
         Shading::Normals,
-        "Normals",
         "The world-space normal N as a colour, N·0.5 + 0.5",
     ),
-    (
-        Shading::Ambient,
-        "Ambient only",
-        "La·C alone (per colour channel)",
-    ),
-    (
-        Shading::Diffuse,
-        "Diffuse only",
-        "att · Ld·C · max(N·L, 0) alone",
-    ),
-    (
-        Shading::Specular,
-        "Specular only",
-        "att · Ls · max(R·V, 0)^n alone",
-    ),
+    (Shading::Ambient, "La·C alone (per colour channel)"),
+    (Shading::Diffuse, "att · Ld·C · max(N·L, 0) alone"),
+    (Shading::Specular, "att · Ls · max(R·V, 0)^n alone"),
 ];
 
 /// Shading mode, colour space, normal source, MSAA. With `per_pane` (compare mode) the mode is
@@ -177,8 +157,8 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
         egui::Grid::new("shading modes")
             .num_columns(3)
             .show(ui, |ui| {
-                for (i, (mode, name, hover)) in MODES.into_iter().enumerate() {
-                    ui.radio_value(&mut scene.shading, mode, name)
+                for (i, (mode, hover)) in MODES.into_iter().enumerate() {
+                    ui.radio_value(&mut scene.shading, mode, mode.label())
                         .on_hover_text(hover);
                     if i % 3 == 2 {
                         ui.end_row();
@@ -258,10 +238,10 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
             ui.horizontal(|ui| {
                 let label = ui.label(format!("{name} shading"));
                 egui::ComboBox::from_id_salt(("pane shading", i))
-                    .selected_text(compare::shading_name(pane.shading))
+                    .selected_text(pane.shading.label())
                     .show_ui(ui, |ui| {
-                        for (mode, mode_name, hover) in MODES {
-                            ui.selectable_value(&mut pane.shading, mode, mode_name)
+                        for (mode, hover) in MODES {
+                            ui.selectable_value(&mut pane.shading, mode, mode.label())
                                 .on_hover_text(hover);
                         }
                     })

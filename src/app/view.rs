@@ -52,22 +52,26 @@ impl Workbench {
         self.pane_rects = panes.iter().map(|(r, _)| *r).collect();
         self.navigate(ui, rect, &response);
 
-        for (i, (pane_rect, pane_size)) in panes.iter().enumerate() {
+        // Each pane's scene once a frame, after navigation has moved the camera.
+        let scenes: Vec<Scene> = (0..panes.len()).map(|i| self.pane_scene(i)).collect();
+        let base_dir = self.base_dir();
+        // The images first: what is painted after them (markers, labels) shows over them.
+        for (i, ((pane_rect, pane_size), scene)) in panes.into_iter().zip(&scenes).enumerate() {
             ui.painter().add(egui_wgpu::Callback::new_paint_callback(
-                *pane_rect,
+                pane_rect,
                 viewport::ViewportCallback {
                     pane: i,
-                    scene: self.pane_scene(i),
-                    base_dir: self.base_dir(),
-                    size: *pane_size,
+                    scene: scene.clone(),
+                    base_dir: base_dir.clone(),
+                    size: pane_size,
                     msaa: self.msaa,
                     errors: self.gpu_errors.clone(),
                 },
             ));
         }
         if self.show_markers {
-            for (i, pane_rect) in self.pane_rects.iter().enumerate() {
-                self.overlays(ui, &self.pane_scene(i), *pane_rect);
+            for (scene, pane_rect) in scenes.iter().zip(&self.pane_rects) {
+                self.overlays(ui, scene, *pane_rect);
             }
         }
         if self.compare.on {
@@ -76,7 +80,7 @@ impl Workbench {
         self.hover = match response.hover_pos() {
             Some(p) if self.drag.is_none() => {
                 let pane = self.pane_at(p);
-                navigation::mirror_angle(&self.pane_scene(pane), self.pane_rects[pane], p)
+                navigation::mirror_angle(&scenes[pane], self.pane_rects[pane], p)
                     .map(|angle_deg| Hover { pane, angle_deg })
             }
             _ => None,

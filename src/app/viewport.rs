@@ -140,12 +140,14 @@ impl ViewportResources {
 
     /// Pane `index`'s target at this size and sample count, made anew only when they change.
     fn ensure_target(&mut self, index: usize, size: [u32; 2], msaa: u32) -> Result<(), String> {
-        let (device, layout, sampler) = (
-            self.device.clone(),
-            self.layout.clone(),
-            self.sampler.clone(),
+        self.pane(index);
+        // Disjoint fields: the pane mutably, the shared GPU objects by reference.
+        let (pane, device, layout, sampler) = (
+            &mut self.panes[index],
+            &self.device,
+            &self.layout,
+            &self.sampler,
         );
-        let pane = self.pane(index);
         let fits = pane
             .target
             .as_ref()
@@ -159,7 +161,7 @@ impl ViewportResources {
                 .map_err(|e| e.to_string())?;
             pane.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("composite"),
-                layout: &layout,
+                layout,
                 entries: &[
                     wgpu::BindGroupEntry {
                         binding: 0,
@@ -167,7 +169,7 @@ impl ViewportResources {
                     },
                     wgpu::BindGroupEntry {
                         binding: 1,
-                        resource: wgpu::BindingResource::Sampler(&sampler),
+                        resource: wgpu::BindingResource::Sampler(sampler),
                     },
                 ],
             }));
@@ -204,8 +206,15 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         let Some(viewport) = resources.get_mut::<ViewportResources>() else {
             return Vec::new();
         };
-        let request = (self.scene.clone(), self.size, self.msaa);
-        if viewport.pane(self.pane).drawn.as_ref() == Some(&request) {
+        let unchanged =
+            viewport
+                .pane(self.pane)
+                .drawn
+                .as_ref()
+                .is_some_and(|(scene, size, msaa)| {
+                    *scene == self.scene && *size == self.size && *msaa == self.msaa
+                });
+        if unchanged {
             return Vec::new();
         }
         let result = viewport
@@ -220,13 +229,13 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                 pane.last_error = None;
                 let target = pane.target.as_ref().expect("ensured above");
                 pane.renderer.render(&self.scene, target, encoder);
-                pane.drawn = Some(request);
+                pane.drawn = Some((self.scene.clone(), self.size, self.msaa));
                 pane.renders += 1;
             }
             // The last good image stays on screen; the UI shows why it is not updated.
             Err(e) => {
-                // Once per new error, not once per frame.
                 pane.drawn = None;
+                // Once per new error, not once per frame.
                 if pane.last_error.as_ref() != Some(&e) {
                     log::error!("viewport: {e}");
                     *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());

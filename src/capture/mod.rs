@@ -306,6 +306,8 @@ pub fn render_bands(
         ss.max(2),
     );
     let total: usize = bands.iter().map(Vec::len).sum();
+    // A single tile is the whole image: no neighbour to agree with, no margin.
+    let m = if total > 1 { TILE_MARGIN } else { 0 };
     let mut done = 0;
     let out_width = settings.width as usize;
     for band in bands {
@@ -316,7 +318,6 @@ pub fn render_bands(
                 return Err(CaptureError::Cancelled);
             }
             let started = std::time::Instant::now();
-            let m = if total > 1 { TILE_MARGIN } else { 0 };
             let (target_w, target_h) = (tile.width + 2 * m, tile.height + 2 * m);
             let target = renderer.new_target(target_w, target_h, settings.msaa)?;
             let view = uniforms::View::tile(
@@ -404,7 +405,7 @@ pub fn capture_to_file(
     match format {
         ImageFormat::Jpeg { .. } => {
             check_jpeg_size(settings.width, settings.height)?;
-            let image = capture_image(renderer, scene, base_dir, settings)?;
+            let image = capture_image_with(renderer, scene, base_dir, settings, control)?;
             let started = std::time::Instant::now();
             let encoded =
                 crate::output::encode(&image, format).map_err(|message| OutputError::Encode {

@@ -79,6 +79,21 @@ pub enum Shading {
 }
 
 impl Shading {
+    /// The mode's name as the panels, pane labels and the lobe plot show it.
+    pub fn label(self) -> &'static str {
+        match self {
+            Shading::Phong => "Phong",
+            Shading::BlinnPhong => "Blinn-Phong",
+            Shading::Gouraud => "Gouraud",
+            Shading::Flat => "Flat",
+            Shading::Unlit => "Unlit",
+            Shading::Normals => "Normals",
+            Shading::Ambient => "Ambient only",
+            Shading::Diffuse => "Diffuse only",
+            Shading::Specular => "Specular only",
+        }
+    }
+
     pub const ALL: [Shading; 9] = [
         Shading::Phong,
         Shading::BlinnPhong,

@@ -343,6 +343,12 @@ fn show(value: &Value) -> String {
     }
 }
 
+/// Cells rendered at once unless asked otherwise: the CPU count, at most 4 (each worker holds
+/// a renderer of its own).
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(4))
+}
+
 /// What rendering a sweep measured.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SweepTimes {
