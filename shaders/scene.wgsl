@@ -34,7 +34,8 @@ struct Object {
     opacity: f32,
 }
 
-// Keep in sync with `Shading` (src/scene/mod.rs) and `mode_index` (src/render/uniforms.rs).
+// Keep in sync with `Shading::info` (src/scene/mod.rs): a test reads these constants and checks
+// each against the Rust table.
 const MODE_PHONG: u32 = 0u;
 const MODE_BLINN_PHONG: u32 = 1u;
 const MODE_GOURAUD: u32 = 2u;
@@ -235,9 +236,13 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         case MODE_SPECULAR: {
             working = light_terms(n, in.world_position, false).specular;
         }
-        default: {
+        case MODE_PHONG, MODE_BLINN_PHONG, MODE_FLAT: {
             let t = light_terms(n, in.world_position, frame.mode == MODE_BLINN_PHONG);
             working = t.ambient * c + t.diffuse * c + t.specular;
+        }
+        default: {
+            // A mode this shader does not know: magenta, never another mode's image.
+            working = vec3(1.0, 0.0, 1.0);
         }
     }
     return vec4(to_stored(working), object.opacity);

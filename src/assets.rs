@@ -13,7 +13,7 @@ const BUILTIN: [(&str, &[u8]); 2] = [
 ];
 
 /// The largest texture side accepted from a file.
-pub const MAX_TEXTURE_SIDE: u32 = 16384;
+pub use crate::limits::MAX_TEXTURE_SIDE;
 
 pub fn builtin_texture(name: &str) -> Option<&'static [u8]> {
     BUILTIN
@@ -93,7 +93,7 @@ pub fn decode(bytes: &[u8]) -> Result<RgbaImage, String> {
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_TEXTURE_SIDE);
     limits.max_image_height = Some(MAX_TEXTURE_SIDE);
-    limits.max_alloc = Some(1 << 30);
+    limits.max_alloc = Some(crate::limits::MAX_TEXTURE_BYTES);
     reader.limits(limits);
     match reader.format() {
         Some(image::ImageFormat::Png | image::ImageFormat::Jpeg) => {}

@@ -11,7 +11,7 @@ use std::sync::atomic::AtomicBool;
 
 use crate::capture::CaptureSettings;
 use crate::output::{ImageFormat, OutputError};
-use crate::render::{Gpu, RenderError, Renderer};
+use crate::render::{Gpu, GpuCache, RenderError, Renderer};
 use crate::scene::{Scene, SceneError};
 
 #[derive(Parser, Debug)]
@@ -121,6 +121,8 @@ pub enum CliError {
     Capture(#[from] crate::capture::CaptureError),
     #[error(transparent)]
     Sweep(#[from] crate::sweep::SweepError),
+    #[error(transparent)]
+    Picture(#[from] crate::picture::PictureError),
     #[error("{0}")]
     Window(String),
 }
@@ -227,7 +229,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     let (scene, base_dir, stored) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
         (None, Some(capture)) => {
-            let metadata = crate::capture::read_metadata(capture)?;
+            let metadata = crate::picture::read_metadata(capture)?;
             (metadata.scene, folder_of(capture), Some(metadata.capture))
         }
         (None, None) => (Scene::default(), PathBuf::from("."), None),
@@ -256,7 +258,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
 
     let gpu = Gpu::new()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    renderer.warm_up(settings.msaa);
+    renderer.cache().warm_up(settings.msaa);
     stages.done("device");
 
     renderer.prepare(&scene, &base_dir)?;
@@ -264,7 +266,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
 
     let side = settings.width.max(settings.height) * settings.supersample;
     let mut progress = Progress::on_terminal(side > settings.tile);
-    let times = crate::capture::capture_to_file(
+    let times = crate::picture::write_capture(
         &mut renderer,
         &scene,
         &base_dir,
@@ -318,7 +320,7 @@ fn sweep_spec(args: &SweepArgs) -> Result<(Scene, PathBuf, crate::sweep::SweepSp
     let (scene, base_dir, stored) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
         (None, Some(sheet)) => {
-            let metadata = crate::capture::read_metadata(sheet)?;
+            let metadata = crate::picture::read_metadata(sheet)?;
             let Some(spec) = metadata.sweep else {
                 return Err(CliError::Usage(format!(
                     "{}: a capture, not a sweep sheet; render it with `lightbench render --from`",
@@ -377,13 +379,13 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .jobs
         .map_or_else(crate::sweep::default_jobs, |j| j as usize);
     let mut progress = Progress::on_terminal(true);
-    let sheet = crate::sweep::render_sheet(
-        &gpu.device,
-        &gpu.queue,
+    let sheet = crate::picture::write_sweep(
+        &GpuCache::new(&gpu.device, &gpu.queue),
         &scene,
         &base_dir,
         &spec,
         jobs,
+        &args.out,
         &mut crate::capture::Control {
             cancel: &AtomicBool::new(false),
             progress: &mut |share| progress.show(share),
@@ -392,17 +394,7 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     );
     progress.clear();
     let (sheet, times) = sheet?;
-    stages.done("cells");
-
-    let metadata = crate::sweep::metadata_for(&scene, &base_dir, &spec);
-    let bytes =
-        crate::capture::png_bytes(&sheet, &metadata).map_err(|message| OutputError::Encode {
-            path: args.out.display().to_string(),
-            message,
-        })?;
-    stages.done("encode");
-    crate::output::write_atomically(&args.out, &bytes)?;
-    stages.done("write");
+    stages.done("sheet");
     if args.stats {
         let count = spec.columns() * spec.rows();
         stages.print(&format!(

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::capture::{self, CaptureError, CaptureSettings, Control};
 use crate::render::Renderer;
 use crate::scene::{Scene, Shading, Srgb};
-use crate::sweep::text::Font;
+use crate::text::Font;
 
 /// The panes' names and key colours (sRGB), in the window and in pictures.
 pub const NAMES: [&str; 4] = ["A", "B", "C", "D"];
@@ -203,7 +203,12 @@ pub fn render_picture(
     control: &mut Control<'_>,
 ) -> Result<RgbaImage, CaptureError> {
     settings.check()?;
-    capture::check_panes_size(settings.width, settings.height)?;
+    crate::limits::check_in_memory(
+        settings.width,
+        settings.height,
+        "picture of the panes",
+        "choose a smaller size",
+    )?;
     // A 2 × 2 grid of three panes leaves a place empty: dark, or clear when transparent.
     let empty = if settings.transparent {
         [0, 0, 0, 0]

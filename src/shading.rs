@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use crate::scene::{ColorSpace, Light, Shading, Srgb};
+use crate::scene::{ColorSpace, Light, Shading, SpecularTerm, Srgb};
 
 /// sRGB decode, the exact IEC 61966-2-1 curve.
 pub fn srgb_to_linear(c: f32) -> f32 {
@@ -77,6 +77,18 @@ pub struct LightTerms {
     pub specular: Vec3,
 }
 
+/// The cosine the specular term raises to the power n, for unit N, L and V: R·V with R the light
+/// mirrored about the normal, R = 2(N·L)N − L (Phong), or N·H with H = normalize(L + V)
+/// (Blinn-Phong). The one place the reflection is written in Rust.
+pub fn mirror_cosine(n: Vec3, l: Vec3, v: Vec3, blinn: bool) -> f32 {
+    if blinn {
+        n.dot((l + v).normalize())
+    } else {
+        let r = 2.0 * n.dot(l) * n - l;
+        r.dot(v)
+    }
+}
+
 /// The Phong (or Blinn-Phong) terms at world position `p` with unit normal `n`.
 pub fn light_terms(lighting: &Lighting, n: Vec3, p: Vec3, eye: Vec3, blinn: bool) -> LightTerms {
     let to_light = lighting.position - p;
@@ -92,12 +104,7 @@ pub fn light_terms(lighting: &Lighting, n: Vec3, p: Vec3, eye: Vec3, blinn: bool
         specular: Vec3::ZERO,
     };
     if n_dot_l > 0.0 {
-        let cosine = if blinn {
-            n.dot((l + v).normalize())
-        } else {
-            let r = 2.0 * n_dot_l * n - l;
-            r.dot(v)
-        };
+        let cosine = mirror_cosine(n, l, v, blinn);
         if cosine > 0.0 {
             terms.specular = att * lighting.specular * cosine.powf(lighting.exponent);
         }
@@ -130,7 +137,7 @@ pub fn shade(
             f.normal,
             f.position,
             eye,
-            mode == Shading::BlinnPhong,
+            mode.specular() == SpecularTerm::NormalHalf,
         )
     };
     let c = f.surface;

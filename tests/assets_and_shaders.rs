@@ -113,3 +113,50 @@ fn the_checker_filter_is_the_share_of_the_footprint_on_other() {
     assert_eq!(checker_other_share(cells, [0.3, 0.7], [0.01, 0.01]), 0.0);
     assert!((checker_other_share(cells, [0.25, 0.1], [0.02, 0.01]) - 0.5).abs() < 1e-5);
 }
+
+/// The shader's `MODE_*` constants are the Rust table's GPU numbers, one for one: a mode added
+/// on one side only, or numbered differently, fails here.
+#[test]
+fn the_shaders_mode_numbers_are_the_rust_tables() {
+    use lightbench::scene::Shading;
+    let module = naga::front::wgsl::parse_str(lightbench::render::SCENE_WGSL).unwrap();
+    let mut in_wgsl = std::collections::BTreeMap::new();
+    for (_, constant) in module.constants.iter() {
+        let Some(name) = constant.name.as_deref().filter(|n| n.starts_with("MODE_")) else {
+            continue;
+        };
+        let value = match module.global_expressions[constant.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => v,
+            ref other => panic!("{name} is not a u32 literal: {other:?}"),
+        };
+        in_wgsl.insert(name.to_string(), value);
+    }
+    let in_rust: std::collections::BTreeMap<String, u32> = Shading::ALL
+        .iter()
+        .map(|mode| {
+            // The scene file's name, upper-cased: blinn_phong is MODE_BLINN_PHONG.
+            let file_name = serde_json::to_value(mode).unwrap();
+            let name = format!("MODE_{}", file_name.as_str().unwrap().to_uppercase());
+            (name, mode.info().gpu_index)
+        })
+        .collect();
+    assert_eq!(in_wgsl, in_rust);
+    // Numbered 0.. without gaps, so the numbers index the table.
+    let mut numbers: Vec<u32> = in_rust.values().copied().collect();
+    numbers.sort();
+    assert_eq!(numbers, (0..Shading::ALL.len() as u32).collect::<Vec<_>>());
+}
+
+/// Every object kind has a name, a label and a default shape of its own kind.
+#[test]
+fn every_object_kind_names_itself_and_makes_its_default_shape() {
+    use lightbench::scene::ShapeKind;
+    for &kind in ShapeKind::ALL {
+        assert_eq!(kind.default_shape().kind(), kind);
+        assert_eq!(
+            serde_json::to_value(kind).unwrap().as_str().unwrap(),
+            kind.name()
+        );
+        assert_eq!(kind.label().to_lowercase(), kind.name());
+    }
+}

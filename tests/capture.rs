@@ -193,7 +193,7 @@ fn a_png_carries_its_scene_and_settings() {
         ..settings(64, 48)
     };
     let out = dir.path().join("capture.png");
-    capture::capture_to_file(
+    lightbench::picture::write_capture(
         &mut renderer,
         &scene,
         dir.path(),
@@ -207,7 +207,7 @@ fn a_png_carries_its_scene_and_settings() {
         },
     )
     .unwrap();
-    let metadata = capture::read_metadata(&out).unwrap();
+    let metadata = lightbench::picture::read_metadata(&out).unwrap();
     assert_eq!(metadata.capture, settings);
     assert_eq!(metadata.lightbench_version, env!("CARGO_PKG_VERSION"));
     assert_eq!(metadata.scene.light, scene.light);
@@ -288,7 +288,9 @@ fn pngs_that_are_not_captures_are_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
     let plain = dir.path().join("plain.png");
     RgbaImage::new(4, 4).save(&plain).unwrap();
-    let e = capture::read_metadata(&plain).unwrap_err().to_string();
+    let e = lightbench::picture::read_metadata(&plain)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("plain.png") && e.contains("no lightbench metadata"),
         "{e}"
@@ -302,7 +304,7 @@ fn pngs_that_are_not_captures_are_clear_errors() {
     assert!(out.status.success());
     let bytes = std::fs::read(dir.path().join("whole.png")).unwrap();
     std::fs::write(dir.path().join("cut.png"), &bytes[..bytes.len() / 2]).unwrap();
-    let e = capture::read_metadata(&dir.path().join("cut.png"))
+    let e = lightbench::picture::read_metadata(&dir.path().join("cut.png"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("cut.png") && e.contains("truncated"), "{e}");
@@ -319,7 +321,9 @@ fn pngs_that_are_not_captures_are_clear_errors() {
         .unwrap()
         .write_image_data(&[0; 4])
         .unwrap();
-    let e = capture::read_metadata(&huge).unwrap_err().to_string();
+    let e = lightbench::picture::read_metadata(&huge)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("huge.png") && e.contains("larger than"), "{e}");
 
     // On the command line: one line, exit code 1.
@@ -357,7 +361,7 @@ fn a_preview_is_made_from_rows_as_they_pass() {
     let source = RgbaImage::from_fn(1070, 850, |x, y| {
         image::Rgba([(x % 256) as u8, (y % 256) as u8, (x / 256) as u8, 255])
     });
-    let mut preview = capture::Preview::new(1070, 850, 256);
+    let mut preview = lightbench::picture::Preview::new(1070, 850, 256);
     assert_eq!(preview.image.dimensions(), (256, 203));
     // In bands of uneven height, as tiles deliver them.
     let row = 1070 * 4;

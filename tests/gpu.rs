@@ -429,7 +429,7 @@ fn every_shading_mode_matches_the_cpu_formula_in_both_colour_spaces() {
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
     let mut report = Vec::new();
     for space in [ColorSpace::Linear, ColorSpace::Gamma] {
-        for mode in Shading::ALL {
+        for &mode in Shading::ALL {
             scene.shading = mode;
             scene.color_space = space;
             let image = renderer

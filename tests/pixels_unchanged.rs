@@ -96,15 +96,27 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
         ],
         dir,
     );
-    hashes.insert("sweep-2x3".into(), pixel_hash(&decoded(&dir.join("sheet.png"))));
+    hashes.insert(
+        "sweep-2x3".into(),
+        pixel_hash(&decoded(&dir.join("sheet.png"))),
+    );
     // A tiled capture: 1000x600 in tiles of 256.
     run_ok(
         &[
-            "render", "--size", "1000x600", "--tile", "256", "--out", "tiled.png",
+            "render",
+            "--size",
+            "1000x600",
+            "--tile",
+            "256",
+            "--out",
+            "tiled.png",
         ],
         dir,
     );
-    hashes.insert("tiled-1000x600".into(), pixel_hash(&decoded(&dir.join("tiled.png"))));
+    hashes.insert(
+        "tiled-1000x600".into(),
+        pixel_hash(&decoded(&dir.join("tiled.png"))),
+    );
     // A transparent, supersampled capture.
     run_ok(
         &[
@@ -145,7 +157,10 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
         ],
         arrangement: Arrangement::Grid,
     };
-    hashes.insert("compare-3-panes".into(), pixel_hash(&compare_picture(&compare)));
+    hashes.insert(
+        "compare-3-panes".into(),
+        pixel_hash(&compare_picture(&compare)),
+    );
     hashes
 }
 
@@ -183,7 +198,10 @@ fn the_pixels_are_what_they_were_before_the_restructuring() {
     let text = std::fs::read_to_string(&fixture).unwrap_or_default();
     // Lines: adapter <TAB> output <TAB> sha256.
     let mut recorded: BTreeMap<String, BTreeMap<String, String>> = BTreeMap::new();
-    for line in text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
         let parts: Vec<&str> = line.split('\t').collect();
         assert_eq!(parts.len(), 3, "{FIXTURE}: bad line {line:?}");
         recorded

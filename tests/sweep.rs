@@ -4,10 +4,11 @@
 use std::path::Path;
 
 use image::RgbaImage;
-use lightbench::capture::{self, Control};
+use lightbench::capture::Control;
 use lightbench::render::Gpu;
 use lightbench::scene::{Scene, Shading};
-use lightbench::sweep::{self, Layout, SweepError, SweepSpec, Vary, text::Font};
+use lightbench::sweep::{self, Layout, SweepError, SweepSpec, Vary};
+use lightbench::text::Font;
 
 mod common;
 use common::{gpu, lightbench};
@@ -25,8 +26,7 @@ fn spec(across: &str, down: Option<&str>, cell: [u32; 2]) -> SweepSpec {
 fn sheet(gpu: &Gpu, spec: &SweepSpec, jobs: usize) -> RgbaImage {
     Control::quiet(|control| {
         sweep::render_sheet(
-            &gpu.device,
-            &gpu.queue,
+            &lightbench::render::GpuCache::new(&gpu.device, &gpu.queue),
             &Scene::default(),
             Path::new("."),
             spec,
@@ -161,7 +161,7 @@ fn the_sheet_is_laid_out_in_rows_and_columns_and_carries_its_spec() {
         written == sheet,
         "the command line's sheet is the library's"
     );
-    let metadata = capture::read_metadata(&file).unwrap();
+    let metadata = lightbench::picture::read_metadata(&file).unwrap();
     assert_eq!(metadata.sweep, Some(spec));
     assert_eq!(metadata.scene, Scene::default());
 }
@@ -363,7 +363,7 @@ fn sweep_from_a_sheet_reproduces_it() {
     run(&[
         "sweep", "--from", "a.png", "--cell", "32x24", "--out", "c.png",
     ]);
-    let c = capture::read_metadata(&dir.path().join("c.png")).unwrap();
+    let c = lightbench::picture::read_metadata(&dir.path().join("c.png")).unwrap();
     assert_eq!(c.sweep.unwrap().cell, [32, 24]);
 
     run(&["render", "--size", "40x30", "--out", "capture.png"]);

@@ -707,7 +707,7 @@ fn saving_deleting_and_restoring_captures() {
         Some(saved.as_path())
     );
     assert_eq!(
-        lightbench::capture::read_metadata(&saved).unwrap().scene,
+        lightbench::picture::read_metadata(&saved).unwrap().scene,
         harness.state().scene
     );
 
@@ -1037,4 +1037,47 @@ fn frames_that_change_nothing_render_nothing() {
     harness.run();
     harness.render().unwrap();
     assert_eq!(harness.state().viewport_renders().unwrap(), before + 1);
+}
+
+/// Four panes draw through the window's one GPU cache: one set of pipelines, one copy of each
+/// mesh and texture, however many panes there are; and a picture taken then shares it too.
+#[test]
+fn four_panes_share_one_set_of_pipelines_meshes_and_textures() {
+    let mut harness = workbench(Scripted::default());
+    viewport_image(&mut harness);
+    let (single, _) = harness.state().viewport_counts().unwrap();
+    assert_eq!(
+        (single.pipelines, single.meshes, single.textures),
+        (2, 3, 2),
+        "the course scene at MSAA 4: {single:?}"
+    );
+    harness.get_by_label("Compare panes").click();
+    harness.run();
+    harness.get_by_label("4").click();
+    harness.run();
+    assert_eq!(harness.state().pane_rects.len(), 4);
+    viewport_image(&mut harness);
+    let (four, _) = harness.state().viewport_counts().unwrap();
+    assert_eq!(
+        (four.pipelines, four.meshes, four.textures),
+        (single.pipelines, single.meshes, single.textures),
+        "four panes made GPU resources of their own: {four:?}"
+    );
+    // A picture of the panes renders through the same cache.
+    // Called directly: with four panes' controls open the button is scrolled out of view.
+    let ctx = harness.ctx.clone();
+    harness.state_mut().take_picture(&ctx);
+    wait_for_picture(&mut harness);
+    assert_eq!(
+        harness.state().shots.len(),
+        1,
+        "{:?}",
+        harness.state().status
+    );
+    let (after, _) = harness.state().viewport_counts().unwrap();
+    assert_eq!(
+        (after.pipelines, after.meshes, after.textures),
+        (single.pipelines, single.meshes, single.textures),
+        "the picture made GPU resources of its own: {after:?}"
+    );
 }

@@ -1,5 +1,5 @@
-//! "Take a picture": captures of the scene without the UI, made on a worker thread with its
-//! own renderer on the window's device and streamed into a PNG file tile by tile, so a capture
+//! "Take a picture": captures of the scene without the UI, made on a worker thread with a view
+//! of its own on the window's GPU cache and streamed into a PNG file tile by tile, so a capture
 //! of any size never sits whole in memory. The gallery holds each capture's file, its metadata
 //! and a small preview.
 
@@ -9,19 +9,17 @@ use std::sync::{Arc, Mutex, mpsc};
 
 use image::RgbaImage;
 
-use crate::capture::{self, CaptureSettings, Control, Metadata, Preview};
+use crate::capture::{CaptureSettings, Control};
 use crate::compare::Compare;
+use crate::limits::MAX_CLIPBOARD_PIXELS;
 use crate::output::ImageFormat;
-use crate::render::Renderer;
+use crate::picture::{self, Metadata, PREVIEW_SIDE, PictureError, Preview};
+use crate::render::{GpuCache, Renderer};
 use crate::scene::Scene;
 use crate::sweep::SweepSpec;
 
 /// The thumbnail's box, in points: the image is fitted inside, aspect kept.
 pub const THUMBNAIL: [f32; 2] = [130.0, 100.0];
-/// The largest side of the preview kept in memory.
-const PREVIEW_SIDE: u32 = 1024;
-/// The largest image put on the clipboard (it needs the image whole in memory).
-pub const MAX_CLIPBOARD_PIXELS: u64 = 8192 * 8192;
 
 /// One capture in the gallery.
 pub struct Shot {
@@ -35,7 +33,7 @@ pub struct Shot {
     large: Option<egui::TextureHandle>,
 }
 
-type Outcome = Result<(RgbaImage, Metadata), String>;
+type Outcome = Result<(RgbaImage, Metadata), PictureError>;
 
 /// A capture being made.
 pub struct Job {
@@ -67,8 +65,7 @@ pub enum Work {
 impl Job {
     /// Starts `work` on a thread of its own, into `file`; `ctx` is woken as it progresses.
     pub fn start(
-        device: wgpu::Device,
-        queue: wgpu::Queue,
+        cache: Arc<GpuCache>,
         work: Work,
         base_dir: PathBuf,
         file: PathBuf,
@@ -89,8 +86,7 @@ impl Job {
                 ctx.request_repaint();
             };
             let outcome = run(
-                &device,
-                &queue,
+                &cache,
                 work,
                 &base_dir,
                 &thread_file,
@@ -125,21 +121,14 @@ impl Job {
 
 /// Does a job's work: the preview and metadata of the PNG written to `file`.
 fn run(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
+    cache: &Arc<GpuCache>,
     work: Work,
     base_dir: &Path,
     file: &Path,
     cancel: &AtomicBool,
     report: &mut dyn FnMut(f32),
 ) -> Outcome {
-    let mut renderer = Renderer::new(device, queue);
-    // Images made whole in memory (panes, sheets) are written as one PNG.
-    let write = |image: &RgbaImage, metadata: Metadata| -> Outcome {
-        let bytes = capture::png_bytes(image, &metadata)?;
-        crate::output::write_atomically(file, &bytes).map_err(|e| e.to_string())?;
-        Ok((preview_of(image), metadata))
-    };
+    let mut renderer = Renderer::on(cache);
     match work {
         Work::Capture { scene, settings } => {
             let mut preview = Preview::new(settings.width, settings.height, PREVIEW_SIDE);
@@ -148,7 +137,7 @@ fn run(
                 progress: report,
                 tap: &mut |rows| preview.push(rows),
             };
-            capture::capture_to_file(
+            picture::write_capture(
                 &mut renderer,
                 &scene,
                 base_dir,
@@ -156,11 +145,10 @@ fn run(
                 file,
                 ImageFormat::Png,
                 &mut control,
-            )
-            .map_err(|e| e.to_string())?;
+            )?;
             Ok((
                 preview.image,
-                capture::metadata_for(&scene, base_dir, &settings),
+                Metadata::of_capture(&scene, base_dir, &settings),
             ))
         }
         Work::Compare {
@@ -173,20 +161,20 @@ fn run(
                 progress: report,
                 tap: &mut |_| {},
             };
-            let image = crate::compare::render_picture(
+            let image = picture::write_compare(
                 &mut renderer,
                 &scene,
                 base_dir,
                 &compare,
                 &settings,
+                file,
+                ImageFormat::Png,
                 &mut control,
-            )
-            .map_err(|e| e.to_string())?;
-            let metadata = Metadata {
-                compare: Some(compare),
-                ..capture::metadata_for(&scene, base_dir, &settings)
-            };
-            write(&image, metadata)
+            )?;
+            Ok((
+                picture::preview_of(&image, PREVIEW_SIDE),
+                Metadata::of_compare(&scene, base_dir, &compare, &settings),
+            ))
         }
         Work::Sweep { scene, spec } => {
             let mut control = Control {
@@ -194,26 +182,21 @@ fn run(
                 progress: report,
                 tap: &mut |_| {},
             };
-            let (sheet, _) = crate::sweep::render_sheet(
-                device,
-                queue,
+            let (sheet, _) = picture::write_sweep(
+                cache,
                 &scene,
                 base_dir,
                 &spec,
                 crate::sweep::default_jobs(),
+                file,
                 &mut control,
-            )
-            .map_err(|e| e.to_string())?;
-            write(&sheet, crate::sweep::metadata_for(&scene, base_dir, &spec))
+            )?;
+            Ok((
+                picture::preview_of(&sheet, PREVIEW_SIDE),
+                Metadata::of_sweep(&scene, base_dir, &spec),
+            ))
         }
     }
-}
-
-/// A copy of `image` fitted in the preview's size.
-fn preview_of(image: &RgbaImage) -> RgbaImage {
-    let mut preview = Preview::new(image.width(), image.height(), PREVIEW_SIDE);
-    preview.push(image.as_raw());
-    preview.image
 }
 
 /// Saving captures, on a thread of its own: the file names saved, or why not.
@@ -229,7 +212,9 @@ impl SaveTask {
             let outcomes = pairs
                 .into_iter()
                 .map(|(file, to)| {
-                    let outcome = save(&file, &to, jpeg_quality).map(|()| to);
+                    let outcome = picture::save_copy(&file, &to, jpeg_quality)
+                        .map(|()| to)
+                        .map_err(|e| e.to_string());
                     (file, outcome)
                 })
                 .collect();
@@ -305,33 +290,7 @@ impl Shot {
     }
 
     pub fn describe(&self) -> String {
-        let c = &self.metadata.capture;
-        if let Some(spec) = &self.metadata.sweep {
-            return format!(
-                "a sweep of {} cells of {}x{}",
-                spec.columns() * spec.rows(),
-                spec.cell[0],
-                spec.cell[1]
-            );
-        }
-        if let Some(compare) = &self.metadata.compare {
-            return format!("{} panes in {}x{}", compare.panes.len(), c.width, c.height);
-        }
-        let supersample = if c.supersample == 1 {
-            "no supersampling".to_string()
-        } else {
-            format!("supersample {0}×{0}", c.supersample)
-        };
-        format!(
-            "{}x{}, {supersample}, {}",
-            c.width,
-            c.height,
-            if c.transparent {
-                "transparent"
-            } else {
-                "opaque"
-            }
-        )
+        self.metadata.describe()
     }
 
     /// The whole capture in memory, when it is small enough for the clipboard.
@@ -343,9 +302,7 @@ impl Shot {
                 c.width, c.height
             ));
         }
-        crate::assets::TextureSource::File(self.file.clone())
-            .load()
-            .map_err(|e| e.to_string())
+        picture::read_image(&self.file).map_err(|e| e.to_string())
     }
 }
 
@@ -387,36 +344,12 @@ pub fn load_kept(dir: &Path) -> (Vec<Shot>, Vec<String>) {
     paths.sort();
     let (mut shots, mut problems) = (Vec::new(), Vec::new());
     for path in paths {
-        match capture::read_metadata(&path)
-            .and_then(|metadata| Ok((capture::preview_from_file(&path, PREVIEW_SIDE)?, metadata)))
+        match picture::read_metadata(&path)
+            .and_then(|metadata| Ok((picture::preview_from_file(&path, PREVIEW_SIDE)?, metadata)))
         {
             Ok((preview, metadata)) => shots.push(Shot::new(path, preview, metadata)),
             Err(e) => problems.push(e.to_string()),
         }
     }
     (shots, problems)
-}
-
-/// Writes capture `file` to `to`: PNG (a copy, metadata included) or JPEG, by the extension.
-/// Written whole or not at all.
-pub fn save(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), String> {
-    match ImageFormat::from_path(to, jpeg_quality).map_err(|e| e.to_string())? {
-        ImageFormat::Png => {
-            let mut source = std::fs::File::open(file)
-                .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
-            let mut out = crate::output::AtomicFile::create(to).map_err(|e| e.to_string())?;
-            std::io::copy(&mut source, out.as_file_mut())
-                .map_err(|e| format!("cannot write {}: {e}", to.display()))?;
-            out.commit().map_err(|e| e.to_string())
-        }
-        jpeg => {
-            let metadata = capture::read_metadata(file).map_err(|e| e.to_string())?;
-            capture::check_jpeg_size(metadata.capture.width, metadata.capture.height)
-                .map_err(|e| e.to_string())?;
-            let image = crate::assets::TextureSource::File(file.to_path_buf())
-                .load()
-                .map_err(|e| e.to_string())?;
-            crate::output::save_image(&image, to, jpeg).map_err(|e| e.to_string())
-        }
-    }
 }

@@ -7,7 +7,7 @@ use egui::{Color32, Ui};
 use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, Points, VLine};
 
 use crate::compare::{self, Compare};
-use crate::scene::{Scene, Shading};
+use crate::scene::{Scene, Shading, SpecularTerm};
 use crate::shading;
 
 /// One curve: whose it is and what it plots.
@@ -26,7 +26,7 @@ pub struct Curve {
 
 impl Curve {
     fn new(key: String, name: String, colour: Color32, exponent: f32, shading: Shading) -> Curve {
-        let blinn = shading == Shading::BlinnPhong;
+        let blinn = shading.specular() == SpecularTerm::NormalHalf;
         Curve {
             key,
             name,
@@ -39,15 +39,12 @@ impl Curve {
 
     /// Blinn-Phong measures N to H; every other lit mode uses Phong's R to V.
     pub fn blinn(&self) -> bool {
-        self.shading == Shading::BlinnPhong
+        self.shading.specular() == SpecularTerm::NormalHalf
     }
 
     /// Whether the mode shows a specular highlight at all.
     pub fn has_highlight(&self) -> bool {
-        !matches!(
-            self.shading,
-            Shading::Unlit | Shading::Normals | Shading::Ambient | Shading::Diffuse
-        )
+        self.shading.specular() != SpecularTerm::None
     }
 
     /// The printed line: "A  Phong  n 10: half intensity at 21.0° (R·V)".

@@ -27,6 +27,7 @@ use panels::PanelAction;
 
 use crate::assets::TextureSource;
 use crate::compare::Compare;
+use crate::picture::PictureError;
 use crate::scene::{Camera, Material, Scene};
 
 /// What the window starts with.
@@ -126,6 +127,10 @@ pub struct Workbench {
     drag: Option<Drag>,
     /// egui's GPU state, which holds the viewport's; None without wgpu.
     render_state: Option<egui_wgpu::RenderState>,
+    /// The window device's GPU cache, shared by the panes, captures and sweeps.
+    gpu: Option<Arc<crate::render::GpuCache>>,
+    /// The meshes picking casts rays on: the GPU cache's, or the window's own without one.
+    meshes: crate::mesh::Meshes,
     /// The viewport's size in physical pixels last frame.
     viewport_px: [u32; 2],
     pub picture_size: PictureSize,
@@ -151,9 +156,12 @@ pub struct Workbench {
 
 impl Workbench {
     pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Workbench {
-        if let Some(render_state) = &cc.wgpu_render_state {
-            viewport::install(render_state);
-        }
+        let gpu = cc.wgpu_render_state.as_ref().map(|render_state| {
+            let cache = crate::render::GpuCache::new(&render_state.device, &render_state.queue);
+            viewport::install(render_state, &cache);
+            cache
+        });
+        let meshes = gpu.as_ref().map(|g| g.meshes().clone()).unwrap_or_default();
         let saved: Option<Session> = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY));
         let mut app = Workbench {
             scene: Scene::default(),
@@ -173,6 +181,8 @@ impl Workbench {
             viewport_rect: None,
             drag: None,
             render_state: cc.wgpu_render_state.clone(),
+            gpu,
+            meshes,
             viewport_px: [0, 0],
             picture_size: PictureSize::Viewport,
             supersample: 1,
@@ -287,67 +297,70 @@ impl Workbench {
         });
     }
 
-    /// Opens a scene file, or says why not and keeps the current scene.
     /// Opens a scene file, or the scene a lightbench capture (.png) carries; or says why not
     /// and keeps the current scene.
     pub fn open_scene(&mut self, path: &Path) {
         let is_capture = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-        // A picture of compare mode's panes brings them back too.
-        let read = if is_capture {
-            crate::capture::read_metadata(path)
-                .map(|m| (m.scene, m.compare))
-                .map_err(|e| e.to_string())
+        if is_capture {
+            match crate::picture::read_metadata(path) {
+                Ok(metadata) => self.adopt_picture(path, metadata),
+                Err(e) => self.fail(format!("Cannot open the scene: {e}")),
+            }
         } else {
-            Scene::load(path)
-                .map(|scene| (scene, None))
-                .map_err(|e| e.to_string())
-        };
-        let loaded = read.and_then(|(scene, panes)| {
-            // Every texture must load before the scene replaces the current one.
-            let dir = path.parent().unwrap_or(Path::new("."));
-            for (i, object) in scene.objects.iter().enumerate() {
-                if let Material::Texture(spec) = &object.material {
-                    TextureSource::resolve(spec, dir).load().map_err(|e| {
-                        format!("{}: objects[{i}].material.texture: {e}", path.display())
-                    })?;
-                }
+            match Scene::load(path) {
+                Ok(scene) => self.adopt_scene(path, scene, None, false),
+                Err(e) => self.fail(format!("Cannot open the scene: {e}")),
             }
-            Ok((scene, panes))
-        });
-        match loaded {
-            Ok((scene, panes)) => {
-                self.home_camera = scene.camera.clone();
-                self.scene = scene;
-                if let Some(compare) = panes {
-                    self.compare = compare;
-                }
-                // A capture is not a scene file: saving asks for a new name.
-                self.scene_path = (!is_capture).then(|| path.to_path_buf());
-                self.selected = None;
-                self.tell(format!("Opened {}", path.display()));
-            }
-            Err(e) => self.fail(format!("Cannot open the scene: {e}")),
         }
+    }
+
+    /// Opens the scene (and a compare picture's panes) a picture read from `path` carries.
+    fn adopt_picture(&mut self, path: &Path, metadata: crate::picture::Metadata) {
+        self.adopt_scene(path, metadata.scene, metadata.compare, true);
+    }
+
+    /// Makes `scene` the current one once every texture of it has loaded; each is decoded
+    /// once, here, and handed to the GPU cache, so drawing it decodes nothing again.
+    fn adopt_scene(&mut self, path: &Path, scene: Scene, panes: Option<Compare>, is_capture: bool) {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        for (i, object) in scene.objects.iter().enumerate() {
+            if let Material::Texture(spec) = &object.material {
+                let source = TextureSource::resolve(spec, dir);
+                let loaded = source
+                    .load()
+                    .map_err(|e| e.to_string())
+                    .and_then(|image| match &self.gpu {
+                        Some(gpu) => gpu
+                            .add_texture(i, &source, &image)
+                            .map_err(|e| e.to_string()),
+                        None => Ok(()),
+                    });
+                if let Err(e) = loaded {
+                    let e = e.trim_start_matches(&format!("objects[{i}].material.texture: "));
+                    return self.fail(format!(
+                        "Cannot open the scene: {}: objects[{i}].material.texture: {e}",
+                        path.display()
+                    ));
+                }
+            }
+        }
+        self.home_camera = scene.camera.clone();
+        self.scene = scene;
+        if let Some(compare) = panes {
+            self.compare = compare;
+        }
+        // A capture is not a scene file: saving asks for a new name.
+        self.scene_path = (!is_capture).then(|| path.to_path_buf());
+        self.selected = None;
+        self.tell(format!("Opened {}", path.display()));
     }
 
     /// Saves the scene; textures inside the file's folder are stored relative to it.
     pub fn save_scene(&mut self, path: &Path) {
         let dir = path.parent().unwrap_or(Path::new("."));
-        let mut scene = self.scene.clone();
-        for object in &mut scene.objects {
-            if let Material::Texture(spec) = &mut object.material
-                && let TextureSource::File(file) = TextureSource::resolve(spec, &self.base_dir())
-            {
-                let absolute = std::path::absolute(&file).unwrap_or(file);
-                let folder = std::path::absolute(dir).unwrap_or(dir.to_path_buf());
-                *spec = match absolute.strip_prefix(&folder) {
-                    Ok(relative) => relative.display().to_string(),
-                    Err(_) => absolute.display().to_string(),
-                };
-            }
-        }
+        let scene = self.scene.with_texture_paths(&self.base_dir(), Some(dir));
         match crate::output::write_atomically(path, scene.to_json().as_bytes()) {
             Ok(()) => {
                 self.scene = scene;
@@ -365,7 +378,17 @@ impl Workbench {
             return;
         };
         let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
-        match TextureSource::File(absolute.clone()).load() {
+        let source = TextureSource::File(absolute.clone());
+        let loaded = source.load().map_err(|e| e.to_string()).and_then(|image| {
+            match &self.gpu {
+                Some(gpu) => gpu
+                    .add_texture(index, &source, &image)
+                    .map_err(|e| e.to_string()),
+                None => Ok(()),
+            }?;
+            Ok(image)
+        });
+        match loaded {
             Ok(image) => {
                 object.material = Material::Texture(absolute.display().to_string());
                 self.tell(format!(
@@ -418,7 +441,7 @@ impl Workbench {
         if self.job.is_some() {
             return self.fail("A picture is being taken: wait for it, or cancel it");
         }
-        let Some(render_state) = &self.render_state else {
+        let Some(gpu) = &self.gpu else {
             return self.fail("No GPU: no picture can be taken");
         };
         let settings = self.picture_settings();
@@ -441,8 +464,7 @@ impl Workbench {
             }
         };
         self.job = Some(gallery::Job::start(
-            render_state.device.clone(),
-            render_state.queue.clone(),
+            gpu.clone(),
             work,
             self.base_dir(),
             file,
@@ -479,14 +501,13 @@ impl Workbench {
         if self.job.is_some() {
             return self.fail("A picture is being taken: wait for it, or cancel it");
         }
-        let Some(render_state) = &self.render_state else {
+        let Some(gpu) = &self.gpu else {
             return self.fail("No GPU: no sweep can be rendered");
         };
         let file = gallery::file_for(&self.capture_folder, self.next_number);
         self.next_number += 1;
         self.job = Some(gallery::Job::start(
-            render_state.device.clone(),
-            render_state.queue.clone(),
+            gpu.clone(),
             gallery::Work::Sweep {
                 scene: self.scene.clone(),
                 spec,
@@ -508,8 +529,8 @@ impl Workbench {
                     self.tell(format!("Captured {}", shot.describe()));
                     self.shots.push(shot);
                 }
-                Err(e) if e == "cancelled" && what == "sweep" => self.tell("Sweep cancelled"),
-                Err(e) if e == "cancelled" => self.tell("Capture cancelled"),
+                Err(PictureError::Cancelled) if what == "sweep" => self.tell("Sweep cancelled"),
+                Err(PictureError::Cancelled) => self.tell("Capture cancelled"),
                 Err(e) if what == "sweep" => self.fail(format!("Cannot render the sweep: {e}")),
                 Err(e) => self.fail(format!("Cannot take the picture: {e}")),
             }
@@ -618,7 +639,7 @@ impl Workbench {
                 PictureSize::Fixed(w, h) => (w, h),
                 PictureSize::Viewport => (self.viewport_px[0].max(1), self.viewport_px[1].max(1)),
             };
-            let max = crate::capture::MAX_SIDE;
+            let max = crate::limits::MAX_PICTURE_SIDE;
             let changed = ui
                 .add(DragValue::new(&mut w).range(1..=max).prefix("W "))
                 .changed()
@@ -819,7 +840,10 @@ impl Workbench {
             match extension.as_deref() {
                 Some("json") => self.open_scene(&path),
                 // A lightbench capture brings its scene back.
-                Some("png") if crate::capture::read_metadata(&path).is_ok() => self.open_scene(&path),
+                // A lightbench capture brings its scene back; read once.
+                Some("png") if let Ok(metadata) = crate::picture::read_metadata(&path) => {
+                    self.adopt_picture(&path, metadata)
+                }
                 Some("png" | "jpg" | "jpeg") => match self.selected {
                     Some(i) => self.set_texture(i, &path),
                     None => self.fail(

@@ -4,9 +4,9 @@
 use egui::{Pos2, Rect, Vec2};
 use glam::{Mat4, Quat, Vec3};
 
-use crate::mesh;
+use crate::mesh::{self, Meshes};
 use crate::render::uniforms;
-use crate::scene::{Camera, Scene, Shading, Shape};
+use crate::scene::{Camera, Scene, SpecularTerm};
 
 /// Radians of orbit per point of drag.
 const ORBIT_SPEED: f32 = 0.008;
@@ -83,37 +83,8 @@ pub fn offscreen_direction(scene: &Scene, world: Vec3) -> Option<Vec2> {
     (dir.length() > 1e-6).then(|| dir.normalized())
 }
 
-/// An object's mesh for ray casts, kept between calls: hovering casts a ray on every pointer
-/// move, and tessellating the torus each time costs milliseconds. A few shapes are kept, the
-/// most recent first.
-fn object_mesh(object: &crate::scene::Object, scene: &Scene) -> std::rc::Rc<mesh::Mesh> {
-    use std::cell::RefCell;
-    use std::rc::Rc;
-    type Key = (String, [u32; 2], crate::scene::NormalSource);
-    thread_local! {
-        static MESHES: RefCell<Vec<(Key, Rc<mesh::Mesh>)>> = const { RefCell::new(Vec::new()) };
-    }
-    let key: Key = (
-        format!("{:?}", object.shape),
-        object.segments,
-        scene.normals,
-    );
-    MESHES.with(|meshes| {
-        let mut meshes = meshes.borrow_mut();
-        let found = meshes.iter().position(|(k, _)| *k == key);
-        let entry = match found {
-            Some(i) => meshes.remove(i),
-            None => (key, Rc::new(mesh::object_mesh(object, scene.normals))),
-        };
-        let mesh = entry.1.clone();
-        meshes.insert(0, entry);
-        meshes.truncate(8);
-        mesh
-    })
-}
-
 /// The visible object under the pointer, nearest first.
-pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
+pub fn pick(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
     scene
         .objects
@@ -121,7 +92,8 @@ pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
         .enumerate()
         .filter(|(_, o)| o.visible)
         .filter_map(|(i, o)| {
-            let hit = mesh::ray_hit(&object_mesh(o, scene), o.world_from_object(), origin, dir)?;
+            let mesh = meshes.get(o, scene.normals);
+            let hit = mesh::ray_hit(&mesh, o.world_from_object(), origin, dir)?;
             Some((hit, i))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
@@ -131,14 +103,14 @@ pub fn pick(scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
 /// At the surface under `pos`: how far the eye is from the mirror direction, in degrees (R to V
 /// for Phong and the other modes, N to H for Blinn-Phong), with the mesh's interpolated normal
 /// as the renderer uses it. None where no object is, or the surface faces away from the light.
-pub fn mirror_angle(scene: &Scene, rect: Rect, pos: Pos2) -> Option<f32> {
+pub fn mirror_angle(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Option<f32> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
     let (hit, object, mesh) = scene
         .objects
         .iter()
         .filter(|o| o.visible)
         .filter_map(|o| {
-            let mesh = object_mesh(o, scene);
+            let mesh = meshes.get(o, scene.normals);
             let hit = mesh::ray_hit_detail(&mesh, o.world_from_object(), origin, dir)?;
             Some((hit, o, mesh))
         })
@@ -162,11 +134,8 @@ pub fn mirror_angle(scene: &Scene, rect: Rect, pos: Pos2) -> Option<f32> {
     if n_dot_l <= 0.0 {
         return None;
     }
-    let cosine = if scene.shading == Shading::BlinnPhong {
-        n.dot((l + v).normalize())
-    } else {
-        (2.0 * n_dot_l * n - l).dot(v)
-    };
+    let blinn = scene.shading.specular() == SpecularTerm::NormalHalf;
+    let cosine = crate::shading::mirror_cosine(n, l, v, blinn);
     Some(cosine.clamp(-1.0, 1.0).acos().to_degrees())
 }
 
@@ -185,18 +154,7 @@ pub fn dragged_light(scene: &Scene, rect: Rect, pos: Pos2) -> Option<Vec3> {
 /// The corners of an object's bounding box in world space, for the selection outline.
 pub fn bounding_box(scene: &Scene, index: usize) -> [Vec3; 8] {
     let object = &scene.objects[index];
-    let half = match object.shape {
-        Shape::Plane { size } => Vec3::new(size[0] / 2.0, 0.0, size[1] / 2.0),
-        Shape::Sphere { radius } => Vec3::splat(radius),
-        Shape::Torus {
-            major_radius,
-            minor_radius,
-        } => Vec3::new(
-            major_radius + minor_radius,
-            minor_radius,
-            major_radius + minor_radius,
-        ),
-    };
+    let half = object.shape.half_extents();
     let world = object.world_from_object();
     std::array::from_fn(|i| {
         let corner = Vec3::new(

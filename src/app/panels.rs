@@ -122,34 +122,6 @@ pub fn light_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
     }
 }
 
-/// Each mode and what it does, for hover text.
-const MODES: [(Shading, &str); 9] = [
-    (
-        Shading::Phong,
-        "Ambient + diffuse + specular per fragment, specular from R·V",
-    ),
-    (
-        Shading::BlinnPhong,
-        "As Phong, specular from N·H, H the half vector between L and V",
-    ),
-    (
-        Shading::Gouraud,
-        "The Phong terms per vertex, interpolated across each triangle",
-    ),
-    (Shading::Flat, "One normal per triangle: the facets show"),
-    (
-        Shading::Unlit,
-        "The surface colour C alone: the scene before lighting",
-    ),
-    (
-        Shading::Normals,
-        "The world-space normal N as a colour, N·0.5 + 0.5",
-    ),
-    (Shading::Ambient, "La·C alone (per colour channel)"),
-    (Shading::Diffuse, "att · Ld·C · max(N·L, 0) alone"),
-    (Shading::Specular, "att · Ls · max(R·V, 0)^n alone"),
-];
-
 /// Shading mode, colour space, normal source, MSAA. With `per_pane` (compare mode) the mode is
 /// each pane's and these are shown disabled.
 pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool) {
@@ -157,9 +129,9 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
         egui::Grid::new("shading modes")
             .num_columns(3)
             .show(ui, |ui| {
-                for (i, (mode, hover)) in MODES.into_iter().enumerate() {
+                for (i, &mode) in Shading::ALL.iter().enumerate() {
                     ui.radio_value(&mut scene.shading, mode, mode.label())
-                        .on_hover_text(hover);
+                        .on_hover_text(mode.info().hover);
                     if i % 3 == 2 {
                         ui.end_row();
                     }
@@ -240,9 +212,9 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
                 egui::ComboBox::from_id_salt(("pane shading", i))
                     .selected_text(pane.shading.label())
                     .show_ui(ui, |ui| {
-                        for (mode, hover) in MODES {
+                        for &mode in Shading::ALL {
                             ui.selectable_value(&mut pane.shading, mode, mode.label())
-                                .on_hover_text(hover);
+                                .on_hover_text(mode.info().hover);
                         }
                     })
                     .response
@@ -375,14 +347,6 @@ pub fn camera_ui(ui: &mut Ui, scene: &mut Scene) {
     });
 }
 
-fn shape_name(kind: ShapeKind) -> &'static str {
-    match kind {
-        ShapeKind::Plane => "Plane",
-        ShapeKind::Sphere => "Sphere",
-        ShapeKind::Torus => "Torus",
-    }
-}
-
 /// One line per object (select, show or hide), the selected one's fields in full, and buttons
 /// to add or remove objects.
 pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Option<PanelAction> {
@@ -390,7 +354,7 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
     let mut remove = None;
     for (i, object) in scene.objects.iter_mut().enumerate() {
         ui.horizontal(|ui| {
-            let name = format!("{} {}", shape_name(object.shape.kind()), i + 1);
+            let name = format!("{} {}", object.shape.kind().label(), i + 1);
             ui.checkbox(&mut object.visible, "")
                 .on_hover_text(format!("Show or hide {name}"))
                 .widget_info(|| {
@@ -422,9 +386,9 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
         return Some(PanelAction::Select(usize::MAX));
     }
     ui.horizontal(|ui| {
-        for kind in [ShapeKind::Plane, ShapeKind::Sphere, ShapeKind::Torus] {
+        for &kind in ShapeKind::ALL {
             if ui
-                .button(format!("+ {}", shape_name(kind)))
+                .button(format!("+ {}", kind.label()))
                 .on_hover_text("Add one at the origin")
                 .clicked()
             {
@@ -446,7 +410,7 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
 
 fn object_ui(ui: &mut Ui, object: &mut Object, index: usize) -> Option<PanelAction> {
     let mut action = None;
-    ui.strong(format!("{} {}", shape_name(object.shape.kind()), index + 1));
+    ui.strong(format!("{} {}", object.shape.kind().label(), index + 1));
     match &mut object.shape {
         Shape::Plane { size } => {
             ui.horizontal(|ui| {

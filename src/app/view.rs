@@ -80,7 +80,7 @@ impl Workbench {
         self.hover = match response.hover_pos() {
             Some(p) if self.drag.is_none() => {
                 let pane = self.pane_at(p);
-                navigation::mirror_angle(&scenes[pane], self.pane_rects[pane], p)
+                navigation::mirror_angle(&self.meshes, &scenes[pane], self.pane_rects[pane], p)
                     .map(|angle_deg| Hover { pane, angle_deg })
             }
             _ => None,
@@ -204,7 +204,7 @@ impl Workbench {
         {
             let pane = self.pane_at(p);
             let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
-            self.selected = navigation::pick(&self.pane_scene(pane), pane_rect, p);
+            self.selected = navigation::pick(&self.meshes, &self.pane_scene(pane), pane_rect, p);
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);

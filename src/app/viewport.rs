@@ -1,21 +1,21 @@
 //! The 3D viewport as egui paint callbacks, one per pane (one pane unless comparing). In
 //! `prepare` the engine's renderer draws the pane's scene into the pane's own colour (+MSAA)
 //! and depth target at its size in physical pixels; `paint` only copies that image into egui's
-//! pass (which has no depth and one sample). Each pane has its own renderer: their uniforms
-//! are written before the frame's commands run, so panes cannot share one.
+//! pass (which has no depth and one sample). Each pane is a view of its own (its uniforms are
+//! written before the frame's commands run, so panes cannot share them), all drawing with the
+//! one GPU cache of the window's device: one set of pipelines, meshes and textures.
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-use crate::render::{Renderer, Target, sampler_entry, texture_entry};
+use crate::render::{GpuCache, Renderer, Target, sampler_entry, texture_entry};
 use crate::scene::Scene;
 
 const COMPOSITE_WGSL: &str = include_str!("../../shaders/composite.wgsl");
 
 /// Long-lived GPU state of the viewport, kept in egui-wgpu's callback resources.
 pub struct ViewportResources {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
+    cache: Arc<GpuCache>,
     /// Pane 0 is the single view's; the others are made when compare mode first needs them.
     panes: Vec<PaneResources>,
     pipeline: wgpu::RenderPipeline,
@@ -41,11 +41,8 @@ struct PaneResources {
 }
 
 impl ViewportResources {
-    pub fn new(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        surface_format: wgpu::TextureFormat,
-    ) -> Self {
+    pub fn new(cache: &Arc<GpuCache>, surface_format: wgpu::TextureFormat) -> Self {
+        let device = cache.device();
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("composite.wgsl"),
             source: wgpu::ShaderSource::Wgsl(COMPOSITE_WGSL.into()),
@@ -97,8 +94,7 @@ impl ViewportResources {
             ..Default::default()
         });
         let mut resources = ViewportResources {
-            device: device.clone(),
-            queue: queue.clone(),
+            cache: cache.clone(),
             panes: Vec::new(),
             pipeline,
             layout,
@@ -126,7 +122,7 @@ impl ViewportResources {
     fn pane(&mut self, index: usize) -> &mut PaneResources {
         while self.panes.len() <= index {
             self.panes.push(PaneResources {
-                renderer: Renderer::new(&self.device, &self.queue),
+                renderer: Renderer::on(&self.cache),
                 target: None,
                 bind_group: None,
                 target_allocations: 0,
@@ -144,7 +140,7 @@ impl ViewportResources {
         // Disjoint fields: the pane mutably, the shared GPU objects by reference.
         let (pane, device, layout, sampler) = (
             &mut self.panes[index],
-            &self.device,
+            self.cache.device(),
             &self.layout,
             &self.sampler,
         );
@@ -268,12 +264,8 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
 }
 
 /// Registers the viewport's GPU state with egui's renderer.
-pub fn install(render_state: &egui_wgpu::RenderState) {
-    let resources = ViewportResources::new(
-        &render_state.device,
-        &render_state.queue,
-        render_state.target_format,
-    );
+pub fn install(render_state: &egui_wgpu::RenderState, cache: &Arc<GpuCache>) {
+    let resources = ViewportResources::new(cache, render_state.target_format);
     render_state
         .renderer
         .write()

@@ -6,9 +6,11 @@
 //! sphere's poles, where ∂pos/∂s vanishes) the vanishing tangent's direction is taken from its
 //! limit, one small step inside the surface, so the normal there is the true one.
 
+use std::sync::{Arc, Mutex};
+
 use glam::DVec3;
 
-use crate::scene::{NormalSource, Object, Shape};
+use crate::scene::{NormalSource, Object, Shape, ShapeKind};
 
 /// One vertex as the GPU reads it. Keep in sync with `VertexIn` in `shaders/scene.wgsl`.
 #[repr(C)]
@@ -185,6 +187,61 @@ pub fn surface_of(shape: &Shape) -> Box<dyn Surface> {
 /// The mesh of a scene object, in object space.
 pub fn object_mesh(object: &Object, normals: NormalSource) -> Mesh {
     grid(surface_of(&object.shape).as_ref(), object.segments, normals)
+}
+
+/// What decides an object's mesh: objects with equal keys share one, on the CPU and the GPU.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct MeshKey {
+    kind: ShapeKind,
+    dimensions: [u32; 2],
+    segments: [u32; 2],
+    normals: NormalSource,
+}
+
+impl MeshKey {
+    pub fn of(object: &Object, normals: NormalSource) -> MeshKey {
+        MeshKey {
+            kind: object.shape.kind(),
+            dimensions: object.shape.dimension_bits(),
+            segments: object.segments,
+            normals,
+        }
+    }
+}
+
+/// Meshes tessellated once and shared: the renderer uploads them, picking and the lobe's
+/// pointer ray cast on them. The most recently used few are kept.
+#[derive(Clone, Default)]
+pub struct Meshes(Arc<Mutex<Vec<KeptMesh>>>);
+
+type KeptMesh = (MeshKey, Arc<Mesh>);
+
+/// How many meshes [`Meshes`] keeps: a scene's few shapes, and the ones a slider just left.
+const KEPT_MESHES: usize = 16;
+
+impl Meshes {
+    /// The mesh of `object`, tessellated now if it is not kept already.
+    pub fn get(&self, object: &Object, normals: NormalSource) -> Arc<Mesh> {
+        let key = MeshKey::of(object, normals);
+        let found = {
+            let mut kept = self.0.lock().unwrap_or_else(|p| p.into_inner());
+            kept.iter().position(|(k, _)| *k == key).map(|i| {
+                let entry = kept.remove(i);
+                let mesh = entry.1.clone();
+                kept.insert(0, entry);
+                mesh
+            })
+        };
+        if let Some(mesh) = found {
+            return mesh;
+        }
+        // Tessellated outside the lock: other threads keep using the meshes they have.
+        let mesh = Arc::new(object_mesh(object, normals));
+        let mut kept = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        kept.insert(0, (key, mesh.clone()));
+        kept.truncate(KEPT_MESHES);
+        mesh
+    }
 }
 
 /// Where a ray meets a front face of a mesh: the distance along the ray, the triangle, and the

@@ -1,5 +1,6 @@
-//! The one renderer: draws a [`Scene`] into a [`Target`] it is given. Pipelines, meshes and
-//! textures are made once and reused; a change of lighting only rewrites uniforms.
+//! The one renderer: draws a [`Scene`] into a [`Target`] it is given. What a device shares
+//! (pipelines, meshes, textures: the [`GpuCache`]) is made once for every view; what one view
+//! owns (its uniforms, a [`Renderer`]) is small. A change of lighting only rewrites uniforms.
 
 mod gpu;
 mod target;
@@ -7,12 +8,13 @@ pub mod uniforms;
 
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 use wgpu::util::DeviceExt;
 
 use crate::assets::{TextureError, TextureSource};
-use crate::mesh;
-use crate::scene::{Material, NormalSource, Object, Scene, Shape};
+use crate::mesh::{self, MeshKey};
+use crate::scene::{Material, NormalSource, Object, Scene};
 
 pub use gpu::Gpu;
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, Target, padded_row_bytes, read_pixels};
@@ -56,8 +58,9 @@ pub enum RenderError {
     Gpu(String),
 }
 
-/// How many GPU resources the renderer has made since it was created. A change of lighting must
-/// leave every count as it was.
+/// How many GPU resources have been made: by the device's shared cache (pipelines, meshes,
+/// textures) and by one view (its bind groups). A change of lighting must leave every count as
+/// it was; four panes on one cache make one set of pipelines, meshes and textures.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ResourceCounts {
     pub pipelines: u32,
@@ -66,47 +69,10 @@ pub struct ResourceCounts {
     pub bind_groups: u32,
 }
 
-/// What identifies a mesh: two objects with equal keys share one vertex buffer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-struct MeshKey {
-    shape: [u32; 3],
-    kind: u8,
-    segments: [u32; 2],
-    normals: NormalSource,
-}
-
-impl MeshKey {
-    fn of(object: &Object, normals: NormalSource) -> MeshKey {
-        let (kind, dims) = match object.shape {
-            Shape::Plane { size } => (0, [size[0], size[1], 0.0]),
-            Shape::Sphere { radius } => (1, [radius, 0.0, 0.0]),
-            Shape::Torus {
-                major_radius,
-                minor_radius,
-            } => (2, [major_radius, minor_radius, 0.0]),
-        };
-        MeshKey {
-            shape: dims.map(f32::to_bits),
-            kind,
-            segments: object.segments,
-            normals,
-        }
-    }
-}
-
 struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
-}
-
-/// One scene object's uniforms and bindings, kept by its index in the scene.
-struct GpuObject {
-    uniform: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
-    /// The texture bound in `bind_group` (None: the white placeholder).
-    texture: Option<TextureSource>,
-    mesh: MeshKey,
 }
 
 struct Pipelines {
@@ -114,26 +80,42 @@ struct Pipelines {
     transparent: wgpu::RenderPipeline,
 }
 
-pub struct Renderer {
+/// A texture in the cache, and whether a view has used it yet (one made ahead of its first
+/// use, by a scene being opened, is kept until then).
+struct CachedTexture {
+    view: Arc<wgpu::TextureView>,
+    used: bool,
+}
+
+/// What the cache holds that grows and shrinks with the scenes drawn.
+#[derive(Default)]
+struct Shared {
+    /// By sample count.
+    pipelines: HashMap<u32, Arc<Pipelines>>,
+    meshes: HashMap<MeshKey, Arc<GpuMesh>>,
+    textures: HashMap<TextureSource, CachedTexture>,
+    counts: ResourceCounts,
+}
+
+/// What every view on one device shares, made once: the shader, the pipelines for each sample
+/// count, meshes, textures and the sampler. Views ([`Renderer`]) hold it through an `Arc`; the
+/// window's panes, its capture jobs and sweep workers all draw through one.
+pub struct GpuCache {
     device: wgpu::Device,
     queue: wgpu::Queue,
     shader: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
+    frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
-    frame_uniform: wgpu::Buffer,
-    frame_bind_group: wgpu::BindGroup,
     sampler: wgpu::Sampler,
-    white: wgpu::TextureView,
-    /// By sample count.
-    pipelines: HashMap<u32, Pipelines>,
-    meshes: HashMap<MeshKey, GpuMesh>,
-    textures: HashMap<TextureSource, wgpu::TextureView>,
-    objects: Vec<GpuObject>,
-    counts: ResourceCounts,
+    white: Arc<wgpu::TextureView>,
+    /// The CPU meshes, shared with picking.
+    cpu_meshes: mesh::Meshes,
+    shared: Mutex<Shared>,
 }
 
-impl Renderer {
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Renderer {
+impl GpuCache {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Arc<GpuCache> {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
@@ -165,20 +147,6 @@ impl Renderer {
             bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
             immediate_size: 0,
         });
-        let frame_uniform = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame uniform"),
-            size: size_of::<FrameUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &frame_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_uniform.as_entire_binding(),
-            }],
-        });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("surface"),
             // s wraps (the seam of sphere and torus), t stops at the poles.
@@ -195,202 +163,213 @@ impl Renderer {
             queue,
             &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
         );
-        Renderer {
+        Arc::new(GpuCache {
             device: device.clone(),
             queue: queue.clone(),
             shader,
             pipeline_layout,
+            frame_layout,
             object_layout,
-            frame_uniform,
-            frame_bind_group,
             sampler,
-            white,
-            pipelines: HashMap::new(),
-            meshes: HashMap::new(),
-            textures: HashMap::new(),
-            objects: Vec::new(),
-            counts: ResourceCounts::default(),
-        }
+            white: Arc::new(white),
+            cpu_meshes: mesh::Meshes::default(),
+            shared: Mutex::new(Shared::default()),
+        })
     }
 
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// The meshes on the CPU, as picking and ray casts use them.
+    pub fn meshes(&self) -> &mesh::Meshes {
+        &self.cpu_meshes
+    }
+
+    fn shared(&self) -> std::sync::MutexGuard<'_, Shared> {
+        self.shared.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// What the cache has made so far (bind groups are the views' own: 0 here).
     pub fn counts(&self) -> ResourceCounts {
-        self.counts
+        self.shared().counts
     }
 
-    /// Brings the GPU resources in line with `scene`: loads textures and builds meshes that are
-    /// new, drops those no longer used, and writes every object's uniforms. Relative texture
-    /// paths resolve against `base_dir`. On error the previous resources stay as they were.
-    pub fn prepare(&mut self, scene: &Scene, base_dir: &Path) -> Result<(), RenderError> {
-        // Load every new texture first, so a bad one changes nothing.
-        let sources: Vec<Option<TextureSource>> = scene
-            .objects
-            .iter()
-            .map(|o| match &o.material {
-                Material::Texture(spec) => Some(TextureSource::resolve(spec, base_dir)),
-                _ => None,
-            })
-            .collect();
-        let max = self.device.limits().max_texture_dimension_2d;
-        let mut loaded = Vec::new();
-        for (object, source) in sources.iter().enumerate() {
-            let Some(source) = source else { continue };
-            if self.textures.contains_key(source) || loaded.iter().any(|(s, _)| s == source) {
-                continue;
-            }
-            let image = source
-                .load()
-                .map_err(|source| RenderError::Texture { object, source })?;
-            if image.width() > max || image.height() > max {
-                return Err(RenderError::TextureTooLarge {
-                    object,
-                    path: source.to_string(),
-                    width: image.width(),
-                    height: image.height(),
-                    max,
-                });
-            }
-            loaded.push((source.clone(), image));
-        }
-        for (source, image) in loaded {
-            let view = upload_texture(&self.device, &self.queue, &image);
-            self.counts.textures += 1;
-            self.textures.insert(source, view);
-        }
-        self.textures
-            .retain(|source, _| sources.iter().flatten().any(|s| s == source));
+    /// The largest texture side this device takes.
+    pub fn max_texture_side(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
+    }
 
-        let keys: Vec<MeshKey> = scene
-            .objects
-            .iter()
-            .map(|o| MeshKey::of(o, scene.normals))
-            .collect();
-        for (object, key) in scene.objects.iter().zip(&keys) {
-            if !self.meshes.contains_key(key) {
-                let mesh = mesh::object_mesh(object, scene.normals);
-                self.meshes.insert(*key, upload_mesh(&self.device, &mesh));
-                self.counts.meshes += 1;
-            }
-        }
-        self.meshes.retain(|key, _| keys.contains(key));
+    /// Makes the pipelines for `msaa` samples now, rather than at the first render.
+    pub fn warm_up(&self, msaa: u32) {
+        self.pipelines(msaa);
+    }
 
-        self.objects.truncate(scene.objects.len());
-        for (i, object) in scene.objects.iter().enumerate() {
-            let uniform = ObjectUniform::new(object, scene.color_space);
-            let texture = sources[i].clone();
-            let stale = self.objects.get(i).is_none_or(|o| o.texture != texture);
-            if stale {
-                let gpu = self.new_object(&uniform, texture, keys[i]);
-                if i < self.objects.len() {
-                    self.objects[i] = gpu;
-                } else {
-                    self.objects.push(gpu);
-                }
-            } else {
-                let gpu = &mut self.objects[i];
-                gpu.mesh = keys[i];
-                self.queue
-                    .write_buffer(&gpu.uniform, 0, bytemuck::bytes_of(&uniform));
-            }
+    /// Whether the texture of `source` is on the device already.
+    pub fn has_texture(&self, source: &TextureSource) -> bool {
+        self.shared().textures.contains_key(source)
+    }
+
+    /// Puts a texture decoded elsewhere (a scene being opened checks its textures) on the
+    /// device, replacing any it had for `source`, so drawing it decodes nothing again. Too
+    /// large for the device: an error naming object `object`.
+    pub fn add_texture(
+        &self,
+        object: usize,
+        source: &TextureSource,
+        image: &image::RgbaImage,
+    ) -> Result<(), RenderError> {
+        self.check_texture_size(object, source, image)?;
+        let view = Arc::new(upload_texture(&self.device, &self.queue, image));
+        let mut shared = self.shared();
+        shared.counts.textures += 1;
+        shared
+            .textures
+            .insert(source.clone(), CachedTexture { view, used: false });
+        Ok(())
+    }
+
+    fn check_texture_size(
+        &self,
+        object: usize,
+        source: &TextureSource,
+        image: &image::RgbaImage,
+    ) -> Result<(), RenderError> {
+        let max = self.max_texture_side();
+        if image.width() > max || image.height() > max {
+            return Err(RenderError::TextureTooLarge {
+                object,
+                path: source.to_string(),
+                width: image.width(),
+                height: image.height(),
+                max,
+            });
         }
         Ok(())
     }
 
-    fn new_object(
-        &mut self,
-        uniform: &ObjectUniform,
-        texture: Option<TextureSource>,
-        mesh: MeshKey,
-    ) -> GpuObject {
-        let buffer = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("object uniform"),
-                contents: bytemuck::bytes_of(uniform),
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            });
-        let view = texture.as_ref().map_or(&self.white, |t| &self.textures[t]);
-        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("object"),
-            layout: &self.object_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: buffer.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
-                },
-            ],
-        });
-        self.counts.bind_groups += 1;
-        GpuObject {
-            uniform: buffer,
-            bind_group,
-            texture,
-            mesh,
+    /// The textures of `sources` (indexed by object), decoded and uploaded where they are new.
+    /// Every new one is decoded before any is kept, so a bad one changes nothing.
+    fn textures(
+        &self,
+        sources: &[Option<TextureSource>],
+    ) -> Result<Vec<Option<Arc<wgpu::TextureView>>>, RenderError> {
+        let mut loaded: Vec<(TextureSource, image::RgbaImage)> = Vec::new();
+        for (object, source) in sources.iter().enumerate() {
+            let Some(source) = source else { continue };
+            if self.has_texture(source) || loaded.iter().any(|(s, _)| s == source) {
+                continue;
+            }
+            // Decoded outside the lock: other views keep drawing meanwhile.
+            let image = source
+                .load()
+                .map_err(|source| RenderError::Texture { object, source })?;
+            self.check_texture_size(object, source, &image)?;
+            loaded.push((source.clone(), image));
         }
+        let uploaded: Vec<(TextureSource, Arc<wgpu::TextureView>)> = loaded
+            .into_iter()
+            .map(|(source, image)| {
+                let view = upload_texture(&self.device, &self.queue, &image);
+                (source, Arc::new(view))
+            })
+            .collect();
+        let mut shared = self.shared();
+        for (source, view) in uploaded {
+            shared.counts.textures += 1;
+            shared
+                .textures
+                .insert(source, CachedTexture { view, used: false });
+        }
+        Ok(sources
+            .iter()
+            .map(|source| {
+                let texture = shared.textures.get_mut(source.as_ref()?)?;
+                texture.used = true;
+                Some(texture.view.clone())
+            })
+            .collect())
     }
 
-    /// Makes the pipelines for `msaa` samples now, rather than at the first render.
-    pub fn warm_up(&mut self, msaa: u32) {
-        self.ensure_pipelines(msaa);
+    /// The GPU mesh of `object`, uploaded if it is new.
+    fn mesh(&self, object: &Object, normals: NormalSource) -> Arc<GpuMesh> {
+        let key = MeshKey::of(object, normals);
+        if let Some(mesh) = self.shared().meshes.get(&key) {
+            return mesh.clone();
+        }
+        let mesh = Arc::new(upload_mesh(
+            &self.device,
+            &self.cpu_meshes.get(object, normals),
+        ));
+        let mut shared = self.shared();
+        shared.counts.meshes += 1;
+        shared.meshes.entry(key).or_insert(mesh).clone()
     }
 
-    /// Makes the pipelines for `msaa` samples if they are not there yet.
-    fn ensure_pipelines(&mut self, msaa: u32) {
-        if self.pipelines.contains_key(&msaa) {
-            return;
+    /// Drops the meshes and textures no view holds any more.
+    fn forget_unused(&self) {
+        let mut shared = self.shared();
+        shared.meshes.retain(|_, mesh| Arc::strong_count(mesh) > 1);
+        shared
+            .textures
+            .retain(|_, t| !t.used || Arc::strong_count(&t.view) > 1);
+    }
+
+    /// The pipelines for `msaa` samples, made the first time they are asked for.
+    fn pipelines(&self, msaa: u32) -> Arc<Pipelines> {
+        if let Some(p) = self.shared().pipelines.get(&msaa) {
+            return p.clone();
         }
         let make = |label, blend, depth_write_enabled| {
-            self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&self.pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &self.shader,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: size_of::<mesh::Vertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
-                    })],
-                },
-                primitive: wgpu::PrimitiveState {
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(depth_write_enabled),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: msaa,
-                    ..Default::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &self.shader,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
-                        blend,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            self.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&self.pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &self.shader,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &[Some(wgpu::VertexBufferLayout {
+                            array_stride: size_of::<mesh::Vertex>() as u64,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
+                        })],
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        front_face: wgpu::FrontFace::Ccw,
+                        cull_mode: Some(wgpu::Face::Back),
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(depth_write_enabled),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: wgpu::MultisampleState {
+                        count: msaa,
+                        ..Default::default()
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module: &self.shader,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: COLOR_FORMAT,
+                            blend,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
         };
-        let pipelines = Pipelines {
+        let pipelines = Arc::new(Pipelines {
             opaque: make("scene (opaque)", None, true),
             // Straight alpha "over": colour blends by alpha, coverage accumulates.
             transparent: make(
@@ -409,9 +388,191 @@ impl Renderer {
                 }),
                 false,
             ),
-        };
-        self.counts.pipelines += 2;
-        self.pipelines.insert(msaa, pipelines);
+        });
+        let mut shared = self.shared();
+        // Two threads may have made them at once: the first kept wins, the count says so.
+        if let Some(p) = shared.pipelines.get(&msaa) {
+            return p.clone();
+        }
+        shared.counts.pipelines += 2;
+        shared.pipelines.insert(msaa, pipelines.clone());
+        pipelines
+    }
+
+    /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
+    fn guarded<T>(&self, work: impl FnOnce() -> T) -> Result<T, String> {
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let value = work();
+        let validation = pollster::block_on(validation.pop());
+        // Running out of memory comes first: validation errors follow from it.
+        let errors = [pollster::block_on(oom.pop()), validation];
+        match errors.into_iter().flatten().next() {
+            Some(error) => Err(error_chain(&error)),
+            None => Ok(value),
+        }
+    }
+}
+
+/// One scene object as one view draws it: its uniforms and bindings, kept by its index.
+struct GpuObject {
+    uniform: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    /// The texture bound in `bind_group` (the white placeholder for none), held so the cache
+    /// keeps it while this view draws it.
+    texture: Arc<wgpu::TextureView>,
+    mesh: Arc<GpuMesh>,
+}
+
+/// One view of a scene: its frame uniform (camera and light) and its objects' uniforms, drawn
+/// with the device's shared [`GpuCache`]. Each pane, capture and sweep worker has its own.
+pub struct Renderer {
+    cache: Arc<GpuCache>,
+    frame_uniform: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    objects: Vec<GpuObject>,
+    bind_groups: u32,
+}
+
+impl Renderer {
+    /// A view with a cache of its own (the command line, tests).
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Renderer {
+        Renderer::on(&GpuCache::new(device, queue))
+    }
+
+    /// A view drawing with `cache`: its pipelines, meshes and textures are shared.
+    pub fn on(cache: &Arc<GpuCache>) -> Renderer {
+        let device = &cache.device;
+        let frame_uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniform"),
+            size: size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &cache.frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_uniform.as_entire_binding(),
+            }],
+        });
+        Renderer {
+            cache: cache.clone(),
+            frame_uniform,
+            frame_bind_group,
+            objects: Vec::new(),
+            bind_groups: 0,
+        }
+    }
+
+    pub fn cache(&self) -> &Arc<GpuCache> {
+        &self.cache
+    }
+
+    /// The shared cache's counts, with this view's bind groups.
+    pub fn counts(&self) -> ResourceCounts {
+        ResourceCounts {
+            bind_groups: self.bind_groups,
+            ..self.cache.counts()
+        }
+    }
+
+    /// Brings this view's GPU state in line with `scene`: textures and meshes that are new
+    /// come from the cache (made there if no view has them), and every object's uniforms are
+    /// written. Relative texture paths resolve against `base_dir`. On error the previous state
+    /// stays as it was.
+    pub fn prepare(&mut self, scene: &Scene, base_dir: &Path) -> Result<(), RenderError> {
+        let sources: Vec<Option<TextureSource>> = scene
+            .objects
+            .iter()
+            .map(|o| match &o.material {
+                Material::Texture(spec) => Some(TextureSource::resolve(spec, base_dir)),
+                _ => None,
+            })
+            .collect();
+        // Every texture first, so a bad one changes nothing.
+        let textures = self.cache.textures(&sources)?;
+        let meshes: Vec<Arc<GpuMesh>> = scene
+            .objects
+            .iter()
+            .map(|o| self.cache.mesh(o, scene.normals))
+            .collect();
+
+        self.objects.truncate(scene.objects.len());
+        for (i, ((object, mesh), texture)) in
+            scene.objects.iter().zip(meshes).zip(textures).enumerate()
+        {
+            let uniform = ObjectUniform::new(object, scene.color_space);
+            let view = texture.unwrap_or_else(|| self.cache.white.clone());
+            // A texture replaced in the cache (opened again) is bound anew.
+            let stale = self
+                .objects
+                .get(i)
+                .is_none_or(|o| !Arc::ptr_eq(&o.texture, &view));
+            if stale {
+                let gpu = self.new_object(&uniform, view, mesh);
+                if i < self.objects.len() {
+                    self.objects[i] = gpu;
+                } else {
+                    self.objects.push(gpu);
+                }
+            } else {
+                let gpu = &mut self.objects[i];
+                gpu.mesh = mesh;
+                self.cache
+                    .queue
+                    .write_buffer(&gpu.uniform, 0, bytemuck::bytes_of(&uniform));
+            }
+        }
+        self.cache.forget_unused();
+        Ok(())
+    }
+
+    fn new_object(
+        &mut self,
+        uniform: &ObjectUniform,
+        view: Arc<wgpu::TextureView>,
+        mesh: Arc<GpuMesh>,
+    ) -> GpuObject {
+        let cache = &self.cache;
+        let buffer = cache
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("object uniform"),
+                contents: bytemuck::bytes_of(uniform),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            });
+        let bind_group = cache.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("object"),
+            layout: &cache.object_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&cache.sampler),
+                },
+            ],
+        });
+        self.bind_groups += 1;
+        GpuObject {
+            uniform: buffer,
+            bind_group,
+            texture: view,
+            mesh,
+        }
+    }
+
+    /// Makes the pipelines for `msaa` samples now, rather than at the first render.
+    pub fn warm_up(&mut self, msaa: u32) {
+        self.cache.warm_up(msaa);
     }
 
     /// Records the drawing of `scene` into `target`. Call [`Renderer::prepare`] with the same
@@ -433,9 +594,10 @@ impl Renderer {
         view: &uniforms::View,
         encoder: &mut wgpu::CommandEncoder,
     ) {
-        self.ensure_pipelines(target.msaa);
+        let pipelines = self.cache.pipelines(target.msaa);
         let frame = FrameUniform::new(scene, view);
-        self.queue
+        self.cache
+            .queue
             .write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
 
         // Cleared premultiplied, so "over" blending keeps the whole image premultiplied;
@@ -456,7 +618,6 @@ impl Renderer {
         // Opaque objects first; then the transparent ones over them, far to near.
         let eye = scene.camera.eye;
         let mut transparent: Vec<(f32, usize)> = Vec::new();
-        let pipelines = &self.pipelines[&target.msaa];
         pass.set_pipeline(&pipelines.opaque);
         for (i, object) in scene.objects.iter().enumerate().filter(|(_, o)| o.visible) {
             if object.opacity < 1.0 {
@@ -477,7 +638,7 @@ impl Renderer {
             log::warn!("object {index} was not prepared; skipped");
             return;
         };
-        let mesh = &self.meshes[&object.mesh];
+        let mesh = &object.mesh;
         pass.set_bind_group(1, &object.bind_group, &[]);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -501,8 +662,10 @@ impl Renderer {
 
     /// A target on this renderer's device; GPU out-of-memory is an error, not a panic.
     pub fn new_target(&self, width: u32, height: u32, msaa: u32) -> Result<Target, RenderError> {
-        Target::check_size(&self.device, width, height)?;
-        self.guarded(|| Target::new(&self.device, width, height, msaa))
+        let device = &self.cache.device;
+        Target::check_size(device, width, height)?;
+        self.cache
+            .guarded(|| Target::new(device, width, height, msaa))
             .map_err(|cause| RenderError::Allocation {
                 width,
                 height,
@@ -513,7 +676,7 @@ impl Renderer {
 
     /// The largest texture side this device takes.
     pub fn max_texture_side(&self) -> u32 {
-        self.device.limits().max_texture_dimension_2d
+        self.cache.max_texture_side()
     }
 
     /// Renders into `target` and waits for the GPU.
@@ -532,8 +695,8 @@ impl Renderer {
         target: &Target,
         view: &uniforms::View,
     ) -> Result<(), RenderError> {
-        let device = self.device.clone();
-        let queue = self.queue.clone();
+        let device = self.cache.device.clone();
+        let queue = self.cache.queue.clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut encoder = device.create_command_encoder(&Default::default());
         self.render_view(scene, target, view, &mut encoder);
@@ -550,27 +713,30 @@ impl Renderer {
     /// The target's image with straight alpha, as files want it.
     pub fn read(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
         let mut image = self.read_premultiplied(target)?;
-        crate::capture::unpremultiply(&mut image);
+        unpremultiply(&mut image);
         Ok(image)
     }
 
     /// The target's image as rendered: premultiplied alpha.
     pub fn read_premultiplied(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
-        self.guarded(|| read_pixels(&self.device, &self.queue, &target.color))
+        let cache = &self.cache;
+        cache
+            .guarded(|| read_pixels(&cache.device, &cache.queue, &target.color))
             .map_err(|e| RenderError::Gpu(format!("reading the image back: {e}")))?
     }
+}
 
-    /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
-    fn guarded<T>(&self, work: impl FnOnce() -> T) -> Result<T, String> {
-        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let value = work();
-        let validation = pollster::block_on(validation.pop());
-        // Running out of memory comes first: validation errors follow from it.
-        let errors = [pollster::block_on(oom.pop()), validation];
-        match errors.into_iter().flatten().next() {
-            Some(error) => Err(error_chain(&error)),
-            None => Ok(value),
+/// The renderer's images hold premultiplied colour (the background is cleared premultiplied and
+/// blending is "over"); files want straight alpha.
+pub fn unpremultiply(pixels: &mut [u8]) {
+    for p in pixels.chunks_exact_mut(4) {
+        let a = p[3] as u32;
+        if a == 0 {
+            p[..3].fill(0);
+        } else if a < 255 {
+            for c in &mut p[..3] {
+                *c = ((*c as u32 * 255 + a / 2) / a).min(255) as u8;
+            }
         }
     }
 }

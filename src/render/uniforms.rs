@@ -2,7 +2,7 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
-use crate::scene::{ColorSpace, Material, Object, Scene, Shading};
+use crate::scene::{ColorSpace, Material, Object, Scene};
 use crate::shading::{Lighting, color_to_working};
 
 /// Keep in sync with `Frame` in shaders/scene.wgsl.
@@ -41,21 +41,6 @@ pub struct ObjectUniform {
 
 const _: () = assert!(std::mem::size_of::<FrameUniform>() == 256);
 const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 176);
-
-/// The shader's number for each mode (`MODE_*` in shaders/scene.wgsl).
-pub fn mode_index(mode: Shading) -> u32 {
-    match mode {
-        Shading::Phong => 0,
-        Shading::BlinnPhong => 1,
-        Shading::Gouraud => 2,
-        Shading::Flat => 3,
-        Shading::Unlit => 4,
-        Shading::Normals => 5,
-        Shading::Ambient => 6,
-        Shading::Diffuse => 7,
-        Shading::Specular => 8,
-    }
-}
 
 /// clip_from_view for a camera of the scene at an image of `aspect` = width / height.
 pub fn clip_from_view(scene: &Scene, aspect: f32) -> Mat4 {
@@ -121,7 +106,7 @@ impl FrameUniform {
                 view.origin[0] as f32,
                 view.origin[1] as f32,
             ),
-            mode: mode_index(scene.shading),
+            mode: scene.shading.info().gpu_index,
             color_space: match scene.color_space {
                 ColorSpace::Linear => 0,
                 ColorSpace::Gamma => 1,

@@ -12,10 +12,11 @@ use std::path::Path;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
+use crate::assets::TextureSource;
+
 pub use color::{Srgb, Srgba};
 
-/// The largest tessellation accepted for one object, in quads (2048 × 2048).
-pub const MAX_QUADS: u64 = 2048 * 2048;
+pub use crate::limits::MAX_QUADS;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -57,7 +58,9 @@ pub struct Light {
     pub attenuation: [f32; 3],
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize, strum::VariantArray,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Shading {
     /// Ambient + diffuse + specular per fragment, specular from R·V.
@@ -78,33 +81,121 @@ pub enum Shading {
     Specular,
 }
 
+/// Which specular term a shading mode shows: the angle its highlight is measured by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpecularTerm {
+    /// max(R·V, 0)^n, R the light mirrored about N (Phong).
+    ReflectionView,
+    /// max(N·H, 0)^n, H the half vector between L and V (Blinn-Phong).
+    NormalHalf,
+    /// No highlight in this mode.
+    None,
+}
+
+/// Everything the program says and does per shading mode, in one table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ShadingInfo {
+    /// The name the panels, pane labels and the lobe plot show.
+    pub label: &'static str,
+    /// What the mode does, in the course's terms (hover text).
+    pub hover: &'static str,
+    /// The shader's number for the mode: `MODE_*` in shaders/scene.wgsl (a test checks them).
+    pub gpu_index: u32,
+    pub specular: SpecularTerm,
+    /// Whether the light changes what the mode shows.
+    pub lit: bool,
+}
+
 impl Shading {
-    /// The mode's name as the panels, pane labels and the lobe plot show it.
-    pub fn label(self) -> &'static str {
-        match self {
-            Shading::Phong => "Phong",
-            Shading::BlinnPhong => "Blinn-Phong",
-            Shading::Gouraud => "Gouraud",
-            Shading::Flat => "Flat",
-            Shading::Unlit => "Unlit",
-            Shading::Normals => "Normals",
-            Shading::Ambient => "Ambient only",
-            Shading::Diffuse => "Diffuse only",
-            Shading::Specular => "Specular only",
+    /// Every mode, in the order the panels list them.
+    pub const ALL: &'static [Shading] = <Shading as strum::VariantArray>::VARIANTS;
+
+    /// The mode's row of the table; a new mode does not compile until it has one.
+    pub const fn info(self) -> ShadingInfo {
+        use SpecularTerm::{NormalHalf, ReflectionView};
+        let (label, hover, gpu_index, specular, lit) = match self {
+            Shading::Phong => (
+                "Phong",
+                "Ambient + diffuse + specular per fragment, specular from R·V",
+                0,
+                ReflectionView,
+                true,
+            ),
+            Shading::BlinnPhong => (
+                "Blinn-Phong",
+                "As Phong, specular from N·H, H the half vector between L and V",
+                1,
+                NormalHalf,
+                true,
+            ),
+            Shading::Gouraud => (
+                "Gouraud",
+                "The Phong terms per vertex, interpolated across each triangle",
+                2,
+                ReflectionView,
+                true,
+            ),
+            Shading::Flat => (
+                "Flat",
+                "One normal per triangle: the facets show",
+                3,
+                ReflectionView,
+                true,
+            ),
+            Shading::Unlit => (
+                "Unlit",
+                "The surface colour C alone: the scene before lighting",
+                4,
+                SpecularTerm::None,
+                false,
+            ),
+            Shading::Normals => (
+                "Normals",
+                "The world-space normal N as a colour, N·0.5 + 0.5",
+                5,
+                SpecularTerm::None,
+                false,
+            ),
+            Shading::Ambient => (
+                "Ambient only",
+                "La·C alone (per colour channel)",
+                6,
+                SpecularTerm::None,
+                true,
+            ),
+            Shading::Diffuse => (
+                "Diffuse only",
+                "att · Ld·C · max(N·L, 0) alone",
+                7,
+                SpecularTerm::None,
+                true,
+            ),
+            Shading::Specular => (
+                "Specular only",
+                "att · Ls · max(R·V, 0)^n alone",
+                8,
+                ReflectionView,
+                true,
+            ),
+        };
+        ShadingInfo {
+            label,
+            hover,
+            gpu_index,
+            specular,
+            lit,
         }
     }
 
-    pub const ALL: [Shading; 9] = [
-        Shading::Phong,
-        Shading::BlinnPhong,
-        Shading::Gouraud,
-        Shading::Flat,
-        Shading::Unlit,
-        Shading::Normals,
-        Shading::Ambient,
-        Shading::Diffuse,
-        Shading::Specular,
-    ];
+    /// The mode's name as the panels, pane labels and the lobe plot show it.
+    pub const fn label(self) -> &'static str {
+        self.info().label
+    }
+
+    /// The specular term the mode shows, if any.
+    pub const fn specular(self) -> SpecularTerm {
+        self.info().specular
+    }
 }
 
 /// How colours are handled.
@@ -167,7 +258,7 @@ const DEFAULT_SPHERE_RADIUS: f32 = 1.0;
 /// [major, minor]
 const DEFAULT_TORUS_RADII: [f32; 2] = [1.0, 0.35];
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, strum::VariantArray)]
 #[serde(rename_all = "snake_case")]
 pub enum ShapeKind {
     Plane,
@@ -183,14 +274,56 @@ impl Shape {
             Shape::Torus { .. } => ShapeKind::Torus,
         }
     }
+
+    /// Half the sides of the shape's bounding box in object space, centred on the origin.
+    pub fn half_extents(&self) -> Vec3 {
+        match *self {
+            Shape::Plane { size } => Vec3::new(size[0] / 2.0, 0.0, size[1] / 2.0),
+            Shape::Sphere { radius } => Vec3::splat(radius),
+            Shape::Torus {
+                major_radius,
+                minor_radius,
+            } => Vec3::new(
+                major_radius + minor_radius,
+                minor_radius,
+                major_radius + minor_radius,
+            ),
+        }
+    }
+
+    /// The dimensions that decide the shape's mesh, as exact bits: equal shapes share a mesh.
+    pub fn dimension_bits(&self) -> [u32; 2] {
+        let dims = match *self {
+            Shape::Plane { size } => size,
+            Shape::Sphere { radius } => [radius, 0.0],
+            Shape::Torus {
+                major_radius,
+                minor_radius,
+            } => [major_radius, minor_radius],
+        };
+        dims.map(f32::to_bits)
+    }
 }
 
 impl ShapeKind {
+    /// Every kind, in the order the panels offer them.
+    pub const ALL: &'static [ShapeKind] = <ShapeKind as strum::VariantArray>::VARIANTS;
+
+    /// The kind as the scene file writes it.
     pub fn name(self) -> &'static str {
         match self {
             ShapeKind::Plane => "plane",
             ShapeKind::Sphere => "sphere",
             ShapeKind::Torus => "torus",
+        }
+    }
+
+    /// The kind as the panels name it: "Plane".
+    pub fn label(self) -> &'static str {
+        match self {
+            ShapeKind::Plane => "Plane",
+            ShapeKind::Sphere => "Sphere",
+            ShapeKind::Torus => "Torus",
         }
     }
 
@@ -423,6 +556,26 @@ impl Scene {
             source,
         })?;
         Scene::from_json(&text).map_err(|e| e.in_file(path))
+    }
+
+    /// The scene with its texture files (relative ones resolved against `base_dir`) named
+    /// relative to `folder` when they lie inside it, else by absolute path; with no folder,
+    /// all absolute (what a picture embeds, so it renders again from anywhere).
+    pub fn with_texture_paths(&self, base_dir: &Path, folder: Option<&Path>) -> Scene {
+        let folder = folder.map(|f| std::path::absolute(f).unwrap_or(f.to_path_buf()));
+        let mut scene = self.clone();
+        for object in &mut scene.objects {
+            if let Material::Texture(spec) = &mut object.material
+                && let TextureSource::File(file) = TextureSource::resolve(spec, base_dir)
+            {
+                let absolute = std::path::absolute(&file).unwrap_or(file);
+                *spec = match folder.as_deref().map(|f| absolute.strip_prefix(f)) {
+                    Some(Ok(relative)) => relative.display().to_string(),
+                    _ => absolute.display().to_string(),
+                };
+            }
+        }
+        scene
     }
 
     pub fn to_json(&self) -> String {

@@ -6,8 +6,6 @@
 //! the field's current JSON value, then the scene is read back through its own parser and
 //! validation, so a value is accepted exactly when a scene file with it would be.
 
-pub mod text;
-
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -16,17 +14,17 @@ use image::{Rgba, RgbaImage};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::capture::{self, CaptureError, CaptureSettings, Control, Metadata};
-use crate::render::Renderer;
+use crate::capture::{self, CaptureError, CaptureSettings, Control};
+use crate::limits::{MAX_IN_MEMORY_PIXELS, MAX_PICTURE_SIDE};
+use crate::render::{GpuCache, Renderer};
 use crate::scene::{Scene, SceneError};
+use crate::text;
 
 /// The most values one field may take in a sweep.
 pub const MAX_VALUES: usize = 64;
 /// Cell sides, in pixels.
 pub const MIN_CELL: u32 = 16;
 pub const MAX_CELL: u32 = 4096;
-/// The largest sheet, in pixels (1 GiB of RGBA): it is composed in memory.
-const MAX_SHEET_PIXELS: u64 = 1 << 28;
 
 const PAPER: [u8; 4] = [24, 24, 27, 255];
 const INK: [u8; 3] = [230, 230, 230];
@@ -137,10 +135,10 @@ impl SweepSpec {
             )));
         }
         let cells = self.columns() as u64 * self.rows() as u64;
-        if cells * w as u64 * h as u64 > MAX_SHEET_PIXELS {
+        if cells * w as u64 * h as u64 > MAX_IN_MEMORY_PIXELS {
             return Err(SweepError::Spec(format!(
                 "{cells} cells of {w}x{h} make a sheet over {} megapixels: use fewer values or smaller cells",
-                MAX_SHEET_PIXELS >> 20
+                MAX_IN_MEMORY_PIXELS >> 20
             )));
         }
         if let Some(down) = &self.down
@@ -271,16 +269,16 @@ impl Layout {
 
     fn check(&self) -> Result<(), SweepError> {
         let pixels = self.width as u64 * self.height as u64;
-        if self.width > capture::MAX_SIDE
-            || self.height > capture::MAX_SIDE
-            || pixels > MAX_SHEET_PIXELS
+        if self.width > MAX_PICTURE_SIDE
+            || self.height > MAX_PICTURE_SIDE
+            || pixels > MAX_IN_MEMORY_PIXELS
         {
             return Err(SweepError::Spec(format!(
                 "a {}x{} sheet is too large (at most {} pixels a side and {} megapixels): use fewer values or smaller cells",
                 self.width,
                 self.height,
-                capture::MAX_SIDE,
-                MAX_SHEET_PIXELS >> 20
+                MAX_PICTURE_SIDE,
+                MAX_IN_MEMORY_PIXELS >> 20
             )));
         }
         Ok(())
@@ -343,8 +341,8 @@ fn show(value: &Value) -> String {
     }
 }
 
-/// Cells rendered at once unless asked otherwise: the CPU count, at most 4 (each worker holds
-/// a renderer of its own).
+/// Cells rendered at once unless asked otherwise: the CPU count, at most 4 (each worker is a
+/// view of its own on the shared cache).
 pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get().min(4))
 }
@@ -357,11 +355,10 @@ pub struct SweepTimes {
     pub workers: usize,
 }
 
-/// Renders every cell (on `jobs` worker threads, each with its own renderer on `device`) and
+/// Renders every cell (on `jobs` worker threads, each a view on the shared `cache`) and
 /// composes the sheet. `control` sees the share of cells done and may cancel.
 pub fn render_sheet(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
+    cache: &std::sync::Arc<GpuCache>,
     scene: &Scene,
     base_dir: &Path,
     spec: &SweepSpec,
@@ -389,7 +386,7 @@ pub fn render_sheet(
             let sender = sender.clone();
             let (cells, next, stop, settings) = (&cells, &next, &stop, &settings);
             scope.spawn(move || {
-                let mut renderer = Renderer::new(device, queue);
+                let mut renderer = Renderer::on(cache);
                 loop {
                     let index = next.fetch_add(1, Ordering::Relaxed);
                     if index >= cells.len() || stop.load(Ordering::Relaxed) {
@@ -462,14 +459,6 @@ fn blank_sheet(font: &text::Font, layout: &Layout, cells: &[Cell]) -> RgbaImage 
         }
     }
     sheet
-}
-
-/// What a sheet's PNG carries: the base scene, the cells' settings and the spec.
-pub fn metadata_for(scene: &Scene, base_dir: &Path, spec: &SweepSpec) -> Metadata {
-    Metadata {
-        sweep: Some(spec.clone()),
-        ..capture::metadata_for(scene, base_dir, &spec.cell_settings())
-    }
 }
 
 fn scene_json(scene: &Scene) -> Value {

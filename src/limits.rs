@@ -1,0 +1,63 @@
+//! Every limit lightbench keeps to bound time and memory, stated once. Each is named in the
+//! error a person gets when they pass it.
+
+/// The largest side of a picture (a capture, a compare picture, a sheet), in pixels.
+pub const MAX_PICTURE_SIDE: u32 = 65_536;
+
+/// The most pixels a picture made whole in memory may have (a JPEG, a compare picture, a
+/// contact sheet): 2^28 pixels, 1 GiB of RGBA. A PNG capture is streamed in tiles and not
+/// bound by it.
+pub const MAX_IN_MEMORY_PIXELS: u64 = 1 << 28;
+
+/// The largest image put on the clipboard, in pixels (it is copied whole, twice).
+pub const MAX_CLIPBOARD_PIXELS: u64 = 8192 * 8192;
+
+/// The largest metadata chunk read back from a picture: a scene is a few kilobytes.
+pub const MAX_METADATA_BYTES: usize = 4 << 20;
+
+/// The largest side of a texture, in pixels.
+pub const MAX_TEXTURE_SIDE: u32 = 16384;
+
+/// The most memory decoding one texture may take.
+pub const MAX_TEXTURE_BYTES: u64 = 1 << 30;
+
+/// The largest tessellation accepted for one object, in quads (2048 × 2048).
+pub const MAX_QUADS: u64 = 2048 * 2048;
+
+/// A picture of `width`×`height` made whole in memory: the GiB it would need when that is
+/// over [`MAX_IN_MEMORY_PIXELS`].
+pub fn over_in_memory(width: u32, height: u32) -> Option<f64> {
+    let pixels = width as u64 * height as u64;
+    (pixels > MAX_IN_MEMORY_PIXELS).then(|| pixels as f64 * 4.0 / (1u64 << 30) as f64)
+}
+
+/// A picture too large to make whole in memory: the error that names the rule.
+#[derive(Debug, thiserror::Error)]
+#[error("a {width}x{height} {what} would need {gib:.1} GiB at once (at most 1): {advice}")]
+pub struct TooLargeForMemory {
+    pub width: u32,
+    pub height: u32,
+    pub gib: f64,
+    pub what: &'static str,
+    pub advice: &'static str,
+}
+
+/// Checks a picture of `width`×`height` made whole in memory against
+/// [`MAX_IN_MEMORY_PIXELS`]; `what` and `advice` go into the error.
+pub fn check_in_memory(
+    width: u32,
+    height: u32,
+    what: &'static str,
+    advice: &'static str,
+) -> Result<(), TooLargeForMemory> {
+    match over_in_memory(width, height) {
+        Some(gib) => Err(TooLargeForMemory {
+            width,
+            height,
+            gib,
+            what,
+            advice,
+        }),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,497 @@
+//! Pictures: what a picture file lightbench writes is, and making one. The metadata every PNG
+//! carries (the scene, the capture settings, and a compare picture's panes or a sheet's sweep
+//! as plain data), PNG with metadata in and out, previews, and "make this picture and write it
+//! to this path" for a capture, a compare picture and a sweep sheet. The command line and the
+//! gallery both call it; `capture`, `compare` and `sweep` make pixels and know nothing of files.
+
+use std::io::Write;
+use std::path::Path;
+use std::sync::Arc;
+
+use image::RgbaImage;
+use serde::{Deserialize, Serialize};
+
+use crate::capture::{self, CaptureError, CaptureSettings, CaptureTimes, Control};
+use crate::compare::Compare;
+use crate::limits::{self, MAX_METADATA_BYTES};
+use crate::output::{ImageFormat, OutputError};
+use crate::render::{GpuCache, Renderer};
+use crate::scene::{Scene, SceneError};
+use crate::sweep::{SweepError, SweepSpec, SweepTimes};
+
+/// The PNG text chunk (iTXt) keyword that holds a picture's [`Metadata`].
+pub const METADATA_KEYWORD: &str = "lightbench";
+
+/// What a picture's PNG carries: enough to make it again.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Metadata {
+    pub lightbench_version: String,
+    pub capture: CaptureSettings,
+    pub scene: Scene,
+    /// A contact sheet's sweep; its cells render with `capture`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSpec>,
+    /// A picture of compare mode's panes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<Compare>,
+}
+
+impl Metadata {
+    /// A capture of `scene` with `settings`; texture paths made absolute, so `--from` finds
+    /// them from anywhere.
+    pub fn of_capture(scene: &Scene, base_dir: &Path, settings: &CaptureSettings) -> Metadata {
+        Metadata {
+            lightbench_version: env!("CARGO_PKG_VERSION").to_string(),
+            capture: settings.clone(),
+            scene: scene.with_texture_paths(base_dir, None),
+            sweep: None,
+            compare: None,
+        }
+    }
+
+    /// A picture of compare mode's panes.
+    pub fn of_compare(
+        scene: &Scene,
+        base_dir: &Path,
+        compare: &Compare,
+        settings: &CaptureSettings,
+    ) -> Metadata {
+        Metadata {
+            compare: Some(compare.clone()),
+            ..Metadata::of_capture(scene, base_dir, settings)
+        }
+    }
+
+    /// A contact sheet: the base scene, the cells' settings and the spec.
+    pub fn of_sweep(scene: &Scene, base_dir: &Path, spec: &SweepSpec) -> Metadata {
+        Metadata {
+            sweep: Some(spec.clone()),
+            ..Metadata::of_capture(scene, base_dir, &spec.cell_settings())
+        }
+    }
+
+    /// What the picture shows, in a few words: "1280x720, no supersampling, opaque".
+    pub fn describe(&self) -> String {
+        let c = &self.capture;
+        if let Some(spec) = &self.sweep {
+            return format!(
+                "a sweep of {} cells of {}x{}",
+                spec.columns() * spec.rows(),
+                spec.cell[0],
+                spec.cell[1]
+            );
+        }
+        if let Some(compare) = &self.compare {
+            return format!("{} panes in {}x{}", compare.panes.len(), c.width, c.height);
+        }
+        let supersample = if c.supersample == 1 {
+            "no supersampling".to_string()
+        } else {
+            format!("supersample {0}×{0}", c.supersample)
+        };
+        format!(
+            "{}x{}, {supersample}, {}",
+            c.width,
+            c.height,
+            if c.transparent {
+                "transparent"
+            } else {
+                "opaque"
+            }
+        )
+    }
+}
+
+/// Why a picture was not made, read or written. A cancel is its own variant.
+#[derive(Debug, thiserror::Error)]
+pub enum PictureError {
+    #[error("cancelled")]
+    Cancelled,
+    #[error(transparent)]
+    Capture(CaptureError),
+    #[error(transparent)]
+    Sweep(SweepError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error(transparent)]
+    TooLarge(#[from] limits::TooLargeForMemory),
+    /// A picture file that cannot be used: the path, and why.
+    #[error("{path}: {message}")]
+    File { path: String, message: String },
+}
+
+impl From<CaptureError> for PictureError {
+    fn from(e: CaptureError) -> PictureError {
+        match e {
+            CaptureError::Cancelled => PictureError::Cancelled,
+            other => PictureError::Capture(other),
+        }
+    }
+}
+
+impl From<SweepError> for PictureError {
+    fn from(e: SweepError) -> PictureError {
+        match e {
+            SweepError::Capture(CaptureError::Cancelled) => PictureError::Cancelled,
+            other => PictureError::Sweep(other),
+        }
+    }
+}
+
+/// A small copy of an image made from its rows as they stream past (nearest sampling), so a
+/// capture of any size gets a thumbnail without ever being whole in memory.
+pub struct Preview {
+    source: (u32, u32),
+    pub image: RgbaImage,
+    /// The next source row to arrive, and the next preview row to fill.
+    source_row: u32,
+    preview_row: u32,
+}
+
+impl Preview {
+    /// A preview of a `width`×`height` image, fitted in `max`×`max`.
+    pub fn new(width: u32, height: u32, max: u32) -> Preview {
+        let scale = (max as f64 / width.max(height) as f64).min(1.0);
+        let (w, h) = (
+            ((width as f64 * scale).round() as u32).max(1),
+            ((height as f64 * scale).round() as u32).max(1),
+        );
+        Preview {
+            source: (width, height),
+            image: RgbaImage::new(w, h),
+            source_row: 0,
+            preview_row: 0,
+        }
+    }
+
+    /// Takes the next rows of the source, `width` pixels each.
+    pub fn push(&mut self, rows: &[u8]) {
+        let (width, height) = self.source;
+        let (w, h) = self.image.dimensions();
+        // The source row under the centre of preview row `py` (and likewise for columns).
+        let source_row = |py: u32| ((2 * py as u64 + 1) * height as u64 / (2 * h as u64)) as u32;
+        for line in rows.chunks_exact(width as usize * 4) {
+            let y = self.source_row;
+            self.source_row += 1;
+            while self.preview_row < h && source_row(self.preview_row) == y {
+                for px in 0..w {
+                    let sx = ((2 * px as u64 + 1) * width as u64 / (2 * w as u64)) as usize;
+                    let pixel = &line[sx * 4..sx * 4 + 4];
+                    self.image.put_pixel(
+                        px,
+                        self.preview_row,
+                        image::Rgba([pixel[0], pixel[1], pixel[2], pixel[3]]),
+                    );
+                }
+                self.preview_row += 1;
+            }
+        }
+    }
+}
+
+/// The largest side of the preview the gallery keeps of a picture.
+pub const PREVIEW_SIDE: u32 = 1024;
+
+/// A copy of `image` fitted in `max`×`max`.
+pub fn preview_of(image: &RgbaImage, max: u32) -> RgbaImage {
+    let mut preview = Preview::new(image.width(), image.height(), max);
+    preview.push(image.as_raw());
+    preview.image
+}
+
+/// Renders a capture straight into a file: a PNG streamed band by band with the metadata
+/// embedded (memory stays at one band of tiles), or a JPEG. Written whole or not at all.
+pub fn write_capture(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    settings: &CaptureSettings,
+    path: &Path,
+    format: ImageFormat,
+    control: &mut Control<'_>,
+) -> Result<CaptureTimes, PictureError> {
+    settings.check()?;
+    let mut times = CaptureTimes::default();
+    let metadata = Metadata::of_capture(scene, base_dir, settings);
+    match format {
+        ImageFormat::Jpeg { .. } => {
+            check_jpeg_size(settings.width, settings.height)?;
+            let image = capture::capture_image_with(renderer, scene, base_dir, settings, control)?;
+            let started = std::time::Instant::now();
+            let encoded =
+                crate::output::encode(&image, format).map_err(|message| OutputError::Encode {
+                    path: path.display().to_string(),
+                    message,
+                })?;
+            times.encode = started.elapsed().as_secs_f64();
+            let started = std::time::Instant::now();
+            crate::output::write_atomically(path, &encoded)?;
+            times.write = started.elapsed().as_secs_f64();
+            Ok(times)
+        }
+        ImageFormat::Png => {
+            let write_error = |message: String| OutputError::Write {
+                path: path.display().to_string(),
+                message,
+            };
+            let mut file = crate::output::AtomicFile::create(path)?;
+            {
+                let mut writer = png_writer(
+                    std::io::BufWriter::new(file.as_file_mut()),
+                    settings.width,
+                    settings.height,
+                    &metadata,
+                )
+                .map_err(write_error)?;
+                let mut stream = writer
+                    .stream_writer()
+                    .map_err(|e| write_error(e.to_string()))?;
+                let mut encode = 0.0;
+                capture::render_bands::<PictureError>(
+                    renderer,
+                    scene,
+                    base_dir,
+                    settings,
+                    control,
+                    &mut |rows| {
+                        let started = std::time::Instant::now();
+                        stream
+                            .write_all(rows)
+                            .map_err(|e| write_error(e.to_string()))?;
+                        encode += started.elapsed().as_secs_f64();
+                        Ok(())
+                    },
+                    &mut times,
+                )?;
+                times.encode += encode;
+                let started = std::time::Instant::now();
+                stream.finish().map_err(|e| write_error(e.to_string()))?;
+                times.encode += started.elapsed().as_secs_f64();
+            }
+            let started = std::time::Instant::now();
+            file.commit()?;
+            times.write = started.elapsed().as_secs_f64();
+            Ok(times)
+        }
+    }
+}
+
+/// A picture of compare mode's panes, written as one PNG (with the panes in its metadata) or
+/// JPEG; the picture is returned too (the gallery previews it).
+#[allow(clippy::too_many_arguments)]
+pub fn write_compare(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    compare: &Compare,
+    settings: &CaptureSettings,
+    path: &Path,
+    format: ImageFormat,
+    control: &mut Control<'_>,
+) -> Result<RgbaImage, PictureError> {
+    let image =
+        crate::compare::render_picture(renderer, scene, base_dir, compare, settings, control)?;
+    write_whole(
+        &image,
+        &Metadata::of_compare(scene, base_dir, compare, settings),
+        path,
+        format,
+    )?;
+    Ok(image)
+}
+
+/// A contact sheet rendered on `jobs` workers sharing `cache`, written as a PNG that carries
+/// its sweep and scene.
+pub fn write_sweep(
+    cache: &Arc<GpuCache>,
+    scene: &Scene,
+    base_dir: &Path,
+    spec: &SweepSpec,
+    jobs: usize,
+    path: &Path,
+    control: &mut Control<'_>,
+) -> Result<(RgbaImage, SweepTimes), PictureError> {
+    let (sheet, times) = crate::sweep::render_sheet(cache, scene, base_dir, spec, jobs, control)?;
+    write_whole(
+        &sheet,
+        &Metadata::of_sweep(scene, base_dir, spec),
+        path,
+        ImageFormat::Png,
+    )?;
+    Ok((sheet, times))
+}
+
+/// Writes a picture made whole in memory: PNG with its metadata, or JPEG. Whole or not at all.
+fn write_whole(
+    image: &RgbaImage,
+    metadata: &Metadata,
+    path: &Path,
+    format: ImageFormat,
+) -> Result<(), PictureError> {
+    let encode_error = |message| OutputError::Encode {
+        path: path.display().to_string(),
+        message,
+    };
+    let bytes = match format {
+        ImageFormat::Png => png_bytes(image, metadata).map_err(encode_error)?,
+        jpeg => crate::output::encode(image, jpeg).map_err(encode_error)?,
+    };
+    crate::output::write_atomically(path, &bytes)?;
+    Ok(())
+}
+
+/// Writes picture `file` to `to`: PNG (a copy, metadata included) or JPEG, by the extension.
+/// Written whole or not at all.
+pub fn save_copy(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), PictureError> {
+    match ImageFormat::from_path(to, jpeg_quality)? {
+        ImageFormat::Png => {
+            let mut source = std::fs::File::open(file).map_err(|e| PictureError::File {
+                path: file.display().to_string(),
+                message: format!("cannot read it: {e}"),
+            })?;
+            let mut out = crate::output::AtomicFile::create(to)?;
+            std::io::copy(&mut source, out.as_file_mut()).map_err(|e| OutputError::Write {
+                path: to.display().to_string(),
+                message: e.to_string(),
+            })?;
+            out.commit()?;
+            Ok(())
+        }
+        jpeg => {
+            let metadata = read_metadata(file)?;
+            check_jpeg_size(metadata.capture.width, metadata.capture.height)?;
+            let image = read_image(file)?;
+            crate::output::save_image(&image, to, jpeg)?;
+            Ok(())
+        }
+    }
+}
+
+/// A picture file's pixels, whole (for the clipboard and JPEG copies).
+pub fn read_image(file: &Path) -> Result<RgbaImage, PictureError> {
+    crate::assets::TextureSource::File(file.to_path_buf())
+        .load()
+        .map_err(|e| PictureError::File {
+            path: file.display().to_string(),
+            message: e.to_string(),
+        })
+}
+
+/// A JPEG is encoded from the whole image in memory.
+pub fn check_jpeg_size(width: u32, height: u32) -> Result<(), limits::TooLargeForMemory> {
+    limits::check_in_memory(
+        width,
+        height,
+        "JPEG",
+        "write a PNG (streamed in tiles) instead",
+    )
+}
+
+/// A PNG writer for an RGBA image of `width`×`height` whose header carries `metadata`.
+fn png_writer<W: Write>(
+    out: W,
+    width: u32,
+    height: u32,
+    metadata: &Metadata,
+) -> Result<png::Writer<W>, String> {
+    let mut encoder = png::Encoder::new(out, width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    let json = serde_json::to_string(metadata).expect("metadata serialises");
+    encoder
+        .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
+        .map_err(|e| e.to_string())?;
+    encoder.write_header().map_err(|e| e.to_string())
+}
+
+/// A finished picture as PNG bytes, with its metadata.
+pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    let mut writer = png_writer(&mut bytes, image.width(), image.height(), metadata)?;
+    writer
+        .write_image_data(image.as_raw())
+        .map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())?;
+    Ok(bytes)
+}
+
+/// A preview of a capture's PNG (RGBA, 8 bits), fitted in `max`×`max`, read a row at a time.
+pub fn preview_from_file(path: &Path, max: u32) -> Result<RgbaImage, PictureError> {
+    let error = |message: String| PictureError::File {
+        path: path.display().to_string(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|e| error(format!("not a readable PNG ({e})")))?;
+    let info = reader.info();
+    if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
+        return Err(error("not an RGBA capture".into()));
+    }
+    let mut preview = Preview::new(info.width, info.height, max);
+    while let Some(row) = reader
+        .next_row()
+        .map_err(|e| error(format!("the PNG is truncated or damaged ({e})")))?
+    {
+        preview.push(row.data());
+    }
+    Ok(preview.image)
+}
+
+/// Reads the metadata a capture carries. A PNG without it, a truncated file or an oversized
+/// chunk is an error that says so.
+pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
+    let error = |message: String| PictureError::File {
+        path: path.display().to_string(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
+    let mut decoder = png::Decoder::new_with_limits(
+        std::io::BufReader::new(file),
+        png::Limits {
+            bytes: MAX_METADATA_BYTES,
+        },
+    );
+    decoder.set_ignore_text_chunk(false);
+    let mut reader = decoder.read_info().map_err(|e| match e {
+        png::DecodingError::LimitsExceeded => error(format!(
+            "its metadata is larger than {} MiB",
+            MAX_METADATA_BYTES >> 20
+        )),
+        other => error(format!("not a readable PNG ({other})")),
+    })?;
+    let metadata_text = reader
+        .info()
+        .utf8_text
+        .iter()
+        .find(|c| c.keyword == METADATA_KEYWORD)
+        .map(|chunk| chunk.get_text());
+    // The image data must be whole too: read it through, a row at a time.
+    loop {
+        match reader.next_row() {
+            Ok(Some(_)) => {}
+            Ok(None) => break,
+            Err(e) => return Err(error(format!("the PNG is truncated or damaged ({e})"))),
+        }
+    }
+    let text = metadata_text
+        .ok_or_else(|| error("not a lightbench capture: it carries no lightbench metadata".into()))?
+        .map_err(|e| error(format!("unreadable metadata ({e})")))?;
+    if text.len() > MAX_METADATA_BYTES {
+        return Err(error(format!(
+            "its metadata is larger than {} MiB",
+            MAX_METADATA_BYTES >> 20
+        )));
+    }
+    let metadata: Metadata = serde_json::from_str(&text)
+        .map_err(|e| error(format!("malformed lightbench metadata: {e}")))?;
+    metadata
+        .scene
+        .validate()
+        .map_err(|e: SceneError| error(format!("its scene is invalid: {e}")))?;
+    metadata.capture.check().map_err(|e| error(e.to_string()))?;
+    Ok(metadata)
+}
