@@ -306,9 +306,24 @@ impl Shot {
     }
 }
 
-/// The name of the file for capture `number` in the gallery's folder.
+/// The one rule for capture file names, kept or saved: `capture-001.png`, numbered from 1.
+pub fn capture_name(number: usize) -> String {
+    format!("capture-{number:03}.png")
+}
+
+/// The number a capture file's name carries (any count of digits: earlier versions kept
+/// `capture-0001.png`).
+pub fn capture_number(path: &Path) -> Option<usize> {
+    path.file_stem()?
+        .to_str()?
+        .strip_prefix("capture-")?
+        .parse()
+        .ok()
+}
+
+/// The file for capture `number` in the gallery's folder.
 pub fn file_for(dir: &Path, number: usize) -> PathBuf {
-    dir.join(format!("capture-{number:04}.png"))
+    dir.join(capture_name(number))
 }
 
 /// Marks a kept capture as saved, so the next session does not bring it back; returns where
@@ -341,7 +356,7 @@ pub fn load_kept(dir: &Path) -> (Vec<Shot>, Vec<String>) {
             paths.push(path);
         }
     }
-    paths.sort();
+    paths.sort_by_key(|p| (capture_number(p), p.clone()));
     let (mut shots, mut problems) = (Vec::new(), Vec::new());
     for path in paths {
         match picture::read_metadata(&path)

@@ -82,6 +82,28 @@ pub struct Status {
     pub is_error: bool,
 }
 
+/// What the large view of a capture offers, in the order of its buttons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::VariantArray)]
+enum ShotAction {
+    Save,
+    Copy,
+    Restore,
+    Delete,
+}
+
+impl ShotAction {
+    const ALL: &'static [ShotAction] = <ShotAction as strum::VariantArray>::VARIANTS;
+
+    fn label(self) -> &'static str {
+        match self {
+            ShotAction::Save => "Save…",
+            ShotAction::Copy => "Copy",
+            ShotAction::Restore => "Restore scene",
+            ShotAction::Delete => "Delete",
+        }
+    }
+}
+
 /// What a drag in the viewport does, decided when it starts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Drag {
@@ -217,14 +239,7 @@ impl Workbench {
                 let (shots, problems) = gallery::load_kept(&dir);
                 app.next_number = shots
                     .iter()
-                    .filter_map(|s| {
-                        s.file
-                            .file_stem()?
-                            .to_str()?
-                            .strip_prefix("capture-")?
-                            .parse::<usize>()
-                            .ok()
-                    })
+                    .filter_map(|s| gallery::capture_number(&s.file))
                     .max()
                     .unwrap_or(0)
                     + 1;
@@ -585,7 +600,7 @@ impl Workbench {
     /// Saves every capture into `folder` as capture-001.png, capture-002.png...
     pub fn save_all(&mut self, ctx: &egui::Context, folder: &Path) {
         let destinations = (0..self.shots.len())
-            .map(|i| (i, folder.join(format!("capture-{:03}.png", i + 1))))
+            .map(|i| (i, folder.join(gallery::capture_name(i + 1))))
             .collect();
         self.save_shots(ctx, destinations);
     }
@@ -758,22 +773,21 @@ impl Workbench {
                 }
                 self.shots[i].show(ui, [720.0, 480.0], true);
                 ui.horizontal(|ui| {
-                    for name in ["Save…", "Copy", "Restore scene", "Delete"] {
-                        if ui.button(name).clicked() {
-                            action = Some(name);
+                    for &what in ShotAction::ALL {
+                        if ui.button(what.label()).clicked() {
+                            action = Some(what);
                         }
                     }
                 });
             });
         match action {
-            Some("Save…") => match self
-                .dialogs
-                .save_image(&format!("capture-{:03}.png", i + 1))
-            {
-                Some(path) => self.save_shots(ctx, vec![(i, path)]),
-                None => self.tell(NO_FILE_CHOSEN),
-            },
-            Some("Copy") => match self.shots[i].full_image() {
+            Some(ShotAction::Save) => {
+                match self.dialogs.save_image(&gallery::capture_name(i + 1)) {
+                    Some(path) => self.save_shots(ctx, vec![(i, path)]),
+                    None => self.tell(NO_FILE_CHOSEN),
+                }
+            }
+            Some(ShotAction::Copy) => match self.shots[i].full_image() {
                 Ok(image) => {
                     ctx.copy_image(egui::ColorImage::from_rgba_unmultiplied(
                         [image.width() as usize, image.height() as usize],
@@ -783,7 +797,7 @@ impl Workbench {
                 }
                 Err(e) => self.fail(format!("Cannot copy the capture: {e}")),
             },
-            Some("Restore scene") => {
+            Some(ShotAction::Restore) => {
                 self.scene = self.shots[i].metadata.scene.clone();
                 if let Some(compare) = &self.shots[i].metadata.compare {
                     self.compare = compare.clone();
@@ -793,8 +807,8 @@ impl Workbench {
                     i + 1
                 ));
             }
-            Some("Delete") => self.delete_shot(i),
-            _ => {}
+            Some(ShotAction::Delete) => self.delete_shot(i),
+            None => {}
         }
         if !open {
             self.viewing = None;
