@@ -37,9 +37,9 @@ fn main() {
     let first = started.elapsed();
     let before = rss_mb();
     let started = Instant::now();
-    let state = harness.state_mut();
-    state.compare.on = true;
-    state.compare.set_count(4);
+    let compare = harness.state_mut().compare_mut();
+    compare.on = true;
+    compare.set_count(4);
     harness.run();
     harness.render().expect("renders");
     let compare = started.elapsed();

@@ -102,15 +102,16 @@ fn click_at(
 
 /// The viewport's part of the window as rendered, without the markers drawn over it.
 fn viewport_image(harness: &mut Harness<'static, Workbench>) -> RgbaImage {
-    let markers = harness.state().show_markers;
-    harness.state_mut().show_markers = false;
+    let markers = harness.state().view().show_markers;
+    harness.state_mut().view_mut().show_markers = false;
     harness.run();
     let rect = harness
         .state()
+        .view()
         .viewport_rect
         .expect("the viewport was laid out");
     let window = harness.render().expect("the harness renders");
-    harness.state_mut().show_markers = markers;
+    harness.state_mut().view_mut().show_markers = markers;
     let ppp = 1.0; // the harness's pixels per point
     let (x, y) = (
         (rect.left() * ppp).round() as u32,
@@ -168,7 +169,7 @@ fn the_viewport_shows_what_lightbench_render_draws() {
         image.height()
     );
     let reference = reference_render(
-        &harness.state().scene.clone(),
+        &harness.state().scene().clone(),
         image.width(),
         image.height(),
     );
@@ -187,7 +188,7 @@ fn raising_the_exponent_shrinks_the_highlight() {
         .get_by_label("Exponent n")
         .set_value_accesskit(400.0);
     harness.run();
-    assert_eq!(harness.state().scene.light.exponent, 400.0);
+    assert_eq!(harness.state().scene().light.exponent, 400.0);
     let after = highlight_pixels(&viewport_image(&mut harness));
     assert!(
         after > 0 && after * 2 < before,
@@ -225,10 +226,10 @@ fn unlit_removes_the_shading() {
     let mut harness = workbench(Scripted::default());
     harness.get_by_label("Unlit").click();
     harness.run();
-    assert_eq!(harness.state().scene.shading, Shading::Unlit);
+    assert_eq!(harness.state().scene().shading, Shading::Unlit);
     let image = viewport_image(&mut harness);
     let reference = reference_render(
-        &harness.state().scene.clone(),
+        &harness.state().scene().clone(),
         image.width(),
         image.height(),
     );
@@ -259,7 +260,7 @@ fn hiding_the_torus_removes_its_pixels_and_undo_brings_them_back() {
 
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
-    assert!(harness.state().scene.objects[2].visible);
+    assert!(harness.state().scene().objects[2].visible);
     assert_eq!(
         max_difference(&viewport_image(&mut harness), &shown),
         0,
@@ -272,7 +273,7 @@ fn hiding_the_torus_removes_its_pixels_and_undo_brings_them_back() {
     );
     harness.run();
     assert!(
-        !harness.state().scene.objects[2].visible,
+        !harness.state().scene().objects[2].visible,
         "redo hides it again"
     );
 }
@@ -280,9 +281,9 @@ fn hiding_the_torus_removes_its_pixels_and_undo_brings_them_back() {
 #[test]
 fn clicking_an_object_selects_it_and_ctrl_drag_turns_it() {
     let mut harness = workbench(Scripted::default());
-    let rect = harness.state().viewport_rect.unwrap();
+    let rect = harness.state().view().viewport_rect.unwrap();
     // The course's sphere sits left of centre.
-    let scene = harness.state().scene.clone();
+    let scene = harness.state().scene().clone();
     let aspect = rect.width() / rect.height();
     let clip = lightbench::render::uniforms::clip_from_view(&scene, aspect)
         * lightbench::render::uniforms::view_from_world(&scene);
@@ -292,13 +293,17 @@ fn clicking_an_object_selects_it_and_ctrl_drag_turns_it() {
         rect.top() + (1.0 - ndc.y) / 2.0 * rect.height(),
     );
     click_at(&mut harness, at, egui::Modifiers::NONE);
-    assert_eq!(harness.state().selected, Some(1), "the sphere is selected");
+    assert_eq!(
+        harness.state().view().selected,
+        Some(1),
+        "the sphere is selected"
+    );
     assert!(
         harness.query_by_label("Radius").is_some(),
         "its fields are shown"
     );
 
-    let before = harness.state().scene.objects[1].rotation_deg;
+    let before = harness.state().scene().objects[1].rotation_deg;
     harness.event(egui::Event::ModifiersChanged(egui::Modifiers::COMMAND));
     harness.drag_at(at);
     harness.hover_at(at + egui::vec2(30.0, 0.0));
@@ -306,13 +311,13 @@ fn clicking_an_object_selects_it_and_ctrl_drag_turns_it() {
     harness.drop_at(at + egui::vec2(60.0, 0.0));
     harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
     harness.run();
-    let after = harness.state().scene.objects[1].rotation_deg;
+    let after = harness.state().scene().objects[1].rotation_deg;
     assert!(
         after.y > before.y + 10.0,
         "ctrl-drag turned the sphere: {before} -> {after}"
     );
     assert_eq!(
-        harness.state().scene.camera,
+        harness.state().scene().camera,
         Scene::default().camera,
         "and did not orbit"
     );
@@ -321,22 +326,22 @@ fn clicking_an_object_selects_it_and_ctrl_drag_turns_it() {
 #[test]
 fn orbiting_moves_the_eye_but_is_not_an_edit() {
     let mut harness = workbench(Scripted::default());
-    let rect = harness.state().viewport_rect.unwrap();
-    let eye = harness.state().scene.camera.eye;
+    let rect = harness.state().view().viewport_rect.unwrap();
+    let eye = harness.state().scene().camera.eye;
     harness.drag_at(rect.center());
     harness.hover_at(rect.center() + egui::vec2(80.0, 20.0));
     harness.drop_at(rect.center() + egui::vec2(80.0, 20.0));
     harness.run();
-    let moved = harness.state().scene.camera.eye;
+    let moved = harness.state().scene().camera.eye;
     assert!(moved.distance(eye) > 0.1, "the eye moved: {eye} -> {moved}");
-    let target = harness.state().scene.camera.target;
+    let target = harness.state().scene().camera.target;
     assert!(
         (moved - target).length() - (eye - target).length() < 1e-3,
         "orbit keeps the distance"
     );
     harness.get_by_label("Reset view").click();
     harness.run();
-    assert_eq!(harness.state().scene.camera.eye, eye);
+    assert_eq!(harness.state().scene().camera.eye, eye);
 }
 
 #[test]
@@ -351,12 +356,12 @@ fn open_and_save_go_through_the_dialog_seam() {
     dialogs.answer(Some(bad));
     harness.get_by_label("Open scene…").click();
     harness.run();
-    let status = harness.state().status.clone().expect("a message");
+    let status = harness.state().status().cloned().expect("a message");
     assert!(
         status.is_error && status.text.contains("light.exponent"),
         "{status:?}"
     );
-    assert_eq!(harness.state().scene, Scene::default());
+    assert_eq!(*harness.state().scene(), Scene::default());
     assert!(
         harness.query_by_label_contains("light.exponent").is_some(),
         "the message is on screen"
@@ -368,8 +373,8 @@ fn open_and_save_go_through_the_dialog_seam() {
     dialogs.answer(Some(good.clone()));
     harness.get_by_label("Open scene…").click();
     harness.run();
-    assert_eq!(harness.state().scene.shading, Shading::Flat);
-    assert_eq!(harness.state().scene.light.exponent, 7.0);
+    assert_eq!(harness.state().scene().shading, Shading::Flat);
+    assert_eq!(harness.state().scene().light.exponent, 7.0);
 
     // Save writes the scene file whole.
     let saved = dir.path().join("saved.json");
@@ -382,8 +387,8 @@ fn open_and_save_go_through_the_dialog_seam() {
     dialogs.answer(Some(dir.path().join("no/such/folder/x.json")));
     harness.get_by_label("Save scene…").click();
     harness.run();
-    assert!(harness.state().status.as_ref().unwrap().is_error);
-    assert_eq!(harness.state().scene.light.exponent, 7.0);
+    assert!(harness.state().status().unwrap().is_error);
+    assert_eq!(harness.state().scene().light.exponent, 7.0);
     assert_eq!(
         *dialogs.asked.lock().unwrap(),
         ["open scene", "open scene", "save scene", "save scene"]
@@ -399,18 +404,18 @@ fn a_broken_texture_is_refused_with_a_message() {
     let mut harness = workbench(dialogs.clone());
     harness.get_by_label("Sphere 2").click();
     harness.run();
-    assert_eq!(harness.state().selected, Some(1));
+    assert_eq!(harness.state().view().selected, Some(1));
     dialogs.answer(Some(corrupt));
     harness.get_by_label("Load texture…").click();
     harness.run();
     assert_eq!(*dialogs.asked.lock().unwrap(), ["open texture"]);
-    let status = harness.state().status.clone().unwrap();
+    let status = harness.state().status().cloned().unwrap();
     assert!(
         status.is_error && status.text.contains("corrupt.png"),
         "{status:?}"
     );
     assert_eq!(
-        harness.state().scene,
+        *harness.state().scene(),
         Scene::default(),
         "the sphere keeps its texture"
     );
@@ -427,7 +432,7 @@ fn a_resize_reallocates_the_target_once() {
     harness.run();
     viewport_image(&mut harness);
     let (_, after) = harness.state().viewport_counts().unwrap();
-    let rect = harness.state().viewport_rect.unwrap();
+    let rect = harness.state().view().viewport_rect.unwrap();
     assert_eq!(resized.width(), rect.width().round() as u32);
     assert_eq!(after, before + 1, "one new target for one new size");
 }
@@ -444,10 +449,10 @@ fn whole_window_snapshots() {
 #[test]
 fn dragging_the_light_marker_moves_the_light_across_the_view() {
     let mut harness = workbench(Scripted::default());
-    harness.state_mut().scene.light.position = glam::Vec3::new(0.0, 2.0, 0.0);
+    harness.state_mut().scene_mut().light.position = glam::Vec3::new(0.0, 2.0, 0.0);
     harness.run();
-    let rect = harness.state().viewport_rect.unwrap();
-    let scene = harness.state().scene.clone();
+    let rect = harness.state().view().viewport_rect.unwrap();
+    let scene = harness.state().scene().clone();
     let clip = lightbench::render::uniforms::clip_from_view(&scene, rect.width() / rect.height())
         * lightbench::render::uniforms::view_from_world(&scene);
     let ndc = clip.project_point3(scene.light.position);
@@ -460,7 +465,7 @@ fn dragging_the_light_marker_moves_the_light_across_the_view() {
     harness.hover_at(at + egui::vec2(80.0, 0.0));
     harness.drop_at(at + egui::vec2(80.0, 0.0));
     harness.run();
-    let after = harness.state().scene.clone();
+    let after = harness.state().scene().clone();
     let moved = after.light.position;
     assert!(moved.x > 0.3, "the light went right: {moved}");
     let forward = (scene.camera.target - scene.camera.eye).normalize();
@@ -476,7 +481,7 @@ fn dragging_the_light_marker_moves_the_light_across_the_view() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
     assert_eq!(
-        harness.state().scene.light.position,
+        harness.state().scene().light.position,
         scene.light.position,
         "undo puts it back"
     );
@@ -514,9 +519,9 @@ fn the_last_session_comes_back() {
     let mut again = workbench_with(Scripted::default(), None, Some(storage));
     again.run();
     let state = again.state();
-    assert_eq!(state.scene.light.exponent, 77.0);
-    assert_eq!(state.scene.shading, Shading::Gouraud);
-    assert_eq!(state.msaa, 1);
+    assert_eq!(state.scene().light.exponent, 77.0);
+    assert_eq!(state.scene().shading, Shading::Gouraud);
+    assert_eq!(state.view().msaa, 1);
 }
 
 /// A file dropped on the window, as the windowing layer hands it to egui.
@@ -550,7 +555,7 @@ fn dropped_files_open_scenes_and_give_textures() {
         .save(&red)
         .unwrap();
     drop_file(&mut harness, &red);
-    let status = harness.state().status.clone().unwrap();
+    let status = harness.state().status().cloned().unwrap();
     assert!(
         status.is_error && status.text.contains("Select an object"),
         "{status:?}"
@@ -559,7 +564,7 @@ fn dropped_files_open_scenes_and_give_textures() {
     harness.get_by_label("Sphere 2").click();
     harness.run();
     drop_file(&mut harness, &red);
-    match &harness.state().scene.objects[1].material {
+    match &harness.state().scene().objects[1].material {
         lightbench::scene::Material::Texture(path) => assert!(path.ends_with("red.png"), "{path}"),
         other => panic!("the sphere should have the dropped texture, has {other:?}"),
     }
@@ -576,8 +581,8 @@ fn dropped_files_open_scenes_and_give_textures() {
     let scene = dir.path().join("dropped.json");
     std::fs::write(&scene, r#"{"shading": "normals"}"#).unwrap();
     drop_file(&mut harness, &scene);
-    assert_eq!(harness.state().scene.shading, Shading::Normals);
-    assert_eq!(harness.state().scene_path.as_deref(), Some(scene.as_path()));
+    assert_eq!(harness.state().scene().shading, Shading::Normals);
+    assert_eq!(harness.state().scene_path(), Some(scene.as_path()));
 }
 
 #[test]
@@ -589,7 +594,7 @@ fn a_collapsed_viewport_draws_nothing_and_survives() {
     harness.set_size(egui::vec2(1000.0, 20.0));
     harness.run();
     harness.render().expect("renders without the viewport");
-    let rect = harness.state().viewport_rect.unwrap();
+    let rect = harness.state().view().viewport_rect.unwrap();
     assert!(
         rect.width() < 1.0 || rect.height() < 1.0,
         "collapsed: {rect:?}"
@@ -622,7 +627,7 @@ fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
 
 /// A capture's pixels, from its file.
 fn shot_pixels(harness: &Harness<'static, Workbench>, index: usize) -> RgbaImage {
-    image::open(&harness.state().shots[index].file)
+    image::open(&harness.state().gallery().shots[index].file)
         .unwrap()
         .to_rgba8()
 }
@@ -635,10 +640,10 @@ fn workbench_keeping_captures_in(dir: &Path) -> Harness<'static, Workbench> {
 fn a_picture_is_the_scene_without_the_ui() {
     let mut harness = workbench(Scripted::default());
     // The viewport's size when the picture is taken (the gallery then takes some of its room).
-    let rect = harness.state().viewport_rect.unwrap();
+    let rect = harness.state().view().viewport_rect.unwrap();
     harness.get_by_label("Take a picture").click();
     wait_for_picture(&mut harness);
-    assert_eq!(harness.state().shots.len(), 1);
+    assert_eq!(harness.state().gallery().shots.len(), 1);
     let image = shot_pixels(&harness, 0);
     assert_eq!(
         image.dimensions(),
@@ -646,7 +651,7 @@ fn a_picture_is_the_scene_without_the_ui() {
         "the viewport's size"
     );
     let reference = reference_render(
-        &harness.state().scene.clone(),
+        &harness.state().scene().clone(),
         image.width(),
         image.height(),
     );
@@ -664,7 +669,7 @@ fn a_picture_is_the_scene_without_the_ui() {
 #[test]
 fn typed_size_and_transparency_go_into_the_picture() {
     let mut harness = workbench(Scripted::default());
-    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(97, 61);
+    harness.state_mut().picture_settings_mut().size = lightbench::app::PictureSize::Fixed(97, 61);
     harness.get_by_label("transparent").click();
     harness.run();
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
@@ -676,7 +681,12 @@ fn typed_size_and_transparency_go_into_the_picture() {
         0,
         "transparent where no object is"
     );
-    assert!(harness.state().shots[0].metadata.capture.transparent);
+    assert!(
+        harness.state().gallery().shots[0]
+            .metadata
+            .capture
+            .transparent
+    );
 }
 
 #[test]
@@ -684,7 +694,7 @@ fn saving_deleting_and_restoring_captures() {
     let dir = tempfile::tempdir().unwrap();
     let dialogs = Scripted::default();
     let mut harness = workbench(dialogs.clone());
-    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(64, 48);
+    harness.state_mut().picture_settings_mut().size = lightbench::app::PictureSize::Fixed(64, 48);
     harness.get_by_label("Take a picture").click();
     wait_for_picture(&mut harness);
     harness.get_by_label("Capture 1").click();
@@ -694,8 +704,12 @@ fn saving_deleting_and_restoring_captures() {
     dialogs.answer(Some(dir.path().join("no/such/folder/x.png")));
     harness.get_by_label("Save…").click();
     wait_for_picture(&mut harness);
-    assert!(harness.state().status.as_ref().unwrap().is_error);
-    assert_eq!(harness.state().shots.len(), 1, "the capture is kept");
+    assert!(harness.state().status().unwrap().is_error);
+    assert_eq!(
+        harness.state().gallery().shots.len(),
+        1,
+        "the capture is kept"
+    );
 
     // A good save writes a PNG that carries the scene.
     let saved = dir.path().join("shot.png");
@@ -703,12 +717,12 @@ fn saving_deleting_and_restoring_captures() {
     harness.get_by_label("Save…").click();
     wait_for_picture(&mut harness);
     assert_eq!(
-        harness.state().shots[0].saved_to.as_deref(),
+        harness.state().gallery().shots[0].saved_to.as_deref(),
         Some(saved.as_path())
     );
     assert_eq!(
         lightbench::picture::read_metadata(&saved).unwrap().scene,
-        harness.state().scene
+        *harness.state().scene()
     );
 
     // Restore its scene after an edit.
@@ -718,7 +732,7 @@ fn saving_deleting_and_restoring_captures() {
     harness.run();
     harness.get_by_label("Restore scene").click();
     harness.run();
-    assert_eq!(harness.state().scene.light.exponent, 20.0);
+    assert_eq!(harness.state().scene().light.exponent, 20.0);
 
     // Save all, numbered.
     let folder = dir.path().join("all");
@@ -730,24 +744,24 @@ fn saving_deleting_and_restoring_captures() {
 
     harness.get_by_label("Delete").click();
     harness.run();
-    assert!(harness.state().shots.is_empty());
+    assert!(harness.state().gallery().shots.is_empty());
 }
 
 #[test]
 fn unsaved_captures_survive_a_restart() {
     let dir = tempfile::tempdir().unwrap();
     let mut harness = workbench_keeping_captures_in(dir.path());
-    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(40, 30);
+    harness.state_mut().picture_settings_mut().size = lightbench::app::PictureSize::Fixed(40, 30);
     harness.get_by_label("Take a picture").click();
     wait_for_picture(&mut harness);
     let image = shot_pixels(&harness, 0);
     drop(harness);
 
     let again = workbench_keeping_captures_in(dir.path());
-    assert_eq!(again.state().shots.len(), 1);
+    assert_eq!(again.state().gallery().shots.len(), 1);
     assert_eq!(max_difference(&shot_pixels(&again, 0), &image), 0);
     assert_eq!(
-        *again.state().shots[0].preview,
+        *again.state().gallery().shots[0].preview,
         image,
         "a small capture is its own preview"
     );
@@ -756,23 +770,21 @@ fn unsaved_captures_survive_a_restart() {
 #[test]
 fn a_long_capture_can_be_cancelled_and_the_window_keeps_drawing() {
     let mut harness = workbench(Scripted::default());
-    harness.state_mut().picture_size = lightbench::app::PictureSize::Fixed(3840, 2160);
-    harness.state_mut().supersample = 4;
+    harness.state_mut().picture_settings_mut().size =
+        lightbench::app::PictureSize::Fixed(3840, 2160);
+    harness.state_mut().picture_settings_mut().supersample = 4;
     harness.run();
     harness.get_by_label("Take a picture").click();
     harness.step();
-    assert!(harness.state().job.is_some());
+    assert!(harness.state().gallery().job.is_some());
     // The window draws while the capture renders.
     harness.get_by_label("Unlit").click();
     harness.step();
-    assert_eq!(harness.state().scene.shading, Shading::Unlit);
+    assert_eq!(harness.state().scene().shading, Shading::Unlit);
     harness.get_by_label("Cancel").click();
     wait_for_picture(&mut harness);
-    assert!(harness.state().shots.is_empty());
-    assert_eq!(
-        harness.state().status.as_ref().unwrap().text,
-        "Capture cancelled"
-    );
+    assert!(harness.state().gallery().shots.is_empty());
+    assert_eq!(harness.state().status().unwrap().text, "Capture cancelled");
 }
 
 #[test]
@@ -799,17 +811,17 @@ fn dropping_or_opening_a_capture_restores_its_scene() {
     let dialogs = Scripted::default();
     let mut harness = workbench(dialogs.clone());
     drop_file(&mut harness, &capture);
-    assert_eq!(harness.state().scene.shading, Shading::Gouraud);
-    assert_eq!(harness.state().scene.light.exponent, 5.0);
+    assert_eq!(harness.state().scene().shading, Shading::Gouraud);
+    assert_eq!(harness.state().scene().light.exponent, 5.0);
 
     harness.get_by_label("Reset to course defaults").click();
     harness.run();
     dialogs.answer(Some(capture));
     harness.get_by_label("Open scene…").click();
     harness.run();
-    assert_eq!(harness.state().scene.light.exponent, 5.0);
+    assert_eq!(harness.state().scene().light.exponent, 5.0);
     assert_eq!(
-        harness.state().scene_path,
+        harness.state().scene_path(),
         None,
         "a capture is not a scene file to save over"
     );
@@ -825,10 +837,10 @@ fn window_part(harness: &mut Harness<'static, Workbench>, rect: egui::Rect) -> R
 
 /// Each pane shows its own scene, as `lightbench render` draws it, below its label.
 fn assert_panes_show_their_scenes(harness: &mut Harness<'static, Workbench>) {
-    let markers = harness.state().show_markers;
-    harness.state_mut().show_markers = false;
+    let markers = harness.state().view().show_markers;
+    harness.state_mut().view_mut().show_markers = false;
     harness.run();
-    let rects = harness.state().pane_rects.clone();
+    let rects = harness.state().view().pane_rects.clone();
     for (i, rect) in rects.iter().enumerate() {
         let image = window_part(harness, *rect);
         let reference = reference_render(
@@ -844,7 +856,7 @@ fn assert_panes_show_their_scenes(harness: &mut Harness<'static, Workbench>) {
         let diff = max_difference(&cut(&image), &cut(&reference));
         assert!(diff <= 1, "pane {i} differs from its render by {diff}");
     }
-    harness.state_mut().show_markers = markers;
+    harness.state_mut().view_mut().show_markers = markers;
     harness.run();
 }
 
@@ -853,8 +865,8 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
     let mut harness = workbench(Scripted::default());
     harness.get_by_label("Compare panes").click();
     harness.run();
-    assert!(harness.state().compare.on);
-    assert_eq!(harness.state().pane_rects.len(), 2);
+    assert!(harness.state().compare().on);
+    assert_eq!(harness.state().view().pane_rects.len(), 2);
     // Labels in the panes' corners say their values.
     harness.get_by_label("A  Phong  n 10");
     harness.get_by_label("B  Phong  n 100");
@@ -862,10 +874,10 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
         .get_by_label("B exponent n")
         .set_value_accesskit(400.0);
     harness.run();
-    assert_eq!(harness.state().compare.panes[1].exponent, 400.0);
+    assert_eq!(harness.state().compare().panes[1].exponent, 400.0);
     harness.get_by_label("B  Phong  n 400");
     assert_panes_show_their_scenes(&mut harness);
-    let rects = harness.state().pane_rects.clone();
+    let rects = harness.state().view().pane_rects.clone();
     let sharp = highlight_pixels(&window_part(&mut harness, rects[1]));
     let broad = highlight_pixels(&window_part(&mut harness, rects[0]));
     assert!(
@@ -874,13 +886,13 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
     );
 
     // Orbiting in pane B moves the shared camera: both panes follow.
-    let eye = harness.state().scene.camera.eye;
-    let b = harness.state().pane_rects[1];
+    let eye = harness.state().scene().camera.eye;
+    let b = harness.state().view().pane_rects[1];
     harness.drag_at(b.center());
     harness.hover_at(b.center() + egui::vec2(60.0, 15.0));
     harness.drop_at(b.center() + egui::vec2(60.0, 15.0));
     harness.run();
-    assert!(harness.state().scene.camera.eye.distance(eye) > 0.1);
+    assert!(harness.state().scene().camera.eye.distance(eye) > 0.1);
     assert_panes_show_their_scenes(&mut harness);
 
     // 4 panes, 2 × 2; undo takes the edits of the panes back too.
@@ -888,7 +900,7 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
     harness.run();
     harness.get_by_label("2 × 2 grid").click();
     harness.run();
-    let rects = harness.state().pane_rects.clone();
+    let rects = harness.state().view().pane_rects.clone();
     assert_eq!(rects.len(), 4);
     assert!(
         (rects[0].top() - rects[1].top()).abs() < 0.5 && rects[2].top() > rects[0].bottom() - 1.0
@@ -896,12 +908,12 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
     harness.get_by_label("D  Phong  n 1000");
     harness.state_mut().undo();
     harness.run();
-    assert_eq!(harness.state().compare.panes.len(), 4);
-    assert_eq!(harness.state().pane_rects.len(), 4);
+    assert_eq!(harness.state().compare().panes.len(), 4);
+    assert_eq!(harness.state().view().pane_rects.len(), 4);
     harness.state_mut().undo();
     harness.state_mut().undo();
     harness.run();
-    assert_eq!(harness.state().compare.panes.len(), 2);
+    assert_eq!(harness.state().compare().panes.len(), 2);
 }
 
 #[test]
@@ -914,7 +926,7 @@ fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() 
     ));
     harness.get_by_label("Compare panes").click();
     harness.run();
-    harness.state_mut().compare.panes[1].shading = Shading::BlinnPhong;
+    harness.state_mut().compare_mut().panes[1].shading = Shading::BlinnPhong;
     harness.run();
     harness.get_by_label(&format!(
         "A  Phong  n 10: half intensity at {:.1}° (R·V)",
@@ -926,7 +938,7 @@ fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() 
     ));
 
     // Point at the brightest pixel of pane A's sphere: its angle is small, and marked.
-    let a = harness.state().pane_rects[0];
+    let a = harness.state().view().pane_rects[0];
     let image = window_part(&mut harness, a);
     let (x, y, _) = image
         .enumerate_pixels()
@@ -937,6 +949,7 @@ fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() 
     harness.run();
     let hover = harness
         .state()
+        .view()
         .hover
         .expect("a lit surface under the pointer");
     assert_eq!(hover.pane, 0);
@@ -945,7 +958,7 @@ fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() 
     // Off the objects, nothing is marked.
     harness.hover_at(a.min + egui::vec2(20.0, 60.0));
     harness.run();
-    assert_eq!(harness.state().hover, None);
+    assert_eq!(harness.state().view().hover, None);
 }
 
 #[test]
@@ -953,13 +966,13 @@ fn a_picture_in_compare_mode_is_every_pane_labelled() {
     let mut harness = workbench(Scripted::default());
     harness.get_by_label("Compare panes").click();
     harness.run();
-    let rect = harness.state().viewport_rect.unwrap();
+    let rect = harness.state().view().viewport_rect.unwrap();
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
     wait_for_picture(&mut harness);
-    let shot = &harness.state().shots[0];
+    let shot = &harness.state().gallery().shots[0];
     assert_eq!(
         shot.metadata.compare.as_ref(),
-        Some(&harness.state().compare)
+        Some(harness.state().compare())
     );
     let image = shot_pixels(&harness, 0);
     assert_eq!(
@@ -970,14 +983,14 @@ fn a_picture_in_compare_mode_is_every_pane_labelled() {
     let [r, g, b] = lightbench::compare::COLOURS[1];
     assert_eq!(image.get_pixel(image.width() * 3 / 4, 0).0, [r, g, b, 255]);
     // Restoring it brings the panes back.
-    harness.state_mut().compare.on = false;
-    harness.state_mut().compare.panes[0].exponent = 3.0;
+    harness.state_mut().compare_mut().on = false;
+    harness.state_mut().compare_mut().panes[0].exponent = 3.0;
     harness.get_by_label("Capture 1").click();
     harness.run();
     harness.get_by_label("Restore scene").click();
     harness.run();
-    assert!(harness.state().compare.on);
-    assert_eq!(harness.state().compare.panes[0].exponent, 10.0);
+    assert!(harness.state().compare().on);
+    assert_eq!(harness.state().compare().panes[0].exponent, 10.0);
 }
 
 #[test]
@@ -985,27 +998,27 @@ fn the_sweep_dialog_checks_its_values_and_renders_a_sheet_into_the_gallery() {
     let mut harness = workbench(Scripted::default());
     harness.get_by_label("Sweep…").click();
     harness.run();
-    assert!(harness.state().sweep.open);
+    assert!(harness.state().sweep_dialog().open);
     {
-        let dialog = &mut harness.state_mut().sweep;
+        let dialog = &mut harness.state_mut().sweep_dialog_mut();
         dialog.across_values = "1,abc".into();
         dialog.down_field.clear();
         dialog.cell = [64, 48];
     }
     harness.run();
     harness.get_by_label_contains("light.exponent=abc: not a number");
-    harness.state_mut().sweep.across_values = "1,16,256".into();
-    harness.state_mut().sweep.down_field = "shadng".into();
+    harness.state_mut().sweep_dialog_mut().across_values = "1,16,256".into();
+    harness.state_mut().sweep_dialog_mut().down_field = "shadng".into();
     harness.run();
     harness.get_by_label_contains("unknown field `shadng`");
-    harness.state_mut().sweep.down_field = "shading".into();
-    harness.state_mut().sweep.down_values = "phong,blinn_phong".into();
+    harness.state_mut().sweep_dialog_mut().down_field = "shading".into();
+    harness.state_mut().sweep_dialog_mut().down_values = "phong,blinn_phong".into();
     harness.run();
     harness.get_by_label("3 × 2 cells of 64x48");
     harness.get_by_label("Render sweep").click();
     harness.run();
     wait_for_picture(&mut harness);
-    let shot = &harness.state().shots[0];
+    let shot = &harness.state().gallery().shots[0];
     let spec = shot
         .metadata
         .sweep
@@ -1055,7 +1068,7 @@ fn four_panes_share_one_set_of_pipelines_meshes_and_textures() {
     harness.run();
     harness.get_by_label("4").click();
     harness.run();
-    assert_eq!(harness.state().pane_rects.len(), 4);
+    assert_eq!(harness.state().view().pane_rects.len(), 4);
     viewport_image(&mut harness);
     let (four, _) = harness.state().viewport_counts().unwrap();
     assert_eq!(
@@ -1069,10 +1082,10 @@ fn four_panes_share_one_set_of_pipelines_meshes_and_textures() {
     harness.state_mut().take_picture(&ctx);
     wait_for_picture(&mut harness);
     assert_eq!(
-        harness.state().shots.len(),
+        harness.state().gallery().shots.len(),
         1,
         "{:?}",
-        harness.state().status
+        harness.state().status()
     );
     let (after, _) = harness.state().viewport_counts().unwrap();
     assert_eq!(

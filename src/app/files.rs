@@ -2,6 +2,10 @@
 
 use std::path::PathBuf;
 
+/// Said when a file dialog returns nothing: cancelled, or no dialog could be shown (rfd needs
+/// the desktop's file-chooser portal).
+pub const NO_FILE_CHOSEN: &str = "No file chosen. If no dialog appeared, drop the file on the window instead (or use --scene FILE)";
+
 pub trait FileDialogs {
     fn open_scene(&mut self) -> Option<PathBuf>;
     fn save_scene(&mut self, suggested_name: &str) -> Option<PathBuf>;

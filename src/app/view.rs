@@ -2,13 +2,82 @@
 //! each, their labels, navigation (orbit, pan, zoom, pick, drags) and the overlays drawn over
 //! the image (light marker, selection outline).
 
+use std::sync::{Arc, Mutex};
+
 use egui::{Color32, PointerButton, Rect, Sense, Stroke};
 
-use super::{Drag, Hover, Workbench, navigation, viewport};
+use super::document::Document;
+use super::{navigation, viewport};
+use crate::mesh::Meshes;
 use crate::scene::Scene;
 
-impl Workbench {
-    pub(super) fn viewport(&mut self, ui: &mut egui::Ui) {
+/// What a drag in the viewport does, decided when it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Drag {
+    Orbit,
+    Pan,
+    /// The light of this pane (the scene's, unless the pane has its own position).
+    MoveLight(usize),
+    RotateObject(usize),
+}
+
+/// The pixel under the pointer, as the lobe plot marks it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hover {
+    pub pane: usize,
+    /// Degrees from the mirror direction: R to V (Phong), N to H (Blinn-Phong).
+    pub angle_deg: f32,
+}
+
+/// What the viewport draws with, from the window: whether there is a GPU, the meshes picking
+/// casts rays on, and where render failures are reported.
+pub struct Surroundings<'a> {
+    pub has_gpu: bool,
+    pub meshes: &'a Meshes,
+    pub errors: &'a Arc<Mutex<Option<String>>>,
+}
+
+/// The view's state: what is selected, how the viewport is drawn and laid out in panes, and
+/// what the pointer is doing. None of it is an edit of the document.
+pub struct View {
+    pub selected: Option<usize>,
+    /// Whether the light's marker and the selection's outline are drawn over the image.
+    pub show_markers: bool,
+    pub msaa: u32,
+    /// Where each pane was on screen last frame, in points (one rect unless comparing).
+    pub pane_rects: Vec<Rect>,
+    /// Where the viewport was on screen last frame, in points.
+    pub viewport_rect: Option<Rect>,
+    /// The viewport's size in physical pixels last frame.
+    pub viewport_px: [u32; 2],
+    /// The lit pixel under the pointer, if any.
+    pub hover: Option<Hover>,
+    drag: Option<Drag>,
+}
+
+impl Default for View {
+    fn default() -> View {
+        View {
+            selected: None,
+            show_markers: true,
+            msaa: 4,
+            pane_rects: Vec::new(),
+            viewport_rect: None,
+            viewport_px: [0, 0],
+            hover: None,
+            drag: None,
+        }
+    }
+}
+
+impl View {
+    /// Keeps the selection on an object that exists.
+    pub fn keep_selection_in(&mut self, scene: &Scene) {
+        self.selected = self.selected.filter(|&i| i < scene.objects.len());
+    }
+
+    /// The viewport: panes, their images, labels and overlays, and navigation.
+    pub fn ui(&mut self, ui: &mut egui::Ui, doc: &mut Document, with: &Surroundings<'_>) {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Viewport"));
         self.viewport_rect = Some(rect);
@@ -23,7 +92,7 @@ impl Workbench {
             self.pane_rects.clear();
             return;
         }
-        if self.render_state.is_none() {
+        if !with.has_gpu {
             ui.painter().text(
                 rect.center(),
                 egui::Align2::CENTER_CENTER,
@@ -34,8 +103,8 @@ impl Workbench {
             return;
         }
         // Panes in whole physical pixels, split as a picture of them is.
-        let panes: Vec<(Rect, [u32; 2])> = if self.compare.on {
-            self.compare
+        let panes: Vec<(Rect, [u32; 2])> = if doc.compare.on {
+            doc.compare
                 .boxes(size[0], size[1])
                 .into_iter()
                 .map(|[x, y, w, h]| {
@@ -50,11 +119,11 @@ impl Workbench {
             vec![(rect, size)]
         };
         self.pane_rects = panes.iter().map(|(r, _)| *r).collect();
-        self.navigate(ui, rect, &response);
+        self.navigate(ui, doc, with.meshes, rect, &response);
 
         // Each pane's scene once a frame, after navigation has moved the camera.
-        let scenes: Vec<Scene> = (0..panes.len()).map(|i| self.pane_scene(i)).collect();
-        let base_dir = self.base_dir();
+        let scenes: Vec<Scene> = (0..panes.len()).map(|i| doc.pane_scene(i)).collect();
+        let base_dir = doc.base_dir();
         // The images first: what is painted after them (markers, labels) shows over them.
         for (i, ((pane_rect, pane_size), scene)) in panes.into_iter().zip(&scenes).enumerate() {
             ui.painter().add(egui_wgpu::Callback::new_paint_callback(
@@ -65,7 +134,7 @@ impl Workbench {
                     base_dir: base_dir.clone(),
                     size: pane_size,
                     msaa: self.msaa,
-                    errors: self.gpu_errors.clone(),
+                    errors: with.errors.clone(),
                 },
             ));
         }
@@ -74,25 +143,17 @@ impl Workbench {
                 self.overlays(ui, scene, *pane_rect);
             }
         }
-        if self.compare.on {
-            self.pane_labels(ui);
+        if doc.compare.on {
+            self.pane_labels(ui, &doc.compare);
         }
         self.hover = match response.hover_pos() {
             Some(p) if self.drag.is_none() => {
                 let pane = self.pane_at(p);
-                navigation::mirror_angle(&self.meshes, &scenes[pane], self.pane_rects[pane], p)
+                navigation::mirror_angle(with.meshes, &scenes[pane], self.pane_rects[pane], p)
                     .map(|angle_deg| Hover { pane, angle_deg })
             }
             _ => None,
         };
-    }
-
-    /// The scene pane `i` shows: the scene itself unless comparing.
-    pub fn pane_scene(&self, i: usize) -> Scene {
-        match self.compare.panes.get(i).filter(|_| self.compare.on) {
-            Some(pane) => pane.scene(&self.scene),
-            None => self.scene.clone(),
-        }
     }
 
     /// The pane under `pos` (the first when none is).
@@ -105,8 +166,8 @@ impl Workbench {
 
     /// Compare mode: each pane's name and values in its corner, in its colour, a key-coloured
     /// bar along its top and a dark line between panes.
-    fn pane_labels(&self, ui: &mut egui::Ui) {
-        for (i, (pane, rect)) in self.compare.panes.iter().zip(&self.pane_rects).enumerate() {
+    fn pane_labels(&self, ui: &mut egui::Ui, compare: &crate::compare::Compare) {
+        for (i, (pane, rect)) in compare.panes.iter().zip(&self.pane_rects).enumerate() {
             let [r, g, b] = crate::compare::COLOURS[i];
             let colour = Color32::from_rgb(r, g, b);
             ui.painter().rect_stroke(
@@ -138,13 +199,20 @@ impl Workbench {
     }
 
     /// Orbit, pan, zoom, select, Ctrl-drag to turn the selection, drag the light marker.
-    fn navigate(&mut self, ui: &egui::Ui, rect: Rect, response: &egui::Response) {
+    fn navigate(
+        &mut self,
+        ui: &egui::Ui,
+        doc: &mut Document,
+        meshes: &Meshes,
+        rect: Rect,
+        response: &egui::Response,
+    ) {
         let pointer = response.interact_pointer_pos().or(response.hover_pos());
         if response.drag_started() {
             // Decided where the button went down, not where the pointer is by now.
             let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
             let pane = origin.map_or(0, |p| self.pane_at(p));
-            let pane_scene = self.pane_scene(pane);
+            let pane_scene = doc.pane_scene(pane);
             let near_light = origin
                 .zip(navigation::project(
                     &pane_scene,
@@ -166,27 +234,27 @@ impl Workbench {
         if response.dragged() {
             let delta = response.drag_delta();
             match self.drag {
-                Some(Drag::Orbit) => navigation::orbit(&mut self.scene.camera, delta),
+                Some(Drag::Orbit) => navigation::orbit(&mut doc.scene.camera, delta),
                 Some(Drag::Pan) => {
                     let height = self.pane_rects.first().map_or(rect.height(), Rect::height);
-                    navigation::pan(&mut self.scene.camera, delta, height)
+                    navigation::pan(&mut doc.scene.camera, delta, height)
                 }
                 Some(Drag::MoveLight(pane)) => {
                     let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
-                    let pane_scene = self.pane_scene(pane);
+                    let pane_scene = doc.pane_scene(pane);
                     if let Some(p) =
                         pointer.and_then(|p| navigation::dragged_light(&pane_scene, pane_rect, p))
                     {
                         // A pane with a light of its own moves that one.
-                        let on = self.compare.on;
-                        match self.compare.panes.get_mut(pane) {
+                        let on = doc.compare.on;
+                        match doc.compare.panes.get_mut(pane) {
                             Some(own) if on && own.position.is_some() => own.position = Some(p),
-                            _ => self.scene.light.position = p,
+                            _ => doc.scene.light.position = p,
                         }
                     }
                 }
                 Some(Drag::RotateObject(i)) => {
-                    if let Some(object) = self.scene.objects.get_mut(i) {
+                    if let Some(object) = doc.scene.objects.get_mut(i) {
                         object.rotation_deg.y += delta.x * 0.5;
                         object.rotation_deg.x += delta.y * 0.5;
                     }
@@ -198,18 +266,18 @@ impl Workbench {
             self.drag = None;
         }
         if response.double_clicked() {
-            self.reset_view();
+            doc.reset_view();
         } else if response.clicked()
             && let Some(p) = pointer
         {
             let pane = self.pane_at(p);
             let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
-            self.selected = navigation::pick(&self.meshes, &self.pane_scene(pane), pane_rect, p);
+            self.selected = navigation::pick(meshes, &doc.pane_scene(pane), pane_rect, p);
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
-                navigation::zoom(&mut self.scene.camera, scroll);
+                navigation::zoom(&mut doc.scene.camera, scroll);
             }
         }
     }

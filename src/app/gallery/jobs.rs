@@ -1,0 +1,210 @@
+//! The gallery's background work: a capture, a compare picture or a sweep made on a thread of
+//! its own with a view of its own on the window's GPU cache, and saving captures.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, mpsc};
+
+use image::RgbaImage;
+
+use crate::capture::{CaptureSettings, Control};
+use crate::compare::Compare;
+use crate::output::ImageFormat;
+use crate::picture::{self, Metadata, PREVIEW_SIDE, PictureError, Preview};
+use crate::render::{GpuCache, Renderer};
+use crate::scene::Scene;
+use crate::sweep::SweepSpec;
+
+/// What a job made: the picture's preview and metadata, or why not.
+pub type Outcome = Result<(RgbaImage, Metadata), PictureError>;
+
+/// A capture being made.
+pub struct Job {
+    cancel: Arc<AtomicBool>,
+    progress: Arc<Mutex<f32>>,
+    result: mpsc::Receiver<Outcome>,
+    pub file: PathBuf,
+    /// A contact sheet rather than a picture, for messages.
+    pub is_sweep: bool,
+}
+
+/// What a job makes.
+pub enum Work {
+    /// The scene, streamed into the PNG tile by tile.
+    Capture {
+        scene: Scene,
+        settings: CaptureSettings,
+    },
+    /// Compare mode's panes, labelled, as one image of `settings`' size.
+    Compare {
+        scene: Scene,
+        compare: Compare,
+        settings: CaptureSettings,
+    },
+    /// A contact sheet.
+    Sweep { scene: Scene, spec: SweepSpec },
+}
+
+impl Job {
+    /// Starts `work` on a thread of its own, into `file`; `ctx` is woken as it progresses.
+    pub fn start(
+        cache: Arc<GpuCache>,
+        work: Work,
+        base_dir: PathBuf,
+        file: PathBuf,
+        ctx: egui::Context,
+    ) -> Job {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let progress = Arc::new(Mutex::new(0.0));
+        let (sender, result) = mpsc::channel();
+        let is_sweep = matches!(work, Work::Sweep { .. });
+        let (thread_cancel, thread_progress, thread_file) =
+            (cancel.clone(), progress.clone(), file.clone());
+        std::thread::spawn(move || {
+            let mut report = |share: f32| {
+                *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) = share;
+                ctx.request_repaint();
+            };
+            let outcome = run(
+                &cache,
+                work,
+                &base_dir,
+                &thread_file,
+                &thread_cancel,
+                &mut report,
+            );
+            let _ = sender.send(outcome);
+            ctx.request_repaint();
+        });
+        Job {
+            cancel,
+            progress,
+            result,
+            file,
+            is_sweep,
+        }
+    }
+
+    pub fn progress(&self) -> f32 {
+        *self.progress.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// The finished capture, once there is one.
+    pub fn poll(&self) -> Option<Outcome> {
+        self.result.try_recv().ok()
+    }
+}
+
+/// Does a job's work: the preview and metadata of the PNG written to `file`.
+fn run(
+    cache: &Arc<GpuCache>,
+    work: Work,
+    base_dir: &Path,
+    file: &Path,
+    cancel: &AtomicBool,
+    report: &mut dyn FnMut(f32),
+) -> Outcome {
+    let mut renderer = Renderer::on(cache);
+    match work {
+        Work::Capture { scene, settings } => {
+            let mut preview = Preview::new(settings.width, settings.height, PREVIEW_SIDE);
+            let mut control = Control {
+                cancel,
+                progress: report,
+                tap: &mut |rows| preview.push(rows),
+            };
+            picture::write_capture(
+                &mut renderer,
+                &scene,
+                base_dir,
+                &settings,
+                file,
+                ImageFormat::Png,
+                &mut control,
+            )?;
+            Ok((
+                preview.image,
+                Metadata::of_capture(&scene, base_dir, &settings),
+            ))
+        }
+        Work::Compare {
+            scene,
+            compare,
+            settings,
+        } => {
+            let mut control = Control {
+                cancel,
+                progress: report,
+                tap: &mut |_| {},
+            };
+            let image = picture::write_compare(
+                &mut renderer,
+                &scene,
+                base_dir,
+                &compare,
+                &settings,
+                file,
+                ImageFormat::Png,
+                &mut control,
+            )?;
+            Ok((
+                picture::preview_of(&image, PREVIEW_SIDE),
+                Metadata::of_compare(&scene, base_dir, &compare, &settings),
+            ))
+        }
+        Work::Sweep { scene, spec } => {
+            let mut control = Control {
+                cancel,
+                progress: report,
+                tap: &mut |_| {},
+            };
+            let (sheet, _) = picture::write_sweep(
+                cache,
+                &scene,
+                base_dir,
+                &spec,
+                crate::sweep::default_jobs(),
+                file,
+                &mut control,
+            )?;
+            Ok((
+                picture::preview_of(&sheet, PREVIEW_SIDE),
+                Metadata::of_sweep(&scene, base_dir, &spec),
+            ))
+        }
+    }
+}
+
+/// Saving captures, on a thread of its own: the file names saved, or why not.
+pub struct SaveTask {
+    result: mpsc::Receiver<Vec<(PathBuf, Result<PathBuf, String>)>>,
+}
+
+impl SaveTask {
+    /// Saves each (capture file, destination) pair, in order.
+    pub fn start(pairs: Vec<(PathBuf, PathBuf)>, jpeg_quality: u8, ctx: egui::Context) -> SaveTask {
+        let (sender, result) = mpsc::channel();
+        std::thread::spawn(move || {
+            let outcomes = pairs
+                .into_iter()
+                .map(|(file, to)| {
+                    let outcome = picture::save_copy(&file, &to, jpeg_quality)
+                        .map(|()| to)
+                        .map_err(|e| e.to_string());
+                    (file, outcome)
+                })
+                .collect();
+            let _ = sender.send(outcomes);
+            ctx.request_repaint();
+        });
+        SaveTask { result }
+    }
+
+    pub fn poll(&self) -> Option<Vec<(PathBuf, Result<PathBuf, String>)>> {
+        self.result.try_recv().ok()
+    }
+}

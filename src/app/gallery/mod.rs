@@ -1,0 +1,496 @@
+//! The gallery: the pictures taken (captures, compare pictures, sheets), the one being made in
+//! the background, saving, and the Capture panel's settings. Pictures are made on a worker
+//! thread with a view of their own on the window's GPU cache and streamed into a PNG file tile
+//! by tile, so one of any size never sits whole in memory.
+
+mod jobs;
+mod shots;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use egui::DragValue;
+
+pub use jobs::{Job, SaveTask, Work};
+pub use shots::{Shot, THUMBNAIL, capture_name, capture_number, file_for, load_kept, mark_saved};
+
+use super::document::Outcome;
+use super::files::{FileDialogs, NO_FILE_CHOSEN};
+use crate::capture::CaptureSettings;
+use crate::limits::MAX_PICTURE_SIDE;
+use crate::picture::{Metadata, PictureError};
+use crate::render::GpuCache;
+
+/// The capture presets, as the menu lists them.
+const PRESETS: [(u32, u32); 5] = [
+    (1280, 720),
+    (1920, 1080),
+    (3840, 2160),
+    (7680, 4320),
+    (2048, 2048),
+];
+
+/// What size a picture is taken at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PictureSize {
+    /// The viewport's size in pixels.
+    Viewport,
+    /// A preset or typed size.
+    Fixed(u32, u32),
+}
+
+/// How pictures are taken: the Capture panel's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PictureSettings {
+    pub size: PictureSize,
+    pub supersample: u32,
+    pub transparent: bool,
+    pub jpeg_quality: u8,
+}
+
+impl Default for PictureSettings {
+    fn default() -> PictureSettings {
+        PictureSettings {
+            size: PictureSize::Viewport,
+            supersample: 1,
+            transparent: false,
+            jpeg_quality: 90,
+        }
+    }
+}
+
+/// What the gallery asks of the window: things that change the document or need it.
+pub enum Request {
+    /// Take a picture now (the panel's button).
+    TakePicture,
+    /// Open the sweep dialog.
+    OpenSweep,
+    /// Bring back the scene of capture `index` (undoable).
+    Restore(usize),
+}
+
+pub struct Gallery {
+    /// Oldest first.
+    pub shots: Vec<Shot>,
+    /// The picture being made.
+    pub job: Option<Job>,
+    /// The capture shown large.
+    pub viewing: Option<usize>,
+    /// Saving captures, in the background.
+    pub saving: Option<SaveTask>,
+    pub settings: PictureSettings,
+    /// Where the gallery's captures live: the app's data folder (they survive a restart until
+    /// saved), or a folder of this session's.
+    folder: PathBuf,
+    /// Holds the session's folder when there is no data folder; removed at exit.
+    _session_folder: Option<tempfile::TempDir>,
+    next_number: usize,
+}
+
+impl Gallery {
+    /// The gallery with the captures kept in `captures_dir` (None: a folder of this session's),
+    /// and what went wrong reading them.
+    pub fn open(captures_dir: Option<PathBuf>) -> (Gallery, Option<String>) {
+        let mut gallery = Gallery {
+            shots: Vec::new(),
+            job: None,
+            viewing: None,
+            saving: None,
+            settings: PictureSettings::default(),
+            folder: PathBuf::new(),
+            _session_folder: None,
+            next_number: 1,
+        };
+        let kept = captures_dir.filter(|dir| std::fs::create_dir_all(dir).is_ok());
+        let problem = match kept {
+            Some(dir) => {
+                let (shots, problems) = load_kept(&dir);
+                gallery.next_number = shots
+                    .iter()
+                    .filter_map(|s| capture_number(&s.file))
+                    .max()
+                    .unwrap_or(0)
+                    + 1;
+                gallery.shots = shots;
+                gallery.folder = dir;
+                (!problems.is_empty()).then(|| {
+                    format!(
+                        "Some kept captures could not be read: {}",
+                        problems.join("; ")
+                    )
+                })
+            }
+            None => match tempfile::Builder::new()
+                .prefix("lightbench-captures-")
+                .tempdir()
+            {
+                Ok(folder) => {
+                    gallery.folder = folder.path().to_path_buf();
+                    gallery._session_folder = Some(folder);
+                    None
+                }
+                Err(e) => Some(format!("No folder for captures: {e}")),
+            },
+        };
+        (gallery, problem)
+    }
+
+    /// The capture settings for a picture, at `viewport_px` when it takes the viewport's size.
+    pub fn capture_settings(&self, viewport_px: [u32; 2], msaa: u32) -> CaptureSettings {
+        let (width, height) = match self.settings.size {
+            PictureSize::Viewport => (viewport_px[0].max(1), viewport_px[1].max(1)),
+            PictureSize::Fixed(w, h) => (w, h),
+        };
+        CaptureSettings {
+            width,
+            height,
+            supersample: self.settings.supersample,
+            msaa,
+            transparent: self.settings.transparent,
+            tile: crate::capture::DEFAULT_TILE,
+        }
+    }
+
+    /// Starts `work` in the background, into the gallery's next file.
+    pub fn start(
+        &mut self,
+        gpu: Option<&Arc<GpuCache>>,
+        work: Work,
+        base_dir: PathBuf,
+        ctx: &egui::Context,
+    ) -> Result<(), String> {
+        if self.job.is_some() {
+            return Err("A picture is being taken: wait for it, or cancel it".into());
+        }
+        let Some(gpu) = gpu else {
+            return Err(match work {
+                Work::Sweep { .. } => "No GPU: no sweep can be rendered".into(),
+                _ => "No GPU: no picture can be taken".into(),
+            });
+        };
+        let file = file_for(&self.folder, self.next_number);
+        self.next_number += 1;
+        self.job = Some(Job::start(gpu.clone(), work, base_dir, file, ctx.clone()));
+        Ok(())
+    }
+
+    /// Takes finished work in: a picture into the gallery, a save reported. What to say.
+    pub fn collect(&mut self) -> Vec<Outcome> {
+        let mut said = Vec::new();
+        if let Some(outcome) = self.job.as_ref().and_then(Job::poll) {
+            let job = self.job.take().expect("polled above");
+            said.push(match outcome {
+                Ok((preview, metadata)) => {
+                    let shot = Shot::new(job.file, preview, metadata);
+                    let message = format!("Captured {}", shot.describe());
+                    self.shots.push(shot);
+                    Ok(message)
+                }
+                Err(PictureError::Cancelled) if job.is_sweep => Ok("Sweep cancelled".into()),
+                Err(PictureError::Cancelled) => Ok("Capture cancelled".into()),
+                Err(e) if job.is_sweep => Err(format!("Cannot render the sweep: {e}")),
+                Err(e) => Err(format!("Cannot take the picture: {e}")),
+            });
+        }
+        if let Some(outcomes) = self.saving.as_ref().and_then(SaveTask::poll) {
+            self.saving = None;
+            let (mut saved, mut failures) = (Vec::new(), Vec::new());
+            for (file, outcome) in outcomes {
+                match outcome {
+                    Ok(to) => {
+                        let keeps_across_sessions = self._session_folder.is_none();
+                        if let Some(shot) = self.shots.iter_mut().find(|s| s.file == file) {
+                            shot.saved_to = Some(to.clone());
+                            if keeps_across_sessions {
+                                shot.file = mark_saved(&shot.file);
+                            }
+                        }
+                        saved.push(to);
+                    }
+                    Err(e) => failures.push(e),
+                }
+            }
+            said.push(match (saved.as_slice(), failures.first()) {
+                (_, Some(e)) => Err(format!(
+                    "Cannot save {} of {} captures (they stay in the gallery): {e}",
+                    failures.len(),
+                    failures.len() + saved.len()
+                )),
+                ([one], None) => Ok(format!("Saved {}", one.display())),
+                (many, None) => Ok(format!("Saved {} captures", many.len())),
+            });
+        }
+        said
+    }
+
+    /// Saves captures in the background: `(index, destination)` pairs. The gallery keeps them
+    /// either way; a failure says why.
+    pub fn save_shots(
+        &mut self,
+        ctx: &egui::Context,
+        destinations: Vec<(usize, PathBuf)>,
+    ) -> Result<(), String> {
+        if self.saving.is_some() {
+            return Err("Captures are being saved: wait for that to finish".into());
+        }
+        let pairs = destinations
+            .into_iter()
+            .filter_map(|(i, to)| Some((self.shots.get(i)?.file.clone(), to)))
+            .collect();
+        self.saving = Some(SaveTask::start(
+            pairs,
+            self.settings.jpeg_quality,
+            ctx.clone(),
+        ));
+        Ok(())
+    }
+
+    /// Saves every capture into `folder` as capture-001.png, capture-002.png...
+    pub fn save_all(&mut self, ctx: &egui::Context, folder: &Path) -> Result<(), String> {
+        let destinations = (0..self.shots.len())
+            .map(|i| (i, folder.join(capture_name(i + 1))))
+            .collect();
+        self.save_shots(ctx, destinations)
+    }
+
+    /// Whether background work (a picture or a save) is still going.
+    pub fn busy(&self) -> bool {
+        self.job.is_some() || self.saving.is_some()
+    }
+
+    pub fn delete_shot(&mut self, index: usize) {
+        if index < self.shots.len() {
+            let shot = self.shots.remove(index);
+            let _ = std::fs::remove_file(&shot.file);
+            self.viewing = None;
+        }
+    }
+
+    /// The metadata of capture `index`, if there is one.
+    pub fn metadata(&self, index: usize) -> Option<&Metadata> {
+        self.shots.get(index).map(|s| &s.metadata)
+    }
+
+    /// The Capture panel: size, supersampling, background, JPEG quality, Sweep… and Take a
+    /// picture (or the running job's progress and Cancel).
+    pub fn capture_ui(&mut self, ui: &mut egui::Ui, viewport_px: [u32; 2]) -> Option<Request> {
+        let mut request = None;
+        let settings = &mut self.settings;
+        ui.horizontal(|ui| {
+            let name = ui
+                .label("Size")
+                .on_hover_text("The picture's size, whatever the window's");
+            let label = match settings.size {
+                PictureSize::Viewport => {
+                    format!("viewport ({}x{})", viewport_px[0], viewport_px[1])
+                }
+                PictureSize::Fixed(w, h) => format!("{w}x{h}"),
+            };
+            egui::ComboBox::from_id_salt("picture size")
+                .selected_text(label)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut settings.size, PictureSize::Viewport, "viewport size");
+                    for (w, h) in PRESETS {
+                        ui.selectable_value(
+                            &mut settings.size,
+                            PictureSize::Fixed(w, h),
+                            format!("{w}x{h}"),
+                        );
+                    }
+                })
+                .response
+                .labelled_by(name.id);
+        });
+        ui.horizontal(|ui| {
+            ui.label("Typed");
+            let (mut w, mut h) = match settings.size {
+                PictureSize::Fixed(w, h) => (w, h),
+                PictureSize::Viewport => (viewport_px[0].max(1), viewport_px[1].max(1)),
+            };
+            let max = MAX_PICTURE_SIDE;
+            let changed = ui
+                .add(DragValue::new(&mut w).range(1..=max).prefix("W "))
+                .changed()
+                | ui.add(DragValue::new(&mut h).range(1..=max).prefix("H "))
+                    .changed();
+            if changed {
+                settings.size = PictureSize::Fixed(w, h);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Supersample")
+                .on_hover_text("Render larger and filter down, on top of MSAA");
+            for (n, name) in [(1, "off"), (2, "2 × 2"), (4, "4 × 4")] {
+                ui.radio_value(&mut settings.supersample, n, name);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Background");
+            ui.radio_value(&mut settings.transparent, false, "opaque");
+            ui.radio_value(&mut settings.transparent, true, "transparent")
+                .on_hover_text("Alpha 0 where no object is (straight alpha, no dark edges)");
+        });
+        ui.horizontal(|ui| {
+            let name = ui
+                .label("JPEG quality")
+                .on_hover_text("For captures saved as .jpg");
+            ui.add(DragValue::new(&mut settings.jpeg_quality).range(1..=100))
+                .labelled_by(name.id);
+        });
+        if ui
+            .button("Sweep…")
+            .on_hover_text("A contact sheet that varies one or two fields, into the gallery")
+            .clicked()
+        {
+            request = Some(Request::OpenSweep);
+        }
+        match &self.job {
+            Some(job) => {
+                let share = job.progress();
+                let mut cancel = false;
+                ui.horizontal(|ui| {
+                    ui.add(
+                        egui::ProgressBar::new(share)
+                            .show_percentage()
+                            .desired_width(180.0),
+                    );
+                    cancel = ui.button("Cancel").clicked();
+                });
+                if cancel {
+                    job.cancel();
+                }
+            }
+            None => {
+                if ui
+                    .button("Take a picture")
+                    .on_hover_text("Capture the scene without the UI (Ctrl+P)")
+                    .clicked()
+                {
+                    request = Some(Request::TakePicture);
+                }
+            }
+        }
+        request
+    }
+
+    /// The strip of thumbnails at the bottom of the window, with Save all….
+    pub fn strip_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        dialogs: &mut dyn FileDialogs,
+    ) -> Option<Outcome> {
+        let mut said = None;
+        ui.horizontal(|ui| {
+            ui.strong("Gallery");
+            if ui
+                .add_enabled(!self.shots.is_empty(), egui::Button::new("Save all…"))
+                .clicked()
+            {
+                said = match dialogs.pick_folder() {
+                    Some(folder) => self.save_all(ui.ctx(), &folder).err().map(Err),
+                    None => Some(Ok(NO_FILE_CHOSEN.to_string())),
+                };
+            }
+        });
+        egui::ScrollArea::horizontal().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for (i, shot) in self.shots.iter_mut().enumerate() {
+                    let response = shot.show(ui, THUMBNAIL, false).on_hover_text(format!(
+                        "Capture {}: {} (click to see it large)",
+                        i + 1,
+                        shot.describe()
+                    ));
+                    response.widget_info(|| {
+                        egui::WidgetInfo::labeled(
+                            egui::Role::Image,
+                            true,
+                            format!("Capture {}", i + 1),
+                        )
+                    });
+                    if response.clicked() {
+                        self.viewing = Some(i);
+                    }
+                }
+            });
+        });
+        said
+    }
+
+    /// The capture shown large, with Save…, Copy, Restore scene and Delete.
+    pub fn large_view(
+        &mut self,
+        ctx: &egui::Context,
+        dialogs: &mut dyn FileDialogs,
+    ) -> (Option<Outcome>, Option<Request>) {
+        let Some(i) = self.viewing.filter(|&i| i < self.shots.len()) else {
+            self.viewing = None;
+            return (None, None);
+        };
+        let mut open = true;
+        let mut action = None;
+        egui::Window::new(format!("Capture {}", i + 1))
+            .open(&mut open)
+            .show(ctx, |ui| {
+                ui.label(self.shots[i].describe());
+                if let Some(saved) = &self.shots[i].saved_to {
+                    ui.weak(format!("saved as {}", saved.display()));
+                }
+                self.shots[i].show(ui, [720.0, 480.0], true);
+                ui.horizontal(|ui| {
+                    for &what in ShotAction::ALL {
+                        if ui.button(what.label()).clicked() {
+                            action = Some(what);
+                        }
+                    }
+                });
+            });
+        if !open {
+            self.viewing = None;
+        }
+        let said = match action {
+            Some(ShotAction::Save) => match dialogs.save_image(&capture_name(i + 1)) {
+                Some(path) => self.save_shots(ctx, vec![(i, path)]).err().map(Err),
+                None => Some(Ok(NO_FILE_CHOSEN.to_string())),
+            },
+            Some(ShotAction::Copy) => Some(match self.shots[i].full_image() {
+                Ok(image) => {
+                    ctx.copy_image(egui::ColorImage::from_rgba_unmultiplied(
+                        [image.width() as usize, image.height() as usize],
+                        image.as_raw(),
+                    ));
+                    Ok("Copied the capture to the clipboard".to_string())
+                }
+                Err(e) => Err(format!("Cannot copy the capture: {e}")),
+            }),
+            Some(ShotAction::Restore) => return (None, Some(Request::Restore(i))),
+            Some(ShotAction::Delete) => {
+                self.delete_shot(i);
+                None
+            }
+            None => None,
+        };
+        (said, None)
+    }
+}
+
+/// What the large view of a capture offers, in the order of its buttons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::VariantArray)]
+enum ShotAction {
+    Save,
+    Copy,
+    Restore,
+    Delete,
+}
+
+impl ShotAction {
+    const ALL: &'static [ShotAction] = <ShotAction as strum::VariantArray>::VARIANTS;
+
+    fn label(self) -> &'static str {
+        match self {
+            ShotAction::Save => "Save…",
+            ShotAction::Copy => "Copy",
+            ShotAction::Restore => "Restore scene",
+            ShotAction::Delete => "Delete",
+        }
+    }
+}

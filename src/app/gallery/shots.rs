@@ -1,0 +1,165 @@
+//! One capture in the gallery (its file, metadata and preview), the rule for capture file
+//! names, and the captures kept across sessions.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use image::RgbaImage;
+
+use crate::limits::MAX_CLIPBOARD_PIXELS;
+use crate::picture::{self, Metadata, PREVIEW_SIDE};
+
+/// The thumbnail's box, in points: the image is fitted inside, aspect kept.
+pub const THUMBNAIL: [f32; 2] = [130.0, 100.0];
+
+/// One capture in the gallery.
+pub struct Shot {
+    /// The capture's PNG, with its metadata: the gallery's own copy.
+    pub file: PathBuf,
+    pub preview: Arc<RgbaImage>,
+    pub metadata: Metadata,
+    /// Where the user saved it last.
+    pub saved_to: Option<PathBuf>,
+    thumbnail: Option<egui::TextureHandle>,
+    large: Option<egui::TextureHandle>,
+}
+
+impl Shot {
+    pub fn new(file: PathBuf, preview: RgbaImage, metadata: Metadata) -> Shot {
+        Shot {
+            file,
+            preview: Arc::new(preview),
+            metadata,
+            saved_to: None,
+            thumbnail: None,
+            large: None,
+        }
+    }
+
+    /// The preview scaled to fit `max` pixels a side, as an egui texture made once.
+    fn texture(&mut self, ctx: &egui::Context, large: bool) -> egui::TextureHandle {
+        let slot = if large {
+            &mut self.large
+        } else {
+            &mut self.thumbnail
+        };
+        slot.get_or_insert_with(|| {
+            let max = if large {
+                PREVIEW_SIDE
+            } else {
+                2 * THUMBNAIL[0] as u32
+            };
+            let image = &self.preview;
+            let scale = (max as f32 / image.width().max(image.height()) as f32).min(1.0);
+            let (w, h) = (
+                ((image.width() as f32 * scale).round() as u32).max(1),
+                ((image.height() as f32 * scale).round() as u32).max(1),
+            );
+            let scaled = image::imageops::thumbnail(image.as_ref(), w, h);
+            let colour =
+                egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], scaled.as_raw());
+            ctx.load_texture(
+                if large {
+                    "capture (large)"
+                } else {
+                    "capture (thumbnail)"
+                },
+                colour,
+                Default::default(),
+            )
+        })
+        .clone()
+    }
+
+    /// The capture fitted in `size` points, aspect kept.
+    pub fn show(&mut self, ui: &mut egui::Ui, size: [f32; 2], large: bool) -> egui::Response {
+        let texture = self.texture(ui.ctx(), large);
+        let c = &self.metadata.capture;
+        let (w, h) = (c.width as f32, c.height as f32);
+        let scale = (size[0] / w).min(size[1] / h);
+        ui.add(
+            egui::Image::new(&texture)
+                .fit_to_exact_size(egui::vec2(w * scale, h * scale))
+                .sense(egui::Sense::click()),
+        )
+    }
+
+    pub fn describe(&self) -> String {
+        self.metadata.describe()
+    }
+
+    /// The whole capture in memory, when it is small enough for the clipboard.
+    pub fn full_image(&self) -> Result<RgbaImage, String> {
+        let c = &self.metadata.capture;
+        if c.width as u64 * c.height as u64 > MAX_CLIPBOARD_PIXELS {
+            return Err(format!(
+                "{}x{} is too large to hold whole (at most 8192x8192)",
+                c.width, c.height
+            ));
+        }
+        picture::read_image(&self.file).map_err(|e| e.to_string())
+    }
+}
+
+/// The one rule for capture file names, kept or saved: `capture-001.png`, numbered from 1.
+pub fn capture_name(number: usize) -> String {
+    format!("capture-{number:03}.png")
+}
+
+/// The number a capture file's name carries (any count of digits: earlier versions kept
+/// `capture-0001.png`).
+pub fn capture_number(path: &Path) -> Option<usize> {
+    path.file_stem()?
+        .to_str()?
+        .strip_prefix("capture-")?
+        .parse()
+        .ok()
+}
+
+/// The file for capture `number` in the gallery's folder.
+pub fn file_for(dir: &Path, number: usize) -> PathBuf {
+    dir.join(capture_name(number))
+}
+
+/// Marks a kept capture as saved, so the next session does not bring it back; returns where
+/// the file is now.
+pub fn mark_saved(file: &Path) -> PathBuf {
+    let (Some(dir), Some(name)) = (file.parent(), file.file_name()) else {
+        return file.to_path_buf();
+    };
+    let name = name.to_string_lossy();
+    if name.starts_with(".saved-") {
+        return file.to_path_buf();
+    }
+    let renamed = dir.join(format!(".saved-{name}"));
+    match std::fs::rename(file, &renamed) {
+        Ok(()) => renamed,
+        Err(_) => file.to_path_buf(),
+    }
+}
+
+/// The captures an earlier session kept in `dir` and did not save, oldest first; those it
+/// saved are removed. Unreadable ones are named in the returned messages.
+pub fn load_kept(dir: &Path) -> (Vec<Shot>, Vec<String>) {
+    let mut paths: Vec<PathBuf> = Vec::new();
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with(".saved-") || name.starts_with(".lightbench-") {
+            let _ = std::fs::remove_file(&path);
+        } else if name.starts_with("capture-") && name.ends_with(".png") {
+            paths.push(path);
+        }
+    }
+    paths.sort_by_key(|p| (capture_number(p), p.clone()));
+    let (mut shots, mut problems) = (Vec::new(), Vec::new());
+    for path in paths {
+        match picture::read_metadata(&path)
+            .and_then(|metadata| Ok((picture::preview_from_file(&path, PREVIEW_SIDE)?, metadata)))
+        {
+            Ok((preview, metadata)) => shots.push(Shot::new(path, preview, metadata)),
+            Err(e) => problems.push(e.to_string()),
+        }
+    }
+    (shots, problems)
+}

@@ -1,0 +1,67 @@
+//! Input that is not a widget's: keyboard shortcuts, and files dropped on the window.
+
+use std::path::PathBuf;
+
+use egui::{Key, KeyboardShortcut, Modifiers};
+
+use super::Workbench;
+
+impl Workbench {
+    pub(super) fn shortcuts(&mut self, ctx: &egui::Context) {
+        let redo = [
+            KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
+            KeyboardShortcut::new(Modifiers::COMMAND, Key::Y),
+        ];
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        let picture = KeyboardShortcut::new(Modifiers::COMMAND, Key::P);
+        // Redo first: Ctrl+Shift+Z also matches Ctrl+Z when shift is ignored.
+        if redo
+            .iter()
+            .any(|s| ctx.input_mut(|i| i.consume_shortcut(s)))
+        {
+            self.redo();
+        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
+            self.undo();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&picture)) {
+            self.take_picture(ctx);
+        }
+    }
+
+    /// Files dropped on the window: a scene opens; an image becomes the selected object's
+    /// texture. Each file is read once.
+    pub(super) fn dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        for path in dropped {
+            let extension = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            match extension.as_deref() {
+                Some("json") => self.open_scene(&path),
+                // A lightbench capture brings its scene back.
+                Some("png") if let Ok(metadata) = crate::picture::read_metadata(&path) => {
+                    let outcome = self.document.open_picture(&path, metadata, self.gpu.as_ref());
+                    self.adopted(outcome);
+                }
+                Some("png" | "jpg" | "jpeg") => match self.view.selected {
+                    Some(i) => self.set_texture(i, &path),
+                    None => self.report(Err(
+                        "Select an object first, then drop the image on it (a lightbench capture restores its scene)".into(),
+                    )),
+                },
+                _ => self.report(Err(format!(
+                    "{}: drop a scene (.json) or an image (.png, .jpg)",
+                    path.display()
+                ))),
+            }
+        }
+    }
+}

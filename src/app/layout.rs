@@ -1,0 +1,81 @@
+//! The side panel (the document's panels, the lobe plot, the Capture panel) and the status
+//! line.
+
+use egui::Color32;
+
+use super::files::NO_FILE_CHOSEN;
+use super::panels::{self, PanelAction};
+use super::{Status, Workbench, lobe};
+
+impl Workbench {
+    pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            let doc = &mut self.document;
+            let per_pane = doc.compare.on;
+            let section = |name| egui::CollapsingHeader::new(name).default_open(true);
+            section("Light").show(ui, |ui| panels::light_ui(ui, &mut doc.scene, per_pane));
+            section("Shading").show(ui, |ui| {
+                panels::shading_ui(ui, &mut doc.scene, &mut self.view.msaa, per_pane)
+            });
+            section("Specular lobe").show(ui, |ui| {
+                let curves = lobe::curves(&doc.scene, &doc.compare);
+                let hover = self.view.hover.map(|h| (h.pane, h.angle_deg));
+                lobe::lobe_ui(ui, &curves, hover);
+            });
+            section("Compare").show(ui, |ui| {
+                panels::compare_ui(ui, &mut doc.compare, &doc.scene.light)
+            });
+            let selected = self.view.selected;
+            let action = section("Objects")
+                .show(ui, |ui| panels::objects_ui(ui, &mut doc.scene, selected))
+                .body_returned
+                .flatten();
+            let viewport_px = self.view.viewport_px;
+            let request = section("Capture")
+                .show(ui, |ui| self.gallery.capture_ui(ui, viewport_px))
+                .body_returned
+                .flatten();
+            egui::CollapsingHeader::new("Camera")
+                .default_open(false)
+                .show(ui, |ui| panels::camera_ui(ui, &mut self.document.scene));
+            match action {
+                Some(PanelAction::Select(i)) => {
+                    self.view.selected = (i < self.document.scene.objects.len()).then_some(i)
+                }
+                Some(PanelAction::LoadTexture(i)) => match self.dialogs.open_texture() {
+                    Some(path) => self.set_texture(i, &path),
+                    None => self.report(Ok(NO_FILE_CHOSEN.into())),
+                },
+                None => {}
+            }
+            if let Some(request) = request {
+                self.gallery_request(ui.ctx(), request);
+            }
+        });
+    }
+
+    pub(super) fn status_line(&mut self, ui: &mut egui::Ui) {
+        let failed = self
+            .gpu_errors
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take();
+        if let Some(e) = failed {
+            self.status = Some(Status {
+                text: e,
+                is_error: true,
+            });
+        }
+        ui.horizontal(|ui| {
+            match &self.status {
+                Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("Error: {text}")),
+                Some(Status { text, .. }) => ui.label(text.as_str()),
+                None => ui.weak("Left drag: orbit · right drag: pan · wheel: zoom · click: select · Ctrl-drag: turn it · drag the sun marker: move the light"),
+            };
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                let name = self.document.path.as_deref().map_or("course scene".to_string(), |p| p.display().to_string());
+                ui.weak(name);
+            });
+        });
+    }
+}

@@ -1,0 +1,77 @@
+//! The toolbar: open and save the scene, undo and redo, the view's reset and markers, the
+//! course's defaults.
+
+use std::path::Path;
+
+use super::Workbench;
+use super::files::NO_FILE_CHOSEN;
+
+impl Workbench {
+    pub(super) fn toolbar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            if ui
+                .button("Open scene…")
+                .on_hover_text("Open a lightbench scene file (.json)")
+                .clicked()
+            {
+                match self.dialogs.open_scene() {
+                    Some(path) => self.open_scene(&path),
+                    None => self.report(Ok(NO_FILE_CHOSEN.into())),
+                }
+            }
+            if ui
+                .button("Save scene…")
+                .on_hover_text("Save the scene as a .json file")
+                .clicked()
+            {
+                let name = self
+                    .document
+                    .path
+                    .as_deref()
+                    .and_then(Path::file_name)
+                    .map_or("scene.json".to_string(), |n| {
+                        n.to_string_lossy().into_owned()
+                    });
+                match self.dialogs.save_scene(&name) {
+                    Some(path) => self.save_scene(&path),
+                    None => self.report(Ok(NO_FILE_CHOSEN.into())),
+                }
+            }
+            ui.separator();
+            if ui
+                .add_enabled(self.document.can_undo(), egui::Button::new("Undo"))
+                .on_hover_text("Ctrl+Z")
+                .clicked()
+            {
+                self.undo();
+            }
+            if ui
+                .add_enabled(self.document.can_redo(), egui::Button::new("Redo"))
+                .on_hover_text("Ctrl+Shift+Z")
+                .clicked()
+            {
+                self.redo();
+            }
+            ui.separator();
+            if ui
+                .button("Reset view")
+                .on_hover_text("Put the camera back (or double-click the view)")
+                .clicked()
+            {
+                self.document.reset_view();
+            }
+            ui.checkbox(&mut self.view.show_markers, "Markers")
+                .on_hover_text(
+                    "Show the light's marker and the selection's outline over the image",
+                );
+            if ui
+                .button("Reset to course defaults")
+                .on_hover_text("The course's scene and light (undoable)")
+                .clicked()
+            {
+                self.document.reset_to_course();
+                self.view.selected = None;
+            }
+        });
+    }
+}
