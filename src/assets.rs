@@ -55,6 +55,25 @@ impl TextureSource {
         }
     }
 
+    /// The texture's size in pixels from its header alone (no decoding), if it can be read.
+    pub fn dimensions(&self) -> Option<(u32, u32)> {
+        match self {
+            TextureSource::Builtin(name) => {
+                image::ImageReader::new(Cursor::new(builtin_texture(name)?))
+                    .with_guessed_format()
+                    .ok()?
+                    .into_dimensions()
+                    .ok()
+            }
+            TextureSource::File(file) => image::ImageReader::open(file)
+                .ok()?
+                .with_guessed_format()
+                .ok()?
+                .into_dimensions()
+                .ok(),
+        }
+    }
+
     /// Reads and decodes the texture (PNG or JPEG) into RGBA, 8 bits a channel.
     pub fn load(&self) -> Result<RgbaImage, TextureError> {
         let path = self.to_string();

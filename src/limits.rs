@@ -21,6 +21,10 @@ pub const MAX_TEXTURE_SIDE: u32 = 16384;
 /// The most memory decoding one texture may take.
 pub const MAX_TEXTURE_BYTES: u64 = 1 << 30;
 
+/// Opening a scene whose textures have more pixels than this decodes them on a thread of its
+/// own, so the window keeps drawing (2048 × 2048: about 50 ms of decoding here).
+pub const DECODE_IN_BACKGROUND_PIXELS: u64 = 2048 * 2048;
+
 /// The largest tessellation accepted for one object, in quads (2048 × 2048).
 pub const MAX_QUADS: u64 = 2048 * 2048;
 

@@ -1094,3 +1094,98 @@ fn four_panes_share_one_set_of_pipelines_meshes_and_textures() {
         "the picture made GPU resources of its own: {after:?}"
     );
 }
+
+/// A scene with large textures opens in the background: the window keeps drawing the current
+/// scene and says so, then the new scene comes in with its texture decoded once. A large
+/// texture that fails to decode keeps the current scene, with a message.
+#[test]
+fn a_scene_with_large_textures_opens_without_stopping_the_window() {
+    let dir = tempfile::tempdir().unwrap();
+    // 2100 × 2100 noise: more pixels than the window decodes on its own thread.
+    let big = image::RgbaImage::from_fn(2100, 2100, |x, y| {
+        image::Rgba([
+            (x * 7 % 256) as u8,
+            (y * 13 % 256) as u8,
+            ((x ^ y) % 256) as u8,
+            255,
+        ])
+    });
+    big.save(dir.path().join("big.png")).unwrap();
+    let scene_file = dir.path().join("big.json");
+    std::fs::write(
+        &scene_file,
+        r#"{"shading": "unlit", "objects": [{"kind": "sphere", "material": {"texture": "big.png"}}]}"#,
+    )
+    .unwrap();
+    let mut harness = workbench(Scripted::default());
+    viewport_image(&mut harness);
+    let before = harness.state().viewport_counts().unwrap().0;
+    harness.state_mut().open_scene(&scene_file);
+    assert!(harness.state().opening(), "decoding in the background");
+    assert_eq!(
+        *harness.state().scene(),
+        Scene::default(),
+        "the current scene stays meanwhile"
+    );
+    assert!(
+        harness
+            .state()
+            .status()
+            .unwrap()
+            .text
+            .contains("decoding its textures"),
+        "{:?}",
+        harness.state().status()
+    );
+    for _ in 0..2000 {
+        if !harness.state().opening() {
+            break;
+        }
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    harness.run();
+    assert!(!harness.state().opening(), "the scene opened");
+    assert_eq!(harness.state().scene().shading, Shading::Unlit);
+    assert_eq!(harness.state().scene().objects.len(), 1);
+    let image = viewport_image(&mut harness);
+    // Unlit shows the texture itself: the noise's many colours are on screen.
+    let colours: std::collections::HashSet<[u8; 3]> =
+        image.pixels().map(|p| [p.0[0], p.0[1], p.0[2]]).collect();
+    assert!(colours.len() > 1000, "{} colours", colours.len());
+    // Decoded once, when opening: drawing it uploaded nothing more.
+    let after = harness.state().viewport_counts().unwrap().0;
+    assert_eq!(
+        after.textures,
+        before.textures + 1,
+        "{before:?} -> {after:?}"
+    );
+
+    // Cut short, the big texture fails to decode: the scene stays, with a message.
+    let bytes = std::fs::read(dir.path().join("big.png")).unwrap();
+    std::fs::write(dir.path().join("big.png"), &bytes[..bytes.len() / 2]).unwrap();
+    std::fs::write(
+        &scene_file,
+        r#"{"shading": "flat", "objects": [{"kind": "torus", "material": {"texture": "big.png"}}]}"#,
+    )
+    .unwrap();
+    harness.state_mut().open_scene(&scene_file);
+    for _ in 0..2000 {
+        if !harness.state().opening() {
+            break;
+        }
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    harness.run();
+    assert_eq!(
+        harness.state().scene().shading,
+        Shading::Unlit,
+        "the scene stays"
+    );
+    let status = harness.state().status().unwrap();
+    assert!(
+        status.is_error && status.text.contains("big.png"),
+        "{status:?}"
+    );
+}

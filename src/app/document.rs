@@ -63,68 +63,17 @@ impl Document {
             .unwrap_or_else(|| PathBuf::from("."))
     }
 
-    /// Opens a scene file, or the scene a lightbench picture (.png) carries; on error the
-    /// current scene stays as it was.
-    pub fn open(&mut self, path: &Path, gpu: Option<&Arc<GpuCache>>) -> Outcome {
-        let is_picture = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-        let read = if is_picture {
-            crate::picture::read_metadata(path)
-                .map(|m| (m.scene, m.compare))
-                .map_err(|e| e.to_string())
-        } else {
-            Scene::load(path)
-                .map(|scene| (scene, None))
-                .map_err(|e| e.to_string())
-        };
-        match read {
-            Ok((scene, panes)) => self.adopt(path, scene, panes, is_picture, gpu),
-            Err(e) => Err(format!("Cannot open the scene: {e}")),
-        }
-    }
-
-    /// Opens the scene (and a compare picture's panes) of a picture already read.
-    pub fn open_picture(
-        &mut self,
-        path: &Path,
-        metadata: Metadata,
-        gpu: Option<&Arc<GpuCache>>,
-    ) -> Outcome {
-        self.adopt(path, metadata.scene, metadata.compare, true, gpu)
-    }
-
-    /// Makes `scene` the current one once every texture of it has loaded; each is decoded
-    /// once, here, and handed to the GPU cache, so drawing it decodes nothing again.
-    fn adopt(
-        &mut self,
-        path: &Path,
-        scene: Scene,
-        panes: Option<Compare>,
-        is_picture: bool,
-        gpu: Option<&Arc<GpuCache>>,
-    ) -> Outcome {
-        let dir = path.parent().unwrap_or(Path::new("."));
-        for (i, object) in scene.objects.iter().enumerate() {
-            if let Material::Texture(spec) = &object.material {
-                let source = TextureSource::resolve(spec, dir);
-                load_texture(i, &source, gpu).map_err(|e| {
-                    let e = e.trim_start_matches(&format!("objects[{i}].material.texture: "));
-                    format!(
-                        "Cannot open the scene: {}: objects[{i}].material.texture: {e}",
-                        path.display()
-                    )
-                })?;
-            }
-        }
-        self.home_camera = scene.camera.clone();
-        self.scene = scene;
-        if let Some(compare) = panes {
+    /// Makes an opened scene (its textures loaded) the current one.
+    pub fn adopt(&mut self, opened: Opened) -> String {
+        let message = format!("Opened {}", opened.path.display());
+        self.home_camera = opened.scene.camera.clone();
+        self.scene = opened.scene;
+        if let Some(compare) = opened.panes {
             self.compare = compare;
         }
         // A picture is not a scene file: saving asks for a new name.
-        self.path = (!is_picture).then(|| path.to_path_buf());
-        Ok(format!("Opened {}", path.display()))
+        self.path = (!opened.is_picture).then_some(opened.path);
+        message
     }
 
     /// Saves the scene; textures inside the file's folder are stored relative to it.
@@ -212,6 +161,113 @@ impl Document {
             Some(pane) => pane.scene(&self.scene),
             None => self.scene.clone(),
         }
+    }
+}
+
+/// A scene read from its file (a scene file or a picture), its textures not yet loaded.
+pub struct Opened {
+    path: PathBuf,
+    scene: Scene,
+    panes: Option<Compare>,
+    is_picture: bool,
+}
+
+impl Opened {
+    /// Reads a scene file, or the scene (and panes) a lightbench picture (.png) carries.
+    pub fn read(path: &Path) -> Result<Opened, String> {
+        let is_picture = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        let read = if is_picture {
+            crate::picture::read_metadata(path)
+                .map(|m| (m.scene, m.compare))
+                .map_err(|e| e.to_string())
+        } else {
+            Scene::load(path)
+                .map(|scene| (scene, None))
+                .map_err(|e| e.to_string())
+        };
+        let (scene, panes) = read.map_err(|e| format!("Cannot open the scene: {e}"))?;
+        Ok(Opened {
+            path: path.to_path_buf(),
+            scene,
+            panes,
+            is_picture,
+        })
+    }
+
+    /// The scene of a picture whose metadata was read already.
+    pub fn of_picture(path: &Path, metadata: Metadata) -> Opened {
+        Opened {
+            path: path.to_path_buf(),
+            scene: metadata.scene,
+            panes: metadata.compare,
+            is_picture: true,
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn textures(&self) -> impl Iterator<Item = (usize, TextureSource)> + '_ {
+        let dir = self.path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        self.scene
+            .objects
+            .iter()
+            .enumerate()
+            .filter_map(move |(i, object)| match &object.material {
+                Material::Texture(spec) => Some((i, TextureSource::resolve(spec, &dir))),
+                _ => None,
+            })
+    }
+
+    /// How many pixels its textures have, from their headers (nothing decoded).
+    pub fn texture_pixels(&self) -> u64 {
+        self.textures()
+            .filter_map(|(_, source)| source.dimensions())
+            .map(|(w, h)| w as u64 * h as u64)
+            .sum()
+    }
+
+    /// Decodes each texture once and hands it to the GPU cache, so drawing decodes nothing
+    /// again. The first that fails is the error.
+    pub fn load_textures(&self, gpu: Option<&Arc<GpuCache>>) -> Result<(), String> {
+        for (i, source) in self.textures() {
+            load_texture(i, &source, gpu).map_err(|e| {
+                let e = e.trim_start_matches(&format!("objects[{i}].material.texture: "));
+                format!(
+                    "Cannot open the scene: {}: objects[{i}].material.texture: {e}",
+                    self.path.display()
+                )
+            })?;
+        }
+        Ok(())
+    }
+}
+
+/// A scene being opened on a thread of its own: its textures are large, and decoding them on
+/// the UI thread would stop the window.
+pub struct Opening {
+    pub path: PathBuf,
+    result: std::sync::mpsc::Receiver<Result<Opened, String>>,
+}
+
+impl Opening {
+    pub fn start(opened: Opened, gpu: Option<Arc<GpuCache>>, ctx: egui::Context) -> Opening {
+        let (sender, result) = std::sync::mpsc::channel();
+        let path = opened.path.clone();
+        std::thread::spawn(move || {
+            let outcome = opened.load_textures(gpu.as_ref()).map(|()| opened);
+            let _ = sender.send(outcome);
+            ctx.request_repaint();
+        });
+        Opening { path, result }
+    }
+
+    /// The opened scene, once its textures have loaded.
+    pub fn poll(&self) -> Option<Result<Opened, String>> {
+        self.result.try_recv().ok()
     }
 }
 

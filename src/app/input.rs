@@ -48,8 +48,7 @@ impl Workbench {
                 Some("json") => self.open_scene(&path),
                 // A lightbench capture brings its scene back.
                 Some("png") if let Ok(metadata) = crate::picture::read_metadata(&path) => {
-                    let outcome = self.document.open_picture(&path, metadata, self.gpu.as_ref());
-                    self.adopted(outcome);
+                    self.open(super::document::Opened::of_picture(&path, metadata))
                 }
                 Some("png" | "jpg" | "jpeg") => match self.view.selected {
                     Some(i) => self.set_texture(i, &path),

@@ -83,6 +83,10 @@ pub struct Workbench {
     gpu: Option<Arc<GpuCache>>,
     /// The meshes picking casts rays on: the GPU cache's, or the window's own without one.
     meshes: Meshes,
+    /// A scene whose large textures are being decoded in the background.
+    opening: Option<document::Opening>,
+    /// Woken by background work.
+    ctx: egui::Context,
     stats: Option<(Instant, u32)>,
 }
 
@@ -122,6 +126,8 @@ impl Workbench {
             render_state: cc.wgpu_render_state.clone(),
             meshes: gpu.as_ref().map(|g| g.meshes().clone()).unwrap_or_default(),
             gpu,
+            opening: None,
+            ctx: cc.egui_ctx.clone(),
             stats: options.stats.then(|| (Instant::now(), 0)),
         };
         if let Some(path) = options.scene {
@@ -216,15 +222,42 @@ impl Workbench {
     /// Opens a scene file, or the scene a lightbench capture (.png) carries; or says why not
     /// and keeps the current scene.
     pub fn open_scene(&mut self, path: &std::path::Path) {
-        let outcome = self.document.open(path, self.gpu.as_ref());
-        self.adopted(outcome);
+        match document::Opened::read(path) {
+            Ok(opened) => self.open(opened),
+            Err(e) => self.report(Err(e)),
+        }
     }
 
-    fn adopted(&mut self, outcome: Outcome) {
+    /// Loads an opened scene's textures, on a thread of its own when they are large (the
+    /// window keeps drawing the current scene meanwhile), then makes it the current scene.
+    fn open(&mut self, opened: document::Opened) {
+        if opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS {
+            let message = format!(
+                "Opening {}: decoding its textures…",
+                opened.path().display()
+            );
+            self.opening = Some(document::Opening::start(
+                opened,
+                self.gpu.clone(),
+                self.ctx.clone(),
+            ));
+            return self.report(Ok(message));
+        }
+        let outcome = opened.load_textures(self.gpu.as_ref()).map(|()| opened);
+        self.adopt(outcome);
+    }
+
+    fn adopt(&mut self, opened: Result<document::Opened, String>) {
+        let outcome = opened.map(|opened| self.document.adopt(opened));
         if outcome.is_ok() {
             self.view.selected = None;
         }
         self.report(outcome);
+    }
+
+    /// Whether a scene is being opened in the background.
+    pub fn opening(&self) -> bool {
+        self.opening.is_some()
     }
 
     /// Saves the scene; textures inside the file's folder are stored relative to it.
@@ -350,6 +383,10 @@ impl eframe::App for Workbench {
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
         for outcome in self.gallery.collect() {
             self.report(outcome);
+        }
+        if let Some(opened) = self.opening.as_ref().and_then(document::Opening::poll) {
+            self.opening = None;
+            self.adopt(opened);
         }
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
         if !self.gallery.shots.is_empty() {
