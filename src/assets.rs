@@ -84,12 +84,14 @@ impl TextureSource {
                     message: format!("no such built-in texture (there are {})", builtin_names()),
                 })?
                 .into(),
-            TextureSource::File(file) => std::fs::read(file)
-                .map_err(|e| TextureError::Read {
-                    path: path.clone(),
-                    message: e.to_string(),
-                })?
-                .into(),
+            TextureSource::File(file) => {
+                crate::limits::read_file(file, crate::limits::MAX_TEXTURE_FILE_BYTES)
+                    .map_err(|message| TextureError::Read {
+                        path: path.clone(),
+                        message,
+                    })?
+                    .into()
+            }
         };
         decode(&bytes).map_err(|message| TextureError::Decode { path, message })
     }
@@ -102,6 +104,15 @@ impl std::fmt::Display for TextureSource {
             TextureSource::File(path) => write!(f, "{}", path.display()),
         }
     }
+}
+
+/// Whether JPEG bytes end with the end-of-image marker, allowing the padding some writers add.
+fn ends_with_jpeg_end(bytes: &[u8]) -> bool {
+    let end = bytes
+        .iter()
+        .rposition(|&b| b != 0 && b != b'\n' && b != b'\r' && b != b' ')
+        .map_or(0, |i| i + 1);
+    bytes[..end].ends_with(&[0xff, 0xd9])
 }
 
 /// Decodes PNG or JPEG bytes under limits that keep a hostile file from exhausting memory.
@@ -118,6 +129,11 @@ pub fn decode(bytes: &[u8]) -> Result<RgbaImage, String> {
         Some(image::ImageFormat::Png | image::ImageFormat::Jpeg) => {}
         Some(other) => return Err(format!("{other:?} is not supported (use PNG or JPEG)")),
         None => return Err("not a PNG or JPEG file".into()),
+    }
+    // The JPEG decoder fills in what is missing from a file cut short; lightbench does not
+    // draw half a texture: a JPEG must end with its end-of-image marker (FF D9).
+    if reader.format() == Some(image::ImageFormat::Jpeg) && !ends_with_jpeg_end(bytes) {
+        return Err("the JPEG is truncated (it has no end-of-image marker)".into());
     }
     let image = reader.decode().map_err(|e| e.to_string())?;
     Ok(image.to_rgba8())

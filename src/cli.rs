@@ -94,9 +94,9 @@ pub struct RenderArgs {
     /// Output image: .png, .jpg or .jpeg. Written whole or not at all.
     #[arg(long, value_name = "FILE", default_value = "render.png")]
     pub out: PathBuf,
-    /// JPEG quality, 1 to 100.
-    #[arg(long, value_name = "Q", default_value_t = 90)]
-    pub jpeg_quality: u8,
+    /// JPEG quality, 1 to 100 (JPEG output only) [default: 90].
+    #[arg(long, value_name = "Q")]
+    pub jpeg_quality: Option<u8>,
     /// The side of a tile in rendered pixels, at least 16: smaller uses less GPU memory
     /// [default: 2048, or the capture's with --from].
     #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..))]
@@ -190,7 +190,15 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
         None => {
             // A bad scene file stops here, with one line, before any window opens.
             if let Some(path) = &cli.scene {
-                Scene::load(path)?;
+                let scene = Scene::load(path)?;
+                // Its textures too: a scene the window cannot show is no reason to open it.
+                for (object, o) in scene.objects.iter().enumerate() {
+                    if let crate::scene::Material::Texture(spec) = &o.material {
+                        crate::assets::TextureSource::resolve(spec, &folder_of(path))
+                            .load()
+                            .map_err(|source| RenderError::Texture { object, source })?;
+                    }
+                }
             }
             crate::app::run(cli.scene, cli.stats).map_err(CliError::Window)?;
             Ok(None)
@@ -225,7 +233,13 @@ impl Stages {
 
 fn render(args: &RenderArgs) -> Result<(), CliError> {
     // Fail on a bad output name before any work is done.
-    let format = ImageFormat::from_path(&args.out, args.jpeg_quality)?;
+    let format = ImageFormat::from_path(&args.out, args.jpeg_quality.unwrap_or(90))?;
+    if format == ImageFormat::Png && args.jpeg_quality.is_some() {
+        return Err(CliError::Usage(format!(
+            "--jpeg-quality applies to JPEG output only, and {} is a PNG",
+            args.out.display()
+        )));
+    }
     let (scene, base_dir, stored) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
         (None, Some(capture)) => {

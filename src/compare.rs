@@ -161,6 +161,21 @@ impl Compare {
         self.panes.truncate(count);
     }
 
+    /// 2 to 4 panes, each of which makes a valid scene of `scene` (its exponent, its own
+    /// light values): what panes read from a picture must pass.
+    pub fn check(&self, scene: &Scene) -> Result<(), String> {
+        let count = self.panes.len();
+        if !(2..=MAX_PANES).contains(&count) {
+            return Err(format!("{count} panes, 2 to {MAX_PANES} allowed"));
+        }
+        for (i, pane) in self.panes.iter().enumerate() {
+            pane.scene(scene)
+                .validate()
+                .map_err(|e| format!("pane {}: {e}", NAMES[i]))?;
+        }
+        Ok(())
+    }
+
     /// Columns × rows of the arrangement.
     pub fn grid(&self) -> (u32, u32) {
         let count = self.panes.len().max(1) as u32;

@@ -15,6 +15,12 @@ pub const MAX_CLIPBOARD_PIXELS: u64 = 8192 * 8192;
 /// The largest metadata chunk read back from a picture: a scene is a few kilobytes.
 pub const MAX_METADATA_BYTES: usize = 4 << 20;
 
+/// The largest scene file read, in bytes: a scene of the most objects is far smaller.
+pub const MAX_SCENE_FILE_BYTES: u64 = 16 << 20;
+
+/// The largest texture file read, in bytes (its decoded pixels are bounded separately).
+pub const MAX_TEXTURE_FILE_BYTES: u64 = 512 << 20;
+
 /// The largest side of a texture, in pixels.
 pub const MAX_TEXTURE_SIDE: u32 = 16384;
 
@@ -64,4 +70,38 @@ pub fn check_in_memory(
         }),
         None => Ok(()),
     }
+}
+
+/// Reads a whole file of at most `max` bytes. Only regular files are read (a FIFO or a device
+/// would block or never end), and the size is checked before reading, then enforced while
+/// reading (a file that grows). The error is a message for a person.
+pub fn read_file(path: &std::path::Path, max: u64) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    if !meta.is_file() {
+        return Err(if meta.is_dir() {
+            "it is a folder, not a file".into()
+        } else {
+            "it is not a regular file (a pipe or a device cannot be read)".into()
+        });
+    }
+    let too_large = |size: u64| {
+        format!(
+            "it is {} MiB, larger than the {} MiB allowed",
+            size.div_ceil(1 << 20),
+            max >> 20
+        )
+    };
+    if meta.len() > max {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > max {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
 }

@@ -41,6 +41,8 @@ pub enum CaptureError {
     Supersample(u32),
     #[error("a tile must be at least 16 pixels, got {0}")]
     Tile(u32),
+    #[error("MSAA must be 1 or 4, got {0}")]
+    Msaa(u32),
     #[error(transparent)]
     Render(#[from] RenderError),
     #[error(transparent)]
@@ -66,6 +68,9 @@ impl CaptureSettings {
         }
         if self.tile < 16 {
             return Err(CaptureError::Tile(self.tile));
+        }
+        if !matches!(self.msaa, 1 | 4) {
+            return Err(CaptureError::Msaa(self.msaa));
         }
         Ok(())
     }
@@ -201,6 +206,7 @@ pub fn render_bands<E: From<CaptureError>>(
     // A single tile is the whole image: no neighbour to agree with, no margin.
     let m = if total > 1 { TILE_MARGIN } else { 0 };
     let mut done = 0;
+    let mut target = None;
     let out_width = settings.width as usize;
     for band in bands {
         let band_height = (band[0].height / ss) as usize;
@@ -211,9 +217,20 @@ pub fn render_bands<E: From<CaptureError>>(
             }
             let started = std::time::Instant::now();
             let (target_w, target_h) = (tile.width + 2 * m, tile.height + 2 * m);
-            let target = renderer
-                .new_target(target_w, target_h, settings.msaa)
-                .map_err(CaptureError::from)?;
+            // One target for every tile of its size (all but the last column and row): memory
+            // stays that of one tile, however many there are.
+            if target
+                .as_ref()
+                .is_none_or(|t: &crate::render::Target| [t.width, t.height] != [target_w, target_h])
+            {
+                drop(target.take());
+                target = Some(
+                    renderer
+                        .new_target(target_w, target_h, settings.msaa)
+                        .map_err(CaptureError::from)?,
+                );
+            }
+            let target = target.as_ref().expect("made above");
             let view = uniforms::View::tile(
                 &scene,
                 width,
@@ -222,12 +239,12 @@ pub fn render_bands<E: From<CaptureError>>(
                 [target_w, target_h],
             );
             renderer
-                .submit_render_view(&scene, &target, &view)
+                .submit_render_view(&scene, target, &view)
                 .map_err(CaptureError::from)?;
             times.render += started.elapsed().as_secs_f64();
             let started = std::time::Instant::now();
             let pixels = renderer
-                .read_premultiplied(&target)
+                .read_premultiplied(target)
                 .map_err(CaptureError::from)?;
             let pixels = if m == 0 {
                 pixels

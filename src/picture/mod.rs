@@ -492,6 +492,16 @@ pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
         .scene
         .validate()
         .map_err(|e: SceneError| error(format!("its scene is invalid: {e}")))?;
+    // What a picture says passes the same checks as what a person types.
     metadata.capture.check().map_err(|e| error(e.to_string()))?;
+    if let Some(spec) = &metadata.sweep {
+        spec.check_against(&metadata.scene)
+            .map_err(|e| error(format!("its sweep is invalid: {e}")))?;
+    }
+    if let Some(compare) = &metadata.compare {
+        compare
+            .check(&metadata.scene)
+            .map_err(|e| error(format!("its compare panes are invalid: {e}")))?;
+    }
     Ok(metadata)
 }

@@ -478,11 +478,8 @@ impl Default for Scene {
 /// What went wrong with a scene, in one line a person can act on.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("cannot read scene file {path}: {source}")]
-    Read {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error("cannot read scene file {path}: {message}")]
+    Read { path: String, message: String },
     /// Malformed JSON, a wrong type or an unknown field.
     #[error("{origin}{location}: {message}")]
     Parse {
@@ -522,8 +519,36 @@ impl SceneError {
 }
 
 impl Scene {
-    /// Parses and validates a scene from JSON text.
+    /// Parses and validates a scene from JSON text: one JSON object and nothing after it (a
+    /// byte-order mark before it is allowed).
     pub fn from_json(text: &str) -> Result<Scene, SceneError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let parse_error = |location: String, message: String| SceneError::Parse {
+            origin: String::new(),
+            location,
+            message,
+        };
+        // Syntax first (and content after the scene), with where it is.
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+            let message = without_location(&e.to_string());
+            let message = match message.as_str() {
+                "trailing characters" => {
+                    "more after the end of the scene (a file holds one scene, one JSON object)"
+                        .to_string()
+                }
+                _ => message,
+            };
+            parse_error(format!("line {} column {}", e.line(), e.column()), message)
+        })?;
+        if !value.is_object() {
+            return Err(parse_error(
+                "line 1 column 1".into(),
+                format!(
+                    "a scene is a JSON object ({{\"camera\": ..., \"objects\": [...]}}), got {}",
+                    describe_json(&value)
+                ),
+            ));
+        }
         let mut de = serde_json::Deserializer::from_str(text);
         let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
@@ -533,28 +558,35 @@ impl Scene {
             } else {
                 format!("{path} (line {} column {})", inner.line(), inner.column())
             };
-            // serde_json appends " at line L column C"; we already said where.
-            let message = inner.to_string();
-            let message = match message.rfind(" at line ") {
-                Some(i) => message[..i].to_string(),
-                None => message,
-            };
-            SceneError::Parse {
-                origin: String::new(),
-                location,
-                message,
-            }
+            let message = expected_message(&path, &value)
+                .unwrap_or_else(|| without_location(&inner.to_string()));
+            parse_error(location, message)
         })?;
         scene.validate()?;
         Ok(scene)
     }
 
-    /// Reads, parses and validates a scene file.
+    /// Reads, parses and validates a scene file: a regular file of at most
+    /// [`MAX_SCENE_FILE_BYTES`], in UTF-8.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
+        let read_error = |message: String| SceneError::Read {
             path: path.display().to_string(),
-            source,
-        })?;
+            message,
+        };
+        let bytes = crate::limits::read_file(path, crate::limits::MAX_SCENE_FILE_BYTES)
+            .map_err(read_error)?;
+        let text = match String::from_utf8(bytes) {
+            Ok(text) => text,
+            Err(e) => {
+                let bytes = e.into_bytes();
+                let image = bytes.starts_with(b"\x89PNG") || bytes.starts_with(&[0xff, 0xd8]);
+                return Err(read_error(if image {
+                    "it is an image, not a scene file (a lightbench PNG opens with --from, or in the window)".into()
+                } else {
+                    "it is not a text file (a scene file is JSON, in UTF-8)".into()
+                }));
+            }
+        };
         Scene::from_json(&text).map_err(|e| e.in_file(path))
     }
 
@@ -602,11 +634,21 @@ impl Scene {
             ));
         }
         let forward = c.target - c.eye;
-        if forward.length() < 1e-6 {
+        if c.target == c.eye {
             return Err(SceneError::invalid(
                 "camera.target",
                 format!(
                     "must differ from the eye, got {:?} for both",
+                    c.eye.to_array()
+                ),
+            ));
+        }
+        if forward.length() < 1e-6 {
+            return Err(SceneError::invalid(
+                "camera.target",
+                format!(
+                    "is too close to the eye ({:?} and {:?}): they must be at least 1e-6 apart",
+                    c.target.to_array(),
                     c.eye.to_array()
                 ),
             ));
@@ -722,6 +764,99 @@ impl Object {
             }
         }
         Ok(())
+    }
+}
+
+/// serde_json's message without its " at line L column C" (the error says where already).
+fn without_location(message: &str) -> String {
+    match message.rfind(" at line ") {
+        Some(i) => message[..i].to_string(),
+        None => message.to_string(),
+    }
+}
+
+/// A JSON value as an error shows it: short, and its kind when it is long.
+fn describe_json(value: &serde_json::Value) -> String {
+    use serde_json::Value;
+    let text = value.to_string();
+    match value {
+        Value::Array(items) if text.len() > 40 => format!("an array of {}", items.len()),
+        Value::Object(_) if text.len() > 40 => "an object".into(),
+        Value::Array(items) if items.is_empty() => "an array, []".into(),
+        _ if text.len() > 40 => format!("{}...", &text[..text.floor_char_boundary(40)]),
+        _ => text,
+    }
+}
+
+/// The value at a path as serde_path_to_error writes it (`objects[0].material`).
+fn at_path<'a>(value: &'a serde_json::Value, path: &str) -> Option<&'a serde_json::Value> {
+    let mut node = value;
+    for part in path.split('.') {
+        let (name, indices) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if !name.is_empty() {
+            node = node.get(name)?;
+        }
+        for index in indices.split(['[', ']']).filter(|s| !s.is_empty()) {
+            node = node.get(index.parse::<usize>().ok()?)?;
+        }
+    }
+    Some(node)
+}
+
+/// What a field expects, in the scene file's words, when its value has the wrong shape: the
+/// choices of an enum, the count of a vector, the forms of a material.
+fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
+    let got = at_path(value, path)?;
+    let field = path.rsplit('.').next()?.split('[').next()?;
+    let names = |all: Vec<serde_json::Value>| {
+        all.iter()
+            .filter_map(|v| v.as_str().map(str::to_string))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let choices = match field {
+        "kind" => Some(names(
+            ShapeKind::ALL
+                .iter()
+                .map(|k| serde_json::json!(k))
+                .collect(),
+        )),
+        "shading" => Some(names(
+            Shading::ALL.iter().map(|k| serde_json::json!(k)).collect(),
+        )),
+        "color_space" => Some("linear, gamma".to_string()),
+        "normals" => Some("finite_difference, analytic".to_string()),
+        _ => None,
+    };
+    if let Some(choices) = choices {
+        return Some(format!(
+            "expected one of {choices}, got {}",
+            describe_json(got)
+        ));
+    }
+    if field == "material" {
+        return Some(format!(
+            "expected one of {{\"color\": \"#rrggbb\"}}, {{\"texture\": \"PATH\"}} or {{\"checker\": {{...}}}}, got {}",
+            describe_json(got)
+        ));
+    }
+    let count = match field {
+        "position" | "rotation_deg" | "scale" | "eye" | "target" | "up" | "attenuation" => 3,
+        "size" | "segments" | "cells" => 2,
+        _ => return None,
+    };
+    match got {
+        serde_json::Value::Array(items) if items.len() != count => {
+            Some(format!("expected {count} numbers, got {}", items.len()))
+        }
+        serde_json::Value::Array(_) => None,
+        other => Some(format!(
+            "expected {count} numbers in [ ], got {}",
+            describe_json(other)
+        )),
     }
 }
 

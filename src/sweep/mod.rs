@@ -86,18 +86,41 @@ impl Vary {
         if values.iter().any(String::is_empty) {
             return Err(syntax());
         }
-        if values.len() > MAX_VALUES {
+        let vary = Vary { field, values };
+        vary.check_values(&json)?;
+        Ok(vary)
+    }
+
+    /// Checks a vary that was not typed (one a sheet stored) as a typed one is checked: the
+    /// field exists, 1 to 64 values, each of which makes a valid scene.
+    pub fn check(&self, scene: &Scene) -> Result<(), SweepError> {
+        let json = scene_json(scene);
+        let (field, _) = resolve(&self.field, &json)?;
+        if field != self.field {
+            return Err(SweepError::UnknownField {
+                field: self.field.clone(),
+                known: known_fields(&json),
+            });
+        }
+        self.check_values(&json)
+    }
+
+    fn check_values(&self, json: &Value) -> Result<(), SweepError> {
+        let field = &self.field;
+        if self.values.is_empty() {
+            return Err(SweepError::Spec(format!("{field}: no values")));
+        }
+        if self.values.len() > MAX_VALUES {
             return Err(SweepError::Spec(format!(
                 "{field}: {} values, at most {MAX_VALUES}",
-                values.len()
+                self.values.len()
             )));
         }
-        let vary = Vary { field, values };
         // Every value must make a valid scene on its own.
-        for value in &vary.values {
-            scene_with(&json, &[(&vary.field, value)])?;
+        for value in &self.values {
+            scene_with(json, &[(field, value)])?;
         }
-        Ok(vary)
+        Ok(())
     }
 }
 
@@ -122,6 +145,15 @@ impl SweepSpec {
 
     /// Checks the spec's own limits (the values were checked when parsed).
     pub fn check(&self) -> Result<(), SweepError> {
+        for vary in std::iter::once(&self.across).chain(&self.down) {
+            if vary.values.is_empty() || vary.values.len() > MAX_VALUES {
+                return Err(SweepError::Spec(format!(
+                    "{}: {} values, 1 to {MAX_VALUES} allowed",
+                    vary.field,
+                    vary.values.len()
+                )));
+            }
+        }
         let [w, h] = self.cell;
         if !(MIN_CELL..=MAX_CELL).contains(&w) || !(MIN_CELL..=MAX_CELL).contains(&h) {
             return Err(SweepError::Spec(format!(
@@ -148,6 +180,17 @@ impl SweepSpec {
                 "`{}` is varied twice; vary two different fields",
                 down.field
             )));
+        }
+        Ok(())
+    }
+
+    /// The spec's limits and every varied field and value against `scene`: what a stored
+    /// spec must pass before it renders.
+    pub fn check_against(&self, scene: &Scene) -> Result<(), SweepError> {
+        self.check()?;
+        self.across.check(scene)?;
+        if let Some(down) = &self.down {
+            down.check(scene)?;
         }
         Ok(())
     }

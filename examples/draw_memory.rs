@@ -1,0 +1,44 @@
+//! How much memory drawing the course scene again and again takes: renders it N times (default
+//! 1000) into one small target, waiting for the GPU each time, and prints how much the
+//! process's memory (RSS) grew. On lavapipe's Vulkan it grows about 300 KB per object drawn,
+//! on its GL about 24 KB per frame; a frame with no objects does not grow it.
+//! `cargo run --release --example draw_memory [N]`.
+
+use lightbench::render::{Gpu, Renderer, uniforms};
+use lightbench::scene::Scene;
+
+fn rss_kb() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches(" kB").trim().parse().ok())
+        .unwrap_or(0)
+}
+
+fn main() {
+    let frames: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1000);
+    let gpu = Gpu::new().unwrap_or_else(|e| panic!("{e}"));
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let scene = Scene::default();
+    renderer
+        .prepare(&scene, std::path::Path::new("."))
+        .expect("the course scene prepares");
+    let target = renderer.new_target(48, 48, 1).expect("a small target");
+    let view = uniforms::View::whole(&scene, 48, 48);
+    let before = rss_kb();
+    for _ in 0..frames {
+        renderer
+            .submit_render_view(&scene, &target, &view)
+            .expect("renders");
+    }
+    let grown = rss_kb().saturating_sub(before);
+    println!(
+        "{frames} frames on {}: RSS +{grown} KB ({:.1} KB a frame)",
+        gpu.describe(),
+        grown as f64 / frames as f64
+    );
+}

@@ -1,0 +1,358 @@
+//! Hostile input, as a person could hand it to lightbench: each case gets one line `error: ...`
+//! with exit code 1, nothing left behind, and never a panic. The numbers are the items of the
+//! hardening issue.
+
+use std::path::Path;
+use std::process::Output;
+
+use lightbench::capture::CaptureSettings;
+use lightbench::picture::{self, Metadata};
+use lightbench::scene::Scene;
+use lightbench::sweep::{SweepSpec, Vary};
+
+mod common;
+use common::lightbench;
+
+fn assert_error(output: &Output, words: &[&str]) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line of error, got: {stderr}");
+    assert!(lines[0].starts_with("error: "), "{stderr}");
+    for w in words {
+        assert!(
+            lines[0].contains(w),
+            "the error should mention {w}: {stderr}"
+        );
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+fn write_picture(path: &Path, metadata: &Metadata) {
+    let image = image::RgbaImage::from_pixel(4, 4, image::Rgba([1, 2, 3, 255]));
+    std::fs::write(path, picture::png_bytes(&image, metadata).unwrap()).unwrap();
+}
+
+fn settings() -> CaptureSettings {
+    CaptureSettings {
+        width: 32,
+        height: 24,
+        supersample: 1,
+        msaa: 4,
+        transparent: false,
+        tile: 2048,
+    }
+}
+
+/// 1. Every field read from a picture's metadata is checked as the command line's flags are.
+#[test]
+fn a_picture_claiming_msaa_8_is_an_error_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut metadata = Metadata::of_capture(&Scene::default(), dir.path(), &settings());
+    metadata.capture.msaa = 8;
+    write_picture(&dir.path().join("bad.png"), &metadata);
+    let out = lightbench(
+        &["render", "--from", "bad.png", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["bad.png", "MSAA must be 1 or 4, got 8"]);
+    assert!(!dir.path().join("o.png").exists());
+    // A sheet with it too.
+    let spec = SweepSpec {
+        across: Vary::parse("exponent=1,2", &Scene::default()).unwrap(),
+        down: None,
+        cell: [32, 24],
+        msaa: 8,
+    };
+    write_picture(
+        &dir.path().join("sheet.png"),
+        &Metadata::of_sweep(&Scene::default(), dir.path(), &spec),
+    );
+    let out = lightbench(
+        &["sweep", "--from", "sheet.png", "--out", "s.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["sheet.png", "MSAA"]);
+}
+
+/// 2. A stored sweep passes the checks a typed one does: values there, at most 64 of them.
+#[test]
+fn a_sheet_with_no_values_or_too_many_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = Scene::default();
+    let mut spec = SweepSpec {
+        across: Vary::parse("exponent=1,2", &scene).unwrap(),
+        down: Some(Vary::parse("shading=phong,flat", &scene).unwrap()),
+        cell: [16, 16],
+        msaa: 1,
+    };
+    spec.across.values.clear();
+    write_picture(
+        &dir.path().join("empty.png"),
+        &Metadata::of_sweep(&scene, dir.path(), &spec),
+    );
+    let out = lightbench(
+        &["sweep", "--from", "empty.png", "--out", "s.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["empty.png", "light.exponent", "0 values"]);
+
+    spec.across.values = (1..=1000).map(|n| n.to_string()).collect();
+    spec.down.as_mut().unwrap().values = (0..500).map(|_| "phong".to_string()).collect();
+    write_picture(
+        &dir.path().join("huge.png"),
+        &Metadata::of_sweep(&scene, dir.path(), &spec),
+    );
+    let out = lightbench(
+        &["sweep", "--from", "huge.png", "--out", "s.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["huge.png", "1000 values", "1 to 64"]);
+
+    // A value the scene file would refuse, stored in a sheet.
+    spec.across.values = vec!["-3".into()];
+    spec.down = None;
+    write_picture(
+        &dir.path().join("neg.png"),
+        &Metadata::of_sweep(&scene, dir.path(), &spec),
+    );
+    let out = lightbench(
+        &["sweep", "--from", "neg.png", "--out", "s.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["neg.png", "light.exponent"]);
+    assert!(!dir.path().join("s.png").exists());
+}
+
+/// 6. Inputs are checked before they are read: a device, a pipe, a huge file.
+#[test]
+fn devices_pipes_and_huge_files_are_refused_before_reading() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightbench(
+        &["render", "--scene", "/dev/zero", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["/dev/zero", "not a regular file"]);
+
+    let fifo = dir.path().join("pipe.json");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if made.is_ok_and(|s| s.success()) {
+        let started = std::time::Instant::now();
+        let out = lightbench(
+            &["render", "--scene", "pipe.json", "--out", "o.png"],
+            dir.path(),
+        );
+        assert_error(&out, &["pipe.json", "not a regular file"]);
+        assert!(
+            started.elapsed().as_secs() < 20,
+            "it did not wait on the pipe"
+        );
+        std::fs::write(
+            dir.path().join("piped.json"),
+            r#"{"objects": [{"kind": "plane", "material": {"texture": "pipe.json"}}]}"#,
+        )
+        .unwrap();
+        let out = lightbench(
+            &["render", "--scene", "piped.json", "--out", "o.png"],
+            dir.path(),
+        );
+        assert_error(&out, &["objects[0].material.texture", "not a regular file"]);
+    }
+
+    // 8 GB that take no disk: a sparse file, as a scene and as a texture.
+    let huge = std::fs::File::create(dir.path().join("huge.png")).unwrap();
+    huge.set_len(8 << 30).unwrap();
+    let sparse_scene = std::fs::File::create(dir.path().join("huge.json")).unwrap();
+    sparse_scene.set_len(8 << 30).unwrap();
+    let out = lightbench(
+        &["render", "--scene", "huge.json", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["huge.json", "larger than the 16 MiB allowed"]);
+    std::fs::write(
+        dir.path().join("big-texture.json"),
+        r#"{"objects": [{"kind": "plane", "material": {"texture": "huge.png"}}]}"#,
+    )
+    .unwrap();
+    let out = lightbench(
+        &["render", "--scene", "big-texture.json", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["huge.png", "larger than the 512 MiB allowed"]);
+    assert!(!dir.path().join("o.png").exists());
+}
+
+/// 9. A scene file is one JSON object and nothing after it.
+#[test]
+fn content_after_the_scene_and_a_root_that_is_no_object_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    for (text, words) in [
+        ("{} garbage", &["more after the end of the scene"][..]),
+        (
+            r#"{"shading": "flat"}{"shading": "unlit"}"#,
+            &["more after the end"],
+        ),
+        ("[]", &["a scene is a JSON object", "got an array"]),
+        ("42", &["a scene is a JSON object", "got 42"]),
+    ] {
+        std::fs::write(dir.path().join("s.json"), text).unwrap();
+        let out = lightbench(
+            &["render", "--scene", "s.json", "--out", "o.png"],
+            dir.path(),
+        );
+        assert_error(&out, words);
+    }
+    // A byte-order mark before the scene is fine.
+    std::fs::write(
+        dir.path().join("bom.json"),
+        "\u{feff}{\"shading\": \"flat\"}",
+    )
+    .unwrap();
+    let out = lightbench(
+        &[
+            "render", "--scene", "bom.json", "--size", "8x8", "--out", "o.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// 10. A JPEG texture cut short is an error, not half a texture.
+#[test]
+fn a_truncated_jpeg_texture_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let image = image::RgbImage::from_fn(64, 64, |x, y| image::Rgb([x as u8 * 4, y as u8 * 4, 99]));
+    image.save(dir.path().join("whole.jpg")).unwrap();
+    let bytes = std::fs::read(dir.path().join("whole.jpg")).unwrap();
+    std::fs::write(dir.path().join("cut.jpg"), &bytes[..bytes.len() / 2]).unwrap();
+    for (texture, ok) in [("whole.jpg", true), ("cut.jpg", false)] {
+        std::fs::write(
+            dir.path().join("s.json"),
+            format!(
+                r#"{{"objects": [{{"kind": "plane", "material": {{"texture": "{texture}"}}}}]}}"#
+            ),
+        )
+        .unwrap();
+        let out = lightbench(
+            &[
+                "render", "--scene", "s.json", "--size", "8x8", "--out", "o.png",
+            ],
+            dir.path(),
+        );
+        if ok {
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        } else {
+            assert_error(&out, &["cut.jpg", "truncated"]);
+        }
+    }
+}
+
+/// 11. `lightbench --scene` with a texture that does not load stops before the window opens.
+#[test]
+fn the_window_is_not_opened_on_a_scene_whose_texture_is_corrupt() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.png"), b"not a png at all").unwrap();
+    std::fs::write(
+        dir.path().join("s.json"),
+        r#"{"objects": [{"kind": "sphere", "material": {"texture": "bad.png"}}]}"#,
+    )
+    .unwrap();
+    let out = lightbench(&["--scene", "s.json"], dir.path());
+    assert_error(&out, &["objects[0].material.texture", "bad.png"]);
+}
+
+/// 14. A flag that does not apply is refused.
+#[test]
+fn jpeg_quality_with_a_png_output_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightbench(
+        &["render", "--jpeg-quality", "50", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["--jpeg-quality", "o.png"]);
+    assert!(!dir.path().join("o.png").exists());
+}
+
+/// 15. Messages say what was expected, in the scene file's words.
+#[test]
+fn wrong_types_say_what_was_expected() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &[&str]); 11] = [
+        (
+            r#"{"objects": [{"kind": 1}]}"#,
+            &[
+                "objects[0].kind",
+                "expected one of plane, sphere, torus, got 1",
+            ],
+        ),
+        (
+            r#"{"objects": [{"kind": null}]}"#,
+            &["expected one of plane, sphere, torus, got null"],
+        ),
+        (
+            r#"{"objects": [{"kind": ["plane"]}]}"#,
+            &["got [\"plane\"]"],
+        ),
+        (
+            r#"{"shading": null}"#,
+            &["shading", "expected one of phong, blinn_phong"],
+        ),
+        (r#"{"shading": 3}"#, &["got 3"]),
+        (
+            r#"{"objects": [{"kind": "plane", "material": {}}]}"#,
+            &[
+                "objects[0].material",
+                "expected one of {\"color\"",
+                "got {}",
+            ],
+        ),
+        (
+            r##"{"objects": [{"kind": "plane", "material": {"color": "#ffffff", "checker": {}}}]}"##,
+            &["objects[0].material", "expected one of"],
+        ),
+        (
+            r#"{"objects": [{"kind": "plane", "material": {"shiny": 1}}]}"#,
+            &["objects[0].material", "expected one of"],
+        ),
+        (
+            r#"{"light": {"position": [1, 2, 3, 4]}}"#,
+            &["light.position", "expected 3 numbers, got 4"],
+        ),
+        (
+            r#"{"light": {"position": [1, 2]}}"#,
+            &["expected 3 numbers, got 2"],
+        ),
+        (
+            r#"{"camera": {"eye": [0, 0, 1e-30], "target": [0, 0, 0]}}"#,
+            &["camera.target", "too close to the eye"],
+        ),
+    ];
+    for (text, words) in cases {
+        std::fs::write(dir.path().join("s.json"), text).unwrap();
+        let out = lightbench(
+            &["render", "--scene", "s.json", "--out", "o.png"],
+            dir.path(),
+        );
+        assert_error(&out, words);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !stderr.contains("ShapeKind") && !stderr.contains("expected value"),
+            "{stderr}"
+        );
+    }
+    // A picture given as a scene file says it is an image.
+    let png = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/course-scene.png");
+    let out = lightbench(
+        &["render", "--scene", png.to_str().unwrap(), "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["it is an image, not a scene file"]);
+}
