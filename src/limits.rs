@@ -34,6 +34,13 @@ pub const DECODE_IN_BACKGROUND_PIXELS: u64 = 2048 * 2048;
 /// The largest tessellation accepted for one object, in quads (2048 × 2048).
 pub const MAX_QUADS: u64 = 2048 * 2048;
 
+/// The most quads of all a scene's objects together: two of the largest objects (about 1 GiB
+/// of meshes on the CPU and the GPU together).
+pub const MAX_SCENE_QUADS: u64 = 2 * MAX_QUADS;
+
+/// The most objects a scene may have.
+pub const MAX_OBJECTS: usize = 1000;
+
 /// A picture of `width`×`height` made whole in memory: the GiB it would need when that is
 /// over [`MAX_IN_MEMORY_PIXELS`].
 pub fn over_in_memory(width: u32, height: u32) -> Option<f64> {

@@ -356,3 +356,100 @@ fn wrong_types_say_what_was_expected() {
     );
     assert_error(&out, &["it is an image, not a scene file"]);
 }
+
+/// 4. A scene has at most 1000 objects and 2 × 2048 × 2048 quads in all: a scene file, a
+/// picture's metadata and the window's + buttons all obey it.
+#[test]
+fn scenes_are_limited_in_objects_and_quads() {
+    let dir = tempfile::tempdir().unwrap();
+    let plane = r#"{"kind": "plane", "segments": [1, 1]}"#;
+    let many = format!(r#"{{"objects": [{}]}}"#, vec![plane; 1001].join(","));
+    std::fs::write(dir.path().join("many.json"), many).unwrap();
+    let out = lightbench(
+        &["render", "--scene", "many.json", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["objects", "1001 objects, at most 1000"]);
+
+    let big = r#"{"kind": "plane", "segments": [2048, 2048]}"#;
+    let heavy = format!(r#"{{"objects": [{big}, {big}, {big}]}}"#);
+    std::fs::write(dir.path().join("heavy.json"), heavy).unwrap();
+    let out = lightbench(
+        &["render", "--scene", "heavy.json", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["12582912 quads in all", "at most 8388608"]);
+
+    // The same in a picture's metadata.
+    let mut scene = Scene::default();
+    scene.objects = vec![scene.objects[0].clone(); 1001];
+    write_picture(
+        &dir.path().join("many.png"),
+        &Metadata::of_capture(&scene, dir.path(), &settings()),
+    );
+    let out = lightbench(
+        &["render", "--from", "many.png", "--out", "o.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["many.png", "1001 objects"]);
+    assert!(!dir.path().join("o.png").exists());
+}
+
+/// 7. One limit on metadata, used by the writer and the reader, and stated truly; a compressed
+/// chunk is inflated with a cap.
+#[test]
+fn metadata_is_limited_once_for_writing_and_reading() {
+    let dir = tempfile::tempdir().unwrap();
+    let max = lightbench::limits::MAX_METADATA_BYTES;
+    let image = image::RgbaImage::from_pixel(2, 2, image::Rgba([0, 0, 0, 255]));
+    let with_text = |text: String, compressed: bool| {
+        let mut bytes = Vec::new();
+        let mut encoder = png::Encoder::new(&mut bytes, 2, 2);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut chunk = png::text_metadata::ITXtChunk::new("lightbench", text);
+        chunk.compressed = compressed;
+        let mut writer = encoder.write_header().unwrap();
+        writer.write_text_chunk(&chunk).unwrap();
+        writer.write_image_data(image.as_raw()).unwrap();
+        writer.finish().unwrap();
+        bytes
+    };
+    // Exactly the limit: read (and found malformed, being spaces); one byte over: too large.
+    let at_limit = format!("{{{}}}", " ".repeat(max - 2));
+    std::fs::write(dir.path().join("at.png"), with_text(at_limit, false)).unwrap();
+    let e = picture::read_metadata(&dir.path().join("at.png"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("malformed lightbench metadata"), "{e}");
+    let over = " ".repeat(max + 1);
+    std::fs::write(dir.path().join("over.png"), with_text(over, false)).unwrap();
+    let e = picture::read_metadata(&dir.path().join("over.png"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(&format!("larger than {} MiB", max >> 20)), "{e}");
+    // A small file that would inflate to 64 MiB is refused without inflating it all.
+    let bomb = " ".repeat(64 << 20);
+    std::fs::write(dir.path().join("bomb.png"), with_text(bomb, true)).unwrap();
+    let size = std::fs::metadata(dir.path().join("bomb.png"))
+        .unwrap()
+        .len();
+    assert!(size < max as u64, "{size} bytes");
+    let e = picture::read_metadata(&dir.path().join("bomb.png"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(&format!("larger than {} MiB", max >> 20)), "{e}");
+
+    // The writer refuses what the reader would: a scene whose metadata is over the limit.
+    let mut scene = Scene::default();
+    scene.objects = vec![scene.objects[0].clone(); 1000];
+    for (i, o) in scene.objects.iter_mut().enumerate() {
+        o.material = lightbench::scene::Material::Texture(format!("{}{i}.png", "x".repeat(5000)));
+    }
+    let e = picture::png_bytes(
+        &image,
+        &Metadata::of_capture(&scene, dir.path(), &settings()),
+    )
+    .unwrap_err();
+    assert!(e.contains("too large to embed"), "{e}");
+}

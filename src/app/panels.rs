@@ -385,11 +385,20 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
         scene.objects.remove(i);
         return Some(PanelAction::Select(usize::MAX));
     }
+    let full = scene.objects.len() >= crate::limits::MAX_OBJECTS;
+    let budget = crate::limits::MAX_SCENE_QUADS.saturating_sub(scene.quads());
     ui.horizontal(|ui| {
         for &kind in ShapeKind::ALL {
+            let [s, t] = kind.default_segments();
+            let fits = !full && s as u64 * t as u64 <= budget;
             if ui
-                .button(format!("+ {}", kind.label()))
+                .add_enabled(fits, egui::Button::new(format!("+ {}", kind.label())))
                 .on_hover_text("Add one at the origin")
+                .on_disabled_hover_text(format!(
+                    "A scene has at most {} objects and {} quads in all",
+                    crate::limits::MAX_OBJECTS,
+                    crate::limits::MAX_SCENE_QUADS
+                ))
                 .clicked()
             {
                 scene
@@ -401,14 +410,22 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
     });
     if let Some(i) = selected.filter(|&i| i < scene.objects.len()) {
         ui.separator();
-        if let Some(a) = object_ui(ui, &mut scene.objects[i], i) {
+        // The quads this object may have: what the others leave of the scene's limit.
+        let others = scene.quads() - scene.objects[i].quads();
+        let budget = crate::limits::MAX_SCENE_QUADS.saturating_sub(others);
+        if let Some(a) = object_ui(ui, &mut scene.objects[i], i, budget) {
             action = Some(a);
         }
     }
     action
 }
 
-fn object_ui(ui: &mut Ui, object: &mut Object, index: usize) -> Option<PanelAction> {
+fn object_ui(
+    ui: &mut Ui,
+    object: &mut Object,
+    index: usize,
+    quad_budget: u64,
+) -> Option<PanelAction> {
     let mut action = None;
     ui.strong(format!("{} {}", object.shape.kind().label(), index + 1));
     match &mut object.shape {
@@ -466,6 +483,11 @@ fn object_ui(ui: &mut Ui, object: &mut Object, index: usize) -> Option<PanelActi
         ui.add(DragValue::new(&mut object.segments[0]).range(min[0]..=2048).prefix("s ")).on_hover_text(hover);
         ui.add(DragValue::new(&mut object.segments[1]).range(min[1]..=2048).prefix("t ")).on_hover_text(hover);
     });
+    // Within the scene's limit on quads: t gives way.
+    let [s, t] = &mut object.segments;
+    if *s as u64 * *t as u64 > quad_budget {
+        *t = ((quad_budget / *s as u64) as u32).max(min[1]);
+    }
     vec3(
         ui,
         "Position",

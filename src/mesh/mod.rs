@@ -216,7 +216,8 @@ pub struct Meshes(Arc<Mutex<Vec<KeptMesh>>>);
 
 type KeptMesh = (MeshKey, Arc<Mesh>);
 
-/// How many meshes [`Meshes`] keeps: a scene's few shapes, and the ones a slider just left.
+/// How many meshes [`Meshes`] keeps: a scene's few shapes, and the ones a slider just left;
+/// and at most a scene's worth of quads among them, however large each is.
 const KEPT_MESHES: usize = 16;
 
 impl Meshes {
@@ -240,6 +241,12 @@ impl Meshes {
         let mut kept = self.0.lock().unwrap_or_else(|p| p.into_inner());
         kept.insert(0, (key, mesh.clone()));
         kept.truncate(KEPT_MESHES);
+        // The most recent first, until the quads kept reach a scene's limit.
+        let mut quads = 0;
+        kept.retain(|(_, m)| {
+            quads += m.indices.len() as u64 / 6;
+            quads <= crate::limits::MAX_SCENE_QUADS || Arc::ptr_eq(m, &mesh)
+        });
         mesh
     }
 }

@@ -400,6 +400,14 @@ fn png_writer<W: Write>(
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_compression(png::Compression::Fast);
     let json = serde_json::to_string(metadata).expect("metadata serialises");
+    // What lightbench writes, it reads back: the reader's limit is the writer's.
+    if json.len() > MAX_METADATA_BYTES {
+        return Err(format!(
+            "the scene is too large to embed in the picture ({:.1} MiB of metadata, at most {} MiB)",
+            json.len() as f64 / (1 << 20) as f64,
+            MAX_METADATA_BYTES >> 20
+        ));
+    }
     encoder
         .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
         .map_err(|e| e.to_string())?;
@@ -449,26 +457,31 @@ pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
         message,
     };
     let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
+    // The decoder holds a text chunk more than once while it reads it; the text's own size is
+    // checked against the limit below, with a message that states it.
     let mut decoder = png::Decoder::new_with_limits(
         std::io::BufReader::new(file),
         png::Limits {
-            bytes: MAX_METADATA_BYTES,
+            bytes: 3 * MAX_METADATA_BYTES + (1 << 20),
         },
     );
     decoder.set_ignore_text_chunk(false);
-    let mut reader = decoder.read_info().map_err(|e| match e {
-        png::DecodingError::LimitsExceeded => error(format!(
+    let too_large = || {
+        error(format!(
             "its metadata is larger than {} MiB",
             MAX_METADATA_BYTES >> 20
-        )),
+        ))
+    };
+    let mut reader = decoder.read_info().map_err(|e| match e {
+        png::DecodingError::LimitsExceeded => too_large(),
         other => error(format!("not a readable PNG ({other})")),
     })?;
-    let metadata_text = reader
+    let chunk = reader
         .info()
         .utf8_text
         .iter()
         .find(|c| c.keyword == METADATA_KEYWORD)
-        .map(|chunk| chunk.get_text());
+        .cloned();
     // The image data must be whole too: read it through, a row at a time.
     loop {
         match reader.next_row() {
@@ -477,14 +490,21 @@ pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
             Err(e) => return Err(error(format!("the PNG is truncated or damaged ({e})"))),
         }
     }
-    let text = metadata_text
-        .ok_or_else(|| error("not a lightbench capture: it carries no lightbench metadata".into()))?
+    let mut chunk = chunk.ok_or_else(|| {
+        error("not a lightbench capture: it carries no lightbench metadata".into())
+    })?;
+    // A compressed chunk is inflated with a cap: a small file must not take gigabytes.
+    chunk
+        .decompress_text_with_limit(MAX_METADATA_BYTES)
+        .map_err(|e| match e {
+            png::DecodingError::Format(_) if e.to_string().contains("space") => too_large(),
+            other => error(format!("unreadable metadata ({other})")),
+        })?;
+    let text = chunk
+        .get_text()
         .map_err(|e| error(format!("unreadable metadata ({e})")))?;
     if text.len() > MAX_METADATA_BYTES {
-        return Err(error(format!(
-            "its metadata is larger than {} MiB",
-            MAX_METADATA_BYTES >> 20
-        )));
+        return Err(too_large());
     }
     let metadata: Metadata = serde_json::from_str(&text)
         .map_err(|e| error(format!("malformed lightbench metadata: {e}")))?;

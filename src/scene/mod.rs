@@ -436,6 +436,11 @@ impl Object {
         }
     }
 
+    /// The quads its tessellation makes.
+    pub fn quads(&self) -> u64 {
+        self.segments[0] as u64 * self.segments[1] as u64
+    }
+
     /// world_from_object: scale, then rotate about x, y, z, then translate.
     pub fn world_from_object(&self) -> glam::Mat4 {
         let r = self.rotation_deg * (std::f32::consts::PI / 180.0);
@@ -674,10 +679,35 @@ impl Scene {
             ));
         }
 
+        if self.objects.len() > crate::limits::MAX_OBJECTS {
+            return Err(SceneError::invalid(
+                "objects",
+                format!(
+                    "{} objects, at most {} allowed",
+                    self.objects.len(),
+                    crate::limits::MAX_OBJECTS
+                ),
+            ));
+        }
         for (i, object) in self.objects.iter().enumerate() {
             object.validate(&format!("objects[{i}]"))?;
         }
+        let quads = self.quads();
+        if quads > crate::limits::MAX_SCENE_QUADS {
+            return Err(SceneError::invalid(
+                "objects",
+                format!(
+                    "{quads} quads in all (the segments of every object), at most {} allowed",
+                    crate::limits::MAX_SCENE_QUADS
+                ),
+            ));
+        }
         Ok(())
+    }
+
+    /// The quads of all objects together: what their meshes cost.
+    pub fn quads(&self) -> u64 {
+        self.objects.iter().map(Object::quads).sum()
     }
 }
 
