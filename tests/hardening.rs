@@ -44,7 +44,7 @@ fn settings() -> CaptureSettings {
     }
 }
 
-/// 1. Every field read from a picture's metadata is checked as the command line's flags are.
+/// Item 1: Every field read from a picture's metadata is checked as the command line's flags are.
 #[test]
 fn a_picture_claiming_msaa_8_is_an_error_not_a_panic() {
     let dir = tempfile::tempdir().unwrap();
@@ -75,7 +75,7 @@ fn a_picture_claiming_msaa_8_is_an_error_not_a_panic() {
     assert_error(&out, &["sheet.png", "MSAA"]);
 }
 
-/// 2. A stored sweep passes the checks a typed one does: values there, at most 64 of them.
+/// Item 2: A stored sweep passes the checks a typed one does: values there, at most 64 of them.
 #[test]
 fn a_sheet_with_no_values_or_too_many_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
@@ -124,7 +124,7 @@ fn a_sheet_with_no_values_or_too_many_is_an_error() {
     assert!(!dir.path().join("s.png").exists());
 }
 
-/// 6. Inputs are checked before they are read: a device, a pipe, a huge file.
+/// Item 6: Inputs are checked before they are read: a device, a pipe, a huge file.
 #[test]
 fn devices_pipes_and_huge_files_are_refused_before_reading() {
     let dir = tempfile::tempdir().unwrap();
@@ -182,7 +182,7 @@ fn devices_pipes_and_huge_files_are_refused_before_reading() {
     assert!(!dir.path().join("o.png").exists());
 }
 
-/// 9. A scene file is one JSON object and nothing after it.
+/// Item 9: A scene file is one JSON object and nothing after it.
 #[test]
 fn content_after_the_scene_and_a_root_that_is_no_object_are_errors() {
     let dir = tempfile::tempdir().unwrap();
@@ -221,7 +221,7 @@ fn content_after_the_scene_and_a_root_that_is_no_object_are_errors() {
     );
 }
 
-/// 10. A JPEG texture cut short is an error, not half a texture.
+/// Item 10: A JPEG texture cut short is an error, not half a texture.
 #[test]
 fn a_truncated_jpeg_texture_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
@@ -255,7 +255,7 @@ fn a_truncated_jpeg_texture_is_an_error() {
     }
 }
 
-/// 11. `lightbench --scene` with a texture that does not load stops before the window opens.
+/// Item 11: `lightbench --scene` with a texture that does not load stops before the window opens.
 #[test]
 fn the_window_is_not_opened_on_a_scene_whose_texture_is_corrupt() {
     let dir = tempfile::tempdir().unwrap();
@@ -269,7 +269,7 @@ fn the_window_is_not_opened_on_a_scene_whose_texture_is_corrupt() {
     assert_error(&out, &["objects[0].material.texture", "bad.png"]);
 }
 
-/// 14. A flag that does not apply is refused.
+/// Item 14: A flag that does not apply is refused.
 #[test]
 fn jpeg_quality_with_a_png_output_is_refused() {
     let dir = tempfile::tempdir().unwrap();
@@ -281,7 +281,7 @@ fn jpeg_quality_with_a_png_output_is_refused() {
     assert!(!dir.path().join("o.png").exists());
 }
 
-/// 15. Messages say what was expected, in the scene file's words.
+/// Item 15: Messages say what was expected, in the scene file's words.
 #[test]
 fn wrong_types_say_what_was_expected() {
     let dir = tempfile::tempdir().unwrap();
@@ -357,8 +357,8 @@ fn wrong_types_say_what_was_expected() {
     assert_error(&out, &["it is an image, not a scene file"]);
 }
 
-/// 4. A scene has at most 1000 objects and 2 × 2048 × 2048 quads in all: a scene file, a
-/// picture's metadata and the window's + buttons all obey it.
+/// Item 4: a scene has at most 1000 objects and 2 × 2048 × 2048 quads in all; a scene file,
+/// a picture's metadata and the window's + buttons all obey it.
 #[test]
 fn scenes_are_limited_in_objects_and_quads() {
     let dir = tempfile::tempdir().unwrap();
@@ -395,8 +395,8 @@ fn scenes_are_limited_in_objects_and_quads() {
     assert!(!dir.path().join("o.png").exists());
 }
 
-/// 7. One limit on metadata, used by the writer and the reader, and stated truly; a compressed
-/// chunk is inflated with a cap.
+/// Item 7: one limit on metadata, used by the writer and the reader, and stated truly; a
+/// compressed chunk is inflated with a cap.
 #[test]
 fn metadata_is_limited_once_for_writing_and_reading() {
     let dir = tempfile::tempdir().unwrap();
