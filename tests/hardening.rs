@@ -453,3 +453,56 @@ fn metadata_is_limited_once_for_writing_and_reading() {
     .unwrap_err();
     assert!(e.contains("too large to embed"), "{e}");
 }
+
+/// Item 3: a session file whose zoom factor winit would panic on (0, −1, NaN, 1e-9) is
+/// repaired before the window opens; an unreadable one is moved aside; a good one is left.
+#[test]
+fn a_bad_session_file_never_stops_the_window_from_opening() {
+    use std::collections::HashMap;
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("app.ron");
+    let write = |zoom: f32| {
+        let mut memory = egui::Memory::default();
+        memory.options.zoom_factor = zoom;
+        let entries = HashMap::from([
+            ("egui".to_string(), ron::to_string(&memory).unwrap()),
+            ("lightbench session".to_string(), "(kept: true)".to_string()),
+        ]);
+        std::fs::write(
+            &file,
+            ron::ser::to_string_pretty(&entries, Default::default()).unwrap(),
+        )
+        .unwrap();
+    };
+    let read_zoom = || {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let entries: HashMap<String, String> = ron::from_str(&text).unwrap();
+        assert_eq!(
+            entries["lightbench session"], "(kept: true)",
+            "the rest is kept"
+        );
+        ron::from_str::<egui::Memory>(&entries["egui"])
+            .unwrap()
+            .options
+            .zoom_factor
+    };
+    for bad in [0.0, -1.0, f32::NAN, 1e-9, 1e9] {
+        write(bad);
+        let said = lightbench::app::repair_session_file(&file).expect("a repair");
+        assert!(said.contains("zoom factor"), "{said}");
+        assert_eq!(read_zoom(), 1.0, "zoom {bad}");
+    }
+    write(1.5);
+    assert_eq!(lightbench::app::repair_session_file(&file), None);
+    assert_eq!(read_zoom(), 1.5);
+
+    std::fs::write(&file, "this is not RON {{{").unwrap();
+    let said = lightbench::app::repair_session_file(&file).expect("moved aside");
+    assert!(said.contains("moved aside"), "{said}");
+    assert!(!file.exists() && dir.path().join("app.ron.unreadable").exists());
+    assert_eq!(
+        lightbench::app::repair_session_file(&file),
+        None,
+        "no file: nothing to do"
+    );
+}

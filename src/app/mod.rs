@@ -31,7 +31,7 @@ pub use document::{Document, Outcome};
 pub use files::{FileDialogs, NativeDialogs};
 pub use gallery::{Gallery, PictureSettings, PictureSize, Shot};
 pub use view::{Hover, View};
-pub use window::{run, wgpu_configuration};
+pub use window::{repair_session_file, run, wgpu_configuration};
 
 use crate::compare::Compare;
 use crate::mesh::Meshes;
