@@ -17,6 +17,12 @@ fn main() -> ExitCode {
         eprintln!("error: internal error (please report it): {info}");
         std::process::exit(1);
     }));
+    // Stopped by SIGINT, SIGTERM or SIGHUP: no half-written output is left behind (a file
+    // being written is a temporary one until it is complete). SIGKILL cannot be caught.
+    let _ = ctrlc::set_handler(|| {
+        lightbench::output::remove_temporaries();
+        std::process::exit(130);
+    });
     match lightbench::cli::run(std::env::args_os()) {
         Ok(Some(text)) => {
             print!("{text}");

@@ -68,6 +68,7 @@ pub fn encode(image: &RgbaImage, format: ImageFormat) -> Result<Vec<u8>, String>
 pub struct AtomicFile {
     path: std::path::PathBuf,
     file: tempfile::NamedTempFile,
+    _registration: Registration,
 }
 
 fn write_error(path: &Path, e: std::io::Error) -> OutputError {
@@ -85,8 +86,12 @@ fn write_error(path: &Path, e: std::io::Error) -> OutputError {
 }
 
 impl AtomicFile {
+    /// A file that will replace `path`. A symbolic link is followed: its target is written
+    /// (the link stays a link); an existing file's permissions are kept. The new file replaces
+    /// the old one by name, so other hard links to the old one keep the old contents.
     pub fn create(path: &Path) -> Result<AtomicFile, OutputError> {
-        let dir = match path.parent() {
+        let target = follow_links(path);
+        let dir = match target.parent() {
             Some(dir) if !dir.as_os_str().is_empty() => dir,
             _ => Path::new("."),
         };
@@ -98,12 +103,20 @@ impl AtomicFile {
         }
         let mut builder = tempfile::Builder::new();
         builder.prefix(".lightbench-").suffix(".part");
-        // An image is not a secret: the usual permissions (0666 less the umask), not 0600.
+        // An image is not a secret: the usual permissions (0666 less the umask), not 0600;
+        // or those of the file it replaces.
         #[cfg(unix)]
         builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
         let file = builder.tempfile_in(dir).map_err(|e| write_error(path, e))?;
+        if let Ok(existing) = std::fs::metadata(&target) {
+            file.as_file()
+                .set_permissions(existing.permissions())
+                .map_err(|e| write_error(path, e))?;
+        }
+        register_temporary(file.path());
         Ok(AtomicFile {
-            path: path.to_path_buf(),
+            path: target,
+            _registration: Registration(file.path().to_path_buf()),
             file,
         })
     }
@@ -123,6 +136,56 @@ impl AtomicFile {
             .persist(&path)
             .map_err(|e| write_error(&path, e.error))?;
         Ok(())
+    }
+}
+
+/// A temporary file's place in [`TEMPORARIES`], given up when dropped: committed or not, the
+/// file is then no longer this process's to clean up.
+struct Registration(std::path::PathBuf);
+
+impl Drop for Registration {
+    fn drop(&mut self) {
+        forget_temporary(&self.0);
+    }
+}
+
+/// Where `path` leads: the file a chain of symbolic links ends at (even if it does not exist
+/// yet), or `path` itself.
+fn follow_links(path: &Path) -> std::path::PathBuf {
+    let mut at = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::read_link(&at) {
+            Ok(next) => {
+                at = match at.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                }
+            }
+            Err(_) => break,
+        }
+    }
+    at
+}
+
+/// Temporary files being written, removed if the process is stopped by a signal.
+static TEMPORARIES: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn register_temporary(path: &Path) {
+    let mut files = TEMPORARIES.lock().unwrap_or_else(|p| p.into_inner());
+    files.push(path.to_path_buf());
+}
+
+fn forget_temporary(path: &Path) {
+    let mut files = TEMPORARIES.lock().unwrap_or_else(|p| p.into_inner());
+    files.retain(|f| f != path);
+}
+
+/// Removes every temporary file still being written: for a process stopped by SIGINT,
+/// SIGTERM or SIGHUP (SIGKILL cannot be caught).
+pub fn remove_temporaries() {
+    let files = std::mem::take(&mut *TEMPORARIES.lock().unwrap_or_else(|p| p.into_inner()));
+    for file in files {
+        let _ = std::fs::remove_file(file);
     }
 }
 

@@ -506,3 +506,96 @@ fn a_bad_session_file_never_stops_the_window_from_opening() {
         "no file: nothing to do"
     );
 }
+
+/// Item 12: a render stopped by SIGINT, SIGTERM or SIGHUP leaves no temporary file behind
+/// (nor an output).
+#[test]
+fn a_render_stopped_by_a_signal_leaves_nothing_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    for signal in ["INT", "TERM", "HUP"] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
+            .args([
+                "render",
+                "--size",
+                "8192x8192",
+                "--tile",
+                "512",
+                "--out",
+                "big.png",
+            ])
+            .current_dir(dir.path())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let part = || {
+            std::fs::read_dir(dir.path())
+                .unwrap()
+                .flatten()
+                .any(|e| e.file_name().to_string_lossy().ends_with(".part"))
+        };
+        let started = std::time::Instant::now();
+        while !part() && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        assert!(part(), "the render started writing");
+        let killed = std::process::Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert!(!status.success(), "SIG{signal}: {status:?}");
+        let left: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(left.is_empty(), "SIG{signal} left {left:?}");
+    }
+}
+
+/// Item 13: writing over an output follows a symbolic link (the link stays) and keeps the
+/// existing file's permissions.
+#[cfg(unix)]
+#[test]
+fn overwriting_follows_links_and_keeps_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("real")).unwrap();
+    std::fs::write(dir.path().join("real/target.png"), b"old").unwrap();
+    std::os::unix::fs::symlink("real/target.png", dir.path().join("link.png")).unwrap();
+    let out = lightbench(
+        &["render", "--size", "8x8", "--out", "link.png"],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        std::fs::symlink_metadata(dir.path().join("link.png"))
+            .unwrap()
+            .file_type()
+            .is_symlink(),
+        "the link stays a link"
+    );
+    let written = image::open(dir.path().join("real/target.png")).unwrap();
+    assert_eq!((written.width(), written.height()), (8, 8));
+
+    let private = dir.path().join("private.png");
+    std::fs::write(&private, b"old").unwrap();
+    std::fs::set_permissions(&private, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let out = lightbench(
+        &["render", "--size", "8x8", "--out", "private.png"],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mode = std::fs::metadata(&private).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o600);
+    assert!(image::open(&private).is_ok());
+}
