@@ -1189,3 +1189,45 @@ fn a_scene_with_large_textures_opens_without_stopping_the_window() {
         "{status:?}"
     );
 }
+
+/// When the captures folder cannot be used (here the path is a regular file), the window says
+/// so at start and at each capture, and shows the capture large with its Save… at once.
+#[test]
+fn captures_that_cannot_be_kept_are_said_so_and_offered_for_saving() {
+    let dir = tempfile::tempdir().unwrap();
+    let not_a_folder = dir.path().join("captures");
+    std::fs::write(&not_a_folder, b"a file, not a folder").unwrap();
+    let mut harness = workbench_with(Scripted::default(), Some(not_a_folder.clone()), None);
+    let status = harness
+        .state()
+        .status()
+        .cloned()
+        .expect("a message at start");
+    assert!(
+        status.is_error
+            && status.text.contains("cannot be kept")
+            && status.text.contains("captures"),
+        "{status:?}"
+    );
+    harness.state_mut().picture_settings_mut().size = lightbench::app::PictureSize::Fixed(40, 30);
+    let ctx = harness.ctx.clone();
+    harness.state_mut().take_picture(&ctx);
+    wait_for_picture(&mut harness);
+    assert_eq!(
+        harness.state().gallery().shots.len(),
+        1,
+        "the capture is in the gallery"
+    );
+    let status = harness.state().status().cloned().unwrap();
+    assert!(
+        status.text.contains("not kept across sessions"),
+        "{status:?}"
+    );
+    assert_eq!(harness.state().gallery().viewing, Some(0), "shown large");
+    harness.get_by_label("Save…");
+    harness.get_by_label("Not kept across sessions: save the captures you want");
+    assert!(
+        std::fs::read(&not_a_folder).unwrap() == b"a file, not a folder",
+        "left alone"
+    );
+}

@@ -84,6 +84,8 @@ pub struct Gallery {
     folder: PathBuf,
     /// Holds the session's folder when there is no data folder; removed at exit.
     _session_folder: Option<tempfile::TempDir>,
+    /// Why captures cannot be kept across sessions, when the data folder cannot be used.
+    not_kept: Option<String>,
     next_number: usize,
 }
 
@@ -99,9 +101,17 @@ impl Gallery {
             settings: PictureSettings::default(),
             folder: PathBuf::new(),
             _session_folder: None,
+            not_kept: None,
             next_number: 1,
         };
-        let kept = captures_dir.filter(|dir| std::fs::create_dir_all(dir).is_ok());
+        let mut unusable = None;
+        let kept = captures_dir.filter(|dir| match usable_folder(dir) {
+            Ok(()) => true,
+            Err(e) => {
+                unusable = Some(format!("{}: {e}", dir.display()));
+                false
+            }
+        });
         let problem = match kept {
             Some(dir) => {
                 let (shots, problems) = load_kept(&dir);
@@ -127,7 +137,10 @@ impl Gallery {
                 Ok(folder) => {
                     gallery.folder = folder.path().to_path_buf();
                     gallery._session_folder = Some(folder);
-                    None
+                    gallery.not_kept = unusable;
+                    gallery.not_kept.as_ref().map(|why| {
+                        format!("Captures cannot be kept across sessions ({why}): save each one you want to keep")
+                    })
                 }
                 Err(e) => Some(format!("No folder for captures: {e}")),
             },
@@ -184,7 +197,14 @@ impl Gallery {
                     let shot = Shot::new(job.file, preview, metadata);
                     let message = format!("Captured {}", shot.describe());
                     self.shots.push(shot);
-                    Ok(message)
+                    match &self.not_kept {
+                        // Shown large at once, its Save… a click away.
+                        Some(why) => {
+                            self.viewing = Some(self.shots.len() - 1);
+                            Err(format!("{message}, but it is not kept across sessions ({why}): save it to keep it"))
+                        }
+                        None => Ok(message),
+                    }
                 }
                 Err(PictureError::Cancelled) if job.is_sweep => Ok("Sweep cancelled".into()),
                 Err(PictureError::Cancelled) => Ok("Capture cancelled".into()),
@@ -251,6 +271,11 @@ impl Gallery {
             .map(|i| (i, folder.join(capture_name(i + 1))))
             .collect();
         self.save_shots(ctx, destinations)
+    }
+
+    /// Why captures are not kept across sessions, if they are not.
+    pub fn not_kept(&self) -> Option<&str> {
+        self.not_kept.as_deref()
     }
 
     /// Whether background work (a picture or a save) is still going.
@@ -382,6 +407,13 @@ impl Gallery {
         let mut said = None;
         ui.horizontal(|ui| {
             ui.strong("Gallery");
+            if let Some(why) = &self.not_kept {
+                ui.colored_label(
+                    egui::Color32::from_rgb(255, 190, 90),
+                    "Not kept across sessions: save the captures you want",
+                )
+                .on_hover_text(why.as_str());
+            }
             if ui
                 .add_enabled(!self.shots.is_empty(), egui::Button::new("Save all…"))
                 .clicked()
@@ -471,6 +503,15 @@ impl Gallery {
         };
         (said, None)
     }
+}
+
+/// Whether captures can be kept in `dir`: it is (or can be made) a folder lightbench can write.
+fn usable_folder(dir: &Path) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    tempfile::Builder::new()
+        .prefix(".lightbench-probe-")
+        .tempfile_in(dir)
+        .map(drop)
 }
 
 /// What the large view of a capture offers, in the order of its buttons.
