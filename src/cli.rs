@@ -200,10 +200,21 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                     }
                 }
             }
-            crate::app::run(cli.scene, cli.stats).map_err(CliError::Window)?;
-            Ok(None)
+            open_window(cli.scene, cli.stats).map(|()| None)
         }
     }
+}
+
+#[cfg(feature = "window")]
+fn open_window(scene: Option<PathBuf>, stats: bool) -> Result<(), CliError> {
+    crate::app::run(scene, stats).map_err(CliError::Window)
+}
+
+#[cfg(not(feature = "window"))]
+fn open_window(_scene: Option<PathBuf>, _stats: bool) -> Result<(), CliError> {
+    Err(CliError::Window(
+        "this lightbench was built without its window (the `window` feature)".into(),
+    ))
 }
 
 /// Times each stage of a render for `--stats`.

@@ -27,6 +27,7 @@
 //! - [`picture`]: what a picture file is (metadata, PNG, previews) and making one.
 //! - [`cli`] and [`app`]: the command line and the eframe window.
 
+#[cfg(feature = "window")]
 pub mod app;
 pub mod assets;
 pub mod capture;

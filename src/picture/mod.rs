@@ -452,15 +452,26 @@ pub fn preview_from_file(path: &Path, max: u32) -> Result<RgbaImage, PictureErro
 /// Reads the metadata a capture carries. A PNG without it, a truncated file or an oversized
 /// chunk is an error that says so.
 pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
-    let error = |message: String| PictureError::File {
+    let file = std::fs::File::open(path).map_err(|e| PictureError::File {
         path: path.display().to_string(),
+        message: format!("cannot read it: {e}"),
+    })?;
+    metadata_from(std::io::BufReader::new(file), &path.display().to_string())
+}
+
+/// As [`read_metadata`], from a picture's bytes; `name` names it in errors.
+pub fn metadata_from(
+    reader: impl std::io::BufRead + std::io::Seek,
+    name: &str,
+) -> Result<Metadata, PictureError> {
+    let error = |message: String| PictureError::File {
+        path: name.to_string(),
         message,
     };
-    let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
     // The decoder holds a text chunk more than once while it reads it; the text's own size is
     // checked against the limit below, with a message that states it.
     let mut decoder = png::Decoder::new_with_limits(
-        std::io::BufReader::new(file),
+        reader,
         png::Limits {
             bytes: 3 * MAX_METADATA_BYTES + (1 << 20),
         },

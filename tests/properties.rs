@@ -1,0 +1,179 @@
+//! Properties over random scenes: any scene that validates renders at 8x8 without panic, and
+//! any scene serialises and parses back equal.
+
+use std::path::Path;
+
+use glam::Vec3;
+use lightbench::render::Renderer;
+use lightbench::scene::{
+    Camera, Checker, ColorSpace, Light, Material, NormalSource, Object, Scene, Shading, ShapeKind,
+    Srgb, Srgba,
+};
+use proptest::prelude::*;
+
+mod common;
+
+/// Numbers, now and then with the edges that break things: zero, negatives, tiny, huge,
+/// not finite. `wild` says how often: 0 never.
+fn number(wild: u32) -> BoxedStrategy<f32> {
+    if wild == 0 {
+        return (0.05f32..20.0).boxed();
+    }
+    prop_oneof![
+        40 => -20.0f32..20.0,
+        wild => Just(0.0f32),
+        wild => Just(1e-30f32),
+        wild => Just(-1.0f32),
+        wild => Just(1e30f32),
+        wild => Just(f32::NAN),
+        wild => Just(f32::INFINITY),
+    ]
+    .boxed()
+}
+
+fn vec3(wild: u32) -> impl Strategy<Value = Vec3> {
+    (number(wild), number(wild), number(wild)).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn colour() -> impl Strategy<Value = Srgb> {
+    any::<[u8; 3]>().prop_map(Srgb)
+}
+
+fn material() -> impl Strategy<Value = Material> {
+    prop_oneof![
+        colour().prop_map(Material::Color),
+        Just(Material::Texture("builtin:wood".into())),
+        Just(Material::Texture("builtin:sphere".into())),
+        (0u32..40, 0u32..40, colour(), colour()).prop_map(|(s, t, color, other)| {
+            Material::Checker(Checker {
+                cells: [s, t],
+                color,
+                other,
+            })
+        }),
+    ]
+}
+
+fn object(wild: u32) -> impl Strategy<Value = Object> {
+    (
+        0..ShapeKind::ALL.len(),
+        vec3(wild),
+        vec3(wild),
+        vec3(wild),
+        0.0f32..=1.0,
+        (0u32..24, 0u32..24),
+        material(),
+        any::<bool>(),
+    )
+        .prop_map(
+            |(kind, position, rotation_deg, scale, opacity, (s, t), material, visible)| {
+                let mut object = Object::new(ShapeKind::ALL[kind], position, material);
+                object.rotation_deg = rotation_deg;
+                object.scale = scale;
+                object.opacity = opacity;
+                object.segments = [s, t];
+                object.visible = visible;
+                object
+            },
+        )
+}
+
+/// Random scenes; `wild` (see [`number`]) decides how many are invalid.
+fn scene(wild: u32) -> impl Strategy<Value = Scene> {
+    let n = || number(wild);
+    (
+        (vec3(wild), vec3(wild), vec3(wild), n(), n(), n()),
+        (
+            vec3(wild),
+            colour(),
+            colour(),
+            colour(),
+            n(),
+            (n(), n(), n()),
+        ),
+        (
+            0..Shading::ALL.len(),
+            any::<bool>(),
+            any::<bool>(),
+            any::<[u8; 4]>(),
+        ),
+        proptest::collection::vec(object(wild), 0..4),
+    )
+        .prop_map(|(camera, light, modes, objects)| {
+            let (eye, target, up, fov_y_deg, near, far) = camera;
+            let (position, ambient, diffuse, specular, exponent, (kc, kl, kq)) = light;
+            let (shading, gamma, analytic, background) = modes;
+            Scene {
+                camera: Camera {
+                    eye,
+                    target,
+                    up,
+                    fov_y_deg: fov_y_deg * 10.0,
+                    near,
+                    far: far * 10.0,
+                },
+                light: Light {
+                    position,
+                    ambient,
+                    diffuse,
+                    specular,
+                    exponent: exponent * 10.0,
+                    attenuation: [kc, kl, kq],
+                },
+                shading: Shading::ALL[shading],
+                color_space: if gamma {
+                    ColorSpace::Gamma
+                } else {
+                    ColorSpace::Linear
+                },
+                normals: if analytic {
+                    NormalSource::Analytic
+                } else {
+                    NormalSource::FiniteDifference
+                },
+                background: Srgba(background),
+                objects,
+            }
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Any scene writes to JSON; a valid one reads back equal, an invalid one is an error.
+    #[test]
+    fn scenes_round_trip_through_json(scene in prop_oneof![scene(0), scene(1)]) {
+        let json = scene.to_json();
+        match scene.validate() {
+            Ok(()) => prop_assert_eq!(Scene::from_json(&json).unwrap(), scene),
+            Err(_) => prop_assert!(Scene::from_json(&json).is_err()),
+        }
+    }
+}
+
+/// Any scene that validates renders at 8x8, without a panic and without an error.
+#[test]
+fn every_valid_scene_renders() {
+    let gpu = common::gpu();
+    let renderer = std::cell::RefCell::new(Renderer::new(&gpu.device, &gpu.queue));
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: 96,
+        ..ProptestConfig::default()
+    });
+    let rendered = std::cell::Cell::new(0);
+    runner
+        .run(&scene(0), |scene| {
+            if scene.validate().is_ok() {
+                let image = renderer
+                    .borrow_mut()
+                    .render_image(&scene, Path::new("."), 8, 8, 4)
+                    .map_err(|e| TestCaseError::fail(e.to_string()))?;
+                prop_assert_eq!(image.dimensions(), (8, 8));
+                rendered.set(rendered.get() + 1);
+            }
+            Ok(())
+        })
+        .unwrap();
+    // Enough of the random scenes are valid for this to mean something.
+    assert!(rendered.get() >= 10, "only {} valid scenes", rendered.get());
+}
