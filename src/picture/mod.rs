@@ -508,6 +508,8 @@ pub fn metadata_from(
     chunk
         .decompress_text_with_limit(MAX_METADATA_BYTES)
         .map_err(|e| match e {
+            // png names running out of its cap only in the message ("Out of decompression
+            // space"): its error kinds are private.
             png::DecodingError::Format(_) if e.to_string().contains("space") => too_large(),
             other => error(format!("unreadable metadata ({other})")),
         })?;
