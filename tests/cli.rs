@@ -2,26 +2,9 @@
 //! `error: ...`, exit code 1, and no file left behind.
 
 use std::path::Path;
-use std::process::Output;
 
 mod common;
-use common::lightbench;
-
-/// Asserts a failure: exit code 1, one line on stderr starting `error: ` and containing `words`.
-fn assert_error(output: &Output, words: &[&str]) {
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "one line of error, got: {stderr}");
-    assert!(lines[0].starts_with("error: "), "{stderr}");
-    for w in words {
-        assert!(
-            lines[0].contains(w),
-            "the error should mention {w}: {stderr}"
-        );
-    }
-    assert!(!stderr.contains("panicked"), "{stderr}");
-}
+use common::{assert_error, lightbench};
 
 fn files_in(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)

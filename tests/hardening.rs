@@ -3,7 +3,6 @@
 //! hardening issue.
 
 use std::path::Path;
-use std::process::Output;
 
 use lightbench::capture::CaptureSettings;
 use lightbench::picture::{self, Metadata};
@@ -11,22 +10,7 @@ use lightbench::scene::Scene;
 use lightbench::sweep::{SweepSpec, Vary};
 
 mod common;
-use common::lightbench;
-
-fn assert_error(output: &Output, words: &[&str]) {
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "one line of error, got: {stderr}");
-    assert!(lines[0].starts_with("error: "), "{stderr}");
-    for w in words {
-        assert!(
-            lines[0].contains(w),
-            "the error should mention {w}: {stderr}"
-        );
-    }
-    assert!(!stderr.contains("panicked"), "{stderr}");
-}
+use common::{assert_error, lightbench};
 
 fn write_picture(path: &Path, metadata: &Metadata) {
     let image = image::RgbaImage::from_pixel(4, 4, image::Rgba([1, 2, 3, 255]));

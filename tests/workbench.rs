@@ -625,6 +625,18 @@ fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
     harness.run();
 }
 
+/// Runs frames until a scene opening in the background has opened (or failed).
+fn wait_for_opening(harness: &mut Harness<'static, Workbench>) {
+    for _ in 0..2000 {
+        if !harness.state().opening() {
+            break;
+        }
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    harness.run();
+}
+
 /// A capture's pixels, from its file.
 fn shot_pixels(harness: &Harness<'static, Workbench>, index: usize) -> RgbaImage {
     image::open(&harness.state().gallery().shots[index].file)
@@ -1137,14 +1149,7 @@ fn a_scene_with_large_textures_opens_without_stopping_the_window() {
         "{:?}",
         harness.state().status()
     );
-    for _ in 0..2000 {
-        if !harness.state().opening() {
-            break;
-        }
-        harness.step();
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    harness.run();
+    wait_for_opening(&mut harness);
     assert!(!harness.state().opening(), "the scene opened");
     assert_eq!(harness.state().scene().shading, Shading::Unlit);
     assert_eq!(harness.state().scene().objects.len(), 1);
@@ -1170,14 +1175,7 @@ fn a_scene_with_large_textures_opens_without_stopping_the_window() {
     )
     .unwrap();
     harness.state_mut().open_scene(&scene_file);
-    for _ in 0..2000 {
-        if !harness.state().opening() {
-            break;
-        }
-        harness.step();
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    harness.run();
+    wait_for_opening(&mut harness);
     assert_eq!(
         harness.state().scene().shading,
         Shading::Unlit,
