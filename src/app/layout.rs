@@ -49,7 +49,7 @@ impl Workbench {
                 None => {}
             }
             if let Some(request) = request {
-                self.gallery_request(ui.ctx(), request);
+                self.gallery_request(request);
             }
         });
     }

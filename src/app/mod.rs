@@ -15,6 +15,7 @@ mod layout;
 mod lobe;
 mod navigation;
 mod panels;
+mod pictures;
 pub mod sweep_dialog;
 mod toolbar;
 pub mod view;
@@ -284,81 +285,6 @@ impl Workbench {
         }
     }
 
-    /// Takes a picture of the scene (or of every pane in compare mode), without the UI, on a
-    /// worker thread, into the gallery.
-    pub fn take_picture(&mut self, ctx: &egui::Context) {
-        let settings = self
-            .gallery
-            .capture_settings(self.view.viewport_px, self.view.msaa);
-        if let Err(e) = settings.check() {
-            return self.report(Err(format!("Cannot take the picture: {e}")));
-        }
-        let doc = &self.document;
-        let work = if doc.compare.on {
-            gallery::Work::Compare {
-                scene: doc.scene.clone(),
-                compare: doc.compare.clone(),
-                settings,
-            }
-        } else {
-            gallery::Work::Capture {
-                scene: doc.scene.clone(),
-                settings,
-            }
-        };
-        self.start(ctx, work);
-    }
-
-    /// Renders a contact sheet of the scene on a worker thread, into the gallery.
-    pub fn start_sweep(&mut self, ctx: &egui::Context, spec: crate::sweep::SweepSpec) {
-        let scene = self.document.scene.clone();
-        self.start(ctx, gallery::Work::Sweep { scene, spec });
-    }
-
-    fn start(&mut self, ctx: &egui::Context, work: gallery::Work) {
-        let base_dir = self.document.base_dir();
-        if let Err(e) = self.gallery.start(self.gpu.as_ref(), work, base_dir, ctx) {
-            self.report(Err(e));
-        }
-    }
-
-    /// The sweep dialog, when open; a sweep renders like a picture, into the gallery.
-    fn sweep_window(&mut self, ctx: &egui::Context) {
-        if !self.sweep.open {
-            return;
-        }
-        let progress = self.gallery.job.as_ref().map(gallery::Job::progress);
-        let doc = &self.document;
-        let (msaa, comparing) = (self.view.msaa, doc.compare.on);
-        match sweep_dialog::show(ctx, &mut self.sweep, &doc.scene, msaa, comparing, progress) {
-            Some(sweep_dialog::Request::Render(spec)) => self.start_sweep(ctx, spec),
-            Some(sweep_dialog::Request::Cancel) => {
-                if let Some(job) = &self.gallery.job {
-                    job.cancel();
-                }
-            }
-            None => {}
-        }
-    }
-
-    /// What the gallery asks for that needs the document or the window.
-    fn gallery_request(&mut self, ctx: &egui::Context, request: gallery::Request) {
-        match request {
-            gallery::Request::TakePicture => self.take_picture(ctx),
-            gallery::Request::OpenSweep => self.sweep.open = true,
-            gallery::Request::Restore(i) => {
-                if let Some(metadata) = self.gallery.metadata(i).cloned() {
-                    self.document.restore(&metadata);
-                    self.view.keep_selection_in(&self.document.scene);
-                    self.report(Ok(format!(
-                        "Restored the scene of capture {} (undo takes it back)",
-                        i + 1
-                    )));
-                }
-            }
-        }
-    }
-
     fn count_frame(&mut self) {
         if let Some((since, frames)) = &mut self.stats {
             *frames += 1;
@@ -412,7 +338,7 @@ impl eframe::App for Workbench {
             self.report(said);
         }
         if let Some(request) = request {
-            self.gallery_request(&ctx, request);
+            self.gallery_request(request);
         }
         self.sweep_window(&ctx);
         // A drag is one edit: record it when the button is released.

@@ -53,6 +53,20 @@ impl Workbench {
                 self.redo();
             }
             ui.separator();
+            let busy = self.gallery.job.is_some();
+            if ui
+                .add_enabled(!busy, egui::Button::new("Take a picture"))
+                .on_hover_text(
+                    "Capture the scene without the UI, at the Capture panel's size (Ctrl+P)",
+                )
+                .on_disabled_hover_text(
+                    "A picture is being taken: see its progress in the Capture panel",
+                )
+                .clicked()
+            {
+                self.take_picture(ui.ctx());
+            }
+            ui.separator();
             if ui
                 .button("Reset view")
                 .on_hover_text("Put the camera back (or double-click the view)")

@@ -61,8 +61,6 @@ impl Default for PictureSettings {
 
 /// What the gallery asks of the window: things that change the document or need it.
 pub enum Request {
-    /// Take a picture now (the panel's button).
-    TakePicture,
     /// Open the sweep dialog.
     OpenSweep,
     /// Bring back the scene of capture `index` (undoable).
@@ -386,13 +384,7 @@ impl Gallery {
                 }
             }
             None => {
-                if ui
-                    .button("Take a picture")
-                    .on_hover_text("Capture the scene without the UI (Ctrl+P)")
-                    .clicked()
-                {
-                    request = Some(Request::TakePicture);
-                }
+                ui.weak("Take a picture is in the toolbar (Ctrl+P)");
             }
         }
         request
