@@ -99,7 +99,7 @@ pub struct RenderArgs {
     pub jpeg_quality: Option<u8>,
     /// The side of a tile in rendered pixels, at least 16: smaller uses less GPU memory
     /// [default: 2048, or the capture's with --from].
-    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(16..))]
+    #[arg(long, value_name = "PIXELS", value_parser = parse_tile)]
     pub tile: Option<u32>,
     /// Print the time of each stage.
     #[arg(long)]
@@ -153,6 +153,17 @@ fn parse_choice(text: &str, allowed: &[u32]) -> Result<u32, String> {
             };
             Err(format!("must be {list}, got \"{text}\""))
         }
+    }
+}
+
+/// A tile's side: 16 pixels or more.
+fn parse_tile(text: &str) -> Result<u32, String> {
+    match text.trim().parse::<u32>() {
+        Ok(n) if n >= 16 => Ok(n),
+        Ok(n) => Err(format!("the tile side must be 16 pixels or more, got {n}")),
+        Err(_) => Err(format!(
+            "expected a number of pixels, 16 or more, got \"{text}\""
+        )),
     }
 }
 

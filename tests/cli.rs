@@ -276,3 +276,23 @@ fn images_get_the_usual_file_permissions() {
         "readable by group and others (mode {mode:o})"
     );
 }
+
+/// Errors in the user's words: a tile too small, an object the scene does not have.
+#[test]
+fn small_tiles_and_missing_objects_are_named_plainly() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightbench(&["render", "--tile", "8", "--out", "o.png"], dir.path());
+    assert_error(&out, &["the tile side must be 16 pixels or more, got 8"]);
+    let out = lightbench(
+        &[
+            "sweep",
+            "--vary",
+            "objects.5.opacity=0.5,1",
+            "--out",
+            "s.png",
+        ],
+        dir.path(),
+    );
+    assert_error(&out, &["there is no object 5 (the scene has 3"]);
+    assert!(files_in(dir.path()).is_empty());
+}

@@ -527,6 +527,16 @@ fn resolve<'a>(name: &str, json: &'a Value) -> Result<(String, &'a Value), Sweep
             return Ok((path, value));
         }
     }
+    // objects.N.FIELD with no object N: say how many there are.
+    let mut parts = name.split('.');
+    if let (Some("objects"), Some(Ok(n))) = (parts.next(), parts.next().map(str::parse::<usize>)) {
+        let count = json["objects"].as_array().map_or(0, Vec::len);
+        if n >= count {
+            return Err(SweepError::Spec(format!(
+                "{name}: there is no object {n} (the scene has {count}, numbered from 0)"
+            )));
+        }
+    }
     Err(SweepError::UnknownField {
         field: name.to_string(),
         known: known_fields(json),
