@@ -103,8 +103,9 @@ impl Workbench {
         let document = match saved.filter(|s| s.scene.validate().is_ok()) {
             Some(session) => {
                 view.msaa = if session.msaa == 1 { 1 } else { 4 };
+                // Panes a picture could not carry are not taken from a session either.
                 let compare = Some(session.compare)
-                    .filter(|c| (2..=crate::compare::MAX_PANES).contains(&c.panes.len()))
+                    .filter(|c| c.check(&session.scene).is_ok())
                     .unwrap_or_default();
                 Document::new(
                     session.scene,
