@@ -204,8 +204,8 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                 let scene = Scene::load(path)?;
                 // Its textures too: a scene the window cannot show is no reason to open it.
                 for (object, o) in scene.objects.iter().enumerate() {
-                    if let crate::scene::Material::Texture(spec) = &o.material {
-                        crate::assets::TextureSource::resolve(spec, &folder_of(path))
+                    if let Some(texture) = o.texture(&folder_of(path)) {
+                        texture
                             .load()
                             .map_err(|source| RenderError::Texture { object, source })?;
                     }
@@ -316,7 +316,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         },
     );
     progress.clear();
-    let times = times?;
+    let (times, _) = times?;
     for (stage, seconds) in [
         ("render", times.render),
         ("readback", times.readback),
@@ -429,7 +429,7 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         },
     );
     progress.clear();
-    let (sheet, times) = sheet?;
+    let (sheet, times, _) = sheet?;
     stages.done("sheet");
     if args.stats {
         let count = spec.columns() * spec.rows();

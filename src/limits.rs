@@ -43,7 +43,7 @@ pub const MAX_OBJECTS: usize = 1000;
 
 /// A picture of `width`×`height` made whole in memory: the GiB it would need when that is
 /// over [`MAX_IN_MEMORY_PIXELS`].
-pub fn over_in_memory(width: u32, height: u32) -> Option<f64> {
+fn over_in_memory(width: u32, height: u32) -> Option<f64> {
     let pixels = width as u64 * height as u64;
     (pixels > MAX_IN_MEMORY_PIXELS).then(|| pixels as f64 * 4.0 / (1u64 << 30) as f64)
 }

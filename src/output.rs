@@ -113,10 +113,9 @@ impl AtomicFile {
                 .set_permissions(existing.permissions())
                 .map_err(|e| write_error(path, e))?;
         }
-        register_temporary(file.path());
         Ok(AtomicFile {
             path: target,
-            _registration: Registration(file.path().to_path_buf()),
+            _registration: Registration::new(file.path()),
             file,
         })
     }
@@ -143,9 +142,16 @@ impl AtomicFile {
 /// file is then no longer this process's to clean up.
 struct Registration(std::path::PathBuf);
 
+impl Registration {
+    fn new(path: &Path) -> Registration {
+        temporaries().push(path.to_path_buf());
+        Registration(path.to_path_buf())
+    }
+}
+
 impl Drop for Registration {
     fn drop(&mut self) {
-        forget_temporary(&self.0);
+        temporaries().retain(|f| *f != self.0);
     }
 }
 
@@ -170,20 +176,14 @@ fn follow_links(path: &Path) -> std::path::PathBuf {
 /// Temporary files being written, removed if the process is stopped by a signal.
 static TEMPORARIES: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
 
-fn register_temporary(path: &Path) {
-    let mut files = TEMPORARIES.lock().unwrap_or_else(|p| p.into_inner());
-    files.push(path.to_path_buf());
-}
-
-fn forget_temporary(path: &Path) {
-    let mut files = TEMPORARIES.lock().unwrap_or_else(|p| p.into_inner());
-    files.retain(|f| f != path);
+fn temporaries() -> std::sync::MutexGuard<'static, Vec<std::path::PathBuf>> {
+    TEMPORARIES.lock().unwrap_or_else(|p| p.into_inner())
 }
 
 /// Removes every temporary file still being written: for a process stopped by SIGINT,
 /// SIGTERM or SIGHUP (SIGKILL cannot be caught).
 pub fn remove_temporaries() {
-    let files = std::mem::take(&mut *TEMPORARIES.lock().unwrap_or_else(|p| p.into_inner()));
+    let files = std::mem::take(&mut *temporaries());
     for file in files {
         let _ = std::fs::remove_file(file);
     }

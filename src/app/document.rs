@@ -9,7 +9,7 @@ use super::history::History;
 use crate::assets::TextureSource;
 use crate::compare::Compare;
 use crate::picture::Metadata;
-use crate::render::GpuCache;
+use crate::render::{GpuCache, RenderError};
 use crate::scene::{Camera, Material, Scene};
 
 /// What an action did, for the status line: a message, or why it failed.
@@ -102,7 +102,12 @@ impl Document {
             return Err(format!("There is no object {}", index + 1));
         }
         let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
-        let (width, height) = load_texture(index, &TextureSource::File(absolute.clone()), gpu)?;
+        let source = TextureSource::File(absolute.clone());
+        let (width, height) = load_texture(index, &source, gpu).map_err(|e| match e {
+            // The object is the selected one: the file and why are what to say.
+            RenderError::Texture { source, .. } => source.to_string(),
+            other => other.to_string(),
+        })?;
         self.scene.objects[index].material = Material::Texture(absolute.display().to_string());
         Ok(format!("Texture {} ({width}x{height})", path.display()))
     }
@@ -216,10 +221,7 @@ impl Opened {
             .objects
             .iter()
             .enumerate()
-            .filter_map(move |(i, object)| match &object.material {
-                Material::Texture(spec) => Some((i, TextureSource::resolve(spec, &dir))),
-                _ => None,
-            })
+            .filter_map(move |(i, object)| Some((i, object.texture(&dir)?)))
     }
 
     /// How many pixels its textures have, from their headers (nothing decoded).
@@ -234,13 +236,8 @@ impl Opened {
     /// again. The first that fails is the error.
     pub fn load_textures(&self, gpu: Option<&Arc<GpuCache>>) -> Result<(), String> {
         for (i, source) in self.textures() {
-            load_texture(i, &source, gpu).map_err(|e| {
-                let e = e.trim_start_matches(&format!("objects[{i}].material.texture: "));
-                format!(
-                    "Cannot open the scene: {}: objects[{i}].material.texture: {e}",
-                    self.path.display()
-                )
-            })?;
+            load_texture(i, &source, gpu)
+                .map_err(|e| format!("Cannot open the scene: {}: {e}", self.path.display()))?;
         }
         Ok(())
     }
@@ -277,11 +274,12 @@ fn load_texture(
     object: usize,
     source: &TextureSource,
     gpu: Option<&Arc<GpuCache>>,
-) -> Result<(u32, u32), String> {
-    let image = source.load().map_err(|e| e.to_string())?;
+) -> Result<(u32, u32), RenderError> {
+    let image = source
+        .load()
+        .map_err(|source| RenderError::Texture { object, source })?;
     if let Some(gpu) = gpu {
-        gpu.add_texture(object, source, &image)
-            .map_err(|e| e.to_string())?;
+        gpu.add_texture(object, source, &image)?;
     }
     Ok(image.dimensions())
 }

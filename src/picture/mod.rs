@@ -202,6 +202,7 @@ pub fn preview_of(image: &RgbaImage, max: u32) -> RgbaImage {
 
 /// Renders a capture straight into a file: a PNG streamed band by band with the metadata
 /// embedded (memory stays at one band of tiles), or a JPEG. Written whole or not at all.
+/// Returns what each stage took and the metadata written.
 pub fn write_capture(
     renderer: &mut Renderer,
     scene: &Scene,
@@ -210,7 +211,7 @@ pub fn write_capture(
     path: &Path,
     format: ImageFormat,
     control: &mut Control<'_>,
-) -> Result<CaptureTimes, PictureError> {
+) -> Result<(CaptureTimes, Metadata), PictureError> {
     settings.check()?;
     let mut times = CaptureTimes::default();
     let metadata = Metadata::of_capture(scene, base_dir, settings);
@@ -218,17 +219,8 @@ pub fn write_capture(
         ImageFormat::Jpeg { .. } => {
             check_jpeg_size(settings.width, settings.height)?;
             let image = capture::capture_image_with(renderer, scene, base_dir, settings, control)?;
-            let started = std::time::Instant::now();
-            let encoded =
-                crate::output::encode(&image, format).map_err(|message| OutputError::Encode {
-                    path: path.display().to_string(),
-                    message,
-                })?;
-            times.encode = started.elapsed().as_secs_f64();
-            let started = std::time::Instant::now();
-            crate::output::write_atomically(path, &encoded)?;
-            times.write = started.elapsed().as_secs_f64();
-            Ok(times)
+            [times.encode, times.write] = write_whole(&image, &metadata, path, format)?;
+            Ok((times, metadata))
         }
         ImageFormat::Png => {
             let write_error = |message: String| OutputError::Write {
@@ -272,13 +264,13 @@ pub fn write_capture(
             let started = std::time::Instant::now();
             file.commit()?;
             times.write = started.elapsed().as_secs_f64();
-            Ok(times)
+            Ok((times, metadata))
         }
     }
 }
 
 /// A picture of compare mode's panes, written as one PNG (with the panes in its metadata) or
-/// JPEG; the picture is returned too (the gallery previews it).
+/// JPEG; the picture (the gallery previews it) and its metadata are returned.
 #[allow(clippy::too_many_arguments)]
 pub fn write_compare(
     renderer: &mut Renderer,
@@ -289,16 +281,12 @@ pub fn write_compare(
     path: &Path,
     format: ImageFormat,
     control: &mut Control<'_>,
-) -> Result<RgbaImage, PictureError> {
+) -> Result<(RgbaImage, Metadata), PictureError> {
     let image =
         crate::compare::render_picture(renderer, scene, base_dir, compare, settings, control)?;
-    write_whole(
-        &image,
-        &Metadata::of_compare(scene, base_dir, compare, settings),
-        path,
-        format,
-    )?;
-    Ok(image)
+    let metadata = Metadata::of_compare(scene, base_dir, compare, settings);
+    write_whole(&image, &metadata, path, format)?;
+    Ok((image, metadata))
 }
 
 /// A contact sheet rendered on `jobs` workers sharing `cache`, written as a PNG that carries
@@ -311,34 +299,34 @@ pub fn write_sweep(
     jobs: usize,
     path: &Path,
     control: &mut Control<'_>,
-) -> Result<(RgbaImage, SweepTimes), PictureError> {
+) -> Result<(RgbaImage, SweepTimes, Metadata), PictureError> {
     let (sheet, times) = crate::sweep::render_sheet(cache, scene, base_dir, spec, jobs, control)?;
-    write_whole(
-        &sheet,
-        &Metadata::of_sweep(scene, base_dir, spec),
-        path,
-        ImageFormat::Png,
-    )?;
-    Ok((sheet, times))
+    let metadata = Metadata::of_sweep(scene, base_dir, spec);
+    write_whole(&sheet, &metadata, path, ImageFormat::Png)?;
+    Ok((sheet, times, metadata))
 }
 
 /// Writes a picture made whole in memory: PNG with its metadata, or JPEG. Whole or not at all.
+/// Returns the seconds encoding and writing took.
 fn write_whole(
     image: &RgbaImage,
     metadata: &Metadata,
     path: &Path,
     format: ImageFormat,
-) -> Result<(), PictureError> {
+) -> Result<[f64; 2], PictureError> {
     let encode_error = |message| OutputError::Encode {
         path: path.display().to_string(),
         message,
     };
+    let started = std::time::Instant::now();
     let bytes = match format {
         ImageFormat::Png => png_bytes(image, metadata).map_err(encode_error)?,
         jpeg => crate::output::encode(image, jpeg).map_err(encode_error)?,
     };
+    let encoded = started.elapsed().as_secs_f64();
+    let started = std::time::Instant::now();
     crate::output::write_atomically(path, &bytes)?;
-    Ok(())
+    Ok([encoded, started.elapsed().as_secs_f64()])
 }
 
 /// Writes picture `file` to `to`: PNG (a copy, metadata included) or JPEG, by the extension.

@@ -14,7 +14,7 @@ use wgpu::util::DeviceExt;
 
 use crate::assets::{TextureError, TextureSource};
 use crate::mesh::{self, MeshKey};
-use crate::scene::{Material, NormalSource, Object, Scene};
+use crate::scene::{NormalSource, Object, Scene};
 
 pub use gpu::Gpu;
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, Target, padded_row_bytes, read_pixels};
@@ -181,10 +181,6 @@ impl GpuCache {
         &self.device
     }
 
-    pub fn queue(&self) -> &wgpu::Queue {
-        &self.queue
-    }
-
     /// The meshes on the CPU, as picking and ray casts use them.
     pub fn meshes(&self) -> &mesh::Meshes {
         &self.cpu_meshes
@@ -210,7 +206,7 @@ impl GpuCache {
     }
 
     /// Whether the texture of `source` is on the device already.
-    pub fn has_texture(&self, source: &TextureSource) -> bool {
+    fn has_texture(&self, source: &TextureSource) -> bool {
         self.shared().textures.contains_key(source)
     }
 
@@ -224,13 +220,19 @@ impl GpuCache {
         image: &image::RgbaImage,
     ) -> Result<(), RenderError> {
         self.check_texture_size(object, source, image)?;
+        // Replaces what was there: the file may have changed since; views bind the new one.
+        self.keep_texture(source.clone(), image);
+        Ok(())
+    }
+
+    /// Uploads `image` and keeps it as the texture of `source`.
+    fn keep_texture(&self, source: TextureSource, image: &image::RgbaImage) {
         let view = Arc::new(upload_texture(&self.device, &self.queue, image));
         let mut shared = self.shared();
         shared.counts.textures += 1;
         shared
             .textures
-            .insert(source.clone(), CachedTexture { view, used: false });
-        Ok(())
+            .insert(source, CachedTexture { view, used: false });
     }
 
     fn check_texture_size(
@@ -271,20 +273,10 @@ impl GpuCache {
             self.check_texture_size(object, source, &image)?;
             loaded.push((source.clone(), image));
         }
-        let uploaded: Vec<(TextureSource, Arc<wgpu::TextureView>)> = loaded
-            .into_iter()
-            .map(|(source, image)| {
-                let view = upload_texture(&self.device, &self.queue, &image);
-                (source, Arc::new(view))
-            })
-            .collect();
-        let mut shared = self.shared();
-        for (source, view) in uploaded {
-            shared.counts.textures += 1;
-            shared
-                .textures
-                .insert(source, CachedTexture { view, used: false });
+        for (source, image) in loaded {
+            self.keep_texture(source, &image);
         }
+        let mut shared = self.shared();
         Ok(sources
             .iter()
             .map(|source| {
@@ -483,14 +475,8 @@ impl Renderer {
     /// written. Relative texture paths resolve against `base_dir`. On error the previous state
     /// stays as it was.
     pub fn prepare(&mut self, scene: &Scene, base_dir: &Path) -> Result<(), RenderError> {
-        let sources: Vec<Option<TextureSource>> = scene
-            .objects
-            .iter()
-            .map(|o| match &o.material {
-                Material::Texture(spec) => Some(TextureSource::resolve(spec, base_dir)),
-                _ => None,
-            })
-            .collect();
+        let sources: Vec<Option<TextureSource>> =
+            scene.objects.iter().map(|o| o.texture(base_dir)).collect();
         // Every texture first, so a bad one changes nothing.
         let textures = self.cache.textures(&sources)?;
         let meshes: Vec<Arc<GpuMesh>> = scene
@@ -568,11 +554,6 @@ impl Renderer {
             texture: view,
             mesh,
         }
-    }
-
-    /// Makes the pipelines for `msaa` samples now, rather than at the first render.
-    pub fn warm_up(&mut self, msaa: u32) {
-        self.cache.warm_up(msaa);
     }
 
     /// Records the drawing of `scene` into `target`. Call [`Renderer::prepare`] with the same

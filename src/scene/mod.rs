@@ -199,7 +199,9 @@ impl Shading {
 }
 
 /// How colours are handled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize, strum::VariantArray,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ColorSpace {
     /// Decode sRGB inputs, light in linear, encode the result once.
@@ -210,7 +212,9 @@ pub enum ColorSpace {
 }
 
 /// Where the vertex normals come from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize, strum::VariantArray,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum NormalSource {
     /// The course's way: N = −(∂pos/∂s × ∂pos/∂t) by finite differences.
@@ -433,6 +437,14 @@ impl Object {
             opacity: 1.0,
             segments: kind.default_segments(),
             material,
+        }
+    }
+
+    /// Where its texture is, relative paths resolved against `base_dir`; None without one.
+    pub fn texture(&self, base_dir: &Path) -> Option<TextureSource> {
+        match &self.material {
+            Material::Texture(spec) => Some(TextureSource::resolve(spec, base_dir)),
+            _ => None,
         }
     }
 
@@ -841,24 +853,19 @@ fn at_path<'a>(value: &'a serde_json::Value, path: &str) -> Option<&'a serde_jso
 fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
     let got = at_path(value, path)?;
     let field = path.rsplit('.').next()?.split('[').next()?;
-    let names = |all: Vec<serde_json::Value>| {
-        all.iter()
-            .filter_map(|v| v.as_str().map(str::to_string))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    // The names the scene file writes, from the enums themselves.
+    fn file_names<T: Serialize + strum::VariantArray>() -> Option<String> {
+        let names: Vec<String> = T::VARIANTS
+            .iter()
+            .filter_map(|v| serde_json::to_value(v).ok()?.as_str().map(str::to_string))
+            .collect();
+        Some(names.join(", "))
+    }
     let choices = match field {
-        "kind" => Some(names(
-            ShapeKind::ALL
-                .iter()
-                .map(|k| serde_json::json!(k))
-                .collect(),
-        )),
-        "shading" => Some(names(
-            Shading::ALL.iter().map(|k| serde_json::json!(k)).collect(),
-        )),
-        "color_space" => Some("linear, gamma".to_string()),
-        "normals" => Some("finite_difference, analytic".to_string()),
+        "kind" => file_names::<ShapeKind>(),
+        "shading" => file_names::<Shading>(),
+        "color_space" => file_names::<ColorSpace>(),
+        "normals" => file_names::<NormalSource>(),
         _ => None,
     };
     if let Some(choices) = choices {

@@ -106,19 +106,22 @@ impl Vary {
     }
 
     fn check_values(&self, json: &Value) -> Result<(), SweepError> {
-        let field = &self.field;
-        if self.values.is_empty() {
-            return Err(SweepError::Spec(format!("{field}: no values")));
-        }
-        if self.values.len() > MAX_VALUES {
-            return Err(SweepError::Spec(format!(
-                "{field}: {} values, at most {MAX_VALUES}",
-                self.values.len()
-            )));
-        }
+        self.check_count()?;
         // Every value must make a valid scene on its own.
         for value in &self.values {
-            scene_with(json, &[(field, value)])?;
+            scene_with(json, &[(&self.field, value)])?;
+        }
+        Ok(())
+    }
+
+    /// 1 to [`MAX_VALUES`] values: the one rule for typed and stored sweeps.
+    fn check_count(&self) -> Result<(), SweepError> {
+        if self.values.is_empty() || self.values.len() > MAX_VALUES {
+            return Err(SweepError::Spec(format!(
+                "{}: {} values, 1 to {MAX_VALUES} allowed",
+                self.field,
+                self.values.len()
+            )));
         }
         Ok(())
     }
@@ -146,13 +149,7 @@ impl SweepSpec {
     /// Checks the spec's own limits (the values were checked when parsed).
     pub fn check(&self) -> Result<(), SweepError> {
         for vary in std::iter::once(&self.across).chain(&self.down) {
-            if vary.values.is_empty() || vary.values.len() > MAX_VALUES {
-                return Err(SweepError::Spec(format!(
-                    "{}: {} values, 1 to {MAX_VALUES} allowed",
-                    vary.field,
-                    vary.values.len()
-                )));
-            }
+            vary.check_count()?;
         }
         let [w, h] = self.cell;
         if !(MIN_CELL..=MAX_CELL).contains(&w) || !(MIN_CELL..=MAX_CELL).contains(&h) {

@@ -109,15 +109,27 @@ fn run(
     report: &mut dyn FnMut(f32),
 ) -> Outcome {
     let mut renderer = Renderer::on(cache);
-    match work {
+    // A capture streams into its file: its preview is made from the rows as they pass. The
+    // others are whole in memory and previewed from that.
+    let mut streamed = match &work {
+        Work::Capture { settings, .. } => {
+            Some(Preview::new(settings.width, settings.height, PREVIEW_SIDE))
+        }
+        _ => None,
+    };
+    let mut tap = |rows: &[u8]| {
+        if let Some(preview) = &mut streamed {
+            preview.push(rows)
+        }
+    };
+    let mut control = Control {
+        cancel,
+        progress: report,
+        tap: &mut tap,
+    };
+    let (whole, metadata) = match work {
         Work::Capture { scene, settings } => {
-            let mut preview = Preview::new(settings.width, settings.height, PREVIEW_SIDE);
-            let mut control = Control {
-                cancel,
-                progress: report,
-                tap: &mut |rows| preview.push(rows),
-            };
-            picture::write_capture(
+            let (_, metadata) = picture::write_capture(
                 &mut renderer,
                 &scene,
                 base_dir,
@@ -126,22 +138,14 @@ fn run(
                 ImageFormat::Png,
                 &mut control,
             )?;
-            Ok((
-                preview.image,
-                Metadata::of_capture(&scene, base_dir, &settings),
-            ))
+            (None, metadata)
         }
         Work::Compare {
             scene,
             compare,
             settings,
         } => {
-            let mut control = Control {
-                cancel,
-                progress: report,
-                tap: &mut |_| {},
-            };
-            let image = picture::write_compare(
+            let (image, metadata) = picture::write_compare(
                 &mut renderer,
                 &scene,
                 base_dir,
@@ -151,32 +155,20 @@ fn run(
                 ImageFormat::Png,
                 &mut control,
             )?;
-            Ok((
-                picture::preview_of(&image, PREVIEW_SIDE),
-                Metadata::of_compare(&scene, base_dir, &compare, &settings),
-            ))
+            (Some(image), metadata)
         }
         Work::Sweep { scene, spec } => {
-            let mut control = Control {
-                cancel,
-                progress: report,
-                tap: &mut |_| {},
-            };
-            let (sheet, _) = picture::write_sweep(
-                cache,
-                &scene,
-                base_dir,
-                &spec,
-                crate::sweep::default_jobs(),
-                file,
-                &mut control,
-            )?;
-            Ok((
-                picture::preview_of(&sheet, PREVIEW_SIDE),
-                Metadata::of_sweep(&scene, base_dir, &spec),
-            ))
+            let jobs = crate::sweep::default_jobs();
+            let (sheet, _, metadata) =
+                picture::write_sweep(cache, &scene, base_dir, &spec, jobs, file, &mut control)?;
+            (Some(sheet), metadata)
         }
-    }
+    };
+    let preview = match whole {
+        Some(image) => picture::preview_of(&image, PREVIEW_SIDE),
+        None => streamed.map(|p| p.image).unwrap_or_default(),
+    };
+    Ok((preview, metadata))
 }
 
 /// Saving captures, on a thread of its own: the file names saved, or why not.

@@ -12,7 +12,8 @@ use std::sync::Arc;
 use egui::DragValue;
 
 pub use jobs::{Job, SaveTask, Work};
-pub use shots::{Shot, THUMBNAIL, capture_name, capture_number, file_for, load_kept, mark_saved};
+pub use shots::Shot;
+use shots::{THUMBNAIL, capture_name, capture_number, file_for, load_kept, mark_saved};
 
 use super::document::Outcome;
 use super::files::{FileDialogs, NO_FILE_CHOSEN};
