@@ -236,3 +236,47 @@ fn the_pixels_are_what_they_were_before_the_restructuring() {
     assert_eq!(expected.len(), now.len(), "the set of outputs changed");
     assert!(changed.is_empty(), "pixels changed in {changed:?}");
 }
+
+/// Pictures made by earlier versions (the README's, kept in docs/) render again to the same
+/// pixels: a capture through `render --from`, a contact sheet through `sweep --from`. They were
+/// made on lavapipe; another adapter rasterises differently, and the test says so.
+#[test]
+fn pictures_made_by_earlier_versions_render_the_same_pixels() {
+    let adapter = common::gpu().describe();
+    assert!(
+        adapter.contains("llvmpipe"),
+        "docs/*.png were made on lavapipe (llvmpipe); on {adapter} their pixels are expected to differ"
+    );
+    let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs");
+    let dir = tempfile::tempdir().unwrap();
+    let course = docs.join("course-scene.png");
+    let sheet = docs.join("contact-sheet.png");
+    run_ok(
+        &[
+            "render",
+            "--from",
+            course.to_str().unwrap(),
+            "--out",
+            "again.png",
+        ],
+        dir.path(),
+    );
+    run_ok(
+        &[
+            "sweep",
+            "--from",
+            sheet.to_str().unwrap(),
+            "--out",
+            "sheet.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        decoded(&dir.path().join("again.png")) == decoded(&course),
+        "course-scene.png"
+    );
+    assert!(
+        decoded(&dir.path().join("sheet.png")) == decoded(&sheet),
+        "contact-sheet.png"
+    );
+}
