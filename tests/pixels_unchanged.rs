@@ -280,3 +280,170 @@ fn pictures_made_by_earlier_versions_render_the_same_pixels() {
         "contact-sheet.png"
     );
 }
+
+/// Pictures made before materials and lights (issue 13) changed the scene format: a capture of
+/// a scene file in the old format (one `light` with its exponent, colours, a texture and a
+/// checker), a compare picture of three panes and a sweep sheet that varies the old
+/// `light.exponent`. Kept in `tests/fixtures/before-materials/`, written there by
+/// `LIGHTBENCH_WRITE_FIXTURES=1` on the version before the change.
+const BEFORE_MATERIALS: &str = "tests/fixtures/before-materials";
+
+/// The old scene file: the course's objects, a light of its own, exponent 50.
+const OLD_SCENE: &str = r##"{
+  "light": { "position": [4, 5, 6], "ambient": "#303848", "diffuse": "#fff0d0",
+             "specular": "#e0e0ff", "exponent": 50, "attenuation": [1, 0.02, 0.001] },
+  "objects": [
+    { "kind": "plane", "position": [0, -1, 0], "material": { "texture": "builtin:wood" } },
+    { "kind": "sphere", "position": [-1.5, 0, 0], "material": { "color": "#c04040" } },
+    { "kind": "torus", "position": [1.5, 0, 0], "rotation_deg": [60, 0, 0],
+      "material": { "checker": { "cells": [20, 8], "color": "#30a0e0", "other": "#202020" } } }
+  ]
+}"##;
+
+fn old_compare() -> Compare {
+    Compare {
+        on: true,
+        panes: vec![
+            Pane {
+                exponent: 6.0,
+                ..Pane::default()
+            },
+            Pane {
+                exponent: 200.0,
+                shading: Shading::BlinnPhong,
+                diffuse: Some(lightbench::scene::Srgb([255, 200, 120])),
+                ..Pane::default()
+            },
+            Pane {
+                exponent: 30.0,
+                shading: Shading::Specular,
+                attenuation: Some([1.0, 0.1, 0.0]),
+                ..Pane::default()
+            },
+        ],
+        arrangement: Arrangement::SideBySide,
+    }
+}
+
+#[test]
+fn pictures_made_before_materials_and_lights_render_the_same_pixels() {
+    use lightbench::capture::Control;
+    let adapter = common::gpu().describe();
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join(BEFORE_MATERIALS);
+    let dir = tempfile::tempdir().unwrap();
+    if std::env::var_os("LIGHTBENCH_WRITE_FIXTURES").is_some() {
+        std::fs::create_dir_all(&fixtures).unwrap();
+        std::fs::write(dir.path().join("old.json"), OLD_SCENE).unwrap();
+        let course = fixtures.join("course.png");
+        let sheet = fixtures.join("sheet.png");
+        run_ok(
+            &[
+                "render",
+                "--scene",
+                "old.json",
+                "--size",
+                "480x300",
+                "--out",
+                course.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        run_ok(
+            &[
+                "sweep",
+                "--scene",
+                "old.json",
+                "--vary",
+                "exponent=4,40,400",
+                "--vary",
+                "light.diffuse=#ffffff,#80ff80",
+                "--cell",
+                "160x120",
+                "--out",
+                sheet.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        let gpu = common::gpu();
+        let mut renderer = lightbench::render::Renderer::new(&gpu.device, &gpu.queue);
+        let scene = Scene::from_json(OLD_SCENE).unwrap();
+        let settings = lightbench::capture::CaptureSettings {
+            width: 720,
+            height: 300,
+            supersample: 1,
+            msaa: 4,
+            transparent: false,
+            tile: 2048,
+        };
+        Control::quiet(|control| {
+            lightbench::picture::write_compare(
+                &mut renderer,
+                &scene,
+                dir.path(),
+                &old_compare(),
+                &settings,
+                &fixtures.join("compare.png"),
+                lightbench::output::ImageFormat::Png,
+                control,
+            )
+        })
+        .expect("the compare picture is written");
+    }
+    assert!(
+        adapter.contains("llvmpipe"),
+        "{BEFORE_MATERIALS} was made on lavapipe (llvmpipe); on {adapter} its pixels are expected to differ"
+    );
+    // The capture and the sheet, through the command line.
+    let course = fixtures.join("course.png");
+    let sheet = fixtures.join("sheet.png");
+    run_ok(
+        &[
+            "render",
+            "--from",
+            course.to_str().unwrap(),
+            "--out",
+            "again.png",
+        ],
+        dir.path(),
+    );
+    run_ok(
+        &[
+            "sweep",
+            "--from",
+            sheet.to_str().unwrap(),
+            "--out",
+            "sheet.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        decoded(&dir.path().join("again.png")) == decoded(&course),
+        "course.png"
+    );
+    assert!(
+        decoded(&dir.path().join("sheet.png")) == decoded(&sheet),
+        "sheet.png"
+    );
+    // The compare picture, from its own metadata.
+    let picture = fixtures.join("compare.png");
+    let metadata =
+        lightbench::picture::read_metadata(&picture).expect("the compare picture's metadata");
+    let compare = metadata
+        .compare
+        .clone()
+        .expect("a compare picture carries its panes");
+    let gpu = common::gpu();
+    let mut renderer = lightbench::render::Renderer::new(&gpu.device, &gpu.queue);
+    let again = Control::quiet(|control| {
+        lightbench::compare::render_picture(
+            &mut renderer,
+            &metadata.scene,
+            Path::new("."),
+            &compare,
+            &metadata.capture,
+            control,
+        )
+    })
+    .expect("the compare picture renders again");
+    assert!(again == decoded(&picture), "compare.png");
+}
