@@ -1,24 +1,43 @@
 // The lit scene: the course's Phong model and its variants, one pipeline for every mode.
 // The CPU reference of the same maths is src/shading.rs: keep the two in sync.
 
+// Keep in sync with `LightUniform` in src/render/uniforms.rs. Colours in the working colour
+// space.
+struct Light {
+    position: vec3<f32>,
+    kind: u32,
+    // Unit; where the light travels.
+    direction: vec3<f32>,
+    cos_inner: f32,
+    ambient: vec3<f32>,
+    cos_outer: f32,
+    diffuse: vec4<f32>,
+    specular: vec4<f32>,
+    // kc, kl, kq, unused
+    attenuation: vec4<f32>,
+}
+
+// Keep in sync with `limits::MAX_LIGHTS` (a test reads it).
+const MAX_LIGHTS: u32 = 8u;
+
+const LIGHT_POINT: u32 = 0u;
+const LIGHT_DIRECTIONAL: u32 = 1u;
+const LIGHT_SPOT: u32 = 2u;
+
 // Keep in sync with `FrameUniform` in src/render/uniforms.rs.
 struct Frame {
     view_from_world: mat4x4<f32>,
     clip_from_view: mat4x4<f32>,
     eye: vec4<f32>,
-    light_position: vec4<f32>,
-    // Light colours, already in the working colour space.
-    ambient: vec4<f32>,
-    diffuse: vec4<f32>,
-    specular: vec4<f32>,
-    // kc, kl, kq, exponent n
-    attenuation_exponent: vec4<f32>,
     // The whole image's size and this tile's origin in it, in pixels: (W, H, x, y).
     image_origin: vec4<f32>,
-    mode: u32,
-    color_space: u32,
     // This tile's size in pixels (the whole image's when not tiled).
     tile_size: vec2<f32>,
+    mode: u32,
+    color_space: u32,
+    // The lights that are on: the first `light_count` of `lights`.
+    light_count: u32,
+    lights: array<Light, MAX_LIGHTS>,
 }
 
 // Keep in sync with `ObjectUniform` in src/render/uniforms.rs.
@@ -29,6 +48,10 @@ struct Object {
     // Solid colour, or the checker's `color`; working colour space.
     color: vec4<f32>,
     other: vec4<f32>,
+    // Ka, Kd; Ks with the shininess n in w.
+    ambient: vec4<f32>,
+    diffuse: vec4<f32>,
+    specular_shininess: vec4<f32>,
     cells: vec2<f32>,
     material: u32,
     opacity: f32,
@@ -102,25 +125,57 @@ struct LightTerms {
     specular: vec3<f32>,
 }
 
-fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
-    let to_light = frame.light_position.xyz - p;
+// L, the unit vector from p towards the light, and att · spot, the share of Ld and Ls that
+// reaches p (1 / (kc + kl·d + kq·d²), 1 for a directional light, times the spot's cone factor).
+// Keep in sync with `shading::incidence`.
+struct Incidence {
+    l: vec3<f32>,
+    weight: f32,
+}
+
+fn incidence(light: Light, p: vec3<f32>) -> Incidence {
+    if light.kind == LIGHT_DIRECTIONAL {
+        return Incidence(-light.direction, 1.0);
+    }
+    let to_light = light.position - p;
     let d = length(to_light);
     let l = to_light / d;
-    let v = normalize(frame.eye.xyz - p);
-    let k = frame.attenuation_exponent;
+    let k = light.attenuation;
     let att = 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-6);
-    let n_dot_l = dot(n, l);
-    var terms = LightTerms(frame.ambient.rgb, att * frame.diffuse.rgb * max(n_dot_l, 0.0), vec3(0.0));
-    if n_dot_l > 0.0 {
-        var cosine: f32;
-        if blinn {
-            cosine = dot(n, normalize(l + v));
-        } else {
-            let r = 2.0 * n_dot_l * n - l;
-            cosine = dot(r, v);
-        }
-        if cosine > 0.0 {
-            terms.specular = att * frame.specular.rgb * pow(cosine, k.w);
+    var spot = 1.0;
+    if light.kind == LIGHT_SPOT {
+        spot = clamp((dot(l, -light.direction) - light.cos_outer) / (light.cos_inner - light.cos_outer), 0.0, 1.0);
+    }
+    return Incidence(l, att * spot);
+}
+
+// Every light's terms, summed; the surface colour multiplies in afterwards. Keep in sync with
+// `shading::light_terms`.
+fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
+    let v = normalize(frame.eye.xyz - p);
+    let ka = object.ambient.rgb;
+    let kd = object.diffuse.rgb;
+    let ks = object.specular_shininess.rgb;
+    let shininess = object.specular_shininess.w;
+    var terms = LightTerms(vec3(0.0), vec3(0.0), vec3(0.0));
+    for (var i = 0u; i < min(frame.light_count, MAX_LIGHTS); i++) {
+        let light = frame.lights[i];
+        let inc = incidence(light, p);
+        let l = inc.l;
+        let n_dot_l = dot(n, l);
+        terms.ambient += ka * light.ambient;
+        terms.diffuse += inc.weight * light.diffuse.rgb * max(n_dot_l, 0.0) * kd;
+        if n_dot_l > 0.0 {
+            var cosine: f32;
+            if blinn {
+                cosine = dot(n, normalize(l + v));
+            } else {
+                let r = 2.0 * n_dot_l * n - l;
+                cosine = dot(r, v);
+            }
+            if cosine > 0.0 {
+                terms.specular += inc.weight * light.specular.rgb * pow(cosine, shininess) * ks;
+            }
         }
     }
     return terms;
@@ -203,6 +258,15 @@ fn surface_colour(uv: vec2<f32>, footprint: vec2<f32>, texel: vec3<f32>) -> vec3
     }
 }
 
+// Σ Ka⊙La over the lights: the same at every point.
+fn ambient_sum() -> vec3<f32> {
+    var sum = vec3(0.0);
+    for (var i = 0u; i < min(frame.light_count, MAX_LIGHTS); i++) {
+        sum += object.ambient.rgb * frame.lights[i].ambient;
+    }
+    return sum;
+}
+
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Derivatives and texture sampling need uniform control flow: take them before any branch.
@@ -225,10 +289,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             working = c;
         }
         case MODE_GOURAUD: {
-            working = frame.ambient.rgb * c + in.vertex_diffuse * c + in.vertex_specular;
+            working = ambient_sum() * c + in.vertex_diffuse * c + in.vertex_specular;
         }
         case MODE_AMBIENT: {
-            working = frame.ambient.rgb * c;
+            working = ambient_sum() * c;
         }
         case MODE_DIFFUSE: {
             working = light_terms(n, in.world_position, false).diffuse * c;

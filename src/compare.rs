@@ -1,6 +1,7 @@
-//! Compare mode: the same scene, camera and light in 2 to 4 panes, each with its own specular
-//! exponent and shading mode (and, if wanted, its own light colours or position). The window
-//! shows the panes side by side or 2×2; a picture of them is one image with each pane labelled.
+//! Compare mode: the same scene, camera and lights in 2 to 4 panes, each with its own specular
+//! exponent and shading mode (and, if wanted, its own material preset or reflectances, and its
+//! own colours or position for the first light). The window shows the panes side by side or
+//! 2×2; a picture of them is one image with each pane labelled.
 
 use glam::Vec3;
 use image::RgbaImage;
@@ -8,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::capture::{self, CaptureError, CaptureSettings, Control};
 use crate::render::Renderer;
-use crate::scene::{Scene, Shading, Srgb};
+use crate::scene::{Preset, Scene, Shading, Srgb};
 use crate::text::Font;
 
 /// The panes' names and key colours (sRGB), in the window and in pictures.
@@ -25,9 +26,21 @@ pub const MAX_PANES: usize = 4;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Pane {
+    /// The shininess n of the compared objects (see [`Compare::object`]).
     pub exponent: f32,
     pub shading: Shading,
-    /// Light values of this pane only; None takes the scene's.
+    /// The compared objects' Ka, Kd and Ks from this preset (their surface colour kept); the
+    /// exponent stays the pane's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<Preset>,
+    /// The compared objects' Ka, Kd, Ks in this pane only (over the preset's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ka: Option<Vec3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kd: Option<Vec3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ks: Option<Vec3>,
+    /// Values of the first light in this pane only; None takes the scene's.
     pub ambient: Option<Srgb>,
     pub diffuse: Option<Srgb>,
     pub specular: Option<Srgb>,
@@ -40,6 +53,10 @@ impl Default for Pane {
         Pane {
             exponent: 20.0,
             shading: Shading::Phong,
+            preset: None,
+            ka: None,
+            kd: None,
+            ks: None,
             ambient: None,
             diffuse: None,
             specular: None,
@@ -50,16 +67,30 @@ impl Default for Pane {
 }
 
 impl Pane {
-    /// The scene as this pane shows it.
-    pub fn scene(&self, base: &Scene) -> Scene {
+    /// The scene as this pane shows it: its material on `object` (every object for None),
+    /// its values on the first light.
+    pub fn scene(&self, base: &Scene, object: Option<usize>) -> Scene {
         let mut scene = base.clone();
-        let light = &mut scene.light;
-        light.exponent = self.exponent;
-        light.ambient = self.ambient.unwrap_or(light.ambient);
-        light.diffuse = self.diffuse.unwrap_or(light.diffuse);
-        light.specular = self.specular.unwrap_or(light.specular);
-        light.position = self.position.unwrap_or(light.position);
-        light.attenuation = self.attenuation.unwrap_or(light.attenuation);
+        for (i, o) in scene.objects.iter_mut().enumerate() {
+            if object.is_some_and(|chosen| chosen != i) {
+                continue;
+            }
+            let m = &mut o.material;
+            if let Some(preset) = self.preset {
+                m.apply(preset);
+            }
+            m.ambient = self.ka.unwrap_or(m.ambient);
+            m.diffuse = self.kd.unwrap_or(m.diffuse);
+            m.specular = self.ks.unwrap_or(m.specular);
+            m.shininess = self.exponent;
+        }
+        if let Some(light) = scene.lights.first_mut() {
+            light.ambient = self.ambient.unwrap_or(light.ambient);
+            light.diffuse = self.diffuse.unwrap_or(light.diffuse);
+            light.specular = self.specular.unwrap_or(light.specular);
+            light.position = self.position.unwrap_or(light.position);
+            light.attenuation = self.attenuation.unwrap_or(light.attenuation);
+        }
         scene.shading = self.shading;
         scene
     }
@@ -72,6 +103,19 @@ impl Pane {
             self.shading.label(),
             trim_number(self.exponent)
         );
+        if let Some(preset) = self.preset {
+            label += &format!("  {}", preset.label());
+        }
+        for (name, value) in [("Ka", self.ka), ("Kd", self.kd), ("Ks", self.ks)] {
+            if let Some(k) = value {
+                label += &format!(
+                    "  {name} {}, {}, {}",
+                    trim_number(k.x),
+                    trim_number(k.y),
+                    trim_number(k.z)
+                );
+            }
+        }
         for (name, value) in [
             ("La", self.ambient),
             ("Ld", self.diffuse),
@@ -124,6 +168,9 @@ pub struct Compare {
     pub on: bool,
     pub panes: Vec<Pane>,
     pub arrangement: Arrangement,
+    /// The object whose material the panes set; None for every object.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub object: Option<usize>,
 }
 
 impl Default for Compare {
@@ -142,6 +189,7 @@ impl Default for Compare {
                 },
             ],
             arrangement: Arrangement::SideBySide,
+            object: None,
         }
     }
 }
@@ -168,12 +216,28 @@ impl Compare {
         if !(2..=MAX_PANES).contains(&count) {
             return Err(format!("{count} panes, 2 to {MAX_PANES} allowed"));
         }
-        for (i, pane) in self.panes.iter().enumerate() {
-            pane.scene(scene)
+        if let Some(object) = self.object
+            && object >= scene.objects.len()
+        {
+            return Err(format!(
+                "the panes compare object {object}, and the scene has {} (numbered from 0)",
+                scene.objects.len()
+            ));
+        }
+        for (i, name) in NAMES.iter().enumerate().take(count) {
+            self.pane_scene(i, scene)
                 .validate()
-                .map_err(|e| format!("pane {}: {e}", NAMES[i]))?;
+                .map_err(|e| format!("pane {name}: {e}"))?;
         }
         Ok(())
+    }
+
+    /// The scene as pane `i` shows it.
+    pub fn pane_scene(&self, i: usize, base: &Scene) -> Scene {
+        match self.panes.get(i) {
+            Some(pane) => pane.scene(base, self.object),
+            None => base.clone(),
+        }
     }
 
     /// Columns × rows of the arrangement.
@@ -240,8 +304,12 @@ pub fn render_picture(
             height: *h,
             ..settings.clone()
         };
-        let mut image =
-            capture::capture_image(renderer, &pane.scene(scene), base_dir, &pane_settings)?;
+        let mut image = capture::capture_image(
+            renderer,
+            &compare.pane_scene(i, scene),
+            base_dir,
+            &pane_settings,
+        )?;
         // Drawn on the pane's own image: a label longer than the pane is cut at its edge.
         draw_label(&font, &mut image, px, &pane.label(i), COLOURS[i]);
         image::imageops::replace(&mut picture, &image, *x as i64, *y as i64);

@@ -41,6 +41,9 @@ pub const MAX_SCENE_QUADS: u64 = 2 * MAX_QUADS;
 /// The most objects a scene may have.
 pub const MAX_OBJECTS: usize = 1000;
 
+/// Lights a scene may have: what the shader's uniform holds (OpenGL's classic minimum).
+pub const MAX_LIGHTS: usize = 8;
+
 /// A picture of `width`×`height` made whole in memory: the GiB it would need when that is
 /// over [`MAX_IN_MEMORY_PIXELS`].
 fn over_in_memory(width: u32, height: u32) -> Option<f64> {

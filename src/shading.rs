@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use crate::scene::{ColorSpace, Light, Shading, SpecularTerm, Srgb};
+use crate::scene::{ColorSpace, Light, LightKind, Material, Shading, SpecularTerm, Srgb};
 
 /// sRGB decode, the exact IEC 61966-2-1 curve.
 pub fn srgb_to_linear(c: f32) -> f32 {
@@ -44,32 +44,89 @@ pub fn color_to_working(color: Srgb, space: ColorSpace) -> Vec3 {
     to_working(Vec3::from(color.to_unit()), space)
 }
 
-/// The light in the working colour space.
-#[derive(Clone, Copy, Debug)]
-pub struct Lighting {
+/// One light in the working colour space, as the shader's uniform holds it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Source {
+    pub kind: LightKind,
     pub position: Vec3,
+    /// Unit; where the light travels.
+    pub direction: Vec3,
     pub ambient: Vec3,
     pub diffuse: Vec3,
     pub specular: Vec3,
-    pub exponent: f32,
     pub attenuation: [f32; 3],
+    /// cos of the spot's inner and outer half angles.
+    pub cos_inner: f32,
+    pub cos_outer: f32,
 }
 
-impl Lighting {
-    pub fn new(light: &Light, space: ColorSpace) -> Lighting {
-        Lighting {
+impl Source {
+    pub fn new(light: &Light, space: ColorSpace) -> Source {
+        Source {
+            kind: light.kind,
             position: light.position,
+            direction: light.direction.normalize_or_zero(),
             ambient: color_to_working(light.ambient, space),
             diffuse: color_to_working(light.diffuse, space),
             specular: color_to_working(light.specular, space),
-            exponent: light.exponent,
             attenuation: light.attenuation,
+            cos_inner: light.inner_deg.to_radians().cos(),
+            cos_outer: light.outer_deg.to_radians().cos(),
         }
     }
 }
 
-/// The light's contribution at one point, before the surface colour multiplies in:
-/// colour = ambient ⊙ C + diffuse ⊙ C + specular.
+/// The lights that are on, in the working colour space: what one frame is lit by.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lighting {
+    pub sources: Vec<Source>,
+}
+
+impl Lighting {
+    pub fn new(lights: &[Light], space: ColorSpace) -> Lighting {
+        Lighting {
+            sources: lights
+                .iter()
+                .filter(|l| l.on)
+                .map(|l| Source::new(l, space))
+                .collect(),
+        }
+    }
+}
+
+/// A material's reflectances Ka, Kd, Ks and shininess n: used as they are in both colour
+/// spaces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reflectance {
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+    pub shininess: f32,
+}
+
+impl Reflectance {
+    pub fn of(material: &Material) -> Reflectance {
+        Reflectance {
+            ambient: material.ambient,
+            diffuse: material.diffuse,
+            specular: material.specular,
+            shininess: material.shininess,
+        }
+    }
+
+    /// Ka = Kd = Ks = 1 with exponent n: the course's material.
+    pub fn white(shininess: f32) -> Reflectance {
+        Reflectance {
+            ambient: Vec3::ONE,
+            diffuse: Vec3::ONE,
+            specular: Vec3::ONE,
+            shininess,
+        }
+    }
+}
+
+/// The lights' contribution at one point, summed over the lights, before the surface colour
+/// multiplies in: colour = ambient ⊙ C + diffuse ⊙ C + specular.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightTerms {
     pub ambient: Vec3,
@@ -89,24 +146,54 @@ pub fn mirror_cosine(n: Vec3, l: Vec3, v: Vec3, blinn: bool) -> f32 {
     }
 }
 
-/// The Phong (or Blinn-Phong) terms at world position `p` with unit normal `n`.
-pub fn light_terms(lighting: &Lighting, n: Vec3, p: Vec3, eye: Vec3, blinn: bool) -> LightTerms {
-    let to_light = lighting.position - p;
-    let d = to_light.length();
-    let l = to_light / d;
+/// L, the unit vector from `p` towards the light, and att · spot, the share of Ld and Ls that
+/// reaches `p`: 1 / (kc + kl·d + kq·d²) (1 for a directional light) times the spot's cone
+/// factor (1 for a point or directional light).
+pub fn incidence(source: &Source, p: Vec3) -> (Vec3, f32) {
+    match source.kind {
+        LightKind::Directional => (-source.direction, 1.0),
+        LightKind::Point | LightKind::Spot => {
+            let to_light = source.position - p;
+            let d = to_light.length();
+            let l = to_light / d;
+            let [kc, kl, kq] = source.attenuation;
+            let att = 1.0 / (kc + kl * d + kq * d * d).max(1e-6);
+            let spot = match source.kind {
+                LightKind::Spot => ((l.dot(-source.direction) - source.cos_outer)
+                    / (source.cos_inner - source.cos_outer))
+                    .clamp(0.0, 1.0),
+                LightKind::Point | LightKind::Directional => 1.0,
+            };
+            (l, att * spot)
+        }
+    }
+}
+
+/// The Phong (or Blinn-Phong) terms at world position `p` with unit normal `n`, over every light.
+pub fn light_terms(
+    lighting: &Lighting,
+    k: &Reflectance,
+    n: Vec3,
+    p: Vec3,
+    eye: Vec3,
+    blinn: bool,
+) -> LightTerms {
     let v = (eye - p).normalize();
-    let [kc, kl, kq] = lighting.attenuation;
-    let att = 1.0 / (kc + kl * d + kq * d * d).max(1e-6);
-    let n_dot_l = n.dot(l);
     let mut terms = LightTerms {
-        ambient: lighting.ambient,
-        diffuse: att * lighting.diffuse * n_dot_l.max(0.0),
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ZERO,
         specular: Vec3::ZERO,
     };
-    if n_dot_l > 0.0 {
-        let cosine = mirror_cosine(n, l, v, blinn);
-        if cosine > 0.0 {
-            terms.specular = att * lighting.specular * cosine.powf(lighting.exponent);
+    for source in &lighting.sources {
+        let (l, w) = incidence(source, p);
+        let n_dot_l = n.dot(l);
+        terms.ambient += k.ambient * source.ambient;
+        terms.diffuse += w * source.diffuse * n_dot_l.max(0.0) * k.diffuse;
+        if n_dot_l > 0.0 {
+            let cosine = mirror_cosine(n, l, v, blinn);
+            if cosine > 0.0 {
+                terms.specular += w * source.specular * cosine.powf(k.shininess) * k.specular;
+            }
         }
     }
     terms
@@ -128,12 +215,14 @@ pub fn shade(
     mode: Shading,
     space: ColorSpace,
     lighting: &Lighting,
+    k: &Reflectance,
     eye: Vec3,
     f: &Fragment,
 ) -> Vec3 {
     let terms = || {
         light_terms(
             lighting,
+            k,
             f.normal,
             f.position,
             eye,
@@ -159,8 +248,14 @@ pub fn shade(
 }
 
 /// Gouraud, per vertex: the light terms (without C), which the rasteriser interpolates.
-pub fn gouraud_vertex(lighting: &Lighting, eye: Vec3, normal: Vec3, position: Vec3) -> LightTerms {
-    light_terms(lighting, normal, position, eye, false)
+pub fn gouraud_vertex(
+    lighting: &Lighting,
+    k: &Reflectance,
+    eye: Vec3,
+    normal: Vec3,
+    position: Vec3,
+) -> LightTerms {
+    light_terms(lighting, k, normal, position, eye, false)
 }
 
 /// Gouraud, per fragment: interpolated terms and the surface colour sampled here.
@@ -221,14 +316,20 @@ pub fn specular_lobe(exponent: f32, blinn: bool, angle_deg: f32) -> f32 {
         (Vec3::Z, at(theta))
     };
     let lighting = Lighting {
-        position: to_light,
-        ambient: Vec3::ZERO,
-        diffuse: Vec3::ZERO,
-        specular: Vec3::ONE,
-        exponent,
-        attenuation: [1.0, 0.0, 0.0],
+        sources: vec![Source {
+            kind: LightKind::Point,
+            position: to_light,
+            direction: Vec3::NEG_Z,
+            ambient: Vec3::ZERO,
+            diffuse: Vec3::ZERO,
+            specular: Vec3::ONE,
+            attenuation: [1.0, 0.0, 0.0],
+            cos_inner: 0.0,
+            cos_outer: 0.0,
+        }],
     };
-    light_terms(&lighting, Vec3::Z, Vec3::ZERO, to_eye, blinn)
+    let k = Reflectance::white(exponent);
+    light_terms(&lighting, &k, Vec3::Z, Vec3::ZERO, to_eye, blinn)
         .specular
         .x
 }

@@ -7,7 +7,7 @@ use image::RgbaImage;
 use lightbench::capture::{self, CaptureSettings};
 use lightbench::output::ImageFormat;
 use lightbench::render::Renderer;
-use lightbench::scene::{Material, Object, Scene, Shading, ShapeKind, Srgb};
+use lightbench::scene::{Object, Scene, Shading, ShapeKind, Srgb, Surface};
 
 mod common;
 use common::lightbench;
@@ -134,7 +134,7 @@ fn a_transparent_background_is_alpha_zero_without_a_dark_halo() {
         objects: vec![Object::new(
             ShapeKind::Sphere,
             glam::Vec3::ZERO,
-            Material::Color(Srgb::WHITE),
+            Surface::Color(Srgb::WHITE),
         )],
         ..Scene::default()
     };
@@ -181,11 +181,14 @@ fn a_png_carries_its_scene_and_settings() {
     let dir = tempfile::tempdir().unwrap();
     let mut renderer = renderer();
     let mut scene = Scene::default();
-    scene.light.exponent = 77.0;
+    scene.objects[1].material.shininess = 77.0;
+    scene.lights.push(lightbench::scene::Light::new(
+        lightbench::scene::LightKind::Spot,
+    ));
     image::RgbaImage::from_pixel(2, 2, image::Rgba([0, 255, 0, 255]))
         .save(dir.path().join("green.png"))
         .unwrap();
-    scene.objects[1].material = Material::Texture("green.png".into());
+    scene.objects[1].material.surface = Surface::Texture("green.png".into());
     let settings = CaptureSettings {
         supersample: 2,
         transparent: true,
@@ -210,10 +213,11 @@ fn a_png_carries_its_scene_and_settings() {
     let metadata = lightbench::picture::read_metadata(&out).unwrap();
     assert_eq!(metadata.capture, settings);
     assert_eq!(metadata.lightbench_version, env!("CARGO_PKG_VERSION"));
-    assert_eq!(metadata.scene.light, scene.light);
+    assert_eq!(metadata.scene.lights, scene.lights);
+    assert_eq!(metadata.scene.objects[1].material.shininess, 77.0);
     // Relative textures are stored absolute, so the capture renders again from anywhere.
-    match &metadata.scene.objects[1].material {
-        Material::Texture(path) => assert!(
+    match &metadata.scene.objects[1].material.surface {
+        Surface::Texture(path) => assert!(
             Path::new(path).is_absolute() && path.ends_with("green.png"),
             "{path}"
         ),

@@ -42,14 +42,35 @@ fn a_pane_sets_its_own_values_on_the_shared_scene() {
         specular: Some(Srgb([255, 0, 0])),
         ..Pane::default()
     };
-    let shown = pane.scene(&scene);
-    assert_eq!(shown.light.exponent, 64.0);
+    let shown = pane.scene(&scene, None);
+    assert!(shown.objects.iter().all(|o| o.material.shininess == 64.0));
     assert_eq!(shown.shading, Shading::BlinnPhong);
-    assert_eq!(shown.light.specular, Srgb([255, 0, 0]));
-    assert_eq!(shown.light.diffuse, scene.light.diffuse);
+    assert_eq!(shown.lights[0].specular, Srgb([255, 0, 0]));
+    assert_eq!(shown.lights[0].diffuse, scene.lights[0].diffuse);
     assert_eq!(shown.camera, scene.camera);
-    assert_eq!(shown.objects, scene.objects);
+    for (a, b) in shown.objects.iter().zip(&scene.objects) {
+        assert_eq!(a.material.surface, b.material.surface);
+        assert_eq!(a.position, b.position);
+    }
     assert_eq!(pane.label(2), "C  Blinn-Phong  n 64  Ls #ff0000");
+    // A pane with a preset on one object: that object's Ka, Kd, Ks, its surface kept; the
+    // others as they were.
+    let pane = Pane {
+        preset: Some(lightbench::scene::Preset::Gold),
+        exponent: 51.2,
+        ..Pane::default()
+    };
+    let shown = pane.scene(&scene, Some(1));
+    let gold = lightbench::scene::Material::preset(lightbench::scene::Preset::Gold);
+    assert_eq!(shown.objects[1].material.diffuse, gold.diffuse);
+    assert_eq!(shown.objects[1].material.shininess, 51.2);
+    assert_eq!(
+        shown.objects[1].material.surface,
+        scene.objects[1].material.surface
+    );
+    assert_eq!(shown.objects[0], scene.objects[0]);
+    assert_eq!(shown.objects[2], scene.objects[2]);
+    assert_eq!(pane.label(0), "A  Phong  n 51.2  Gold");
 }
 
 #[test]
@@ -117,7 +138,7 @@ fn a_compare_picture_is_each_pane_rendered_and_labelled() {
         };
         let alone = capture::capture_image(
             &mut renderer,
-            &compare.panes[i].scene(&scene),
+            &compare.pane_scene(i, &scene),
             Path::new("."),
             &pane_settings,
         )

@@ -15,10 +15,10 @@ use image::RgbaImage;
 use lightbench::mesh;
 use lightbench::render::{Renderer, uniforms};
 use lightbench::scene::{
-    Camera, Checker, ColorSpace, Light, Material, NormalSource, Object, Scene, Shading, ShapeKind,
-    Srgb, Srgba,
+    Camera, Checker, ColorSpace, Light, NormalSource, Object, Scene, Shading, ShapeKind, Srgb,
+    Srgba, Surface,
 };
-use lightbench::shading::{self, Fragment, LightTerms, Lighting};
+use lightbench::shading::{self, Fragment, LightTerms, Lighting, Reflectance};
 
 /// Largest difference allowed between a GPU pixel and the CPU formula, in 8-bit steps: the
 /// rounding to 8 bits and f32 arithmetic. Measured on lavapipe (llvmpipe 15, Vulkan): every
@@ -45,7 +45,7 @@ fn test_scene(texture: String) -> Scene {
     let mut ellipsoid = Object::new(
         ShapeKind::Sphere,
         Vec3::new(-1.2, 0.2, 0.0),
-        Material::Color(Srgb([0x40, 0x90, 0xe0])),
+        Surface::Color(Srgb([0x40, 0x90, 0xe0])),
     );
     ellipsoid.scale = Vec3::new(1.3, 0.8, 1.0);
     ellipsoid.rotation_deg = Vec3::new(20.0, 35.0, 10.0);
@@ -53,7 +53,7 @@ fn test_scene(texture: String) -> Scene {
     let mut torus = Object::new(
         ShapeKind::Torus,
         Vec3::new(1.3, 0.0, 0.3),
-        Material::Checker(Checker {
+        Surface::Checker(Checker {
             cells: [12, 6],
             color: Srgb([0xe0, 0xa0, 0x30]),
             other: Srgb([0x20, 0x30, 0x80]),
@@ -64,16 +64,20 @@ fn test_scene(texture: String) -> Scene {
     let mut floor = Object::new(
         ShapeKind::Plane,
         Vec3::new(0.0, -1.0, 0.0),
-        Material::Color(Srgb([0xc0, 0xb0, 0x90])),
+        Surface::Color(Srgb([0xc0, 0xb0, 0x90])),
     );
     floor.segments = [2, 2];
     let mut ball = Object::new(
         ShapeKind::Sphere,
         Vec3::new(0.2, -0.5, 1.6),
-        Material::Texture(texture),
+        Surface::Texture(texture),
     );
     ball.shape = lightbench::scene::Shape::Sphere { radius: 0.45 };
     ball.segments = [24, 12];
+    let mut objects = vec![floor, ellipsoid, torus, ball];
+    for object in &mut objects {
+        object.material.shininess = 12.0;
+    }
     Scene {
         camera: Camera {
             eye: Vec3::new(0.5, 2.5, 5.5),
@@ -81,17 +85,17 @@ fn test_scene(texture: String) -> Scene {
             fov_y_deg: 50.0,
             ..Camera::default()
         },
-        light: Light {
+        lights: vec![Light {
             position: Vec3::new(1.5, 2.5, 2.0),
             ambient: Srgb([0x30, 0x38, 0x40]),
             diffuse: Srgb([0xe0, 0xd0, 0xc0]),
             specular: Srgb([0xff, 0xf0, 0xe0]),
-            exponent: 12.0,
             attenuation: [0.8, 0.05, 0.02],
-        },
+            ..Light::default()
+        }],
         normals: NormalSource::Analytic,
         background: Srgba([0x10, 0x20, 0x30, 0xff]),
-        objects: vec![floor, ellipsoid, torus, ball],
+        objects,
         ..Scene::default()
     }
 }
@@ -268,10 +272,10 @@ fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Exp
     let uv = interpolate(corners.map(|c| Vec3::new(m.uvs[c][0], m.uvs[c][1], 0.0)), w);
     let mut normal = interpolate(corners.map(|c| m.normals[c]), w).normalize();
     let space = scene.color_space;
-    let (surface, cell) = match &object.material {
-        Material::Color(c) => (shading::color_to_working(*c, space), 0),
-        Material::Texture(_) => (shading::color_to_working(Srgb(texel), space), 0),
-        Material::Checker(ch) => {
+    let (surface, cell) = match &object.material.surface {
+        Surface::Color(c) => (shading::color_to_working(*c, space), 0),
+        Surface::Texture(_) => (shading::color_to_working(Srgb(texel), space), 0),
+        Surface::Checker(ch) => {
             let other = shading::checker_is_other(ch.cells, [uv.x, uv.y]);
             let cell = (ch.cells[0] as f32 * uv.x).floor() as i64 * 1000
                 + (ch.cells[1] as f32 * uv.y).floor() as i64;
@@ -281,7 +285,8 @@ fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Exp
             )
         }
     };
-    let lighting = Lighting::new(&scene.light, space);
+    let lighting = Lighting::new(&scene.lights, space);
+    let k = Reflectance::of(&object.material);
     let eye = scene.camera.eye;
     let mut region = (hit.object, 0, cell);
     if scene.shading == Shading::Flat {
@@ -292,10 +297,11 @@ fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Exp
     }
     let stored = if scene.shading == Shading::Gouraud {
         let terms = corners.map(|c| {
-            shading::gouraud_vertex(&lighting, eye, m.normals[c], m.positions[c].as_vec3())
+            shading::gouraud_vertex(&lighting, &k, eye, m.normals[c], m.positions[c].as_vec3())
         });
         let interpolated = LightTerms {
-            ambient: lighting.ambient,
+            // The same at every vertex: Σ Ka⊙La.
+            ambient: terms[0].ambient,
             diffuse: interpolate(terms.map(|t| t.diffuse), w),
             specular: interpolate(terms.map(|t| t.specular), w),
         };
@@ -306,7 +312,7 @@ fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Exp
             normal,
             position,
         };
-        shading::shade(scene.shading, space, &lighting, eye, &fragment)
+        shading::shade(scene.shading, space, &lighting, &k, eye, &fragment)
     };
     Some((
         stored.extend(object.opacity).to_array(),
@@ -322,7 +328,7 @@ fn straddles_a_checker_edge(scene: &Scene, expected: &[Expected], w: i64, x: i64
     let Some((_, (object, _, _), uv)) = expected[(y * w + x) as usize] else {
         return false;
     };
-    let Material::Checker(checker) = &scene.objects[object].material else {
+    let Surface::Checker(checker) = &scene.objects[object].material.surface else {
         return false;
     };
     let mut footprint = [0.0f32; 2];
@@ -484,7 +490,7 @@ fn msaa_antialiases_edges_only() {
         objects: vec![Object::new(
             ShapeKind::Sphere,
             Vec3::ZERO,
-            Material::Color(Srgb::WHITE),
+            Surface::Color(Srgb::WHITE),
         )],
         ..Scene::default()
     };
@@ -527,7 +533,7 @@ fn msaa_antialiases_edges_only() {
 fn the_camera_frames_what_its_fields_say() {
     let gpu = gpu();
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    let mut sphere = Object::new(ShapeKind::Sphere, Vec3::ZERO, Material::Color(Srgb::WHITE));
+    let mut sphere = Object::new(ShapeKind::Sphere, Vec3::ZERO, Surface::Color(Srgb::WHITE));
     sphere.segments = [256, 128];
     let scene = Scene {
         camera: Camera {
@@ -565,7 +571,7 @@ fn transparent_objects_blend_over_what_is_behind() {
     let mut card = Object::new(
         ShapeKind::Plane,
         Vec3::ZERO,
-        Material::Color(Srgb([200, 40, 40])),
+        Surface::Color(Srgb([200, 40, 40])),
     );
     card.rotation_deg = Vec3::new(90.0, 0.0, 0.0); // facing the camera on +z
     card.opacity = 0.25;
@@ -644,12 +650,20 @@ fn changing_the_light_rewrites_uniforms_only() {
     );
 
     for exponent in [1.0, 64.0, 512.0] {
-        scene.light.exponent = exponent;
-        scene.light.position.x += 1.0;
-        scene.light.ambient = Srgb([10, 20, 30]);
+        scene.objects[0].material.shininess = exponent;
+        scene.objects[1]
+            .material
+            .apply(lightbench::scene::Preset::Gold);
+        scene.lights[0].position.x += 1.0;
+        scene.lights[0].ambient = Srgb([10, 20, 30]);
+        // Lights come and go, change kind, turn off: all uniforms.
+        scene
+            .lights
+            .push(Light::new(lightbench::scene::LightKind::Spot));
+        scene.lights[1].on = exponent > 10.0;
         scene.shading = Shading::BlinnPhong;
         scene.color_space = ColorSpace::Gamma;
-        scene.objects[2].material = Material::Color(Srgb([exponent as u8, 0, 0]));
+        scene.objects[2].material.surface = Surface::Color(Srgb([exponent as u8, 0, 0]));
         scene.objects[1].position.y += 0.1;
         renderer.prepare(&scene, Path::new(".")).unwrap();
     }
@@ -680,7 +694,7 @@ fn a_bad_texture_is_an_error_and_keeps_the_last_good_state() {
     let mut scene = Scene::default();
     renderer.prepare(&scene, Path::new(".")).unwrap();
     let before = renderer.counts();
-    scene.objects[1].material = Material::Texture("no/such/file.png".into());
+    scene.objects[1].material.surface = Surface::Texture("no/such/file.png".into());
     let e = renderer
         .prepare(&scene, Path::new("/scenes"))
         .unwrap_err()
@@ -708,4 +722,175 @@ fn sizes_beyond_the_device_are_errors() {
             "{e}"
         );
     }
+}
+
+/// The test scene lit by one light of every kind and more: its own point light, a cool
+/// directional light, a spot whose cone edge crosses the floor and the objects, a second spot
+/// on the torus, and a light that is off (it must change nothing). The objects wear presets and
+/// reflectances of their own.
+fn many_lights_scene(texture: String) -> Scene {
+    use lightbench::scene::{LightKind, Preset};
+    let mut scene = test_scene(texture);
+    scene.lights.push(Light {
+        direction: Vec3::new(-0.6, -1.0, -0.4),
+        diffuse: Srgb([0x40, 0x50, 0x70]),
+        specular: Srgb([0x60, 0x60, 0x80]),
+        ambient: Srgb([0x08, 0x08, 0x10]),
+        ..Light::new(LightKind::Directional)
+    });
+    scene.lights.push(Light {
+        position: Vec3::new(-1.0, 3.0, 1.0),
+        direction: Vec3::new(0.3, -1.0, -0.2),
+        inner_deg: 15.0,
+        outer_deg: 28.0,
+        attenuation: [1.0, 0.05, 0.01],
+        diffuse: Srgb([0xff, 0xc0, 0x80]),
+        ..Light::new(LightKind::Spot)
+    });
+    scene.lights.push(Light {
+        position: Vec3::new(2.0, 2.5, 1.5),
+        direction: Vec3::new(-0.4, -1.0, -0.6),
+        inner_deg: 5.0,
+        outer_deg: 12.0,
+        diffuse: Srgb([0x80, 0xff, 0x80]),
+        ..Light::new(LightKind::Spot)
+    });
+    scene.lights.push(Light {
+        on: false,
+        diffuse: Srgb([0xff, 0, 0]),
+        ..Light::new(LightKind::Point)
+    });
+    scene.objects[1].material.apply(Preset::Gold);
+    scene.objects[2].material.ambient = Vec3::new(0.5, 0.8, 1.0);
+    scene.objects[2].material.diffuse = Vec3::new(0.9, 0.6, 0.3);
+    scene.objects[2].material.specular = Vec3::new(0.2, 0.4, 1.0);
+    scene.objects[2].material.shininess = 60.0;
+    scene.objects[3].material.apply(Preset::Ruby);
+    scene
+}
+
+#[test]
+fn several_lights_of_every_kind_match_the_cpu_formula() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let texel = [0x80, 0xc0, 0x40];
+    let mut scene = many_lights_scene(uniform_texture(dir.path(), texel));
+    let (width, height) = (160, 120);
+    let view = cpu_view(&scene, width, height);
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    for space in [ColorSpace::Linear, ColorSpace::Gamma] {
+        for &mode in Shading::ALL {
+            scene.shading = mode;
+            scene.color_space = space;
+            let image = renderer
+                .render_image(&scene, dir.path(), width, height, 1)
+                .unwrap();
+            let compared = compare(&scene, &view, texel, &image);
+            assert!(
+                compared > 6000,
+                "{mode:?} {space:?}: only {compared} pixels compared"
+            );
+        }
+    }
+    // The light that is off changes nothing.
+    scene.shading = Shading::Phong;
+    let with = renderer
+        .render_image(&scene, dir.path(), width, height, 1)
+        .unwrap();
+    scene.lights.pop();
+    let without = renderer
+        .render_image(&scene, dir.path(), width, height, 1)
+        .unwrap();
+    assert!(with == without, "a light that is off lit the scene");
+}
+
+#[test]
+fn every_preset_matches_the_cpu_formula() {
+    use lightbench::scene::Preset;
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let texel = [0xff, 0xff, 0xff];
+    let mut scene = test_scene(uniform_texture(dir.path(), texel));
+    let (width, height) = (96, 72);
+    let view = cpu_view(&scene, width, height);
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    for &preset in Preset::ALL {
+        for object in &mut scene.objects {
+            object.material.apply(preset);
+        }
+        let image = renderer
+            .render_image(&scene, dir.path(), width, height, 1)
+            .unwrap();
+        let compared = compare(&scene, &view, texel, &image);
+        assert!(
+            compared > 1500,
+            "{preset:?}: only {compared} pixels compared"
+        );
+    }
+}
+
+/// A spot over the floor alone: full light inside the inner cone, the ramp between the cones
+/// (where the cone factor is between 0 and 1) and nothing but ambient outside, each pixel the
+/// CPU formula's.
+#[test]
+fn a_spot_lights_its_cone_and_fades_at_its_edges_as_the_formula_says() {
+    use lightbench::scene::LightKind;
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let texel = [0xff, 0xff, 0xff];
+    let mut scene = test_scene(uniform_texture(dir.path(), texel));
+    scene.objects.truncate(1);
+    scene.lights = vec![Light {
+        position: Vec3::new(0.0, 2.0, 0.0),
+        direction: Vec3::new(0.0, -1.0, 0.0),
+        inner_deg: 20.0,
+        outer_deg: 35.0,
+        attenuation: [1.0, 0.0, 0.0],
+        ambient: Srgb([0x10, 0x10, 0x10]),
+        ..Light::new(LightKind::Spot)
+    }];
+    scene.objects[0].segments = [64, 64];
+    let (width, height) = (160, 120);
+    let view = cpu_view(&scene, width, height);
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let image = renderer
+        .render_image(&scene, dir.path(), width, height, 1)
+        .unwrap();
+    let compared = compare(&scene, &view, texel, &image);
+    assert!(compared > 6000, "only {compared} pixels compared");
+    // Inside, on the ramp and outside all occur in what was compared.
+    let floor_y = -1.0f32;
+    let mut seen = [0; 3];
+    let inverse = (uniforms::clip_from_view(&scene, width as f32 / height as f32)
+        * uniforms::view_from_world(&scene))
+    .inverse();
+    for y in 0..height {
+        for x in 0..width {
+            let (origin, dir) = pixel_ray(inverse, x, y, width, height);
+            if dir.y >= 0.0 {
+                continue;
+            }
+            let t = (floor_y as f64 - origin.y) / dir.y;
+            let p = (origin + dir * t).as_vec3();
+            if p.x.abs() > 5.0 || p.z.abs() > 5.0 {
+                continue;
+            }
+            let angle = (scene.lights[0].position - p)
+                .normalize()
+                .dot(Vec3::Y)
+                .acos()
+                .to_degrees();
+            seen[if angle < 20.0 {
+                0
+            } else if angle < 35.0 {
+                1
+            } else {
+                2
+            }] += 1;
+        }
+    }
+    assert!(
+        seen.iter().all(|&n| n > 300),
+        "pixels inside, on the edge, outside the cone: {seen:?}"
+    );
 }

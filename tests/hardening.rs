@@ -291,16 +291,16 @@ fn wrong_types_say_what_was_expected() {
         ),
         (r#"{"shading": 3}"#, &["got 3"]),
         (
-            r#"{"objects": [{"kind": "plane", "material": {}}]}"#,
+            r#"{"objects": [{"kind": "plane", "material": "red"}]}"#,
             &[
                 "objects[0].material",
-                "expected one of {\"color\"",
-                "got {}",
+                "expected an object such as {\"color\"",
+                "got \"red\"",
             ],
         ),
         (
             r##"{"objects": [{"kind": "plane", "material": {"color": "#ffffff", "checker": {}}}]}"##,
-            &["objects[0].material", "expected one of"],
+            &["objects[0]", "one surface colour", "color and checker"],
         ),
         (
             r#"{"objects": [{"kind": "plane", "material": {"shiny": 1}}]}"#,
@@ -428,7 +428,8 @@ fn metadata_is_limited_once_for_writing_and_reading() {
     let mut scene = Scene::default();
     scene.objects = vec![scene.objects[0].clone(); 1000];
     for (i, o) in scene.objects.iter_mut().enumerate() {
-        o.material = lightbench::scene::Material::Texture(format!("{}{i}.png", "x".repeat(5000)));
+        o.material.surface =
+            lightbench::scene::Surface::Texture(format!("{}{i}.png", "x".repeat(5000)));
     }
     let e = picture::png_bytes(
         &image,

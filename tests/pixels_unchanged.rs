@@ -156,6 +156,7 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
             },
         ],
         arrangement: Arrangement::Grid,
+        object: None,
     };
     hashes.insert(
         "compare-3-panes".into(),
@@ -322,6 +323,7 @@ fn old_compare() -> Compare {
             },
         ],
         arrangement: Arrangement::SideBySide,
+        object: None,
     }
 }
 

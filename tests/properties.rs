@@ -6,8 +6,8 @@ use std::path::Path;
 use glam::Vec3;
 use lightbench::render::Renderer;
 use lightbench::scene::{
-    Camera, Checker, ColorSpace, Light, Material, NormalSource, Object, Scene, Shading, ShapeKind,
-    Srgb, Srgba,
+    Camera, Checker, ColorSpace, Light, LightKind, Material, NormalSource, Object, Preset, Scene,
+    Shading, ShapeKind, Srgb, Srgba, Surface,
 };
 use proptest::prelude::*;
 
@@ -39,19 +39,103 @@ fn colour() -> impl Strategy<Value = Srgb> {
     any::<[u8; 3]>().prop_map(Srgb)
 }
 
-fn material() -> impl Strategy<Value = Material> {
+fn surface() -> impl Strategy<Value = Surface> {
     prop_oneof![
-        colour().prop_map(Material::Color),
-        Just(Material::Texture("builtin:wood".into())),
-        Just(Material::Texture("builtin:sphere".into())),
+        colour().prop_map(Surface::Color),
+        Just(Surface::Texture("builtin:wood".into())),
+        Just(Surface::Texture("builtin:sphere".into())),
         (0u32..40, 0u32..40, colour(), colour()).prop_map(|(s, t, color, other)| {
-            Material::Checker(Checker {
+            Surface::Checker(Checker {
                 cells: [s, t],
                 color,
                 other,
             })
         }),
     ]
+}
+
+/// A reflectance triple, now and then outside 0..1 when `wild`.
+fn reflectance(wild: u32) -> impl Strategy<Value = Vec3> {
+    let k = move || {
+        if wild == 0 {
+            (0.0f32..=1.0).boxed()
+        } else {
+            prop_oneof![20 => 0.0f32..=1.0, wild => Just(1.5f32), wild => Just(-0.1f32)].boxed()
+        }
+    };
+    (k(), k(), k()).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn material(wild: u32) -> impl Strategy<Value = Material> {
+    (
+        surface(),
+        proptest::option::of(0..Preset::ALL.len()),
+        reflectance(wild),
+        reflectance(wild),
+        reflectance(wild),
+        number(wild),
+    )
+        .prop_map(|(surface, preset, ka, kd, ks, n)| {
+            let mut m = match preset {
+                Some(p) => Material::preset(Preset::ALL[p]),
+                None => Material::of(Surface::default()),
+            };
+            m.surface = surface;
+            if preset.is_none() {
+                (m.ambient, m.diffuse, m.specular, m.shininess) = (ka, kd, ks, n * 10.0);
+            }
+            m
+        })
+}
+
+/// A light of any kind with the fields its kind takes drawn at random (the others stay at
+/// their defaults: the file does not write them).
+fn light(wild: u32) -> impl Strategy<Value = Light> {
+    (
+        0..LightKind::ALL.len(),
+        vec3(wild),
+        vec3(wild),
+        (colour(), colour(), colour()),
+        (number(wild), number(wild), number(wild)),
+        (number(wild), number(wild)),
+        any::<bool>(),
+        "[a-z ]{0,8}",
+    )
+        .prop_map(
+            |(
+                kind,
+                position,
+                direction,
+                (ambient, diffuse, specular),
+                (kc, kl, kq),
+                (inner, outer),
+                on,
+                name,
+            )| {
+                let kind = LightKind::ALL[kind];
+                let mut light = Light {
+                    kind,
+                    ambient,
+                    diffuse,
+                    specular,
+                    on,
+                    name,
+                    ..Light::default()
+                };
+                if kind.has_position() {
+                    light.position = position;
+                    light.attenuation = [kc, kl, kq];
+                }
+                if kind.has_direction() {
+                    light.direction = direction;
+                }
+                if kind.has_cone() {
+                    light.inner_deg = inner * 4.0;
+                    light.outer_deg = inner * 4.0 + outer * 4.0;
+                }
+                light
+            },
+        )
 }
 
 fn object(wild: u32) -> impl Strategy<Value = Object> {
@@ -62,12 +146,13 @@ fn object(wild: u32) -> impl Strategy<Value = Object> {
         vec3(wild),
         0.0f32..=1.0,
         (0u32..24, 0u32..24),
-        material(),
+        material(wild),
         any::<bool>(),
     )
         .prop_map(
             |(kind, position, rotation_deg, scale, opacity, (s, t), material, visible)| {
-                let mut object = Object::new(ShapeKind::ALL[kind], position, material);
+                let mut object = Object::new(ShapeKind::ALL[kind], position, Surface::default());
+                object.material = material;
                 object.rotation_deg = rotation_deg;
                 object.scale = scale;
                 object.opacity = opacity;
@@ -83,14 +168,7 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
     let n = || number(wild);
     (
         (vec3(wild), vec3(wild), vec3(wild), n(), n(), n()),
-        (
-            vec3(wild),
-            colour(),
-            colour(),
-            colour(),
-            n(),
-            (n(), n(), n()),
-        ),
+        proptest::collection::vec(light(wild), 0..4),
         (
             0..Shading::ALL.len(),
             any::<bool>(),
@@ -99,9 +177,8 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
         ),
         proptest::collection::vec(object(wild), 0..4),
     )
-        .prop_map(|(camera, light, modes, objects)| {
+        .prop_map(|(camera, lights, modes, objects)| {
             let (eye, target, up, fov_y_deg, near, far) = camera;
-            let (position, ambient, diffuse, specular, exponent, (kc, kl, kq)) = light;
             let (shading, gamma, analytic, background) = modes;
             Scene {
                 camera: Camera {
@@ -112,14 +189,7 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
                     near,
                     far: far * 10.0,
                 },
-                light: Light {
-                    position,
-                    ambient,
-                    diffuse,
-                    specular,
-                    exponent: exponent * 10.0,
-                    attenuation: [kc, kl, kq],
-                },
+                lights,
                 shading: Shading::ALL[shading],
                 color_space: if gamma {
                     ColorSpace::Gamma

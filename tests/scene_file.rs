@@ -1,6 +1,8 @@
 //! The scene file: defaults, round trips, and errors that name the field and the value.
 
-use lightbench::scene::{Material, Scene, Shading, Shape, Srgb};
+use lightbench::scene::{Scene, Shading, Shape, Srgb, Surface};
+
+mod common;
 
 /// The example of the scene file format, as the README shows it.
 const COURSE_SCENE: &str = r##"{
@@ -38,8 +40,8 @@ fn the_documented_example_is_the_default_scene() {
 fn an_empty_file_takes_every_default() {
     assert_eq!(Scene::from_json("{}").unwrap(), Scene::default());
     let scene = Scene::from_json(r#"{"light": {"exponent": 64}}"#).unwrap();
-    assert_eq!(scene.light.exponent, 64.0);
-    assert_eq!(scene.light.ambient, Srgb([100, 100, 100]));
+    assert!(scene.objects.iter().all(|o| o.material.shininess == 64.0));
+    assert_eq!(scene.lights[0].ambient, Srgb([100, 100, 100]));
     assert_eq!(scene.objects.len(), 3, "objects not given: the course's");
 }
 
@@ -65,11 +67,11 @@ fn a_scene_survives_a_round_trip() {
         shading: Shading::BlinnPhong,
         ..Scene::default()
     };
-    scene.light.exponent = 123.25;
-    scene.light.diffuse = Srgb([1, 2, 3]);
+    scene.objects[0].material.shininess = 123.25;
+    scene.lights[0].diffuse = Srgb([1, 2, 3]);
     scene.objects[1].opacity = 0.5;
     scene.objects[1].rotation_deg = glam::Vec3::new(10.0, 20.0, 30.0);
-    scene.objects[2].material = Material::Color(Srgb([0xab, 0xcd, 0xef]));
+    scene.objects[2].material.surface = Surface::Color(Srgb([0xab, 0xcd, 0xef]));
     let json = scene.to_json();
     assert!(
         json.contains("\"#abcdef\""),
@@ -249,4 +251,158 @@ fn objects_scale_then_turn_about_x_then_y_then_z_then_move() {
     // +x, scaled to 2, stays on x under the turn about x, then goes to +y about z.
     let p = m.transform_point3(Vec3::X) - object.position;
     assert!(p.distance(Vec3::new(0.0, 2.0, 0.0)) < 1e-5, "{p}");
+}
+
+/// The material and lights of the issue's examples, read as written.
+#[test]
+fn materials_and_lights_read_as_documented() {
+    use lightbench::scene::{LightKind, Material, Preset};
+    let scene = Scene::from_json(
+        r##"{
+  "lights": [
+    { "kind": "point", "position": [10, 0, 10], "attenuation": [1, 0, 0],
+      "ambient": "#646464", "diffuse": "#ffffff", "specular": "#ffffff", "on": true, "name": "key" },
+    { "kind": "directional", "direction": [-1, -1, -1], "diffuse": "#404060" },
+    { "kind": "spot", "position": [0, 4, 0], "direction": [0, -1, 0],
+      "inner_deg": 12.5, "outer_deg": 17.5, "attenuation": [1, 0.09, 0.032], "on": false }
+  ],
+  "objects": [
+    { "kind": "plane", "material": { "texture": "builtin:wood",
+        "ambient": [1, 1, 1], "diffuse": [1, 1, 1], "specular": [0.5, 0.25, 1], "shininess": 20 } },
+    { "kind": "sphere", "material": { "preset": "brass" } },
+    { "kind": "torus", "material": { "preset": "gold", "shininess": 80, "color": "#ff0000" } },
+    { "kind": "sphere" }
+  ]
+}"##,
+    )
+    .unwrap();
+    assert_eq!(scene.lights.len(), 3);
+    assert_eq!(scene.lights[0].name, "key");
+    assert_eq!(scene.lights[1].kind, LightKind::Directional);
+    assert_eq!(scene.lights[1].diffuse, Srgb([0x40, 0x40, 0x60]));
+    // Not given: today's light's values.
+    assert_eq!(scene.lights[1].specular, Srgb::WHITE);
+    assert_eq!(scene.lights[1].ambient, Srgb([0x64, 0x64, 0x64]));
+    assert!(!scene.lights[2].on);
+    assert_eq!(scene.lights[2].outer_deg, 17.5);
+    let floor = &scene.objects[0].material;
+    assert_eq!(floor.specular, glam::Vec3::new(0.5, 0.25, 1.0));
+    assert_eq!(floor.surface, Surface::Texture("builtin:wood".into()));
+    // A preset: the table's values, n = its shininess × 128, C white.
+    let brass = &scene.objects[1].material;
+    assert_eq!(brass.diffuse, glam::Vec3::new(0.780392, 0.568627, 0.113725));
+    assert!((brass.shininess - 0.21794872 * 128.0).abs() < 1e-4);
+    assert_eq!(brass.surface, Surface::Color(Srgb::WHITE));
+    // Fields beside a preset override it.
+    let gold = &scene.objects[2].material;
+    assert_eq!(gold.shininess, 80.0);
+    assert_eq!(gold.ambient, Material::preset(Preset::Gold).ambient);
+    assert_eq!(gold.surface, Surface::Color(Srgb([255, 0, 0])));
+    // No material: Ka = Kd = Ks = 1, n 20.
+    assert_eq!(scene.objects[3].material, Material::default());
+    // What lightbench writes, it reads back.
+    assert_eq!(Scene::from_json(&scene.to_json()).unwrap(), scene);
+    assert_eq!(Preset::ALL.len(), 24);
+}
+
+/// The old single light still means one point light, its exponent every material's shininess
+/// unless a material gives its own.
+#[test]
+fn the_old_light_is_one_point_light_and_its_exponent_the_default_shininess() {
+    let scene = Scene::from_json(
+        r#"{"light": {"position": [1, 2, 3], "exponent": 64},
+            "objects": [{"kind": "sphere"}, {"kind": "torus", "material": {"shininess": 5}}]}"#,
+    )
+    .unwrap();
+    assert_eq!(scene.lights.len(), 1);
+    assert_eq!(scene.lights[0].kind, lightbench::scene::LightKind::Point);
+    assert_eq!(scene.lights[0].position, glam::Vec3::new(1.0, 2.0, 3.0));
+    assert_eq!(scene.objects[0].material.shininess, 64.0);
+    assert_eq!(scene.objects[1].material.shininess, 5.0);
+    // Neither: today's light, n 20.
+    let scene = Scene::from_json(r#"{"objects": [{"kind": "sphere"}]}"#).unwrap();
+    assert_eq!(scene.lights, vec![lightbench::scene::Light::default()]);
+    assert_eq!(scene.objects[0].material.shininess, 20.0);
+}
+
+#[test]
+fn bad_lights_and_materials_name_the_field_and_the_value() {
+    let nine = format!(
+        r#"{{"lights": [{}]}}"#,
+        [r#"{"kind": "point"}"#; 9].join(", ")
+    );
+    for (json, words) in [
+        (nine.as_str(), &["lights", "9 lights", "at most 8"][..]),
+        (
+            r#"{"lights": [{"kind": "laser"}]}"#,
+            &["lights[0].kind", "laser", "point, directional, spot"],
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "material": {"preset": "unobtainium"}}]}"#,
+            &["preset", "unobtainium", "emerald", "yellow_rubber"],
+        ),
+        (
+            r#"{"lights": [{"kind": "spot", "inner_deg": 20, "outer_deg": 20}]}"#,
+            &[
+                "lights[0].outer_deg",
+                "greater than inner_deg (20)",
+                "got 20",
+            ],
+        ),
+        (
+            r#"{"lights": [{"kind": "spot", "inner_deg": 0}]}"#,
+            &["lights[0].inner_deg", "between 0 and 90", "got 0"],
+        ),
+        (
+            r#"{"lights": [{"kind": "directional", "direction": [0, 0, 0]}]}"#,
+            &["lights[0].direction", "must not be zero", "[0.0, 0.0, 0.0]"],
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "material": {"diffuse": [0.5, 1.5, 0]}}]}"#,
+            &["objects[0].material.diffuse", "between 0 and 1", "1.5"],
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "material": {"shininess": 0}}]}"#,
+            &["objects[0].material.shininess", "> 0", "got 0"],
+        ),
+        (
+            r#"{"light": {}, "lights": []}"#,
+            &["`light`", "`lights`", "not both"],
+        ),
+        (
+            r#"{"lights": [{"kind": "directional", "position": [1, 2, 3]}]}"#,
+            &["lights[0]", "a directional light has no field `position`"],
+        ),
+        (
+            r##"{"objects": [{"kind": "sphere", "material": {"color": "#ff0000", "texture": "a.png"}}]}"##,
+            &["objects[0]", "one surface colour", "color and texture"],
+        ),
+        (
+            r#"{"light": {"exponent": -1}}"#,
+            &["light.exponent", "got -1"],
+        ),
+    ] {
+        let e = error_of(json);
+        for w in words {
+            assert!(e.contains(w), "{json}: the error should mention {w}: {e}");
+        }
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+}
+
+/// The same errors on the command line: one line, exit 1, nothing written.
+#[test]
+fn bad_lights_are_one_line_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("bad.json"),
+        r#"{"lights": [{"kind": "spot", "inner_deg": 30, "outer_deg": 10}]}"#,
+    )
+    .unwrap();
+    let out = common::lightbench(
+        &["render", "--scene", "bad.json", "--out", "out.png"],
+        dir.path(),
+    );
+    common::assert_error(&out, &["bad.json", "lights[0].outer_deg", "got 10"]);
+    assert!(!dir.path().join("out.png").exists());
 }

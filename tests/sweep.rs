@@ -96,12 +96,14 @@ fn cells_vary_what_the_spec_says_in_order() {
     assert_eq!(cells.len(), 6);
     let c = &cells[4]; // second row, middle column
     assert_eq!((c.column, c.row), (1, 1));
-    assert_eq!(c.scene.light.exponent, 4.0);
+    assert!(c.scene.objects.iter().all(|o| o.material.shininess == 4.0));
     assert_eq!(c.scene.shading, Shading::BlinnPhong);
     assert_eq!(c.label, ["light.exponent 4", "shading blinn_phong"]);
     // Everything else is the base scene's.
     let mut expected = Scene::default();
-    expected.light.exponent = 4.0;
+    for object in &mut expected.objects {
+        object.material.shininess = 4.0;
+    }
     expected.shading = Shading::BlinnPhong;
     assert_eq!(c.scene, expected);
 
@@ -371,4 +373,70 @@ fn sweep_from_a_sheet_reproduces_it() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("not a sweep sheet"), "{stderr}");
+}
+
+/// Sweeps over materials and lights: a preset gives the object that preset's material, the
+/// shininess of one object, a light's colour and whether it is on.
+#[test]
+fn sweeps_vary_materials_and_lights() {
+    use lightbench::scene::{Light, LightKind, Material, Preset};
+    let mut scene = Scene::default();
+    scene.lights.push(Light::new(LightKind::Spot));
+    let presets = Vary::parse("objects.1.material.preset=brass,gold,chrome", &scene).unwrap();
+    assert_eq!(presets.field, "objects.1.material.preset");
+    let spec = SweepSpec {
+        across: presets,
+        down: Some(Vary::parse("lights.1.on=true,false", &scene).unwrap()),
+        cell: [32, 24],
+        msaa: 1,
+    };
+    let cells = spec.cells(&scene).unwrap();
+    assert_eq!(cells.len(), 6);
+    assert_eq!(
+        cells[1].scene.objects[1].material,
+        Material::preset(Preset::Gold)
+    );
+    assert_eq!(cells[1].scene.objects[0], scene.objects[0]);
+    assert!(cells[1].scene.lights[1].on);
+    assert!(!cells[4].scene.lights[1].on);
+    assert_eq!(
+        cells[4].label,
+        ["objects.1.material.preset gold", "lights.1.on false"]
+    );
+
+    let n = Vary::parse("objects.2.material.shininess=5,500", &scene).unwrap();
+    let cells = SweepSpec {
+        across: n,
+        down: Some(Vary::parse("lights.0.diffuse=#ff0000,#00ff00", &scene).unwrap()),
+        cell: [32, 24],
+        msaa: 1,
+    }
+    .cells(&scene)
+    .unwrap();
+    assert_eq!(cells[1].scene.objects[2].material.shininess, 500.0);
+    assert_eq!(cells[1].scene.objects[1].material.shininess, 20.0);
+    assert_eq!(
+        cells[3].scene.lights[0].diffuse,
+        lightbench::scene::Srgb([0, 255, 0])
+    );
+
+    // Bad values name the field and why, as the scene file's errors do.
+    let e = Vary::parse("objects.1.material.preset=brass,tin", &scene)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("tin") && e.contains("expected one of emerald"),
+        "{e}"
+    );
+    let e = Vary::parse("lights.1.outer_deg=5", &scene)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("lights[1].outer_deg") && e.contains("greater than inner_deg"),
+        "{e}"
+    );
+    let e = Vary::parse("lights.3.on=true", &scene)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("lights.3.on"), "{e}");
 }

@@ -185,10 +185,10 @@ fn raising_the_exponent_shrinks_the_highlight() {
     let mut harness = workbench(Scripted::default());
     let before = highlight_pixels(&viewport_image(&mut harness));
     harness
-        .get_by_label("Exponent n")
+        .get_by_label("Shininess n")
         .set_value_accesskit(400.0);
     harness.run();
-    assert_eq!(harness.state().scene().light.exponent, 400.0);
+    assert_eq!(harness.state().scene().objects[0].material.shininess, 400.0);
     let after = highlight_pixels(&viewport_image(&mut harness));
     assert!(
         after > 0 && after * 2 < before,
@@ -206,7 +206,7 @@ fn a_lighting_change_writes_uniforms_only() {
         "{counts:?}, {allocations} targets"
     );
     for n in [30.0, 60.0, 120.0, 240.0] {
-        harness.get_by_label("Exponent n").set_value_accesskit(n);
+        harness.get_by_label("Shininess n").set_value_accesskit(n);
         harness.run();
         viewport_image(&mut harness);
     }
@@ -374,21 +374,24 @@ fn open_and_save_go_through_the_dialog_seam() {
     harness.get_by_label("Open scene…").click();
     harness.run();
     assert_eq!(harness.state().scene().shading, Shading::Flat);
-    assert_eq!(harness.state().scene().light.exponent, 7.0);
+    assert_eq!(harness.state().scene().objects[0].material.shininess, 7.0);
 
     // Save writes the scene file whole.
     let saved = dir.path().join("saved.json");
     dialogs.answer(Some(saved.clone()));
     harness.get_by_label("Save scene…").click();
     harness.run();
-    assert_eq!(Scene::load(&saved).unwrap().light.exponent, 7.0);
+    assert_eq!(
+        Scene::load(&saved).unwrap().objects[0].material.shininess,
+        7.0
+    );
 
     // An unwritable place: a message, nothing lost.
     dialogs.answer(Some(dir.path().join("no/such/folder/x.json")));
     harness.get_by_label("Save scene…").click();
     harness.run();
     assert!(harness.state().status().unwrap().is_error);
-    assert_eq!(harness.state().scene().light.exponent, 7.0);
+    assert_eq!(harness.state().scene().objects[0].material.shininess, 7.0);
     assert_eq!(
         *dialogs.asked.lock().unwrap(),
         ["open scene", "open scene", "save scene", "save scene"]
@@ -406,7 +409,7 @@ fn a_broken_texture_is_refused_with_a_message() {
     harness.run();
     assert_eq!(harness.state().view().selected, Some(1));
     dialogs.answer(Some(corrupt));
-    harness.get_by_label("Load texture…").click();
+    scroll_and_click(&mut harness, "Load texture…");
     harness.run();
     assert_eq!(*dialogs.asked.lock().unwrap(), ["open texture"]);
     let status = harness.state().status().cloned().unwrap();
@@ -449,13 +452,13 @@ fn whole_window_snapshots() {
 #[test]
 fn dragging_the_light_marker_moves_the_light_across_the_view() {
     let mut harness = workbench(Scripted::default());
-    harness.state_mut().scene_mut().light.position = glam::Vec3::new(0.0, 2.0, 0.0);
+    harness.state_mut().scene_mut().lights[0].position = glam::Vec3::new(0.0, 2.0, 0.0);
     harness.run();
     let rect = harness.state().view().viewport_rect.unwrap();
     let scene = harness.state().scene().clone();
     let clip = lightbench::render::uniforms::clip_from_view(&scene, rect.width() / rect.height())
         * lightbench::render::uniforms::view_from_world(&scene);
-    let ndc = clip.project_point3(scene.light.position);
+    let ndc = clip.project_point3(scene.lights[0].position);
     let at = egui::pos2(
         rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
         rect.top() + (1.0 - ndc.y) / 2.0 * rect.height(),
@@ -466,12 +469,12 @@ fn dragging_the_light_marker_moves_the_light_across_the_view() {
     harness.drop_at(at + egui::vec2(80.0, 0.0));
     harness.run();
     let after = harness.state().scene().clone();
-    let moved = after.light.position;
+    let moved = after.lights[0].position;
     assert!(moved.x > 0.3, "the light went right: {moved}");
     let forward = (scene.camera.target - scene.camera.eye).normalize();
     let depth = |p: glam::Vec3| (p - scene.camera.eye).dot(forward);
     assert!(
-        (depth(moved) - depth(scene.light.position)).abs() < 1e-3,
+        (depth(moved) - depth(scene.lights[0].position)).abs() < 1e-3,
         "in the plane facing the camera"
     );
     assert_eq!(
@@ -481,8 +484,8 @@ fn dragging_the_light_marker_moves_the_light_across_the_view() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
     assert_eq!(
-        harness.state().scene().light.position,
-        scene.light.position,
+        harness.state().scene().lights[0].position,
+        scene.lights[0].position,
         "undo puts it back"
     );
 }
@@ -508,7 +511,9 @@ impl eframe::Storage for MemoryStorage {
 fn the_last_session_comes_back() {
     use eframe::App;
     let mut harness = workbench(Scripted::default());
-    harness.get_by_label("Exponent n").set_value_accesskit(77.0);
+    harness
+        .get_by_label("Shininess n")
+        .set_value_accesskit(77.0);
     harness.get_by_label("Gouraud").click();
     harness.get_by_label("1×").click();
     harness.run();
@@ -519,7 +524,7 @@ fn the_last_session_comes_back() {
     let mut again = workbench_with(Scripted::default(), None, Some(storage));
     again.run();
     let state = again.state();
-    assert_eq!(state.scene().light.exponent, 77.0);
+    assert_eq!(state.scene().objects[0].material.shininess, 77.0);
     assert_eq!(state.scene().shading, Shading::Gouraud);
     assert_eq!(state.view().msaa, 1);
 }
@@ -564,8 +569,8 @@ fn dropped_files_open_scenes_and_give_textures() {
     harness.get_by_label("Sphere 2").click();
     harness.run();
     drop_file(&mut harness, &red);
-    match &harness.state().scene().objects[1].material {
-        lightbench::scene::Material::Texture(path) => assert!(path.ends_with("red.png"), "{path}"),
+    match &harness.state().scene().objects[1].material.surface {
+        lightbench::scene::Surface::Texture(path) => assert!(path.ends_with("red.png"), "{path}"),
         other => panic!("the sphere should have the dropped texture, has {other:?}"),
     }
     let image = viewport_image(&mut harness);
@@ -739,12 +744,12 @@ fn saving_deleting_and_restoring_captures() {
 
     // Restore its scene after an edit.
     harness
-        .get_by_label("Exponent n")
+        .get_by_label("Shininess n")
         .set_value_accesskit(300.0);
     harness.run();
     harness.get_by_label("Restore scene").click();
     harness.run();
-    assert_eq!(harness.state().scene().light.exponent, 20.0);
+    assert_eq!(harness.state().scene().objects[0].material.shininess, 20.0);
 
     // Save all, numbered.
     let folder = dir.path().join("all");
@@ -793,7 +798,7 @@ fn a_long_capture_can_be_cancelled_and_the_window_keeps_drawing() {
     harness.get_by_label("Unlit").click();
     harness.step();
     assert_eq!(harness.state().scene().shading, Shading::Unlit);
-    harness.get_by_label("Cancel").click();
+    scroll_and_click(&mut harness, "Cancel");
     wait_for_picture(&mut harness);
     assert!(harness.state().gallery().shots.is_empty());
     assert_eq!(harness.state().status().unwrap().text, "Capture cancelled");
@@ -824,14 +829,14 @@ fn dropping_or_opening_a_capture_restores_its_scene() {
     let mut harness = workbench(dialogs.clone());
     drop_file(&mut harness, &capture);
     assert_eq!(harness.state().scene().shading, Shading::Gouraud);
-    assert_eq!(harness.state().scene().light.exponent, 5.0);
+    assert_eq!(harness.state().scene().objects[0].material.shininess, 5.0);
 
     harness.get_by_label("Reset to course defaults").click();
     harness.run();
     dialogs.answer(Some(capture));
     harness.get_by_label("Open scene…").click();
     harness.run();
-    assert_eq!(harness.state().scene().light.exponent, 5.0);
+    assert_eq!(harness.state().scene().objects[0].material.shininess, 5.0);
     assert_eq!(
         harness.state().scene_path(),
         None,
@@ -1008,7 +1013,7 @@ fn a_picture_in_compare_mode_is_every_pane_labelled() {
 #[test]
 fn the_sweep_dialog_checks_its_values_and_renders_a_sheet_into_the_gallery() {
     let mut harness = workbench(Scripted::default());
-    harness.get_by_label("Sweep…").click();
+    scroll_and_click(&mut harness, "Sweep…");
     harness.run();
     assert!(harness.state().sweep_dialog().open);
     {
@@ -1058,7 +1063,9 @@ fn frames_that_change_nothing_render_nothing() {
         harness.render().unwrap();
     }
     assert_eq!(harness.state().viewport_renders().unwrap(), before);
-    harness.get_by_label("Exponent n").set_value_accesskit(50.0);
+    harness
+        .get_by_label("Shininess n")
+        .set_value_accesskit(50.0);
     harness.run();
     harness.render().unwrap();
     assert_eq!(harness.state().viewport_renders().unwrap(), before + 1);
@@ -1228,4 +1235,11 @@ fn captures_that_cannot_be_kept_are_said_so_and_offered_for_saving() {
         std::fs::read(&not_a_folder).unwrap() == b"a file, not a folder",
         "left alone"
     );
+}
+
+/// Scrolls the side panel to the widget labelled `label`, as a person would, and clicks it.
+fn scroll_and_click(harness: &mut Harness<'static, Workbench>, label: &str) {
+    harness.get_by_label(label).scroll_to_me();
+    harness.run();
+    harness.get_by_label(label).click();
 }

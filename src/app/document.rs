@@ -10,7 +10,7 @@ use crate::assets::TextureSource;
 use crate::compare::Compare;
 use crate::picture::Metadata;
 use crate::render::{GpuCache, RenderError};
-use crate::scene::{Camera, Material, Scene};
+use crate::scene::{Camera, Scene, Surface};
 
 /// What an action did, for the status line: a message, or why it failed.
 pub type Outcome = Result<String, String>;
@@ -108,7 +108,8 @@ impl Document {
             RenderError::Texture { source, .. } => source.to_string(),
             other => other.to_string(),
         })?;
-        self.scene.objects[index].material = Material::Texture(absolute.display().to_string());
+        self.scene.objects[index].material.surface =
+            Surface::Texture(absolute.display().to_string());
         Ok(format!("Texture {} ({width}x{height})", path.display()))
     }
 
@@ -163,7 +164,7 @@ impl Document {
     /// The scene pane `i` shows: the scene itself unless comparing.
     pub fn pane_scene(&self, i: usize) -> Scene {
         match self.compare.panes.get(i).filter(|_| self.compare.on) {
-            Some(pane) => pane.scene(&self.scene),
+            Some(pane) => pane.scene(&self.scene, self.compare.object),
             None => self.scene.clone(),
         }
     }

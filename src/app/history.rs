@@ -28,7 +28,7 @@ pub struct History {
 fn same_edit(a: &Scene, b: &Scene) -> bool {
     let Scene {
         camera,
-        light,
+        lights,
         shading,
         color_space,
         normals,
@@ -46,7 +46,7 @@ fn same_edit(a: &Scene, b: &Scene) -> bool {
     *fov_y_deg == b.camera.fov_y_deg
         && *near == b.camera.near
         && *far == b.camera.far
-        && *light == b.light
+        && *lights == b.lights
         && *shading == b.shading
         && *color_space == b.color_space
         && *normals == b.normals

@@ -13,23 +13,39 @@ impl Workbench {
             let doc = &mut self.document;
             let per_pane = doc.compare.on;
             let section = |name| egui::CollapsingHeader::new(name).default_open(true);
-            section("Light").show(ui, |ui| panels::light_ui(ui, &mut doc.scene, per_pane));
+            section("Lights").show(ui, |ui| {
+                panels::lights_ui(ui, &mut doc.scene, &mut self.view.selected_light)
+            });
             section("Shading").show(ui, |ui| {
                 panels::shading_ui(ui, &mut doc.scene, &mut self.view.msaa, per_pane)
             });
             section("Specular lobe").show(ui, |ui| {
-                let curves = lobe::curves(&doc.scene, &doc.compare);
-                let hover = self.view.hover.map(|h| (h.pane, h.angle_deg));
+                let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected);
+                let hover = self.view.hover.and_then(|h| {
+                    let scene = doc.pane_scene(h.pane);
+                    let n = scene.objects.get(h.object)?.material.shininess;
+                    Some((h.pane, h.angle_deg, n))
+                });
                 lobe::lobe_ui(ui, &curves, hover);
             });
             section("Compare").show(ui, |ui| {
-                panels::compare_ui(ui, &mut doc.compare, &doc.scene.light)
+                panels::compare_ui(ui, &mut doc.compare, &doc.scene)
             });
             let selected = self.view.selected;
-            let action = section("Objects")
+            let mut action = section("Objects")
                 .show(ui, |ui| panels::objects_ui(ui, &mut doc.scene, selected))
                 .body_returned
                 .flatten();
+            let compared = doc.compare.on.then_some(doc.compare.object);
+            if let Some(a) = section("Material")
+                .show(ui, |ui| {
+                    panels::material_ui(ui, &mut doc.scene, selected, compared)
+                })
+                .body_returned
+                .flatten()
+            {
+                action = Some(a);
+            }
             let viewport_px = self.view.viewport_px;
             let request = section("Capture")
                 .show(ui, |ui| self.gallery.capture_ui(ui, viewport_px))

@@ -61,8 +61,9 @@ impl Curve {
     }
 }
 
-/// The curves to plot: one per pane when comparing, else the scene's own.
-pub fn curves(scene: &Scene, compare: &Compare) -> Vec<Curve> {
+/// The curves to plot: one per pane when comparing (its exponent), else the shininess of
+/// `object` (the selected one, or the first).
+pub fn curves(scene: &Scene, compare: &Compare, object: Option<usize>) -> Vec<Curve> {
     if compare.on {
         compare
             .panes
@@ -80,19 +81,31 @@ pub fn curves(scene: &Scene, compare: &Compare) -> Vec<Curve> {
             })
             .collect()
     } else {
+        let index = object.filter(|&i| i < scene.objects.len()).unwrap_or(0);
+        let Some(object) = scene.objects.get(index) else {
+            return Vec::new();
+        };
+        let n = object.material.shininess;
+        // Which object's n, when they differ.
+        let of = if scene.objects.iter().all(|o| o.material.shininess == n) {
+            String::new()
+        } else {
+            format!(" ({} {})", object.shape.kind().label(), index + 1)
+        };
         vec![Curve::new(
-            format!("n {}", scene.light.exponent),
-            format!("{}  n {}", scene.shading.label(), scene.light.exponent),
+            format!("n {n}"),
+            format!("{}  n {n}{of}", scene.shading.label()),
             Color32::from_rgb(255, 220, 80),
-            scene.light.exponent,
+            n,
             scene.shading,
         )]
     }
 }
 
 /// The plot and, under it, each curve's half-intensity angle and the hovered pixel's angle.
-/// `hover`: the curve (pane) under the pointer and its angle in degrees.
-pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
+/// `hover`: the curve (pane) under the pointer, its angle in degrees and the shininess of the
+/// object there.
+pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32, f32)>) {
     Plot::new("specular lobe")
         .height(170.0)
         .legend(Legend::default())
@@ -123,7 +136,7 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
                         .color(curve.colour),
                 );
             }
-            if let Some((i, angle)) = hover
+            if let Some((i, angle, _)) = hover
                 && let Some(curve) = curves.get(i)
                 && angle <= 90.0
             {
@@ -138,8 +151,8 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
     for curve in curves {
         ui.colored_label(curve.colour, curve.summary());
     }
-    match hover.and_then(|(i, angle)| Some((curves.get(i)?, angle))) {
-        Some((curve, angle)) if curve.has_highlight() && angle > 90.0 => {
+    match hover.and_then(|(i, angle, n)| Some((curves.get(i)?, angle, n))) {
+        Some((curve, angle, _)) if curve.has_highlight() && angle > 90.0 => {
             ui.colored_label(
                 curve.colour,
                 format!(
@@ -148,8 +161,8 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32)>) {
                 ),
             );
         }
-        Some((curve, angle)) if curve.has_highlight() => {
-            let y = shading::specular_lobe(curve.exponent, curve.blinn(), angle);
+        Some((curve, angle, n)) if curve.has_highlight() => {
+            let y = shading::specular_lobe(n, curve.blinn(), angle);
             ui.colored_label(
                 curve.colour,
                 format!(

@@ -63,6 +63,12 @@ struct Session {
 
 const SESSION_KEY: &str = "lightbench session";
 
+/// What every session so far has had, whatever its scene's form: the scene's file.
+#[derive(Deserialize)]
+struct SessionFile {
+    scene_path: Option<PathBuf>,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Status {
     pub text: String,
@@ -99,6 +105,14 @@ impl Workbench {
             cache
         });
         let saved: Option<Session> = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY));
+        // A session an older lightbench saved, whose scene this one cannot read: its file, at
+        // least, opens again (below).
+        let older_session_file = match (&saved, cc.storage) {
+            (None, Some(storage)) => {
+                eframe::get_value::<SessionFile>(storage, SESSION_KEY).and_then(|s| s.scene_path)
+            }
+            _ => None,
+        };
         let mut view = View::default();
         let document = match saved.filter(|s| s.scene.validate().is_ok()) {
             Some(session) => {
@@ -134,6 +148,12 @@ impl Workbench {
         };
         if let Some(path) = options.scene {
             app.open_scene(&path);
+        } else if let Some(path) = older_session_file {
+            app.open_scene(&path);
+            app.report(Err(format!(
+                "The last session was saved by an older lightbench: its scene was opened again from {} (edits not saved to it are not there)",
+                path.display()
+            )));
         }
         if let Some(problem) = problem {
             app.report(Err(problem));

@@ -6,7 +6,7 @@ use glam::{Mat4, Quat, Vec3};
 
 use crate::mesh::{self, Meshes};
 use crate::render::uniforms;
-use crate::scene::{Camera, Scene, SpecularTerm};
+use crate::scene::{Camera, Light, LightKind, Scene, SpecularTerm};
 
 /// Radians of orbit per point of drag.
 const ORBIT_SPEED: f32 = 0.008;
@@ -100,21 +100,30 @@ pub fn pick(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Option<usi
         .map(|(_, i)| i)
 }
 
-/// At the surface under `pos`: how far the eye is from the mirror direction, in degrees (R to V
-/// for Phong and the other modes, N to H for Blinn-Phong), with the mesh's interpolated normal
-/// as the renderer uses it. None where no object is, or the surface faces away from the light.
-pub fn mirror_angle(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Option<f32> {
+/// At the surface under `pos`: how far the eye is from the mirror direction of `light`, in
+/// degrees (R to V for Phong and the other modes, N to H for Blinn-Phong), with the mesh's
+/// interpolated normal as the renderer uses it, and the object hit. None where no object is, or
+/// the surface faces away from the light.
+pub fn mirror_angle(
+    meshes: &Meshes,
+    scene: &Scene,
+    light: &Light,
+    rect: Rect,
+    pos: Pos2,
+) -> Option<(f32, usize)> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
     let (hit, object, mesh) = scene
         .objects
         .iter()
-        .filter(|o| o.visible)
-        .filter_map(|o| {
+        .enumerate()
+        .filter(|(_, o)| o.visible)
+        .filter_map(|(i, o)| {
             let mesh = meshes.get(o, scene.normals);
             let hit = mesh::ray_hit_detail(&mesh, o.world_from_object(), origin, dir)?;
-            Some((hit, o, mesh))
+            Some((hit, (o, i), mesh))
         })
         .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
+    let (object, index) = object;
     let corners = &mesh.indices[hit.triangle * 3..hit.triangle * 3 + 3];
     let normal: Vec3 = corners
         .iter()
@@ -128,7 +137,7 @@ pub fn mirror_angle(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Op
         .transform_vector3(normal)
         .normalize();
     let p = origin + dir * hit.t;
-    let l = (scene.light.position - p).normalize();
+    let (l, _) = light.towards(p);
     let v = (scene.camera.eye - p).normalize();
     let n_dot_l = n.dot(l);
     if n_dot_l <= 0.0 {
@@ -136,19 +145,87 @@ pub fn mirror_angle(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Op
     }
     let blinn = scene.shading.specular() == SpecularTerm::NormalHalf;
     let cosine = crate::shading::mirror_cosine(n, l, v, blinn);
-    Some(cosine.clamp(-1.0, 1.0).acos().to_degrees())
+    Some((cosine.clamp(-1.0, 1.0).acos().to_degrees(), index))
 }
 
-/// The light moved to where the pointer is, in the plane through the light that faces the camera.
-pub fn dragged_light(scene: &Scene, rect: Rect, pos: Pos2) -> Option<Vec3> {
+/// The point under the pointer in the plane through `through` that faces the camera.
+pub fn in_facing_plane(scene: &Scene, rect: Rect, pos: Pos2, through: Vec3) -> Option<Vec3> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
     let normal = (scene.camera.target - scene.camera.eye).normalize();
     let denominator = dir.dot(normal);
     if denominator.abs() < 1e-6 {
         return None;
     }
-    let t = (scene.light.position - origin).dot(normal) / denominator;
+    let t = (through - origin).dot(normal) / denominator;
     (t > 0.0).then(|| origin + t * dir)
+}
+
+/// The point a light's marker stands for, which a drag moves: a point or spot light's
+/// position; for a directional light, the tail of its arrow, which points at the camera's
+/// target from a third of the way to the eye.
+pub fn light_handle(scene: &Scene, light: &Light) -> Vec3 {
+    match light.kind {
+        LightKind::Point | LightKind::Spot => light.position,
+        LightKind::Directional => {
+            let reach = (scene.camera.eye - scene.camera.target).length() / 3.0;
+            scene.camera.target - light.direction.normalize_or_zero() * reach
+        }
+    }
+}
+
+/// Where a light's marker is drawn: in view, or at the edge pointing the way (the light out of
+/// view, or behind the eye).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Marker {
+    InView(Pos2),
+    Edge { at: Pos2, towards: Vec2 },
+}
+
+impl Marker {
+    pub fn at(self) -> Pos2 {
+        match self {
+            Marker::InView(at) | Marker::Edge { at, .. } => at,
+        }
+    }
+}
+
+/// Where the marker of the light whose handle is at `handle` shows in `rect`.
+pub fn marker(scene: &Scene, rect: Rect, handle: Vec3) -> Option<Marker> {
+    let inside = rect.shrink(14.0);
+    match project(scene, rect, handle) {
+        Some(p) if inside.contains(p) => Some(Marker::InView(p)),
+        _ => {
+            let towards = offscreen_direction(scene, handle)?;
+            let half = inside.size() / 2.0;
+            let reach =
+                (half.x / towards.x.abs().max(1e-6)).min(half.y / towards.y.abs().max(1e-6));
+            Some(Marker::Edge {
+                at: inside.center() + towards * reach,
+                towards,
+            })
+        }
+    }
+}
+
+/// A light with its marker dragged to `pos`: a point or spot light moves in the plane through
+/// it that faces the camera; one out of view comes to the plane through the camera's target,
+/// under the pointer. A directional light turns, its arrow's tail following the pointer.
+pub fn drag_light(scene: &Scene, rect: Rect, pos: Pos2, light: &mut Light) {
+    let handle = light_handle(scene, light);
+    let in_view = matches!(marker(scene, rect, handle), Some(Marker::InView(_)));
+    let through = if in_view { handle } else { scene.camera.target };
+    let Some(p) = in_facing_plane(scene, rect, pos, through) else {
+        return;
+    };
+    match light.kind {
+        LightKind::Point | LightKind::Spot => light.position = p,
+        LightKind::Directional => {
+            let direction = scene.camera.target - p;
+            if direction.length() > 1e-4 {
+                light.direction = direction.normalize();
+            }
+        }
+    }
 }
 
 /// The corners of an object's bounding box in world space, for the selection outline.

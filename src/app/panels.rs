@@ -6,8 +6,8 @@ use glam::Vec3;
 
 use crate::compare::{self, Arrangement, Compare};
 use crate::scene::{
-    Checker, ColorSpace, Material, NormalSource, Object, Scene, Shading, Shape, ShapeKind, Srgb,
-    Srgba,
+    Checker, ColorSpace, Light, LightKind, Material, NormalSource, Object, Preset, Scene, Shading,
+    Shape, ShapeKind, Srgb, Srgba, Surface,
 };
 
 /// What a panel asks the app to do beyond editing the scene.
@@ -73,10 +73,118 @@ fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
     });
 }
 
-/// Light: La, Ld, Ls, n, position, attenuation. With `per_pane` (compare mode) the exponent is
-/// each pane's and this one is shown disabled.
-pub fn light_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
-    let light = &mut scene.light;
+/// kc, kl, kq on one row, kept from all reaching 0 (att needs a denominator above 0).
+fn attenuation_row(ui: &mut Ui, label: &str, attenuation: &mut [f32; 3]) {
+    ui.horizontal(|ui| {
+        let hover = "att = 1 / (kc + kl·d + kq·d·d), d the distance to the light: kc constant, kl linear, kq quadratic";
+        ui.label(label).on_hover_text(hover);
+        for (name, k) in ["kc", "kl", "kq"].into_iter().zip(attenuation.iter_mut()) {
+            ui.add(DragValue::new(k).speed(0.005).range(0.0..=1000.0).prefix(format!("{name} ")))
+                .on_hover_text(hover);
+        }
+    });
+    if attenuation.iter().sum::<f32>() <= 0.0 {
+        attenuation[0] = 0.001;
+    }
+}
+
+/// Lights: the list (on/off, select, remove), buttons to add each kind or duplicate the
+/// selected one, and the selected light's fields.
+pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) {
+    let mut remove = None;
+    for (i, light) in scene.lights.iter_mut().enumerate() {
+        ui.horizontal(|ui| {
+            let title = light.title(i);
+            ui.checkbox(&mut light.on, "")
+                .on_hover_text(format!("Turn {title} on or off"))
+                .widget_info(|| {
+                    egui::WidgetInfo::selected(
+                        egui::Role::CheckBox,
+                        true,
+                        light.on,
+                        format!("On: {title}"),
+                    )
+                });
+            if ui
+                .selectable_label(*selected == i, &title)
+                .on_hover_text("Edit this light (or drag its marker in the view)")
+                .clicked()
+            {
+                *selected = i;
+            }
+            if ui
+                .small_button("Remove")
+                .on_hover_text(format!("Remove {title}"))
+                .clicked()
+            {
+                remove = Some(i);
+            }
+        });
+    }
+    if let Some(i) = remove {
+        scene.lights.remove(i);
+        *selected = (*selected).min(scene.lights.len().saturating_sub(1));
+    }
+    let room = scene.lights.len() < crate::limits::MAX_LIGHTS;
+    let full = format!("A scene has at most {} lights", crate::limits::MAX_LIGHTS);
+    ui.horizontal_wrapped(|ui| {
+        for &kind in LightKind::ALL {
+            if ui
+                .add_enabled(room, egui::Button::new(format!("+ {}", kind.label())))
+                .on_hover_text(format!("Add a {} light", kind.name()))
+                .on_disabled_hover_text(&full)
+                .clicked()
+            {
+                scene.lights.push(Light::new(kind));
+                *selected = scene.lights.len() - 1;
+            }
+        }
+        let can_duplicate = room && *selected < scene.lights.len();
+        if ui
+            .add_enabled(can_duplicate, egui::Button::new("Duplicate"))
+            .on_hover_text("Add a copy of the selected light")
+            .on_disabled_hover_text(&full)
+            .clicked()
+        {
+            let mut copy = scene.lights[*selected].clone();
+            if !copy.name.is_empty() {
+                copy.name += " copy";
+            }
+            scene.lights.push(copy);
+            *selected = scene.lights.len() - 1;
+        }
+    });
+    if scene.lights.is_empty() {
+        ui.weak("No lights: only the unlit and normals modes show anything");
+        return;
+    }
+    let index = (*selected).min(scene.lights.len() - 1);
+    ui.separator();
+    light_ui(ui, &mut scene.lights[index], index);
+}
+
+/// One light's fields: what its kind takes.
+fn light_ui(ui: &mut Ui, light: &mut Light, index: usize) {
+    ui.horizontal(|ui| {
+        let label = ui.label("Name");
+        ui.add(
+            egui::TextEdit::singleline(&mut light.name)
+                .hint_text(format!("Light {}", index + 1))
+                .desired_width(120.0)
+                .char_limit(40),
+        )
+        .labelled_by(label.id);
+        let label = ui.label("Kind");
+        egui::ComboBox::from_id_salt("light kind")
+            .selected_text(light.kind.label())
+            .show_ui(ui, |ui| {
+                for &kind in LightKind::ALL {
+                    ui.selectable_value(&mut light.kind, kind, kind.label());
+                }
+            })
+            .response
+            .labelled_by(label.id);
+    });
     colour(
         ui,
         "Ambient La",
@@ -95,30 +203,69 @@ pub fn light_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
         "Ls, the specular light: the highlight where the light's reflection meets the eye (R·V)",
         &mut light.specular,
     );
-    ui.add_enabled_ui(!per_pane, |ui| {
-        exponent_row(ui, "Exponent n", &mut light.exponent);
-    })
-    .response
-    .on_disabled_hover_text("Compare mode: each pane has its own exponent (Compare panel)");
+    if light.kind.has_position() {
+        vec3(
+            ui,
+            "Position",
+            "Where the light is, in world space (or drag its marker in the view)",
+            &mut light.position,
+            0.05,
+        );
+    }
+    if light.kind.has_direction() {
+        direction_ui(ui, &mut light.direction);
+    }
+    if light.kind.has_cone() {
+        let hover =
+            "Full light within the inner angle of the spot's axis, fading to none at the outer";
+        labelled(ui, "Inner°", hover, |ui| {
+            ui.add(Slider::new(&mut light.inner_deg, 0.5..=89.0).suffix("°"))
+        });
+        let inner = light.inner_deg;
+        labelled(ui, "Outer°", hover, |ui| {
+            ui.add(Slider::new(&mut light.outer_deg, 1.0..=89.5).suffix("°"))
+        });
+        // The cone needs inner < outer: the other gives way.
+        if light.outer_deg <= light.inner_deg {
+            if light.inner_deg != inner {
+                light.outer_deg = (light.inner_deg + 0.5).min(89.5);
+            } else {
+                light.inner_deg = (light.outer_deg - 0.5).max(0.25);
+            }
+        }
+    }
+    if light.kind.has_position() {
+        attenuation_row(ui, "Attenuation", &mut light.attenuation);
+    }
+}
+
+/// Where a directional or spot light travels: x, y, z, or its azimuth and elevation.
+fn direction_ui(ui: &mut Ui, direction: &mut Vec3) {
     vec3(
         ui,
-        "Position",
-        "Where the point light is, in world space (or drag its marker in the view)",
-        &mut light.position,
-        0.05,
+        "Direction",
+        "Where the light travels (L = −direction); or drag a directional light's arrow in the view",
+        direction,
+        0.01,
     );
-    ui.horizontal(|ui| {
-        let hover = "att = 1 / (kc + kl·d + kq·d·d), d the distance to the light: kc constant, kl linear, kq quadratic";
-        ui.label("Attenuation").on_hover_text(hover);
-        let [kc, kl, kq] = &mut light.attenuation;
-        for (name, k) in [("kc", kc), ("kl", kl), ("kq", kq)] {
-            ui.add(DragValue::new(k).speed(0.005).range(0.0..=1000.0).prefix(format!("{name} ")))
-                .on_hover_text(hover);
-        }
-    });
-    // att needs a denominator above 0: keep kc + kl + kq from all reaching 0.
-    if light.attenuation.iter().sum::<f32>() <= 0.0 {
-        light.attenuation[0] = 0.001;
+    let d = direction.normalize_or(Vec3::NEG_Y);
+    let mut azimuth = d.z.atan2(d.x).to_degrees();
+    let mut elevation = d.y.clamp(-1.0, 1.0).asin().to_degrees();
+    let hover = "The direction as angles: azimuth about the y axis, elevation above the horizon (negative: downwards)";
+    let turned = labelled(ui, "Azimuth°", hover, |ui| {
+        ui.add(Slider::new(&mut azimuth, -180.0..=180.0).suffix("°"))
+    })
+    .changed()
+        | labelled(ui, "Elevation°", hover, |ui| {
+            ui.add(Slider::new(&mut elevation, -90.0..=90.0).suffix("°"))
+        })
+        .changed();
+    if turned {
+        let (a, e) = (azimuth.to_radians(), elevation.to_radians());
+        *direction = Vec3::new(e.cos() * a.cos(), e.sin(), e.cos() * a.sin());
+    }
+    if direction.length() < 1e-6 {
+        *direction = Vec3::NEG_Y;
     }
 }
 
@@ -173,14 +320,33 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
 
 /// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
 /// and any light value of its own, colour-keyed to the pane.
-pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Light) {
+pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene) {
     ui.checkbox(&mut compare.on, "Compare panes").on_hover_text(
-        "Split the view into panes that share the scene, camera and light, each with its own exponent and shading",
+        "Split the view into panes that share the scene, camera and lights, each with its own exponent, material and shading",
     );
     if !compare.on {
         return;
     }
+    let light = scene.lights.first().cloned().unwrap_or_default();
+    let compared = compare.object.filter(|&i| i < scene.objects.len());
+    let object_name = |i: usize| format!("{} {}", scene.objects[i].shape.kind().label(), i + 1);
+    let base_material = compared.map_or(Material::default(), |i| scene.objects[i].material.clone());
     {
+        ui.horizontal(|ui| {
+            let hover = "The object whose material (exponent, preset, Ka, Kd, Ks) each pane sets; the others keep theirs";
+            let label = ui.label("Panes set").on_hover_text(hover);
+            egui::ComboBox::from_id_salt("compared object")
+                .selected_text(compared.map_or("every object".to_string(), object_name))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut compare.object, None, "every object");
+                    for i in 0..scene.objects.len() {
+                        ui.selectable_value(&mut compare.object, Some(i), object_name(i));
+                    }
+                })
+                .response
+                .labelled_by(label.id)
+                .on_hover_text(hover);
+        });
         ui.horizontal(|ui| {
             ui.label("Panes");
             let mut count = compare.panes.len();
@@ -220,6 +386,54 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
                     .response
                     .labelled_by(label.id);
             });
+            ui.horizontal(|ui| {
+                let label = ui.label(format!("{name} preset"));
+                let text = pane.preset.map_or("the object's own".to_string(), Preset::label);
+                egui::ComboBox::from_id_salt(("pane preset", i))
+                    .selected_text(text)
+                    .height(400.0)
+                    .show_ui(ui, |ui| {
+                        ui.selectable_value(&mut pane.preset, None, "the object's own");
+                        for &preset in Preset::ALL {
+                            let chosen = ui
+                                .horizontal(|ui| {
+                                    preset_swatch(ui, preset);
+                                    ui.selectable_value(&mut pane.preset, Some(preset), preset.label())
+                                })
+                                .inner;
+                            if chosen.clicked() {
+                                // The preset's shininess becomes the pane's exponent.
+                                pane.exponent = Material::preset(preset).shininess;
+                            }
+                        }
+                    })
+                    .response
+                    .labelled_by(label.id)
+                    .on_hover_text("Ka, Kd, Ks and n from the classic OpenGL table for the compared object, in this pane");
+            });
+            let mut base = base_material.clone();
+            if let Some(preset) = pane.preset {
+                base.apply(preset);
+            }
+            for (what, own, shared) in [
+                ("Ka", &mut pane.ka, base.ambient),
+                ("Kd", &mut pane.kd, base.diffuse),
+                ("Ks", &mut pane.ks, base.specular),
+            ] {
+                ui.horizontal(|ui| {
+                    let mut on = own.is_some();
+                    if ui
+                        .checkbox(&mut on, format!("{name} own {what}"))
+                        .on_hover_text(format!("This pane's own {what} for the compared object"))
+                        .changed()
+                    {
+                        *own = on.then_some(shared);
+                    }
+                    if let Some(k) = own {
+                        reflectance_values(ui, what, k);
+                    }
+                });
+            }
             ui.horizontal_wrapped(|ui| {
                 for (what, own, shared) in [
                     ("La", &mut pane.ambient, light.ambient),
@@ -229,7 +443,9 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
                     let mut on = own.is_some();
                     if ui
                         .checkbox(&mut on, format!("{name} own {what}"))
-                        .on_hover_text(format!("This pane's own {what} instead of the light's"))
+                        .on_hover_text(format!(
+                            "This pane's own {what} instead of the first light's"
+                        ))
                         .changed()
                     {
                         *own = on.then_some(shared);
@@ -242,7 +458,9 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
             let mut on = pane.position.is_some();
             if ui
                 .checkbox(&mut on, format!("{name} own light position"))
-                .on_hover_text("This pane's light sits elsewhere (drag its marker in the pane)")
+                .on_hover_text(
+                    "This pane's first light sits elsewhere (drag its marker in the pane)",
+                )
                 .changed()
             {
                 pane.position = on.then_some(light.position);
@@ -265,20 +483,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, light: &crate::scene::Ligh
                 pane.attenuation = on.then_some(light.attenuation);
             }
             if let Some(k) = &mut pane.attenuation {
-                ui.horizontal(|ui| {
-                    for (name, k) in ["kc", "kl", "kq"].into_iter().zip(k.iter_mut()) {
-                        ui.add(
-                            DragValue::new(k)
-                                .speed(0.005)
-                                .range(0.0..=1000.0)
-                                .prefix(format!("{name} ")),
-                        );
-                    }
-                });
-                // att needs a denominator above 0.
-                if k.iter().sum::<f32>() <= 0.0 {
-                    k[0] = 0.001;
-                }
+                attenuation_row(ui, &format!("{name} attenuation"), k);
             }
         }
     }
@@ -403,7 +608,7 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
             {
                 scene
                     .objects
-                    .push(Object::new(kind, Vec3::ZERO, Material::default()));
+                    .push(Object::new(kind, Vec3::ZERO, Surface::default()));
                 action = Some(PanelAction::Select(scene.objects.len() - 1));
             }
         }
@@ -413,20 +618,12 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
         // The quads this object may have: what the others leave of the scene's limit.
         let others = scene.quads() - scene.objects[i].quads();
         let budget = crate::limits::MAX_SCENE_QUADS.saturating_sub(others);
-        if let Some(a) = object_ui(ui, &mut scene.objects[i], i, budget) {
-            action = Some(a);
-        }
+        object_ui(ui, &mut scene.objects[i], i, budget);
     }
     action
 }
 
-fn object_ui(
-    ui: &mut Ui,
-    object: &mut Object,
-    index: usize,
-    quad_budget: u64,
-) -> Option<PanelAction> {
-    let mut action = None;
+fn object_ui(ui: &mut Ui, object: &mut Object, index: usize, quad_budget: u64) {
     ui.strong(format!("{} {}", object.shape.kind().label(), index + 1));
     match &mut object.shape {
         Shape::Plane { size } => {
@@ -516,17 +713,110 @@ fn object_ui(
         "The course's u_opacity: 1 is opaque, lower blends with what is behind",
         |ui| ui.add(Slider::new(&mut object.opacity, 0.0..=1.0)),
     );
+}
 
+/// Ka, Kd or Ks: three numbers 0..1 and a swatch of the colour they make.
+fn reflectance_values(ui: &mut Ui, what: &str, k: &mut Vec3) {
+    for (channel, value) in ["r", "g", "b"]
+        .into_iter()
+        .zip([&mut k.x, &mut k.y, &mut k.z])
+    {
+        ui.add(
+            DragValue::new(value)
+                .speed(0.005)
+                .range(0.0..=1.0)
+                .fixed_decimals(3)
+                .prefix(format!("{channel} ")),
+        )
+        .on_hover_text(format!("{what} ({channel}), 0..1"));
+    }
+    let [r, g, b] = k
+        .to_array()
+        .map(|c| (crate::shading::linear_to_srgb(c) * 255.0).round() as u8);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+    ui.painter()
+        .rect_filled(rect, 2.0, egui::Color32::from_rgb(r, g, b));
+}
+
+/// A preset's swatch: a small ball lit by a white light from the upper left, its colour from
+/// the preset's Ka, Kd and Ks at a few points of the sphere (the CPU formula, C white).
+fn preset_swatch(ui: &mut Ui, preset: Preset) {
+    let m = Material::preset(preset);
+    let k = crate::shading::Reflectance::of(&m);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(16.0, 16.0), egui::Sense::hover());
+    let painter = ui.painter();
+    let light = Vec3::new(-0.5, 0.6, 1.0).normalize();
+    let colour_at = |n: Vec3| {
+        let n_dot_l = n.dot(light).max(0.0);
+        let cosine = crate::shading::mirror_cosine(n, light, Vec3::Z, false).max(0.0);
+        let c = k.ambient * 0.4 + k.diffuse * n_dot_l + k.specular * cosine.powf(k.shininess);
+        let [r, g, b] = c
+            .to_array()
+            .map(|c| (crate::shading::linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0).round() as u8);
+        egui::Color32::from_rgb(r, g, b)
+    };
+    // Rings from the rim in: each ring's colour at its normal, facing the light's side.
+    let centre = rect.center();
+    for step in 0..6 {
+        let radius = 7.5 * (1.0 - step as f32 / 6.0);
+        let offset = (1.0 - radius / 7.5) * egui::vec2(-2.5, -2.5);
+        let z = (1.0 - (radius / 7.5).powi(2)).max(0.0).sqrt();
+        let n = (Vec3::new(-0.5, 0.6, 0.0) * (1.0 - z) + Vec3::Z * z.max(0.3)).normalize();
+        painter.circle_filled(centre + offset, radius, colour_at(n));
+    }
+}
+
+/// With no object selected: the shininess of every object at once (the course's one exponent).
+fn every_object_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
+    ui.weak("Every object (select one, in the view or in Objects, to edit its own material)");
+    let Some(first) = scene.objects.first() else {
+        return;
+    };
+    let mut n = first.material.shininess;
+    let differ = scene.objects.iter().any(|o| o.material.shininess != n);
+    let before = n;
+    ui.add_enabled_ui(!per_pane, |ui| {
+        exponent_row(ui, "Shininess n", &mut n);
+    })
+    .response
+    .on_disabled_hover_text("Compare mode: each pane has its own exponent (Compare panel)");
+    if differ {
+        ui.weak("The objects' shininesses differ: this sets them all");
+    }
+    if n != before {
+        for object in &mut scene.objects {
+            object.material.shininess = n;
+        }
+    }
+}
+
+/// The selected object's material: its surface colour C (a colour, a texture, a checkerboard),
+/// a preset from the classic OpenGL table, Ka, Kd, Ks and the shininess n. `compared` is the
+/// object compare mode's panes set (Some(None) for every object) while comparing: their
+/// exponent is each pane's, and this one is shown disabled.
+pub fn material_ui(
+    ui: &mut Ui,
+    scene: &mut Scene,
+    selected: Option<usize>,
+    compared: Option<Option<usize>>,
+) -> Option<PanelAction> {
+    let Some(index) = selected.filter(|&i| i < scene.objects.len()) else {
+        every_object_ui(ui, scene, compared.is_some());
+        return None;
+    };
+    let object = &mut scene.objects[index];
+    let mut action = None;
+    ui.strong(format!("{} {}", object.shape.kind().label(), index + 1));
     ui.horizontal(|ui| {
-        ui.label("Material").on_hover_text("The surface colour C");
-        let is = |m: &Material| match m {
-            Material::Color(_) => 0,
-            Material::Texture(_) => 1,
-            Material::Checker(_) => 2,
+        ui.label("Surface C")
+            .on_hover_text("The surface colour C: a colour, a texture or a checkerboard");
+        let current = match &object.material.surface {
+            Surface::Color(_) => 0,
+            Surface::Texture(_) => 1,
+            Surface::Checker(_) => 2,
         };
-        let current = is(&object.material);
         if ui.selectable_label(current == 0, "colour").clicked() && current != 0 {
-            object.material = Material::default();
+            object.material.surface = Surface::default();
         }
         if ui
             .selectable_label(current == 1, "texture")
@@ -536,14 +826,14 @@ fn object_ui(
             action = Some(PanelAction::LoadTexture(index));
         }
         if ui.selectable_label(current == 2, "checker").clicked() && current != 2 {
-            object.material = Material::Checker(Checker::default());
+            object.material.surface = Surface::Checker(Checker::default());
         }
     });
-    match &mut object.material {
-        Material::Color(c) => {
+    match &mut object.material.surface {
+        Surface::Color(c) => {
             colour(ui, "Colour C", "The surface colour", c);
         }
-        Material::Texture(path) => {
+        Surface::Texture(path) => {
             ui.horizontal(|ui| {
                 ui.label("Texture").on_hover_text("Mapped by (s, t)");
                 ui.monospace(path.as_str());
@@ -552,7 +842,7 @@ fn object_ui(
                 }
             });
         }
-        Material::Checker(checker) => {
+        Surface::Checker(checker) => {
             colour(
                 ui,
                 "Checker colour",
@@ -576,5 +866,68 @@ fn object_ui(
             });
         }
     }
+    let m = &mut object.material;
+    ui.horizontal(|ui| {
+        let label = ui.label("Preset").on_hover_text(
+            "Ka, Kd, Ks and n from the classic OpenGL material table (teapots.c, Kilgard 1994); C becomes white",
+        );
+        let text = m.matching_preset().map_or("custom".to_string(), Preset::label);
+        egui::ComboBox::from_id_salt("material preset")
+            .selected_text(text)
+            .height(400.0)
+            .show_ui(ui, |ui| {
+                for &preset in Preset::ALL {
+                    ui.horizontal(|ui| {
+                        preset_swatch(ui, preset);
+                        if ui
+                            .selectable_label(m.matching_preset() == Some(preset), preset.label())
+                            .clicked()
+                        {
+                            *m = Material::preset(preset);
+                        }
+                    });
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if ui
+            .small_button("Course")
+            .on_hover_text("Ka = Kd = Ks = 1, n 20: the course's material (the surface kept)")
+            .clicked()
+        {
+            let surface = std::mem::take(&mut m.surface);
+            *m = Material::of(surface);
+        }
+    });
+    for (what, hover, k) in [
+        (
+            "Ambient Ka",
+            "Ka: how much of La the surface reflects, per channel",
+            &mut m.ambient,
+        ),
+        (
+            "Diffuse Kd",
+            "Kd: how much of Ld the surface reflects, per channel",
+            &mut m.diffuse,
+        ),
+        (
+            "Specular Ks",
+            "Ks: how much of Ls the highlight reflects, per channel",
+            &mut m.specular,
+        ),
+    ] {
+        ui.horizontal(|ui| {
+            ui.label(what).on_hover_text(hover);
+            reflectance_values(ui, what, k);
+        });
+    }
+    let per_pane = compared.is_some_and(|c| c.is_none_or(|i| i == index));
+    ui.add_enabled_ui(!per_pane, |ui| {
+        exponent_row(ui, "Shininess n", &mut m.shininess);
+    })
+    .response
+    .on_disabled_hover_text(
+        "Compare mode: each pane has its own exponent for this object (Compare panel)",
+    );
     action
 }

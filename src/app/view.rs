@@ -16,8 +16,12 @@ use crate::scene::Scene;
 enum Drag {
     Orbit,
     Pan,
-    /// The light of this pane (the scene's, unless the pane has its own position).
-    MoveLight(usize),
+    /// Light `light` as pane `pane` shows it (the first light of a pane with its own position
+    /// moves the pane's).
+    MoveLight {
+        pane: usize,
+        light: usize,
+    },
     RotateObject(usize),
 }
 
@@ -25,6 +29,8 @@ enum Drag {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hover {
     pub pane: usize,
+    /// The object under the pointer.
+    pub object: usize,
     /// Degrees from the mirror direction: R to V (Phong), N to H (Blinn-Phong).
     pub angle_deg: f32,
 }
@@ -41,6 +47,8 @@ pub struct Surroundings<'a> {
 /// what the pointer is doing. None of it is an edit of the document.
 pub struct View {
     pub selected: Option<usize>,
+    /// The light the Lights panel shows, and the lobe plot and pointer readout follow.
+    pub selected_light: usize,
     /// Whether the light's marker and the selection's outline are drawn over the image.
     pub show_markers: bool,
     pub msaa: u32,
@@ -59,6 +67,7 @@ impl Default for View {
     fn default() -> View {
         View {
             selected: None,
+            selected_light: 0,
             show_markers: true,
             msaa: 4,
             pane_rects: Vec::new(),
@@ -74,6 +83,19 @@ impl View {
     /// Keeps the selection on an object that exists.
     pub fn keep_selection_in(&mut self, scene: &Scene) {
         self.selected = self.selected.filter(|&i| i < scene.objects.len());
+        self.selected_light = self
+            .selected_light
+            .min(scene.lights.len().saturating_sub(1));
+    }
+
+    /// The light the pointer readout measures against: the selected one if it is on, else the
+    /// first that is on.
+    pub fn measured_light<'a>(&self, scene: &'a Scene) -> Option<&'a crate::scene::Light> {
+        scene
+            .lights
+            .get(self.selected_light)
+            .filter(|l| l.on)
+            .or_else(|| scene.lights.iter().find(|l| l.on))
     }
 
     /// The viewport: panes, their images, labels and overlays, and navigation.
@@ -149,8 +171,15 @@ impl View {
         self.hover = match response.hover_pos() {
             Some(p) if self.drag.is_none() => {
                 let pane = self.pane_at(p);
-                navigation::mirror_angle(with.meshes, &scenes[pane], self.pane_rects[pane], p)
-                    .map(|angle_deg| Hover { pane, angle_deg })
+                let scene = &scenes[pane];
+                self.measured_light(scene).and_then(|light| {
+                    navigation::mirror_angle(with.meshes, scene, light, self.pane_rects[pane], p)
+                        .map(|(angle_deg, object)| Hover {
+                            pane,
+                            object,
+                            angle_deg,
+                        })
+                })
             }
             _ => None,
         };
@@ -213,18 +242,16 @@ impl View {
             let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
             let pane = origin.map_or(0, |p| self.pane_at(p));
             let pane_scene = doc.pane_scene(pane);
-            let near_light = origin
-                .zip(navigation::project(
-                    &pane_scene,
-                    self.pane_rects.get(pane).copied().unwrap_or(rect),
-                    pane_scene.light.position,
-                ))
-                .is_some_and(|(p, l)| p.distance(l) < 14.0);
+            let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
+            let near_light = origin.and_then(|p| self.light_at(&pane_scene, pane_rect, p));
             let ctrl = ui.input(|i| i.modifiers.command);
             self.drag = Some(if response.dragged_by(PointerButton::Primary) {
-                match self.selected {
-                    Some(i) if ctrl => Drag::RotateObject(i),
-                    _ if near_light => Drag::MoveLight(pane),
+                match (self.selected, near_light) {
+                    (Some(i), _) if ctrl => Drag::RotateObject(i),
+                    (_, Some(light)) => {
+                        self.selected_light = light;
+                        Drag::MoveLight { pane, light }
+                    }
                     _ => Drag::Orbit,
                 }
             } else {
@@ -239,17 +266,25 @@ impl View {
                     let height = self.pane_rects.first().map_or(rect.height(), Rect::height);
                     navigation::pan(&mut doc.scene.camera, delta, height)
                 }
-                Some(Drag::MoveLight(pane)) => {
+                Some(Drag::MoveLight { pane, light }) => {
                     let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
                     let pane_scene = doc.pane_scene(pane);
-                    if let Some(p) =
-                        pointer.and_then(|p| navigation::dragged_light(&pane_scene, pane_rect, p))
+                    if let (Some(p), Some(mut moved)) =
+                        (pointer, pane_scene.lights.get(light).cloned())
                     {
-                        // A pane with a light of its own moves that one.
+                        navigation::drag_light(&pane_scene, pane_rect, p, &mut moved);
+                        // A pane with a position of its own for the first light moves that.
                         let on = doc.compare.on;
                         match doc.compare.panes.get_mut(pane) {
-                            Some(own) if on && own.position.is_some() => own.position = Some(p),
-                            _ => doc.scene.light.position = p,
+                            Some(own) if on && light == 0 && own.position.is_some() => {
+                                own.position = Some(moved.position)
+                            }
+                            _ => {
+                                if let Some(l) = doc.scene.lights.get_mut(light) {
+                                    l.position = moved.position;
+                                    l.direction = moved.direction;
+                                }
+                            }
                         }
                     }
                 }
@@ -308,44 +343,146 @@ impl View {
                 }
             }
         }
-        let colour = Color32::from_rgb(255, 220, 80);
-        let inside = rect.shrink(14.0);
-        match navigation::project(scene, rect, scene.light.position) {
-            Some(light) if inside.contains(light) => {
-                painter.circle(light, 6.0, colour, Stroke::new(1.0, Color32::BLACK));
-                for k in 0..8 {
-                    let angle = k as f32 * std::f32::consts::FRAC_PI_4;
-                    let dir = egui::vec2(angle.cos(), angle.sin());
-                    painter.line_segment(
-                        [light + dir * 9.0, light + dir * 13.0],
-                        Stroke::new(1.5, colour),
-                    );
+        for (i, light) in scene.lights.iter().enumerate() {
+            self.light_overlay(&painter, scene, rect, i, light);
+        }
+    }
+
+    /// The light whose marker is within reach of `pos`, nearest first.
+    fn light_at(&self, scene: &Scene, rect: Rect, pos: egui::Pos2) -> Option<usize> {
+        scene
+            .lights
+            .iter()
+            .enumerate()
+            .filter_map(|(i, light)| {
+                let handle = navigation::light_handle(scene, light);
+                let at = navigation::marker(scene, rect, handle)?.at();
+                let distance = at.distance(pos);
+                (distance < 14.0).then_some((distance, i))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, i)| i)
+    }
+
+    /// One light's marker: a sun for a point light, a sun with its cone for a spot, an arrow
+    /// for a directional light; hollow and grey when off, brighter when selected, and at the
+    /// edge (pointing the way, still draggable) when out of view.
+    fn light_overlay(
+        &self,
+        painter: &egui::Painter,
+        scene: &Scene,
+        rect: Rect,
+        index: usize,
+        light: &crate::scene::Light,
+    ) {
+        use crate::scene::LightKind;
+        let selected = index == self.selected_light;
+        let colour = match (light.on, selected) {
+            (false, _) => Color32::from_gray(150),
+            (true, true) => Color32::from_rgb(255, 220, 80),
+            (true, false) => Color32::from_rgb(230, 190, 120),
+        };
+        let width = if selected { 2.0 } else { 1.5 };
+        let handle = navigation::light_handle(scene, light);
+        let Some(marker) = navigation::marker(scene, rect, handle) else {
+            return;
+        };
+        let name = light.title(index);
+        match marker {
+            navigation::Marker::InView(at) => {
+                let project = |p: glam::Vec3| navigation::project(scene, rect, p);
+                let d = light.direction.normalize_or_zero();
+                match light.kind {
+                    LightKind::Directional => {
+                        // The arrow from its tail (the handle) towards the target.
+                        if let Some(head) = project(scene.camera.target) {
+                            let shaft = head - at;
+                            let tip = at + shaft * 0.6;
+                            painter.line_segment([at, tip], Stroke::new(width + 0.5, colour));
+                            if shaft.length() > 1.0 {
+                                let back = -shaft.normalized() * 9.0;
+                                let side = egui::vec2(-back.y, back.x) * 0.5;
+                                painter.line_segment(
+                                    [tip, tip + back + side],
+                                    Stroke::new(width, colour),
+                                );
+                                painter.line_segment(
+                                    [tip, tip + back - side],
+                                    Stroke::new(width, colour),
+                                );
+                            }
+                        }
+                        painter.circle_stroke(at, 5.0, Stroke::new(width, colour));
+                    }
+                    LightKind::Point | LightKind::Spot => {
+                        if light.kind == LightKind::Spot {
+                            // The cone's axis and its outer edges, in the plane that faces the
+                            // camera.
+                            let reach = 1.5;
+                            let view = (scene.camera.target - scene.camera.eye).normalize();
+                            let side = d.cross(view).normalize_or_zero();
+                            let (sin, cos) = light.outer_deg.to_radians().sin_cos();
+                            let p = light.position;
+                            for end in [
+                                p + d * reach,
+                                p + (d * cos + side * sin) * reach,
+                                p + (d * cos - side * sin) * reach,
+                            ] {
+                                if let Some(end) = project(end) {
+                                    painter.line_segment([at, end], Stroke::new(1.0, colour));
+                                }
+                            }
+                        }
+                        if light.on {
+                            painter.circle(at, 6.0, colour, Stroke::new(1.0, Color32::BLACK));
+                        } else {
+                            painter.circle_stroke(at, 6.0, Stroke::new(width, colour));
+                        }
+                        for k in 0..8 {
+                            let angle = k as f32 * std::f32::consts::FRAC_PI_4;
+                            let dir = egui::vec2(angle.cos(), angle.sin());
+                            painter.line_segment(
+                                [at + dir * 9.0, at + dir * 13.0],
+                                Stroke::new(width, colour),
+                            );
+                        }
+                    }
                 }
-            }
-            // Out of view (the course's light is behind the camera): a hollow marker at the
-            // edge, pointing the way.
-            _ => {
-                if let Some(dir) = navigation::offscreen_direction(scene, scene.light.position) {
-                    let half = inside.size() / 2.0;
-                    let reach =
-                        (half.x / dir.x.abs().max(1e-6)).min(half.y / dir.y.abs().max(1e-6));
-                    let at = inside.center() + dir * reach;
-                    painter.circle_stroke(at, 6.0, Stroke::new(1.5, colour));
-                    painter
-                        .line_segment([at + dir * 8.0, at + dir * 13.0], Stroke::new(2.0, colour));
-                    let align = if dir.x > 0.0 {
-                        egui::Align2::RIGHT_CENTER
-                    } else {
-                        egui::Align2::LEFT_CENTER
-                    };
+                if selected && scene.lights.len() > 1 {
                     painter.text(
-                        at - dir * 12.0,
-                        align,
-                        "light (out of view)",
+                        at + egui::vec2(14.0, -14.0),
+                        egui::Align2::LEFT_BOTTOM,
+                        name,
                         egui::FontId::proportional(12.0),
                         colour,
                     );
                 }
+            }
+            // Out of view (the course's light is behind the camera): a hollow marker at the
+            // edge, pointing the way; dragging it brings the light into view.
+            navigation::Marker::Edge { at, towards } => {
+                painter.circle_stroke(at, 6.0, Stroke::new(width, colour));
+                painter.line_segment(
+                    [at + towards * 8.0, at + towards * 13.0],
+                    Stroke::new(2.0, colour),
+                );
+                let align = if towards.x > 0.0 {
+                    egui::Align2::RIGHT_CENTER
+                } else {
+                    egui::Align2::LEFT_CENTER
+                };
+                let label = if scene.lights.len() > 1 {
+                    format!("{name} (out of view: drag to bring it in)")
+                } else {
+                    "light (out of view: drag to bring it in)".to_string()
+                };
+                painter.text(
+                    at - towards * 12.0,
+                    align,
+                    label,
+                    egui::FontId::proportional(12.0),
+                    colour,
+                );
             }
         }
     }

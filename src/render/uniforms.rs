@@ -1,9 +1,11 @@
 //! The GPU's view of the scene: uniform structs mirrored in `shaders/scene.wgsl`.
 
+use bytemuck::Zeroable;
 use glam::{Mat4, Vec3, Vec4};
 
-use crate::scene::{ColorSpace, Material, Object, Scene};
-use crate::shading::{Lighting, color_to_working};
+use crate::limits::MAX_LIGHTS;
+use crate::scene::{ColorSpace, LightKind, Object, Scene, Surface};
+use crate::shading::{Lighting, Source, color_to_working};
 
 /// Keep in sync with `Frame` in shaders/scene.wgsl.
 #[repr(C)]
@@ -12,18 +14,34 @@ pub struct FrameUniform {
     pub view_from_world: Mat4,
     pub clip_from_view: Mat4,
     pub eye: Vec4,
-    pub light_position: Vec4,
-    pub ambient: Vec4,
-    pub diffuse: Vec4,
-    pub specular: Vec4,
-    /// kc, kl, kq, exponent
-    pub attenuation_exponent: Vec4,
     /// The whole image's size and this tile's origin in it, in pixels: (W, H, x, y).
     pub image_origin: Vec4,
-    pub mode: u32,
-    pub color_space: u32,
     /// This tile's size in pixels; the whole image's when not tiled.
     pub tile_size: [f32; 2],
+    pub mode: u32,
+    pub color_space: u32,
+    /// The lights that are on: the first `light_count` of `lights`.
+    pub light_count: u32,
+    pub _pad: [u32; 3],
+    pub lights: [LightUniform; MAX_LIGHTS],
+}
+
+/// Keep in sync with `Light` in shaders/scene.wgsl. Colours in the working colour space.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LightUniform {
+    pub position: [f32; 3],
+    /// `LIGHT_*` in shaders/scene.wgsl.
+    pub kind: u32,
+    /// Unit; where the light travels.
+    pub direction: [f32; 3],
+    pub cos_inner: f32,
+    pub ambient: [f32; 3],
+    pub cos_outer: f32,
+    pub diffuse: Vec4,
+    pub specular: Vec4,
+    /// kc, kl, kq, unused
+    pub attenuation: Vec4,
 }
 
 /// Keep in sync with `Object` in shaders/scene.wgsl.
@@ -34,13 +52,18 @@ pub struct ObjectUniform {
     pub world_from_object_normal: Mat4,
     pub color: Vec4,
     pub other: Vec4,
+    /// Ka, Kd; Ks with the shininess n in w.
+    pub ambient: Vec4,
+    pub diffuse: Vec4,
+    pub specular_shininess: Vec4,
     pub cells: [f32; 2],
     pub material: u32,
     pub opacity: f32,
 }
 
-const _: () = assert!(std::mem::size_of::<FrameUniform>() == 256);
-const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 176);
+const _: () = assert!(std::mem::size_of::<LightUniform>() == 96);
+const _: () = assert!(std::mem::size_of::<FrameUniform>() == 192 + 96 * MAX_LIGHTS);
+const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 224);
 
 /// clip_from_view for a camera of the scene at an image of `aspect` = width / height.
 pub fn clip_from_view(scene: &Scene, aspect: f32) -> Mat4 {
@@ -89,29 +112,51 @@ impl View {
 
 impl FrameUniform {
     pub fn new(scene: &Scene, view: &View) -> FrameUniform {
-        let lighting = Lighting::new(&scene.light, scene.color_space);
-        let [kc, kl, kq] = lighting.attenuation;
+        let lighting = Lighting::new(&scene.lights, scene.color_space);
+        let mut lights = [LightUniform::zeroed(); MAX_LIGHTS];
+        for (slot, source) in lights.iter_mut().zip(&lighting.sources) {
+            *slot = LightUniform::new(source);
+        }
         FrameUniform {
             view_from_world: view_from_world(scene),
             clip_from_view: view.clip_from_view,
             eye: scene.camera.eye.extend(1.0),
-            light_position: lighting.position.extend(1.0),
-            ambient: lighting.ambient.extend(1.0),
-            diffuse: lighting.diffuse.extend(1.0),
-            specular: lighting.specular.extend(1.0),
-            attenuation_exponent: Vec4::new(kc, kl, kq, lighting.exponent),
             image_origin: Vec4::new(
                 view.image[0] as f32,
                 view.image[1] as f32,
                 view.origin[0] as f32,
                 view.origin[1] as f32,
             ),
+            tile_size: view.size.map(|s| s as f32),
             mode: scene.shading.info().gpu_index,
             color_space: match scene.color_space {
                 ColorSpace::Linear => 0,
                 ColorSpace::Gamma => 1,
             },
-            tile_size: view.size.map(|s| s as f32),
+            light_count: lighting.sources.len().min(MAX_LIGHTS) as u32,
+            _pad: [0; 3],
+            lights,
+        }
+    }
+}
+
+impl LightUniform {
+    pub fn new(source: &Source) -> LightUniform {
+        let [kc, kl, kq] = source.attenuation;
+        LightUniform {
+            position: source.position.to_array(),
+            kind: match source.kind {
+                LightKind::Point => 0,
+                LightKind::Directional => 1,
+                LightKind::Spot => 2,
+            },
+            direction: source.direction.to_array(),
+            cos_inner: source.cos_inner,
+            ambient: source.ambient.to_array(),
+            cos_outer: source.cos_outer,
+            diffuse: source.diffuse.extend(1.0),
+            specular: source.specular.extend(1.0),
+            attenuation: Vec4::new(kc, kl, kq, 0.0),
         }
     }
 }
@@ -119,10 +164,11 @@ impl FrameUniform {
 impl ObjectUniform {
     pub fn new(object: &Object, space: ColorSpace) -> ObjectUniform {
         let world_from_object = object.world_from_object();
-        let (material, color, other, cells) = match &object.material {
-            Material::Color(c) => (0, color_to_working(*c, space), Vec3::ZERO, [0.0; 2]),
-            Material::Texture(_) => (1, Vec3::ONE, Vec3::ZERO, [0.0; 2]),
-            Material::Checker(ch) => (
+        let m = &object.material;
+        let (material, color, other, cells) = match &m.surface {
+            Surface::Color(c) => (0, color_to_working(*c, space), Vec3::ZERO, [0.0; 2]),
+            Surface::Texture(_) => (1, Vec3::ONE, Vec3::ZERO, [0.0; 2]),
+            Surface::Checker(ch) => (
                 2,
                 color_to_working(ch.color, space),
                 color_to_working(ch.other, space),
@@ -134,6 +180,9 @@ impl ObjectUniform {
             world_from_object_normal: world_from_object.inverse().transpose(),
             color: color.extend(1.0),
             other: other.extend(1.0),
+            ambient: m.ambient.extend(1.0),
+            diffuse: m.diffuse.extend(1.0),
+            specular_shininess: m.specular.extend(m.shininess),
             cells,
             material,
             opacity: object.opacity,

@@ -6,6 +6,8 @@
 //! path in the message.
 
 mod color;
+mod light;
+mod material;
 
 use std::path::Path;
 
@@ -15,14 +17,18 @@ use serde::{Deserialize, Serialize};
 use crate::assets::TextureSource;
 
 pub use color::{Srgb, Srgba};
+pub use light::{Light, LightKind};
+pub use material::{Checker, DEFAULT_SHININESS, Material, Preset, PresetValues, Surface};
+
+use light::OldLight;
 
 pub use crate::limits::MAX_QUADS;
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Scene {
     pub camera: Camera,
-    pub light: Light,
+    /// Up to [`crate::limits::MAX_LIGHTS`]; those that are on add up.
+    pub lights: Vec<Light>,
     pub shading: Shading,
     pub color_space: ColorSpace,
     pub normals: NormalSource,
@@ -42,20 +48,6 @@ pub struct Camera {
     pub fov_y_deg: f32,
     pub near: f32,
     pub far: f32,
-}
-
-/// The point light of the course: La, Ld, Ls, the specular exponent n and attenuation.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Light {
-    pub position: Vec3,
-    pub ambient: Srgb,
-    pub diffuse: Srgb,
-    pub specular: Srgb,
-    /// n, the specular exponent: higher gives a smaller, sharper highlight.
-    pub exponent: f32,
-    /// [kc, kl, kq]: att = 1 / (kc + kl·d + kq·d²), d the distance to the light.
-    pub attenuation: [f32; 3],
 }
 
 #[derive(
@@ -225,8 +217,8 @@ pub enum NormalSource {
 }
 
 /// One object of the scene: a parametric shape, its placement and its material.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "ObjectFile", into = "ObjectFile")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(into = "ObjectFile")]
 pub struct Object {
     pub shape: Shape,
     pub visible: bool,
@@ -364,41 +356,6 @@ impl ShapeKind {
     }
 }
 
-/// The surface colour C.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum Material {
-    Color(Srgb),
-    /// A PNG or JPEG path, relative to the scene file's folder, or `builtin:NAME`.
-    Texture(String),
-    Checker(Checker),
-}
-
-impl Default for Material {
-    fn default() -> Self {
-        Material::Color(Srgb([200, 200, 200]))
-    }
-}
-
-/// `mod(floor(cells.x·s) + floor(cells.y·t), 2)` picks `color` (0) or `other` (1).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Checker {
-    pub cells: [u32; 2],
-    pub color: Srgb,
-    pub other: Srgb,
-}
-
-impl Default for Checker {
-    fn default() -> Self {
-        Checker {
-            cells: [26, 10],
-            color: Srgb([0xe0, 0xa0, 0x30]),
-            other: Srgb::BLACK,
-        }
-    }
-}
-
 impl Default for Camera {
     fn default() -> Self {
         Camera {
@@ -412,22 +369,9 @@ impl Default for Camera {
     }
 }
 
-impl Default for Light {
-    fn default() -> Self {
-        Light {
-            position: Vec3::new(10.0, 0.0, 10.0),
-            ambient: Srgb([0x64, 0x64, 0x64]),
-            diffuse: Srgb::WHITE,
-            specular: Srgb::WHITE,
-            exponent: 20.0,
-            attenuation: [1.0, 0.0, 0.0],
-        }
-    }
-}
-
 impl Object {
     /// An object of `kind` with every other field at its default.
-    pub fn new(kind: ShapeKind, position: Vec3, material: Material) -> Object {
+    pub fn new(kind: ShapeKind, position: Vec3, surface: Surface) -> Object {
         Object {
             shape: kind.default_shape(),
             visible: true,
@@ -436,15 +380,15 @@ impl Object {
             scale: Vec3::ONE,
             opacity: 1.0,
             segments: kind.default_segments(),
-            material,
+            material: Material::of(surface),
         }
     }
 
     /// Where its texture is, relative paths resolved against `base_dir`; None without one.
     pub fn texture(&self, base_dir: &Path) -> Option<TextureSource> {
-        match &self.material {
-            Material::Texture(spec) => Some(TextureSource::resolve(spec, base_dir)),
-            _ => None,
+        match &self.material.surface {
+            Surface::Texture(spec) => Some(TextureSource::resolve(spec, base_dir)),
+            Surface::Color(_) | Surface::Checker(_) => None,
         }
     }
 
@@ -466,7 +410,7 @@ impl Default for Scene {
     fn default() -> Self {
         Scene {
             camera: Camera::default(),
-            light: Light::default(),
+            lights: vec![Light::default()],
             shading: Shading::default(),
             color_space: ColorSpace::default(),
             normals: NormalSource::default(),
@@ -475,17 +419,17 @@ impl Default for Scene {
                 Object::new(
                     ShapeKind::Plane,
                     Vec3::new(0.0, -1.0, 0.0),
-                    Material::Texture("builtin:wood".into()),
+                    Surface::Texture("builtin:wood".into()),
                 ),
                 Object::new(
                     ShapeKind::Sphere,
                     Vec3::new(-1.5, 0.0, 0.0),
-                    Material::Texture("builtin:sphere".into()),
+                    Surface::Texture("builtin:sphere".into()),
                 ),
                 Object::new(
                     ShapeKind::Torus,
                     Vec3::new(1.5, 0.0, 0.0),
-                    Material::Checker(Checker::default()),
+                    Surface::Checker(Checker::default()),
                 ),
             ],
         }
@@ -567,7 +511,7 @@ impl Scene {
             ));
         }
         let mut de = serde_json::Deserializer::from_str(text);
-        let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let file: SceneFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
             let location = if path == "." {
@@ -579,6 +523,7 @@ impl Scene {
                 .unwrap_or_else(|| without_location(&inner.to_string()));
             parse_error(location, message)
         })?;
+        let scene = file.into_scene()?;
         scene.validate()?;
         Ok(scene)
     }
@@ -614,7 +559,7 @@ impl Scene {
         let folder = folder.map(|f| std::path::absolute(f).unwrap_or(f.to_path_buf()));
         let mut scene = self.clone();
         for object in &mut scene.objects {
-            if let Material::Texture(spec) = &mut object.material
+            if let Surface::Texture(spec) = &mut object.material.surface
                 && let TextureSource::File(file) = TextureSource::resolve(spec, base_dir)
             {
                 let absolute = std::path::absolute(&file).unwrap_or(file);
@@ -680,15 +625,18 @@ impl Scene {
             ));
         }
 
-        let l = &self.light;
-        finite_vec("light.position", l.position)?;
-        positive("light.exponent", l.exponent)?;
-        let [kc, kl, kq] = l.attenuation;
-        if !l.attenuation.iter().all(|k| k.is_finite() && *k >= 0.0) || kc + kl + kq <= 0.0 {
+        if self.lights.len() > crate::limits::MAX_LIGHTS {
             return Err(SceneError::invalid(
-                "light.attenuation",
-                format!("[kc, kl, kq] must be finite, >= 0 and not all 0, got [{kc}, {kl}, {kq}]"),
+                "lights",
+                format!(
+                    "{} lights, at most {} allowed",
+                    self.lights.len(),
+                    crate::limits::MAX_LIGHTS
+                ),
             ));
+        }
+        for (i, light) in self.lights.iter().enumerate() {
+            validate_light(&format!("lights[{i}]"), light)?;
         }
 
         if self.objects.len() > crate::limits::MAX_OBJECTS {
@@ -775,9 +723,10 @@ impl Object {
                 format!("[{s}, {t}] is more than {MAX_QUADS} quads"),
             ));
         }
-        match &self.material {
-            Material::Color(_) => {}
-            Material::Texture(path) => {
+        let m = &self.material;
+        match &m.surface {
+            Surface::Color(_) => {}
+            Surface::Texture(path) => {
                 if path.trim().is_empty() {
                     return Err(SceneError::invalid(
                         format!("{at}.material.texture"),
@@ -796,7 +745,7 @@ impl Object {
                     ));
                 }
             }
-            Material::Checker(checker) => {
+            Surface::Checker(checker) => {
                 if checker.cells.contains(&0) {
                     return Err(SceneError::invalid(
                         format!("{at}.material.checker.cells"),
@@ -805,6 +754,22 @@ impl Object {
                 }
             }
         }
+        for (name, k) in [
+            ("ambient", m.ambient),
+            ("diffuse", m.diffuse),
+            ("specular", m.specular),
+        ] {
+            if !k.to_array().iter().all(|c| (0.0..=1.0).contains(c)) {
+                return Err(SceneError::invalid(
+                    format!("{at}.material.{name}"),
+                    format!(
+                        "each of the 3 reflectances must be between 0 and 1, got {:?}",
+                        k.to_array()
+                    ),
+                ));
+            }
+        }
+        positive(&format!("{at}.material.shininess"), m.shininess)?;
         Ok(())
     }
 }
@@ -862,7 +827,9 @@ fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
         Some(names.join(", "))
     }
     let choices = match field {
+        "kind" if path.starts_with("lights") => file_names::<LightKind>(),
         "kind" => file_names::<ShapeKind>(),
+        "preset" => file_names::<Preset>(),
         "shading" => file_names::<Shading>(),
         "color_space" => file_names::<ColorSpace>(),
         "normals" => file_names::<NormalSource>(),
@@ -874,14 +841,17 @@ fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
             describe_json(got)
         ));
     }
-    if field == "material" {
+    if field == "material" && !got.is_object() {
         return Some(format!(
-            "expected one of {{\"color\": \"#rrggbb\"}}, {{\"texture\": \"PATH\"}} or {{\"checker\": {{...}}}}, got {}",
+            "expected an object such as {{\"color\": \"#rrggbb\"}}, {{\"texture\": \"PATH\"}}, {{\"checker\": {{...}}}} or {{\"preset\": \"gold\"}}, got {}",
             describe_json(got)
         ));
     }
+    let in_material = path.contains("material");
     let count = match field {
-        "position" | "rotation_deg" | "scale" | "eye" | "target" | "up" | "attenuation" => 3,
+        "position" | "rotation_deg" | "scale" | "eye" | "target" | "up" | "attenuation"
+        | "direction" => 3,
+        "ambient" | "diffuse" | "specular" if in_material => 3,
         "size" | "segments" | "cells" => 2,
         _ => return None,
     };
@@ -895,6 +865,51 @@ fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
             describe_json(other)
         )),
     }
+}
+
+/// A light's values, named under `at` ("lights[2]", or "light" for the old single light).
+fn validate_light(at: &str, light: &Light) -> Result<(), SceneError> {
+    let kind = light.kind;
+    if kind.has_position() {
+        finite_vec(&format!("{at}.position"), light.position)?;
+        let [kc, kl, kq] = light.attenuation;
+        if !light.attenuation.iter().all(|k| k.is_finite() && *k >= 0.0) || kc + kl + kq <= 0.0 {
+            return Err(SceneError::invalid(
+                format!("{at}.attenuation"),
+                format!("[kc, kl, kq] must be finite, >= 0 and not all 0, got [{kc}, {kl}, {kq}]"),
+            ));
+        }
+    }
+    if kind.has_direction() {
+        finite_vec(&format!("{at}.direction"), light.direction)?;
+        if light.direction.length() < 1e-6 {
+            return Err(SceneError::invalid(
+                format!("{at}.direction"),
+                format!(
+                    "must not be zero (it is where the light travels), got {:?}",
+                    light.direction.to_array()
+                ),
+            ));
+        }
+    }
+    if kind.has_cone() {
+        let (inner, outer) = (light.inner_deg, light.outer_deg);
+        if !(inner > 0.0 && inner < 90.0) {
+            return Err(SceneError::invalid(
+                format!("{at}.inner_deg"),
+                format!("must be between 0 and 90 degrees, got {inner}"),
+            ));
+        }
+        if !(outer > inner && outer < 90.0) {
+            return Err(SceneError::invalid(
+                format!("{at}.outer_deg"),
+                format!(
+                    "must be greater than inner_deg ({inner}) and less than 90 degrees, got {outer}"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn finite_vec(field: &str, v: Vec3) -> Result<(), SceneError> {
@@ -945,7 +960,7 @@ struct ObjectFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     segments: Option<[u32; 2]>,
     #[serde(default)]
-    material: Material,
+    material: MaterialFile,
 }
 
 fn yes() -> bool {
@@ -958,10 +973,10 @@ fn ones() -> Vec3 {
     Vec3::ONE
 }
 
-impl TryFrom<ObjectFile> for Object {
+impl TryFrom<ObjectFile> for ObjectEntry {
     type Error = String;
 
-    fn try_from(file: ObjectFile) -> Result<Object, String> {
+    fn try_from(file: ObjectFile) -> Result<ObjectEntry, String> {
         let kind = file.kind;
         let foreign = |field: &str, takes: &str| {
             format!(
@@ -1013,15 +1028,19 @@ impl TryFrom<ObjectFile> for Object {
                 }
             }
         };
-        Ok(Object {
-            shape,
-            visible: file.visible,
-            position: file.position,
-            rotation_deg: file.rotation_deg,
-            scale: file.scale,
-            opacity: file.opacity,
-            segments: file.segments.unwrap_or(kind.default_segments()),
-            material: file.material,
+        let (material, shininess_given) = file.material.into_material()?;
+        Ok(ObjectEntry {
+            object: Object {
+                shape,
+                visible: file.visible,
+                position: file.position,
+                rotation_deg: file.rotation_deg,
+                scale: file.scale,
+                opacity: file.opacity,
+                segments: file.segments.unwrap_or(kind.default_segments()),
+                material,
+            },
+            shininess_given,
         })
     }
 }
@@ -1040,7 +1059,7 @@ impl From<Object> for ObjectFile {
             major_radius: None,
             minor_radius: None,
             segments: Some(object.segments),
-            material: object.material,
+            material: MaterialFile::from(object.material),
         };
         match object.shape {
             Shape::Plane { size } => file.size = Some(size),
@@ -1054,5 +1073,198 @@ impl From<Object> for ObjectFile {
             }
         }
         file
+    }
+}
+
+/// An object as read from a file, before the scene gives a shininess to a material without one.
+#[derive(Deserialize)]
+#[serde(try_from = "ObjectFile")]
+struct ObjectEntry {
+    object: Object,
+    /// Whether the file gave its material's shininess (itself or through a preset).
+    shininess_given: bool,
+}
+
+impl<'de> Deserialize<'de> for Object {
+    /// An object alone: a material without a shininess gets [`DEFAULT_SHININESS`].
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Object, D::Error> {
+        Ok(ObjectEntry::deserialize(deserializer)?.object)
+    }
+}
+
+/// A material as the scene file writes it: one surface colour (`color`, `texture` or
+/// `checker`), a `preset`, and Ka, Kd, Ks and n, each overriding the preset's.
+#[derive(Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    color: Option<Srgb>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    texture: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    checker: Option<Checker>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    preset: Option<Preset>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    ambient: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    diffuse: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    specular: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    shininess: Option<f32>,
+}
+
+impl MaterialFile {
+    /// The material, and whether its shininess was given.
+    fn into_material(self) -> Result<(Material, bool), String> {
+        let surfaces: Vec<(&str, Surface)> = [
+            self.color.map(|c| ("color", Surface::Color(c))),
+            self.texture.map(|t| ("texture", Surface::Texture(t))),
+            self.checker.map(|c| ("checker", Surface::Checker(c))),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        if surfaces.len() > 1 {
+            let names: Vec<&str> = surfaces.iter().map(|(name, _)| *name).collect();
+            return Err(format!(
+                "a material has one surface colour, `color`, `texture` or `checker`; this one has {}",
+                names.join(" and ")
+            ));
+        }
+        let mut material = match self.preset {
+            Some(preset) => Material::preset(preset),
+            None => Material::default(),
+        };
+        if let Some((_, surface)) = surfaces.into_iter().next() {
+            material.surface = surface;
+        }
+        material.ambient = self.ambient.unwrap_or(material.ambient);
+        material.diffuse = self.diffuse.unwrap_or(material.diffuse);
+        material.specular = self.specular.unwrap_or(material.specular);
+        material.shininess = self.shininess.unwrap_or(material.shininess);
+        Ok((material, self.shininess.is_some() || self.preset.is_some()))
+    }
+}
+
+impl From<Material> for MaterialFile {
+    fn from(material: Material) -> MaterialFile {
+        let mut file = MaterialFile {
+            ambient: Some(material.ambient),
+            diffuse: Some(material.diffuse),
+            specular: Some(material.specular),
+            shininess: Some(material.shininess),
+            ..MaterialFile::default()
+        };
+        match material.surface {
+            Surface::Color(c) => file.color = Some(c),
+            Surface::Texture(t) => file.texture = Some(t),
+            Surface::Checker(c) => file.checker = Some(c),
+        }
+        file
+    }
+}
+
+/// The scene as a file holds it: the lights as a list, or the old single `light`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct SceneFile {
+    camera: Camera,
+    #[serde(deserialize_with = "present")]
+    light: Option<OldLight>,
+    #[serde(deserialize_with = "present")]
+    lights: Option<Vec<Light>>,
+    shading: Shading,
+    color_space: ColorSpace,
+    normals: NormalSource,
+    background: Srgba,
+    #[serde(deserialize_with = "present")]
+    objects: Option<Vec<ObjectEntry>>,
+}
+
+/// A field that is there, as the value itself (not RON's `Some(...)`): None only when absent.
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    deserializer: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(deserializer).map(Some)
+}
+
+impl Default for SceneFile {
+    fn default() -> Self {
+        let scene = Scene::default();
+        SceneFile {
+            camera: scene.camera,
+            light: None,
+            lights: None,
+            shading: scene.shading,
+            color_space: scene.color_space,
+            normals: scene.normals,
+            background: scene.background,
+            objects: None,
+        }
+    }
+}
+
+impl SceneFile {
+    fn into_scene(self) -> Result<Scene, SceneError> {
+        // The old single light's exponent is the shininess of every material without one.
+        let exponent = match &self.light {
+            Some(old) => {
+                positive("light.exponent", old.exponent)?;
+                validate_light("light", &old.light())?;
+                old.exponent
+            }
+            None => DEFAULT_SHININESS,
+        };
+        let lights = match (self.light, self.lights) {
+            (Some(_), Some(_)) => {
+                return Err(SceneError::invalid(
+                    "light",
+                    "a scene has `light` (the one point light of older files) or `lights` (a list), not both",
+                ));
+            }
+            (Some(old), None) => vec![old.light()],
+            (None, Some(lights)) => lights,
+            (None, None) => vec![Light::default()],
+        };
+        let objects = match self.objects {
+            Some(entries) => entries
+                .into_iter()
+                .map(|entry| {
+                    let mut object = entry.object;
+                    if !entry.shininess_given {
+                        object.material.shininess = exponent;
+                    }
+                    object
+                })
+                .collect(),
+            None => Scene::default()
+                .objects
+                .into_iter()
+                .map(|mut object| {
+                    object.material.shininess = exponent;
+                    object
+                })
+                .collect(),
+        };
+        Ok(Scene {
+            camera: self.camera,
+            lights,
+            shading: self.shading,
+            color_space: self.color_space,
+            normals: self.normals,
+            background: self.background,
+            objects,
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for Scene {
+    /// As [`Scene::from_json`] reads it, without the range checks of [`Scene::validate`].
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Scene, D::Error> {
+        SceneFile::deserialize(deserializer)?
+            .into_scene()
+            .map_err(serde::de::Error::custom)
     }
 }

@@ -1,7 +1,10 @@
 //! Sweeps: a grid of renders that vary one field of the scene along a row, or two (across ×
 //! down), laid out as one labelled contact sheet that carries its spec and its scene.
 //!
-//! Fields are the scene file's paths (`light.exponent`, `shading`, `objects.2.opacity`); a
+//! Fields are the scene file's paths (`shading`, `objects.2.opacity`, `lights.1.diffuse`,
+//! `objects.1.material.shininess`), and three of a scene's own: `light.exponent` (every
+//! object's shininess, as the old single light's exponent was), `light.FIELD` (the first
+//! light's field) and `objects.N.material.preset` (the object gets that preset's material). A
 //! field of `light` or `camera` may drop its prefix (`exponent`). Values are parsed against
 //! the field's current JSON value, then the scene is read back through its own parser and
 //! validation, so a value is accepted exactly when a scene file with it would be.
@@ -349,12 +352,33 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
         "light.position",
         "light.attenuation",
     ];
-    let mut line = String::from("fixed:");
+    // What the old single light's names cannot say: several lights, several shininesses.
+    let shininesses: Vec<&Value> = json["objects"]
+        .as_array()
+        .map(|objects| {
+            objects
+                .iter()
+                .map(|o| &o["material"]["shininess"])
+                .collect()
+        })
+        .unwrap_or_default();
+    let one_shininess = shininesses.windows(2).all(|w| w[0] == w[1]);
+    let mut fixed_items: Vec<String> = Vec::new();
     for field in fixed.iter().filter(|f| !varied.contains(f)) {
-        let Some(value) = lookup(&json, field) else {
+        if *field == "light.exponent" && !one_shininess {
+            continue;
+        }
+        let Some(value) = current(&json, field) else {
             continue;
         };
-        let item = format!("{field} {}", show(value));
+        fixed_items.push(format!("{field} {}", show(value)));
+    }
+    if scene.lights.len() != 1 {
+        let on = scene.lights.iter().filter(|l| l.on).count();
+        fixed_items.push(format!("lights {} ({on} on)", scene.lights.len()));
+    }
+    let mut line = String::from("fixed:");
+    for item in fixed_items {
         let candidate = format!("{line}  {item}");
         if font.width(&candidate, px) > width && line != "fixed:" {
             items.push(line);
@@ -507,13 +531,24 @@ fn scene_json(scene: &Scene) -> Value {
 
 /// The field `name` names (as given, or under `light.` or `camera.`) and its current value.
 fn resolve<'a>(name: &str, json: &'a Value) -> Result<(String, &'a Value), SweepError> {
+    if name == "light" {
+        let known: Vec<String> = OLD_LIGHT_FIELDS
+            .iter()
+            .map(|f| format!("light.{f}"))
+            .chain(["light.exponent".to_string()])
+            .collect();
+        return Err(SweepError::Group {
+            field: name.to_string(),
+            known: known.join(", "),
+        });
+    }
     let candidates = [
         name.to_string(),
         format!("light.{name}"),
         format!("camera.{name}"),
     ];
     for path in candidates {
-        if let Some(value) = lookup(json, &path) {
+        if let Some(value) = current(json, &path) {
             if let Value::Object(fields) = value {
                 let known: Vec<String> = fields.keys().map(|k| format!("{path}.{k}")).collect();
                 return Err(SweepError::Group {
@@ -554,10 +589,79 @@ fn known_fields(json: &Value) -> String {
             }
         }
     }
+    known.push("objects.N.material.preset".into());
+    known.push("light.exponent (every object's shininess)".into());
     format!(
-        "{} (light.* and camera.* may drop their prefix)",
+        "{} (light.* is the first light; light.* and camera.* may drop their prefix)",
         known.join(", ")
     )
+}
+
+/// The first light's fields under their old single light's names (`light.diffuse`).
+const OLD_LIGHT_FIELDS: [&str; 5] = ["ambient", "diffuse", "specular", "position", "attenuation"];
+
+/// What a field sets: a path of the scene's JSON, or one of the sweep's own fields.
+enum Target {
+    Path(String),
+    /// `light.exponent`: every object's shininess.
+    EveryShininess,
+    /// `objects.N.material.preset`: object N's whole material.
+    Preset(usize),
+}
+
+fn target(field: &str) -> Target {
+    if field == "light.exponent" {
+        return Target::EveryShininess;
+    }
+    if let Some(name) = field.strip_prefix("light.")
+        && OLD_LIGHT_FIELDS.contains(&name)
+    {
+        return Target::Path(format!("lights.0.{name}"));
+    }
+    let parts: Vec<&str> = field.split('.').collect();
+    if let ["objects", n, "material", "preset"] = parts[..]
+        && let Ok(n) = n.parse()
+    {
+        return Target::Preset(n);
+    }
+    Target::Path(field.to_string())
+}
+
+/// A preset has no current value in the JSON (the material is written out): any text goes to
+/// the scene's parser.
+static NO_VALUE: Value = Value::Null;
+
+/// The current value of `field`.
+fn current<'a>(json: &'a Value, field: &str) -> Option<&'a Value> {
+    match target(field) {
+        Target::Path(path) => lookup(json, &path),
+        Target::EveryShininess => lookup(json, "objects.0.material.shininess"),
+        Target::Preset(n) => lookup(json, &format!("objects.{n}")).map(|_| &NO_VALUE),
+    }
+}
+
+/// Sets `field` to `value`; None when there is no such field.
+fn set(json: &mut Value, field: &str, text: &str) -> Option<Result<(), String>> {
+    match target(field) {
+        Target::Path(path) => {
+            let slot = lookup_mut(json, &path)?;
+            Some(convert(slot, text).map(|value| *slot = value))
+        }
+        Target::EveryShininess => {
+            let objects = json.get_mut("objects")?.as_array_mut()?;
+            let mut outcome = Ok(());
+            for object in objects {
+                let slot = lookup_mut(object, "material.shininess")?;
+                outcome = outcome.and(convert(slot, text).map(|value| *slot = value));
+            }
+            Some(outcome)
+        }
+        Target::Preset(n) => {
+            let object = lookup_mut(json, &format!("objects.{n}"))?;
+            object["material"] = serde_json::json!({ "preset": text });
+            Some(Ok(()))
+        }
+    }
 }
 
 fn lookup<'a>(json: &'a Value, path: &str) -> Option<&'a Value> {
@@ -623,8 +727,9 @@ fn scene_with(json: &Value, edits: &[(&str, &str)]) -> Result<Scene, SweepError>
             value: value.to_string(),
             message,
         };
-        let slot = lookup_mut(&mut json, field).ok_or_else(|| error("no such field".into()))?;
-        *slot = convert(slot, value).map_err(error)?;
+        set(&mut json, field, value)
+            .ok_or_else(|| error("no such field".into()))?
+            .map_err(error)?;
     }
     let text = json.to_string();
     Scene::from_json(&text).map_err(|e| {

@@ -1,0 +1,326 @@
+//! The scene's lights: point, directional and spot, as OpenGL courses teach them.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use super::Srgb;
+
+/// What kind of light it is; the fields of [`Light`] it uses follow from it.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    Default,
+    Serialize,
+    Deserialize,
+    strum::VariantArray,
+    strum::IntoStaticStr,
+)]
+#[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
+pub enum LightKind {
+    /// At `position`, shining every way, attenuated with distance.
+    #[default]
+    Point,
+    /// From infinitely far, travelling along `direction`: the same L everywhere, no attenuation.
+    Directional,
+    /// At `position`, shining along `direction` within a cone: full inside `inner_deg`, fading
+    /// to nothing at `outer_deg`, attenuated with distance.
+    Spot,
+}
+
+impl LightKind {
+    /// Every kind, in the order the panel offers them.
+    pub const ALL: &'static [LightKind] = <LightKind as strum::VariantArray>::VARIANTS;
+
+    /// The kind as the scene file writes it: "point".
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+
+    /// The kind as the panel names it.
+    pub fn label(self) -> &'static str {
+        match self {
+            LightKind::Point => "Point",
+            LightKind::Directional => "Directional",
+            LightKind::Spot => "Spot",
+        }
+    }
+
+    /// Whether the light sits somewhere (point, spot), and so has a position and attenuation.
+    pub fn has_position(self) -> bool {
+        match self {
+            LightKind::Point | LightKind::Spot => true,
+            LightKind::Directional => false,
+        }
+    }
+
+    /// Whether the light shines along a direction (directional, spot).
+    pub fn has_direction(self) -> bool {
+        match self {
+            LightKind::Directional | LightKind::Spot => true,
+            LightKind::Point => false,
+        }
+    }
+
+    /// Whether the light has a cone (spot).
+    pub fn has_cone(self) -> bool {
+        match self {
+            LightKind::Spot => true,
+            LightKind::Point | LightKind::Directional => false,
+        }
+    }
+}
+
+/// One light: La, Ld, Ls and where it is. Every field is kept whatever the kind, so that
+/// changing a light's kind in the panel and back loses nothing; the file writes the kind's own.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    pub kind: LightKind,
+    pub position: Vec3,
+    /// Where the light travels (directional, spot); L = −normalize(direction).
+    pub direction: Vec3,
+    /// [kc, kl, kq]: att = 1 / (kc + kl·d + kq·d²), d the distance to the light.
+    pub attenuation: [f32; 3],
+    /// The spot's cone: full light within `inner_deg` of its axis, none beyond `outer_deg`.
+    pub inner_deg: f32,
+    pub outer_deg: f32,
+    pub ambient: Srgb,
+    pub diffuse: Srgb,
+    pub specular: Srgb,
+    pub on: bool,
+    /// What the panel calls it; empty for none.
+    pub name: String,
+}
+
+pub const DEFAULT_POSITION: Vec3 = Vec3::new(10.0, 0.0, 10.0);
+pub const DEFAULT_DIRECTION: Vec3 = Vec3::new(0.0, -1.0, 0.0);
+pub const DEFAULT_ATTENUATION: [f32; 3] = [1.0, 0.0, 0.0];
+pub const DEFAULT_CONE_DEG: [f32; 2] = [12.5, 17.5];
+pub const DEFAULT_AMBIENT: Srgb = Srgb([0x64, 0x64, 0x64]);
+
+impl Default for Light {
+    /// The course's light: a white point light at (10, 0, 10), no attenuation.
+    fn default() -> Self {
+        Light {
+            kind: LightKind::Point,
+            position: DEFAULT_POSITION,
+            direction: DEFAULT_DIRECTION,
+            attenuation: DEFAULT_ATTENUATION,
+            inner_deg: DEFAULT_CONE_DEG[0],
+            outer_deg: DEFAULT_CONE_DEG[1],
+            ambient: DEFAULT_AMBIENT,
+            diffuse: Srgb::WHITE,
+            specular: Srgb::WHITE,
+            on: true,
+            name: String::new(),
+        }
+    }
+}
+
+impl Light {
+    /// A new light of `kind` as the panel adds it: placed to light the course's scene.
+    pub fn new(kind: LightKind) -> Light {
+        match kind {
+            LightKind::Point => Light {
+                position: Vec3::new(-4.0, 4.0, 4.0),
+                ..Light::default()
+            },
+            LightKind::Directional => Light {
+                kind,
+                direction: Vec3::new(-1.0, -1.0, -1.0),
+                ambient: Srgb::BLACK,
+                diffuse: Srgb([0x60, 0x60, 0x70]),
+                specular: Srgb([0x60, 0x60, 0x70]),
+                ..Light::default()
+            },
+            LightKind::Spot => Light {
+                kind,
+                position: Vec3::new(0.0, 4.0, 0.0),
+                direction: DEFAULT_DIRECTION,
+                attenuation: [1.0, 0.09, 0.032],
+                ambient: Srgb::BLACK,
+                ..Light::default()
+            },
+        }
+    }
+
+    /// L at world position `p`: the unit vector towards the light, and the distance to it
+    /// (infinite for a directional light).
+    pub fn towards(&self, p: Vec3) -> (Vec3, f32) {
+        match self.kind {
+            LightKind::Directional => (-self.direction.normalize(), f32::INFINITY),
+            LightKind::Point | LightKind::Spot => {
+                let to_light = self.position - p;
+                let d = to_light.length();
+                (to_light / d, d)
+            }
+        }
+    }
+
+    /// "Light 2 (spot)", or its name.
+    pub fn title(&self, index: usize) -> String {
+        if self.name.is_empty() {
+            format!("Light {} ({})", index + 1, self.kind.name())
+        } else {
+            format!("{} ({})", self.name, self.kind.name())
+        }
+    }
+}
+
+/// A light as the scene file writes it: `kind`, then only the fields that kind takes.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LightFile {
+    #[serde(default)]
+    kind: LightKind,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    position: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    direction: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    inner_deg: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    outer_deg: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    attenuation: Option<[f32; 3]>,
+    #[serde(default = "default_ambient")]
+    ambient: Srgb,
+    #[serde(default = "white")]
+    diffuse: Srgb,
+    #[serde(default = "white")]
+    specular: Srgb,
+    #[serde(default = "yes")]
+    on: bool,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    name: String,
+}
+
+fn default_ambient() -> Srgb {
+    DEFAULT_AMBIENT
+}
+fn white() -> Srgb {
+    Srgb::WHITE
+}
+fn yes() -> bool {
+    true
+}
+
+impl TryFrom<LightFile> for Light {
+    type Error = String;
+
+    fn try_from(file: LightFile) -> Result<Light, String> {
+        let kind = file.kind;
+        let takes = match kind {
+            LightKind::Point => "`position` and `attenuation`",
+            LightKind::Directional => "`direction`",
+            LightKind::Spot => {
+                "`position`, `direction`, `inner_deg`, `outer_deg` and `attenuation`"
+            }
+        };
+        for (field, given, allowed) in [
+            ("position", file.position.is_some(), kind.has_position()),
+            (
+                "attenuation",
+                file.attenuation.is_some(),
+                kind.has_position(),
+            ),
+            ("direction", file.direction.is_some(), kind.has_direction()),
+            ("inner_deg", file.inner_deg.is_some(), kind.has_cone()),
+            ("outer_deg", file.outer_deg.is_some(), kind.has_cone()),
+        ] {
+            if given && !allowed {
+                return Err(format!(
+                    "a {} light has no field `{field}` (it takes {takes})",
+                    kind.name()
+                ));
+            }
+        }
+        Ok(Light {
+            kind,
+            position: file.position.unwrap_or(DEFAULT_POSITION),
+            direction: file.direction.unwrap_or(DEFAULT_DIRECTION),
+            attenuation: file.attenuation.unwrap_or(DEFAULT_ATTENUATION),
+            inner_deg: file.inner_deg.unwrap_or(DEFAULT_CONE_DEG[0]),
+            outer_deg: file.outer_deg.unwrap_or(DEFAULT_CONE_DEG[1]),
+            ambient: file.ambient,
+            diffuse: file.diffuse,
+            specular: file.specular,
+            on: file.on,
+            name: file.name,
+        })
+    }
+}
+
+impl From<Light> for LightFile {
+    fn from(light: Light) -> LightFile {
+        let kind = light.kind;
+        LightFile {
+            kind,
+            position: kind.has_position().then_some(light.position),
+            direction: kind.has_direction().then_some(light.direction),
+            inner_deg: kind.has_cone().then_some(light.inner_deg),
+            outer_deg: kind.has_cone().then_some(light.outer_deg),
+            attenuation: kind.has_position().then_some(light.attenuation),
+            ambient: light.ambient,
+            diffuse: light.diffuse,
+            specular: light.specular,
+            on: light.on,
+            name: light.name,
+        }
+    }
+}
+
+impl Serialize for Light {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        LightFile::from(self.clone()).serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for Light {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Light, D::Error> {
+        Light::try_from(LightFile::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+    }
+}
+
+/// The single light of scene files before lights were a list: a point light, and the
+/// exponent every material without a shininess of its own takes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub(super) struct OldLight {
+    pub position: Vec3,
+    pub ambient: Srgb,
+    pub diffuse: Srgb,
+    pub specular: Srgb,
+    pub exponent: f32,
+    pub attenuation: [f32; 3],
+}
+
+impl Default for OldLight {
+    fn default() -> Self {
+        OldLight {
+            position: DEFAULT_POSITION,
+            ambient: DEFAULT_AMBIENT,
+            diffuse: Srgb::WHITE,
+            specular: Srgb::WHITE,
+            exponent: super::material::DEFAULT_SHININESS,
+            attenuation: DEFAULT_ATTENUATION,
+        }
+    }
+}
+
+impl OldLight {
+    pub fn light(&self) -> Light {
+        Light {
+            position: self.position,
+            ambient: self.ambient,
+            diffuse: self.diffuse,
+            specular: self.specular,
+            attenuation: self.attenuation,
+            ..Light::default()
+        }
+    }
+}

@@ -1,0 +1,314 @@
+//! A material as OpenGL's glMaterial has it: the reflectances Ka, Kd, Ks and the shininess n,
+//! beside the surface colour C (a colour, a texture or a checkerboard), and the classic table of
+//! presets.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use super::Srgb;
+
+/// The surface colour C.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Surface {
+    Color(Srgb),
+    /// A PNG or JPEG path, relative to the scene file's folder, or `builtin:NAME`.
+    Texture(String),
+    Checker(Checker),
+}
+
+impl Default for Surface {
+    fn default() -> Self {
+        Surface::Color(Srgb([200, 200, 200]))
+    }
+}
+
+/// `mod(floor(cells.x·s) + floor(cells.y·t), 2)` picks `color` (0) or `other` (1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Checker {
+    pub cells: [u32; 2],
+    pub color: Srgb,
+    pub other: Srgb,
+}
+
+impl Default for Checker {
+    fn default() -> Self {
+        Checker {
+            cells: [26, 10],
+            color: Srgb([0xe0, 0xa0, 0x30]),
+            other: Srgb::BLACK,
+        }
+    }
+}
+
+/// The shininess a material has when neither it nor the scene's old `light.exponent` gives one.
+pub const DEFAULT_SHININESS: f32 = 20.0;
+
+/// What an object's surface is made of.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub surface: Surface,
+    /// Ka, Kd, Ks: per channel, 0..1, used as they are in both colour spaces.
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+    /// n, the specular exponent: higher gives a smaller, sharper highlight.
+    pub shininess: f32,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material::of(Surface::default())
+    }
+}
+
+impl Material {
+    /// A surface with Ka = Kd = Ks = 1 and the default shininess: the course's material.
+    pub fn of(surface: Surface) -> Material {
+        Material {
+            surface,
+            ambient: Vec3::ONE,
+            diffuse: Vec3::ONE,
+            specular: Vec3::ONE,
+            shininess: DEFAULT_SHININESS,
+        }
+    }
+
+    /// The preset's material, C white.
+    pub fn preset(preset: Preset) -> Material {
+        let p = preset.values();
+        Material {
+            surface: Surface::Color(Srgb::WHITE),
+            ambient: Vec3::from(p.ambient),
+            diffuse: Vec3::from(p.diffuse),
+            specular: Vec3::from(p.specular),
+            shininess: p.shininess * 128.0,
+        }
+    }
+
+    /// Ka, Kd, Ks and n set from the preset; the surface kept.
+    pub fn apply(&mut self, preset: Preset) {
+        let surface = std::mem::take(&mut self.surface);
+        *self = Material {
+            surface,
+            ..Material::preset(preset)
+        };
+    }
+
+    /// The preset whose Ka, Kd, Ks and n these are, if any (the panel shows its name).
+    pub fn matching_preset(&self) -> Option<Preset> {
+        Preset::ALL.iter().copied().find(|p| {
+            let m = Material::preset(*p);
+            m.ambient == self.ambient
+                && m.diffuse == self.diffuse
+                && m.specular == self.specular
+                && m.shininess == self.shininess
+        })
+    }
+}
+
+/// The classic OpenGL material table: 24 materials.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    Serialize,
+    Deserialize,
+    strum::VariantArray,
+    strum::IntoStaticStr,
+)]
+#[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
+pub enum Preset {
+    Emerald,
+    Jade,
+    Obsidian,
+    Pearl,
+    Ruby,
+    Turquoise,
+    Brass,
+    Bronze,
+    Chrome,
+    Copper,
+    Gold,
+    Silver,
+    BlackPlastic,
+    CyanPlastic,
+    GreenPlastic,
+    RedPlastic,
+    WhitePlastic,
+    YellowPlastic,
+    BlackRubber,
+    CyanRubber,
+    GreenRubber,
+    RedRubber,
+    WhiteRubber,
+    YellowRubber,
+}
+
+/// One row of the table, as published: the shininess is in 0..1 (OpenGL's is 128 times it).
+pub struct PresetValues {
+    pub ambient: [f32; 3],
+    pub diffuse: [f32; 3],
+    pub specular: [f32; 3],
+    pub shininess: f32,
+}
+
+impl Preset {
+    /// Every preset, in the table's order.
+    pub const ALL: &'static [Preset] = <Preset as strum::VariantArray>::VARIANTS;
+
+    /// The table's numbers. They come from the teapots.c demo (Mark J. Kilgard, Silicon
+    /// Graphics, 1994), as published in "OpenGL/VRML Materials" by Frédéric Devernay
+    /// (http://devernay.free.fr/cours/opengl/materials.html).
+    // The digits as published, even where f32 keeps fewer.
+    #[allow(clippy::excessive_precision)]
+    pub const fn values(self) -> PresetValues {
+        use Preset::*;
+        let (ambient, diffuse, specular, shininess) = match self {
+            Emerald => (
+                [0.0215, 0.1745, 0.0215],
+                [0.07568, 0.61424, 0.07568],
+                [0.633, 0.727811, 0.633],
+                0.6,
+            ),
+            Jade => (
+                [0.135, 0.2225, 0.1575],
+                [0.54, 0.89, 0.63],
+                [0.316228, 0.316228, 0.316228],
+                0.1,
+            ),
+            Obsidian => (
+                [0.05375, 0.05, 0.06625],
+                [0.18275, 0.17, 0.22525],
+                [0.332741, 0.328634, 0.346435],
+                0.3,
+            ),
+            Pearl => (
+                [0.25, 0.20725, 0.20725],
+                [1.0, 0.829, 0.829],
+                [0.296648, 0.296648, 0.296648],
+                0.088,
+            ),
+            Ruby => (
+                [0.1745, 0.01175, 0.01175],
+                [0.61424, 0.04136, 0.04136],
+                [0.727811, 0.626959, 0.626959],
+                0.6,
+            ),
+            Turquoise => (
+                [0.1, 0.18725, 0.1745],
+                [0.396, 0.74151, 0.69102],
+                [0.297254, 0.30829, 0.306678],
+                0.1,
+            ),
+            Brass => (
+                [0.329412, 0.223529, 0.027451],
+                [0.780392, 0.568627, 0.113725],
+                [0.992157, 0.941176, 0.807843],
+                0.21794872,
+            ),
+            Bronze => (
+                [0.2125, 0.1275, 0.054],
+                [0.714, 0.4284, 0.18144],
+                [0.393548, 0.271906, 0.166721],
+                0.2,
+            ),
+            Chrome => (
+                [0.25, 0.25, 0.25],
+                [0.4, 0.4, 0.4],
+                [0.774597, 0.774597, 0.774597],
+                0.6,
+            ),
+            Copper => (
+                [0.19125, 0.0735, 0.0225],
+                [0.7038, 0.27048, 0.0828],
+                [0.256777, 0.137622, 0.086014],
+                0.1,
+            ),
+            Gold => (
+                [0.24725, 0.1995, 0.0745],
+                [0.75164, 0.60648, 0.22648],
+                [0.628281, 0.555802, 0.366065],
+                0.4,
+            ),
+            Silver => (
+                [0.19225, 0.19225, 0.19225],
+                [0.50754, 0.50754, 0.50754],
+                [0.508273, 0.508273, 0.508273],
+                0.4,
+            ),
+            BlackPlastic => ([0.0, 0.0, 0.0], [0.01, 0.01, 0.01], [0.5, 0.5, 0.5], 0.25),
+            CyanPlastic => (
+                [0.0, 0.1, 0.06],
+                [0.0, 0.50980392, 0.50980392],
+                [0.50196078, 0.50196078, 0.50196078],
+                0.25,
+            ),
+            GreenPlastic => ([0.0, 0.0, 0.0], [0.1, 0.35, 0.1], [0.45, 0.55, 0.45], 0.25),
+            RedPlastic => ([0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.7, 0.6, 0.6], 0.25),
+            WhitePlastic => ([0.0, 0.0, 0.0], [0.55, 0.55, 0.55], [0.7, 0.7, 0.7], 0.25),
+            YellowPlastic => ([0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.6, 0.6, 0.5], 0.25),
+            BlackRubber => (
+                [0.02, 0.02, 0.02],
+                [0.01, 0.01, 0.01],
+                [0.4, 0.4, 0.4],
+                0.078125,
+            ),
+            CyanRubber => (
+                [0.0, 0.05, 0.05],
+                [0.4, 0.5, 0.5],
+                [0.04, 0.7, 0.7],
+                0.078125,
+            ),
+            GreenRubber => (
+                [0.0, 0.05, 0.0],
+                [0.4, 0.5, 0.4],
+                [0.04, 0.7, 0.04],
+                0.078125,
+            ),
+            RedRubber => (
+                [0.05, 0.0, 0.0],
+                [0.5, 0.4, 0.4],
+                [0.7, 0.04, 0.04],
+                0.078125,
+            ),
+            WhiteRubber => (
+                [0.05, 0.05, 0.05],
+                [0.5, 0.5, 0.5],
+                [0.7, 0.7, 0.7],
+                0.078125,
+            ),
+            YellowRubber => (
+                [0.05, 0.05, 0.0],
+                [0.5, 0.5, 0.4],
+                [0.7, 0.7, 0.04],
+                0.078125,
+            ),
+        };
+        PresetValues {
+            ambient,
+            diffuse,
+            specular,
+            shininess,
+        }
+    }
+
+    /// The name the scene file writes: "black_plastic".
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+
+    /// The name as the panel shows it: "Black plastic".
+    pub fn label(self) -> String {
+        let name = self.name().replace('_', " ");
+        let mut chars = name.chars();
+        match chars.next() {
+            Some(first) => first.to_uppercase().chain(chars).collect(),
+            None => name,
+        }
+    }
+}
