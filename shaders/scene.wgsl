@@ -20,6 +20,11 @@ struct Light {
 // Keep in sync with `limits::MAX_LIGHTS` (a test reads it).
 const MAX_LIGHTS: u32 = 8u;
 
+// How many lights are on (`frame.light_count`): each count has its pipelines, so the light
+// loop has a constant length (llvmpipe runs a loop of unknown length under masks, which cost
+// the course's one light a third of a frame).
+override LIGHT_COUNT: u32 = 1u;
+
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;
 const LIGHT_SPOT: u32 = 2u;
@@ -133,20 +138,24 @@ struct Incidence {
     weight: f32,
 }
 
-fn incidence(light: Light, p: vec3<f32>) -> Incidence {
-    if light.kind == LIGHT_DIRECTIONAL {
-        return Incidence(-light.direction, 1.0);
-    }
-    let to_light = light.position - p;
+// Reads the light's fields one by one from the uniform (copying the whole struct costs
+// llvmpipe a third of a frame).
+fn incidence(i: u32, p: vec3<f32>) -> Incidence {
+    // Without branches: every kind's values are worked out and the light's picked (on a CPU
+    // rasteriser a branch costs more than the arithmetic it skips).
+    let kind = frame.lights[i].kind;
+    let direction = frame.lights[i].direction;
+    let to_light = frame.lights[i].position - p;
     let d = length(to_light);
-    let l = to_light / d;
-    let k = light.attenuation;
+    let towards = to_light / d;
+    let k = frame.lights[i].attenuation;
     let att = 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-6);
-    var spot = 1.0;
-    if light.kind == LIGHT_SPOT {
-        spot = clamp((dot(l, -light.direction) - light.cos_outer) / (light.cos_inner - light.cos_outer), 0.0, 1.0);
-    }
-    return Incidence(l, att * spot);
+    let cos_inner = frame.lights[i].cos_inner;
+    let cos_outer = frame.lights[i].cos_outer;
+    let cone = clamp((dot(towards, -direction) - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+    let spot = select(1.0, cone, kind == LIGHT_SPOT);
+    let directional = kind == LIGHT_DIRECTIONAL;
+    return Incidence(select(towards, -direction, directional), select(att * spot, 1.0, directional));
 }
 
 // Every light's terms, summed; the surface colour multiplies in afterwards. Keep in sync with
@@ -158,13 +167,12 @@ fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
     let ks = object.specular_shininess.rgb;
     let shininess = object.specular_shininess.w;
     var terms = LightTerms(vec3(0.0), vec3(0.0), vec3(0.0));
-    for (var i = 0u; i < min(frame.light_count, MAX_LIGHTS); i++) {
-        let light = frame.lights[i];
-        let inc = incidence(light, p);
+    for (var i = 0u; i < min(LIGHT_COUNT, MAX_LIGHTS); i++) {
+        let inc = incidence(i, p);
         let l = inc.l;
         let n_dot_l = dot(n, l);
-        terms.ambient += ka * light.ambient;
-        terms.diffuse += inc.weight * light.diffuse.rgb * max(n_dot_l, 0.0) * kd;
+        terms.ambient += ka * frame.lights[i].ambient;
+        terms.diffuse += inc.weight * frame.lights[i].diffuse.rgb * max(n_dot_l, 0.0) * kd;
         if n_dot_l > 0.0 {
             var cosine: f32;
             if blinn {
@@ -174,7 +182,7 @@ fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
                 cosine = dot(r, v);
             }
             if cosine > 0.0 {
-                terms.specular += inc.weight * light.specular.rgb * pow(cosine, shininess) * ks;
+                terms.specular += inc.weight * frame.lights[i].specular.rgb * pow(cosine, shininess) * ks;
             }
         }
     }
@@ -261,7 +269,7 @@ fn surface_colour(uv: vec2<f32>, footprint: vec2<f32>, texel: vec3<f32>) -> vec3
 // Σ Ka⊙La over the lights: the same at every point.
 fn ambient_sum() -> vec3<f32> {
     var sum = vec3(0.0);
-    for (var i = 0u; i < min(frame.light_count, MAX_LIGHTS); i++) {
+    for (var i = 0u; i < min(LIGHT_COUNT, MAX_LIGHTS); i++) {
         sum += object.ambient.rgb * frame.lights[i].ambient;
     }
     return sum;

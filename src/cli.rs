@@ -59,6 +59,9 @@ pub struct SweepArgs {
     /// Samples a pixel for antialiasing: 1 or 4 [default: 4, or the sheet's with --from].
     #[arg(long, value_parser = parse_msaa)]
     pub msaa: Option<u32>,
+    /// With one --vary: its values in rows of N cells [default: one row, or the sheet's].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub wrap: Option<u32>,
     /// Output PNG (it carries the sweep and the scene). Written whole or not at all.
     #[arg(long, value_name = "FILE.png", default_value = "sheet.png")]
     pub out: PathBuf,
@@ -294,7 +297,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
 
     let gpu = Gpu::new()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    renderer.cache().warm_up(settings.msaa);
+    renderer.cache().warm_up(settings.msaa, &scene);
     stages.done("device");
 
     renderer.prepare(&scene, &base_dir)?;
@@ -393,6 +396,7 @@ fn sweep_spec(args: &SweepArgs) -> Result<(Scene, PathBuf, crate::sweep::SweepSp
         down,
         cell,
         msaa: args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4),
+        wrap: args.wrap.or(stored.as_ref().and_then(|s| s.wrap)),
     };
     spec.check()?;
     Ok((scene, base_dir, spec))

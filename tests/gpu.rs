@@ -656,11 +656,6 @@ fn changing_the_light_rewrites_uniforms_only() {
             .apply(lightbench::scene::Preset::Gold);
         scene.lights[0].position.x += 1.0;
         scene.lights[0].ambient = Srgb([10, 20, 30]);
-        // Lights come and go, change kind, turn off: all uniforms.
-        scene
-            .lights
-            .push(Light::new(lightbench::scene::LightKind::Spot));
-        scene.lights[1].on = exponent > 10.0;
         scene.shading = Shading::BlinnPhong;
         scene.color_space = ColorSpace::Gamma;
         scene.objects[2].material.surface = Surface::Color(Srgb([exponent as u8, 0, 0]));
@@ -672,6 +667,23 @@ fn changing_the_light_rewrites_uniforms_only() {
         before,
         "lighting and placement made new GPU resources"
     );
+
+    // Each number of lights on has its pipelines (the shader's light loop has a fixed length),
+    // made once: a light that comes, changes kind and turns off and on again makes one pair.
+    scene
+        .lights
+        .push(Light::new(lightbench::scene::LightKind::Spot));
+    for kind in lightbench::scene::LightKind::ALL {
+        scene.lights[1].kind = *kind;
+        scene.lights[1].on = !scene.lights[1].on;
+        renderer
+            .render_image(&scene, Path::new("."), 64, 36, 4)
+            .unwrap();
+    }
+    let lit = renderer.counts();
+    assert_eq!(lit.pipelines, before.pipelines + 2);
+    assert_eq!((lit.meshes, lit.textures), (before.meshes, before.textures));
+    scene.lights.pop();
 
     scene.objects[1].segments = [16, 8];
     renderer.prepare(&scene, Path::new(".")).unwrap();

@@ -47,6 +47,7 @@ fn a_picture_claiming_msaa_8_is_an_error_not_a_panic() {
         down: None,
         cell: [32, 24],
         msaa: 8,
+        wrap: None,
     };
     write_picture(
         &dir.path().join("sheet.png"),
@@ -69,6 +70,7 @@ fn a_sheet_with_no_values_or_too_many_is_an_error() {
         down: Some(Vary::parse("shading=phong,flat", &scene).unwrap()),
         cell: [16, 16],
         msaa: 1,
+        wrap: None,
     };
     spec.across.values.clear();
     write_picture(

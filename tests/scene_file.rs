@@ -8,6 +8,31 @@ mod common;
 const COURSE_SCENE: &str = r##"{
   "camera": { "eye": [0, 3, 8], "target": [0, 0, 0], "up": [0, 1, 0],
               "fov_y_deg": 45, "near": 0.1, "far": 100 },
+  "lights": [
+    { "kind": "point", "position": [10, 0, 10], "attenuation": [1, 0, 0],
+      "ambient": "#646464", "diffuse": "#ffffff", "specular": "#ffffff", "on": true }
+  ],
+  "shading": "phong",
+  "color_space": "linear",
+  "normals": "finite_difference",
+  "background": "#000000ff",
+  "objects": [
+    { "kind": "plane",  "visible": true, "position": [0, -1, 0], "size": [10, 10],
+      "material": { "texture": "builtin:wood", "shininess": 20 } },
+    { "kind": "sphere", "visible": true, "position": [-1.5, 0, 0], "radius": 1,
+      "segments": [64, 32], "material": { "texture": "builtin:sphere", "shininess": 20 } },
+    { "kind": "torus",  "visible": true, "position": [1.5, 0, 0], "major_radius": 1,
+      "minor_radius": 0.35, "segments": [64, 32],
+      "material": { "checker": { "cells": [26, 10], "color": "#e0a030", "other": "#000000" },
+                    "ambient": [1, 1, 1], "diffuse": [1, 1, 1], "specular": [1, 1, 1],
+                    "shininess": 20 } }
+  ]
+}"##;
+
+/// The same scene as files wrote it before lights were a list and materials had reflectances.
+const OLD_COURSE_SCENE: &str = r##"{
+  "camera": { "eye": [0, 3, 8], "target": [0, 0, 0], "up": [0, 1, 0],
+              "fov_y_deg": 45, "near": 0.1, "far": 100 },
   "light": { "position": [10, 0, 10], "ambient": "#646464", "diffuse": "#ffffff",
              "specular": "#ffffff", "exponent": 20, "attenuation": [1, 0, 0] },
   "shading": "phong",
@@ -34,6 +59,10 @@ fn error_of(json: &str) -> String {
 #[test]
 fn the_documented_example_is_the_default_scene() {
     assert_eq!(Scene::from_json(COURSE_SCENE).unwrap(), Scene::default());
+    assert_eq!(
+        Scene::from_json(OLD_COURSE_SCENE).unwrap(),
+        Scene::default()
+    );
 }
 
 #[test]

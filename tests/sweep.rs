@@ -20,6 +20,7 @@ fn spec(across: &str, down: Option<&str>, cell: [u32; 2]) -> SweepSpec {
         down: down.map(|d| Vary::parse(d, &scene).unwrap()),
         cell,
         msaa: 4,
+        wrap: None,
     }
 }
 
@@ -389,6 +390,7 @@ fn sweeps_vary_materials_and_lights() {
         down: Some(Vary::parse("lights.1.on=true,false", &scene).unwrap()),
         cell: [32, 24],
         msaa: 1,
+        wrap: None,
     };
     let cells = spec.cells(&scene).unwrap();
     assert_eq!(cells.len(), 6);
@@ -399,10 +401,7 @@ fn sweeps_vary_materials_and_lights() {
     assert_eq!(cells[1].scene.objects[0], scene.objects[0]);
     assert!(cells[1].scene.lights[1].on);
     assert!(!cells[4].scene.lights[1].on);
-    assert_eq!(
-        cells[4].label,
-        ["objects.1.material.preset gold", "lights.1.on false"]
-    );
+    assert_eq!(cells[4].label, ["preset gold", "lights.1.on false"]);
 
     let n = Vary::parse("objects.2.material.shininess=5,500", &scene).unwrap();
     let cells = SweepSpec {
@@ -410,6 +409,7 @@ fn sweeps_vary_materials_and_lights() {
         down: Some(Vary::parse("lights.0.diffuse=#ff0000,#00ff00", &scene).unwrap()),
         cell: [32, 24],
         msaa: 1,
+        wrap: None,
     }
     .cells(&scene)
     .unwrap();

@@ -366,6 +366,22 @@ fn open_and_save_go_through_the_dialog_seam() {
         harness.query_by_label_contains("light.exponent").is_some(),
         "the message is on screen"
     );
+    // A spot whose cone is inside out: the same.
+    let bad = dir.path().join("bad-spot.json");
+    std::fs::write(
+        &bad,
+        r#"{"lights": [{"kind": "spot", "inner_deg": 40, "outer_deg": 30}]}"#,
+    )
+    .unwrap();
+    dialogs.answer(Some(bad));
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    let status = harness.state().status().cloned().expect("a message");
+    assert!(
+        status.is_error && status.text.contains("lights[0].outer_deg"),
+        "{status:?}"
+    );
+    assert_eq!(*harness.state().scene(), Scene::default());
 
     // A good one opens.
     let good = dir.path().join("good.json");
@@ -394,7 +410,13 @@ fn open_and_save_go_through_the_dialog_seam() {
     assert_eq!(harness.state().scene().objects[0].material.shininess, 7.0);
     assert_eq!(
         *dialogs.asked.lock().unwrap(),
-        ["open scene", "open scene", "save scene", "save scene"]
+        [
+            "open scene",
+            "open scene",
+            "open scene",
+            "save scene",
+            "save scene"
+        ]
     );
 }
 
@@ -1242,4 +1264,186 @@ fn scroll_and_click(harness: &mut Harness<'static, Workbench>, label: &str) {
     harness.get_by_label(label).scroll_to_me();
     harness.run();
     harness.get_by_label(label).click();
+}
+
+/// Where a world point shows in the viewport, in points.
+fn on_screen(harness: &Harness<'static, Workbench>, world: glam::Vec3) -> egui::Pos2 {
+    let rect = harness.state().view().viewport_rect.unwrap();
+    let scene = harness.state().scene();
+    let clip = lightbench::render::uniforms::clip_from_view(scene, rect.width() / rect.height())
+        * lightbench::render::uniforms::view_from_world(scene);
+    let ndc = clip.project_point3(world);
+    egui::pos2(
+        rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
+        rect.top() + (1.0 - ndc.y) / 2.0 * rect.height(),
+    )
+}
+
+fn drag(harness: &mut Harness<'static, Workbench>, from: egui::Pos2, by: egui::Vec2) {
+    harness.drag_at(from);
+    harness.hover_at(from + by / 2.0);
+    harness.hover_at(from + by);
+    harness.drop_at(from + by);
+    harness.run();
+}
+
+#[test]
+fn a_spot_light_added_in_the_panel_lights_the_view_drags_and_undoes() {
+    use lightbench::scene::LightKind;
+    let mut harness = workbench(Scripted::default());
+    let before = viewport_image(&mut harness);
+    harness.get_by_label("+ Spot").click();
+    harness.run();
+    let scene = harness.state().scene().clone();
+    assert_eq!(scene.lights.len(), 2);
+    assert_eq!(scene.lights[1].kind, LightKind::Spot);
+    assert_eq!(harness.state().view().selected_light, 1);
+    // Its fields are the panel's now.
+    harness.get_by_role_and_label(egui::accesskit::Role::Slider, "Inner°");
+    harness.get_by_role_and_label(egui::accesskit::Role::Slider, "Outer°");
+    let lit = viewport_image(&mut harness);
+    assert!(
+        max_difference(&before, &lit) > 20,
+        "the spot lights the floor"
+    );
+    // The viewport is still what `lightbench render` draws.
+    let reference = reference_render(&scene, lit.width(), lit.height());
+    assert!(max_difference(&lit, &reference) <= 1);
+
+    // Drag its marker to the right: it moves in the plane facing the camera.
+    let at = on_screen(&harness, scene.lights[1].position);
+    drag(&mut harness, at, egui::vec2(60.0, 0.0));
+    let moved = harness.state().scene().lights[1].position;
+    assert!(
+        moved.x > scene.lights[1].position.x + 0.3,
+        "moved to {moved}"
+    );
+    assert_eq!(harness.state().scene().camera, scene.camera, "no orbit");
+    assert_eq!(harness.state().scene().lights[0], scene.lights[0]);
+
+    // Undo the drag, then the new light.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(
+        harness.state().scene().lights[1].position,
+        scene.lights[1].position
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().lights.len(), 1);
+}
+
+/// The course's light is out of view: its marker sits at the viewport's edge, and dragging
+/// that marker moves the light into view (it used to orbit the camera).
+#[test]
+fn dragging_the_edge_marker_of_a_light_out_of_view_moves_the_light() {
+    let mut harness = workbench(Scripted::default());
+    let scene = harness.state().scene().clone();
+    let rect = harness.state().view().viewport_rect.unwrap();
+    // Where the marker is: from the centre towards the light, at the edge (14 points in).
+    let view = lightbench::render::uniforms::view_from_world(&scene)
+        .transform_point3(scene.lights[0].position);
+    let towards = egui::vec2(view.x, -view.y).normalized();
+    let inside = rect.shrink(14.0);
+    let half = inside.size() / 2.0;
+    let reach = (half.x / towards.x.abs().max(1e-6)).min(half.y / towards.y.abs().max(1e-6));
+    let marker = inside.center() + towards * reach;
+    let to = inside.center() + egui::vec2(100.0, -150.0);
+    drag(&mut harness, marker, to - marker);
+    let after = harness.state().scene();
+    assert_eq!(after.camera, scene.camera, "the camera did not orbit");
+    let moved = after.lights[0].position;
+    assert_ne!(moved, scene.lights[0].position);
+    // It is where the pointer let go.
+    let shown = on_screen(&harness, moved);
+    assert!(
+        shown.distance(to) < 2.0,
+        "the light shows at {shown:?}, dropped at {to:?}"
+    );
+}
+
+/// A preset chosen in the Material panel's menu: the object's Ka, Kd, Ks and n become the
+/// table's, and the viewport's pixels on it are the CPU formula's.
+#[test]
+fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
+    use lightbench::scene::{Material, Preset};
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Sphere 2").click();
+    harness.run();
+    harness.get_by_label("Preset").scroll_to_me();
+    harness.run();
+    harness.get_by_label("Preset").click();
+    harness.run();
+    harness.get_by_label("Gold").click();
+    harness.run();
+    let scene = harness.state().scene().clone();
+    assert_eq!(scene.objects[1].material, Material::preset(Preset::Gold));
+
+    let image = viewport_image(&mut harness);
+    let (w, h) = image.dimensions();
+    let inverse = (lightbench::render::uniforms::clip_from_view(&scene, w as f32 / h as f32)
+        * lightbench::render::uniforms::view_from_world(&scene))
+    .inverse();
+    let object = &scene.objects[1];
+    let mesh = lightbench::mesh::Meshes::default().get(object, scene.normals);
+    let world = object.world_from_object();
+    let lighting = lightbench::shading::Lighting::new(&scene.lights, scene.color_space);
+    let k = lightbench::shading::Reflectance::of(&object.material);
+    let (mut compared, mut worst) = (0, 0u8);
+    // Pixels across the sphere, away from its silhouette.
+    let centre = on_screen(&harness, object.position);
+    let rect = harness.state().view().viewport_rect.unwrap();
+    for dy in (-40..=40).step_by(8) {
+        for dx in (-40..=40).step_by(8) {
+            let (x, y) = (
+                (centre.x - rect.left()) as i32 + dx,
+                (centre.y - rect.top()) as i32 + dy,
+            );
+            let ndc = glam::Vec2::new(
+                2.0 * (x as f32 + 0.5) / w as f32 - 1.0,
+                1.0 - 2.0 * (y as f32 + 0.5) / h as f32,
+            );
+            let near = inverse.project_point3(ndc.extend(0.0));
+            let far = inverse.project_point3(ndc.extend(1.0));
+            let dir = (far - near).normalize();
+            let Some(hit) = lightbench::mesh::ray_hit_detail(&mesh, world, near, dir) else {
+                continue;
+            };
+            let corners = &mesh.indices[hit.triangle * 3..hit.triangle * 3 + 3];
+            let normal: glam::Vec3 = corners
+                .iter()
+                .zip(hit.weights)
+                .map(|(&i, w)| glam::Vec3::from(mesh.vertices[i as usize].normal) * w)
+                .sum();
+            let normal = world
+                .inverse()
+                .transpose()
+                .transform_vector3(normal)
+                .normalize();
+            let fragment = lightbench::shading::Fragment {
+                surface: glam::Vec3::ONE,
+                normal,
+                position: near + dir * hit.t,
+            };
+            let expected = lightbench::shading::shade(
+                scene.shading,
+                scene.color_space,
+                &lighting,
+                &k,
+                scene.camera.eye,
+                &fragment,
+            );
+            let actual = image.get_pixel(x as u32, y as u32).0;
+            for c in 0..3 {
+                let e = (expected[c] * 255.0).round() as u8;
+                worst = worst.max(actual[c].abs_diff(e));
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared > 60, "{compared} pixels on the sphere");
+    assert!(
+        worst <= 2,
+        "the gold sphere is {worst} steps from the formula"
+    );
 }

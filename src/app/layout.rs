@@ -16,6 +16,14 @@ impl Workbench {
             section("Lights").show(ui, |ui| {
                 panels::lights_ui(ui, &mut doc.scene, &mut self.view.selected_light)
             });
+            let selected = self.view.selected;
+            let compared = doc.compare.on.then_some(doc.compare.object);
+            let mut action = section("Material")
+                .show(ui, |ui| {
+                    panels::material_ui(ui, &mut doc.scene, selected, compared)
+                })
+                .body_returned
+                .flatten();
             section("Shading").show(ui, |ui| {
                 panels::shading_ui(ui, &mut doc.scene, &mut self.view.msaa, per_pane)
             });
@@ -31,16 +39,8 @@ impl Workbench {
             section("Compare").show(ui, |ui| {
                 panels::compare_ui(ui, &mut doc.compare, &doc.scene)
             });
-            let selected = self.view.selected;
-            let mut action = section("Objects")
+            if let Some(a) = section("Objects")
                 .show(ui, |ui| panels::objects_ui(ui, &mut doc.scene, selected))
-                .body_returned
-                .flatten();
-            let compared = doc.compare.on.then_some(doc.compare.object);
-            if let Some(a) = section("Material")
-                .show(ui, |ui| {
-                    panels::material_ui(ui, &mut doc.scene, selected, compared)
-                })
                 .body_returned
                 .flatten()
             {
@@ -86,7 +86,7 @@ impl Workbench {
             match &self.status {
                 Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("Error: {text}")),
                 Some(Status { text, .. }) => ui.label(text.as_str()),
-                None => ui.weak("Left drag: orbit · right drag: pan · wheel: zoom · click: select · Ctrl-drag: turn it · drag the sun marker: move the light"),
+                None => ui.weak("Left drag: orbit · right drag: pan · wheel: zoom · click: select · Ctrl-drag: turn it · drag a light's marker (at the edge when out of view): move the light"),
             };
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 let name = self.document.path.as_deref().map_or("course scene".to_string(), |p| p.display().to_string());

@@ -185,24 +185,28 @@ fn light_ui(ui: &mut Ui, light: &mut Light, index: usize) {
             .response
             .labelled_by(label.id);
     });
-    colour(
-        ui,
-        "Ambient La",
-        "La, the ambient light: lights every surface evenly, facing the light or not",
-        &mut light.ambient,
-    );
-    colour(
-        ui,
-        "Diffuse Ld",
-        "Ld, the diffuse light: brightest where the surface faces the light (N·L)",
-        &mut light.diffuse,
-    );
-    colour(
-        ui,
-        "Specular Ls",
-        "Ls, the specular light: the highlight where the light's reflection meets the eye (R·V)",
-        &mut light.specular,
-    );
+    // La, Ld, Ls on one row: the panel stays short.
+    ui.horizontal(|ui| {
+        for (label, hover, c) in [
+            (
+                "Ambient La",
+                "La, the ambient light: lights every surface evenly, facing the light or not",
+                &mut light.ambient,
+            ),
+            (
+                "Diffuse Ld",
+                "Ld, the diffuse light: brightest where the surface faces the light (N·L)",
+                &mut light.diffuse,
+            ),
+            (
+                "Specular Ls",
+                "Ls, the specular light: the highlight where the light's reflection meets the eye (R·V)",
+                &mut light.specular,
+            ),
+        ] {
+            colour(ui, label, hover, c);
+        }
+    });
     if light.kind.has_position() {
         vec3(
             ui,

@@ -60,6 +60,7 @@ impl SweepDialog {
             },
             cell: self.cell,
             msaa,
+            wrap: None,
         };
         spec.check().map_err(|e| e.to_string())?;
         Ok(spec)

@@ -91,7 +91,8 @@ struct CachedTexture {
 #[derive(Default)]
 struct Shared {
     /// By sample count.
-    pipelines: HashMap<u32, Arc<Pipelines>>,
+    /// By sample count and number of lights that are on (the shader's `LIGHT_COUNT`).
+    pipelines: HashMap<(u32, u32), Arc<Pipelines>>,
     meshes: HashMap<MeshKey, Arc<GpuMesh>>,
     textures: HashMap<TextureSource, CachedTexture>,
     counts: ResourceCounts,
@@ -200,9 +201,10 @@ impl GpuCache {
         self.device.limits().max_texture_dimension_2d
     }
 
-    /// Makes the pipelines for `msaa` samples now, rather than at the first render.
-    pub fn warm_up(&self, msaa: u32) {
-        self.pipelines(msaa);
+    /// Makes the pipelines for `msaa` samples and `scene`'s lights now, rather than at the
+    /// first render.
+    pub fn warm_up(&self, msaa: u32, scene: &Scene) {
+        self.pipelines(msaa, uniforms::lights_on(scene));
     }
 
     /// Whether the texture of `source` is on the device already.
@@ -311,11 +313,19 @@ impl GpuCache {
             .retain(|_, t| !t.used || Arc::strong_count(&t.view) > 1);
     }
 
-    /// The pipelines for `msaa` samples, made the first time they are asked for.
-    fn pipelines(&self, msaa: u32) -> Arc<Pipelines> {
-        if let Some(p) = self.shared().pipelines.get(&msaa) {
+    /// The pipelines for `msaa` samples and `lights` lights on, made the first time they are
+    /// asked for. The light count is a pipeline constant: the shader's light loop then has a
+    /// fixed length, which a CPU rasteriser runs far faster than a loop of unknown length.
+    fn pipelines(&self, msaa: u32, lights: u32) -> Arc<Pipelines> {
+        let key = (msaa, lights);
+        if let Some(p) = self.shared().pipelines.get(&key) {
             return p.clone();
         }
+        let constants = [("LIGHT_COUNT", lights as f64)];
+        let options = || wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
         let make = |label, blend, depth_write_enabled| {
             self.device
                 .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -324,7 +334,7 @@ impl GpuCache {
                     vertex: wgpu::VertexState {
                         module: &self.shader,
                         entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
+                        compilation_options: options(),
                         buffers: &[Some(wgpu::VertexBufferLayout {
                             array_stride: size_of::<mesh::Vertex>() as u64,
                             step_mode: wgpu::VertexStepMode::Vertex,
@@ -350,7 +360,7 @@ impl GpuCache {
                     fragment: Some(wgpu::FragmentState {
                         module: &self.shader,
                         entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
+                        compilation_options: options(),
                         targets: &[Some(wgpu::ColorTargetState {
                             format: COLOR_FORMAT,
                             blend,
@@ -383,11 +393,11 @@ impl GpuCache {
         });
         let mut shared = self.shared();
         // Two threads may have made them at once: the first kept wins, the count says so.
-        if let Some(p) = shared.pipelines.get(&msaa) {
+        if let Some(p) = shared.pipelines.get(&key) {
             return p.clone();
         }
         shared.counts.pipelines += 2;
-        shared.pipelines.insert(msaa, pipelines.clone());
+        shared.pipelines.insert(key, pipelines.clone());
         pipelines
     }
 
@@ -575,8 +585,8 @@ impl Renderer {
         view: &uniforms::View,
         encoder: &mut wgpu::CommandEncoder,
     ) {
-        let pipelines = self.cache.pipelines(target.msaa);
         let frame = FrameUniform::new(scene, view);
+        let pipelines = self.cache.pipelines(target.msaa, frame.light_count);
         self.cache
             .queue
             .write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));

@@ -110,6 +110,11 @@ impl View {
     }
 }
 
+/// The lights of `scene` that are on, as many as the shader takes: its `LIGHT_COUNT`.
+pub fn lights_on(scene: &Scene) -> u32 {
+    scene.lights.iter().filter(|l| l.on).count().min(MAX_LIGHTS) as u32
+}
+
 impl FrameUniform {
     pub fn new(scene: &Scene, view: &View) -> FrameUniform {
         let lighting = Lighting::new(&scene.lights, scene.color_space);
@@ -133,7 +138,7 @@ impl FrameUniform {
                 ColorSpace::Linear => 0,
                 ColorSpace::Gamma => 1,
             },
-            light_count: lighting.sources.len().min(MAX_LIGHTS) as u32,
+            light_count: lights_on(scene),
             _pad: [0; 3],
             lights,
         }

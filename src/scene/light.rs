@@ -125,8 +125,9 @@ impl Light {
     /// A new light of `kind` as the panel adds it: placed to light the course's scene.
     pub fn new(kind: LightKind) -> Light {
         match kind {
+            // In view of the course's camera, up and to the left.
             LightKind::Point => Light {
-                position: Vec3::new(-4.0, 4.0, 4.0),
+                position: Vec3::new(-2.0, 2.5, 2.0),
                 ..Light::default()
             },
             LightKind::Directional => Light {
@@ -137,9 +138,10 @@ impl Light {
                 specular: Srgb([0x60, 0x60, 0x70]),
                 ..Light::default()
             },
+            // Above the floor between the sphere and the torus, in view, pointing down.
             LightKind::Spot => Light {
                 kind,
-                position: Vec3::new(0.0, 4.0, 0.0),
+                position: Vec3::new(0.0, 2.5, 1.0),
                 direction: DEFAULT_DIRECTION,
                 attenuation: [1.0, 0.09, 0.032],
                 ambient: Srgb::BLACK,

@@ -51,6 +51,10 @@ pub struct SweepSpec {
     /// Each cell's size in pixels.
     pub cell: [u32; 2],
     pub msaa: u32,
+    /// With one varied field: its values in rows of this many cells (a grid of the 24
+    /// presets, say) instead of one long row.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wrap: Option<u32>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -142,11 +146,19 @@ pub struct Cell {
 
 impl SweepSpec {
     pub fn columns(&self) -> u32 {
-        self.across.values.len() as u32
+        let count = self.across.values.len() as u32;
+        match self.wrap {
+            Some(wrap) if self.down.is_none() => count.min(wrap.max(1)),
+            _ => count,
+        }
     }
 
     pub fn rows(&self) -> u32 {
-        self.down.as_ref().map_or(1, |d| d.values.len() as u32)
+        match (&self.down, self.wrap) {
+            (Some(d), _) => d.values.len() as u32,
+            (None, Some(_)) => (self.across.values.len() as u32).div_ceil(self.columns().max(1)),
+            (None, None) => 1,
+        }
     }
 
     /// Checks the spec's own limits (the values were checked when parsed).
@@ -172,6 +184,19 @@ impl SweepSpec {
                 "{cells} cells of {w}x{h} make a sheet over {} megapixels: use fewer values or smaller cells",
                 MAX_IN_MEMORY_PIXELS >> 20
             )));
+        }
+        if let Some(wrap) = self.wrap {
+            if self.down.is_some() {
+                return Err(SweepError::Spec(
+                    "wrap is for one varied field; with two, the second already makes the rows"
+                        .into(),
+                ));
+            }
+            if wrap == 0 {
+                return Err(SweepError::Spec(
+                    "wrap must be at least 1 cell a row".into(),
+                ));
+            }
         }
         if let Some(down) = &self.down
             && down.field == self.across.field
@@ -210,11 +235,19 @@ impl SweepSpec {
                 if let (Some(d), Some(v)) = (&self.down, down_value) {
                     edits.push((d.field.as_str(), v.as_str()));
                 }
+                // One field wrapped: the values flow into rows.
+                let (column, row) = match (self.wrap, &self.down) {
+                    (Some(_), None) => {
+                        let columns = self.columns() as usize;
+                        (column % columns, column / columns)
+                    }
+                    _ => (column, row),
+                };
                 cells.push(Cell {
                     column: column as u32,
                     row: row as u32,
                     scene: scene_with(&json, &edits)?,
-                    label: edits.iter().map(|(f, v)| format!("{f} {v}")).collect(),
+                    label: edits.iter().map(|(f, v)| caption(f, v)).collect(),
                 });
             }
         }
@@ -362,7 +395,9 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
                 .collect()
         })
         .unwrap_or_default();
-    let one_shininess = shininesses.windows(2).all(|w| w[0] == w[1]);
+    // A varied material (a preset) varies the shininess too.
+    let varies_material = varied.iter().any(|f| f.contains(".material."));
+    let one_shininess = !varies_material && shininesses.windows(2).all(|w| w[0] == w[1]);
     let mut fixed_items: Vec<String> = Vec::new();
     for field in fixed.iter().filter(|f| !varied.contains(f)) {
         if *field == "light.exponent" && !one_shininess {
@@ -389,6 +424,15 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
     }
     items.push(line);
     items
+}
+
+/// A cell's caption for one field: `field value`; a preset by its name alone (`preset gold`),
+/// the object it is on being in the title.
+fn caption(field: &str, value: &str) -> String {
+    match target(field) {
+        Target::Preset(_) => format!("preset {value}"),
+        Target::Path(_) | Target::EveryShininess => format!("{field} {value}"),
+    }
 }
 
 /// A JSON value as a label shows it: `#646464`, `20`, `10, 0, 10`.

@@ -1,0 +1,66 @@
+//! The steady-state time of one frame of the viewport's render: the course scene (or a scene
+//! file) at 1060x850 with MSAA 4, drawn 5 times to warm up (the driver compiles shaders at the
+//! first draws), then 30 times, waiting for the GPU each time; prints the median. With
+//! `--lights N` the scene's first light is copied to N lights, each 1/N as bright.
+//! `cargo run --release --example frame_time [-- [--lights N] [FILE.json]]`.
+
+use lightbench::render::{Gpu, Renderer, uniforms};
+use lightbench::scene::Scene;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut lights = None;
+    let mut file = None;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--lights" => {
+                lights = args.get(i + 1).and_then(|n| n.parse::<usize>().ok());
+                i += 1;
+            }
+            other => file = Some(other.to_string()),
+        }
+        i += 1;
+    }
+    let mut scene = match &file {
+        Some(path) => Scene::load(std::path::Path::new(path)).unwrap_or_else(|e| panic!("{e}")),
+        None => Scene::default(),
+    };
+    if let Some(n) = lights {
+        let first = scene.lights[0].clone();
+        scene.lights = (0..n)
+            .map(|k| {
+                let mut light = first.clone();
+                light.position.x += k as f32;
+                light
+            })
+            .collect();
+    }
+    let (width, height) = (1060, 850);
+    let gpu = Gpu::new().unwrap_or_else(|e| panic!("{e}"));
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    renderer
+        .prepare(&scene, std::path::Path::new("."))
+        .expect("the scene prepares");
+    let target = renderer.new_target(width, height, 4).expect("a target");
+    let view = uniforms::View::whole(&scene, width, height);
+    let mut times = Vec::new();
+    for k in 0..35 {
+        let started = std::time::Instant::now();
+        renderer
+            .submit_render_view(&scene, &target, &view)
+            .expect("renders");
+        if k >= 5 {
+            times.push(started.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "{} light(s), {width}x{height} MSAA 4, on {}: median {:.1} ms a frame (fastest {:.1}, slowest {:.1})",
+        scene.lights.len(),
+        gpu.describe(),
+        times[times.len() / 2],
+        times[0],
+        times[times.len() - 1]
+    );
+}
