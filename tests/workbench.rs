@@ -1447,3 +1447,35 @@ fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
         "the gold sphere is {worst} steps from the formula"
     );
 }
+
+/// A directional light's arrow points at the camera's target from a third of the way to the
+/// eye; dragging its tail turns the light, and nothing else moves.
+#[test]
+fn dragging_a_directional_lights_arrow_turns_it() {
+    use lightbench::scene::LightKind;
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("+ Directional").click();
+    harness.run();
+    let scene = harness.state().scene().clone();
+    let light = &scene.lights[1];
+    assert_eq!(light.kind, LightKind::Directional);
+    let reach = (scene.camera.eye - scene.camera.target).length() / 3.0;
+    let tail = scene.camera.target - light.direction.normalize() * reach;
+    let at = on_screen(&harness, tail);
+    drag(&mut harness, at, egui::vec2(-80.0, 30.0));
+    let after = harness.state().scene();
+    let turned = after.lights[1].direction;
+    assert!(
+        turned.normalize().dot(light.direction.normalize()) < 0.99,
+        "the light turned: {} to {turned}",
+        light.direction
+    );
+    assert!((turned.length() - 1.0).abs() < 1e-4);
+    assert_eq!(after.camera, scene.camera);
+    assert_eq!(after.lights[0], scene.lights[0]);
+    // The tail went the pointer's way: left on screen, so the light travels more to the right.
+    let right = (scene.camera.target - scene.camera.eye)
+        .cross(scene.camera.up)
+        .normalize();
+    assert!(turned.dot(right) > light.direction.normalize().dot(right));
+}
