@@ -78,9 +78,13 @@ pub struct RenderArgs {
     /// Scene file (JSON); without it, the course's scene.
     #[arg(long, value_name = "FILE.json", conflicts_with = "from")]
     pub scene: Option<PathBuf>,
-    /// Render again the scene and settings a lightbench PNG carries.
+    /// Render again the scene and settings a lightbench PNG carries (a compare picture: all its
+    /// panes, with their labels).
     #[arg(long, value_name = "CAPTURE.png")]
     pub from: Option<PathBuf>,
+    /// With --from a compare picture: only its scene, without the panes.
+    #[arg(long)]
+    pub single: bool,
     /// Image size in pixels, each side 1 to 65536 (beyond the GPU's limit it renders in tiles)
     /// [default: 1280x720, or the capture's with --from].
     #[arg(long, value_name = "WxH", value_parser = parse_size, allow_hyphen_values = true)]
@@ -265,13 +269,24 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
             args.out.display()
         )));
     }
-    let (scene, base_dir, stored) = match (&args.scene, &args.from) {
-        (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
+    if args.single && args.from.is_none() {
+        return Err(CliError::Usage(
+            "--single renders the scene alone of a compare picture given with --from".into(),
+        ));
+    }
+    let (scene, base_dir, stored, compare) = match (&args.scene, &args.from) {
+        (Some(path), _) => (Scene::load(path)?, folder_of(path), None, None),
         (None, Some(capture)) => {
             let metadata = crate::picture::read_metadata(capture)?;
-            (metadata.scene, folder_of(capture), Some(metadata.capture))
+            let compare = metadata.compare.filter(|_| !args.single);
+            (
+                metadata.scene,
+                folder_of(capture),
+                Some(metadata.capture),
+                compare,
+            )
         }
-        (None, None) => (Scene::default(), PathBuf::from("."), None),
+        (None, None) => (Scene::default(), PathBuf::from("."), None, None),
     };
     // Given flags win; then what the capture stored; then the defaults.
     let (width, height) = args
@@ -305,6 +320,35 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
 
     let side = settings.width.max(settings.height) * settings.supersample;
     let mut progress = Progress::on_terminal(side > settings.tile);
+    if let Some(compare) = compare {
+        // A compare picture again: every pane, labelled, one image.
+        let written = crate::picture::write_compare(
+            &mut renderer,
+            &scene,
+            &base_dir,
+            &compare,
+            &settings,
+            &args.out,
+            format,
+            &mut crate::capture::Control {
+                cancel: &AtomicBool::new(false),
+                progress: &mut |share| progress.show(share),
+                tap: &mut |_| {},
+            },
+        );
+        progress.clear();
+        written?;
+        stages.done("panes");
+        if args.stats {
+            stages.print(&format!(
+                "{width}x{height}, {} panes, MSAA {}x, on {}",
+                compare.panes.len(),
+                settings.msaa,
+                gpu.describe()
+            ));
+        }
+        return Ok(());
+    }
     let times = crate::picture::write_capture(
         &mut renderer,
         &scene,

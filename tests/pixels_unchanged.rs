@@ -449,3 +449,59 @@ fn pictures_made_before_materials_and_lights_render_the_same_pixels() {
     .expect("the compare picture renders again");
     assert!(again == decoded(&picture), "compare.png");
 }
+
+/// `render --from` a compare picture renders the picture again, every pane with its label, to
+/// the same pixels; `--single` renders its scene alone, as a capture of it would.
+#[test]
+fn render_from_a_compare_picture_renders_its_panes_and_single_its_scene() {
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join(BEFORE_MATERIALS);
+    let picture = fixtures.join("compare.png");
+    let dir = tempfile::tempdir().unwrap();
+    run_ok(
+        &[
+            "render",
+            "--from",
+            picture.to_str().unwrap(),
+            "--out",
+            "again.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        decoded(&dir.path().join("again.png")) == decoded(&picture),
+        "the compare picture, rendered again"
+    );
+    let metadata = lightbench::picture::read_metadata(&dir.path().join("again.png")).unwrap();
+    assert!(metadata.compare.is_some(), "it carries its panes again");
+
+    run_ok(
+        &[
+            "render",
+            "--from",
+            picture.to_str().unwrap(),
+            "--single",
+            "--out",
+            "single.png",
+        ],
+        dir.path(),
+    );
+    let metadata = lightbench::picture::read_metadata(&picture).unwrap();
+    let gpu = common::gpu();
+    let mut renderer = lightbench::render::Renderer::new(&gpu.device, &gpu.queue);
+    let alone = lightbench::capture::Control::quiet(|control| {
+        lightbench::capture::capture_image_with(
+            &mut renderer,
+            &metadata.scene,
+            Path::new("."),
+            &metadata.capture,
+            control,
+        )
+    })
+    .unwrap();
+    assert!(
+        decoded(&dir.path().join("single.png")) == alone,
+        "--single: the scene alone"
+    );
+    let out = common::lightbench(&["render", "--single", "--out", "x.png"], dir.path());
+    common::assert_error(&out, &["--single", "--from"]);
+}
