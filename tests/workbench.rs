@@ -382,6 +382,16 @@ fn open_and_save_go_through_the_dialog_seam() {
         "{status:?}"
     );
     assert_eq!(*harness.state().scene(), Scene::default());
+    // The next edit is about something else: the error goes.
+    harness.get_by_label("Gouraud").click();
+    harness.run();
+    assert_eq!(
+        harness.state().status(),
+        None,
+        "the old error stays beside a new edit"
+    );
+    harness.get_by_label("Phong").click();
+    harness.run();
 
     // A good one opens.
     let good = dir.path().join("good.json");
@@ -1478,4 +1488,35 @@ fn dragging_a_directional_lights_arrow_turns_it() {
         .cross(scene.camera.up)
         .normalize();
     assert!(turned.dot(right) > light.direction.normalize().dot(right));
+}
+
+/// A double-click resets the view and selects nothing: its first click's pick is taken back.
+#[test]
+fn a_double_click_resets_the_view_without_selecting() {
+    let mut harness = workbench(Scripted::default());
+    let home = harness.state().scene().camera.clone();
+    harness.state_mut().scene_mut().camera.eye = glam::Vec3::new(3.0, 4.0, 6.0);
+    harness.run();
+    let sphere = on_screen(&harness, harness.state().scene().objects[1].position);
+    harness.event(egui::Event::PointerMoved(sphere));
+    // The harness runs a frame of 0.25 s for each event: give the double-click the time its
+    // four events take there.
+    harness
+        .ctx
+        .options_mut(|o| o.input_options.max_double_click_delay = 1.0);
+    for pressed in [true, false, true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos: sphere,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
+    harness.step();
+    harness.run();
+    assert_eq!(harness.state().scene().camera, home, "the view was reset");
+    assert_eq!(harness.state().view().selected, None, "nothing selected");
+    // One click still selects.
+    click_at(&mut harness, sphere, egui::Modifiers::NONE);
+    assert_eq!(harness.state().view().selected, Some(1));
 }

@@ -135,9 +135,10 @@ impl Document {
         self.history = History::new(&self.scene, &self.compare);
     }
 
-    /// Records this frame's state as one edit if it changed (not while `interacting`).
-    pub fn record(&mut self, interacting: bool) {
-        self.history.record(&self.scene, &self.compare, interacting);
+    /// Records this frame's state as one edit if it changed (not while `interacting`);
+    /// whether it did.
+    pub fn record(&mut self, interacting: bool) -> bool {
+        self.history.record(&self.scene, &self.compare, interacting)
     }
 
     /// Puts the camera back where the scene had it.

@@ -76,11 +76,12 @@ impl History {
 
     /// Records `scene` and `compare` as one edit if they changed since the last one. While
     /// `interacting` (a drag is under way) nothing is recorded, so a whole drag is one step.
-    pub fn record(&mut self, scene: &Scene, compare: &Compare, interacting: bool) {
+    /// Whether an edit was recorded.
+    pub fn record(&mut self, scene: &Scene, compare: &Compare, interacting: bool) -> bool {
         if interacting
             || (same_edit(&self.committed.scene, scene) && self.committed.compare == *compare)
         {
-            return;
+            return false;
         }
         let now = Snapshot {
             scene: scene.clone(),
@@ -92,6 +93,7 @@ impl History {
             self.undo.remove(0);
         }
         self.redo.clear();
+        true
     }
 
     pub fn can_undo(&self) -> bool {

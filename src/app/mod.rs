@@ -362,8 +362,13 @@ impl eframe::App for Workbench {
             self.gallery_request(request);
         }
         self.sweep_window(&ctx);
-        // A drag is one edit: record it when the button is released.
-        self.document.record(ctx.input(|i| i.pointer.any_down()));
+        // A drag is one edit: record it when the button is released. An error said before it
+        // is about something else now: it goes.
+        if self.document.record(ctx.input(|i| i.pointer.any_down()))
+            && self.status.as_ref().is_some_and(|s| s.is_error)
+        {
+            self.status = None;
+        }
         self.count_frame();
     }
 

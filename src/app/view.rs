@@ -61,6 +61,9 @@ pub struct View {
     /// The lit pixel under the pointer, if any.
     pub hover: Option<Hover>,
     drag: Option<Drag>,
+    /// The selection before the last click: a double-click (reset view) puts it back, so its
+    /// first click does not also select.
+    selected_before_click: Option<usize>,
 }
 
 impl Default for View {
@@ -75,6 +78,7 @@ impl Default for View {
             viewport_px: [0, 0],
             hover: None,
             drag: None,
+            selected_before_click: None,
         }
     }
 }
@@ -302,11 +306,13 @@ impl View {
         }
         if response.double_clicked() {
             doc.reset_view();
+            self.selected = self.selected_before_click;
         } else if response.clicked()
             && let Some(p) = pointer
         {
             let pane = self.pane_at(p);
             let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
+            self.selected_before_click = self.selected;
             self.selected = navigation::pick(meshes, &doc.pane_scene(pane), pane_rect, p);
         }
         if response.hovered() {
