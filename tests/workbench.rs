@@ -1520,3 +1520,28 @@ fn a_double_click_resets_the_view_without_selecting() {
     click_at(&mut harness, sphere, egui::Modifiers::NONE);
     assert_eq!(harness.state().view().selected, Some(1));
 }
+
+/// A session saved by an older lightbench, whose scene this one cannot read (its materials
+/// were another shape): the scene's file opens again, and the status line says so.
+#[test]
+fn a_session_from_an_older_version_opens_its_scene_file_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("mine.json");
+    std::fs::write(&file, r#"{"shading": "flat", "light": {"exponent": 9}}"#).unwrap();
+    let mut storage = MemoryStorage::default();
+    // The older session's form: its scene's material an enum this version does not read.
+    let old = format!(
+        r#"(scene: (objects: [(kind: sphere, material: Color("ff0000"))]), scene_path: Some("{}"), home_camera: (), msaa: 4)"#,
+        file.display()
+    );
+    eframe::Storage::set_string(&mut storage, "lightbench session", old);
+    let storage: &'static MemoryStorage = Box::leak(Box::new(storage));
+    let mut harness = workbench_with(Scripted::default(), None, Some(storage));
+    harness.run();
+    let state = harness.state();
+    assert_eq!(state.scene().shading, Shading::Flat);
+    assert_eq!(state.scene().objects[0].material.shininess, 9.0);
+    assert_eq!(state.scene_path(), Some(file.as_path()));
+    let status = state.status().cloned().expect("a message");
+    assert!(status.text.contains("older lightbench"), "{status:?}");
+}
