@@ -1545,3 +1545,28 @@ fn a_session_from_an_older_version_opens_its_scene_file_again() {
     let status = state.status().cloned().expect("a message");
     assert!(status.text.contains("older lightbench"), "{status:?}");
 }
+
+/// The side panel's controls stay where they are when the pointer moves into the viewport and
+/// its angle readout appears (it used to push every control below it down by a line or two).
+#[test]
+fn the_panel_stays_put_when_the_pointer_enters_the_viewport() {
+    let mut harness = workbench(Scripted::default());
+    let place = |harness: &Harness<'static, Workbench>| {
+        ["Compare panes", "Plane 1", "+ Torus"].map(|label| harness.get_by_label(label).rect())
+    };
+    let before = place(&harness);
+    let scene = harness.state().scene().clone();
+    // On the sphere's lit side, on the floor far from any highlight, then away again.
+    for at in [
+        on_screen(&harness, scene.objects[1].position + glam::Vec3::new(0.4, 0.2, 0.8)),
+        on_screen(&harness, glam::Vec3::new(-1.0, -1.0, 3.0)),
+    ] {
+        harness.hover_at(at);
+        harness.run();
+        assert!(harness.state().view().hover.is_some(), "the pointer is on a surface at {at:?}");
+        assert_eq!(place(&harness), before, "the panel moved");
+    }
+    harness.hover_at(egui::pos2(5.0, 40.0));
+    harness.run();
+    assert_eq!(place(&harness), before, "the panel moved");
+}

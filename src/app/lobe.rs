@@ -151,28 +151,34 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32, f32)>) 
     for curve in curves {
         ui.colored_label(curve.colour, curve.summary());
     }
-    match hover.and_then(|(i, angle, n)| Some((curves.get(i)?, angle, n))) {
-        Some((curve, angle, _)) if curve.has_highlight() && angle > 90.0 => {
-            ui.colored_label(
-                curve.colour,
-                format!(
-                    "Pointer ({}): {angle:.0}° from the mirror direction: no highlight there",
-                    curve.key
-                ),
-            );
+    // Two lines kept for the pointer's readout whether or not the pointer is on a surface,
+    // so nothing below moves when it comes and goes.
+    let line = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
+    ui.allocate_ui(egui::vec2(ui.available_width(), 2.0 * line), |ui| {
+        ui.set_min_height(2.0 * line);
+        match hover.and_then(|(i, angle, n)| Some((curves.get(i)?, angle, n))) {
+            Some((curve, angle, _)) if curve.has_highlight() && angle > 90.0 => {
+                ui.colored_label(
+                    curve.colour,
+                    format!(
+                        "Pointer ({}): {angle:.0}° from the mirror direction: no highlight there",
+                        curve.key
+                    ),
+                );
+            }
+            Some((curve, angle, n)) if curve.has_highlight() => {
+                let y = shading::specular_lobe(n, curve.blinn(), angle);
+                ui.colored_label(
+                    curve.colour,
+                    format!(
+                        "Pointer ({}): {angle:.1}° from the mirror direction, {y:.2} of the peak",
+                        curve.key
+                    ),
+                );
+            }
+            _ => {
+                ui.weak("Point at a lit surface to mark its angle on the plot");
+            }
         }
-        Some((curve, angle, n)) if curve.has_highlight() => {
-            let y = shading::specular_lobe(n, curve.blinn(), angle);
-            ui.colored_label(
-                curve.colour,
-                format!(
-                    "Pointer ({}): {angle:.1}° from the mirror direction, {y:.2} of the peak",
-                    curve.key
-                ),
-            );
-        }
-        _ => {
-            ui.weak("Point at a lit surface to mark its angle on the plot");
-        }
-    }
+    });
 }
