@@ -1558,15 +1558,49 @@ fn the_panel_stays_put_when_the_pointer_enters_the_viewport() {
     let scene = harness.state().scene().clone();
     // On the sphere's lit side, on the floor far from any highlight, then away again.
     for at in [
-        on_screen(&harness, scene.objects[1].position + glam::Vec3::new(0.4, 0.2, 0.8)),
+        on_screen(
+            &harness,
+            scene.objects[1].position + glam::Vec3::new(0.4, 0.2, 0.8),
+        ),
         on_screen(&harness, glam::Vec3::new(-1.0, -1.0, 3.0)),
     ] {
         harness.hover_at(at);
         harness.run();
-        assert!(harness.state().view().hover.is_some(), "the pointer is on a surface at {at:?}");
+        assert!(
+            harness.state().view().hover.is_some(),
+            "the pointer is on a surface at {at:?}"
+        );
         assert_eq!(place(&harness), before, "the panel moved");
     }
     harness.hover_at(egui::pos2(5.0, 40.0));
     harness.run();
     assert_eq!(place(&harness), before, "the panel moved");
+}
+
+/// A colour can be typed as the scene file writes it, `#rrggbb`, and each colour's field shows
+/// it so.
+#[test]
+fn colours_are_typed_and_shown_in_hex() {
+    let mut harness = workbench(Scripted::default());
+    assert_eq!(
+        harness.get_by_label("Ambient La hex").value().as_deref(),
+        Some("#646464")
+    );
+    harness
+        .get_by_label("Diffuse Ld hex")
+        .set_text_value_accesskit("#ff8000");
+    harness.run();
+    assert_eq!(
+        harness.state().scene().lights[0].diffuse,
+        lightbench::scene::Srgb([255, 128, 0])
+    );
+    // Not a colour (yet): nothing changes.
+    harness
+        .get_by_label("Specular Ls hex")
+        .set_text_value_accesskit("#12");
+    harness.run();
+    assert_eq!(
+        harness.state().scene().lights[0].specular,
+        lightbench::scene::Srgb::WHITE
+    );
 }

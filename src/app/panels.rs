@@ -33,9 +33,46 @@ fn labelled(
 }
 
 fn colour(ui: &mut Ui, label: &str, hover: &str, colour: &mut Srgb) -> egui::Response {
-    labelled(ui, label, hover, |ui| {
-        egui::color_picker::color_edit_button_srgb(ui, &mut colour.0)
+    ui.horizontal(|ui| {
+        let name = ui.label(label).on_hover_text(hover);
+        let picker = egui::color_picker::color_edit_button_srgb(ui, &mut colour.0)
+            .labelled_by(name.id)
+            .on_hover_text(hover);
+        hex_field(ui, label, colour);
+        picker
     })
+    .inner
+}
+
+/// The colour as the scene file writes it, `#rrggbb`, to read or type: what is typed is taken
+/// once it is a colour, and shown as written again when the field is left.
+fn hex_field(ui: &mut Ui, label: &str, colour: &mut Srgb) {
+    let id = ui.make_persistent_id(("hex", label));
+    let mut text = ui
+        .data(|d| d.get_temp::<String>(id))
+        .unwrap_or_else(|| colour.to_string());
+    let response = ui.add(
+        egui::TextEdit::singleline(&mut text)
+            .desired_width(58.0)
+            .char_limit(7)
+            .font(egui::TextStyle::Monospace),
+    );
+    let response = response.on_hover_text(format!("{label} as #rrggbb"));
+    response.widget_info(|| {
+        let mut info = egui::WidgetInfo::text_edit(true, text.clone(), text.clone(), "#rrggbb");
+        info.label = Some(format!("{label} hex"));
+        info
+    });
+    if response.changed()
+        && let Ok(typed) = text.trim().parse::<Srgb>()
+    {
+        *colour = typed;
+    }
+    if response.has_focus() {
+        ui.data_mut(|d| d.insert_temp(id, text));
+    } else {
+        ui.data_mut(|d| d.remove::<String>(id));
+    }
 }
 
 fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f64) {
@@ -185,28 +222,25 @@ fn light_ui(ui: &mut Ui, light: &mut Light, index: usize) {
             .response
             .labelled_by(label.id);
     });
-    // La, Ld, Ls on one row: the panel stays short.
-    ui.horizontal(|ui| {
-        for (label, hover, c) in [
-            (
-                "Ambient La",
-                "La, the ambient light: lights every surface evenly, facing the light or not",
-                &mut light.ambient,
-            ),
-            (
-                "Diffuse Ld",
-                "Ld, the diffuse light: brightest where the surface faces the light (N·L)",
-                &mut light.diffuse,
-            ),
-            (
-                "Specular Ls",
-                "Ls, the specular light: the highlight where the light's reflection meets the eye (R·V)",
-                &mut light.specular,
-            ),
-        ] {
-            colour(ui, label, hover, c);
-        }
-    });
+    for (label, hover, c) in [
+        (
+            "Ambient La",
+            "La, the ambient light: lights every surface evenly, facing the light or not",
+            &mut light.ambient,
+        ),
+        (
+            "Diffuse Ld",
+            "Ld, the diffuse light: brightest where the surface faces the light (N·L)",
+            &mut light.diffuse,
+        ),
+        (
+            "Specular Ls",
+            "Ls, the specular light: the highlight where the light's reflection meets the eye (R·V)",
+            &mut light.specular,
+        ),
+    ] {
+        colour(ui, label, hover, c);
+    }
     if light.kind.has_position() {
         vec3(
             ui,
@@ -456,6 +490,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene) {
                     }
                     if let Some(c) = own {
                         egui::color_picker::color_edit_button_srgb(ui, &mut c.0);
+                        hex_field(ui, &format!("{name} {what}"), c);
                     }
                 }
             });
