@@ -719,7 +719,7 @@ fn a_picture_is_the_scene_without_the_ui() {
 fn typed_size_and_transparency_go_into_the_picture() {
     let mut harness = workbench(Scripted::default());
     harness.state_mut().picture_settings_mut().size = lightbench::app::PictureSize::Fixed(97, 61);
-    harness.get_by_label("transparent").click();
+    scroll_and_click(&mut harness, "transparent");
     harness.run();
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
     wait_for_picture(&mut harness);

@@ -53,7 +53,7 @@ fn hex_field(ui: &mut Ui, label: &str, colour: &mut Srgb) {
         .unwrap_or_else(|| colour.to_string());
     let response = ui.add(
         egui::TextEdit::singleline(&mut text)
-            .desired_width(58.0)
+            .desired_width(72.0)
             .char_limit(7)
             .font(egui::TextStyle::Monospace),
     );

@@ -7,7 +7,7 @@ use crate::scene::Scene;
 use crate::sweep::{SweepSpec, Vary};
 
 /// Fields people sweep most, with values to start from.
-const COMMON: [(&str, &str); 10] = [
+const COMMON: [(&str, &str); 13] = [
     ("exponent", "1,4,16,64,256"),
     ("shading", "phong,blinn_phong,gouraud,flat"),
     ("color_space", "linear,gamma"),
@@ -18,6 +18,9 @@ const COMMON: [(&str, &str); 10] = [
     ("light.position", "10,0,10;0,10,0;-10,5,5"),
     ("light.attenuation", "1,0,0;1,0.1,0;1,0,0.02"),
     ("camera.fov_y_deg", "30,45,60"),
+    ("objects.1.material.preset", "brass,gold,chrome,ruby,jade"),
+    ("objects.1.material.shininess", "5,20,80,320"),
+    ("lights.0.on", "true,false"),
 ];
 
 /// What the dialog holds between frames.
