@@ -301,24 +301,18 @@ pub fn checker_is_other(cells: [u32; 2], uv: [f32; 2]) -> bool {
 }
 
 /// The specular lobe: the specular term [`light_terms`] gives (Ls = 1, no attenuation) when
-/// the eye is `angle_deg` away from the mirror direction: the angle between R and V for Phong,
-/// between N and H for Blinn-Phong. Computed through `light_terms` itself, on a surface at the
-/// origin facing +z, so the plot shows what the renderer does.
+/// the eye is `angle_deg` away from the mirror direction R, in the plane of incidence: the one
+/// axis Phong and Blinn-Phong are both plotted on, so that what the eye sees compares. Phong's
+/// R·V is cos of that angle; Blinn-Phong's N·H is cos of half of it (H lies halfway between L
+/// and V). Computed through `light_terms` itself, on a surface at the origin facing +z with the
+/// light straight above (R = N), so the plot shows what the renderer does.
 pub fn specular_lobe(exponent: f32, blinn: bool, angle_deg: f32) -> f32 {
     let theta = angle_deg.to_radians();
-    let at = |angle: f32| Vec3::new(angle.sin(), 0.0, angle.cos());
-    let (to_light, to_eye) = if blinn {
-        // L and V 10° either side of H, which is `angle` from N.
-        let spread = 10f32.to_radians();
-        (at(theta - spread), at(theta + spread))
-    } else {
-        // The light straight above: R = N, and V is `angle` from it.
-        (Vec3::Z, at(theta))
-    };
+    let to_eye = Vec3::new(theta.sin(), 0.0, theta.cos());
     let lighting = Lighting {
         sources: vec![Source {
             kind: LightKind::Point,
-            position: to_light,
+            position: Vec3::Z,
             direction: Vec3::NEG_Z,
             ambient: Vec3::ZERO,
             diffuse: Vec3::ZERO,
@@ -335,9 +329,10 @@ pub fn specular_lobe(exponent: f32, blinn: bool, angle_deg: f32) -> f32 {
 }
 
 /// Where the lobe falls to half its peak, in degrees from the mirror direction (bisection on
-/// [`specular_lobe`]): the highlight's half width.
+/// [`specular_lobe`]): the highlight's half width, on the common axis (for Blinn-Phong twice
+/// the angle between N and H there; up to 180°).
 pub fn half_intensity_angle(exponent: f32, blinn: bool) -> f32 {
-    let (mut inside, mut outside) = (0.0f32, 90.0f32);
+    let (mut inside, mut outside) = (0.0f32, 180.0f32);
     for _ in 0..40 {
         let middle = 0.5 * (inside + outside);
         if specular_lobe(exponent, blinn, middle) >= 0.5 {

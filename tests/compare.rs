@@ -10,19 +10,24 @@ use lightbench::shading;
 
 mod common;
 
-/// The lobe comes from the shading code itself; its half-intensity angle is the closed form
-/// acos(0.5^(1/n)) for Phong (R·V) and for Blinn-Phong (N·H).
+/// The lobe comes from the shading code itself, on one axis for both: the eye's angle from R.
+/// Its half-intensity angle is the closed form acos(0.5^(1/n)) for Phong (R·V), and twice that
+/// for Blinn-Phong, whose N·H is cos of half the angle from R: at the same n its highlight is
+/// twice as wide.
 #[test]
 fn the_half_intensity_angle_is_acos_of_half_to_the_one_over_n() {
     for n in [1.0f32, 2.0, 5.0, 20.0, 100.0, 400.0, 1024.0] {
         let expected = 0.5f32.powf(1.0 / n).acos().to_degrees();
-        for blinn in [false, true] {
+        for (blinn, times) in [(false, 1.0), (true, 2.0)] {
             let measured = shading::half_intensity_angle(n, blinn);
             assert!(
-                (measured - expected).abs() < 0.02,
-                "n = {n}, blinn {blinn}: {measured}° against {expected}°"
+                (measured - times * expected).abs() < 0.02 * times,
+                "n = {n}, blinn {blinn}: {measured}° against {}°",
+                times * expected
             );
         }
+        // Away from R, Blinn-Phong's lobe stands above Phong's.
+        assert!(shading::specular_lobe(n, true, 10.0) > shading::specular_lobe(n, false, 10.0));
         assert!((shading::specular_lobe(n, false, 0.0) - 1.0).abs() < 1e-5);
         assert!(shading::specular_lobe(n, false, 90.0) < 1e-3);
         // Monotonic: the highlight only falls away from the mirror direction.

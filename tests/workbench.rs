@@ -981,9 +981,12 @@ fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() 
         "A  Phong  n 10: half intensity at {:.1}° (R·V)",
         half(10.0)
     ));
+    // Blinn-Phong on the same axis as Phong: twice its N·H angle from R.
+    let b = lightbench::shading::half_intensity_angle(100.0, true);
+    assert!((b - 2.0 * half(100.0)).abs() < 0.05);
     harness.get_by_label(&format!(
-        "B  Blinn-Phong  n 100: half intensity at {:.1}° (N·H)",
-        half(100.0)
+        "B  Blinn-Phong  n 100: half intensity at {b:.1}° (N·H {:.1}°)",
+        b / 2.0
     ));
 
     // Point at the brightest pixel of pane A's sphere: its angle is small, and marked.

@@ -31,10 +31,14 @@ impl Workbench {
                 let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected);
                 let hover = self.view.hover.and_then(|h| {
                     let scene = doc.pane_scene(h.pane);
-                    let n = scene.objects.get(h.object)?.material.shininess;
-                    Some((h.pane, h.angle_deg, n))
+                    Some(lobe::Pointed {
+                        curve: h.pane,
+                        from_mirror_deg: h.angle_deg,
+                        half_vector_deg: h.half_vector_deg,
+                        shininess: scene.objects.get(h.object)?.material.shininess,
+                    })
                 });
-                lobe::lobe_ui(ui, &curves, hover);
+                lobe::lobe_ui(ui, &curves, hover, &mut self.view.lobe_fit);
             });
             section("Compare").show(ui, |ui| {
                 panels::compare_ui(ui, &mut doc.compare, &doc.scene)

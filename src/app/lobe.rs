@@ -1,7 +1,7 @@
 //! The specular lobe plot: the specular term against the eye's angle from the mirror
-//! direction (R to V for Phong, N to H for Blinn-Phong), 0 to 90°, one curve per pane in the
-//! pane's colour (or one for the scene), each half-intensity angle marked and printed, and the
-//! angle at the pixel under the pointer marked too.
+//! direction R, 0 to 90°, the same axis for every mode (Blinn-Phong's N·H is cos of half that
+//! angle), one curve per pane in the pane's colour (or one for the scene), each half-intensity
+//! angle marked and printed, and the angle at the pixel under the pointer marked too.
 
 use egui::{Color32, Ui};
 use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, Points, VLine};
@@ -47,17 +47,25 @@ impl Curve {
         self.shading.specular() != SpecularTerm::None
     }
 
-    /// The printed line: "A  Phong  n 10: half intensity at 21.0° (R·V)".
+    /// The printed line: "A  Phong  n 10: half intensity at 21.1° (R·V)", and for Blinn-Phong
+    /// the N·H angle as well: "B  Blinn-Phong  n 10: half intensity at 42.2° (N·H 21.1°)".
     pub fn summary(&self) -> String {
         if !self.has_highlight() {
             return format!("{}: no highlight in this mode", self.name);
         }
-        format!(
-            "{}: half intensity at {:.1}° ({})",
-            self.name,
-            self.half_deg,
-            if self.blinn() { "N·H" } else { "R·V" }
-        )
+        if self.blinn() {
+            format!(
+                "{}: half intensity at {:.1}° (N·H {:.1}°)",
+                self.name,
+                self.half_deg,
+                self.half_deg / 2.0
+            )
+        } else {
+            format!(
+                "{}: half intensity at {:.1}° (R·V)",
+                self.name, self.half_deg
+            )
+        }
     }
 }
 
@@ -103,9 +111,50 @@ pub fn curves(scene: &Scene, compare: &Compare, object: Option<usize>) -> Vec<Cu
 }
 
 /// The plot and, under it, each curve's half-intensity angle and the hovered pixel's angle.
-/// `hover`: the curve (pane) under the pointer, its angle in degrees and the shininess of the
-/// object there.
-pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32, f32)>) {
+/// What the pointer is on, for the plot: the curve (pane), the eye's angle from R there, the
+/// angle from N to H (Blinn-Phong) and the shininess of the object there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pointed {
+    pub curve: usize,
+    pub from_mirror_deg: f32,
+    pub half_vector_deg: Option<f32>,
+    pub shininess: f32,
+}
+
+/// The angle axis's extent, in degrees: 0 to 90, or with `fit` three times the widest
+/// half-intensity angle (at least 3°), so that a sharp highlight (n 500: 3°) is a curve, not a
+/// spike at 0.
+pub fn angle_range(curves: &[Curve], fit: bool) -> f32 {
+    let widest = curves
+        .iter()
+        .filter(|c| c.has_highlight())
+        .map(|c| c.half_deg)
+        .fold(0.0, f32::max);
+    if fit && widest > 0.0 {
+        (3.0 * widest).clamp(3.0, 90.0)
+    } else {
+        90.0
+    }
+}
+
+/// Grid steps that label useful angles over 0..`range`.
+fn angle_steps(range: f32) -> [f64; 3] {
+    match range {
+        r if r <= 6.0 => [0.25, 1.0, 5.0],
+        r if r <= 20.0 => [1.0, 5.0, 10.0],
+        r if r <= 45.0 => [1.0, 5.0, 15.0],
+        _ => [5.0, 15.0, 45.0],
+    }
+}
+
+/// The plot, `fit` (a checkbox above it) narrowing its angle axis to the highlights.
+pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, fit: &mut bool) {
+    ui.checkbox(fit, "Fit the angle axis to the highlights")
+        .on_hover_text(
+            "Angles from 0 to three times the widest half-intensity angle, instead of 0 to 90°",
+        );
+    let range = angle_range(curves, *fit);
+    let steps = angle_steps(range);
     Plot::new("specular lobe")
         .height(170.0)
         .legend(Legend::default())
@@ -116,14 +165,16 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32, f32)>) 
         .allow_scroll(false)
         .allow_boxed_zoom(false)
         .allow_double_click_reset(false)
-        .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| [5.0, 15.0, 45.0]))
-        .x_axis_label("degrees from the mirror direction")
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(move |_| steps))
+        .x_axis_label("degrees from the mirror direction R (every mode)")
         .y_axis_label("specular / Ls")
         .show(ui, |plot| {
+            plot.set_plot_bounds_x(0.0..=range as f64);
+            plot.set_plot_bounds_y(0.0..=1.05);
             for curve in curves.iter().filter(|c| c.has_highlight()) {
                 let points: Vec<[f64; 2]> = (0..=360)
                     .map(|k| {
-                        let angle = k as f32 * 0.25;
+                        let angle = k as f32 * range / 360.0;
                         let y = shading::specular_lobe(curve.exponent, curve.blinn(), angle);
                         [angle as f64, y as f64]
                     })
@@ -136,10 +187,11 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32, f32)>) 
                         .color(curve.colour),
                 );
             }
-            if let Some((i, angle, _)) = hover
-                && let Some(curve) = curves.get(i)
-                && angle <= 90.0
+            if let Some(p) = hover
+                && let Some(curve) = curves.get(p.curve)
+                && p.from_mirror_deg <= range
             {
+                let angle = p.from_mirror_deg;
                 // No name: the legend lists the panes only.
                 plot.vline(
                     VLine::new("", angle as f64)
@@ -156,29 +208,85 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<(usize, f32, f32)>) 
     let line = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
     ui.allocate_ui(egui::vec2(ui.available_width(), 2.0 * line), |ui| {
         ui.set_min_height(2.0 * line);
-        match hover.and_then(|(i, angle, n)| Some((curves.get(i)?, angle, n))) {
-            Some((curve, angle, _)) if curve.has_highlight() && angle > 90.0 => {
-                ui.colored_label(
-                    curve.colour,
-                    format!(
-                        "Pointer ({}): {angle:.0}° from the mirror direction: no highlight there",
-                        curve.key
+        match hover.and_then(|p| Some((curves.get(p.curve)?, p))) {
+            Some((curve, p)) if curve.has_highlight() => {
+                let angle = p.from_mirror_deg;
+                // The pixel's own cosine, raised to its object's n: off the plane of incidence
+                // N·H is not cos of half the angle from R.
+                let (y, half) = match p.half_vector_deg.filter(|_| curve.blinn()) {
+                    Some(nh) => (
+                        nh.to_radians().cos().max(0.0).powf(p.shininess),
+                        format!(" (N·H {nh:.1}°)"),
                     ),
-                );
-            }
-            Some((curve, angle, n)) if curve.has_highlight() => {
-                let y = shading::specular_lobe(n, curve.blinn(), angle);
-                ui.colored_label(
-                    curve.colour,
-                    format!(
-                        "Pointer ({}): {angle:.1}° from the mirror direction, {y:.2} of the peak",
-                        curve.key
+                    None => (
+                        shading::specular_lobe(p.shininess, false, angle),
+                        String::new(),
                     ),
-                );
+                };
+                let text = if y < 0.005 {
+                    format!(
+                        "Pointer ({}): {angle:.0}° from the mirror direction{half}: no highlight there",
+                        curve.key
+                    )
+                } else {
+                    format!(
+                        "Pointer ({}): {angle:.1}° from the mirror direction{half}, {y:.2} of the peak",
+                        curve.key
+                    )
+                };
+                ui.colored_label(curve.colour, text);
             }
             _ => {
                 ui.weak("Point at a lit surface to mark its angle on the plot");
             }
         }
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn curve(n: f32, shading: Shading) -> Curve {
+        Curve::new("A".into(), "A".into(), Color32::WHITE, n, shading)
+    }
+
+    /// On the common axis a Blinn-Phong highlight is twice as wide as Phong's at the same n
+    /// (its N·H angle is half the eye's angle from R), and says both angles.
+    #[test]
+    fn blinn_phong_is_plotted_against_the_angle_from_r() {
+        let phong = curve(500.0, Shading::Phong);
+        let blinn = curve(500.0, Shading::BlinnPhong);
+        let nh = 0.5f32.powf(1.0 / 500.0).acos().to_degrees();
+        assert!((phong.half_deg - nh).abs() < 0.01);
+        assert!(
+            (blinn.half_deg - 2.0 * nh).abs() < 0.02,
+            "{}",
+            blinn.half_deg
+        );
+        assert_eq!(
+            blinn.summary(),
+            format!(
+                "A: half intensity at {:.1}° (N·H {:.1}°)",
+                blinn.half_deg,
+                blinn.half_deg / 2.0
+            )
+        );
+        assert!(phong.summary().ends_with("(R·V)"));
+    }
+
+    #[test]
+    fn the_fitted_axis_spans_three_times_the_widest_highlight() {
+        let curves = [
+            curve(500.0, Shading::Phong),
+            curve(500.0, Shading::BlinnPhong),
+        ];
+        assert_eq!(angle_range(&curves, false), 90.0);
+        let fitted = angle_range(&curves, true);
+        assert!((fitted - 3.0 * curves[1].half_deg).abs() < 1e-4, "{fitted}");
+        assert_eq!(angle_steps(fitted), [1.0, 5.0, 10.0]);
+        // Broad highlights keep 0 to 90; no highlight keeps 0 to 90.
+        assert_eq!(angle_range(&[curve(1.0, Shading::Phong)], true), 90.0);
+        assert_eq!(angle_range(&[curve(20.0, Shading::Unlit)], true), 90.0);
+    }
 }

@@ -100,17 +100,27 @@ pub fn pick(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Option<usi
         .map(|(_, i)| i)
 }
 
-/// At the surface under `pos`: how far the eye is from the mirror direction of `light`, in
-/// degrees (R to V for Phong and the other modes, N to H for Blinn-Phong), with the mesh's
-/// interpolated normal as the renderer uses it, and the object hit. None where no object is, or
-/// the surface faces away from the light.
+/// Where the eye is from a light's mirror direction at one surface point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MirrorAngle {
+    /// Between R and V, in degrees: the lobe plot's one axis.
+    pub from_mirror_deg: f32,
+    /// Between N and H, in degrees, for Blinn-Phong (what its cosine is of).
+    pub half_vector_deg: Option<f32>,
+    /// The object hit.
+    pub object: usize,
+}
+
+/// At the surface under `pos`: how far the eye is from the mirror direction of `light` (R to
+/// V, and N to H for Blinn-Phong), with the mesh's interpolated normal as the renderer uses
+/// it. None where no object is, or the surface faces away from the light.
 pub fn mirror_angle(
     meshes: &Meshes,
     scene: &Scene,
     light: &Light,
     rect: Rect,
     pos: Pos2,
-) -> Option<(f32, usize)> {
+) -> Option<MirrorAngle> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
     let (hit, object, mesh) = scene
         .objects
@@ -143,9 +153,16 @@ pub fn mirror_angle(
     if n_dot_l <= 0.0 {
         return None;
     }
+    let angle = |blinn| {
+        let cosine = crate::shading::mirror_cosine(n, l, v, blinn);
+        cosine.clamp(-1.0, 1.0).acos().to_degrees()
+    };
     let blinn = scene.shading.specular() == SpecularTerm::NormalHalf;
-    let cosine = crate::shading::mirror_cosine(n, l, v, blinn);
-    Some((cosine.clamp(-1.0, 1.0).acos().to_degrees(), index))
+    Some(MirrorAngle {
+        from_mirror_deg: angle(false),
+        half_vector_deg: blinn.then(|| angle(true)),
+        object: index,
+    })
 }
 
 /// The point under the pointer in the plane through `through` that faces the camera.

@@ -31,7 +31,9 @@ pub struct Hover {
     pub pane: usize,
     /// The object under the pointer.
     pub object: usize,
-    /// Degrees from the mirror direction: R to V (Phong), N to H (Blinn-Phong).
+    /// Degrees from N to H there, for Blinn-Phong.
+    pub half_vector_deg: Option<f32>,
+    /// Degrees from the mirror direction, R to V (the lobe plot's axis, for every mode).
     pub angle_deg: f32,
 }
 
@@ -52,6 +54,8 @@ pub struct View {
     /// Whether the light's marker and the selection's outline are drawn over the image.
     pub show_markers: bool,
     pub msaa: u32,
+    /// Whether the lobe plot's angle axis is fitted to the highlights.
+    pub lobe_fit: bool,
     /// Where each pane was on screen last frame, in points (one rect unless comparing).
     pub pane_rects: Vec<Rect>,
     /// Where the viewport was on screen last frame, in points.
@@ -73,6 +77,7 @@ impl Default for View {
             selected_light: 0,
             show_markers: true,
             msaa: 4,
+            lobe_fit: false,
             pane_rects: Vec::new(),
             viewport_rect: None,
             viewport_px: [0, 0],
@@ -178,10 +183,11 @@ impl View {
                 let scene = &scenes[pane];
                 self.measured_light(scene).and_then(|light| {
                     navigation::mirror_angle(with.meshes, scene, light, self.pane_rects[pane], p)
-                        .map(|(angle_deg, object)| Hover {
+                        .map(|m| Hover {
                             pane,
-                            object,
-                            angle_deg,
+                            object: m.object,
+                            half_vector_deg: m.half_vector_deg,
+                            angle_deg: m.from_mirror_deg,
                         })
                 })
             }
