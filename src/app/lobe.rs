@@ -166,7 +166,7 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, fit: &mut 
         .allow_boxed_zoom(false)
         .allow_double_click_reset(false)
         .x_grid_spacer(egui_plot::uniform_grid_spacer(move |_| steps))
-        .x_axis_label("degrees from the mirror direction R (every mode)")
+        .x_axis_label("degrees from the mirror direction R")
         .y_axis_label("specular / Ls")
         .show(ui, |plot| {
             plot.set_plot_bounds_x(0.0..=range as f64);
