@@ -1607,3 +1607,33 @@ fn colours_are_typed_and_shown_in_hex() {
         lightbench::scene::Srgb::WHITE
     );
 }
+
+/// Comparing with an object selected compares that object's material: the panes set its n (and
+/// preset, Ka, Kd, Ks), the others keep their own; nothing selected compares every object.
+#[test]
+fn compare_mode_compares_the_selected_objects_material() {
+    use lightbench::scene::Preset;
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Sphere 2").click();
+    harness.run();
+    scroll_and_click(&mut harness, "Compare panes");
+    harness.run();
+    assert_eq!(harness.state().compare().object, Some(1));
+    harness.state_mut().compare_mut().panes[1].preset = Some(Preset::Chrome);
+    harness.run();
+    let b = harness.state().pane_scene(1);
+    assert_eq!(b.objects[1].material.shininess, 100.0);
+    assert_eq!(
+        b.objects[1].material.specular,
+        lightbench::scene::Material::preset(Preset::Chrome).specular
+    );
+    assert_eq!(b.objects[0], harness.state().scene().objects[0]);
+    assert_eq!(b.objects[2], harness.state().scene().objects[2]);
+    // Labelled so in its pane and in the lobe plot's lines.
+    assert!(
+        harness
+            .get_all_by_label_contains("B  Phong  n 100  Chrome")
+            .count()
+            >= 2
+    );
+}

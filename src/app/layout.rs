@@ -41,7 +41,7 @@ impl Workbench {
                 lobe::lobe_ui(ui, &curves, hover, &mut self.view.lobe_fit);
             });
             section("Compare").show(ui, |ui| {
-                panels::compare_ui(ui, &mut doc.compare, &doc.scene)
+                panels::compare_ui(ui, &mut doc.compare, &doc.scene, selected)
             });
             if let Some(a) = section("Objects")
                 .show(ui, |ui| panels::objects_ui(ui, &mut doc.scene, selected))

@@ -358,10 +358,19 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
 
 /// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
 /// and any light value of its own, colour-keyed to the pane.
-pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene) {
-    ui.checkbox(&mut compare.on, "Compare panes").on_hover_text(
-        "Split the view into panes that share the scene, camera and lights, each with its own exponent, material and shading",
-    );
+/// `selected`: the object selected in the view; turning compare mode on compares that one.
+pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: Option<usize>) {
+    if ui
+        .checkbox(&mut compare.on, "Compare panes")
+        .on_hover_text(
+            "Split the view into panes that share the scene, camera and lights, each with its own exponent, material and shading",
+        )
+        .changed()
+        && compare.on
+        && let Some(i) = selected
+    {
+        compare.object = Some(i);
+    }
     if !compare.on {
         return;
     }

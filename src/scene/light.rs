@@ -122,12 +122,15 @@ impl Default for Light {
 }
 
 impl Light {
-    /// A new light of `kind` as the panel adds it: placed to light the course's scene.
+    /// A new light of `kind` as the panel adds it: placed to light the course's scene, with no
+    /// ambient share of its own (each light adds its La; the first light already gives the
+    /// scene's, as OpenGL's lights after GL_LIGHT0 have none).
     pub fn new(kind: LightKind) -> Light {
         match kind {
             // In view of the course's camera, up and to the left.
             LightKind::Point => Light {
                 position: Vec3::new(-2.0, 2.5, 2.0),
+                ambient: Srgb::BLACK,
                 ..Light::default()
             },
             LightKind::Directional => Light {
