@@ -9,69 +9,74 @@ use super::{Status, Workbench, lobe};
 
 impl Workbench {
     pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            let doc = &mut self.document;
-            let per_pane = doc.compare.on;
-            let section = |name| egui::CollapsingHeader::new(name).default_open(true);
-            section("Lights").show(ui, |ui| {
-                panels::lights_ui(ui, &mut doc.scene, &mut self.view.selected_light)
-            });
-            let selected = self.view.selected;
-            let compared = doc.compare.on.then_some(doc.compare.object);
-            let mut action = section("Material")
-                .show(ui, |ui| {
-                    panels::material_ui(ui, &mut doc.scene, selected, compared)
-                })
-                .body_returned
-                .flatten();
-            section("Shading").show(ui, |ui| {
-                panels::shading_ui(ui, &mut doc.scene, &mut self.view.msaa, per_pane)
-            });
-            section("Specular lobe").show(ui, |ui| {
-                let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected);
-                let hover = self.view.hover.and_then(|h| {
-                    let scene = doc.pane_scene(h.pane);
-                    Some(lobe::Pointed {
-                        curve: h.pane,
-                        from_mirror_deg: h.angle_deg,
-                        half_vector_deg: h.half_vector_deg,
-                        shininess: scene.objects.get(h.object)?.material.shininess,
-                    })
+        // A solid scrollbar that is always there: on a small screen the panel is taller than
+        // the window, and a newcomer must see that it scrolls.
+        ui.style_mut().spacing.scroll = egui::style::ScrollStyle::solid();
+        egui::ScrollArea::vertical()
+            .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
+            .show(ui, |ui| {
+                let doc = &mut self.document;
+                let per_pane = doc.compare.on;
+                let section = |name| egui::CollapsingHeader::new(name).default_open(true);
+                section("Lights").show(ui, |ui| {
+                    panels::lights_ui(ui, &mut doc.scene, &mut self.view.selected_light)
                 });
-                lobe::lobe_ui(ui, &curves, hover, &mut self.view.lobe_fit);
-            });
-            section("Compare").show(ui, |ui| {
-                panels::compare_ui(ui, &mut doc.compare, &doc.scene, selected)
-            });
-            if let Some(a) = section("Objects")
-                .show(ui, |ui| panels::objects_ui(ui, &mut doc.scene, selected))
-                .body_returned
-                .flatten()
-            {
-                action = Some(a);
-            }
-            let viewport_px = self.view.viewport_px;
-            let request = section("Capture")
-                .show(ui, |ui| self.gallery.capture_ui(ui, viewport_px))
-                .body_returned
-                .flatten();
-            egui::CollapsingHeader::new("Camera")
-                .default_open(false)
-                .show(ui, |ui| panels::camera_ui(ui, &mut self.document.scene));
-            match action {
-                Some(PanelAction::Select(i)) => {
-                    self.view.selected = (i < self.document.scene.objects.len()).then_some(i)
+                let selected = self.view.selected;
+                let compared = doc.compare.on.then_some(doc.compare.object);
+                let mut action = section("Material")
+                    .show(ui, |ui| {
+                        panels::material_ui(ui, &mut doc.scene, selected, compared)
+                    })
+                    .body_returned
+                    .flatten();
+                section("Shading").show(ui, |ui| {
+                    panels::shading_ui(ui, &mut doc.scene, &mut self.view.msaa, per_pane)
+                });
+                section("Specular lobe").show(ui, |ui| {
+                    let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected);
+                    let hover = self.view.hover.and_then(|h| {
+                        let scene = doc.pane_scene(h.pane);
+                        Some(lobe::Pointed {
+                            curve: h.pane,
+                            from_mirror_deg: h.angle_deg,
+                            half_vector_deg: h.half_vector_deg,
+                            shininess: scene.objects.get(h.object)?.material.shininess,
+                        })
+                    });
+                    lobe::lobe_ui(ui, &curves, hover, &mut self.view.lobe_fit);
+                });
+                section("Compare").show(ui, |ui| {
+                    panels::compare_ui(ui, &mut doc.compare, &doc.scene, selected)
+                });
+                if let Some(a) = section("Objects")
+                    .show(ui, |ui| panels::objects_ui(ui, &mut doc.scene, selected))
+                    .body_returned
+                    .flatten()
+                {
+                    action = Some(a);
                 }
-                Some(PanelAction::LoadTexture(i)) => match self.dialogs.open_texture() {
-                    Some(path) => self.set_texture(i, &path),
-                    None => self.report(Ok(NO_FILE_CHOSEN.into())),
-                },
-                None => {}
-            }
-            if let Some(request) = request {
-                self.gallery_request(request);
-            }
-        });
+                let viewport_px = self.view.viewport_px;
+                let request = section("Capture")
+                    .show(ui, |ui| self.gallery.capture_ui(ui, viewport_px))
+                    .body_returned
+                    .flatten();
+                egui::CollapsingHeader::new("Camera")
+                    .default_open(false)
+                    .show(ui, |ui| panels::camera_ui(ui, &mut self.document.scene));
+                match action {
+                    Some(PanelAction::Select(i)) => {
+                        self.view.selected = (i < self.document.scene.objects.len()).then_some(i)
+                    }
+                    Some(PanelAction::LoadTexture(i)) => match self.dialogs.open_texture() {
+                        Some(path) => self.set_texture(i, &path),
+                        None => self.report(Ok(NO_FILE_CHOSEN.into())),
+                    },
+                    None => {}
+                }
+                if let Some(request) = request {
+                    self.gallery_request(request);
+                }
+            });
     }
 
     pub(super) fn status_line(&mut self, ui: &mut egui::Ui) {
