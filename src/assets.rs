@@ -135,8 +135,34 @@ pub fn decode(bytes: &[u8]) -> Result<RgbaImage, String> {
     if reader.format() == Some(image::ImageFormat::Jpeg) && !ends_with_jpeg_end(bytes) {
         return Err("the JPEG is truncated (it has no end-of-image marker)".into());
     }
-    let image = reader.decode().map_err(|e| e.to_string())?;
+    let image = without_panic(|| reader.decode())
+        .ok_or_else(|| "the image's data is damaged (its decoder gave up)".to_string())?
+        .map_err(|e| e.to_string())?;
     Ok(image.to_rgba8())
+}
+
+thread_local! {
+    /// Whether this thread is inside [`without_panic`]: its panics are answered, not printed.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `work`, which panics on some damaged input it should refuse (the png crate 0.18.1 does
+/// on a palette image whose data runs short, found by the texture fuzz target): None for a
+/// panic, with nothing printed, so the person gets the one-line error and nothing is lost.
+fn without_panic<T>(work: impl FnOnce() -> T) -> Option<T> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(|q| q.get()) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work));
+    QUIET.with(|q| q.set(false));
+    outcome.ok()
 }
 
 /// The generator of the built-in textures. Deterministic: integer hashing and IEEE-exact

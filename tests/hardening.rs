@@ -586,3 +586,32 @@ fn overwriting_follows_links_and_keeps_permissions() {
     assert_eq!(mode, 0o600);
     assert!(image::open(&private).is_ok());
 }
+
+/// A PNG the texture fuzz target found (a palette image whose data runs short; its chunks'
+/// CRCs made valid, so the normal build reads it too), on which the png crate 0.18.1 panics:
+/// decoding it is an error, and as a texture on the command line one line, exit 1.
+#[test]
+fn a_png_that_panics_its_decoder_is_a_one_line_error() {
+    let fixture = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/fuzz/texture-two-image-data-runs.png");
+    let bytes = std::fs::read(&fixture).unwrap();
+    let outcome = std::panic::catch_unwind(|| lightbench::assets::decode(&bytes));
+    let e = outcome
+        .expect("decoding panicked")
+        .expect_err("a damaged image");
+    assert!(e.contains("damaged"), "{e}");
+
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(&fixture, dir.path().join("bad.png")).unwrap();
+    std::fs::write(
+        dir.path().join("scene.json"),
+        r#"{"objects": [{"kind": "sphere", "material": {"texture": "bad.png"}}]}"#,
+    )
+    .unwrap();
+    let out = common::lightbench(
+        &["render", "--scene", "scene.json", "--out", "out.png"],
+        dir.path(),
+    );
+    common::assert_error(&out, &["bad.png", "damaged"]);
+    assert!(!dir.path().join("out.png").exists());
+}
