@@ -320,6 +320,13 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
 
     let side = settings.width.max(settings.height) * settings.supersample;
     let mut progress = Progress::on_terminal(side > settings.tile);
+    let cancel = AtomicBool::new(false);
+    let mut show = |share| progress.show(share);
+    let mut control = crate::capture::Control {
+        cancel: &cancel,
+        progress: &mut show,
+        tap: &mut |_| {},
+    };
     if let Some(compare) = compare {
         // A compare picture again: every pane, labelled, one image.
         let written = crate::picture::write_compare(
@@ -330,11 +337,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
             &settings,
             &args.out,
             format,
-            &mut crate::capture::Control {
-                cancel: &AtomicBool::new(false),
-                progress: &mut |share| progress.show(share),
-                tap: &mut |_| {},
-            },
+            &mut control,
         );
         progress.clear();
         written?;
@@ -356,11 +359,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         &settings,
         &args.out,
         format,
-        &mut crate::capture::Control {
-            cancel: &AtomicBool::new(false),
-            progress: &mut |share| progress.show(share),
-            tap: &mut |_| {},
-        },
+        &mut control,
     );
     progress.clear();
     let (times, _) = times?;

@@ -147,7 +147,8 @@ pub fn mirror_angle(
         .transform_vector3(normal)
         .normalize();
     let p = origin + dir * hit.t;
-    let (l, _) = light.towards(p);
+    let (l, _) =
+        crate::shading::incidence(&crate::shading::Source::new(light, scene.color_space), p);
     let v = (scene.camera.eye - p).normalize();
     let n_dot_l = n.dot(l);
     if n_dot_l <= 0.0 {

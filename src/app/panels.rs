@@ -919,7 +919,8 @@ pub fn material_ui(
         let label = ui.label("Preset").on_hover_text(
             "Ka, Kd, Ks and n from the classic OpenGL material table (teapots.c, Kilgard 1994); C becomes white",
         );
-        let text = m.matching_preset().map_or("custom".to_string(), Preset::label);
+        let current = m.matching_preset();
+        let text = current.map_or("custom".to_string(), Preset::label);
         egui::ComboBox::from_id_salt("material preset")
             .selected_text(text)
             .height(400.0)
@@ -928,7 +929,7 @@ pub fn material_ui(
                     ui.horizontal(|ui| {
                         preset_swatch(ui, preset);
                         if ui
-                            .selectable_label(m.matching_preset() == Some(preset), preset.label())
+                            .selectable_label(current == Some(preset), preset.label())
                             .clicked()
                         {
                             *m = Material::preset(preset);

@@ -153,19 +153,6 @@ impl Light {
         }
     }
 
-    /// L at world position `p`: the unit vector towards the light, and the distance to it
-    /// (infinite for a directional light).
-    pub fn towards(&self, p: Vec3) -> (Vec3, f32) {
-        match self.kind {
-            LightKind::Directional => (-self.direction.normalize(), f32::INFINITY),
-            LightKind::Point | LightKind::Spot => {
-                let to_light = self.position - p;
-                let d = to_light.length();
-                (to_light / d, d)
-            }
-        }
-    }
-
     /// "Light 2 (spot)", or its name.
     pub fn title(&self, index: usize) -> String {
         if self.name.is_empty() {
