@@ -44,15 +44,33 @@ pub enum TextureError {
 pub enum TextureSource {
     Builtin(String),
     File(PathBuf),
+    /// Image `image` inside a glTF file (its binary chunk or a data: URI), named
+    /// `FILE#imageN`.
+    Embedded {
+        file: PathBuf,
+        image: usize,
+    },
 }
+
+/// How an image inside a glTF file is named: `model.glb#image0`.
+const EMBEDDED_MARK: &str = "#image";
 
 impl TextureSource {
     /// `builtin:NAME`, or a path resolved against `base_dir` (the scene file's folder).
     pub fn resolve(spec: &str, base_dir: &Path) -> TextureSource {
-        match spec.strip_prefix("builtin:") {
-            Some(name) => TextureSource::Builtin(name.to_string()),
-            None => TextureSource::File(base_dir.join(spec)),
+        if let Some(name) = spec.strip_prefix("builtin:") {
+            return TextureSource::Builtin(name.to_string());
         }
+        if let Some((file, image)) = spec.rsplit_once(EMBEDDED_MARK)
+            && let Ok(image) = image.parse()
+            && crate::mesh::file::is_mesh_file(Path::new(file))
+        {
+            return TextureSource::Embedded {
+                file: base_dir.join(file),
+                image,
+            };
+        }
+        TextureSource::File(base_dir.join(spec))
     }
 
     /// The texture's size in pixels from its header alone (no decoding), if it can be read.
@@ -71,6 +89,7 @@ impl TextureSource {
                 .ok()?
                 .into_dimensions()
                 .ok(),
+            TextureSource::Embedded { .. } => None,
         }
     }
 
@@ -92,6 +111,14 @@ impl TextureSource {
                     })?
                     .into()
             }
+            TextureSource::Embedded { file, image } => {
+                crate::mesh::file::embedded_image(file, *image)
+                    .map_err(|message| TextureError::Read {
+                        path: path.clone(),
+                        message,
+                    })?
+                    .into()
+            }
         };
         decode(&bytes).map_err(|message| TextureError::Decode { path, message })
     }
@@ -102,6 +129,9 @@ impl std::fmt::Display for TextureSource {
         match self {
             TextureSource::Builtin(name) => write!(f, "builtin:{name}"),
             TextureSource::File(path) => write!(f, "{}", path.display()),
+            TextureSource::Embedded { file, image } => {
+                write!(f, "{}{EMBEDDED_MARK}{image}", file.display())
+            }
         }
     }
 }
@@ -149,7 +179,7 @@ thread_local! {
 /// Runs `work`, which panics on some damaged input it should refuse (the png crate 0.18.1 does
 /// on a palette image whose data runs short, found by the texture fuzz target): None for a
 /// panic, with nothing printed, so the person gets the one-line error and nothing is lost.
-fn without_panic<T>(work: impl FnOnce() -> T) -> Option<T> {
+pub(crate) fn without_panic<T>(work: impl FnOnce() -> T) -> Option<T> {
     static HOOK: std::sync::Once = std::sync::Once::new();
     HOOK.call_once(|| {
         let previous = std::panic::take_hook();

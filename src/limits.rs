@@ -38,8 +38,20 @@ pub const MAX_QUADS: u64 = 2048 * 2048;
 /// of meshes on the CPU and the GPU together).
 pub const MAX_SCENE_QUADS: u64 = 2 * MAX_QUADS;
 
+/// The most triangles of all a scene's objects together, its meshes' included.
+pub const MAX_SCENE_TRIANGLES: u64 = 2 * MAX_SCENE_QUADS;
+
 /// The most objects a scene may have.
 pub const MAX_OBJECTS: usize = 1000;
+
+/// The most triangles one mesh file may have.
+pub const MAX_MESH_TRIANGLES: u64 = 5_000_000;
+
+/// The largest mesh file read (an OBJ of the most triangles is about 300 MiB).
+pub const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
+
+/// Opening a mesh file larger than this reads it on a thread of its own, with progress.
+pub const LOAD_IN_BACKGROUND_BYTES: u64 = 1 << 20;
 
 /// Lights a scene may have: what the shader's uniform holds (OpenGL's classic minimum).
 pub const MAX_LIGHTS: usize = 8;

@@ -202,3 +202,162 @@ fn triangles_wind_counter_clockwise_from_outside() {
         }
     }
 }
+
+// The teapot: Newell's 32 Bézier patches.
+
+fn teapot(normals: NormalSource, segments: [u32; 2]) -> Mesh {
+    let mut object = lightbench::scene::Object::new(
+        lightbench::scene::ShapeKind::Teapot,
+        Vec3::ZERO,
+        Default::default(),
+    );
+    object.segments = segments;
+    mesh::object_mesh(&object, normals)
+}
+
+#[test]
+fn the_teapot_is_32_patches_of_its_segments() {
+    let m = teapot(NormalSource::Analytic, [8, 6]);
+    assert_eq!(m.vertices.len(), 32 * 9 * 7);
+    assert_eq!(m.indices.len(), 32 * 6 * 8 * 6);
+    assert!(m.indices.iter().all(|&i| (i as usize) < m.vertices.len()));
+    // Size 1: a body of radius 1, 1.575 high, centred on the origin in y.
+    let (lo, hi) = m.vertices.iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(lo, hi), v| (lo.min(v.position.into()), hi.max(v.position.into())),
+    );
+    assert!(
+        (hi.y - 0.7875).abs() < 1e-4 && (lo.y + 0.7875).abs() < 1e-4,
+        "{lo} {hi}"
+    );
+    assert!(
+        (hi.z - 1.0).abs() < 0.01 && (lo.z + 1.0).abs() < 0.01,
+        "{lo} {hi}"
+    );
+    // The spout reaches further than the handle.
+    assert!(hi.x > 1.6 && lo.x < -1.4 && hi.x > -lo.x, "{lo} {hi}");
+}
+
+#[test]
+fn teapot_normals_are_unit_and_finite_even_where_patch_edges_collapse() {
+    for normals in SOURCES {
+        for segments in [[8, 8], [1, 1], [3, 2], [16, 16]] {
+            let m = teapot(normals, segments);
+            for v in &m.vertices {
+                let n = Vec3::from(v.normal);
+                assert!(
+                    n.is_finite(),
+                    "{normals:?} {segments:?}: {n} at {:?}",
+                    v.position
+                );
+                assert!((n.length() - 1.0).abs() < 1e-4, "{normals:?}: |{n}|");
+            }
+        }
+    }
+    // The lid's top and the bottom's centre, where a patch edge is one point: straight up and
+    // straight down, from every patch that meets there.
+    let m = teapot(NormalSource::FiniteDifference, [8, 8]);
+    let top = m
+        .vertices
+        .iter()
+        .map(|v| v.position[1])
+        .fold(f32::MIN, f32::max);
+    let bottom = m
+        .vertices
+        .iter()
+        .map(|v| v.position[1])
+        .fold(f32::MAX, f32::min);
+    for v in &m.vertices {
+        let p = Vec3::from(v.position);
+        let n = Vec3::from(v.normal);
+        if p.x.abs() < 1e-5 && p.z.abs() < 1e-5 && (p.y - top).abs() < 1e-5 {
+            assert!(n.dot(Vec3::Y) > 0.9999, "the knob's top: {n}");
+        }
+        if p.x.abs() < 1e-5 && p.z.abs() < 1e-5 && (p.y - bottom).abs() < 1e-5 {
+            assert!(n.dot(-Vec3::Y) > 0.9999, "the bottom's centre: {n}");
+        }
+    }
+}
+
+#[test]
+fn teapot_finite_differences_match_the_analytic_normal_within_a_degree() {
+    let patches = mesh::teapot::patches(1.0);
+    assert_eq!(patches.len(), 32);
+    let mut worst = 0.0f64;
+    for (p, patch) in patches.iter().enumerate() {
+        // Away from the edges, where a patch may collapse to a point.
+        for i in 1..16 {
+            for j in 1..16 {
+                let (s, t) = (i as f64 / 16.0, j as f64 / 16.0);
+                let fd = mesh::finite_difference_normal(patch, s, t);
+                let exact = patch.analytic_normal(s, t);
+                let angle = fd.angle_between(exact).to_degrees();
+                assert!(angle < 1.0, "patch {p} at ({s}, {t}): {angle}°");
+                worst = worst.max(angle);
+            }
+        }
+    }
+    assert!(worst < 0.01, "worst {worst}°");
+}
+
+#[test]
+fn teapot_normals_point_outward_for_almost_every_vertex() {
+    // Outward: away from the body's axis (y). The exceptions are where the surface faces the
+    // axis by its shape: the rim's inner lip, the handle's and spout's inner sides.
+    for normals in SOURCES {
+        let m = teapot(normals, [8, 8]);
+        let radial = |v: &mesh::Vertex| {
+            let (p, n) = (Vec3::from(v.position), Vec3::from(v.normal));
+            n.x * p.x + n.z * p.z
+        };
+        // Not inward: the bottom and the knob's top are flat, their normals along the axis.
+        let outward = m.vertices.iter().filter(|v| radial(v) > -1e-4).count();
+        let share = outward as f64 / m.vertices.len() as f64;
+        // 84% here: the rim's lip, the handle and the spout are tubes, half of each facing in.
+        assert!(share > 0.8, "{normals:?}: {:.1}% outward", share * 100.0);
+    }
+    // Patch by patch, in Newell's order: rim 0-3, body 4-11, handle 12-15, spout 16-19, lid
+    // 20-27, bottom 28-31. The body faces out, the lid up and the bottom down, everywhere.
+    let patches = mesh::teapot::patches(1.0);
+    for (p, patch) in patches.iter().enumerate() {
+        for i in 0..=8 {
+            for j in 0..=8 {
+                let (s, t) = (i as f64 / 8.0, j as f64 / 8.0);
+                let (pos, n) = (patch.position(s, t), patch.analytic_normal(s, t));
+                let radial = n.x * pos.x + n.z * pos.z;
+                match p {
+                    4..=11 => assert!(radial > 0.0, "body patch {p} at ({s}, {t}): {n}"),
+                    // Up, or out at its edge, where it turns down onto the rim.
+                    24..=27 => assert!(
+                        n.y > -1e-6 && (n.y > 0.0 || radial > 0.0),
+                        "lid patch {p} at ({s}, {t}): {n}"
+                    ),
+                    // Down, or out at its edge, where it turns up into the body.
+                    28..=31 => assert!(
+                        n.y < 1e-6 && (n.y < 0.0 || radial > 0.0),
+                        "bottom patch {p} at ({s}, {t}): {n}"
+                    ),
+                    _ => {}
+                }
+            }
+        }
+    }
+    // And every triangle winds counter-clockwise about its own vertices' normals.
+    let m = teapot(NormalSource::Analytic, [8, 8]);
+    let mut agreeing = 0;
+    let triangles = m.indices.len() / 3;
+    for t in m.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| Vec3::from(m.vertices[t[k] as usize].position));
+        let face = (b - a).cross(c - a);
+        let n: Vec3 = (0..3)
+            .map(|k| Vec3::from(m.vertices[t[k] as usize].normal))
+            .sum();
+        if face.length() < 1e-9 || face.dot(n) > 0.0 {
+            agreeing += 1;
+        }
+    }
+    assert_eq!(
+        agreeing, triangles,
+        "triangles winding against their normals"
+    );
+}

@@ -152,11 +152,27 @@ fn object(wild: u32) -> impl Strategy<Value = Object> {
         .prop_map(
             |(kind, position, rotation_deg, scale, opacity, (s, t), material, visible)| {
                 let mut object = Object::new(ShapeKind::ALL[kind], position, Surface::default());
+                if let lightbench::scene::Shape::Mesh(mesh) = &mut object.shape {
+                    // A real file, with each setting drawn from the same numbers.
+                    mesh.path = concat!(
+                        env!("CARGO_MANIFEST_DIR"),
+                        "/tests/fixtures/meshes/cube.obj"
+                    )
+                    .into();
+                    mesh.normals =
+                        <lightbench::scene::MeshNormals as strum::VariantArray>::VARIANTS
+                            [s as usize % 3];
+                    mesh.crease_deg = t as f32 * 8.0;
+                    mesh.fit = s % 2 == 0;
+                    mesh.file_materials = t % 2 == 0;
+                }
                 object.material = material;
                 object.rotation_deg = rotation_deg;
                 object.scale = scale;
                 object.opacity = opacity;
-                object.segments = [s, t];
+                if object.shape.mesh_file().is_none() {
+                    object.segments = [s, t];
+                }
                 object.visible = visible;
                 object
             },

@@ -43,6 +43,9 @@ impl FileDialogs for Scripted {
     fn open_texture(&mut self) -> Option<PathBuf> {
         self.next("open texture")
     }
+    fn open_mesh(&mut self) -> Option<PathBuf> {
+        self.next("open mesh")
+    }
     fn save_image(&mut self, _suggested: &str) -> Option<PathBuf> {
         self.next("save image")
     }
@@ -1398,7 +1401,10 @@ fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
         * lightbench::render::uniforms::view_from_world(&scene))
     .inverse();
     let object = &scene.objects[1];
-    let mesh = lightbench::mesh::Meshes::default().get(object, scene.normals);
+    let model = lightbench::mesh::Meshes::default()
+        .get(object, scene.normals, std::path::Path::new("."))
+        .unwrap();
+    let mesh = &model.mesh;
     let world = object.world_from_object();
     let lighting = lightbench::shading::Lighting::new(&scene.lights, scene.color_space);
     let k = lightbench::shading::Reflectance::of(&object.material);
@@ -1419,7 +1425,7 @@ fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
             let near = inverse.project_point3(ndc.extend(0.0));
             let far = inverse.project_point3(ndc.extend(1.0));
             let dir = (far - near).normalize();
-            let Some(hit) = lightbench::mesh::ray_hit_detail(&mesh, world, near, dir) else {
+            let Some(hit) = lightbench::mesh::ray_hit_detail(mesh, world, near, dir) else {
                 continue;
             };
             let corners = &mesh.indices[hit.triangle * 3..hit.triangle * 3 + 3];

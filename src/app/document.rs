@@ -8,6 +8,7 @@ use std::sync::Arc;
 use super::history::History;
 use crate::assets::TextureSource;
 use crate::compare::Compare;
+use crate::mesh::Meshes;
 use crate::picture::Metadata;
 use crate::render::{GpuCache, RenderError};
 use crate::scene::{Camera, Scene, Surface};
@@ -234,9 +235,31 @@ impl Opened {
             .sum()
     }
 
-    /// Decodes each texture once and hands it to the GPU cache, so drawing decodes nothing
-    /// again. The first that fails is the error.
-    pub fn load_textures(&self, gpu: Option<&Arc<GpuCache>>) -> Result<(), String> {
+    /// Whether it has mesh objects, whose files are read before it opens.
+    pub fn has_meshes(&self) -> bool {
+        self.scene
+            .objects
+            .iter()
+            .any(|o| o.shape.mesh_file().is_some())
+    }
+
+    /// Reads each mesh file into `meshes` and decodes each texture once into the GPU cache,
+    /// so drawing reads nothing again. The first that fails is the error.
+    pub fn load_assets(&self, gpu: Option<&Arc<GpuCache>>, meshes: &Meshes) -> Result<(), String> {
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        let normals = self.scene.normals;
+        for (i, object) in self.scene.objects.iter().enumerate() {
+            if object.shape.mesh_file().is_some() {
+                // Opened again: a file that failed before may be fixed now.
+                meshes.forget_failure(object, normals, dir);
+                meshes.get(object, normals, dir).map_err(|e| {
+                    format!(
+                        "Cannot open the scene: {}: objects[{i}].path: {e}",
+                        self.path.display()
+                    )
+                })?;
+            }
+        }
         for (i, source) in self.textures() {
             load_texture(i, &source, gpu)
                 .map_err(|e| format!("Cannot open the scene: {}: {e}", self.path.display()))?;
@@ -245,19 +268,24 @@ impl Opened {
     }
 }
 
-/// A scene being opened on a thread of its own: its textures are large, and decoding them on
-/// the UI thread would stop the window.
+/// A scene being opened on a thread of its own: its textures are large, or it has meshes, and
+/// reading them on the UI thread would stop the window.
 pub struct Opening {
     pub path: PathBuf,
     result: std::sync::mpsc::Receiver<Result<Opened, String>>,
 }
 
 impl Opening {
-    pub fn start(opened: Opened, gpu: Option<Arc<GpuCache>>, ctx: egui::Context) -> Opening {
+    pub fn start(
+        opened: Opened,
+        gpu: Option<Arc<GpuCache>>,
+        meshes: Meshes,
+        ctx: egui::Context,
+    ) -> Opening {
         let (sender, result) = std::sync::mpsc::channel();
         let path = opened.path.clone();
         std::thread::spawn(move || {
-            let outcome = opened.load_textures(gpu.as_ref()).map(|()| opened);
+            let outcome = opened.load_assets(gpu.as_ref(), &meshes).map(|()| opened);
             let _ = sender.send(outcome);
             ctx.request_repaint();
         });

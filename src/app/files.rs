@@ -10,6 +10,7 @@ pub trait FileDialogs {
     fn open_scene(&mut self) -> Option<PathBuf>;
     fn save_scene(&mut self, suggested_name: &str) -> Option<PathBuf>;
     fn open_texture(&mut self) -> Option<PathBuf>;
+    fn open_mesh(&mut self) -> Option<PathBuf>;
     fn save_image(&mut self, suggested_name: &str) -> Option<PathBuf>;
     fn pick_folder(&mut self) -> Option<PathBuf>;
 }
@@ -38,6 +39,13 @@ impl FileDialogs for NativeDialogs {
         rfd::FileDialog::new()
             .set_title("Load texture")
             .add_filter("image", &["png", "jpg", "jpeg"])
+            .pick_file()
+    }
+
+    fn open_mesh(&mut self) -> Option<PathBuf> {
+        rfd::FileDialog::new()
+            .set_title("Add mesh")
+            .add_filter("mesh (OBJ, glTF)", &["obj", "gltf", "glb"])
             .pick_file()
     }
 

@@ -28,8 +28,8 @@ impl Workbench {
         }
     }
 
-    /// Files dropped on the window: a scene opens; an image becomes the selected object's
-    /// texture. Each file is read once.
+    /// Files dropped on the window: a scene opens; a mesh is added; an image becomes the
+    /// selected object's texture. Each file is read once.
     pub(super) fn dropped_files(&mut self, ctx: &egui::Context) {
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
@@ -46,6 +46,7 @@ impl Workbench {
                 .map(str::to_ascii_lowercase);
             match extension.as_deref() {
                 Some("json") => self.open_scene(&path),
+                Some("obj" | "gltf" | "glb") => self.add_mesh(&path),
                 // A lightbench capture brings its scene back.
                 Some("png") if let Ok(metadata) = crate::picture::read_metadata(&path) => {
                     self.open(super::document::Opened::of_picture(&path, metadata))
@@ -57,7 +58,7 @@ impl Workbench {
                     )),
                 },
                 _ => self.report(Err(format!(
-                    "{}: drop a scene (.json) or an image (.png, .jpg)",
+                    "{}: drop a scene (.json), a mesh (.obj, .gltf, .glb) or an image (.png, .jpg)",
                     path.display()
                 ))),
             }

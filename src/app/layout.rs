@@ -71,6 +71,10 @@ impl Workbench {
                         Some(path) => self.set_texture(i, &path),
                         None => self.report(Ok(NO_FILE_CHOSEN.into())),
                     },
+                    Some(PanelAction::AddMesh) => match self.dialogs.open_mesh() {
+                        Some(path) => self.add_mesh(&path),
+                        None => self.report(Ok(NO_FILE_CHOSEN.into())),
+                    },
                     None => {}
                 }
                 if let Some(request) = request {
@@ -92,6 +96,13 @@ impl Workbench {
             });
         }
         ui.horizontal(|ui| {
+            if let Some(load) = &self.mesh_load {
+                ui.add(
+                    egui::ProgressBar::new(load.progress())
+                        .desired_width(160.0)
+                        .text(format!("Reading {}", load.name())),
+                );
+            }
             match &self.status {
                 Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("Error: {text}")),
                 Some(Status { text, .. }) => ui.label(text.as_str()),

@@ -12,6 +12,7 @@ pub mod gallery;
 mod history;
 mod input;
 mod layout;
+mod loading;
 mod lobe;
 mod navigation;
 mod panels;
@@ -90,8 +91,10 @@ pub struct Workbench {
     gpu: Option<Arc<GpuCache>>,
     /// The meshes picking casts rays on: the GPU cache's, or the window's own without one.
     meshes: Meshes,
-    /// A scene whose large textures are being decoded in the background.
+    /// A scene whose large textures or meshes are being read in the background.
     opening: Option<document::Opening>,
+    /// A mesh file being read in the background.
+    mesh_load: Option<loading::MeshLoad>,
     /// Woken by background work.
     ctx: egui::Context,
     stats: Option<(Instant, u32)>,
@@ -143,6 +146,7 @@ impl Workbench {
             meshes: gpu.as_ref().map(|g| g.meshes().clone()).unwrap_or_default(),
             gpu,
             opening: None,
+            mesh_load: None,
             ctx: cc.egui_ctx.clone(),
             stats: options.stats.then(|| (Instant::now(), 0)),
         };
@@ -250,22 +254,26 @@ impl Workbench {
         }
     }
 
-    /// Loads an opened scene's textures, on a thread of its own when they are large (the
+    /// Loads an opened scene's meshes and textures, on a thread of its own when it has meshes or large textures (the
     /// window keeps drawing the current scene meanwhile), then makes it the current scene.
     fn open(&mut self, opened: document::Opened) {
-        if opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS {
+        let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS;
+        if large || opened.has_meshes() {
             let message = format!(
-                "Opening {}: decoding its textures…",
+                "Opening {}: reading its meshes and textures…",
                 opened.path().display()
             );
             self.opening = Some(document::Opening::start(
                 opened,
                 self.gpu.clone(),
+                self.meshes.clone(),
                 self.ctx.clone(),
             ));
             return self.report(Ok(message));
         }
-        let outcome = opened.load_textures(self.gpu.as_ref()).map(|()| opened);
+        let outcome = opened
+            .load_assets(self.gpu.as_ref(), &self.meshes)
+            .map(|()| opened);
         self.adopt(outcome);
     }
 
@@ -277,9 +285,116 @@ impl Workbench {
         self.report(outcome);
     }
 
-    /// Whether a scene is being opened in the background.
+    /// Whether a scene is being opened, or a mesh read, in the background.
     pub fn opening(&self) -> bool {
-        self.opening.is_some()
+        self.opening.is_some() || self.mesh_load.is_some()
+    }
+
+    /// Reads the mesh file at `path` in the background, then adds it to the scene; or says
+    /// why not and keeps the scene as it was.
+    pub fn add_mesh(&mut self, path: &std::path::Path) {
+        if let Some(load) = &self.mesh_load {
+            return self.report(Err(format!(
+                "Still reading {}: add {} when it is done",
+                load.name(),
+                path.display()
+            )));
+        }
+        if self.document.scene.objects.len() >= crate::limits::MAX_OBJECTS {
+            return self.report(Err(format!(
+                "A scene has at most {} objects: remove one to add {}",
+                crate::limits::MAX_OBJECTS,
+                path.display()
+            )));
+        }
+        let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
+        let mut object = crate::scene::Object::new(
+            crate::scene::ShapeKind::Mesh,
+            glam::Vec3::ZERO,
+            crate::scene::Surface::default(),
+        );
+        object.shape = crate::scene::Shape::Mesh(crate::scene::MeshFile {
+            path: absolute.display().to_string(),
+            ..Default::default()
+        });
+        let (normals, base_dir) = (self.document.scene.normals, self.document.base_dir());
+        // A file that failed before may be fixed now: read it again.
+        self.meshes.forget_failure(&object, normals, &base_dir);
+        let load = loading::MeshLoad::start(
+            &self.meshes,
+            &object,
+            normals,
+            &base_dir,
+            loading::Purpose::Add(object.clone()),
+            &self.ctx,
+        );
+        self.report(Ok(format!("Reading {}…", load.name())));
+        self.mesh_load = Some(load);
+    }
+
+    /// Takes in a mesh read in the background; starts reading one the scene needs and the
+    /// mesh cache does not hold (the viewport keeps its last image until it is there).
+    fn mesh_loads(&mut self) {
+        if let Some(outcome) = self.mesh_load.as_ref().and_then(loading::MeshLoad::poll) {
+            let load = self.mesh_load.take().expect("polled above");
+            match (load.purpose, outcome) {
+                (loading::Purpose::Add(object), Ok(model)) => self.adopt_mesh(object, &model),
+                (loading::Purpose::Add(_), Err(e)) => {
+                    self.report(Err(format!("Cannot add the mesh: {e}")))
+                }
+                (loading::Purpose::Draw, Ok(_)) => {}
+                (loading::Purpose::Draw, Err(e)) => self.report(Err(format!("Cannot draw {e}"))),
+            }
+        }
+        if self.mesh_load.is_some() {
+            return;
+        }
+        let doc = &self.document;
+        let base_dir = doc.base_dir();
+        let waiting = doc
+            .scene
+            .objects
+            .iter()
+            .find(|o| !self.meshes.ready(o, doc.scene.normals, &base_dir));
+        if let Some(object) = waiting {
+            self.mesh_load = Some(loading::MeshLoad::start(
+                &self.meshes,
+                object,
+                doc.scene.normals,
+                &base_dir,
+                loading::Purpose::Draw,
+                &self.ctx,
+            ));
+        }
+    }
+
+    /// Adds a mesh object whose file has been read, with the file's materials if it has any.
+    fn adopt_mesh(&mut self, mut object: crate::scene::Object, model: &crate::mesh::Model) {
+        let materials = model.parts.iter().filter(|p| p.material.is_some()).count();
+        if let crate::scene::Shape::Mesh(mesh) = &mut object.shape {
+            mesh.file_materials = materials > 0;
+        }
+        let name = std::path::Path::new(object.shape.mesh_file().map_or("", |m| m.path.as_str()))
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let scene = &mut self.document.scene;
+        scene.objects.push(object);
+        self.view.selected = Some(scene.objects.len() - 1);
+        let mut said = format!(
+            "Added {name}: {} triangles, {}",
+            model.triangles(),
+            match materials {
+                0 => "the Material panel's material".to_string(),
+                1 => "its file's material".to_string(),
+                n => format!("{n} materials from its file"),
+            }
+        );
+        for warning in &model.warnings {
+            said.push_str("; ");
+            said.push_str(warning);
+        }
+        self.report(Ok(said));
     }
 
     /// Saves the scene; textures inside the file's folder are stored relative to it.
@@ -335,6 +450,7 @@ impl eframe::App for Workbench {
             self.opening = None;
             self.adopt(opened);
         }
+        self.mesh_loads();
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
         if !self.gallery.shots.is_empty() {
             let said = egui::Panel::bottom("gallery")

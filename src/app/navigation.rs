@@ -6,7 +6,10 @@ use glam::{Mat4, Quat, Vec3};
 
 use crate::mesh::{self, Meshes};
 use crate::render::uniforms;
-use crate::scene::{Camera, Light, LightKind, Scene, SpecularTerm};
+use std::path::Path;
+use std::sync::Arc;
+
+use crate::scene::{Camera, Light, LightKind, Object, Scene, SpecularTerm};
 
 /// Radians of orbit per point of drag.
 const ORBIT_SPEED: f32 = 0.008;
@@ -83,8 +86,28 @@ pub fn offscreen_direction(scene: &Scene, world: Vec3) -> Option<Vec2> {
     (dir.length() > 1e-6).then(|| dir.normalized())
 }
 
+/// The mesh of `object` to cast the pointer's ray on: a parametric one is made if needed, a
+/// file's only if the renderer has read it already (the UI thread reads no file).
+fn pickable(
+    meshes: &Meshes,
+    object: &Object,
+    scene: &Scene,
+    base_dir: &Path,
+) -> Option<Arc<mesh::Model>> {
+    match object.shape.mesh_file() {
+        Some(_) => meshes.kept(object, scene.normals, base_dir),
+        None => meshes.get(object, scene.normals, base_dir).ok(),
+    }
+}
+
 /// The visible object under the pointer, nearest first.
-pub fn pick(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Option<usize> {
+pub fn pick(
+    meshes: &Meshes,
+    scene: &Scene,
+    base_dir: &Path,
+    rect: Rect,
+    pos: Pos2,
+) -> Option<usize> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
     scene
         .objects
@@ -92,8 +115,8 @@ pub fn pick(meshes: &Meshes, scene: &Scene, rect: Rect, pos: Pos2) -> Option<usi
         .enumerate()
         .filter(|(_, o)| o.visible)
         .filter_map(|(i, o)| {
-            let mesh = meshes.get(o, scene.normals);
-            let hit = mesh::ray_hit(&mesh, o.world_from_object(), origin, dir)?;
+            let model = pickable(meshes, o, scene, base_dir)?;
+            let hit = mesh::ray_hit(&model.mesh, o.world_from_object(), origin, dir)?;
             Some((hit, i))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
@@ -117,6 +140,7 @@ pub struct MirrorAngle {
 pub fn mirror_angle(
     meshes: &Meshes,
     scene: &Scene,
+    base_dir: &Path,
     light: &Light,
     rect: Rect,
     pos: Pos2,
@@ -128,12 +152,13 @@ pub fn mirror_angle(
         .enumerate()
         .filter(|(_, o)| o.visible)
         .filter_map(|(i, o)| {
-            let mesh = meshes.get(o, scene.normals);
-            let hit = mesh::ray_hit_detail(&mesh, o.world_from_object(), origin, dir)?;
-            Some((hit, (o, i), mesh))
+            let model = pickable(meshes, o, scene, base_dir)?;
+            let hit = mesh::ray_hit_detail(&model.mesh, o.world_from_object(), origin, dir)?;
+            Some((hit, (o, i), model))
         })
         .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
     let (object, index) = object;
+    let mesh = &mesh.mesh;
     let corners = &mesh.indices[hit.triangle * 3..hit.triangle * 3 + 3];
     let normal: Vec3 = corners
         .iter()

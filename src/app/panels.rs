@@ -6,8 +6,8 @@ use glam::Vec3;
 
 use crate::compare::{self, Arrangement, Compare};
 use crate::scene::{
-    Checker, ColorSpace, Light, LightKind, Material, NormalSource, Object, Preset, Scene, Shading,
-    Shape, ShapeKind, Srgb, Srgba, Surface,
+    Checker, ColorSpace, Light, LightKind, Material, MeshFile, MeshNormals, NormalSource, Object,
+    Preset, Scene, Shading, Shape, ShapeKind, Srgb, Srgba, Surface,
 };
 
 /// What a panel asks the app to do beyond editing the scene.
@@ -15,6 +15,8 @@ use crate::scene::{
 pub enum PanelAction {
     /// Pick a texture file for this object.
     LoadTexture(usize),
+    /// Pick a mesh file (OBJ, glTF) to add.
+    AddMesh,
     Select(usize),
 }
 
@@ -642,8 +644,22 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
     let budget = crate::limits::MAX_SCENE_QUADS.saturating_sub(scene.quads());
     ui.horizontal(|ui| {
         for &kind in ShapeKind::ALL {
+            if kind == ShapeKind::Mesh {
+                if ui
+                    .add_enabled(!full, egui::Button::new("+ Mesh…"))
+                    .on_hover_text("Add an OBJ, .gltf or .glb file (or drop one on the window)")
+                    .on_disabled_hover_text(format!(
+                        "A scene has at most {} objects",
+                        crate::limits::MAX_OBJECTS
+                    ))
+                    .clicked()
+                {
+                    action = Some(PanelAction::AddMesh);
+                }
+                continue;
+            }
             let [s, t] = kind.default_segments();
-            let fits = !full && s as u64 * t as u64 <= budget;
+            let fits = !full && kind.grids() * s as u64 * t as u64 <= budget;
             if ui
                 .add_enabled(fits, egui::Button::new(format!("+ {}", kind.label())))
                 .on_hover_text("Add one at the origin")
@@ -669,6 +685,60 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
         object_ui(ui, &mut scene.objects[i], i, budget);
     }
     action
+}
+
+/// A mesh object's file, normals and materials.
+fn mesh_ui(ui: &mut Ui, mesh: &mut MeshFile) {
+    let name = std::path::Path::new(&mesh.path)
+        .file_name()
+        .map_or(mesh.path.clone(), |n| n.to_string_lossy().into_owned());
+    labelled(ui, "File", &mesh.path, |ui| ui.label(name));
+    labelled(
+        ui,
+        "Normals",
+        "The file's own (computed smooth where it has none), smooth, or one per face",
+        |ui| {
+            egui::ComboBox::from_id_salt("mesh normals")
+                .selected_text(mesh_normals_label(mesh.normals))
+                .show_ui(ui, |ui| {
+                    for &normals in <MeshNormals as strum::VariantArray>::VARIANTS {
+                        ui.selectable_value(
+                            &mut mesh.normals,
+                            normals,
+                            mesh_normals_label(normals),
+                        );
+                    }
+                })
+                .response
+        },
+    );
+    ui.add_enabled_ui(mesh.normals != MeshNormals::Flat, |ui| {
+        labelled(
+            ui,
+            "Crease°",
+            "Computed smooth normals keep edges sharper than this hard (180: smooth everywhere)",
+            |ui| {
+                ui.add(
+                    DragValue::new(&mut mesh.crease_deg)
+                        .speed(0.5)
+                        .range(0.0..=180.0)
+                        .suffix("°"),
+                )
+            },
+        );
+    });
+    ui.checkbox(&mut mesh.fit, "Fit to a unit size")
+        .on_hover_text("Centred on its position, its largest side 2, whatever the file's units");
+    ui.checkbox(&mut mesh.file_materials, "Materials from the file")
+        .on_hover_text("The file's own materials (MTL, glTF base colour), part by part; off: the Material panel's");
+}
+
+fn mesh_normals_label(normals: MeshNormals) -> &'static str {
+    match normals {
+        MeshNormals::File => "From the file",
+        MeshNormals::Smooth => "Smooth",
+        MeshNormals::Flat => "Flat",
+    }
 }
 
 fn object_ui(ui: &mut Ui, object: &mut Object, index: usize, quad_budget: u64) {
@@ -720,18 +790,31 @@ fn object_ui(ui: &mut Ui, object: &mut Object, index: usize, quad_budget: u64) {
                 )
             });
         }
+        Shape::Teapot { size } => {
+            labelled(ui, "Size", "1 gives a body of radius 1", |ui| {
+                ui.add(DragValue::new(size).speed(0.01).range(0.001..=1000.0))
+            });
+        }
+        Shape::Mesh(mesh) => mesh_ui(ui, mesh),
     }
-    let min = object.shape.kind().min_segments();
-    ui.horizontal(|ui| {
-        let hover = "Tessellation: quads along s and along t. More is smoother (and Gouraud closer to Phong)";
-        ui.label("Segments").on_hover_text(hover);
-        ui.add(DragValue::new(&mut object.segments[0]).range(min[0]..=2048).prefix("s ")).on_hover_text(hover);
-        ui.add(DragValue::new(&mut object.segments[1]).range(min[1]..=2048).prefix("t ")).on_hover_text(hover);
-    });
-    // Within the scene's limit on quads: t gives way.
-    let [s, t] = &mut object.segments;
-    if *s as u64 * *t as u64 > quad_budget {
-        *t = ((quad_budget / *s as u64) as u32).max(min[1]);
+    let kind = object.shape.kind();
+    if kind.grids() > 0 {
+        let min = kind.min_segments();
+        ui.horizontal(|ui| {
+            let hover = match kind.grids() {
+                1 => "Tessellation: quads along s and along t. More is smoother (and Gouraud closer to Phong)".to_string(),
+                n => format!("Tessellation of each of its {n} patches: quads along s and along t"),
+            };
+            ui.label("Segments").on_hover_text(&hover);
+            ui.add(DragValue::new(&mut object.segments[0]).range(min[0]..=2048).prefix("s ")).on_hover_text(&hover);
+            ui.add(DragValue::new(&mut object.segments[1]).range(min[1]..=2048).prefix("t ")).on_hover_text(&hover);
+        });
+        // Within the scene's limit on quads: t gives way.
+        let grids = kind.grids();
+        let [s, t] = &mut object.segments;
+        if grids * *s as u64 * *t as u64 > quad_budget {
+            *t = ((quad_budget / (grids * *s as u64)) as u32).max(min[1]);
+        }
     }
     vec3(
         ui,

@@ -182,13 +182,20 @@ impl View {
                 let pane = self.pane_at(p);
                 let scene = &scenes[pane];
                 self.measured_light(scene).and_then(|light| {
-                    navigation::mirror_angle(with.meshes, scene, light, self.pane_rects[pane], p)
-                        .map(|m| Hover {
-                            pane,
-                            object: m.object,
-                            half_vector_deg: m.half_vector_deg,
-                            angle_deg: m.from_mirror_deg,
-                        })
+                    navigation::mirror_angle(
+                        with.meshes,
+                        scene,
+                        &base_dir,
+                        light,
+                        self.pane_rects[pane],
+                        p,
+                    )
+                    .map(|m| Hover {
+                        pane,
+                        object: m.object,
+                        half_vector_deg: m.half_vector_deg,
+                        angle_deg: m.from_mirror_deg,
+                    })
                 })
             }
             _ => None,
@@ -319,7 +326,8 @@ impl View {
             let pane = self.pane_at(p);
             let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
             self.selected_before_click = self.selected;
-            self.selected = navigation::pick(meshes, &doc.pane_scene(pane), pane_rect, p);
+            self.selected =
+                navigation::pick(meshes, &doc.pane_scene(pane), &doc.base_dir(), pane_rect, p);
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);

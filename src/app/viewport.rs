@@ -210,7 +210,13 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                 .is_some_and(|(scene, size, msaa)| {
                     *scene == self.scene && *size == self.size && *msaa == self.msaa
                 });
-        if unchanged {
+        // A mesh file still being read (on a thread of the window's): the last image stays.
+        if unchanged
+            || !viewport
+                .pane(self.pane)
+                .renderer
+                .ready(&self.scene, &self.base_dir)
+        {
             return Vec::new();
         }
         let result = viewport

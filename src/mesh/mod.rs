@@ -6,11 +6,16 @@
 //! sphere's poles, where ∂pos/∂s vanishes) the vanishing tangent's direction is taken from its
 //! limit, one small step inside the surface, so the normal there is the true one.
 
+pub mod file;
+pub mod teapot;
+
 use std::sync::{Arc, Mutex};
 
 use glam::DVec3;
 
-use crate::scene::{NormalSource, Object, Shape, ShapeKind};
+use crate::scene::{MeshNormals, NormalSource, Object, Shape, ShapeKind};
+
+pub use file::{FileMaterial, MeshFileError, Model, Part};
 
 /// One vertex as the GPU reads it. Keep in sync with `VertexIn` in `shaders/scene.wgsl`.
 #[repr(C)]
@@ -104,9 +109,19 @@ pub fn finite_difference_normal(surface: &dyn Surface, s: f64, t: f64) -> DVec3 
         |s: f64, t: f64| (surface.position(s + h, t) - surface.position(s - h, t)) / (2.0 * h);
     let d_dt =
         |s: f64, t: f64| (surface.position(s, t + h) - surface.position(s, t - h)) / (2.0 * h);
+    normal_from_tangents(d_ds, d_dt, s, t)
+}
+
+/// −(∂pos/∂s × ∂pos/∂t), normalised, from the two tangents at (s, t). A tangent that vanishes
+/// (a pole, a collapsed patch edge) has no direction there, but its direction has a limit:
+/// it is read one small step towards the middle of the other parameter's range.
+pub fn normal_from_tangents(
+    d_ds: impl Fn(f64, f64) -> DVec3,
+    d_dt: impl Fn(f64, f64) -> DVec3,
+    s: f64,
+    t: f64,
+) -> DVec3 {
     let (mut ds, mut dt) = (d_ds(s, t), d_dt(s, t));
-    // A tangent that vanishes (a pole) has no direction here, but its direction has a limit:
-    // read it one small step towards the middle of the other parameter's range.
     let scale = ds.length().max(dt.length());
     let inward = |x: f64| if x < 0.5 { LIMIT_STEP } else { -LIMIT_STEP };
     if ds.length() < 1e-6 * scale {
@@ -165,89 +180,197 @@ pub fn index_count(segments: [u32; 2]) -> usize {
     6 * segments[0] as usize * segments[1] as usize
 }
 
-/// The surface of a scene shape, in object space (before the object's transform).
-pub fn surface_of(shape: &Shape) -> Box<dyn Surface> {
-    match *shape {
-        Shape::Plane { size } => Box::new(PlaneSurface {
+/// The surfaces of a parametric scene shape, in object space (before the object's
+/// transform): one, or a teapot's 32 patches; none for a mesh.
+pub fn surfaces_of(shape: &Shape) -> Vec<Box<dyn Surface>> {
+    match shape {
+        Shape::Plane { size } => vec![Box::new(PlaneSurface {
             size: size.map(f64::from),
-        }),
-        Shape::Sphere { radius } => Box::new(SphereSurface {
-            radius: radius.into(),
-        }),
+        })],
+        Shape::Sphere { radius } => vec![Box::new(SphereSurface {
+            radius: (*radius).into(),
+        })],
         Shape::Torus {
             major_radius,
             minor_radius,
-        } => Box::new(TorusSurface {
-            major_radius: major_radius.into(),
-            minor_radius: minor_radius.into(),
-        }),
+        } => vec![Box::new(TorusSurface {
+            major_radius: (*major_radius).into(),
+            minor_radius: (*minor_radius).into(),
+        })],
+        Shape::Teapot { size } => teapot::patches((*size).into())
+            .into_iter()
+            .map(|patch| Box::new(patch) as Box<dyn Surface>)
+            .collect(),
+        Shape::Mesh(_) => Vec::new(),
     }
 }
 
-/// The mesh of a scene object, in object space.
+/// The mesh of a parametric scene object, in object space: its surfaces' grids one after
+/// the other (empty for a mesh object, whose triangles come from its file).
 pub fn object_mesh(object: &Object, normals: NormalSource) -> Mesh {
-    grid(surface_of(&object.shape).as_ref(), object.segments, normals)
+    let mut mesh = Mesh::default();
+    for surface in surfaces_of(&object.shape) {
+        let grid = grid(surface.as_ref(), object.segments, normals);
+        let offset = mesh.vertices.len() as u32;
+        mesh.vertices.extend(grid.vertices);
+        mesh.indices.extend(grid.indices.iter().map(|i| i + offset));
+    }
+    mesh
 }
 
 /// What decides an object's mesh: objects with equal keys share one, on the CPU and the GPU.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct MeshKey {
     kind: ShapeKind,
     dimensions: [u32; 2],
     segments: [u32; 2],
     normals: NormalSource,
+    /// A mesh's file (resolved), its normals and whether it is fitted.
+    file: Option<(std::path::PathBuf, MeshNormals, bool)>,
 }
 
 impl MeshKey {
-    pub fn of(object: &Object, normals: NormalSource) -> MeshKey {
-        MeshKey {
-            kind: object.shape.kind(),
-            dimensions: object.shape.dimension_bits(),
-            segments: object.segments,
-            normals,
+    /// The key of `object`'s mesh, its file (if any) resolved against `base_dir`.
+    pub fn of(object: &Object, normals: NormalSource, base_dir: &std::path::Path) -> MeshKey {
+        match &object.shape {
+            Shape::Mesh(mesh) => MeshKey {
+                kind: ShapeKind::Mesh,
+                dimensions: object.shape.dimension_bits(),
+                // Neither decides a mesh read from a file.
+                segments: [0, 0],
+                normals: NormalSource::default(),
+                file: Some((base_dir.join(&mesh.path), mesh.normals, mesh.fit)),
+            },
+            _ => MeshKey {
+                kind: object.shape.kind(),
+                dimensions: object.shape.dimension_bits(),
+                segments: object.segments,
+                normals,
+                file: None,
+            },
         }
     }
 }
 
-/// Meshes tessellated once and shared: the renderer uploads them, picking and the lobe's
-/// pointer ray cast on them. The most recently used few are kept.
+/// Meshes tessellated or read once and shared: the renderer uploads them, picking and the
+/// lobe's pointer ray cast on them. The most recently used few are kept.
 #[derive(Clone, Default)]
-pub struct Meshes(Arc<Mutex<Vec<KeptMesh>>>);
+pub struct Meshes(Arc<Mutex<Kept>>);
 
-type KeptMesh = (MeshKey, Arc<Mesh>);
+#[derive(Default)]
+struct Kept {
+    /// The most recently used first.
+    models: Vec<(MeshKey, Arc<Model>)>,
+    /// Files that could not be read, and why: not read again each frame.
+    failed: Vec<(MeshKey, MeshFileError)>,
+}
 
 /// How many meshes [`Meshes`] keeps: a scene's few shapes, and the ones a slider just left;
 /// and at most a scene's worth of quads among them, however large each is.
 const KEPT_MESHES: usize = 16;
 
 impl Meshes {
-    /// The mesh of `object`, tessellated now if it is not kept already.
-    pub fn get(&self, object: &Object, normals: NormalSource) -> Arc<Mesh> {
-        let key = MeshKey::of(object, normals);
-        let found = {
-            let mut kept = self.0.lock().unwrap_or_else(|p| p.into_inner());
-            kept.iter().position(|(k, _)| *k == key).map(|i| {
-                let entry = kept.remove(i);
-                let mesh = entry.1.clone();
-                kept.insert(0, entry);
-                mesh
-            })
-        };
-        if let Some(mesh) = found {
-            return mesh;
+    /// The model of `object` (a mesh's file resolved against `base_dir`), made now if it is
+    /// not kept already. Only a mesh file can fail.
+    pub fn get(
+        &self,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &std::path::Path,
+    ) -> Result<Arc<Model>, MeshFileError> {
+        self.get_with_progress(object, normals, base_dir, &|_| {})
+    }
+
+    /// The kept model of `object`, if it is kept: nothing is read or tessellated.
+    pub fn kept(
+        &self,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &std::path::Path,
+    ) -> Option<Arc<Model>> {
+        let key = MeshKey::of(object, normals, base_dir);
+        let kept = self.lock();
+        kept.models
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, m)| m.clone())
+    }
+
+    /// Whether drawing `object` reads no file: it is parametric, or its file's model (or why
+    /// it cannot be read) is kept.
+    pub fn ready(
+        &self,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &std::path::Path,
+    ) -> bool {
+        if object.shape.mesh_file().is_none() {
+            return true;
         }
-        // Tessellated outside the lock: other threads keep using the meshes they have.
-        let mesh = Arc::new(object_mesh(object, normals));
-        let mut kept = self.0.lock().unwrap_or_else(|p| p.into_inner());
-        kept.insert(0, (key, mesh.clone()));
-        kept.truncate(KEPT_MESHES);
-        // The most recent first, until the quads kept reach a scene's limit.
-        let mut quads = 0;
-        kept.retain(|(_, m)| {
-            quads += m.indices.len() as u64 / 6;
-            quads <= crate::limits::MAX_SCENE_QUADS || Arc::ptr_eq(m, &mesh)
+        let key = MeshKey::of(object, normals, base_dir);
+        let kept = self.lock();
+        kept.models.iter().any(|(k, _)| *k == key) || kept.failed.iter().any(|(k, _)| *k == key)
+    }
+
+    /// Forgets that `object`'s file could not be read, so the next use tries again.
+    pub fn forget_failure(
+        &self,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &std::path::Path,
+    ) {
+        let key = MeshKey::of(object, normals, base_dir);
+        self.lock().failed.retain(|(k, _)| *k != key);
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Kept> {
+        self.0.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// As [`Meshes::get`], telling `progress` how far a file being read is (0 to 1).
+    pub fn get_with_progress(
+        &self,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &std::path::Path,
+        progress: &dyn Fn(f32),
+    ) -> Result<Arc<Model>, MeshFileError> {
+        let key = MeshKey::of(object, normals, base_dir);
+        {
+            let mut kept = self.lock();
+            if let Some(i) = kept.models.iter().position(|(k, _)| *k == key) {
+                let entry = kept.models.remove(i);
+                let model = entry.1.clone();
+                kept.models.insert(0, entry);
+                return Ok(model);
+            }
+            if let Some((_, e)) = kept.failed.iter().find(|(k, _)| *k == key) {
+                return Err(e.clone());
+            }
+        }
+        // Made outside the lock: other threads keep using the meshes they have.
+        let made = match &object.shape {
+            Shape::Mesh(mesh) => file::load(&base_dir.join(&mesh.path), mesh, progress),
+            _ => Ok(Model::whole(object_mesh(object, normals))),
+        };
+        let mut kept = self.lock();
+        let model = match made {
+            Ok(model) => Arc::new(model),
+            Err(e) => {
+                kept.failed.insert(0, (key, e.clone()));
+                kept.failed.truncate(KEPT_MESHES);
+                return Err(e);
+            }
+        };
+        kept.models.insert(0, (key, model.clone()));
+        kept.models.truncate(KEPT_MESHES);
+        // The most recent first, until the triangles kept reach a scene's limit.
+        let mut triangles = 0;
+        kept.models.retain(|(_, m)| {
+            triangles += m.triangles();
+            triangles <= crate::limits::MAX_SCENE_TRIANGLES || Arc::ptr_eq(m, &model)
         });
-        mesh
+        Ok(model)
     }
 }
 

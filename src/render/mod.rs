@@ -14,7 +14,7 @@ use wgpu::util::DeviceExt;
 
 use crate::assets::{TextureError, TextureSource};
 use crate::mesh::{self, MeshKey};
-use crate::scene::{NormalSource, Object, Scene};
+use crate::scene::{Material, NormalSource, Object, Scene};
 
 pub use gpu::Gpu;
 pub use target::{COLOR_FORMAT, DEPTH_FORMAT, Target, padded_row_bytes, read_pixels};
@@ -54,6 +54,15 @@ pub enum RenderError {
         height: u32,
         max: u32,
     },
+    #[error("objects[{object}].path: {source}")]
+    Mesh {
+        object: usize,
+        source: mesh::MeshFileError,
+    },
+    #[error(
+        "the scene's objects have {triangles} triangles in all, more than the {max} allowed; remove or simplify some"
+    )]
+    TooManyTriangles { triangles: u64, max: u64 },
     #[error("the GPU failed: {0}")]
     Gpu(String),
 }
@@ -72,7 +81,6 @@ pub struct ResourceCounts {
 struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
-    index_count: u32,
 }
 
 struct Pipelines {
@@ -256,15 +264,17 @@ impl GpuCache {
         Ok(())
     }
 
-    /// The textures of `sources` (indexed by object), decoded and uploaded where they are new.
-    /// Every new one is decoded before any is kept, so a bad one changes nothing.
+    /// The textures of `sources` (each with the object it is for), decoded and uploaded where
+    /// they are new. Every new one is decoded before any is kept, so a bad one changes nothing.
     fn textures(
         &self,
-        sources: &[Option<TextureSource>],
+        sources: &[(usize, Option<TextureSource>)],
     ) -> Result<Vec<Option<Arc<wgpu::TextureView>>>, RenderError> {
         let mut loaded: Vec<(TextureSource, image::RgbaImage)> = Vec::new();
-        for (object, source) in sources.iter().enumerate() {
-            let Some(source) = source else { continue };
+        for (object, source) in sources {
+            let (object, Some(source)) = (*object, source) else {
+                continue;
+            };
             if self.has_texture(source) || loaded.iter().any(|(s, _)| s == source) {
                 continue;
             }
@@ -281,7 +291,7 @@ impl GpuCache {
         let mut shared = self.shared();
         Ok(sources
             .iter()
-            .map(|source| {
+            .map(|(_, source)| {
                 let texture = shared.textures.get_mut(source.as_ref()?)?;
                 texture.used = true;
                 Some(texture.view.clone())
@@ -289,19 +299,29 @@ impl GpuCache {
             .collect())
     }
 
-    /// The GPU mesh of `object`, uploaded if it is new.
-    fn mesh(&self, object: &Object, normals: NormalSource) -> Arc<GpuMesh> {
-        let key = MeshKey::of(object, normals);
+    /// The GPU mesh of `object` and its CPU model (for its parts), uploaded if it is new.
+    fn mesh(
+        &self,
+        index: usize,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &Path,
+    ) -> Result<(Arc<GpuMesh>, Arc<mesh::Model>), RenderError> {
+        let model = self
+            .cpu_meshes
+            .get(object, normals, base_dir)
+            .map_err(|source| RenderError::Mesh {
+                object: index,
+                source,
+            })?;
+        let key = MeshKey::of(object, normals, base_dir);
         if let Some(mesh) = self.shared().meshes.get(&key) {
-            return mesh.clone();
+            return Ok((mesh.clone(), model));
         }
-        let mesh = Arc::new(upload_mesh(
-            &self.device,
-            &self.cpu_meshes.get(object, normals),
-        ));
+        let mesh = Arc::new(upload_mesh(&self.device, &model.mesh));
         let mut shared = self.shared();
         shared.counts.meshes += 1;
-        shared.meshes.entry(key).or_insert(mesh).clone()
+        Ok((shared.meshes.entry(key).or_insert(mesh).clone(), model))
     }
 
     /// Drops the meshes and textures no view holds any more.
@@ -416,14 +436,20 @@ impl GpuCache {
     }
 }
 
-/// One scene object as one view draws it: its uniforms and bindings, kept by its index.
+/// One scene object as one view draws it: its mesh and its parts, kept by its index.
 struct GpuObject {
+    mesh: Arc<GpuMesh>,
+    parts: Vec<GpuPart>,
+}
+
+/// A range of an object's triangles drawn with one material: its uniforms and bindings.
+struct GpuPart {
+    indices: std::ops::Range<u32>,
     uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     /// The texture bound in `bind_group` (the white placeholder for none), held so the cache
     /// keeps it while this view draws it.
     texture: Arc<wgpu::TextureView>,
-    mesh: Arc<GpuMesh>,
 }
 
 /// One view of a scene: its frame uniform (camera and light) and its objects' uniforms, drawn
@@ -480,57 +506,109 @@ impl Renderer {
         }
     }
 
-    /// Brings this view's GPU state in line with `scene`: textures and meshes that are new
-    /// come from the cache (made there if no view has them), and every object's uniforms are
-    /// written. Relative texture paths resolve against `base_dir`. On error the previous state
-    /// stays as it was.
-    pub fn prepare(&mut self, scene: &Scene, base_dir: &Path) -> Result<(), RenderError> {
-        let sources: Vec<Option<TextureSource>> =
-            scene.objects.iter().map(|o| o.texture(base_dir)).collect();
-        // Every texture first, so a bad one changes nothing.
-        let textures = self.cache.textures(&sources)?;
-        let meshes: Vec<Arc<GpuMesh>> = scene
+    /// Whether [`Renderer::prepare`] of `scene` reads no mesh file: each is kept already (or
+    /// known not to read). The window draws only such scenes, and reads files elsewhere.
+    pub fn ready(&self, scene: &Scene, base_dir: &Path) -> bool {
+        let meshes = &self.cache.cpu_meshes;
+        scene
             .objects
             .iter()
-            .map(|o| self.cache.mesh(o, scene.normals))
+            .all(|o| meshes.ready(o, scene.normals, base_dir))
+    }
+
+    /// Brings this view's GPU state in line with `scene`: meshes and textures that are new
+    /// come from the cache (made there if no view has them), and every object's uniforms are
+    /// written. Relative texture and mesh paths resolve against `base_dir`. On error the
+    /// previous state stays as it was.
+    pub fn prepare(&mut self, scene: &Scene, base_dir: &Path) -> Result<(), RenderError> {
+        // Every mesh and texture first, so a bad one changes nothing.
+        let mut meshes = Vec::with_capacity(scene.objects.len());
+        let mut triangles = 0;
+        for (i, object) in scene.objects.iter().enumerate() {
+            let (gpu, model) = self.cache.mesh(i, object, scene.normals, base_dir)?;
+            triangles += model.triangles();
+            meshes.push((gpu, model));
+        }
+        let max = crate::limits::MAX_SCENE_TRIANGLES;
+        if triangles > max {
+            return Err(RenderError::TooManyTriangles { triangles, max });
+        }
+        // Each part's material: the file's over the object's where the object asks for it.
+        let materials: Vec<Vec<Material>> = scene
+            .objects
+            .iter()
+            .zip(&meshes)
+            .map(|(object, (_, model))| {
+                let from_file = object.shape.mesh_file().is_some_and(|m| m.file_materials);
+                model
+                    .parts
+                    .iter()
+                    .map(|part| match &part.material {
+                        Some(file) if from_file => file.over(&object.material),
+                        _ => object.material.clone(),
+                    })
+                    .collect()
+            })
             .collect();
+        let mut sources: Vec<(usize, Option<TextureSource>)> = Vec::new();
+        for (i, parts) in materials.iter().enumerate() {
+            for material in parts {
+                sources.push((i, material.texture(base_dir)));
+            }
+        }
+        let mut textures = self.cache.textures(&sources)?.into_iter();
 
         self.objects.truncate(scene.objects.len());
-        for (i, ((object, mesh), texture)) in
-            scene.objects.iter().zip(meshes).zip(textures).enumerate()
+        for (i, ((object, (mesh, model)), parts)) in
+            scene.objects.iter().zip(meshes).zip(materials).enumerate()
         {
-            let uniform = ObjectUniform::new(object, scene.color_space);
-            let view = texture.unwrap_or_else(|| self.cache.white.clone());
-            // A texture replaced in the cache (opened again) is bound anew.
-            let stale = self
-                .objects
-                .get(i)
-                .is_none_or(|o| !Arc::ptr_eq(&o.texture, &view));
-            if stale {
-                let gpu = self.new_object(&uniform, view, mesh);
-                if i < self.objects.len() {
-                    self.objects[i] = gpu;
-                } else {
-                    self.objects.push(gpu);
+            let mut old = match self.objects.get_mut(i) {
+                Some(gpu) => std::mem::take(&mut gpu.parts),
+                None => Vec::new(),
+            };
+            old.truncate(parts.len());
+            let mut old = old.into_iter();
+            let mut gpu_parts = Vec::with_capacity(parts.len());
+            for (part, material) in model.parts.iter().zip(&parts) {
+                let uniform = ObjectUniform::new(object, material, scene.color_space);
+                let view = textures
+                    .next()
+                    .flatten()
+                    .unwrap_or_else(|| self.cache.white.clone());
+                // A texture replaced in the cache (opened again) is bound anew.
+                match old.next() {
+                    Some(mut kept) if Arc::ptr_eq(&kept.texture, &view) => {
+                        self.cache.queue.write_buffer(
+                            &kept.uniform,
+                            0,
+                            bytemuck::bytes_of(&uniform),
+                        );
+                        kept.indices = part.indices.clone();
+                        gpu_parts.push(kept);
+                    }
+                    _ => gpu_parts.push(self.new_part(&uniform, view, part.indices.clone())),
                 }
+            }
+            let gpu = GpuObject {
+                mesh,
+                parts: gpu_parts,
+            };
+            if i < self.objects.len() {
+                self.objects[i] = gpu;
             } else {
-                let gpu = &mut self.objects[i];
-                gpu.mesh = mesh;
-                self.cache
-                    .queue
-                    .write_buffer(&gpu.uniform, 0, bytemuck::bytes_of(&uniform));
+                self.objects.push(gpu);
             }
         }
         self.cache.forget_unused();
         Ok(())
     }
 
-    fn new_object(
+    fn new_part(
         &mut self,
         uniform: &ObjectUniform,
         view: Arc<wgpu::TextureView>,
-        mesh: Arc<GpuMesh>,
-    ) -> GpuObject {
+        indices: std::ops::Range<u32>,
+    ) -> GpuPart {
         let cache = &self.cache;
         let buffer = cache
             .device
@@ -558,11 +636,11 @@ impl Renderer {
             ],
         });
         self.bind_groups += 1;
-        GpuObject {
+        GpuPart {
+            indices,
             uniform: buffer,
             bind_group,
             texture: view,
-            mesh,
         }
     }
 
@@ -630,10 +708,12 @@ impl Renderer {
             return;
         };
         let mesh = &object.mesh;
-        pass.set_bind_group(1, &object.bind_group, &[]);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        for part in &object.parts {
+            pass.set_bind_group(1, &part.bind_group, &[]);
+            pass.draw_indexed(part.indices.clone(), 0, 0..1);
+        }
     }
 
     /// Renders `scene` at `width`×`height` and reads the image back: the whole headless path.
@@ -777,7 +857,6 @@ fn upload_mesh(device: &wgpu::Device, mesh: &mesh::Mesh) -> GpuMesh {
             contents: bytemuck::cast_slice(&mesh.indices),
             usage: wgpu::BufferUsages::INDEX,
         }),
-        index_count: mesh.indices.len() as u32,
     }
 }
 

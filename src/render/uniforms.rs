@@ -4,7 +4,7 @@ use bytemuck::Zeroable;
 use glam::{Mat4, Vec3, Vec4};
 
 use crate::limits::MAX_LIGHTS;
-use crate::scene::{ColorSpace, LightKind, Object, Scene, Surface};
+use crate::scene::{ColorSpace, LightKind, Material, Object, Scene, Surface};
 use crate::shading::{Lighting, Source, color_to_working};
 
 /// Keep in sync with `Frame` in shaders/scene.wgsl.
@@ -167,9 +167,10 @@ impl LightUniform {
 }
 
 impl ObjectUniform {
-    pub fn new(object: &Object, space: ColorSpace) -> ObjectUniform {
+    /// `object`'s placement and opacity, with `material` (its own, or one of its file's).
+    pub fn new(object: &Object, material: &Material, space: ColorSpace) -> ObjectUniform {
         let world_from_object = object.world_from_object();
-        let m = &object.material;
+        let m = material;
         let (material, color, other, cells) = match &m.surface {
             Surface::Color(c) => (0, color_to_working(*c, space), Vec3::ZERO, [0.0; 2]),
             Surface::Texture(_) => (1, Vec3::ONE, Vec3::ZERO, [0.0; 2]),

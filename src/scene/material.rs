@@ -63,6 +63,14 @@ impl Default for Material {
 }
 
 impl Material {
+    /// Where its texture is, relative paths resolved against `base_dir`; None without one.
+    pub fn texture(&self, base_dir: &std::path::Path) -> Option<crate::assets::TextureSource> {
+        match &self.surface {
+            Surface::Texture(spec) => Some(crate::assets::TextureSource::resolve(spec, base_dir)),
+            Surface::Color(_) | Surface::Checker(_) => None,
+        }
+    }
+
     /// A surface with Ka = Kd = Ks = 1 and the default shininess: the course's material.
     pub fn of(surface: Surface) -> Material {
         Material {

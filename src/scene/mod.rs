@@ -233,7 +233,7 @@ pub struct Object {
     pub material: Material,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// A grid in the xz plane, normal up (+y), `size` along x and z.
     Plane {
@@ -247,12 +247,66 @@ pub enum Shape {
         major_radius: f32,
         minor_radius: f32,
     },
+    /// Newell's teapot, 32 Bézier patches; `size` 1 gives a body of radius 1. `segments` are
+    /// per patch.
+    Teapot {
+        size: f32,
+    },
+    /// Triangles read from a file (OBJ, glTF).
+    Mesh(MeshFile),
 }
+
+/// A mesh object's file and how its normals and materials are made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshFile {
+    /// An OBJ, `.gltf` or `.glb` file: relative to the scene file's folder, or absolute.
+    pub path: String,
+    pub normals: MeshNormals,
+    /// For smooth normals: faces meeting at a sharper angle than this keep a hard edge.
+    pub crease_deg: f32,
+    /// Centred on the object's position and scaled so its largest side is 2 (a sphere of
+    /// radius 1), whatever the file's units.
+    pub fit: bool,
+    /// The file's own materials (an OBJ's MTL, a glTF's base colour), part by part, rather
+    /// than the object's material.
+    pub file_materials: bool,
+}
+
+impl Default for MeshFile {
+    fn default() -> MeshFile {
+        MeshFile {
+            path: String::new(),
+            normals: MeshNormals::File,
+            crease_deg: DEFAULT_CREASE_DEG,
+            fit: true,
+            file_materials: false,
+        }
+    }
+}
+
+/// Where a mesh's vertex normals come from.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize, strum::VariantArray,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum MeshNormals {
+    /// The file's own; smooth ones are computed where it has none.
+    #[default]
+    File,
+    /// Computed: each vertex averages the faces around it, except across a crease.
+    Smooth,
+    /// Computed: each triangle its face normal.
+    Flat,
+}
+
+/// Smooth normals keep edges sharper than this hard by default (a cube stays a cube).
+pub const DEFAULT_CREASE_DEG: f32 = 60.0;
 
 const DEFAULT_PLANE_SIZE: [f32; 2] = [10.0, 10.0];
 const DEFAULT_SPHERE_RADIUS: f32 = 1.0;
 /// [major, minor]
 const DEFAULT_TORUS_RADII: [f32; 2] = [1.0, 0.35];
+const DEFAULT_TEAPOT_SIZE: f32 = 1.0;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, strum::VariantArray)]
 #[serde(rename_all = "snake_case")]
@@ -260,6 +314,8 @@ pub enum ShapeKind {
     Plane,
     Sphere,
     Torus,
+    Teapot,
+    Mesh,
 }
 
 impl Shape {
@@ -268,6 +324,8 @@ impl Shape {
             Shape::Plane { .. } => ShapeKind::Plane,
             Shape::Sphere { .. } => ShapeKind::Sphere,
             Shape::Torus { .. } => ShapeKind::Torus,
+            Shape::Teapot { .. } => ShapeKind::Teapot,
+            Shape::Mesh(_) => ShapeKind::Mesh,
         }
     }
 
@@ -284,20 +342,34 @@ impl Shape {
                 minor_radius,
                 major_radius + minor_radius,
             ),
+            Shape::Teapot { size } => crate::mesh::teapot::half_extents(size),
+            // Fitted, a mesh lies within the unit box; unfitted, its size is the file's.
+            Shape::Mesh(_) => Vec3::ONE,
         }
     }
 
     /// The dimensions that decide the shape's mesh, as exact bits: equal shapes share a mesh.
+    /// A mesh's are its crease angle (its file is part of its key).
     pub fn dimension_bits(&self) -> [u32; 2] {
-        let dims = match *self {
-            Shape::Plane { size } => size,
-            Shape::Sphere { radius } => [radius, 0.0],
+        let dims = match self {
+            Shape::Plane { size } => *size,
+            Shape::Sphere { radius } => [*radius, 0.0],
             Shape::Torus {
                 major_radius,
                 minor_radius,
-            } => [major_radius, minor_radius],
+            } => [*major_radius, *minor_radius],
+            Shape::Teapot { size } => [*size, 0.0],
+            Shape::Mesh(file) => [file.crease_deg, 0.0],
         };
         dims.map(f32::to_bits)
+    }
+
+    /// The file of a mesh; None for the parametric shapes.
+    pub fn mesh_file(&self) -> Option<&MeshFile> {
+        match self {
+            Shape::Mesh(file) => Some(file),
+            _ => None,
+        }
     }
 }
 
@@ -311,6 +383,8 @@ impl ShapeKind {
             ShapeKind::Plane => "plane",
             ShapeKind::Sphere => "sphere",
             ShapeKind::Torus => "torus",
+            ShapeKind::Teapot => "teapot",
+            ShapeKind::Mesh => "mesh",
         }
     }
 
@@ -320,6 +394,8 @@ impl ShapeKind {
             ShapeKind::Plane => "Plane",
             ShapeKind::Sphere => "Sphere",
             ShapeKind::Torus => "Torus",
+            ShapeKind::Teapot => "Teapot",
+            ShapeKind::Mesh => "Mesh",
         }
     }
 
@@ -336,13 +412,30 @@ impl ShapeKind {
                 major_radius: DEFAULT_TORUS_RADII[0],
                 minor_radius: DEFAULT_TORUS_RADII[1],
             },
+            ShapeKind::Teapot => Shape::Teapot {
+                size: DEFAULT_TEAPOT_SIZE,
+            },
+            ShapeKind::Mesh => Shape::Mesh(MeshFile::default()),
         }
     }
 
+    /// Quads along s and t: a teapot's per patch; a mesh has its file's triangles.
     pub fn default_segments(self) -> [u32; 2] {
         match self {
             ShapeKind::Plane => [32, 32],
             ShapeKind::Sphere | ShapeKind::Torus => [64, 32],
+            ShapeKind::Teapot => [8, 8],
+            ShapeKind::Mesh => [1, 1],
+        }
+    }
+
+    /// How many grids of `segments` the shape is made of (a teapot's 32 patches); 0 for a
+    /// mesh, whose triangles come from its file.
+    pub fn grids(self) -> u64 {
+        match self {
+            ShapeKind::Plane | ShapeKind::Sphere | ShapeKind::Torus => 1,
+            ShapeKind::Teapot => crate::mesh::teapot::PATCH_COUNT as u64,
+            ShapeKind::Mesh => 0,
         }
     }
 
@@ -352,6 +445,7 @@ impl ShapeKind {
             ShapeKind::Plane => [1, 1],
             ShapeKind::Sphere => [3, 2],
             ShapeKind::Torus => [3, 3],
+            ShapeKind::Teapot | ShapeKind::Mesh => [1, 1],
         }
     }
 }
@@ -386,15 +480,12 @@ impl Object {
 
     /// Where its texture is, relative paths resolved against `base_dir`; None without one.
     pub fn texture(&self, base_dir: &Path) -> Option<TextureSource> {
-        match &self.material.surface {
-            Surface::Texture(spec) => Some(TextureSource::resolve(spec, base_dir)),
-            Surface::Color(_) | Surface::Checker(_) => None,
-        }
+        self.material.texture(base_dir)
     }
 
-    /// The quads its tessellation makes.
+    /// The quads its tessellation makes (none for a mesh: its triangles are its file's).
     pub fn quads(&self) -> u64 {
-        self.segments[0] as u64 * self.segments[1] as u64
+        self.shape.kind().grids() * self.segments[0] as u64 * self.segments[1] as u64
     }
 
     /// world_from_object: scale, then rotate about x, y, z, then translate.
@@ -552,21 +643,27 @@ impl Scene {
         Scene::from_json(&text).map_err(|e| e.in_file(path))
     }
 
-    /// The scene with its texture files (relative ones resolved against `base_dir`) named
+    /// The scene with its texture and mesh files (relative ones resolved against `base_dir`) named
     /// relative to `folder` when they lie inside it, else by absolute path; with no folder,
     /// all absolute (what a picture embeds, so it renders again from anywhere).
     pub fn with_texture_paths(&self, base_dir: &Path, folder: Option<&Path>) -> Scene {
         let folder = folder.map(|f| std::path::absolute(f).unwrap_or(f.to_path_buf()));
         let mut scene = self.clone();
+        let rename = |file: std::path::PathBuf| {
+            let absolute = std::path::absolute(&file).unwrap_or(file);
+            match folder.as_deref().map(|f| absolute.strip_prefix(f)) {
+                Some(Ok(relative)) => relative.display().to_string(),
+                _ => absolute.display().to_string(),
+            }
+        };
         for object in &mut scene.objects {
             if let Surface::Texture(spec) = &mut object.material.surface
                 && let TextureSource::File(file) = TextureSource::resolve(spec, base_dir)
             {
-                let absolute = std::path::absolute(&file).unwrap_or(file);
-                *spec = match folder.as_deref().map(|f| absolute.strip_prefix(f)) {
-                    Some(Ok(relative)) => relative.display().to_string(),
-                    _ => absolute.display().to_string(),
-                };
+                *spec = rename(file);
+            }
+            if let Shape::Mesh(mesh) = &mut object.shape {
+                mesh.path = rename(base_dir.join(&mesh.path));
             }
         }
         scene
@@ -690,7 +787,7 @@ impl Object {
                 format!("must be between 0 and 1, got {}", self.opacity),
             ));
         }
-        match self.shape {
+        match &self.shape {
             Shape::Plane { size } => {
                 if !size.iter().all(|s| s.is_finite() && *s > 0.0) {
                     return Err(SceneError::invalid(
@@ -699,13 +796,28 @@ impl Object {
                     ));
                 }
             }
-            Shape::Sphere { radius } => positive(&format!("{at}.radius"), radius)?,
+            Shape::Sphere { radius } => positive(&format!("{at}.radius"), *radius)?,
             Shape::Torus {
                 major_radius,
                 minor_radius,
             } => {
-                positive(&format!("{at}.major_radius"), major_radius)?;
-                positive(&format!("{at}.minor_radius"), minor_radius)?;
+                positive(&format!("{at}.major_radius"), *major_radius)?;
+                positive(&format!("{at}.minor_radius"), *minor_radius)?;
+            }
+            Shape::Teapot { size } => positive(&format!("{at}.size"), *size)?,
+            Shape::Mesh(file) => {
+                if file.path.trim().is_empty() {
+                    return Err(SceneError::invalid(
+                        format!("{at}.path"),
+                        "must name an OBJ, .gltf or .glb file, got \"\"",
+                    ));
+                }
+                if !(0.0..=180.0).contains(&file.crease_deg) {
+                    return Err(SceneError::invalid(
+                        format!("{at}.crease_deg"),
+                        format!("must be between 0 and 180 degrees, got {}", file.crease_deg),
+                    ));
+                }
             }
         }
         let kind = self.shape.kind();
@@ -717,10 +829,14 @@ impl Object {
                 format!("a {} needs at least {min:?}, got [{s}, {t}]", kind.name()),
             ));
         }
-        if s as u64 * t as u64 > MAX_QUADS {
+        if self.quads() > MAX_QUADS {
+            let per_patch = match kind.grids() {
+                1 => String::new(),
+                n => format!(" (on each of its {n} patches)"),
+            };
             return Err(SceneError::invalid(
                 format!("{at}.segments"),
-                format!("[{s}, {t}] is more than {MAX_QUADS} quads"),
+                format!("[{s}, {t}]{per_patch} is more than {MAX_QUADS} quads"),
             ));
         }
         let m = &self.material;
@@ -832,6 +948,7 @@ fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
         "preset" => file_names::<Preset>(),
         "shading" => file_names::<Shading>(),
         "color_space" => file_names::<ColorSpace>(),
+        "normals" if path.starts_with("objects") => file_names::<MeshNormals>(),
         "normals" => file_names::<NormalSource>(),
         _ => None,
     };
@@ -841,9 +958,9 @@ fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
             describe_json(got)
         ));
     }
-    if field == "material" && !got.is_object() {
+    if field == "material" && !got.is_object() && got != FROM_FILE {
         return Some(format!(
-            "expected an object such as {{\"color\": \"#rrggbb\"}}, {{\"texture\": \"PATH\"}}, {{\"checker\": {{...}}}} or {{\"preset\": \"gold\"}}, got {}",
+            "expected an object such as {{\"color\": \"#rrggbb\"}}, {{\"texture\": \"PATH\"}}, {{\"checker\": {{...}}}} or {{\"preset\": \"gold\"}} (or \"file\" for a mesh's own materials), got {}",
             describe_json(got)
         ));
     }
@@ -950,7 +1067,7 @@ struct ObjectFile {
     #[serde(default = "one")]
     opacity: f32,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    size: Option<[f32; 2]>,
+    size: Option<SizeField>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     radius: Option<f32>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -958,9 +1075,63 @@ struct ObjectFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     minor_radius: Option<f32>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    path: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    normals: Option<MeshNormals>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    crease_deg: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fit: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     segments: Option<[u32; 2]>,
     #[serde(default)]
-    material: MaterialFile,
+    material: MaterialEntry,
+}
+
+/// `size`: [x, z] for a plane, one number for a teapot.
+#[derive(Clone, Copy, Serialize, Deserialize)]
+#[serde(untagged)]
+enum SizeField {
+    Sides([f32; 2]),
+    One(f32),
+}
+
+/// An object's `material`: a material object, or "file", short for `{"file": true}` (a mesh's
+/// own materials over the default one).
+#[derive(Default, Serialize)]
+#[serde(transparent)]
+struct MaterialEntry(MaterialFile);
+
+/// What `material` says for a mesh's own materials.
+const FROM_FILE: &str = "file";
+
+impl<'de> Deserialize<'de> for MaterialEntry {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Entry;
+        impl<'de> serde::de::Visitor<'de> for Entry {
+            type Value = MaterialEntry;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                write!(f, "a material object, or \"{FROM_FILE}\" for a mesh's own")
+            }
+            fn visit_str<E: serde::de::Error>(self, text: &str) -> Result<MaterialEntry, E> {
+                match text {
+                    FROM_FILE => Ok(MaterialEntry(MaterialFile {
+                        file: Some(true),
+                        ..MaterialFile::default()
+                    })),
+                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(text), &self)),
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<MaterialEntry, A::Error> {
+                MaterialFile::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(MaterialEntry)
+            }
+        }
+        deserializer.deserialize_any(Entry)
+    }
 }
 
 fn yes() -> bool {
@@ -973,62 +1144,104 @@ fn ones() -> Vec3 {
     Vec3::ONE
 }
 
+impl ShapeKind {
+    /// The fields of the scene file that only this kind takes.
+    fn own_fields(self) -> &'static [&'static str] {
+        match self {
+            ShapeKind::Plane | ShapeKind::Teapot => &["size"],
+            ShapeKind::Sphere => &["radius"],
+            ShapeKind::Torus => &["major_radius", "minor_radius"],
+            ShapeKind::Mesh => &["path", "normals", "crease_deg", "fit"],
+        }
+    }
+}
+
 impl TryFrom<ObjectFile> for ObjectEntry {
     type Error = String;
 
     fn try_from(file: ObjectFile) -> Result<ObjectEntry, String> {
         let kind = file.kind;
-        let foreign = |field: &str, takes: &str| {
-            format!(
-                "a {} has no field `{field}` (it takes {takes})",
+        let given = [
+            ("size", file.size.is_some()),
+            ("radius", file.radius.is_some()),
+            ("major_radius", file.major_radius.is_some()),
+            ("minor_radius", file.minor_radius.is_some()),
+            ("path", file.path.is_some()),
+            ("normals", file.normals.is_some()),
+            ("crease_deg", file.crease_deg.is_some()),
+            ("fit", file.fit.is_some()),
+            (
+                "segments",
+                file.segments.is_some() && kind == ShapeKind::Mesh,
+            ),
+        ];
+        let own = kind.own_fields();
+        if let Some((name, _)) = given
+            .iter()
+            .find(|(name, present)| *present && !own.contains(name))
+        {
+            let takes: Vec<String> = own.iter().map(|f| format!("`{f}`")).collect();
+            let takes = match takes.split_last() {
+                Some((last, [])) => last.clone(),
+                Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+                None => String::new(),
+            };
+            return Err(format!(
+                "a {} has no field `{name}` (it takes {takes})",
                 kind.name()
-            )
-        };
+            ));
+        }
         let shape = match kind {
-            ShapeKind::Plane => {
-                for (name, v) in [
-                    ("radius", file.radius),
-                    ("major_radius", file.major_radius),
-                    ("minor_radius", file.minor_radius),
-                ] {
-                    if v.is_some() {
-                        return Err(foreign(name, "`size`"));
+            ShapeKind::Plane => Shape::Plane {
+                size: match file.size {
+                    None => DEFAULT_PLANE_SIZE,
+                    Some(SizeField::Sides(size)) => size,
+                    Some(SizeField::One(size)) => {
+                        return Err(format!(
+                            "a plane's `size` is its two sides, [x, z], got {size}"
+                        ));
                     }
-                }
-                Shape::Plane {
-                    size: file.size.unwrap_or(DEFAULT_PLANE_SIZE),
-                }
-            }
-            ShapeKind::Sphere => {
-                for (name, present) in [
-                    ("size", file.size.is_some()),
-                    ("major_radius", file.major_radius.is_some()),
-                    ("minor_radius", file.minor_radius.is_some()),
-                ] {
-                    if present {
-                        return Err(foreign(name, "`radius`"));
+                },
+            },
+            ShapeKind::Sphere => Shape::Sphere {
+                radius: file.radius.unwrap_or(DEFAULT_SPHERE_RADIUS),
+            },
+            ShapeKind::Torus => Shape::Torus {
+                major_radius: file.major_radius.unwrap_or(DEFAULT_TORUS_RADII[0]),
+                minor_radius: file.minor_radius.unwrap_or(DEFAULT_TORUS_RADII[1]),
+            },
+            ShapeKind::Teapot => Shape::Teapot {
+                size: match file.size {
+                    None => DEFAULT_TEAPOT_SIZE,
+                    Some(SizeField::One(size)) => size,
+                    Some(SizeField::Sides(sides)) => {
+                        return Err(format!(
+                            "a teapot's `size` is one number (1: a body of radius 1), got {sides:?}"
+                        ));
                     }
-                }
-                Shape::Sphere {
-                    radius: file.radius.unwrap_or(DEFAULT_SPHERE_RADIUS),
-                }
-            }
-            ShapeKind::Torus => {
-                for (name, present) in [
-                    ("size", file.size.is_some()),
-                    ("radius", file.radius.is_some()),
-                ] {
-                    if present {
-                        return Err(foreign(name, "`major_radius` and `minor_radius`"));
-                    }
-                }
-                Shape::Torus {
-                    major_radius: file.major_radius.unwrap_or(DEFAULT_TORUS_RADII[0]),
-                    minor_radius: file.minor_radius.unwrap_or(DEFAULT_TORUS_RADII[1]),
-                }
-            }
+                },
+            },
+            ShapeKind::Mesh => Shape::Mesh(MeshFile {
+                path: file
+                    .path
+                    .clone()
+                    .ok_or("a mesh needs `path`: its OBJ, .gltf or .glb file")?,
+                normals: file.normals.unwrap_or_default(),
+                crease_deg: file.crease_deg.unwrap_or(DEFAULT_CREASE_DEG),
+                fit: file.fit.unwrap_or(true),
+                file_materials: file.material.0.file == Some(true),
+            }),
         };
-        let (material, shininess_given) = file.material.into_material()?;
+        if file.material.0.file.is_some() && kind != ShapeKind::Mesh {
+            return Err(format!(
+                "a material's `file` is for meshes (their file's own materials); a {} has none",
+                kind.name()
+            ));
+        }
+        let from_file = file.material.0.file == Some(true);
+        let (material, shininess_given) = file.material.0.into_material()?;
+        // A mesh's own materials give their shininess, not the old light's exponent.
+        let shininess_given = shininess_given || from_file;
         Ok(ObjectEntry {
             object: Object {
                 shape,
@@ -1047,6 +1260,7 @@ impl TryFrom<ObjectFile> for ObjectEntry {
 
 impl From<Object> for ObjectFile {
     fn from(object: Object) -> ObjectFile {
+        let from_file = object.shape.mesh_file().is_some_and(|m| m.file_materials);
         let mut file = ObjectFile {
             kind: object.shape.kind(),
             visible: object.visible,
@@ -1058,11 +1272,18 @@ impl From<Object> for ObjectFile {
             radius: None,
             major_radius: None,
             minor_radius: None,
+            path: None,
+            normals: None,
+            crease_deg: None,
+            fit: None,
             segments: Some(object.segments),
-            material: MaterialFile::from(object.material),
+            material: MaterialEntry(MaterialFile {
+                file: from_file.then_some(true),
+                ..MaterialFile::from(object.material)
+            }),
         };
         match object.shape {
-            Shape::Plane { size } => file.size = Some(size),
+            Shape::Plane { size } => file.size = Some(SizeField::Sides(size)),
             Shape::Sphere { radius } => file.radius = Some(radius),
             Shape::Torus {
                 major_radius,
@@ -1070,6 +1291,14 @@ impl From<Object> for ObjectFile {
             } => {
                 file.major_radius = Some(major_radius);
                 file.minor_radius = Some(minor_radius);
+            }
+            Shape::Teapot { size } => file.size = Some(SizeField::One(size)),
+            Shape::Mesh(mesh) => {
+                file.path = Some(mesh.path);
+                file.normals = Some(mesh.normals);
+                file.crease_deg = Some(mesh.crease_deg);
+                file.fit = Some(mesh.fit);
+                file.segments = None;
             }
         }
         file
@@ -1097,6 +1326,9 @@ impl<'de> Deserialize<'de> for Object {
 #[derive(Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MaterialFile {
+    /// A mesh's own materials (its file's) over this one, part by part.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    file: Option<bool>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     color: Option<Srgb>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
