@@ -124,7 +124,11 @@ fn world_meshes(scene: &Scene) -> Vec<WorldMesh> {
         .objects
         .iter()
         .map(|object| {
-            let m = mesh::object_mesh(object, scene.normals);
+            // A mesh file's, read as the renderer reads it (test paths are absolute).
+            let model = mesh::Meshes::default()
+                .get(object, scene.normals, Path::new("."))
+                .unwrap();
+            let m = model.mesh.clone();
             let world = object.world_from_object();
             let normal_matrix = world.inverse().transpose();
             let positions: Vec<DVec3> = m
@@ -905,4 +909,54 @@ fn a_spot_lights_its_cone_and_fades_at_its_edges_as_the_formula_says() {
         seen.iter().all(|&n| n > 300),
         "pixels inside, on the edge, outside the cone: {seen:?}"
     );
+}
+
+/// A teapot (and an OBJ sphere beside it) under two lights of different kinds, in every mode.
+#[test]
+fn the_teapot_and_a_mesh_from_a_file_match_the_cpu_formula() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let sphere = dir.path().join("sphere.obj");
+    std::fs::write(&sphere, common::sphere_obj(24, 12)).unwrap();
+    let mut scene = Scene::default();
+    scene.camera.eye = Vec3::new(0.5, 2.0, 5.0);
+    scene.lights[0].position = Vec3::new(4.0, 5.0, 6.0);
+    let mut fill = lightbench::scene::Light::new(lightbench::scene::LightKind::Directional);
+    fill.direction = Vec3::new(1.0, -0.5, -0.4);
+    fill.diffuse = Srgb([90, 110, 200]);
+    scene.lights.push(fill);
+    let mut teapot = Object::new(
+        ShapeKind::Teapot,
+        Vec3::new(-0.6, 0.0, 0.0),
+        Surface::Color(Srgb([200, 150, 90])),
+    );
+    teapot.rotation_deg = Vec3::new(0.0, 30.0, 0.0);
+    teapot.material.shininess = 40.0;
+    // Coarse patches: Flat's triangles are large enough to compare inside.
+    teapot.segments = [4, 4];
+    let mut ball = Object::new(
+        ShapeKind::Mesh,
+        Vec3::new(1.6, 0.0, 0.5),
+        Surface::Color(Srgb([120, 200, 140])),
+    );
+    ball.shape = lightbench::scene::Shape::Mesh(lightbench::scene::MeshFile {
+        path: sphere.display().to_string(),
+        normals: lightbench::scene::MeshNormals::Smooth,
+        ..Default::default()
+    });
+    ball.scale = Vec3::splat(0.6);
+    scene.objects = vec![teapot, ball];
+    let (width, height) = (200, 150);
+    let view = cpu_view(&scene, width, height);
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    for &mode in Shading::ALL {
+        scene.shading = mode;
+        let image = renderer
+            .render_image(&scene, dir.path(), width, height, 1)
+            .unwrap();
+        let compared = compare(&scene, &view, [0; 3], &image);
+        println!("{mode:?}: {compared} pixels compared");
+        let least = if mode == Shading::Flat { 500 } else { 2000 };
+        assert!(compared > least, "{mode:?}: only {compared} pixels compared");
+    }
 }

@@ -276,12 +276,12 @@ fn wrong_types_say_what_was_expected() {
             r#"{"objects": [{"kind": 1}]}"#,
             &[
                 "objects[0].kind",
-                "expected one of plane, sphere, torus, got 1",
+                "expected one of plane, sphere, torus, teapot, mesh, got 1",
             ],
         ),
         (
             r#"{"objects": [{"kind": null}]}"#,
-            &["expected one of plane, sphere, torus, got null"],
+            &["expected one of plane, sphere, torus, teapot, mesh, got null"],
         ),
         (
             r#"{"objects": [{"kind": ["plane"]}]}"#,

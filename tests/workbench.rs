@@ -1,6 +1,8 @@
 //! The workbench window, driven as a user drives it: egui_kittest builds the real app on a
 //! wgpu adapter, finds controls by their labels and looks at the viewport's pixels.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
@@ -1642,4 +1644,89 @@ fn compare_mode_compares_the_selected_objects_material() {
             .count()
             >= 2
     );
+}
+
+fn mesh_fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/meshes")
+        .join(name)
+}
+
+/// "+ Mesh…" reads the file on a thread of its own (the window keeps drawing), then adds it,
+/// selected, with the file's materials; a bad file is an error and the scene stays.
+#[test]
+fn add_mesh_reads_the_file_in_the_background_and_keeps_the_scene_when_it_is_bad() {
+    let dir = tempfile::tempdir().unwrap();
+    let dialogs = Scripted::default();
+    let bad = dir.path().join("bad.obj");
+    std::fs::write(&bad, "v 0 0 0\nf 1 2 3\n").unwrap();
+    dialogs.answer(Some(bad.clone()));
+    dialogs.answer(Some(mesh_fixture("cube.obj")));
+    let mut harness = workbench(dialogs);
+    let before = harness.state().scene().clone();
+
+    scroll_and_click(&mut harness, "+ Mesh…");
+    harness.run();
+    wait_for_opening(&mut harness);
+    let status = harness.state().status().cloned().unwrap();
+    assert!(
+        status.is_error && status.text.contains("bad.obj") && status.text.contains("not a valid OBJ"),
+        "{status:?}"
+    );
+    assert_eq!(*harness.state().scene(), before, "the scene stays as it was");
+
+    scroll_and_click(&mut harness, "+ Mesh…");
+    wait_for_opening(&mut harness);
+    let scene = harness.state().scene();
+    assert_eq!(scene.objects.len(), before.objects.len() + 1);
+    let added = scene.objects.last().unwrap();
+    let mesh = added.shape.mesh_file().expect("a mesh object");
+    assert!(mesh.path.ends_with("cube.obj") && mesh.file_materials, "{mesh:?}");
+    assert_eq!(harness.state().view().selected, Some(scene.objects.len() - 1));
+    let status = harness.state().status().cloned().unwrap();
+    assert!(
+        !status.is_error && status.text.contains("12 triangles") && status.text.contains("2 materials"),
+        "{status:?}"
+    );
+    // It is drawn: the red and blue of its materials are on screen where the scene had none.
+    let image = viewport_image(&mut harness);
+    let blue = image
+        .pixels()
+        .filter(|p| p.0[2] > 120 && p.0[0] < 60 && p.0[1] < 90)
+        .count();
+    assert!(blue > 500, "the cube's blue faces show ({blue} pixels)");
+    // Its normals rounded over every edge: a new mesh, read off the UI thread, then drawn.
+    if let lightbench::scene::Shape::Mesh(mesh) =
+        &mut harness.state_mut().scene_mut().objects.last_mut().unwrap().shape
+    {
+        mesh.crease_deg = 180.0;
+    }
+    harness.step();
+    wait_for_opening(&mut harness);
+    let rounded = viewport_image(&mut harness);
+    assert_ne!(rounded, image, "the rounded cube is drawn");
+    harness.state_mut().undo();
+    // One edit: undo takes it away.
+    harness.state_mut().undo();
+    assert_eq!(harness.state().scene().objects.len(), before.objects.len());
+}
+
+/// Dropping a mesh file on the window adds it; + Teapot adds a teapot.
+#[test]
+fn a_dropped_mesh_is_added_and_teapot_is_a_button() {
+    let dir = tempfile::tempdir().unwrap();
+    let (positions, indices) = common::cube();
+    let glb = dir.path().join("cube.glb");
+    std::fs::write(&glb, common::glb(&positions, &indices, 1.0)).unwrap();
+    let mut harness = workbench(Scripted::default());
+    drop_file(&mut harness, &glb);
+    wait_for_opening(&mut harness);
+    let last = harness.state().scene().objects.last().unwrap().clone();
+    assert!(last.shape.mesh_file().is_some_and(|m| m.path.ends_with("cube.glb")));
+    scroll_and_click(&mut harness, "+ Teapot");
+    harness.run();
+    let last = harness.state().scene().objects.last().unwrap();
+    assert_eq!(last.shape.kind(), lightbench::scene::ShapeKind::Teapot);
+    assert_eq!(last.segments, [8, 8]);
+    assert!(harness.query_all_by_label("Teapot 5").next().is_some());
 }

@@ -259,10 +259,12 @@ impl Workbench {
     fn open(&mut self, opened: document::Opened) {
         let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS;
         if large || opened.has_meshes() {
-            let message = format!(
-                "Opening {}: reading its meshes and textures…",
-                opened.path().display()
-            );
+            let what = match (opened.has_meshes(), large) {
+                (true, true) => "reading its meshes, decoding its textures",
+                (true, false) => "reading its meshes",
+                _ => "decoding its textures",
+            };
+            let message = format!("Opening {}: {what}…", opened.path().display());
             self.opening = Some(document::Opening::start(
                 opened,
                 self.gpu.clone(),

@@ -642,7 +642,8 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
     }
     let full = scene.objects.len() >= crate::limits::MAX_OBJECTS;
     let budget = crate::limits::MAX_SCENE_QUADS.saturating_sub(scene.quads());
-    ui.horizontal(|ui| {
+    // Wrapped: five buttons would widen the panel (and shrink the view).
+    ui.horizontal_wrapped(|ui| {
         for &kind in ShapeKind::ALL {
             if kind == ShapeKind::Mesh {
                 if ui

@@ -593,6 +593,10 @@ pub fn embedded_image(path: &Path, index: usize) -> Result<Vec<u8>, String> {
 
 /// Skips degenerate triangles, fits, makes the normals and shares equal corners.
 fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
+    // −0 becomes +0 (x + 0 does that): equal places are equal bits, so they are shared.
+    for corner in &mut soup.corners {
+        corner.position += Vec3::ZERO;
+    }
     // Degenerate: a corner not finite, or no area (two corners alike, or in a line).
     let mut kept_corners = Vec::with_capacity(soup.corners.len());
     let mut kept_parts = Vec::with_capacity(soup.parts.len());
@@ -670,7 +674,7 @@ fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
             let corner = soup.corners[i];
             let vertex = Vertex {
                 position: corner.position.to_array(),
-                normal: normals[i].to_array(),
+                normal: (normals[i] + Vec3::ZERO).to_array(),
                 uv: corner.uv.unwrap_or(Vec2::ZERO).to_array(),
             };
             let key: [u32; 8] = bytemuck::cast(vertex);
@@ -735,8 +739,17 @@ fn normals(soup: &Soup, options: &MeshFile) -> Vec<Vec3> {
 fn smooth(soup: &Soup, faces: &[Vec3], crease_deg: f32, out: &mut [Option<Vec3>]) {
     let cos_crease = crease_deg.to_radians().cos() - 1e-6;
     let corners = &soup.corners;
-    // Corners by position: runs of equal positions.
-    let key = |i: u32| corners[i as usize].position.to_array().map(f32::to_bits);
+    // Corners by position, runs of one place: places closer than a millionth of the model's
+    // size are one (a seam written twice, with rounding between its copies).
+    let (lo, hi) = corners.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
+    );
+    let cell = (hi - lo).max_element().max(f32::MIN_POSITIVE) * 1e-6;
+    let key = |i: u32| {
+        let p = (corners[i as usize].position - lo) / cell;
+        p.to_array().map(|c| c.round() as i64)
+    };
     let mut by_position: Vec<u32> = (0..corners.len() as u32).collect();
     by_position.sort_unstable_by_key(|&i| key(i));
     let angle = |i: usize| {

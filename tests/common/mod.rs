@@ -36,3 +36,120 @@ pub fn assert_error(output: &Output, words: &[&str]) {
     }
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// A sphere of radius 1 as OBJ text, `around` × `down` quads, with no normals and no texture
+/// coordinates; the poles' quads are triangles with two corners in one place (degenerate).
+pub fn sphere_obj(around: u32, down: u32) -> String {
+    use std::f64::consts::{PI, TAU};
+    use std::fmt::Write;
+    let mut obj = String::from("# a sphere\n");
+    for j in 0..=down {
+        for i in 0..=around {
+            let (theta, phi) = (PI * j as f64 / down as f64, TAU * i as f64 / around as f64);
+            let p = [theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin()];
+            writeln!(obj, "v {} {} {}", p[0], p[1], p[2]).unwrap();
+        }
+    }
+    let index = |i: u32, j: u32| j * (around + 1) + i + 1;
+    for j in 0..down {
+        for i in 0..around {
+            let (a, b, c, d) = (index(i, j), index(i + 1, j), index(i, j + 1), index(i + 1, j + 1));
+            writeln!(obj, "f {a} {c} {b}\nf {b} {c} {d}").unwrap();
+        }
+    }
+    obj
+}
+
+/// The cube of `tests/fixtures/meshes/cube.obj`: its corners and its triangles, in the order
+/// its faces triangulate (each quad a b c d as a b c and a c d).
+pub fn cube() -> (Vec<[f32; 3]>, Vec<u32>) {
+    let positions = vec![
+        [-1.0, -1.0, -1.0],
+        [1.0, -1.0, -1.0],
+        [1.0, 1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+        [-1.0, -1.0, 1.0],
+        [1.0, -1.0, 1.0],
+        [1.0, 1.0, 1.0],
+        [-1.0, 1.0, 1.0],
+    ];
+    let quads = [
+        [5, 6, 7, 8],
+        [2, 1, 4, 3],
+        [1, 5, 8, 4],
+        [6, 2, 3, 7],
+        [8, 7, 3, 4],
+        [1, 2, 6, 5],
+    ];
+    let indices = quads
+        .iter()
+        .flat_map(|[a, b, c, d]| [a, b, c, a, c, d].map(|i| i - 1))
+        .collect();
+    (positions, indices)
+}
+
+/// A glTF 2.0 document of one mesh (one primitive, no material) on one node of `scale`, its
+/// buffer at `uri` (None: the binary chunk of a .glb).
+fn gltf_document(positions: &[[f32; 3]], indices: &[u32], scale: f32, uri: Option<String>) -> String {
+    let (lo, hi) = positions.iter().fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), p| {
+        ([0, 1, 2].map(|k| lo[k].min(p[k])), [0, 1, 2].map(|k| hi[k].max(p[k])))
+    });
+    let position_bytes = positions.len() * 12;
+    let total = position_bytes + indices.len() * 4;
+    let uri = uri.map_or(String::new(), |u| format!(r#""uri": "{u}", "#));
+    format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}],
+"nodes": [{{"mesh": 0, "scale": [{scale}, {scale}, {scale}]}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}, "indices": 1}}]}}],
+"buffers": [{{{uri}"byteLength": {total}}}],
+"bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": {position_bytes}, "target": 34962}},
+ {{"buffer": 0, "byteOffset": {position_bytes}, "byteLength": {}, "target": 34963}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": {}, "type": "VEC3", "min": {lo:?}, "max": {hi:?}}},
+ {{"bufferView": 1, "componentType": 5125, "count": {}, "type": "SCALAR"}}]}}"#,
+        indices.len() * 4,
+        positions.len(),
+        indices.len()
+    )
+}
+
+fn gltf_buffer(positions: &[[f32; 3]], indices: &[u32]) -> Vec<u8> {
+    let mut bin: Vec<u8> = positions.iter().flatten().flat_map(|c| c.to_le_bytes()).collect();
+    bin.extend(indices.iter().flat_map(|i| i.to_le_bytes()));
+    bin
+}
+
+/// The mesh as a .glb: a JSON chunk and a binary chunk.
+pub fn glb(positions: &[[f32; 3]], indices: &[u32], scale: f32) -> Vec<u8> {
+    let mut json = gltf_document(positions, indices, scale, None).into_bytes();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let mut bin = gltf_buffer(positions, indices);
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::new();
+    out.extend(b"glTF");
+    out.extend(2u32.to_le_bytes());
+    out.extend((total as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(json);
+    out.extend((bin.len() as u32).to_le_bytes());
+    out.extend(b"BIN\0");
+    out.extend(bin);
+    out
+}
+
+/// The mesh as a .gltf whose buffer is a base64 data: URI.
+pub fn gltf_embedded(positions: &[[f32; 3]], indices: &[u32], scale: f32) -> String {
+    use base64::Engine;
+    let data = base64::engine::general_purpose::STANDARD.encode(gltf_buffer(positions, indices));
+    gltf_document(
+        positions,
+        indices,
+        scale,
+        Some(format!("data:application/octet-stream;base64,{data}")),
+    )
+}
