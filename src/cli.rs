@@ -85,6 +85,16 @@ pub struct RenderArgs {
     /// With --from a compare picture: only its scene, without the panes.
     #[arg(long)]
     pub single: bool,
+    /// A compare pane, as JSON: what it sets instead of the scene's values, e.g.
+    /// '{"preset": "gold", "exponent": 51.2}' (fields: exponent, shading, preset, ka, kd, ks,
+    /// and the first light's ambient, diffuse, specular, position, attenuation). Give it 2 to 4
+    /// times for a compare picture, the panes side by side and labelled.
+    #[arg(long, value_name = "JSON", conflicts_with = "from")]
+    pub pane: Vec<String>,
+    /// With --pane: the object (objects.N, from 0) whose material the panes set [default:
+    /// every object's].
+    #[arg(long, value_name = "N", requires = "pane")]
+    pub pane_object: Option<usize>,
     /// Image size in pixels, each side 1 to 65536 (beyond the GPU's limit it renders in tiles)
     /// [default: 1280x720, or the capture's with --from].
     #[arg(long, value_name = "WxH", value_parser = parse_size, allow_hyphen_values = true)]
@@ -260,6 +270,31 @@ impl Stages {
     }
 }
 
+/// The compare mode `--pane` and `--pane-object` ask for.
+fn panes_of(
+    panes: &[String],
+    object: Option<usize>,
+    scene: &Scene,
+) -> Result<crate::compare::Compare, CliError> {
+    let panes = panes
+        .iter()
+        .map(|text| {
+            serde_json::from_str::<crate::compare::Pane>(text)
+                .map_err(|e| CliError::Usage(format!("--pane {text}: {e}")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let compare = crate::compare::Compare {
+        on: true,
+        panes,
+        object,
+        ..Default::default()
+    };
+    compare
+        .check(scene)
+        .map_err(|e| CliError::Usage(format!("--pane: {e}")))?;
+    Ok(compare)
+}
+
 fn render(args: &RenderArgs) -> Result<(), CliError> {
     // Fail on a bad output name before any work is done.
     let format = ImageFormat::from_path(&args.out, args.jpeg_quality.unwrap_or(90))?;
@@ -274,7 +309,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
             "--single renders the scene alone of a compare picture given with --from".into(),
         ));
     }
-    let (scene, base_dir, stored, compare) = match (&args.scene, &args.from) {
+    let (scene, base_dir, stored, mut compare) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None, None),
         (None, Some(capture)) => {
             let metadata = crate::picture::read_metadata(capture)?;
@@ -288,6 +323,9 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         }
         (None, None) => (Scene::default(), PathBuf::from("."), None, None),
     };
+    if !args.pane.is_empty() {
+        compare = Some(panes_of(&args.pane, args.pane_object, &scene)?);
+    }
     // Given flags win; then what the capture stored; then the defaults.
     let (width, height) = args
         .size

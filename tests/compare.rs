@@ -217,3 +217,78 @@ fn a_compare_picture_fills_the_empty_place_and_refuses_impossible_sizes() {
         "{e}"
     );
 }
+
+/// `render --pane JSON ...` makes the compare picture the window makes: each pane is the
+/// scene with the pane's values on the chosen object; `--from` renders it again.
+#[test]
+fn render_with_panes_on_the_command_line_makes_a_compare_picture() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("pot.json"),
+        r#"{"objects": [{"kind": "teapot", "segments": [4, 4]}, {"kind": "plane", "position": [0, -1, 0]}]}"#,
+    )
+    .unwrap();
+    let args = [
+        "render",
+        "--scene",
+        "pot.json",
+        "--pane",
+        r#"{"preset": "gold", "exponent": 51.2}"#,
+        "--pane",
+        r#"{"preset": "jade", "exponent": 12.8}"#,
+        "--pane-object",
+        "0",
+        "--size",
+        "160x60",
+        "--out",
+        "panes.png",
+    ];
+    let output = common::lightbench(&args, d);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let metadata = lightbench::picture::read_metadata(&d.join("panes.png")).unwrap();
+    let compare = metadata.compare.expect("a compare picture");
+    assert_eq!(compare.panes.len(), 2);
+    assert_eq!(compare.object, Some(0));
+    assert_eq!(
+        compare.panes[0].preset,
+        Some(lightbench::scene::Preset::Gold)
+    );
+    // Pane B's scene: jade on the teapot, the plane as it was.
+    let b = compare.pane_scene(1, &metadata.scene);
+    assert_eq!(b.objects[0].material.shininess, 12.8);
+    assert_eq!(b.objects[1].material, metadata.scene.objects[1].material);
+    let again = common::lightbench(&["render", "--from", "panes.png", "--out", "again.png"], d);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let (first, second) = (
+        image::open(d.join("panes.png")).unwrap().to_rgba8(),
+        image::open(d.join("again.png")).unwrap().to_rgba8(),
+    );
+    assert!(first == second, "--from renders the same picture");
+
+    let one = common::lightbench(&["render", "--pane", "{}", "--out", "x.png"], d);
+    common::assert_error(&one, &["--pane", "1 panes, 2 to 4 allowed"]);
+    let bad = common::lightbench(&["render", "--pane", "{\"shiny\": 1}", "--pane", "{}"], d);
+    common::assert_error(&bad, &["--pane {\"shiny\": 1}", "unknown field `shiny`"]);
+    let far = common::lightbench(
+        &[
+            "render",
+            "--pane",
+            "{}",
+            "--pane",
+            "{}",
+            "--pane-object",
+            "5",
+        ],
+        d,
+    );
+    common::assert_error(&far, &["--pane", "object 5"]);
+}

@@ -957,6 +957,9 @@ fn the_teapot_and_a_mesh_from_a_file_match_the_cpu_formula() {
         let compared = compare(&scene, &view, [0; 3], &image);
         println!("{mode:?}: {compared} pixels compared");
         let least = if mode == Shading::Flat { 500 } else { 2000 };
-        assert!(compared > least, "{mode:?}: only {compared} pixels compared");
+        assert!(
+            compared > least,
+            "{mode:?}: only {compared} pixels compared"
+        );
     }
 }

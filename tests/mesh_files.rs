@@ -43,7 +43,12 @@ fn load(object: &Object) -> std::sync::Arc<Model> {
 }
 
 fn normals_of(model: &Model) -> Vec<Vec3> {
-    model.mesh.vertices.iter().map(|v| v.normal.into()).collect()
+    model
+        .mesh
+        .vertices
+        .iter()
+        .map(|v| v.normal.into())
+        .collect()
 }
 
 #[test]
@@ -57,7 +62,10 @@ fn crease_deg_keeps_a_cubes_edges_hard_and_180_rounds_them() {
         assert_eq!(model.mesh.vertices.len(), 24, "{normals:?}");
         for n in normals_of(&model) {
             let axis = n.abs().max_element();
-            assert!((axis - 1.0).abs() < 1e-6, "{normals:?}: {n} is not a face's normal");
+            assert!(
+                (axis - 1.0).abs() < 1e-6,
+                "{normals:?}: {n} is not a face's normal"
+            );
         }
     }
     let rounded = load(&mesh_object(&cube, MeshNormals::Smooth, 180.0));
@@ -150,7 +158,10 @@ fn fit_centres_the_model_and_makes_its_largest_side_2() {
         mesh.fit = false;
     }
     let (lo, hi) = bounds(&load(&object));
-    assert_eq!((lo, hi), (Vec3::new(10.0, 20.0, 30.0), Vec3::new(18.0, 24.0, 31.0)));
+    assert_eq!(
+        (lo, hi),
+        (Vec3::new(10.0, 20.0, 30.0), Vec3::new(18.0, 24.0, 31.0))
+    );
 }
 
 #[test]
@@ -214,14 +225,20 @@ fn an_obj_cube_and_the_same_cube_as_gltf_render_identical_pixels() {
         cube.rotation_deg = Vec3::new(0.0, 20.0, 0.0);
         cube.material.surface = Surface::Color(Srgb([200, 120, 60]));
         scene.objects = vec![cube];
-        renderer.render_image(&scene, dir.path(), 96, 72, 4).unwrap()
+        renderer
+            .render_image(&scene, dir.path(), 96, 72, 4)
+            .unwrap()
     };
     for shading in [Shading::Phong, Shading::Normals] {
         let obj = render(&mut renderer, &fixture("cube.obj"), shading);
         let lit = obj.pixels().filter(|p| p.0[..3] != [0, 0, 0]).count();
         assert!(lit > 1500, "{shading:?}: the cube covers {lit} pixels");
         assert_same_pixels(&obj, &render(&mut renderer, &glb, shading), ".obj and .glb");
-        assert_same_pixels(&obj, &render(&mut renderer, &gltf, shading), ".obj and .gltf");
+        assert_same_pixels(
+            &obj,
+            &render(&mut renderer, &gltf, shading),
+            ".obj and .gltf",
+        );
     }
 }
 
@@ -244,10 +261,16 @@ fn in_normals_mode_each_face_has_exactly_its_normals_colour() {
         let image = renderer
             .render_image(&scene, Path::new("."), 64, 64, 1)
             .unwrap();
-        let expected = (normal * 0.5 + Vec3::splat(0.5)).to_array().map(|c| (c * 255.0).round() as u8);
+        let expected = (normal * 0.5 + Vec3::splat(0.5))
+            .to_array()
+            .map(|c| (c * 255.0).round() as u8);
         for y in 24..40 {
             for x in 24..40 {
-                assert_eq!(image.get_pixel(x, y).0[..3], expected, "from {eye} at ({x}, {y})");
+                assert_eq!(
+                    image.get_pixel(x, y).0[..3],
+                    expected,
+                    "from {eye} at ({x}, {y})"
+                );
             }
         }
     }
@@ -299,7 +322,11 @@ fn a_meshs_mtl_material_matches_the_same_scene_material_pixel_for_pixel() {
         .render_image(&scene, dir.path(), 96, 72, 4)
         .unwrap();
     assert!(from_file.pixels().filter(|p| p.0[..3] != [0, 0, 0]).count() > 1500);
-    assert_same_pixels(&from_file, &from_scene, "the MTL's material and the scene's");
+    assert_same_pixels(
+        &from_file,
+        &from_scene,
+        "the MTL's material and the scene's",
+    );
 }
 
 /// With two materials in its file, every pixel of the cube is what one of them gives alone.
@@ -314,7 +341,9 @@ fn a_file_with_two_materials_draws_each_part_with_its_own() {
     let mut cube = mesh_object(&fixture("cube.obj"), MeshNormals::File, 60.0);
     let mut render = |cube: &Object| {
         scene.objects = vec![cube.clone()];
-        renderer.render_image(&scene, Path::new("."), 96, 72, 1).unwrap()
+        renderer
+            .render_image(&scene, Path::new("."), 96, 72, 1)
+            .unwrap()
     };
     if let Shape::Mesh(mesh) = &mut cube.shape {
         mesh.file_materials = true;
@@ -356,23 +385,39 @@ fn bad_mesh_files_are_one_clear_error() {
     std::fs::write(d.join("picture.obj"), b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR").unwrap();
     std::fs::write(d.join("noise.glb"), [7u8; 300]).unwrap();
     std::fs::write(d.join("model.stl"), "solid x\nendsolid x\n").unwrap();
-    std::fs::write(d.join("cut.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n").unwrap();
+    std::fs::write(
+        d.join("cut.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n",
+    )
+    .unwrap();
     std::fs::write(d.join("points.obj"), "v 0 0 0\nv 1 0 0\n").unwrap();
     // One face of 5,000,003 corners: 5,000,001 triangles, one more than allowed.
     let mut huge = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
     huge.push_str(&" 1".repeat(5_000_003));
     std::fs::write(d.join("huge.obj"), huge).unwrap();
     // A glTF claiming 15,000,003 indices: refused before its buffer is read.
-    let claims = String::from_utf8(glb[20..20 + u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize].to_vec())
-        .unwrap()
-        .replace(r#""count": 36"#, r#""count": 15000003"#);
-    std::fs::write(d.join("claims.gltf"), claims.replace(r#""byteLength": 240}"#, r#""uri": "none.bin", "byteLength": 240}"#)).unwrap();
+    let claims = String::from_utf8(
+        glb[20..20 + u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize].to_vec(),
+    )
+    .unwrap()
+    .replace(r#""count": 36"#, r#""count": 15000003"#);
+    std::fs::write(
+        d.join("claims.gltf"),
+        claims.replace(
+            r#""byteLength": 240}"#,
+            r#""uri": "none.bin", "byteLength": 240}"#,
+        ),
+    )
+    .unwrap();
     let cases: [(&str, &[&str]); 9] = [
         ("gone.obj", &["gone.obj", "No such file"]),
         ("half.glb", &["half.glb", "not a valid glTF"]),
         ("picture.obj", &["picture.obj", "not an OBJ file"]),
         ("noise.glb", &["noise.glb", "not a valid glTF"]),
-        ("model.stl", &["model.stl", "OBJ (.obj) and glTF (.gltf, .glb)", ".stl"]),
+        (
+            "model.stl",
+            &["model.stl", "OBJ (.obj) and glTF (.gltf, .glb)", ".stl"],
+        ),
         ("cut.obj", &["cut.obj", "not a valid OBJ", "out of bounds"]),
         ("points.obj", &["points.obj", "no triangles"]),
         ("huge.obj", &["huge.obj", "5000001 triangles", "5000000"]),
@@ -382,12 +427,17 @@ fn bad_mesh_files_are_one_clear_error() {
         let scene = format!(r#"{{"objects": [{{"kind": "mesh", "path": "{file}"}}]}}"#);
         std::fs::write(d.join("scene.json"), scene).unwrap();
         std::fs::write(d.join("out.png"), b"before").unwrap();
-        let output = common::lightbench(&["render", "--scene", "scene.json", "--out", "out.png"], d);
+        let output =
+            common::lightbench(&["render", "--scene", "scene.json", "--out", "out.png"], d);
         let mut words = words.to_vec();
         words.push("objects[0].path");
         common::assert_error(&output, &words);
         // The output that was there is kept.
-        assert_eq!(std::fs::read(d.join("out.png")).unwrap(), b"before", "{file}");
+        assert_eq!(
+            std::fs::read(d.join("out.png")).unwrap(),
+            b"before",
+            "{file}"
+        );
     }
 }
 
@@ -408,12 +458,31 @@ fn a_capture_of_a_mesh_renders_again_and_says_when_the_file_is_gone() {
     .unwrap();
     let run = |args: &[&str]| {
         let output = common::lightbench(args, d);
-        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
     };
-    run(&["render", "--scene", "models/scene.json", "--size", "96x64", "--out", "a.png"]);
+    run(&[
+        "render",
+        "--scene",
+        "models/scene.json",
+        "--size",
+        "96x64",
+        "--out",
+        "a.png",
+    ]);
     std::fs::create_dir(d.join("elsewhere")).unwrap();
-    let again = common::lightbench(&["render", "--from", "../a.png", "--out", "b.png"], &d.join("elsewhere"));
-    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let again = common::lightbench(
+        &["render", "--from", "../a.png", "--out", "b.png"],
+        &d.join("elsewhere"),
+    );
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     let (a, b) = (
         image::open(d.join("a.png")).unwrap().to_rgba8(),
         image::open(d.join("elsewhere/b.png")).unwrap().to_rgba8(),
@@ -422,7 +491,14 @@ fn a_capture_of_a_mesh_renders_again_and_says_when_the_file_is_gone() {
     std::fs::remove_file(d.join("models/cube.obj")).unwrap();
     let gone = common::lightbench(&["render", "--from", "a.png", "--out", "c.png"], d);
     let cube = std::path::absolute(d.join("models/cube.obj")).unwrap();
-    common::assert_error(&gone, &["objects[0].path", &cube.display().to_string(), "No such file"]);
+    common::assert_error(
+        &gone,
+        &[
+            "objects[0].path",
+            &cube.display().to_string(),
+            "No such file",
+        ],
+    );
 }
 
 /// The teapot is a kind like the others: in the scene file, and swept.
@@ -437,16 +513,31 @@ fn the_teapot_sweeps_like_any_object() {
     .unwrap();
     let output = common::lightbench(
         &[
-            "sweep", "--scene", "pot.json", "--vary", "objects.0.size=0.5,1,1.5", "--cell",
-            "48x48", "--out", "sheet.png",
+            "sweep",
+            "--scene",
+            "pot.json",
+            "--vary",
+            "objects.0.size=0.5,1,1.5",
+            "--cell",
+            "48x48",
+            "--out",
+            "sheet.png",
         ],
         d,
     );
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let sheet = image::open(d.join("sheet.png")).unwrap().to_rgba8();
     assert!(sheet.width() >= 3 * 48);
     // A teapot's size is one number, a plane's two.
-    std::fs::write(d.join("bad.json"), r#"{"objects": [{"kind": "teapot", "size": [1, 2]}]}"#).unwrap();
+    std::fs::write(
+        d.join("bad.json"),
+        r#"{"objects": [{"kind": "teapot", "size": [1, 2]}]}"#,
+    )
+    .unwrap();
     let bad = common::lightbench(&["render", "--scene", "bad.json"], d);
     common::assert_error(&bad, &["objects[0]", "a teapot's `size` is one number"]);
     let _ = mesh::teapot::PATCH_COUNT;

@@ -1670,10 +1670,16 @@ fn add_mesh_reads_the_file_in_the_background_and_keeps_the_scene_when_it_is_bad(
     wait_for_opening(&mut harness);
     let status = harness.state().status().cloned().unwrap();
     assert!(
-        status.is_error && status.text.contains("bad.obj") && status.text.contains("not a valid OBJ"),
+        status.is_error
+            && status.text.contains("bad.obj")
+            && status.text.contains("not a valid OBJ"),
         "{status:?}"
     );
-    assert_eq!(*harness.state().scene(), before, "the scene stays as it was");
+    assert_eq!(
+        *harness.state().scene(),
+        before,
+        "the scene stays as it was"
+    );
 
     scroll_and_click(&mut harness, "+ Mesh…");
     wait_for_opening(&mut harness);
@@ -1681,11 +1687,19 @@ fn add_mesh_reads_the_file_in_the_background_and_keeps_the_scene_when_it_is_bad(
     assert_eq!(scene.objects.len(), before.objects.len() + 1);
     let added = scene.objects.last().unwrap();
     let mesh = added.shape.mesh_file().expect("a mesh object");
-    assert!(mesh.path.ends_with("cube.obj") && mesh.file_materials, "{mesh:?}");
-    assert_eq!(harness.state().view().selected, Some(scene.objects.len() - 1));
+    assert!(
+        mesh.path.ends_with("cube.obj") && mesh.file_materials,
+        "{mesh:?}"
+    );
+    assert_eq!(
+        harness.state().view().selected,
+        Some(scene.objects.len() - 1)
+    );
     let status = harness.state().status().cloned().unwrap();
     assert!(
-        !status.is_error && status.text.contains("12 triangles") && status.text.contains("2 materials"),
+        !status.is_error
+            && status.text.contains("12 triangles")
+            && status.text.contains("2 materials"),
         "{status:?}"
     );
     // It is drawn: the red and blue of its materials are on screen where the scene had none.
@@ -1696,8 +1710,13 @@ fn add_mesh_reads_the_file_in_the_background_and_keeps_the_scene_when_it_is_bad(
         .count();
     assert!(blue > 500, "the cube's blue faces show ({blue} pixels)");
     // Its normals rounded over every edge: a new mesh, read off the UI thread, then drawn.
-    if let lightbench::scene::Shape::Mesh(mesh) =
-        &mut harness.state_mut().scene_mut().objects.last_mut().unwrap().shape
+    if let lightbench::scene::Shape::Mesh(mesh) = &mut harness
+        .state_mut()
+        .scene_mut()
+        .objects
+        .last_mut()
+        .unwrap()
+        .shape
     {
         mesh.crease_deg = 180.0;
     }
@@ -1722,7 +1741,11 @@ fn a_dropped_mesh_is_added_and_teapot_is_a_button() {
     drop_file(&mut harness, &glb);
     wait_for_opening(&mut harness);
     let last = harness.state().scene().objects.last().unwrap().clone();
-    assert!(last.shape.mesh_file().is_some_and(|m| m.path.ends_with("cube.glb")));
+    assert!(
+        last.shape
+            .mesh_file()
+            .is_some_and(|m| m.path.ends_with("cube.glb"))
+    );
     scroll_and_click(&mut harness, "+ Teapot");
     harness.run();
     let last = harness.state().scene().objects.last().unwrap();

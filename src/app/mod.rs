@@ -95,6 +95,8 @@ pub struct Workbench {
     opening: Option<document::Opening>,
     /// A mesh file being read in the background.
     mesh_load: Option<loading::MeshLoad>,
+    /// The scene being opened at start-up: once it is, undo starts there.
+    forget_history_when_open: bool,
     /// Woken by background work.
     ctx: egui::Context,
     stats: Option<(Instant, u32)>,
@@ -147,6 +149,7 @@ impl Workbench {
             gpu,
             opening: None,
             mesh_load: None,
+            forget_history_when_open: false,
             ctx: cc.egui_ctx.clone(),
             stats: options.stats.then(|| (Instant::now(), 0)),
         };
@@ -162,8 +165,9 @@ impl Workbench {
         if let Some(problem) = problem {
             app.report(Err(problem));
         }
-        // The opened scene is where undo starts.
+        // The opened scene is where undo starts (once it is read, if that is in the background).
         app.document.forget_history();
+        app.forget_history_when_open = app.opening.is_some();
         app
     }
 
@@ -451,6 +455,9 @@ impl eframe::App for Workbench {
         if let Some(opened) = self.opening.as_ref().and_then(document::Opening::poll) {
             self.opening = None;
             self.adopt(opened);
+            if std::mem::take(&mut self.forget_history_when_open) {
+                self.document.forget_history();
+            }
         }
         self.mesh_loads();
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));

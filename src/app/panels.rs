@@ -939,6 +939,20 @@ pub fn material_ui(
     let object = &mut scene.objects[index];
     let mut action = None;
     ui.strong(format!("{} {}", object.shape.kind().label(), index + 1));
+    if let Shape::Mesh(mesh) = &mut object.shape
+        && mesh.file_materials
+    {
+        ui.horizontal_wrapped(|ui| {
+            ui.weak("Drawn with its file's materials; these apply where the file says nothing.");
+            if ui
+                .small_button("Use these everywhere")
+                .on_hover_text("Turn off \"Materials from the file\" (in Objects)")
+                .clicked()
+            {
+                mesh.file_materials = false;
+            }
+        });
+    }
     ui.horizontal(|ui| {
         ui.label("Surface C")
             .on_hover_text("The surface colour C: a colour, a texture or a checkerboard");

@@ -664,7 +664,7 @@ fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
         vertices: Vec::new(),
         indices: Vec::with_capacity(soup.corners.len()),
     };
-    let mut shared: HashMap<[u32; 8], u32> = HashMap::new();
+    let mut shared: HashMap<[u32; 8], u32> = HashMap::with_capacity(soup.corners.len() / 2);
     let mut parts: Vec<Part> = Vec::new();
     for &t in &order {
         let part = soup.parts[t as usize];
@@ -746,22 +746,29 @@ fn smooth(soup: &Soup, faces: &[Vec3], crease_deg: f32, out: &mut [Option<Vec3>]
         |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
     );
     let cell = (hi - lo).max_element().max(f32::MIN_POSITIVE) * 1e-6;
-    let key = |i: u32| {
-        let p = (corners[i as usize].position - lo) / cell;
-        p.to_array().map(|c| c.round() as i64)
-    };
-    let mut by_position: Vec<u32> = (0..corners.len() as u32).collect();
-    by_position.sort_unstable_by_key(|&i| key(i));
-    let angle = |i: usize| {
-        let t = i / 3 * 3;
-        let [p, q, r] = [i, t + (i - t + 1) % 3, t + (i - t + 2) % 3].map(|k| corners[k].position);
-        (q - p).angle_between(r - p)
-    };
-    for run in by_position.chunk_by(|&a, &b| key(a) == key(b)) {
+    let mut by_position: Vec<([i64; 3], u32)> = corners
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let p = (c.position - lo) / cell;
+            (p.to_array().map(|c| c.round() as i64), i as u32)
+        })
+        .collect();
+    by_position.sort_unstable();
+    // Each corner's share of its face's normal: the face's angle at the corner.
+    let weighted: Vec<Vec3> = (0..corners.len())
+        .map(|i| {
+            let t = i / 3 * 3;
+            let [p, q, r] =
+                [i, t + (i - t + 1) % 3, t + (i - t + 2) % 3].map(|k| corners[k].position);
+            faces[i / 3] * (q - p).angle_between(r - p)
+        })
+        .collect();
+    for run in by_position.chunk_by(|a, b| a.0 == b.0) {
         // A vertex shared by very many faces (a fan's centre) is averaged whole: comparing
         // every pair would take too long.
         let crease = run.len() <= 256;
-        for &i in run {
+        for &(_, i) in run {
             let i = i as usize;
             if out[i].is_some() {
                 continue;
@@ -769,9 +776,9 @@ fn smooth(soup: &Soup, faces: &[Vec3], crease_deg: f32, out: &mut [Option<Vec3>]
             let own = faces[i / 3];
             let sum: Vec3 = run
                 .iter()
-                .map(|&j| j as usize)
+                .map(|&(_, j)| j as usize)
                 .filter(|&j| !crease || faces[j / 3].dot(own) >= cos_crease)
-                .map(|j| faces[j / 3] * angle(j))
+                .map(|j| weighted[j])
                 .sum();
             out[i] = Some(if sum.length_squared() > 1e-20 {
                 sum.normalize()

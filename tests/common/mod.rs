@@ -46,14 +46,23 @@ pub fn sphere_obj(around: u32, down: u32) -> String {
     for j in 0..=down {
         for i in 0..=around {
             let (theta, phi) = (PI * j as f64 / down as f64, TAU * i as f64 / around as f64);
-            let p = [theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin()];
+            let p = [
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                -theta.sin() * phi.sin(),
+            ];
             writeln!(obj, "v {} {} {}", p[0], p[1], p[2]).unwrap();
         }
     }
     let index = |i: u32, j: u32| j * (around + 1) + i + 1;
     for j in 0..down {
         for i in 0..around {
-            let (a, b, c, d) = (index(i, j), index(i + 1, j), index(i, j + 1), index(i + 1, j + 1));
+            let (a, b, c, d) = (
+                index(i, j),
+                index(i + 1, j),
+                index(i, j + 1),
+                index(i + 1, j + 1),
+            );
             writeln!(obj, "f {a} {c} {b}\nf {b} {c} {d}").unwrap();
         }
     }
@@ -90,10 +99,20 @@ pub fn cube() -> (Vec<[f32; 3]>, Vec<u32>) {
 
 /// A glTF 2.0 document of one mesh (one primitive, no material) on one node of `scale`, its
 /// buffer at `uri` (None: the binary chunk of a .glb).
-fn gltf_document(positions: &[[f32; 3]], indices: &[u32], scale: f32, uri: Option<String>) -> String {
-    let (lo, hi) = positions.iter().fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), p| {
-        ([0, 1, 2].map(|k| lo[k].min(p[k])), [0, 1, 2].map(|k| hi[k].max(p[k])))
-    });
+fn gltf_document(
+    positions: &[[f32; 3]],
+    indices: &[u32],
+    scale: f32,
+    uri: Option<String>,
+) -> String {
+    let (lo, hi) = positions
+        .iter()
+        .fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), p| {
+            (
+                [0, 1, 2].map(|k| lo[k].min(p[k])),
+                [0, 1, 2].map(|k| hi[k].max(p[k])),
+            )
+        });
     let position_bytes = positions.len() * 12;
     let total = position_bytes + indices.len() * 4;
     let uri = uri.map_or(String::new(), |u| format!(r#""uri": "{u}", "#));
@@ -113,7 +132,11 @@ fn gltf_document(positions: &[[f32; 3]], indices: &[u32], scale: f32, uri: Optio
 }
 
 fn gltf_buffer(positions: &[[f32; 3]], indices: &[u32]) -> Vec<u8> {
-    let mut bin: Vec<u8> = positions.iter().flatten().flat_map(|c| c.to_le_bytes()).collect();
+    let mut bin: Vec<u8> = positions
+        .iter()
+        .flatten()
+        .flat_map(|c| c.to_le_bytes())
+        .collect();
     bin.extend(indices.iter().flat_map(|i| i.to_le_bytes()));
     bin
 }
@@ -121,11 +144,11 @@ fn gltf_buffer(positions: &[[f32; 3]], indices: &[u32]) -> Vec<u8> {
 /// The mesh as a .glb: a JSON chunk and a binary chunk.
 pub fn glb(positions: &[[f32; 3]], indices: &[u32], scale: f32) -> Vec<u8> {
     let mut json = gltf_document(positions, indices, scale, None).into_bytes();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut bin = gltf_buffer(positions, indices);
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
