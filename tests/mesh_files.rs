@@ -542,3 +542,22 @@ fn the_teapot_sweeps_like_any_object() {
     common::assert_error(&bad, &["objects[0]", "a teapot's `size` is one number"]);
     let _ = mesh::teapot::PATCH_COUNT;
 }
+
+/// Found by the mesh_file fuzz target: one vertex 10^18 away made fitted triangles so small
+/// that their f32 normals were NaN. Normals are unit however large or small a triangle is.
+#[test]
+fn normals_stay_unit_however_far_a_vertex_is() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("far.obj");
+    std::fs::write(
+        &path,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1777777777777777777\nf 1 2 3\nf 1 2 4\n",
+    )
+    .unwrap();
+    for normals in [MeshNormals::File, MeshNormals::Smooth, MeshNormals::Flat] {
+        let model = load(&mesh_object(&path, normals, 60.0));
+        for n in normals_of(&model) {
+            assert!((n.length() - 1.0).abs() < 1e-4, "{normals:?}: {n}");
+        }
+    }
+}

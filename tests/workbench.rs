@@ -1682,6 +1682,8 @@ fn add_mesh_reads_the_file_in_the_background_and_keeps_the_scene_when_it_is_bad(
     );
 
     scroll_and_click(&mut harness, "+ Mesh…");
+    // The click, then the reading in the background.
+    harness.run();
     wait_for_opening(&mut harness);
     let scene = harness.state().scene();
     assert_eq!(scene.objects.len(), before.objects.len() + 1);

@@ -129,13 +129,29 @@ pub fn load(
         path: path.display().to_string(),
         message,
     };
-    let format = format_of(path).map_err(fail)?;
+    format_of(path).map_err(fail)?;
     let bytes = crate::limits::read_file(path, MAX_MESH_FILE_BYTES).map_err(fail)?;
     progress(0.05);
+    from_bytes(&bytes, path, options, progress)
+}
+
+/// As [`load`], the file's bytes read already (`path` says its format, and where the files it
+/// names are).
+pub fn from_bytes(
+    bytes: &[u8],
+    path: &Path,
+    options: &MeshFile,
+    progress: &dyn Fn(f32),
+) -> Result<Model, MeshFileError> {
+    let fail = |message: String| MeshFileError {
+        path: path.display().to_string(),
+        message,
+    };
+    let format = format_of(path).map_err(fail)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let read = || match format {
-        Format::Obj => read_obj(&bytes, dir, progress),
-        Format::Gltf => read_gltf(&bytes, path, dir),
+        Format::Obj => read_obj(bytes, dir, progress),
+        Format::Gltf => read_gltf(bytes, path, dir),
     };
     // A damaged file a reader panics on is refused like any other damaged file.
     let soup = crate::assets::without_panic(read)
@@ -591,22 +607,38 @@ pub fn embedded_image(path: &Path, index: usize) -> Result<Vec<u8>, String> {
     }
 }
 
-/// Skips degenerate triangles, fits, makes the normals and shares equal corners.
+/// Fits, skips degenerate triangles, makes the normals and shares equal corners.
 fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
+    if options.fit {
+        let (min, max) = soup
+            .corners
+            .iter()
+            .filter(|c| c.position.is_finite())
+            .fold(
+                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
+            );
+        let centre = (min + max) / 2.0;
+        let scale = 2.0 / (max - min).max_element();
+        for corner in &mut soup.corners {
+            corner.position = (corner.position - centre) * scale;
+        }
+    }
     // −0 becomes +0 (x + 0 does that): equal places are equal bits, so they are shared.
     for corner in &mut soup.corners {
         corner.position += Vec3::ZERO;
     }
-    // Degenerate: a corner not finite, or no area (two corners alike, or in a line).
+    // Degenerate: a corner not finite, or no area (two corners alike, or in a line), in f64 so
+    // that a face's normal is never a NaN.
     let mut kept_corners = Vec::with_capacity(soup.corners.len());
     let mut kept_parts = Vec::with_capacity(soup.parts.len());
     let mut skipped = 0usize;
     for (triangle, &part) in soup.corners.chunks_exact(3).zip(&soup.parts) {
-        let [a, b, c] = [0, 1, 2].map(|k| triangle[k].position);
-        let area = (b - a).cross(c - a).length();
-        let finite = a.is_finite() && b.is_finite() && c.is_finite();
+        let [a, b, c] = [0, 1, 2].map(|k| triangle[k].position.as_dvec3());
+        let cross = (b - a).cross(c - a);
         let scale = (b - a).length_squared().max((c - a).length_squared());
-        if finite && area > 1e-12 * scale && area > 0.0 {
+        let area = cross.length();
+        if cross.is_finite() && area > 1e-12 * scale && area > 1e-300 {
             kept_corners.extend_from_slice(triangle);
             kept_parts.push(part);
         } else {
@@ -621,18 +653,6 @@ fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
     }
     if soup.triangles() == 0 {
         return Err("it has no triangles".into());
-    }
-
-    if options.fit {
-        let (min, max) = soup.corners.iter().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
-        );
-        let centre = (min + max) / 2.0;
-        let scale = 2.0 / (max - min).max_element();
-        for corner in &mut soup.corners {
-            corner.position = (corner.position - centre) * scale;
-        }
     }
 
     let normals = normals(&soup, options);
@@ -705,18 +725,18 @@ fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
 /// A corner's normal as `options` ask: the file's (computed where it has none), smooth with
 /// a crease angle, or the face's.
 fn normals(soup: &Soup, options: &MeshFile) -> Vec<Vec3> {
+    // In f64: a tiny or huge triangle's normal is still a unit vector.
     let faces: Vec<Vec3> = soup
         .corners
         .chunks_exact(3)
         .map(|t| {
-            (t[1].position - t[0].position)
-                .cross(t[2].position - t[0].position)
-                .normalize()
+            let [a, b, c] = [0, 1, 2].map(|k| t[k].position.as_dvec3());
+            (b - a).cross(c - a).normalize().as_vec3()
         })
         .collect();
     let from_file = |i: usize| {
-        let n = soup.corners[i].normal;
-        (n.is_finite() && n.length_squared() > 1e-12).then(|| n.normalize())
+        let n = soup.corners[i].normal.as_dvec3();
+        (n.is_finite() && n.length_squared() > 1e-24).then(|| n.normalize().as_vec3())
     };
     let mut out: Vec<Option<Vec3>> = match options.normals {
         MeshNormals::File => (0..soup.corners.len()).map(from_file).collect(),
