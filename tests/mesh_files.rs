@@ -105,7 +105,8 @@ fn smooth_normals_of_a_sphere_follow_it_and_flat_ones_follow_its_faces() {
             .cross(Vec3::from(c.position) - Vec3::from(a.position))
             .normalize();
         for v in [a, b, c] {
-            assert!(Vec3::from(v.normal).angle_between(face) < 1e-4);
+            // (acos near 1 is too coarse in f32 to compare nearly equal vectors.)
+            assert!(Vec3::from(v.normal).distance(face) < 1e-5, "{:?} {face}", v.normal);
             if Vec3::from(v.normal).angle_between(Vec3::from(v.position)) > 0.01 {
                 off_radial += 1;
             }
