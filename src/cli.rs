@@ -219,8 +219,15 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
             // A bad scene file stops here, with one line, before any window opens.
             if let Some(path) = &cli.scene {
                 let scene = Scene::load(path)?;
-                // Its textures too: a scene the window cannot show is no reason to open it.
+                // Its meshes and textures too: a scene the window cannot show is no reason
+                // to open it.
+                let meshes = crate::mesh::Meshes::default();
                 for (object, o) in scene.objects.iter().enumerate() {
+                    if o.shape.mesh_file().is_some() {
+                        meshes
+                            .get(o, scene.normals, &folder_of(path))
+                            .map_err(|source| RenderError::Mesh { object, source })?;
+                    }
                     if let Some(texture) = o.texture(&folder_of(path)) {
                         texture
                             .load()

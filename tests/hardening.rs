@@ -255,6 +255,20 @@ fn the_window_is_not_opened_on_a_scene_whose_texture_is_corrupt() {
     assert_error(&out, &["objects[0].material.texture", "bad.png"]);
 }
 
+/// And with a mesh file that does not read.
+#[test]
+fn the_window_is_not_opened_on_a_scene_whose_mesh_is_bad() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.obj"), "v 0 0 0\nf 1 2 3\n").unwrap();
+    std::fs::write(
+        dir.path().join("s.json"),
+        r#"{"objects": [{"kind": "mesh", "path": "bad.obj"}]}"#,
+    )
+    .unwrap();
+    let out = lightbench(&["--scene", "s.json"], dir.path());
+    assert_error(&out, &["objects[0].path", "bad.obj", "not a valid OBJ"]);
+}
+
 /// Item 14: A flag that does not apply is refused.
 #[test]
 fn jpeg_quality_with_a_png_output_is_refused() {
