@@ -106,7 +106,11 @@ fn smooth_normals_of_a_sphere_follow_it_and_flat_ones_follow_its_faces() {
             .normalize();
         for v in [a, b, c] {
             // (acos near 1 is too coarse in f32 to compare nearly equal vectors.)
-            assert!(Vec3::from(v.normal).distance(face) < 1e-5, "{:?} {face}", v.normal);
+            assert!(
+                Vec3::from(v.normal).distance(face) < 1e-5,
+                "{:?} {face}",
+                v.normal
+            );
             if Vec3::from(v.normal).angle_between(Vec3::from(v.position)) > 0.01 {
                 off_radial += 1;
             }
@@ -561,4 +565,96 @@ fn normals_stay_unit_however_far_a_vertex_is() {
             assert!((n.length() - 1.0).abs() < 1e-4, "{normals:?}: {n}");
         }
     }
+}
+
+/// A glTF quad whose base colour texture is a PNG in a data: URI (with texture coordinates), or
+/// the same without them.
+fn textured_quad_gltf(with_uvs: bool) -> String {
+    use base64::Engine;
+    let b64 = |bytes: &[u8]| base64::engine::general_purpose::STANDARD.encode(bytes);
+    // Cyan and red halves, left and right.
+    let texture = image::RgbaImage::from_fn(8, 8, |x, _| {
+        image::Rgba(if x < 4 {
+            [0, 255, 255, 255]
+        } else {
+            [255, 0, 0, 255]
+        })
+    });
+    let mut png = Vec::new();
+    texture
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let positions: [[f32; 3]; 4] = [
+        [-1.0, -1.0, 0.0],
+        [1.0, -1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [-1.0, 1.0, 0.0],
+    ];
+    let uvs: [[f32; 2]; 4] = [[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]];
+    let indices: [u32; 6] = [0, 1, 2, 0, 2, 3];
+    let mut buffer: Vec<u8> = positions
+        .iter()
+        .flatten()
+        .flat_map(|c| c.to_le_bytes())
+        .collect();
+    buffer.extend(uvs.iter().flatten().flat_map(|c| c.to_le_bytes()));
+    buffer.extend(indices.iter().flat_map(|i| i.to_le_bytes()));
+    let attributes = if with_uvs {
+        r#"{"POSITION": 0, "TEXCOORD_0": 1}"#
+    } else {
+        r#"{"POSITION": 0}"#
+    };
+    format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+"meshes": [{{"primitives": [{{"attributes": {attributes}, "indices": 2, "material": 0}}]}}],
+"materials": [{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}, "baseColorFactor": [1, 1, 1, 1]}}}}],
+"textures": [{{"source": 0}}],
+"images": [{{"uri": "data:image/png;base64,{png}"}}],
+"buffers": [{{"uri": "data:application/octet-stream;base64,{data}", "byteLength": {len}}}],
+"bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 48}}, {{"buffer": 0, "byteOffset": 48, "byteLength": 32}},
+ {{"buffer": 0, "byteOffset": 80, "byteLength": 24}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0]}},
+ {{"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"}},
+ {{"bufferView": 2, "componentType": 5125, "count": 6, "type": "SCALAR"}}]}}"#,
+        png = b64(&png),
+        data = b64(&buffer),
+        len = buffer.len()
+    )
+}
+
+/// A glTF's base colour texture, inside the file, is the surface colour C; without texture
+/// coordinates its faces show one colour, with a warning.
+#[test]
+fn a_gltf_texture_inside_the_file_colours_the_mesh() {
+    let gpu = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut colours = Vec::new();
+    for with_uvs in [true, false] {
+        let path = dir.path().join(format!("quad{with_uvs}.gltf"));
+        std::fs::write(&path, textured_quad_gltf(with_uvs)).unwrap();
+        let mut quad = mesh_object(&path, MeshNormals::File, 60.0);
+        if let Shape::Mesh(mesh) = &mut quad.shape {
+            mesh.file_materials = true;
+        }
+        let model = load(&quad);
+        let warned = model
+            .warnings
+            .iter()
+            .any(|w| w.contains("no texture coordinates"));
+        assert_eq!(warned, !with_uvs, "{:?}", model.warnings);
+        let mut scene = Scene::default();
+        scene.shading = Shading::Unlit;
+        scene.camera.eye = Vec3::new(0.0, 0.0, 4.0);
+        scene.objects = vec![quad];
+        let image = renderer
+            .render_image(&scene, dir.path(), 64, 64, 1)
+            .unwrap();
+        colours.push([16, 48].map(|x| image.get_pixel(x, 32).0));
+    }
+    // With texture coordinates: cyan on the left, red on the right, as the image has them.
+    assert_eq!(colours[0][0][..3], [0, 255, 255], "{colours:?}");
+    assert_eq!(colours[0][1][..3], [255, 0, 0], "{colours:?}");
+    // Without: one colour all over.
+    assert_eq!(colours[1][0], colours[1][1], "{colours:?}");
 }

@@ -610,14 +610,10 @@ pub fn embedded_image(path: &Path, index: usize) -> Result<Vec<u8>, String> {
 /// Fits, skips degenerate triangles, makes the normals and shares equal corners.
 fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
     if options.fit {
-        let (min, max) = soup
-            .corners
-            .iter()
-            .filter(|c| c.position.is_finite())
-            .fold(
-                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-                |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
-            );
+        let (min, max) = soup.corners.iter().filter(|c| c.position.is_finite()).fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
+        );
         let centre = (min + max) / 2.0;
         let scale = 2.0 / (max - min).max_element();
         for corner in &mut soup.corners {
