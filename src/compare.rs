@@ -83,6 +83,16 @@ impl Pane {
             m.diffuse = self.kd.unwrap_or(m.diffuse);
             m.specular = self.ks.unwrap_or(m.specular);
             m.shininess = self.exponent;
+            // A mesh drawn with its file's materials takes the pane's values over them.
+            if let crate::scene::Shape::Mesh(mesh) = &mut o.shape {
+                let preset = self.preset.map(crate::scene::Material::preset);
+                mesh.pane = crate::scene::PaneMaterial {
+                    ambient: self.ka.or(preset.as_ref().map(|p| p.ambient)),
+                    diffuse: self.kd.or(preset.as_ref().map(|p| p.diffuse)),
+                    specular: self.ks.or(preset.as_ref().map(|p| p.specular)),
+                    shininess: Some(self.exponent),
+                };
+            }
         }
         if let Some(light) = scene.lights.first_mut() {
             light.ambient = self.ambient.unwrap_or(light.ambient);

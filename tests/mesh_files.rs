@@ -643,8 +643,10 @@ fn a_gltf_texture_inside_the_file_colours_the_mesh() {
             .iter()
             .any(|w| w.contains("no texture coordinates"));
         assert_eq!(warned, !with_uvs, "{:?}", model.warnings);
-        let mut scene = Scene::default();
-        scene.shading = Shading::Unlit;
+        let mut scene = Scene {
+            shading: Shading::Unlit,
+            ..Scene::default()
+        };
         scene.camera.eye = Vec3::new(0.0, 0.0, 4.0);
         scene.objects = vec![quad];
         let image = renderer
@@ -657,4 +659,58 @@ fn a_gltf_texture_inside_the_file_colours_the_mesh() {
     assert_eq!(colours[0][1][..3], [255, 0, 0], "{colours:?}");
     // Without: one colour all over.
     assert_eq!(colours[1][0], colours[1][1], "{colours:?}");
+}
+
+/// Compare panes set their exponent (and a preset's Ka, Kd, Ks) over a mesh's own materials:
+/// comparing exponents on a model drawn with its file's materials shows the difference.
+#[test]
+fn compare_panes_set_their_values_over_a_meshs_own_materials() {
+    use lightbench::compare::{Compare, Pane};
+    let gpu = common::gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut scene = Scene::default();
+    // The red +z face head on, the light beside the eye: its highlight is in view.
+    scene.camera.eye = Vec3::new(0.8, 0.8, 5.0);
+    scene.lights[0].position = Vec3::new(-0.8, 0.8, 5.0);
+    let mut cube = mesh_object(&fixture("cube.obj"), MeshNormals::File, 60.0);
+    if let Shape::Mesh(mesh) = &mut cube.shape {
+        mesh.file_materials = true;
+    }
+    scene.objects = vec![cube];
+    let compare = Compare {
+        on: true,
+        panes: vec![
+            Pane {
+                exponent: 50.0,
+                ..Pane::default()
+            },
+            Pane {
+                exponent: 3.0,
+                ..Pane::default()
+            },
+            Pane {
+                exponent: 50.0,
+                preset: Some(lightbench::scene::Preset::Gold),
+                ..Pane::default()
+            },
+        ],
+        object: Some(0),
+        ..Compare::default()
+    };
+    let mut render = |scene: &Scene| {
+        renderer
+            .render_image(scene, Path::new("."), 96, 72, 1)
+            .unwrap()
+    };
+    let own = render(&scene);
+    let panes: Vec<_> = (0..3)
+        .map(|i| render(&compare.pane_scene(i, &scene)))
+        .collect();
+    // Pane B's n 3 against the file's Ns (50 on the red face in view).
+    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
+    };
+    assert!(differ(&own, &panes[1]) > 500, "n 3 shows");
+    assert!(differ(&panes[0], &panes[1]) > 500, "the panes differ");
+    assert!(differ(&panes[0], &panes[2]) > 500, "gold's Ka, Kd, Ks show");
 }

@@ -61,6 +61,17 @@ impl FileMaterial {
     }
 }
 
+impl Material {
+    /// This material with what a compare pane sets over it.
+    pub fn with_pane(mut self, pane: &crate::scene::PaneMaterial) -> Material {
+        self.ambient = pane.ambient.unwrap_or(self.ambient);
+        self.diffuse = pane.diffuse.unwrap_or(self.diffuse);
+        self.specular = pane.specular.unwrap_or(self.specular);
+        self.shininess = pane.shininess.unwrap_or(self.shininess);
+        self
+    }
+}
+
 impl Model {
     /// One part, drawn with the object's material: a parametric shape.
     pub fn whole(mesh: Mesh) -> Model {

@@ -543,8 +543,10 @@ impl Renderer {
                 model
                     .parts
                     .iter()
-                    .map(|part| match &part.material {
-                        Some(file) if from_file => file.over(&object.material),
+                    .map(|part| match (&part.material, object.shape.mesh_file()) {
+                        (Some(file), Some(mesh)) if from_file => {
+                            file.over(&object.material).with_pane(&mesh.pane)
+                        }
                         _ => object.material.clone(),
                     })
                     .collect()

@@ -270,6 +270,18 @@ pub struct MeshFile {
     /// The file's own materials (an OBJ's MTL, a glTF's base colour), part by part, rather
     /// than the object's material.
     pub file_materials: bool,
+    /// What a compare pane sets over the file's materials (its exponent, its Ka, Kd, Ks): made
+    /// for the pane's scene, never written to a file.
+    pub pane: PaneMaterial,
+}
+
+/// A compare pane's values over a mesh's own materials; None keeps the file's.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PaneMaterial {
+    pub ambient: Option<Vec3>,
+    pub diffuse: Option<Vec3>,
+    pub specular: Option<Vec3>,
+    pub shininess: Option<f32>,
 }
 
 impl Default for MeshFile {
@@ -280,6 +292,7 @@ impl Default for MeshFile {
             crease_deg: DEFAULT_CREASE_DEG,
             fit: true,
             file_materials: false,
+            pane: PaneMaterial::default(),
         }
     }
 }
@@ -1230,6 +1243,7 @@ impl TryFrom<ObjectFile> for ObjectEntry {
                 crease_deg: file.crease_deg.unwrap_or(DEFAULT_CREASE_DEG),
                 fit: file.fit.unwrap_or(true),
                 file_materials: file.material.0.file == Some(true),
+                pane: PaneMaterial::default(),
             }),
         };
         if file.material.0.file.is_some() && kind != ShapeKind::Mesh {
