@@ -13,7 +13,7 @@ use crate::scene::{NormalSource, Object};
 /// What to do with the mesh once it is read.
 pub enum Purpose {
     /// Add this object to the scene.
-    Add(Object),
+    Add(Box<Object>),
     /// Only draw it (the scene has it already).
     Draw,
 }

@@ -331,7 +331,7 @@ impl Workbench {
             &object,
             normals,
             &base_dir,
-            loading::Purpose::Add(object.clone()),
+            loading::Purpose::Add(Box::new(object.clone())),
             &self.ctx,
         );
         self.report(Ok(format!("Reading {}…", load.name())));
@@ -344,7 +344,7 @@ impl Workbench {
         if let Some(outcome) = self.mesh_load.as_ref().and_then(loading::MeshLoad::poll) {
             let load = self.mesh_load.take().expect("polled above");
             match (load.purpose, outcome) {
-                (loading::Purpose::Add(object), Ok(model)) => self.adopt_mesh(object, &model),
+                (loading::Purpose::Add(object), Ok(model)) => self.adopt_mesh(*object, &model),
                 (loading::Purpose::Add(_), Err(e)) => {
                     self.report(Err(format!("Cannot add the mesh: {e}")))
                 }
