@@ -12,14 +12,16 @@ struct Empty {
 
 impl eframe::App for Empty {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        // The panel and the slider where the workbench has its Shininess n (one light), so
+        // bench/slider_drag.sh drags both along the same path.
         egui::Panel::right("panel")
             .default_size(340.0)
             .show(ui, |ui| {
-                ui.add(
-                    egui::Slider::new(&mut self.value, 1.0..=1024.0)
-                        .logarithmic(true)
-                        .text("Exponent n"),
-                );
+                ui.add_space(226.0);
+                ui.horizontal(|ui| {
+                    ui.label("Shininess n");
+                    ui.add(egui::Slider::new(&mut self.value, 1.0..=1024.0).logarithmic(true));
+                });
             });
         egui::CentralPanel::default().show(ui, |_| {});
         self.frames += 1;

@@ -28,6 +28,7 @@ fn main() {
                     scene: None,
                     dialogs: Box::new(NativeDialogs),
                     stats: false,
+                    quality: None,
                     captures_dir: None,
                 },
             )

@@ -24,9 +24,14 @@ pub struct Cli {
     /// Open this scene file in the workbench window.
     #[arg(long, value_name = "FILE.json")]
     pub scene: Option<PathBuf>,
-    /// Print the window's frames per second while it draws.
+    /// Print the window's frames per second, and the median time of each stage of its frames,
+    /// once a second while it draws.
     #[arg(long)]
     pub stats: bool,
+    /// The viewport's quality while something moves: adaptive (cheaper while moving, full once
+    /// still) or always-full [default: the last session's, else adaptive].
+    #[arg(long, value_enum, value_name = "QUALITY")]
+    pub viewport_quality: Option<ViewportQualityArg>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -121,6 +126,13 @@ pub struct RenderArgs {
     /// Print the time of each stage.
     #[arg(long)]
     pub stats: bool,
+}
+
+/// `--viewport-quality`, as the command line spells it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ViewportQualityArg {
+    Adaptive,
+    AlwaysFull,
 }
 
 /// Anything that stops a command, shown as one line `error: ...`.
@@ -235,18 +247,31 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                     }
                 }
             }
-            open_window(cli.scene, cli.stats).map(|()| None)
+            open_window(cli.scene, cli.stats, cli.viewport_quality).map(|()| None)
         }
     }
 }
 
 #[cfg(feature = "window")]
-fn open_window(scene: Option<PathBuf>, stats: bool) -> Result<(), CliError> {
-    crate::app::run(scene, stats).map_err(CliError::Window)
+fn open_window(
+    scene: Option<PathBuf>,
+    stats: bool,
+    quality: Option<ViewportQualityArg>,
+) -> Result<(), CliError> {
+    use crate::app::quality::ViewportQuality;
+    let quality = quality.map(|q| match q {
+        ViewportQualityArg::Adaptive => ViewportQuality::Adaptive,
+        ViewportQualityArg::AlwaysFull => ViewportQuality::AlwaysFull,
+    });
+    crate::app::run(scene, stats, quality).map_err(CliError::Window)
 }
 
 #[cfg(not(feature = "window"))]
-fn open_window(_scene: Option<PathBuf>, _stats: bool) -> Result<(), CliError> {
+fn open_window(
+    _scene: Option<PathBuf>,
+    _stats: bool,
+    _quality: Option<ViewportQualityArg>,
+) -> Result<(), CliError> {
     Err(CliError::Window(
         "this lightbench was built without its window (the `window` feature)".into(),
     ))
@@ -386,6 +411,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         );
         progress.clear();
         written?;
+        renderer.cache().save_pipeline_cache();
         stages.done("panes");
         if args.stats {
             stages.print(&format!(
@@ -408,6 +434,8 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     );
     progress.clear();
     let (times, _) = times?;
+    // The pipelines compiled, for the next run (after the output: it is not in its way).
+    renderer.cache().save_pipeline_cache();
     for (stage, seconds) in [
         ("render", times.render),
         ("readback", times.readback),
@@ -507,8 +535,9 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .jobs
         .map_or_else(crate::sweep::default_jobs, |j| j as usize);
     let mut progress = Progress::on_terminal(true);
+    let cache = GpuCache::new(&gpu.device, &gpu.queue);
     let sheet = crate::picture::write_sweep(
-        &GpuCache::new(&gpu.device, &gpu.queue),
+        &cache,
         &scene,
         &base_dir,
         &spec,
@@ -522,6 +551,7 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     );
     progress.clear();
     let (sheet, times, _) = sheet?;
+    cache.save_pipeline_cache();
     stages.done("sheet");
     if args.stats {
         let count = spec.columns() * spec.rows();

@@ -78,6 +78,7 @@ fn workbench_with(
                     scene: None,
                     dialogs: Box::new(dialogs),
                     stats: false,
+                    quality: None,
                     captures_dir,
                 },
             )
@@ -1754,4 +1755,57 @@ fn a_dropped_mesh_is_added_and_teapot_is_a_button() {
     assert_eq!(last.shape.kind(), lightbench::scene::ShapeKind::Teapot);
     assert_eq!(last.segments, [8, 8]);
     assert!(harness.query_all_by_label("Teapot 5").next().is_some());
+}
+
+/// Adaptive quality: while an orbit drag moves the camera, the view is drawn with 1 sample and
+/// then fewer pixels; once the pointer is still for the settle time it is drawn in full again,
+/// exactly what `lightbench render` draws. "Always full" never draws less.
+#[test]
+fn while_dragging_the_view_is_drawn_cheaper_and_in_full_once_still() {
+    use lightbench::app::quality::ViewportQuality;
+    let mut harness = workbench(Scripted::default());
+    viewport_image(&mut harness);
+    let full = harness.state().view().viewport_px;
+    assert_eq!(harness.state().viewport_image_format(), Some((full, 4)));
+    let center = harness.state().view().viewport_rect.unwrap().center();
+
+    let drag = |harness: &mut Harness<'static, Workbench>| {
+        let mut formats = Vec::new();
+        harness.drag_at(center);
+        harness.step();
+        for k in 1..=8 {
+            harness.hover_at(center + egui::vec2(8.0 * k as f32, 0.0));
+            harness.step();
+            harness.render().unwrap();
+            formats.push(harness.state().viewport_image_format().unwrap());
+        }
+        harness.drop_at(center + egui::vec2(64.0, 0.0));
+        harness.step();
+        formats
+    };
+    let formats = drag(&mut harness);
+    assert!(formats.iter().all(|(_, msaa)| *msaa == 1), "{formats:?}");
+    // Each frame here takes a quarter second of the harness's clock: slow, so fewer pixels.
+    let (smallest, _) = formats.last().unwrap();
+    assert!(
+        smallest[0] < full[0] && smallest[1] < full[1],
+        "{formats:?} from {full:?}"
+    );
+    // Still: one settle time later (a step is a quarter second), full quality again.
+    let image = viewport_image(&mut harness);
+    assert_eq!(harness.state().viewport_image_format(), Some((full, 4)));
+    let reference = reference_render(
+        &harness.state().scene().clone(),
+        image.width(),
+        image.height(),
+    );
+    let diff = max_difference(&image, &reference);
+    assert!(
+        diff <= 1,
+        "the settled view differs from `lightbench render` by {diff}"
+    );
+
+    harness.state_mut().view_mut().quality.setting = ViewportQuality::AlwaysFull;
+    let formats = drag(&mut harness);
+    assert!(formats.iter().all(|f| *f == (full, 4)), "{formats:?}");
 }

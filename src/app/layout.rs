@@ -30,7 +30,12 @@ impl Workbench {
                     .body_returned
                     .flatten();
                 section("Shading").show(ui, |ui| {
-                    panels::shading_ui(ui, &mut doc.scene, &mut self.view.msaa, per_pane)
+                    panels::shading_ui(ui, &mut doc.scene, &mut self.view.msaa, per_pane);
+                    panels::viewport_quality_ui(
+                        ui,
+                        &mut self.view.quality.setting,
+                        &mut self.view.show_frame_time,
+                    );
                 });
                 section("Specular lobe").show(ui, |ui| {
                     let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected);

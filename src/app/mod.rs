@@ -8,6 +8,7 @@
 
 pub mod document;
 mod files;
+mod frame_stats;
 pub mod gallery;
 mod history;
 mod input;
@@ -17,6 +18,7 @@ mod lobe;
 mod navigation;
 mod panels;
 mod pictures;
+pub mod quality;
 pub mod sweep_dialog;
 mod toolbar;
 pub mod view;
@@ -45,8 +47,11 @@ pub struct Options {
     /// A scene file to open instead of the last session's scene.
     pub scene: Option<PathBuf>,
     pub dialogs: Box<dyn FileDialogs>,
-    /// Print frames per second to stdout, once a second while frames are drawn.
+    /// Print frames per second and the frames' stages to stdout, once a second while frames
+    /// are drawn.
     pub stats: bool,
+    /// The viewport's quality setting, over the last session's.
+    pub quality: Option<quality::ViewportQuality>,
     /// Where captures not yet saved are kept across restarts; None keeps them in memory only.
     pub captures_dir: Option<PathBuf>,
 }
@@ -60,6 +65,10 @@ struct Session {
     msaa: u32,
     #[serde(default)]
     compare: Compare,
+    #[serde(default)]
+    quality: quality::ViewportQuality,
+    #[serde(default)]
+    show_frame_time: bool,
 }
 
 const SESSION_KEY: &str = "lightbench session";
@@ -99,14 +108,18 @@ pub struct Workbench {
     forget_history_when_open: bool,
     /// Woken by background work.
     ctx: egui::Context,
-    stats: Option<(Instant, u32)>,
+    /// `--stats`: the frame's stages, printed once a second.
+    stats: Option<frame_stats::FrameStats>,
+    /// What the viewport measures (GPU render time, prepare time).
+    times: frame_stats::ViewportTimes,
 }
 
 impl Workbench {
     pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Workbench {
+        let mut times = frame_stats::ViewportTimes::default();
         let gpu = cc.wgpu_render_state.as_ref().map(|render_state| {
             let cache = GpuCache::new(&render_state.device, &render_state.queue);
-            viewport::install(render_state, &cache);
+            times = viewport::install(render_state, &cache);
             cache
         });
         let saved: Option<Session> = cc.storage.and_then(|s| eframe::get_value(s, SESSION_KEY));
@@ -122,6 +135,8 @@ impl Workbench {
         let document = match saved.filter(|s| s.scene.validate().is_ok()) {
             Some(session) => {
                 view.msaa = if session.msaa == 1 { 1 } else { 4 };
+                view.quality.setting = session.quality;
+                view.show_frame_time = session.show_frame_time;
                 // Panes a picture could not carry are not taken from a session either.
                 let compare = Some(session.compare)
                     .filter(|c| c.check(&session.scene).is_ok())
@@ -135,6 +150,9 @@ impl Workbench {
             }
             None => Document::default(),
         };
+        if let Some(quality) = options.quality {
+            view.quality.setting = quality;
+        }
         let (gallery, problem) = Gallery::open(options.captures_dir);
         let mut app = Workbench {
             document,
@@ -151,7 +169,8 @@ impl Workbench {
             mesh_load: None,
             forget_history_when_open: false,
             ctx: cc.egui_ctx.clone(),
-            stats: options.stats.then(|| (Instant::now(), 0)),
+            stats: options.stats.then(frame_stats::FrameStats::default),
+            times,
         };
         if let Some(path) = options.scene {
             app.open_scene(&path);
@@ -164,6 +183,17 @@ impl Workbench {
         }
         if let Some(problem) = problem {
             app.report(Err(problem));
+        }
+        // Warm start: the pipelines both sample counts need for this scene's lights, made on a
+        // thread of their own while the first frames draw (the first uses MSAA 4; the first
+        // movement, MSAA 1), so that neither waits for the driver's compiler later.
+        if let Some(gpu) = &app.gpu {
+            let (gpu, scene) = (gpu.clone(), app.document.scene.clone());
+            let msaa = app.view.msaa;
+            std::thread::spawn(move || {
+                gpu.warm_up(msaa, &scene);
+                gpu.warm_up(1, &scene);
+            });
         }
         // The opened scene is where undo starts (once it is read, if that is in the background).
         app.document.forget_history();
@@ -228,6 +258,11 @@ impl Workbench {
     /// How many scenes the viewport has rendered: frames that change nothing render none.
     pub fn viewport_renders(&self) -> Option<u64> {
         self.with_viewport(viewport::ViewportResources::renders)
+    }
+
+    /// The size and sample count of the image the (first) pane shows now.
+    pub fn viewport_image_format(&self) -> Option<([u32; 2], u32)> {
+        self.with_viewport(|v| v.pane_image(0)).flatten()
     }
 
     fn with_viewport<T>(&self, read: impl FnOnce(&viewport::ViewportResources) -> T) -> Option<T> {
@@ -427,24 +462,28 @@ impl Workbench {
         }
     }
 
-    fn count_frame(&mut self) {
-        if let Some((since, frames)) = &mut self.stats {
-            *frames += 1;
-            let elapsed = since.elapsed().as_secs_f64();
-            if elapsed >= 1.0 {
-                use std::io::Write;
-                let rate = *frames as f64 / elapsed;
-                // A closed pipe is no reason to stop the window.
-                let _ = writeln!(std::io::stdout(), "{rate:.1} frames/s");
-                *since = Instant::now();
-                *frames = 0;
-            }
+    /// `--stats`: the frame's stages, once a second on stdout.
+    fn count_frame(&mut self, started: Instant, render: Option<f64>) {
+        let quality = self.view.quality.in_use.label();
+        if let Some(line) = self
+            .stats
+            .as_mut()
+            .and_then(|s| s.end(started, render, &quality))
+        {
+            use std::io::Write;
+            // A closed pipe is no reason to stop the window.
+            let _ = writeln!(std::io::stdout(), "{line}");
         }
     }
 }
 
 impl eframe::App for Workbench {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let started = match &mut self.stats {
+            Some(stats) => stats.start(&self.times),
+            None => Instant::now(),
+        };
+        let render = self.times.take_render();
         let ctx = ui.ctx().clone();
         self.shortcuts(&ctx);
         self.dropped_files(&ctx);
@@ -477,6 +516,7 @@ impl eframe::App for Workbench {
             has_gpu: self.render_state.is_some(),
             meshes: &self.meshes,
             errors: &self.gpu_errors,
+            render_seconds: render,
         };
         egui::CentralPanel::no_frame().show(ui, |ui| self.view.ui(ui, &mut self.document, &with));
         let (said, request) = self.gallery.large_view(&ctx, self.dialogs.as_mut());
@@ -494,10 +534,14 @@ impl eframe::App for Workbench {
         {
             self.status = None;
         }
-        self.count_frame();
+        self.count_frame(started, render);
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        // The pipelines compiled so far, for a faster next start.
+        if let Some(gpu) = &self.gpu {
+            gpu.save_pipeline_cache();
+        }
         let doc = &self.document;
         let session = Session {
             scene: doc.scene.clone(),
@@ -505,6 +549,8 @@ impl eframe::App for Workbench {
             home_camera: doc.home_camera.clone(),
             msaa: self.view.msaa,
             compare: doc.compare.clone(),
+            quality: self.view.quality.setting,
+            show_frame_time: self.view.show_frame_time,
         };
         eframe::set_value(storage, SESSION_KEY, &session);
     }

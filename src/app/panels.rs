@@ -358,6 +358,26 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
     });
 }
 
+/// The viewport's quality while something moves, and the frame-time readout.
+pub fn viewport_quality_ui(
+    ui: &mut Ui,
+    quality: &mut super::quality::ViewportQuality,
+    show_frame_time: &mut bool,
+) {
+    use super::quality::ViewportQuality;
+    ui.horizontal(|ui| {
+        ui.label("Viewport quality").on_hover_text(
+            "Adaptive: while a drag or a slider moves the scene, the view is drawn cheaper (MSAA 1, then fewer pixels) to keep up, and in full once it is still. Pictures are always full quality",
+        );
+        for &q in <ViewportQuality as strum::VariantArray>::VARIANTS {
+            ui.radio_value(quality, q, q.label());
+        }
+    });
+    ui.checkbox(show_frame_time, "Frame time").on_hover_text(
+        "The last frame's time and the quality it was drawn at, in the view's corner",
+    );
+}
+
 /// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
 /// and any light value of its own, colour-keyed to the pane.
 /// `selected`: the object selected in the view; turning compare mode on compares that one.

@@ -43,6 +43,8 @@ pub struct Surroundings<'a> {
     pub has_gpu: bool,
     pub meshes: &'a Meshes,
     pub errors: &'a Arc<Mutex<Option<String>>>,
+    /// The GPU time of the last viewport render measured, in seconds, if one was.
+    pub render_seconds: Option<f64>,
 }
 
 /// The view's state: what is selected, how the viewport is drawn and laid out in panes, and
@@ -54,6 +56,12 @@ pub struct View {
     /// Whether the light's marker and the selection's outline are drawn over the image.
     pub show_markers: bool,
     pub msaa: u32,
+    /// Adaptive quality: the setting, and the level each frame draws at.
+    pub quality: super::quality::Governor,
+    /// Whether the frame time and the quality in use show in the viewport's corner.
+    pub show_frame_time: bool,
+    /// egui's clock at the last frame, and the time from the one before (the overlay's).
+    frame_clock: Option<(f64, f64)>,
     /// Whether the lobe plot's angle axis is fitted to the highlights.
     pub lobe_fit: bool,
     /// Where each pane was on screen last frame, in points (one rect unless comparing).
@@ -77,6 +85,9 @@ impl Default for View {
             selected_light: 0,
             show_markers: true,
             msaa: 4,
+            quality: Default::default(),
+            show_frame_time: false,
+            frame_clock: None,
             lobe_fit: false,
             pane_rects: Vec::new(),
             viewport_rect: None,
@@ -89,6 +100,23 @@ impl Default for View {
 }
 
 impl View {
+    /// The last frame's time and the quality it drew at, in the viewport's top right corner.
+    fn frame_time_overlay(&self, ui: &egui::Ui, rect: Rect, level: super::quality::Level) {
+        let frame_ms = self.frame_clock.map_or(0.0, |(_, dt)| dt * 1000.0);
+        let text = format!("{frame_ms:.0} ms · {}", level.label());
+        let pos = rect.right_top() + egui::vec2(-8.0, 8.0);
+        let font = egui::FontId::monospace(13.0);
+        let galley = ui
+            .painter()
+            .layout_no_wrap(text, font, Color32::from_gray(230));
+        let area =
+            Rect::from_min_size(pos - egui::vec2(galley.size().x, 0.0), galley.size()).expand(4.0);
+        ui.painter()
+            .rect_filled(area, 3.0, Color32::from_black_alpha(160));
+        ui.painter()
+            .galley(area.min + egui::vec2(4.0, 4.0), galley, Color32::WHITE);
+    }
+
     /// Keeps the selection on an object that exists.
     pub fn keep_selection_in(&mut self, scene: &Scene) {
         self.selected = self.selected.filter(|&i| i < scene.objects.len());
@@ -155,6 +183,14 @@ impl View {
         // Each pane's scene once a frame, after navigation has moved the camera.
         let scenes: Vec<Scene> = (0..panes.len()).map(|i| doc.pane_scene(i)).collect();
         let base_dir = doc.base_dir();
+        // Cheaper while the scenes keep changing; full quality once they have been still.
+        let now = ui.input(|i| i.time);
+        let (level, settle) = self.quality.frame(now, &scenes, with.render_seconds);
+        if let Some(settle) = settle {
+            ui.ctx().request_repaint_after(settle);
+        }
+        let msaa = if level.reduce_msaa { 1 } else { self.msaa };
+        self.frame_clock = Some((now, self.frame_clock.map_or(0.0, |(t, _)| now - t)));
         // The images first: what is painted after them (markers, labels) shows over them.
         for (i, ((pane_rect, pane_size), scene)) in panes.into_iter().zip(&scenes).enumerate() {
             ui.painter().add(egui_wgpu::Callback::new_paint_callback(
@@ -163,8 +199,9 @@ impl View {
                     pane: i,
                     scene: scene.clone(),
                     base_dir: base_dir.clone(),
-                    size: pane_size,
-                    msaa: self.msaa,
+                    size: level.size(pane_size),
+                    msaa,
+                    reduced: level.scale < 1.0,
                     errors: with.errors.clone(),
                 },
             ));
@@ -176,6 +213,9 @@ impl View {
         }
         if doc.compare.on {
             self.pane_labels(ui, &doc.compare);
+        }
+        if self.show_frame_time {
+            self.frame_time_overlay(ui, rect, level);
         }
         self.hover = match response.hover_pos() {
             Some(p) if self.drag.is_none() => {

@@ -20,21 +20,39 @@ pub struct ViewportResources {
     panes: Vec<PaneResources>,
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
+    /// One texel a pixel (full quality); and smooth, for an image drawn smaller while moving.
+    nearest: wgpu::Sampler,
+    linear: wgpu::Sampler,
+    /// Whether the device can time the GPU's work (timestamp queries inside encoders).
+    timestamps: bool,
+    /// The GPU time of the renders, and the wall time of the callbacks' prepare (the
+    /// renderer's prepare and the recording of its commands), for the quality governor and
+    /// `--stats`.
+    pub times: super::frame_stats::ViewportTimes,
 }
 
-/// One pane's renderer and image.
+/// One pane's image at one size and sample count, and the bind group that reads it.
+struct PaneTarget {
+    target: Target,
+    bind_group: wgpu::BindGroup,
+    /// Read with the smooth sampler: drawn smaller than the pane.
+    smooth: bool,
+}
+
+/// One pane's renderer and images.
 struct PaneResources {
     renderer: Renderer,
-    target: Option<Target>,
-    /// Reads `target`'s colour; made again only when the target is.
-    bind_group: Option<wgpu::BindGroup>,
-    /// How many times the target was (re)allocated: once per new size.
+    /// The images kept, the one on screen first: the full-quality one and the one drawn while
+    /// moving, so that moving and settling allocate nothing after the first time.
+    targets: Vec<PaneTarget>,
+    /// How many times a target was allocated: once per new size or sample count.
     target_allocations: u32,
+    /// Times this pane's renders on the GPU, where the device can.
+    timer: Option<GpuTimer>,
     /// The last failure reported, so a lasting one is reported once.
     last_error: Option<String>,
-    /// What the target holds: a frame that asks for the same (the pointer moved, a panel
-    /// changed) only composites it again.
+    /// What the image on screen holds: a frame that asks for the same (the pointer moved, a
+    /// panel changed) only composites it again.
     drawn: Option<(Scene, [u32; 2], u32)>,
     /// Scenes rendered into the target.
     renders: u64,
@@ -84,21 +102,33 @@ impl ViewportResources {
                 })],
             }),
             multiview_mask: None,
-            cache: None,
+            cache: cache.pipeline_cache(),
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        let nearest = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("composite"),
             // One texel a pixel: nearest keeps the bytes exactly as rendered.
             mag_filter: wgpu::FilterMode::Nearest,
             min_filter: wgpu::FilterMode::Nearest,
             ..Default::default()
         });
+        let linear = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("composite (smaller image)"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let timestamps = device.features().contains(
+            wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS,
+        );
         let mut resources = ViewportResources {
             cache: cache.clone(),
             panes: Vec::new(),
             pipeline,
             layout,
-            sampler,
+            nearest,
+            linear,
+            timestamps,
+            times: Default::default(),
         };
         resources.pane(0);
         resources
@@ -119,13 +149,22 @@ impl ViewportResources {
         self.panes.iter().map(|p| p.target_allocations).sum()
     }
 
+    /// The size and sample count of the image pane `index` shows now, if it has one.
+    pub fn pane_image(&self, index: usize) -> Option<([u32; 2], u32)> {
+        let target = &self.panes.get(index)?.targets.first()?.target;
+        Some(([target.width, target.height], target.msaa))
+    }
+
     fn pane(&mut self, index: usize) -> &mut PaneResources {
         while self.panes.len() <= index {
+            let timer = self
+                .timestamps
+                .then(|| GpuTimer::new(self.cache.device(), self.cache.queue()));
             self.panes.push(PaneResources {
                 renderer: Renderer::on(&self.cache),
-                target: None,
-                bind_group: None,
+                targets: Vec::new(),
                 target_allocations: 0,
+                timer,
                 last_error: None,
                 drawn: None,
                 renders: 0,
@@ -134,45 +173,175 @@ impl ViewportResources {
         &mut self.panes[index]
     }
 
-    /// Pane `index`'s target at this size and sample count, made anew only when they change.
-    fn ensure_target(&mut self, index: usize, size: [u32; 2], msaa: u32) -> Result<(), String> {
+    /// Pane `index`'s image at this size and sample count (read smoothly when `smooth`), kept
+    /// or made, and put on screen.
+    fn ensure_target(
+        &mut self,
+        index: usize,
+        size: [u32; 2],
+        msaa: u32,
+        smooth: bool,
+    ) -> Result<(), String> {
         self.pane(index);
         // Disjoint fields: the pane mutably, the shared GPU objects by reference.
-        let (pane, device, layout, sampler) = (
-            &mut self.panes[index],
-            self.cache.device(),
-            &self.layout,
-            &self.sampler,
-        );
-        let fits = pane
-            .target
-            .as_ref()
-            .is_some_and(|t| [t.width, t.height] == size && t.msaa == msaa);
-        if !fits {
-            pane.target = None;
-            pane.bind_group = None;
-            let target = pane
-                .renderer
-                .new_target(size[0], size[1], msaa)
-                .map_err(|e| e.to_string())?;
-            pane.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("composite"),
-                layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(&target.color_view),
+        let (pane, device, layout) = (&mut self.panes[index], self.cache.device(), &self.layout);
+        let sampler = if smooth { &self.linear } else { &self.nearest };
+        let kept = pane.targets.iter().position(|t| {
+            [t.target.width, t.target.height] == size && t.target.msaa == msaa && t.smooth == smooth
+        });
+        match kept {
+            Some(i) => {
+                let target = pane.targets.remove(i);
+                pane.targets.insert(0, target);
+            }
+            None => {
+                // The one on screen and one more are kept: full quality and moving.
+                pane.targets.truncate(1);
+                let target = pane
+                    .renderer
+                    .new_target(size[0], size[1], msaa)
+                    .map_err(|e| e.to_string())?;
+                let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("composite"),
+                    layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(&target.color_view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::Sampler(sampler),
+                        },
+                    ],
+                });
+                pane.targets.insert(
+                    0,
+                    PaneTarget {
+                        target,
+                        bind_group,
+                        smooth,
                     },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::Sampler(sampler),
-                    },
-                ],
-            }));
-            pane.target = Some(target);
-            pane.target_allocations += 1;
+                );
+                pane.target_allocations += 1;
+            }
         }
         Ok(())
+    }
+}
+
+/// Measures a pane's render on the GPU with two timestamps, read back a few frames later
+/// (never waiting for the GPU): a ring of buffers, each copied to in one frame, mapped after
+/// that frame is submitted and read once mapped.
+struct GpuTimer {
+    queries: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    ring: Vec<TimerSlot>,
+    next: usize,
+    /// Nanoseconds a tick.
+    period: f64,
+}
+
+struct TimerSlot {
+    buffer: wgpu::Buffer,
+    state: Arc<Mutex<SlotState>>,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum SlotState {
+    Free,
+    /// Its copy is recorded in a frame's commands, not yet submitted.
+    Recorded,
+    Mapping,
+    Mapped,
+}
+
+impl GpuTimer {
+    fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> GpuTimer {
+        let queries = device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("viewport render time"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("viewport render time"),
+            size: 16,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let ring = (0..3)
+            .map(|_| TimerSlot {
+                buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("viewport render time, read back"),
+                    size: 16,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }),
+                state: Arc::new(Mutex::new(SlotState::Free)),
+            })
+            .collect();
+        GpuTimer {
+            queries,
+            resolve,
+            ring,
+            next: 0,
+            period: queue.get_timestamp_period() as f64,
+        }
+    }
+
+    /// Reads what earlier frames measured (the newest, in seconds) and starts mapping what the
+    /// last frame recorded (it has been submitted since).
+    fn collect(&mut self) -> Option<f64> {
+        let mut newest = None;
+        for slot in &self.ring {
+            let state = *slot.state.lock().unwrap_or_else(|p| p.into_inner());
+            match state {
+                SlotState::Mapped => {
+                    if let Ok(bytes) = slot.buffer.slice(..).get_mapped_range() {
+                        let t: [u64; 2] = bytemuck::pod_read_unaligned(&bytes[..16]);
+                        if t[1] > t[0] {
+                            newest = Some((t[1] - t[0]) as f64 * self.period * 1e-9);
+                        }
+                    }
+                    slot.buffer.unmap();
+                    *slot.state.lock().unwrap_or_else(|p| p.into_inner()) = SlotState::Free;
+                }
+                SlotState::Recorded => {
+                    *slot.state.lock().unwrap_or_else(|p| p.into_inner()) = SlotState::Mapping;
+                    let shared = slot.state.clone();
+                    slot.buffer
+                        .slice(..)
+                        .map_async(wgpu::MapMode::Read, move |result| {
+                            *shared.lock().unwrap_or_else(|p| p.into_inner()) = match result {
+                                Ok(()) => SlotState::Mapped,
+                                Err(_) => SlotState::Free,
+                            };
+                        });
+                }
+                SlotState::Free | SlotState::Mapping => {}
+            }
+        }
+        newest
+    }
+
+    /// Times what `record` puts in `encoder`, if a slot is free to read it back into.
+    fn time(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        record: impl FnOnce(&mut wgpu::CommandEncoder),
+    ) {
+        let slot = &self.ring[self.next];
+        let free = *slot.state.lock().unwrap_or_else(|p| p.into_inner()) == SlotState::Free;
+        if !free {
+            return record(encoder);
+        }
+        encoder.write_timestamp(&self.queries, 0);
+        record(encoder);
+        encoder.write_timestamp(&self.queries, 1);
+        encoder.resolve_query_set(&self.queries, 0..2, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &slot.buffer, 0, 16);
+        *slot.state.lock().unwrap_or_else(|p| p.into_inner()) = SlotState::Recorded;
+        self.next = (self.next + 1) % self.ring.len();
     }
 }
 
@@ -183,9 +352,12 @@ pub struct ViewportCallback {
     pub pane: usize,
     pub scene: Scene,
     pub base_dir: PathBuf,
-    /// In physical pixels, both at least 1.
+    /// The image's size in physical pixels, both at least 1: the pane's, or smaller while the
+    /// scene moves (then drawn smoothly over the pane).
     pub size: [u32; 2],
     pub msaa: u32,
+    /// Whether `size` is smaller than the pane's.
+    pub reduced: bool,
     /// Where a failure is reported to the UI (shown on the next frame).
     pub errors: Arc<Mutex<Option<String>>>,
 }
@@ -202,6 +374,19 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         let Some(viewport) = resources.get_mut::<ViewportResources>() else {
             return Vec::new();
         };
+        let started = std::time::Instant::now();
+        if let Some(seconds) = viewport
+            .pane(self.pane)
+            .timer
+            .as_mut()
+            .and_then(GpuTimer::collect)
+        {
+            *viewport
+                .times
+                .render
+                .lock()
+                .unwrap_or_else(|p| p.into_inner()) = Some(seconds);
+        }
         let unchanged =
             viewport
                 .pane(self.pane)
@@ -224,13 +409,17 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
             .renderer
             .prepare(&self.scene, &self.base_dir)
             .map_err(|e| e.to_string())
-            .and_then(|()| viewport.ensure_target(self.pane, self.size, self.msaa));
+            .and_then(|()| viewport.ensure_target(self.pane, self.size, self.msaa, self.reduced));
         let pane = viewport.pane(self.pane);
         match result {
             Ok(()) => {
                 pane.last_error = None;
-                let target = pane.target.as_ref().expect("ensured above");
-                pane.renderer.render(&self.scene, target, encoder);
+                let target = &pane.targets[0].target;
+                let (renderer, scene) = (&mut pane.renderer, &self.scene);
+                match pane.timer.as_mut() {
+                    Some(timer) => timer.time(encoder, |e| renderer.render(scene, target, e)),
+                    None => renderer.render(scene, target, encoder),
+                }
                 pane.drawn = Some((self.scene.clone(), self.size, self.msaa));
                 pane.renders += 1;
             }
@@ -245,6 +434,11 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                 }
             }
         }
+        *viewport
+            .times
+            .prepare
+            .lock()
+            .unwrap_or_else(|p| p.into_inner()) += started.elapsed().as_secs_f64();
         Vec::new()
     }
 
@@ -260,7 +454,8 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         if let Some(bind_group) = viewport
             .panes
             .get(self.pane)
-            .and_then(|p| p.bind_group.as_ref())
+            .and_then(|p| p.targets.first())
+            .map(|t| &t.bind_group)
         {
             pass.set_pipeline(&viewport.pipeline);
             pass.set_bind_group(0, bind_group, &[]);
@@ -269,12 +464,17 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
     }
 }
 
-/// Registers the viewport's GPU state with egui's renderer.
-pub fn install(render_state: &egui_wgpu::RenderState, cache: &Arc<GpuCache>) {
+/// Registers the viewport's GPU state with egui's renderer; what it measures is shared.
+pub fn install(
+    render_state: &egui_wgpu::RenderState,
+    cache: &Arc<GpuCache>,
+) -> super::frame_stats::ViewportTimes {
     let resources = ViewportResources::new(cache, render_state.target_format);
+    let times = resources.times.clone();
     render_state
         .renderer
         .write()
         .callback_resources
         .insert(resources);
+    times
 }

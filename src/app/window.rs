@@ -6,7 +6,11 @@ use std::sync::Arc;
 use super::{NativeDialogs, Options, Workbench};
 
 /// Opens the workbench window and returns when it closes.
-pub fn run(scene: Option<PathBuf>, stats: bool) -> Result<(), String> {
+pub fn run(
+    scene: Option<PathBuf>,
+    stats: bool,
+    quality: Option<super::quality::ViewportQuality>,
+) -> Result<(), String> {
     // A session file that cannot be used never stops the window from opening.
     if let Some(file) = eframe::storage_dir("lightbench").map(|d| d.join("app.ron"))
         && let Some(said) = repair_session_file(&file)
@@ -31,6 +35,7 @@ pub fn run(scene: Option<PathBuf>, stats: bool) -> Result<(), String> {
                     scene,
                     dialogs: Box::new(NativeDialogs),
                     stats,
+                    quality,
                     captures_dir: eframe::storage_dir("lightbench").map(|d| d.join("captures")),
                 },
             )))
@@ -45,6 +50,13 @@ pub fn wgpu_configuration() -> egui_wgpu::WgpuConfiguration {
     setup.device_descriptor = Arc::new(|adapter| wgpu::DeviceDescriptor {
         label: Some("lightbench workbench"),
         required_limits: adapter.limits(),
+        // Timing the viewport's renders on the GPU (adaptive quality, `--stats`), where the
+        // adapter can.
+        // Compiled pipelines kept between runs, for a faster second start.
+        required_features: adapter.features()
+            & (wgpu::Features::TIMESTAMP_QUERY
+                | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS
+                | wgpu::Features::PIPELINE_CACHE),
         ..Default::default()
     });
     egui_wgpu::WgpuConfiguration {

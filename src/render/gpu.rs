@@ -44,6 +44,8 @@ impl Gpu {
             label: Some("lightbench"),
             // The adapter's own limits: large captures need its full texture size.
             required_limits: adapter.limits(),
+            // Compiled pipelines kept between runs, where the adapter can.
+            required_features: adapter.features() & wgpu::Features::PIPELINE_CACHE,
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(format!("{}: {e}", describe(&adapter.get_info()))))?;

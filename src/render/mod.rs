@@ -121,6 +121,46 @@ pub struct GpuCache {
     /// The CPU meshes, shared with picking.
     cpu_meshes: mesh::Meshes,
     shared: Mutex<Shared>,
+    /// The driver's compiled pipelines, kept between runs where the device can (Vulkan): a
+    /// second start makes its pipelines faster than the first.
+    pipeline_cache: Option<(wgpu::PipelineCache, std::path::PathBuf)>,
+}
+
+/// The folder lightbench keeps what it can make again in: `LIGHTBENCH_CACHE_DIR`, else
+/// `$XDG_CACHE_HOME/lightbench`, else `~/.cache/lightbench`.
+pub fn cache_dir() -> Option<std::path::PathBuf> {
+    let var = |name| {
+        std::env::var_os(name)
+            .filter(|v| !v.is_empty())
+            .map(std::path::PathBuf::from)
+    };
+    var("LIGHTBENCH_CACHE_DIR")
+        .or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("lightbench")))
+        .or_else(|| var("HOME").map(|d| d.join(".cache/lightbench")))
+}
+
+/// The largest pipeline cache read back (lightbench's few pipelines take far less).
+const MAX_PIPELINE_CACHE_BYTES: u64 = 64 << 20;
+
+/// The device's pipeline cache, with what an earlier run saved for this adapter and driver.
+fn open_pipeline_cache(device: &wgpu::Device) -> Option<(wgpu::PipelineCache, std::path::PathBuf)> {
+    if !device.features().contains(wgpu::Features::PIPELINE_CACHE) {
+        return None;
+    }
+    let key = wgpu::util::pipeline_cache_key(&device.adapter_info())?;
+    let file = cache_dir()?.join(key);
+    let data = crate::limits::read_file(&file, MAX_PIPELINE_CACHE_BYTES).ok();
+    // SAFETY: the data is what `PipelineCache::get_data` returned in an earlier run, saved by
+    // `save_pipeline_cache` under this adapter's cache key; wgpu checks its header (adapter,
+    // driver, wgpu's format) and, with `fallback`, starts empty when it does not match.
+    let cache = unsafe {
+        device.create_pipeline_cache(&wgpu::PipelineCacheDescriptor {
+            label: Some("lightbench pipelines"),
+            data: data.as_deref(),
+            fallback: true,
+        })
+    };
+    Some((cache, file))
 }
 
 impl GpuCache {
@@ -183,7 +223,35 @@ impl GpuCache {
             white: Arc::new(white),
             cpu_meshes: mesh::Meshes::default(),
             shared: Mutex::new(Shared::default()),
+            pipeline_cache: open_pipeline_cache(device),
         })
+    }
+
+    /// The pipeline cache, for other pipelines made on this device (the viewport's).
+    pub fn pipeline_cache(&self) -> Option<&wgpu::PipelineCache> {
+        self.pipeline_cache.as_ref().map(|(cache, _)| cache)
+    }
+
+    /// Writes the driver's compiled pipelines to the cache folder, for the next start; a
+    /// failure only costs that start some time, so it is logged, not shown.
+    pub fn save_pipeline_cache(&self) {
+        let Some((cache, file)) = &self.pipeline_cache else {
+            return;
+        };
+        let Some(data) = cache.get_data() else {
+            return;
+        };
+        if std::fs::read(file).is_ok_and(|old| old == data) {
+            return;
+        }
+        let written = file
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .map_err(|e| e.to_string())
+            .and_then(|()| crate::output::write_atomically(file, &data).map_err(|e| e.to_string()));
+        if let Err(e) = written {
+            log::warn!("cannot save the pipeline cache {}: {e}", file.display());
+        }
     }
 
     pub fn device(&self) -> &wgpu::Device {
@@ -191,6 +259,10 @@ impl GpuCache {
     }
 
     /// The meshes on the CPU, as picking and ray casts use them.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
     pub fn meshes(&self) -> &mesh::Meshes {
         &self.cpu_meshes
     }
@@ -388,7 +460,7 @@ impl GpuCache {
                         })],
                     }),
                     multiview_mask: None,
-                    cache: None,
+                    cache: self.pipeline_cache(),
                 })
         };
         let pipelines = Arc::new(Pipelines {
