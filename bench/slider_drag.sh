@@ -8,8 +8,9 @@
 # Each window runs in a virtual X display (Xvfb) at 1400x900; xdotool drags at about 50
 # pointer events a second for 12 s, first the Shininess n slider back and forth, then an orbit
 # (left drag across the view); the medians of the windows' `--stats`/frames-per-second lines
-# are printed, and their ratio. QUALITY=always_full measures the workbench with adaptive
-# quality off. Needs xvfb and xdotool (apt-get install xvfb xdotool).
+# are printed, and their ratio. QUALITY=always-full measures the workbench with adaptive
+# quality off (--viewport-quality); OLD=1 runs a binary without that option. Needs xvfb and
+# xdotool (apt-get install xvfb xdotool).
 set -euo pipefail
 bin=${1:-target/release/lightbench}
 cargo build -q --release --example empty_window
@@ -30,7 +31,7 @@ run() {
   DISPLAY=$disp xdotool windowmove "$wid" 0 0 windowsize "$wid" 1400 900; sleep 1
   local y x0 x1 step
   case $path in
-    slider) y=262; x0=1130; x1=1210; step=4 ;;
+    slider) y=309; x0=1160; x1=1230; step=4 ;;
     orbit) y=450; x0=300; x1=700; step=8 ;;
   esac
   DISPLAY=$disp xdotool mousemove "$x0" "$y" mousedown 1; sleep 0.3
@@ -45,13 +46,10 @@ run() {
   kill $apid $xpid 2>/dev/null; wait $apid $xpid 2>/dev/null || true
   echo "$lines" | median
 }
-session() {
-  # The workbench's quality setting, as its session would hold it.
-  [ -z "${QUALITY:-}" ] || echo "QUALITY=$QUALITY (set it in the Shading panel; this script only reports)" >&2
-}
-session
+args=(--stats)
+[ -n "${OLD:-}" ] || args+=(--viewport-quality "${QUALITY:-adaptive}")
 for path in slider orbit; do
-  l=$(run "lightbench-$path" :71 "$path" "$bin" --stats)
+  l=$(run "lightbench-$path" :71 "$path" "$bin" "${args[@]}")
   e=$(run "empty-$path" :72 "$path" "$empty")
   echo "$path drag: lightbench $l frames/s, empty window $e frames/s, ratio $(awk -v a="$l" -v b="$e" 'BEGIN {printf "%.2f", a / b}')"
 done

@@ -15,9 +15,9 @@ impl eframe::App for Empty {
         // The panel and the slider where the workbench has its Shininess n (one light), so
         // bench/slider_drag.sh drags both along the same path.
         egui::Panel::right("panel")
-            .default_size(340.0)
+            .exact_size(342.0)
             .show(ui, |ui| {
-                ui.add_space(226.0);
+                ui.add_space(297.0);
                 ui.horizontal(|ui| {
                     ui.label("Shininess n");
                     ui.add(egui::Slider::new(&mut self.value, 1.0..=1024.0).logarithmic(true));

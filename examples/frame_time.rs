@@ -2,7 +2,10 @@
 //! file) at 1060x850 with MSAA 4, drawn 5 times to warm up (the driver compiles shaders at the
 //! first draws), then 30 times, waiting for the GPU each time; prints the median. With
 //! `--lights N` the scene's first light is copied to N lights, each 1/N as bright.
-//! `cargo run --release --example frame_time [-- [--lights N] [FILE.json]]`.
+//! `--size WxH` and `--msaa 1` measure another size or sample count (adaptive quality's
+//! levels: `--size 795x638 --msaa 1` is 3/4 of the viewport, `--size 530x425 --msaa 1` half),
+//! `--moving` samples textures as frames drawn while moving do (no anisotropic filtering).
+//! `cargo run --release --example frame_time [-- [--lights N] [--size WxH] [--msaa N] [FILE.json]]`.
 
 use lightbench::render::{Gpu, Renderer, uniforms};
 use lightbench::scene::Scene;
@@ -11,11 +14,27 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut lights = None;
     let mut file = None;
+    let (mut width, mut height, mut msaa) = (1060, 850, 4);
+    let mut moving = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
             "--lights" => {
                 lights = args.get(i + 1).and_then(|n| n.parse::<usize>().ok());
+                i += 1;
+            }
+            "--size" => {
+                let size = args.get(i + 1).and_then(|s| s.split_once('x'));
+                if let Some((w, h)) =
+                    size.and_then(|(w, h)| Some((w.parse().ok()?, h.parse().ok()?)))
+                {
+                    (width, height) = (w, h);
+                }
+                i += 1;
+            }
+            "--moving" => moving = true,
+            "--msaa" => {
+                msaa = args.get(i + 1).and_then(|n| n.parse().ok()).unwrap_or(4);
                 i += 1;
             }
             other => file = Some(other.to_string()),
@@ -36,13 +55,13 @@ fn main() {
             })
             .collect();
     }
-    let (width, height) = (1060, 850);
     let gpu = Gpu::new().unwrap_or_else(|e| panic!("{e}"));
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
     renderer
         .prepare(&scene, std::path::Path::new("."))
         .expect("the scene prepares");
-    let target = renderer.new_target(width, height, 4).expect("a target");
+    renderer.set_moving(moving);
+    let target = renderer.new_target(width, height, msaa).expect("a target");
     let view = uniforms::View::whole(&scene, width, height);
     let mut times = Vec::new();
     for k in 0..35 {
@@ -56,8 +75,9 @@ fn main() {
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "{} light(s), {width}x{height} MSAA 4, on {}: median {:.1} ms a frame (fastest {:.1}, slowest {:.1})",
+        "{} light(s), {width}x{height} MSAA {msaa}{}, on {}: median {:.1} ms a frame (fastest {:.1}, slowest {:.1})",
         scene.lights.len(),
+        if moving { " (moving)" } else { "" },
         gpu.describe(),
         times[times.len() / 2],
         times[0],

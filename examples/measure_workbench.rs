@@ -29,6 +29,7 @@ fn main() {
                     dialogs: Box::new(NativeDialogs),
                     stats: false,
                     quality: None,
+                    launched: std::time::Instant::now(),
                     captures_dir: None,
                 },
             )

@@ -81,9 +81,10 @@ const MATERIAL_TEXTURE: u32 = 1u;
 const MATERIAL_CHECKER: u32 = 2u;
 
 @group(0) @binding(0) var<uniform> frame: Frame;
+// The frame's: anisotropic, or plain for the cheaper frames drawn while the scene moves.
+@group(0) @binding(1) var surface_sampler: sampler;
 @group(1) @binding(0) var<uniform> object: Object;
 @group(1) @binding(1) var surface_texture: texture_2d<f32>;
-@group(1) @binding(2) var surface_sampler: sampler;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

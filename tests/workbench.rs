@@ -79,6 +79,7 @@ fn workbench_with(
                     dialogs: Box::new(dialogs),
                     stats: false,
                     quality: None,
+                    launched: std::time::Instant::now(),
                     captures_dir,
                 },
             )
@@ -1117,12 +1118,14 @@ fn frames_that_change_nothing_render_nothing() {
 #[test]
 fn four_panes_share_one_set_of_pipelines_meshes_and_textures() {
     let mut harness = workbench(Scripted::default());
+    harness.state_mut().wait_for_warm_up();
     viewport_image(&mut harness);
     let (single, _) = harness.state().viewport_counts().unwrap();
+    // Made at start for both sample counts (a movement draws with MSAA 1).
     assert_eq!(
         (single.pipelines, single.meshes, single.textures),
-        (2, 3, 2),
-        "the course scene at MSAA 4: {single:?}"
+        (4, 3, 2),
+        "the course scene at MSAA 4 and 1: {single:?}"
     );
     harness.get_by_label("Compare panes").click();
     harness.run();
@@ -1741,7 +1744,12 @@ fn a_dropped_mesh_is_added_and_teapot_is_a_button() {
     let glb = dir.path().join("cube.glb");
     std::fs::write(&glb, common::glb(&positions, &indices, 1.0)).unwrap();
     let mut harness = workbench(Scripted::default());
-    drop_file(&mut harness, &glb);
+    // Stepped, not run to stillness: the reading in the background wakes the window until done.
+    harness
+        .input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(glb.clone())));
+    harness.step();
     wait_for_opening(&mut harness);
     let last = harness.state().scene().objects.last().unwrap().clone();
     assert!(

@@ -26,6 +26,12 @@ impl ViewportTimes {
 
 /// One second's frames.
 pub struct FrameStats {
+    /// When the window was asked for, until the first frame is said.
+    launched: Option<Instant>,
+    /// Whether the first frame drawn after the first change (a slider, a drag) is yet to say.
+    first_change: bool,
+    /// That frame is being drawn: its time is said at the next frame's start.
+    pending_first_change: bool,
     since: Instant,
     /// When the last frame started.
     last_start: Option<Instant>,
@@ -43,6 +49,9 @@ pub struct FrameStats {
 impl Default for FrameStats {
     fn default() -> FrameStats {
         FrameStats {
+            launched: None,
+            first_change: true,
+            pending_first_change: false,
             since: Instant::now(),
             last_start: None,
             ui: Vec::new(),
@@ -61,6 +70,39 @@ fn median_ms(values: &mut [f64]) -> Option<f64> {
 }
 
 impl FrameStats {
+    /// Counting from `launched`, when the window was asked for.
+    pub fn new(launched: Instant) -> FrameStats {
+        FrameStats {
+            launched: Some(launched),
+            ..FrameStats::default()
+        }
+    }
+
+    /// Lines said once: the time from launch to the first frame, and how long the first frame
+    /// after the first change took (start to next start; `changed`: this frame draws one).
+    pub fn firsts(&mut self, changed: bool) -> Option<String> {
+        if let Some(launched) = self.launched.take() {
+            return Some(format!(
+                "first frame {:.0} ms after start",
+                launched.elapsed().as_secs_f64() * 1000.0
+            ));
+        }
+        if changed && self.first_change {
+            self.first_change = false;
+            self.pending_first_change = true;
+            return None;
+        }
+        if self.pending_first_change {
+            self.pending_first_change = false;
+            let frame = self.frame.last().copied()?;
+            return Some(format!(
+                "first frame after the first change took {:.0} ms",
+                frame * 1000.0
+            ));
+        }
+        None
+    }
+
     /// A frame starts: the previous frame's prepare is measured now.
     pub fn start(&mut self, times: &ViewportTimes) -> Instant {
         let now = Instant::now();
@@ -101,6 +143,8 @@ impl FrameStats {
         *self = FrameStats {
             last_start: self.last_start,
             last_ui: self.last_ui,
+            first_change: self.first_change,
+            pending_first_change: self.pending_first_change,
             ..FrameStats::default()
         };
         Some(line)

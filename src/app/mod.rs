@@ -52,6 +52,8 @@ pub struct Options {
     pub stats: bool,
     /// The viewport's quality setting, over the last session's.
     pub quality: Option<quality::ViewportQuality>,
+    /// When the window was asked for (`--stats` says how long the first frame took).
+    pub launched: Instant,
     /// Where captures not yet saved are kept across restarts; None keeps them in memory only.
     pub captures_dir: Option<PathBuf>,
 }
@@ -106,6 +108,8 @@ pub struct Workbench {
     mesh_load: Option<loading::MeshLoad>,
     /// The scene being opened at start-up: once it is, undo starts there.
     forget_history_when_open: bool,
+    /// Making the pipelines at start (warm start), on a thread of its own.
+    warm_up: Option<std::thread::JoinHandle<()>>,
     /// Woken by background work.
     ctx: egui::Context,
     /// `--stats`: the frame's stages, printed once a second.
@@ -168,8 +172,11 @@ impl Workbench {
             opening: None,
             mesh_load: None,
             forget_history_when_open: false,
+            warm_up: None,
             ctx: cc.egui_ctx.clone(),
-            stats: options.stats.then(frame_stats::FrameStats::default),
+            stats: options
+                .stats
+                .then(|| frame_stats::FrameStats::new(options.launched)),
             times,
         };
         if let Some(path) = options.scene {
@@ -190,10 +197,10 @@ impl Workbench {
         if let Some(gpu) = &app.gpu {
             let (gpu, scene) = (gpu.clone(), app.document.scene.clone());
             let msaa = app.view.msaa;
-            std::thread::spawn(move || {
+            app.warm_up = Some(std::thread::spawn(move || {
                 gpu.warm_up(msaa, &scene);
                 gpu.warm_up(1, &scene);
-            });
+            }));
         }
         // The opened scene is where undo starts (once it is read, if that is in the background).
         app.document.forget_history();
@@ -258,6 +265,13 @@ impl Workbench {
     /// How many scenes the viewport has rendered: frames that change nothing render none.
     pub fn viewport_renders(&self) -> Option<u64> {
         self.with_viewport(viewport::ViewportResources::renders)
+    }
+
+    /// Waits until the pipelines made at start are there (tests count them).
+    pub fn wait_for_warm_up(&mut self) {
+        if let Some(thread) = self.warm_up.take() {
+            let _ = thread.join();
+        }
     }
 
     /// The size and sample count of the image the (first) pane shows now.
@@ -465,13 +479,16 @@ impl Workbench {
     /// `--stats`: the frame's stages, once a second on stdout.
     fn count_frame(&mut self, started: Instant, render: Option<f64>) {
         let quality = self.view.quality.in_use.label();
-        if let Some(line) = self
-            .stats
-            .as_mut()
-            .and_then(|s| s.end(started, render, &quality))
-        {
-            use std::io::Write;
-            // A closed pipe is no reason to stop the window.
+        let changed = self.view.quality.changed;
+        let Some(stats) = self.stats.as_mut() else {
+            return;
+        };
+        use std::io::Write;
+        // A closed pipe is no reason to stop the window.
+        if let Some(line) = stats.firsts(changed) {
+            let _ = writeln!(std::io::stdout(), "{line}");
+        }
+        if let Some(line) = stats.end(started, render, &quality) {
             let _ = writeln!(std::io::stdout(), "{line}");
         }
     }

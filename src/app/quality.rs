@@ -107,6 +107,8 @@ pub struct Governor {
     last_frame: Option<f64>,
     /// The level of the last frame.
     pub in_use: Level,
+    /// Whether the last frame drew scenes that differ from the frame before.
+    pub changed: bool,
 }
 
 impl Default for Governor {
@@ -119,6 +121,7 @@ impl Default for Governor {
             costs: VecDeque::new(),
             last_frame: None,
             in_use: Level::FULL,
+            changed: false,
         }
     }
 }
@@ -133,10 +136,13 @@ impl Governor {
         scenes: &[crate::scene::Scene],
         render_seconds: Option<f64>,
     ) -> (Level, Option<Duration>) {
-        if scenes != self.last_scenes.as_slice() {
+        self.changed = scenes != self.last_scenes.as_slice();
+        if self.changed {
             // The first frame is not a movement: it draws in full at once.
             if !self.last_scenes.is_empty() {
                 self.last_change = Some(now);
+            } else {
+                self.changed = false;
             }
             self.last_scenes = scenes.to_vec();
         }

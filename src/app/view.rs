@@ -202,6 +202,7 @@ impl View {
                     size: level.size(pane_size),
                     msaa,
                     reduced: level.scale < 1.0,
+                    moving: level != super::quality::Level::FULL,
                     errors: with.errors.clone(),
                 },
             ));

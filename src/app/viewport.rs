@@ -53,7 +53,7 @@ struct PaneResources {
     last_error: Option<String>,
     /// What the image on screen holds: a frame that asks for the same (the pointer moved, a
     /// panel changed) only composites it again.
-    drawn: Option<(Scene, [u32; 2], u32)>,
+    drawn: Option<(Scene, [u32; 2], u32, bool)>,
     /// Scenes rendered into the target.
     renders: u64,
 }
@@ -358,6 +358,8 @@ pub struct ViewportCallback {
     pub msaa: u32,
     /// Whether `size` is smaller than the pane's.
     pub reduced: bool,
+    /// A frame drawn while the scene moves (cheaper texture filtering).
+    pub moving: bool,
     /// Where a failure is reported to the UI (shown on the next frame).
     pub errors: Arc<Mutex<Option<String>>>,
 }
@@ -392,8 +394,11 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                 .pane(self.pane)
                 .drawn
                 .as_ref()
-                .is_some_and(|(scene, size, msaa)| {
-                    *scene == self.scene && *size == self.size && *msaa == self.msaa
+                .is_some_and(|(scene, size, msaa, moving)| {
+                    *scene == self.scene
+                        && *size == self.size
+                        && *msaa == self.msaa
+                        && *moving == self.moving
                 });
         // A mesh file still being read (on a thread of the window's): the last image stays.
         if unchanged
@@ -416,11 +421,12 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                 pane.last_error = None;
                 let target = &pane.targets[0].target;
                 let (renderer, scene) = (&mut pane.renderer, &self.scene);
+                renderer.set_moving(self.moving);
                 match pane.timer.as_mut() {
                     Some(timer) => timer.time(encoder, |e| renderer.render(scene, target, e)),
                     None => renderer.render(scene, target, encoder),
                 }
-                pane.drawn = Some((self.scene.clone(), self.size, self.msaa));
+                pane.drawn = Some((self.scene.clone(), self.size, self.msaa, self.moving));
                 pane.renders += 1;
             }
             // The last good image stays on screen; the UI shows why it is not updated.

@@ -11,6 +11,7 @@ pub fn run(
     stats: bool,
     quality: Option<super::quality::ViewportQuality>,
 ) -> Result<(), String> {
+    let launched = std::time::Instant::now();
     // A session file that cannot be used never stops the window from opening.
     if let Some(file) = eframe::storage_dir("lightbench").map(|d| d.join("app.ron"))
         && let Some(said) = repair_session_file(&file)
@@ -36,6 +37,7 @@ pub fn run(
                     dialogs: Box::new(NativeDialogs),
                     stats,
                     quality,
+                    launched,
                     captures_dir: eframe::storage_dir("lightbench").map(|d| d.join("captures")),
                 },
             )))

@@ -117,6 +117,7 @@ pub struct GpuCache {
     frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
+    moving_sampler: wgpu::Sampler,
     white: Arc<wgpu::TextureView>,
     /// The CPU meshes, shared with picking.
     cpu_meshes: mesh::Meshes,
@@ -181,14 +182,16 @@ impl GpuCache {
         };
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
-            entries: &[uniform_entry(0, size_of::<FrameUniform>())],
+            entries: &[
+                uniform_entry(0, size_of::<FrameUniform>()),
+                sampler_entry(1),
+            ],
         });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
             entries: &[
                 uniform_entry(0, size_of::<ObjectUniform>()),
                 texture_entry(1),
-                sampler_entry(2),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -207,6 +210,17 @@ impl GpuCache {
             anisotropy_clamp: 8,
             ..Default::default()
         });
+        // While the scene moves: the same, without the anisotropic taps (on a CPU rasteriser
+        // they are a third of the frame where a floor is seen at a grazing angle).
+        let moving_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("surface (moving)"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
         let white = upload_texture(
             device,
             queue,
@@ -220,6 +234,7 @@ impl GpuCache {
             frame_layout,
             object_layout,
             sampler,
+            moving_sampler,
             white: Arc::new(white),
             cpu_meshes: mesh::Meshes::default(),
             shared: Mutex::new(Shared::default()),
@@ -529,7 +544,12 @@ struct GpuPart {
 pub struct Renderer {
     cache: Arc<GpuCache>,
     frame_uniform: wgpu::Buffer,
+    /// The frame uniform with the anisotropic sampler, and with the plain one for a frame
+    /// drawn while moving.
     frame_bind_group: wgpu::BindGroup,
+    moving_bind_group: wgpu::BindGroup,
+    /// Whether the next renders are drawn while the scene moves (see [`Renderer::set_moving`]).
+    moving: bool,
     objects: Vec<GpuObject>,
     bind_groups: u32,
 }
@@ -549,18 +569,30 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &cache.frame_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_uniform.as_entire_binding(),
-            }],
-        });
+        let frame = |sampler| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("frame"),
+                layout: &cache.frame_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: frame_uniform.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(sampler),
+                    },
+                ],
+            })
+        };
+        let frame_bind_group = frame(&cache.sampler);
+        let moving_bind_group = frame(&cache.moving_sampler);
         Renderer {
             cache: cache.clone(),
             frame_uniform,
             frame_bind_group,
+            moving_bind_group,
+            moving: false,
             objects: Vec::new(),
             bind_groups: 0,
         }
@@ -568,6 +600,13 @@ impl Renderer {
 
     pub fn cache(&self) -> &Arc<GpuCache> {
         &self.cache
+    }
+
+    /// Whether the next renders are frames drawn while the scene moves: textures are then
+    /// sampled without anisotropic filtering. Captures never are; the window's settled frame
+    /// is not either.
+    pub fn set_moving(&mut self, moving: bool) {
+        self.moving = moving;
     }
 
     /// The shared cache's counts, with this view's bind groups.
@@ -703,10 +742,6 @@ impl Renderer {
                     binding: 1,
                     resource: wgpu::BindingResource::TextureView(&view),
                 },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&cache.sampler),
-                },
             ],
         });
         self.bind_groups += 1;
@@ -756,7 +791,12 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        let frame = if self.moving {
+            &self.moving_bind_group
+        } else {
+            &self.frame_bind_group
+        };
+        pass.set_bind_group(0, frame, &[]);
 
         // Opaque objects first; then the transparent ones over them, far to near.
         let eye = scene.camera.eye;
