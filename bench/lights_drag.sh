@@ -37,7 +37,7 @@ run() {
   if [ -z "$wid" ]; then echo "no window for $bin" >&2; kill $xpid; return 1; fi
   xdotool windowmove "$wid" 0 0 windowsize "$wid" 1400 900; sleep 1
   # The slider of "Shininess n" in the Material panel, right under the Lights panel.
-  local x0=${X0:-1130} x1=${X1:-1210}
+  local x0=${X0:-1160} x1=${X1:-1240}
   xdotool mousemove "$x0" "$y" mousedown 1; sleep 0.3
   : >"$work/mark$lights"; local start; start=$(wc -l <"$work/stats$lights")
   for _ in $(seq 6); do
@@ -49,5 +49,5 @@ run() {
   echo "$lights light(s): median $(echo "$lines" | median) frames/s over $(echo "$lines" | wc -l) seconds ($(echo $lines))"
 }
 # ONLY=1 measures the 1-light case alone (another binary, another layout: X0, X1, Y1).
-run 1 "${Y1:-262}"
-[ -n "${ONLY:-}" ] || run 8 "${Y8:-424}"
+run 1 "${Y1:-309}"
+[ -n "${ONLY:-}" ] || run 8 "${Y8:-470}"

@@ -30,8 +30,8 @@ pub struct FrameStats {
     launched: Option<Instant>,
     /// Whether the first frame drawn after the first change (a slider, a drag) is yet to say.
     first_change: bool,
-    /// That frame is being drawn: its time is said at the next frame's start.
-    pending_first_change: bool,
+    /// That frame was the last: the next says its time.
+    first_change_next: bool,
     since: Instant,
     /// When the last frame started.
     last_start: Option<Instant>,
@@ -51,7 +51,7 @@ impl Default for FrameStats {
         FrameStats {
             launched: None,
             first_change: true,
-            pending_first_change: false,
+            first_change_next: false,
             since: Instant::now(),
             last_start: None,
             ui: Vec::new(),
@@ -79,26 +79,28 @@ impl FrameStats {
     }
 
     /// Lines said once: the time from launch to the first frame, and how long the first frame
-    /// after the first change took (start to next start; `changed`: this frame draws one).
-    pub fn firsts(&mut self, changed: bool) -> Option<String> {
+    /// drawing a change (a slider, a drag) took (eframe's time for it, without the wait for
+    /// the display: `last_frame_seconds`, told the frame after). `changed`: this frame draws
+    /// a change.
+    pub fn firsts(&mut self, changed: bool, last_frame_seconds: Option<f32>) -> Option<String> {
         if let Some(launched) = self.launched.take() {
             return Some(format!(
                 "first frame {:.0} ms after start",
                 launched.elapsed().as_secs_f64() * 1000.0
             ));
         }
+        if self.first_change_next {
+            self.first_change_next = false;
+            return last_frame_seconds.map(|s| {
+                format!(
+                    "first frame drawing a change took {:.0} ms",
+                    s as f64 * 1000.0
+                )
+            });
+        }
         if changed && self.first_change {
             self.first_change = false;
-            self.pending_first_change = true;
-            return None;
-        }
-        if self.pending_first_change {
-            self.pending_first_change = false;
-            let frame = self.frame.last().copied()?;
-            return Some(format!(
-                "first frame after the first change took {:.0} ms",
-                frame * 1000.0
-            ));
+            self.first_change_next = true;
         }
         None
     }
@@ -144,7 +146,7 @@ impl FrameStats {
             last_start: self.last_start,
             last_ui: self.last_ui,
             first_change: self.first_change,
-            pending_first_change: self.pending_first_change,
+            first_change_next: self.first_change_next,
             ..FrameStats::default()
         };
         Some(line)

@@ -477,7 +477,7 @@ impl Workbench {
     }
 
     /// `--stats`: the frame's stages, once a second on stdout.
-    fn count_frame(&mut self, started: Instant, render: Option<f64>) {
+    fn count_frame(&mut self, started: Instant, render: Option<f64>, last_frame: Option<f32>) {
         let quality = self.view.quality.in_use.label();
         let changed = self.view.quality.changed;
         let Some(stats) = self.stats.as_mut() else {
@@ -485,7 +485,7 @@ impl Workbench {
         };
         use std::io::Write;
         // A closed pipe is no reason to stop the window.
-        if let Some(line) = stats.firsts(changed) {
+        if let Some(line) = stats.firsts(changed, last_frame) {
             let _ = writeln!(std::io::stdout(), "{line}");
         }
         if let Some(line) = stats.end(started, render, &quality) {
@@ -495,7 +495,7 @@ impl Workbench {
 }
 
 impl eframe::App for Workbench {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = match &mut self.stats {
             Some(stats) => stats.start(&self.times),
             None => Instant::now(),
@@ -551,7 +551,7 @@ impl eframe::App for Workbench {
         {
             self.status = None;
         }
-        self.count_frame(started, render);
+        self.count_frame(started, render, frame.info().cpu_usage);
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

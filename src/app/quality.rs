@@ -38,8 +38,9 @@ pub struct Level {
     pub reduce_msaa: bool,
 }
 
-/// From full quality to the cheapest: MSAA 1 first, then fewer pixels, down to half a side.
-pub const LEVELS: [Level; 4] = [
+/// From full quality to the cheapest: MSAA 1 first, then fewer pixels, down to a third of a
+/// side (on a CPU rasteriser half a side still takes 12 ms a frame of the course's scene).
+pub const LEVELS: [Level; 5] = [
     Level {
         scale: 1.0,
         reduce_msaa: false,
@@ -54,6 +55,10 @@ pub const LEVELS: [Level; 4] = [
     },
     Level {
         scale: 0.5,
+        reduce_msaa: true,
+    },
+    Level {
+        scale: 0.35,
         reduce_msaa: true,
     },
 ];
@@ -81,8 +86,8 @@ pub const SETTLE: Duration = Duration::from_millis(150);
 
 /// While moving, a viewport render (GPU time) longer than this makes the next ones cheaper;
 /// shorter than [`FAST_RENDER`], dearer.
-const SLOW_RENDER: f64 = 0.012;
-const FAST_RENDER: f64 = 0.004;
+const SLOW_RENDER: f64 = 0.008;
+const FAST_RENDER: f64 = 0.003;
 /// Without GPU timestamps, the time between frames decides: slower than this, cheaper;
 /// faster than [`FAST_FRAME`], dearer.
 const SLOW_FRAME: f64 = 1.0 / 24.0;
@@ -206,34 +211,34 @@ mod tests {
         let dt = 0.02;
         // Still: full quality, nothing to wait for.
         assert_eq!(governor.frame(0.0, &moved(0), None), (Level::FULL, None));
-        // Moving with renders of 30 ms on the GPU: MSAA 1, then 3/4, then half a side.
+        // Moving with renders of 30 ms on the GPU: MSAA 1, then 3/4, half, a third of a side.
         let mut levels = Vec::new();
-        for f in 1..=12 {
+        for f in 1..=15 {
             let (level, settle) = governor.frame(f as f64 * dt, &moved(f), Some(0.030));
             assert!(settle.is_some());
             levels.push(level);
         }
         assert_eq!(levels[0], LEVELS[1]);
-        assert_eq!(*levels.last().unwrap(), LEVELS[3]);
-        assert!(levels.contains(&LEVELS[2]));
+        assert_eq!(*levels.last().unwrap(), LEVELS[4]);
+        assert!(levels.contains(&LEVELS[2]) && levels.contains(&LEVELS[3]));
         // Renders of 1 ms: dearer again, but never full while moving.
-        for f in 13..=30 {
+        for f in 16..=40 {
             governor.frame(f as f64 * dt, &moved(f), Some(0.001));
         }
         assert_eq!(governor.in_use, LEVELS[1]);
         // The same scene for the settle time: full.
-        let t = 30.0 * dt;
-        let (level, settle) = governor.frame(t + 0.1, &moved(30), Some(0.001));
+        let t = 40.0 * dt;
+        let (level, settle) = governor.frame(t + 0.1, &moved(40), Some(0.001));
         assert_eq!(level, LEVELS[1]);
         assert!(settle.unwrap() <= Duration::from_millis(51), "{settle:?}");
         assert_eq!(
-            governor.frame(t + 0.16, &moved(30), None),
+            governor.frame(t + 0.16, &moved(40), None),
             (Level::FULL, None)
         );
         // "Always full": full while moving too.
         governor.setting = ViewportQuality::AlwaysFull;
         assert_eq!(
-            governor.frame(t + 0.2, &moved(31), Some(0.03)),
+            governor.frame(t + 0.2, &moved(41), Some(0.03)),
             (Level::FULL, None)
         );
     }
@@ -241,6 +246,7 @@ mod tests {
     #[test]
     fn a_level_scales_a_pane_and_says_what_it_is() {
         assert_eq!(LEVELS[3].size([1061, 850]), [531, 425]);
+        assert_eq!(LEVELS[4].size([1061, 850]), [371, 298]);
         assert_eq!(LEVELS[0].size([1061, 850]), [1061, 850]);
         assert_eq!(LEVELS[0].label(), "full");
         assert_eq!(LEVELS[1].label(), "MSAA 1");
