@@ -21,31 +21,13 @@ def scene(n):
     json.dump({"lights": lights}, open(f"{work}/lights{n}.json", "w"))
 scene(1); scene(8)
 PY
-median() { sort -n | awk '{a[NR]=$1} END {if (NR==0) print "none"; else print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+. "$(dirname "$0")/lib.sh"
 run() {
   local lights=$1 y=$2
-  local disp=:$((90 + lights))
-  Xvfb $disp -screen 0 1400x900x24 >/dev/null 2>&1 & local xpid=$!
-  sleep 1.5
-  export DISPLAY=$disp XDG_RUNTIME_DIR=$work/xdg
-  mkdir -p "$XDG_RUNTIME_DIR"; chmod 700 "$XDG_RUNTIME_DIR"
   # COURSE=1: the course's scene, no file (for a version that reads no `lights`).
   local scene=(--scene "$work/lights$lights.json"); [ -z "${COURSE:-}" ] || scene=()
-  HOME=$work/home$lights "$bin" --stats "${scene[@]}" >"$work/stats$lights" 2>/dev/null & local apid=$!
-  sleep 8
-  local wid; wid=$(xdotool search --pid $apid 2>/dev/null | tail -1 || true)
-  if [ -z "$wid" ]; then echo "no window for $bin" >&2; kill $xpid; return 1; fi
-  xdotool windowmove "$wid" 0 0 windowsize "$wid" 1400 900; sleep 1
   # The slider of "Shininess n" in the Material panel, right under the Lights panel.
-  local x0=${X0:-1160} x1=${X1:-1240}
-  xdotool mousemove "$x0" "$y" mousedown 1; sleep 0.3
-  : >"$work/mark$lights"; local start; start=$(wc -l <"$work/stats$lights")
-  for _ in $(seq 6); do
-    for x in $(seq "$x0" 4 "$x1") $(seq "$x1" -4 "$x0"); do xdotool mousemove "$x" "$y"; sleep 0.02; done
-  done
-  xdotool mouseup 1
-  local lines; lines=$(tail -n +$((start + 2)) "$work/stats$lights" | head -n -1 | awk '{print $1}')
-  kill $apid $xpid 2>/dev/null; wait $apid $xpid 2>/dev/null || true
+  local lines; lines=$(drag_rates "$work" "lights$lights" ":$((90 + lights))" "$y" "${X0:-1160}" "${X1:-1240}" 4 8 -- "$bin" --stats "${scene[@]}")
   echo "$lights light(s): median $(echo "$lines" | median) frames/s over $(echo "$lines" | wc -l) seconds ($(echo $lines))"
 }
 # ONLY=1 measures the 1-light case alone (another binary, another layout: X0, X1, Y1).

@@ -20,29 +20,11 @@ echo "$(du -m "$work/big.obj" | cut -f1) MiB OBJ of $triangles triangles:"
 /usr/bin/time -f "peak memory %M KiB" "$bin" render --scene "$work/big.json" --size 1400x900 --stats --out "$work/big.png" 2>&1 |
   grep -E "^(scene|total)|peak memory"
 
-median() { sort -n | awk '{a[NR]=$1} END {if (NR==0) print "none"; else print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+. "$(dirname "$0")/lib.sh"
 orbit() {
   local name=$1 n=$2
-  local disp=:$((80 + n))
-  Xvfb $disp -screen 0 1400x900x24 >/dev/null 2>&1 & local xpid=$!
-  sleep 1.5
-  export DISPLAY=$disp XDG_RUNTIME_DIR=$work/xdg
-  mkdir -p "$XDG_RUNTIME_DIR"; chmod 700 "$XDG_RUNTIME_DIR"
-  HOME=$work/home$n "$bin" --stats --scene "$work/$name.json" >"$work/stats$n" 2>/dev/null & local apid=$!
-  # Time to open the window and read the mesh (in the background, the window drawing).
-  sleep 12
-  local wid; wid=$(xdotool search --pid $apid 2>/dev/null | tail -1 || true)
-  if [ -z "$wid" ]; then echo "no window for $bin" >&2; kill $xpid; return 1; fi
-  xdotool windowmove "$wid" 0 0 windowsize "$wid" 1400 900; sleep 1
-  local y=450 x0=300 x1=700
-  xdotool mousemove "$x0" "$y" mousedown 1; sleep 0.3
-  local start; start=$(wc -l <"$work/stats$n")
-  for _ in $(seq 6); do
-    for x in $(seq "$x0" 8 "$x1") $(seq "$x1" -8 "$x0"); do xdotool mousemove "$x" "$y"; sleep 0.02; done
-  done
-  xdotool mouseup 1
-  local lines; lines=$(tail -n +$((start + 2)) "$work/stats$n" | head -n -1 | awk '{print $1}')
-  kill $apid $xpid 2>/dev/null; wait $apid $xpid 2>/dev/null || true
+  # 12 s to open the window and read the mesh (in the background, the window drawing).
+  local lines; lines=$(drag_rates "$work" "$name" ":$((80 + n))" 450 300 700 8 12 -- "$bin" --stats --scene "$work/$name.json")
   echo "orbiting $name: median $(echo "$lines" | median) frames/s over $(echo "$lines" | wc -l) seconds ($(echo $lines))"
 }
 orbit big 1

@@ -17,34 +17,14 @@ cargo build -q --release --example empty_window
 empty=target/release/examples/empty_window
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-median() { sort -n | awk '{a[NR]=$1} END {if (NR==0) print "none"; else print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
+. "$(dirname "$0")/lib.sh"
 # run NAME DISPLAY PATH COMMAND...: the median frames/s while dragging along PATH.
 run() {
   local name=$1 disp=$2 path=$3; shift 3
-  Xvfb "$disp" -screen 0 1400x900x24 >/dev/null 2>&1 & local xpid=$!
-  sleep 1.5
-  mkdir -p "$work/xdg" "$work/home-$name"; chmod 700 "$work/xdg"
-  DISPLAY=$disp XDG_RUNTIME_DIR=$work/xdg HOME=$work/home-$name "$@" >"$work/$name.out" 2>/dev/null & local apid=$!
-  sleep 8
-  local wid; wid=$(DISPLAY=$disp xdotool search --pid $apid 2>/dev/null | tail -1 || true)
-  if [ -z "$wid" ]; then echo "no window for $name" >&2; kill $xpid; return 1; fi
-  DISPLAY=$disp xdotool windowmove "$wid" 0 0 windowsize "$wid" 1400 900; sleep 1
-  local y x0 x1 step
   case $path in
-    slider) y=309; x0=1160; x1=1230; step=4 ;;
-    orbit) y=450; x0=300; x1=700; step=8 ;;
+    slider) drag_rates "$work" "$name" "$disp" 309 1160 1230 4 8 -- "$@" | median ;;
+    orbit) drag_rates "$work" "$name" "$disp" 450 300 700 8 8 -- "$@" | median ;;
   esac
-  DISPLAY=$disp xdotool mousemove "$x0" "$y" mousedown 1; sleep 0.3
-  local start; start=$(wc -l <"$work/$name.out")
-  for _ in $(seq 6); do
-    for x in $(seq "$x0" "$step" "$x1") $(seq "$x1" -"$step" "$x0"); do
-      DISPLAY=$disp xdotool mousemove "$x" "$y"; sleep 0.02
-    done
-  done
-  DISPLAY=$disp xdotool mouseup 1
-  local lines; lines=$(tail -n +$((start + 2)) "$work/$name.out" | head -n -1 | awk '{print $1}')
-  kill $apid $xpid 2>/dev/null; wait $apid $xpid 2>/dev/null || true
-  echo "$lines" | median
 }
 args=(--stats)
 [ -n "${OLD:-}" ] || args+=(--viewport-quality "${QUALITY:-adaptive}")

@@ -30,6 +30,7 @@ fn main() {
                     stats: false,
                     quality: None,
                     launched: std::time::Instant::now(),
+                    meshes: Default::default(),
                     captures_dir: None,
                 },
             )

@@ -228,12 +228,13 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
         Some(Command::Render(args)) => render(&args).map(|()| None),
         Some(Command::Sweep(args)) => sweep(&args).map(|()| None),
         None => {
-            // A bad scene file stops here, with one line, before any window opens.
+            // A bad scene file stops here, with one line, before any window opens. The
+            // meshes read to know go on to the window, which reads them no more.
+            let meshes = crate::mesh::Meshes::default();
             if let Some(path) = &cli.scene {
                 let scene = Scene::load(path)?;
                 // Its meshes and textures too: a scene the window cannot show is no reason
                 // to open it.
-                let meshes = crate::mesh::Meshes::default();
                 for (object, o) in scene.objects.iter().enumerate() {
                     if o.shape.mesh_file().is_some() {
                         meshes
@@ -247,7 +248,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                     }
                 }
             }
-            open_window(cli.scene, cli.stats, cli.viewport_quality).map(|()| None)
+            open_window(cli.scene, cli.stats, cli.viewport_quality, meshes).map(|()| None)
         }
     }
 }
@@ -257,13 +258,14 @@ fn open_window(
     scene: Option<PathBuf>,
     stats: bool,
     quality: Option<ViewportQualityArg>,
+    meshes: crate::mesh::Meshes,
 ) -> Result<(), CliError> {
     use crate::app::quality::ViewportQuality;
     let quality = quality.map(|q| match q {
         ViewportQualityArg::Adaptive => ViewportQuality::Adaptive,
         ViewportQualityArg::AlwaysFull => ViewportQuality::AlwaysFull,
     });
-    crate::app::run(scene, stats, quality).map_err(CliError::Window)
+    crate::app::run(scene, stats, quality, meshes).map_err(CliError::Window)
 }
 
 #[cfg(not(feature = "window"))]
@@ -271,6 +273,7 @@ fn open_window(
     _scene: Option<PathBuf>,
     _stats: bool,
     _quality: Option<ViewportQualityArg>,
+    _meshes: crate::mesh::Meshes,
 ) -> Result<(), CliError> {
     Err(CliError::Window(
         "this lightbench was built without its window (the `window` feature)".into(),

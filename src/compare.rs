@@ -83,14 +83,15 @@ impl Pane {
             m.diffuse = self.kd.unwrap_or(m.diffuse);
             m.specular = self.ks.unwrap_or(m.specular);
             m.shininess = self.exponent;
-            // A mesh drawn with its file's materials takes the pane's values over them.
+            // A mesh drawn with its file's materials takes over them what the pane sets: the
+            // values just given to its own material.
             if let crate::scene::Shape::Mesh(mesh) = &mut o.shape {
-                let preset = self.preset.map(crate::scene::Material::preset);
+                let preset = self.preset.is_some();
                 mesh.pane = crate::scene::PaneMaterial {
-                    ambient: self.ka.or(preset.as_ref().map(|p| p.ambient)),
-                    diffuse: self.kd.or(preset.as_ref().map(|p| p.diffuse)),
-                    specular: self.ks.or(preset.as_ref().map(|p| p.specular)),
-                    shininess: Some(self.exponent),
+                    ambient: (preset || self.ka.is_some()).then_some(m.ambient),
+                    diffuse: (preset || self.kd.is_some()).then_some(m.diffuse),
+                    specular: (preset || self.ks.is_some()).then_some(m.specular),
+                    shininess: Some(m.shininess),
                 };
             }
         }

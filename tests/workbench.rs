@@ -80,6 +80,7 @@ fn workbench_with(
                     stats: false,
                     quality: None,
                     launched: std::time::Instant::now(),
+                    meshes: Default::default(),
                     captures_dir,
                 },
             )
@@ -175,15 +176,17 @@ fn the_viewport_shows_what_lightbench_render_draws() {
         image.width(),
         image.height()
     );
-    let reference = reference_render(
-        &harness.state().scene().clone(),
-        image.width(),
-        image.height(),
-    );
-    let diff = max_difference(&image, &reference);
+    assert_viewport_is_render(&harness, &image, "the viewport");
+}
+
+/// `image`, the viewport's, is what `lightbench render` draws of the scene at its size.
+fn assert_viewport_is_render(harness: &Harness<'static, Workbench>, image: &RgbaImage, what: &str) {
+    let scene = harness.state().scene().clone();
+    let reference = reference_render(&scene, image.width(), image.height());
+    let diff = max_difference(image, &reference);
     assert!(
         diff <= 1,
-        "the viewport differs from `lightbench render` by {diff}"
+        "{what} differs from `lightbench render` by {diff}"
     );
 }
 
@@ -1670,7 +1673,7 @@ fn add_mesh_reads_the_file_in_the_background_and_keeps_the_scene_when_it_is_bad(
     let before = harness.state().scene().clone();
 
     scroll_and_click(&mut harness, "+ Mesh…");
-    harness.run();
+    harness.step();
     wait_for_opening(&mut harness);
     let status = harness.state().status().cloned().unwrap();
     assert!(
@@ -1686,8 +1689,9 @@ fn add_mesh_reads_the_file_in_the_background_and_keeps_the_scene_when_it_is_bad(
     );
 
     scroll_and_click(&mut harness, "+ Mesh…");
-    // The click, then the reading in the background.
-    harness.run();
+    // The click, then the reading in the background (stepped, not run to stillness: the
+    // reading wakes the window until it is done).
+    harness.step();
     wait_for_opening(&mut harness);
     let scene = harness.state().scene();
     assert_eq!(scene.objects.len(), before.objects.len() + 1);
@@ -1802,16 +1806,7 @@ fn while_dragging_the_view_is_drawn_cheaper_and_in_full_once_still() {
     // Still: one settle time later (a step is a quarter second), full quality again.
     let image = viewport_image(&mut harness);
     assert_eq!(harness.state().viewport_image_format(), Some((full, 4)));
-    let reference = reference_render(
-        &harness.state().scene().clone(),
-        image.width(),
-        image.height(),
-    );
-    let diff = max_difference(&image, &reference);
-    assert!(
-        diff <= 1,
-        "the settled view differs from `lightbench render` by {diff}"
-    );
+    assert_viewport_is_render(&harness, &image, "the settled view");
 
     harness.state_mut().view_mut().quality.setting = ViewportQuality::AlwaysFull;
     let formats = drag(&mut harness);

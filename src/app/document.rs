@@ -77,10 +77,10 @@ impl Document {
         message
     }
 
-    /// Saves the scene; textures inside the file's folder are stored relative to it.
+    /// Saves the scene; textures and meshes inside the file's folder are stored relative to it.
     pub fn save(&mut self, path: &Path) -> Outcome {
         let dir = path.parent().unwrap_or(Path::new("."));
-        let scene = self.scene.with_texture_paths(&self.base_dir(), Some(dir));
+        let scene = self.scene.with_file_paths(&self.base_dir(), Some(dir));
         match crate::output::write_atomically(path, scene.to_json().as_bytes()) {
             Ok(()) => {
                 self.scene = scene;

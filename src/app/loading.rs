@@ -7,8 +7,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::mpsc::{Receiver, channel};
 
+use super::Workbench;
 use crate::mesh::{MeshFileError, Meshes, Model};
-use crate::scene::{NormalSource, Object};
+use crate::scene::{MeshFile, NormalSource, Object, Shape, ShapeKind, Surface};
 
 /// What to do with the mesh once it is read.
 pub enum Purpose {
@@ -78,10 +79,9 @@ impl MeshLoad {
         match self.result.try_recv() {
             Ok(outcome) => Some(outcome),
             Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(Err(MeshFileError {
-                path: self.path.display().to_string(),
-                message: "reading it stopped unexpectedly".into(),
-            })),
+            Err(TryRecvError::Disconnected) => Some(Err(MeshFileError::at(&self.path)(
+                "reading it stopped unexpectedly".into(),
+            ))),
         }
     }
 
@@ -91,5 +91,109 @@ impl MeshLoad {
             || self.path.display().to_string(),
             |n| n.to_string_lossy().into_owned(),
         )
+    }
+}
+
+/// Adding meshes, and reading those the scene needs, on the window's side.
+impl Workbench {
+    /// Reads the mesh file at `path` in the background, then adds it to the scene; or says
+    /// why not and keeps the scene as it was.
+    pub fn add_mesh(&mut self, path: &std::path::Path) {
+        if let Some(load) = &self.mesh_load {
+            return self.report(Err(format!(
+                "Still reading {}: add {} when it is done",
+                load.name(),
+                path.display()
+            )));
+        }
+        if self.document.scene.objects.len() >= crate::limits::MAX_OBJECTS {
+            return self.report(Err(format!(
+                "A scene has at most {} objects: remove one to add {}",
+                crate::limits::MAX_OBJECTS,
+                path.display()
+            )));
+        }
+        let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
+        let mut object = Object::new(ShapeKind::Mesh, glam::Vec3::ZERO, Surface::default());
+        object.shape = Shape::Mesh(MeshFile {
+            path: absolute.display().to_string(),
+            ..Default::default()
+        });
+        let (normals, base_dir) = (self.document.scene.normals, self.document.base_dir());
+        // A file that failed before may be fixed now: read it again.
+        self.meshes.forget_failure(&object, normals, &base_dir);
+        let load = MeshLoad::start(
+            &self.meshes,
+            &object,
+            normals,
+            &base_dir,
+            Purpose::Add(Box::new(object.clone())),
+            &self.ctx,
+        );
+        self.report(Ok(format!("Reading {}…", load.name())));
+        self.mesh_load = Some(load);
+    }
+
+    /// Takes in a mesh read in the background; starts reading one the scene needs and the
+    /// mesh cache does not hold (the viewport keeps its last image until it is there).
+    pub(super) fn mesh_loads(&mut self) {
+        if let Some(outcome) = self.mesh_load.as_ref().and_then(MeshLoad::poll) {
+            let load = self.mesh_load.take().expect("polled above");
+            match (load.purpose, outcome) {
+                (Purpose::Add(object), Ok(model)) => self.adopt_mesh(*object, &model),
+                (Purpose::Add(_), Err(e)) => self.report(Err(format!("Cannot add the mesh: {e}"))),
+                (Purpose::Draw, Ok(_)) => {}
+                (Purpose::Draw, Err(e)) => self.report(Err(format!("Cannot draw {e}"))),
+            }
+        }
+        if self.mesh_load.is_some() {
+            return;
+        }
+        let doc = &self.document;
+        let base_dir = doc.base_dir();
+        let waiting = doc
+            .scene
+            .objects
+            .iter()
+            .find(|o| !self.meshes.ready(o, doc.scene.normals, &base_dir));
+        if let Some(object) = waiting {
+            self.mesh_load = Some(MeshLoad::start(
+                &self.meshes,
+                object,
+                doc.scene.normals,
+                &base_dir,
+                Purpose::Draw,
+                &self.ctx,
+            ));
+        }
+    }
+
+    /// Adds a mesh object whose file has been read, with the file's materials if it has any.
+    fn adopt_mesh(&mut self, mut object: Object, model: &Model) {
+        let materials = model.parts.iter().filter(|p| p.material.is_some()).count();
+        if let Shape::Mesh(mesh) = &mut object.shape {
+            mesh.file_materials = materials > 0;
+        }
+        let name = std::path::Path::new(object.shape.mesh_file().map_or("", |m| m.path.as_str()))
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let scene = &mut self.document.scene;
+        scene.objects.push(object);
+        self.view.selected = Some(scene.objects.len() - 1);
+        let mut said = format!(
+            "Added {name}: {} triangles, {}",
+            model.triangles(),
+            match materials {
+                0 => "the Material panel's material".to_string(),
+                1 => "its file's material".to_string(),
+                n => format!("{n} materials from its file"),
+            }
+        );
+        for warning in &model.warnings {
+            said.push_str("; ");
+            said.push_str(warning);
+        }
+        self.report(Ok(said));
     }
 }

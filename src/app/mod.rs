@@ -54,6 +54,8 @@ pub struct Options {
     pub quality: Option<quality::ViewportQuality>,
     /// When the window was asked for (`--stats` says how long the first frame took).
     pub launched: Instant,
+    /// Meshes read already (the command line checks the scene's before the window opens).
+    pub meshes: Meshes,
     /// Where captures not yet saved are kept across restarts; None keeps them in memory only.
     pub captures_dir: Option<PathBuf>,
 }
@@ -122,7 +124,11 @@ impl Workbench {
     pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Workbench {
         let mut times = frame_stats::ViewportTimes::default();
         let gpu = cc.wgpu_render_state.as_ref().map(|render_state| {
-            let cache = GpuCache::new(&render_state.device, &render_state.queue);
+            let cache = GpuCache::with_meshes(
+                &render_state.device,
+                &render_state.queue,
+                options.meshes.clone(),
+            );
             times = viewport::install(render_state, &cache);
             cache
         });
@@ -167,7 +173,7 @@ impl Workbench {
             gpu_errors: Arc::default(),
             dialogs: options.dialogs,
             render_state: cc.wgpu_render_state.clone(),
-            meshes: gpu.as_ref().map(|g| g.meshes().clone()).unwrap_or_default(),
+            meshes: options.meshes,
             gpu,
             opening: None,
             mesh_load: None,
@@ -345,114 +351,7 @@ impl Workbench {
         self.opening.is_some() || self.mesh_load.is_some()
     }
 
-    /// Reads the mesh file at `path` in the background, then adds it to the scene; or says
-    /// why not and keeps the scene as it was.
-    pub fn add_mesh(&mut self, path: &std::path::Path) {
-        if let Some(load) = &self.mesh_load {
-            return self.report(Err(format!(
-                "Still reading {}: add {} when it is done",
-                load.name(),
-                path.display()
-            )));
-        }
-        if self.document.scene.objects.len() >= crate::limits::MAX_OBJECTS {
-            return self.report(Err(format!(
-                "A scene has at most {} objects: remove one to add {}",
-                crate::limits::MAX_OBJECTS,
-                path.display()
-            )));
-        }
-        let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
-        let mut object = crate::scene::Object::new(
-            crate::scene::ShapeKind::Mesh,
-            glam::Vec3::ZERO,
-            crate::scene::Surface::default(),
-        );
-        object.shape = crate::scene::Shape::Mesh(crate::scene::MeshFile {
-            path: absolute.display().to_string(),
-            ..Default::default()
-        });
-        let (normals, base_dir) = (self.document.scene.normals, self.document.base_dir());
-        // A file that failed before may be fixed now: read it again.
-        self.meshes.forget_failure(&object, normals, &base_dir);
-        let load = loading::MeshLoad::start(
-            &self.meshes,
-            &object,
-            normals,
-            &base_dir,
-            loading::Purpose::Add(Box::new(object.clone())),
-            &self.ctx,
-        );
-        self.report(Ok(format!("Reading {}…", load.name())));
-        self.mesh_load = Some(load);
-    }
-
-    /// Takes in a mesh read in the background; starts reading one the scene needs and the
-    /// mesh cache does not hold (the viewport keeps its last image until it is there).
-    fn mesh_loads(&mut self) {
-        if let Some(outcome) = self.mesh_load.as_ref().and_then(loading::MeshLoad::poll) {
-            let load = self.mesh_load.take().expect("polled above");
-            match (load.purpose, outcome) {
-                (loading::Purpose::Add(object), Ok(model)) => self.adopt_mesh(*object, &model),
-                (loading::Purpose::Add(_), Err(e)) => {
-                    self.report(Err(format!("Cannot add the mesh: {e}")))
-                }
-                (loading::Purpose::Draw, Ok(_)) => {}
-                (loading::Purpose::Draw, Err(e)) => self.report(Err(format!("Cannot draw {e}"))),
-            }
-        }
-        if self.mesh_load.is_some() {
-            return;
-        }
-        let doc = &self.document;
-        let base_dir = doc.base_dir();
-        let waiting = doc
-            .scene
-            .objects
-            .iter()
-            .find(|o| !self.meshes.ready(o, doc.scene.normals, &base_dir));
-        if let Some(object) = waiting {
-            self.mesh_load = Some(loading::MeshLoad::start(
-                &self.meshes,
-                object,
-                doc.scene.normals,
-                &base_dir,
-                loading::Purpose::Draw,
-                &self.ctx,
-            ));
-        }
-    }
-
-    /// Adds a mesh object whose file has been read, with the file's materials if it has any.
-    fn adopt_mesh(&mut self, mut object: crate::scene::Object, model: &crate::mesh::Model) {
-        let materials = model.parts.iter().filter(|p| p.material.is_some()).count();
-        if let crate::scene::Shape::Mesh(mesh) = &mut object.shape {
-            mesh.file_materials = materials > 0;
-        }
-        let name = std::path::Path::new(object.shape.mesh_file().map_or("", |m| m.path.as_str()))
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let scene = &mut self.document.scene;
-        scene.objects.push(object);
-        self.view.selected = Some(scene.objects.len() - 1);
-        let mut said = format!(
-            "Added {name}: {} triangles, {}",
-            model.triangles(),
-            match materials {
-                0 => "the Material panel's material".to_string(),
-                1 => "its file's material".to_string(),
-                n => format!("{n} materials from its file"),
-            }
-        );
-        for warning in &model.warnings {
-            said.push_str("; ");
-            said.push_str(warning);
-        }
-        self.report(Ok(said));
-    }
-
-    /// Saves the scene; textures inside the file's folder are stored relative to it.
+    /// Saves the scene; textures and meshes inside the file's folder are stored relative to it.
     pub fn save_scene(&mut self, path: &std::path::Path) {
         let outcome = self.document.save(path);
         self.report(outcome);

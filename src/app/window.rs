@@ -10,6 +10,7 @@ pub fn run(
     scene: Option<PathBuf>,
     stats: bool,
     quality: Option<super::quality::ViewportQuality>,
+    meshes: crate::mesh::Meshes,
 ) -> Result<(), String> {
     let launched = std::time::Instant::now();
     // A session file that cannot be used never stops the window from opening.
@@ -38,6 +39,7 @@ pub fn run(
                     stats,
                     quality,
                     launched,
+                    meshes,
                     captures_dir: eframe::storage_dir("lightbench").map(|d| d.join("captures")),
                 },
             )))

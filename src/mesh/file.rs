@@ -99,6 +99,16 @@ pub struct MeshFileError {
     pub message: String,
 }
 
+impl MeshFileError {
+    /// The error of the file at `path`, given why.
+    pub fn at(path: &Path) -> impl Fn(String) -> MeshFileError + Copy + '_ {
+        move |message| MeshFileError {
+            path: path.display().to_string(),
+            message,
+        }
+    }
+}
+
 /// The file formats read, by extension.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Format {
@@ -136,10 +146,7 @@ pub fn load(
     options: &MeshFile,
     progress: &dyn Fn(f32),
 ) -> Result<Model, MeshFileError> {
-    let fail = |message: String| MeshFileError {
-        path: path.display().to_string(),
-        message,
-    };
+    let fail = MeshFileError::at(path);
     format_of(path).map_err(fail)?;
     let bytes = crate::limits::read_file(path, MAX_MESH_FILE_BYTES).map_err(fail)?;
     progress(0.05);
@@ -154,10 +161,7 @@ pub fn from_bytes(
     options: &MeshFile,
     progress: &dyn Fn(f32),
 ) -> Result<Model, MeshFileError> {
-    let fail = |message: String| MeshFileError {
-        path: path.display().to_string(),
-        message,
-    };
+    let fail = MeshFileError::at(path);
     let format = format_of(path).map_err(fail)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let read = || match format {
@@ -618,13 +622,18 @@ pub fn embedded_image(path: &Path, index: usize) -> Result<Vec<u8>, String> {
     }
 }
 
+/// The box around the corners' finite positions: its least and greatest corner.
+fn bounds(corners: &[Corner]) -> (Vec3, Vec3) {
+    corners.iter().filter(|c| c.position.is_finite()).fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
+    )
+}
+
 /// Fits, skips degenerate triangles, makes the normals and shares equal corners.
 fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
     if options.fit {
-        let (min, max) = soup.corners.iter().filter(|c| c.position.is_finite()).fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
-        );
+        let (min, max) = bounds(&soup.corners);
         let centre = (min + max) / 2.0;
         let scale = 2.0 / (max - min).max_element();
         for corner in &mut soup.corners {
@@ -768,10 +777,7 @@ fn smooth(soup: &Soup, faces: &[Vec3], crease_deg: f32, out: &mut [Option<Vec3>]
     let corners = &soup.corners;
     // Corners by position, runs of one place: places closer than a millionth of the model's
     // size are one (a seam written twice, with rounding between its copies).
-    let (lo, hi) = corners.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(lo, hi), c| (lo.min(c.position), hi.max(c.position)),
-    );
+    let (lo, hi) = bounds(corners);
     let cell = (hi - lo).max_element().max(f32::MIN_POSITIVE) * 1e-6;
     let mut by_position: Vec<([i64; 3], u32)> = corners
         .iter()

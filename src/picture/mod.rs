@@ -44,7 +44,7 @@ impl Metadata {
         Metadata {
             lightbench_version: env!("CARGO_PKG_VERSION").to_string(),
             capture: settings.clone(),
-            scene: scene.with_texture_paths(base_dir, None),
+            scene: scene.with_file_paths(base_dir, None),
             sweep: None,
             compare: None,
         }

@@ -166,6 +166,15 @@ fn open_pipeline_cache(device: &wgpu::Device) -> Option<(wgpu::PipelineCache, st
 
 impl GpuCache {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Arc<GpuCache> {
+        GpuCache::with_meshes(device, queue, mesh::Meshes::default())
+    }
+
+    /// A cache whose CPU meshes are `meshes`: the ones read already are not read again.
+    pub fn with_meshes(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        meshes: mesh::Meshes,
+    ) -> Arc<GpuCache> {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
@@ -199,7 +208,7 @@ impl GpuCache {
             bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
             immediate_size: 0,
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        let surface = wgpu::SamplerDescriptor {
             label: Some("surface"),
             // s wraps (the seam of sphere and torus), t stops at the poles.
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -209,17 +218,14 @@ impl GpuCache {
             mipmap_filter: wgpu::MipmapFilterMode::Linear,
             anisotropy_clamp: 8,
             ..Default::default()
-        });
+        };
+        let sampler = device.create_sampler(&surface);
         // While the scene moves: the same, without the anisotropic taps (on a CPU rasteriser
         // they are a third of the frame where a floor is seen at a grazing angle).
         let moving_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("surface (moving)"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
+            anisotropy_clamp: 1,
+            ..surface
         });
         let white = upload_texture(
             device,
@@ -236,7 +242,7 @@ impl GpuCache {
             sampler,
             moving_sampler,
             white: Arc::new(white),
-            cpu_meshes: mesh::Meshes::default(),
+            cpu_meshes: meshes,
             shared: Mutex::new(Shared::default()),
             pipeline_cache: open_pipeline_cache(device),
         })

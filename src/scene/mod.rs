@@ -659,7 +659,7 @@ impl Scene {
     /// The scene with its texture and mesh files (relative ones resolved against `base_dir`) named
     /// relative to `folder` when they lie inside it, else by absolute path; with no folder,
     /// all absolute (what a picture embeds, so it renders again from anywhere).
-    pub fn with_texture_paths(&self, base_dir: &Path, folder: Option<&Path>) -> Scene {
+    pub fn with_file_paths(&self, base_dir: &Path, folder: Option<&Path>) -> Scene {
         let folder = folder.map(|f| std::path::absolute(f).unwrap_or(f.to_path_buf()));
         let mut scene = self.clone();
         let rename = |file: std::path::PathBuf| {

@@ -37,34 +37,29 @@ pub fn assert_error(output: &Output, words: &[&str]) {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
-/// A sphere of radius 1 as OBJ text, `around` × `down` quads, with no normals and no texture
-/// coordinates; the poles' quads are triangles with two corners in one place (degenerate).
+/// A sphere of radius 1 as OBJ text: the renderer's own sphere grid of `around` × `down` quads,
+/// with no normals and no texture coordinates. Its seam is written twice (s = 0 and s = 1,
+/// 10⁻¹⁶ apart), and the poles' quads are triangles with two corners in one place.
 pub fn sphere_obj(around: u32, down: u32) -> String {
-    use std::f64::consts::{PI, TAU};
+    use lightbench::mesh::{SphereSurface, grid};
+    let mesh = grid(
+        &SphereSurface { radius: 1.0 },
+        [around, down],
+        lightbench::scene::NormalSource::Analytic,
+    );
+    obj_of(&mesh)
+}
+
+/// A mesh's positions and triangles as OBJ text.
+pub fn obj_of(mesh: &lightbench::mesh::Mesh) -> String {
     use std::fmt::Write;
-    let mut obj = String::from("# a sphere\n");
-    for j in 0..=down {
-        for i in 0..=around {
-            let (theta, phi) = (PI * j as f64 / down as f64, TAU * i as f64 / around as f64);
-            let p = [
-                theta.sin() * phi.cos(),
-                theta.cos(),
-                -theta.sin() * phi.sin(),
-            ];
-            writeln!(obj, "v {} {} {}", p[0], p[1], p[2]).unwrap();
-        }
+    let mut obj = String::new();
+    for v in &mesh.vertices {
+        let [x, y, z] = v.position;
+        writeln!(obj, "v {x} {y} {z}").unwrap();
     }
-    let index = |i: u32, j: u32| j * (around + 1) + i + 1;
-    for j in 0..down {
-        for i in 0..around {
-            let (a, b, c, d) = (
-                index(i, j),
-                index(i + 1, j),
-                index(i, j + 1),
-                index(i + 1, j + 1),
-            );
-            writeln!(obj, "f {a} {c} {b}\nf {b} {c} {d}").unwrap();
-        }
+    for t in mesh.indices.chunks_exact(3) {
+        writeln!(obj, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
     }
     obj
 }
