@@ -42,6 +42,29 @@ pub enum Command {
     Render(RenderArgs),
     /// Render a contact sheet: a grid of cells that vary one field of the scene, or two.
     Sweep(SweepArgs),
+    /// Take one pixel's colour apart: the surface point, N, V, and per light L, R (or H), the
+    /// factors and the three terms, the colour the formula predicts and the one the GPU drew,
+    /// printed as JSON.
+    Inspect(InspectArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct InspectArgs {
+    /// Scene file (JSON); without it, the course's scene.
+    #[arg(long, value_name = "FILE.json", conflicts_with = "from")]
+    pub scene: Option<PathBuf>,
+    /// The scene and size a lightbench PNG carries.
+    #[arg(long, value_name = "CAPTURE.png")]
+    pub from: Option<PathBuf>,
+    /// The image the pixel is of [default: 1280x720, or the capture's with --from].
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// The pixel, from the top left: X,Y.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    pub pixel: (u32, u32),
+    /// Samples a pixel: 1 or 4 [default: 4, or the capture's with --from].
+    #[arg(long, value_parser = parse_msaa)]
+    pub msaa: Option<u32>,
 }
 
 #[derive(clap::Args, Debug)]
@@ -168,6 +191,13 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     }
 }
 
+/// "120,80" → (120, 80).
+fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
+    text.split_once(',')
+        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
+        .ok_or_else(|| format!("expected X,Y such as 120,80 (from the top left), got \"{text}\""))
+}
+
 /// One of `allowed`, or an error that lists them ("must be 1, 2 or 4").
 fn parse_choice(text: &str, allowed: &[u32]) -> Result<u32, String> {
     match text.parse::<u32>() {
@@ -227,6 +257,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
     match cli.command {
         Some(Command::Render(args)) => render(&args).map(|()| None),
         Some(Command::Sweep(args)) => sweep(&args).map(|()| None),
+        Some(Command::Inspect(args)) => inspect(&args).map(Some),
         None => {
             // A bad scene file stops here, with one line, before any window opens. The
             // meshes read to know go on to the window, which reads them no more.
@@ -459,6 +490,53 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         ));
     }
     Ok(())
+}
+
+/// `lightbench inspect`: the inspection as JSON (the text to print).
+fn inspect(args: &InspectArgs) -> Result<String, CliError> {
+    let (scene, base_dir, stored) = match (&args.scene, &args.from) {
+        (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
+        (None, Some(capture)) => {
+            let metadata = crate::picture::read_metadata(capture)?;
+            (metadata.scene, folder_of(capture), Some(metadata.capture))
+        }
+        (None, None) => (Scene::default(), PathBuf::from("."), None),
+    };
+    let (width, height) = args
+        .size
+        .or(stored.as_ref().map(|s| (s.width, s.height)))
+        .unwrap_or((1280, 720));
+    let (x, y) = args.pixel;
+    if x >= width || y >= height {
+        return Err(CliError::Usage(format!(
+            "--pixel {x},{y} is outside the {width}x{height} image (0,0 to {},{})",
+            width - 1,
+            height - 1
+        )));
+    }
+    let msaa = args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4);
+    let gpu = Gpu::new()?;
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let (inspection, drawn) = crate::inspect::inspect_on_gpu(
+        &mut renderer,
+        &scene,
+        &base_dir,
+        [width, height],
+        msaa,
+        [x, y],
+    )?;
+    // In the order the struct has (the panel's order), not sorted.
+    let text = match inspection {
+        Some(inspection) => serde_json::to_string_pretty(&inspection),
+        // The background: what the GPU drew, and no object.
+        None => serde_json::to_string_pretty(&serde_json::json!({
+            "pixel": [x, y],
+            "size": [width, height],
+            "object": null,
+            "gpu": drawn,
+        })),
+    };
+    Ok(text.map_err(|e| CliError::Usage(e.to_string()))? + "\n")
 }
 
 fn folder_of(path: &Path) -> PathBuf {

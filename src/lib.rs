@@ -19,6 +19,7 @@
 //! - [`shading`]: the CPU reference of the shader's maths.
 //! - [`render`]: wgpu: the device's shared [`render::GpuCache`], one view's
 //!   [`render::Renderer`], targets, readback.
+//! - [`inspect`]: one pixel's colour taken apart in the formula's terms (the pixel inspector).
 //! - [`capture`]: any size in tiles, supersampling, transparency: pixels, not files.
 //! - [`text`]: the labels lightbench draws itself.
 //! - [`compare`]: 2 to 4 panes of one scene, each with its own exponent and shading.
@@ -33,6 +34,7 @@ pub mod assets;
 pub mod capture;
 pub mod cli;
 pub mod compare;
+pub mod inspect;
 pub mod limits;
 pub mod mesh;
 pub mod output;

@@ -169,6 +169,104 @@ pub fn incidence(source: &Source, p: Vec3) -> (Vec3, f32) {
     }
 }
 
+/// One light's part of the lighting at one point: the vectors and factors of the course's
+/// formula, and the three terms they give (before the surface colour C multiplies in).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightDetail {
+    /// Unit, from the point towards the light.
+    pub l: Vec3,
+    /// Unit: R = 2(N·L)N − L for Phong, H = normalize(L + V) for Blinn-Phong.
+    pub mirror: Vec3,
+    /// To the light; None for a directional light.
+    pub distance: Option<f32>,
+    /// 1 / (kc + kl·d + kq·d²); 1 for a directional light.
+    pub attenuation: f32,
+    /// The spot's cone factor; 1 for a point or directional light.
+    pub spot: f32,
+    pub n_dot_l: f32,
+    /// R·V (Phong) or N·H (Blinn-Phong): what is raised to the power n.
+    pub cosine: f32,
+    pub terms: LightTerms,
+}
+
+/// One light's part of [`light_terms`] at `p` with unit normal `n`, seen along unit `v` (from
+/// `p` towards the eye).
+pub fn light_detail(
+    source: &Source,
+    k: &Reflectance,
+    n: Vec3,
+    p: Vec3,
+    v: Vec3,
+    blinn: bool,
+) -> LightDetail {
+    let (l, w) = incidence(source, p);
+    let (distance, attenuation, spot) = match source.kind {
+        LightKind::Directional => (None, 1.0, 1.0),
+        LightKind::Point | LightKind::Spot => {
+            let d = source.position.distance(p);
+            let [kc, kl, kq] = source.attenuation;
+            let att = 1.0 / (kc + kl * d + kq * d * d).max(1e-6);
+            (Some(d), att, w / att)
+        }
+    };
+    let n_dot_l = n.dot(l);
+    let mirror = if blinn {
+        (l + v).normalize()
+    } else {
+        2.0 * n_dot_l * n - l
+    };
+    let cosine = mirror_cosine(n, l, v, blinn);
+    let specular = if n_dot_l > 0.0 && cosine > 0.0 {
+        w * source.specular * cosine.powf(k.shininess) * k.specular
+    } else {
+        Vec3::ZERO
+    };
+    LightDetail {
+        l,
+        mirror,
+        distance,
+        attenuation,
+        spot,
+        n_dot_l,
+        cosine,
+        terms: LightTerms {
+            ambient: k.ambient * source.ambient,
+            diffuse: w * source.diffuse * n_dot_l.max(0.0) * k.diffuse,
+            specular,
+        },
+    }
+}
+
+impl LightTerms {
+    pub const ZERO: LightTerms = LightTerms {
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ZERO,
+    };
+
+    fn add(self, other: LightTerms) -> LightTerms {
+        LightTerms {
+            ambient: self.ambient + other.ambient,
+            diffuse: self.diffuse + other.diffuse,
+            specular: self.specular + other.specular,
+        }
+    }
+
+    /// The working colour `mode` makes of these terms and the surface colour C (the shader's
+    /// `switch frame.mode`; not for `normals`, which shows no colour).
+    pub fn colour(&self, mode: Shading, c: Vec3) -> Vec3 {
+        match mode {
+            Shading::Phong | Shading::BlinnPhong | Shading::Flat | Shading::Gouraud => {
+                self.ambient * c + self.diffuse * c + self.specular
+            }
+            Shading::Unlit | Shading::Normals => c,
+            Shading::Ambient => self.ambient * c,
+            Shading::Diffuse => self.diffuse * c,
+            Shading::Specular => self.specular,
+        }
+    }
+}
+
 /// The Phong (or Blinn-Phong) terms at world position `p` with unit normal `n`, over every light.
 pub fn light_terms(
     lighting: &Lighting,
@@ -179,24 +277,11 @@ pub fn light_terms(
     blinn: bool,
 ) -> LightTerms {
     let v = (eye - p).normalize();
-    let mut terms = LightTerms {
-        ambient: Vec3::ZERO,
-        diffuse: Vec3::ZERO,
-        specular: Vec3::ZERO,
-    };
-    for source in &lighting.sources {
-        let (l, w) = incidence(source, p);
-        let n_dot_l = n.dot(l);
-        terms.ambient += k.ambient * source.ambient;
-        terms.diffuse += w * source.diffuse * n_dot_l.max(0.0) * k.diffuse;
-        if n_dot_l > 0.0 {
-            let cosine = mirror_cosine(n, l, v, blinn);
-            if cosine > 0.0 {
-                terms.specular += w * source.specular * cosine.powf(k.shininess) * k.specular;
-            }
-        }
-    }
-    terms
+    lighting
+        .sources
+        .iter()
+        .map(|source| light_detail(source, k, n, p, v, blinn).terms)
+        .fold(LightTerms::ZERO, LightTerms::add)
 }
 
 /// Everything a fragment's colour depends on.
@@ -229,20 +314,13 @@ pub fn shade(
             mode.specular() == SpecularTerm::NormalHalf,
         )
     };
-    let c = f.surface;
     let working = match mode {
-        Shading::Phong | Shading::BlinnPhong | Shading::Flat | Shading::Gouraud => {
-            let t = terms();
-            t.ambient * c + t.diffuse * c + t.specular
-        }
-        Shading::Unlit => c,
-        Shading::Ambient => terms().ambient * c,
-        Shading::Diffuse => terms().diffuse * c,
-        Shading::Specular => terms().specular,
         // Written as is: not a colour, so no colour handling.
         Shading::Normals => {
             return (f.normal * 0.5 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE);
         }
+        Shading::Unlit => f.surface,
+        _ => terms().colour(mode, f.surface),
     };
     to_stored(working, space)
 }

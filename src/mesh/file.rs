@@ -86,6 +86,28 @@ impl Model {
         }
     }
 
+    /// The material part `part` is drawn with: its file's over the object's where the object
+    /// asks for the file's materials (with what a compare pane sets over them), else the
+    /// object's.
+    pub fn part_material(&self, part: usize, object: &crate::scene::Object) -> Material {
+        let file = self.parts.get(part).and_then(|p| p.material.as_ref());
+        match (file, object.shape.mesh_file()) {
+            (Some(file), Some(mesh)) if mesh.file_materials => {
+                file.over(&object.material).with_pane(&mesh.pane)
+            }
+            _ => object.material.clone(),
+        }
+    }
+
+    /// The part triangle `triangle` belongs to.
+    pub fn part_of(&self, triangle: usize) -> usize {
+        let first = (triangle * 3) as u32;
+        self.parts
+            .iter()
+            .position(|p| p.indices.contains(&first))
+            .unwrap_or(0)
+    }
+
     pub fn triangles(&self) -> u64 {
         self.mesh.indices.len() as u64 / 3
     }

@@ -656,16 +656,8 @@ impl Renderer {
             .iter()
             .zip(&meshes)
             .map(|(object, (_, model))| {
-                let from_file = object.shape.mesh_file().is_some_and(|m| m.file_materials);
-                model
-                    .parts
-                    .iter()
-                    .map(|part| match (&part.material, object.shape.mesh_file()) {
-                        (Some(file), Some(mesh)) if from_file => {
-                            file.over(&object.material).with_pane(&mesh.pane)
-                        }
-                        _ => object.material.clone(),
-                    })
+                (0..model.parts.len())
+                    .map(|part| model.part_material(part, object))
                     .collect()
             })
             .collect();

@@ -1,0 +1,505 @@
+//! The pixel inspector: why one pixel has its colour, in the course's terms. A ray through the
+//! pixel's centre finds the triangle the GPU drew there; what the rasteriser interpolates
+//! (position, normal, Gouraud's vertex terms) is interpolated the same way, and
+//! [`shading`](crate::shading) gives every vector, factor and term of the formula, then the
+//! stored colour it predicts. The window's panel and `lightbench inspect` show the same values.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{DVec3, Mat4, Vec3};
+use serde::Serialize;
+
+use crate::mesh::{Meshes, Model};
+use crate::render::uniforms;
+use crate::scene::{ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Surface};
+use crate::shading::{self, LightDetail, LightTerms, Lighting, Reflectance};
+
+/// Where the surface colour C of an inspection comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceSource {
+    /// The object's colour, or the checker's cell at the pixel centre: exact.
+    Material,
+    /// The surface as the GPU sampled it at this pixel (an unlit render): textures are
+    /// filtered over the pixel's footprint, which no CPU formula here repeats.
+    Gpu,
+    /// A texture not yet sampled (the pointer's readout): C is taken as white.
+    Unknown,
+}
+
+/// One light's part of one pixel, as [`shading::light_detail`] gives it, with C multiplied in.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LightPart {
+    /// The light's index in the scene's list.
+    pub light: usize,
+    pub kind: LightKind,
+    /// Its diffuse colour as stored, for the arrows and the panel.
+    pub color: [u8; 3],
+    pub l: Vec3,
+    /// "R" (Phong) or "H" (Blinn-Phong).
+    pub mirror_name: &'static str,
+    pub mirror: Vec3,
+    pub distance: Option<f32>,
+    pub attenuation: f32,
+    pub spot: f32,
+    pub n_dot_l: f32,
+    /// R·V or N·H.
+    pub cosine: f32,
+    /// Ka⊙La⊙C, att·spot·Kd⊙Ld⊙C·max(N·L, 0), att·spot·Ks⊙Ls·max(R·V, 0)^n; working colour
+    /// space. For Gouraud: each interpolated from the triangle's corners, as the GPU does.
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+}
+
+/// Everything one pixel's colour depends on.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Inspection {
+    pub pixel: [u32; 2],
+    pub size: [u32; 2],
+    pub object: usize,
+    /// "Sphere 2", as the panels name it.
+    pub object_label: String,
+    /// The material's preset name, the file's material name, or "custom".
+    pub material: String,
+    pub shading: Shading,
+    pub color_space: ColorSpace,
+    /// Which normal this is, in words: "interpolated vertex normals (finite differences)".
+    pub normal_source: String,
+    pub position: Vec3,
+    /// Unit.
+    pub normal: Vec3,
+    /// Unit, from the surface towards the eye.
+    pub view: Vec3,
+    /// C in the working colour space.
+    pub surface: Vec3,
+    pub surface_source: SurfaceSource,
+    pub lights: Vec<LightPart>,
+    /// The lights' terms summed, C multiplied in: the parts of the colour.
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+    /// The working colour the mode makes of them (before clamping and encoding).
+    pub sum: Vec3,
+    /// The stored colour the CPU formula predicts, 0 to 255 (alpha is the opacity).
+    pub predicted: [u8; 4],
+    /// Whether a neighbouring pixel centre lies on another object or triangle (or far nearer
+    /// or farther): there the rasteriser's coverage and MSAA, not the formula, decide.
+    pub at_edge: bool,
+    /// Below 1 the pixel blends over what is behind it, which the formula leaves out.
+    pub opacity: f32,
+    /// What the prediction is: "built-in formula" (always the CPU copy of the built-in
+    /// shader; with a custom shader the difference says what it changed).
+    pub formula: &'static str,
+    /// The pixel the GPU wrote, and its largest channel difference from `predicted`.
+    pub gpu: Option<[u8; 4]>,
+    pub difference: Option<u8>,
+}
+
+impl Inspection {
+    /// Records the GPU's pixel and its difference from the prediction.
+    pub fn with_gpu(mut self, pixel: [u8; 4]) -> Inspection {
+        self.difference = Some(
+            (0..4)
+                .map(|c| self.predicted[c].abs_diff(pixel[c]))
+                .max()
+                .unwrap_or(0),
+        );
+        self.gpu = Some(pixel);
+        self
+    }
+}
+
+/// The CPU models of the scene's objects, by index: a file's only where it has been read
+/// already unless `read_files` (the window's UI thread reads no file).
+pub fn models(
+    scene: &Scene,
+    meshes: &Meshes,
+    base_dir: &Path,
+    read_files: bool,
+) -> Vec<Option<Arc<Model>>> {
+    scene
+        .objects
+        .iter()
+        .map(|o| match o.shape.mesh_file() {
+            Some(_) if !read_files => meshes.kept(o, scene.normals, base_dir),
+            _ => meshes.get(o, scene.normals, base_dir).ok(),
+        })
+        .collect()
+}
+
+/// The ray through a point of an image of `size` pixels (pixel centres at +0.5), from the
+/// near plane: origin and unit direction.
+pub fn pixel_ray(scene: &Scene, size: [u32; 2], at: [f64; 2]) -> (DVec3, DVec3) {
+    let [w, h] = size.map(|s| s.max(1) as f32);
+    let clip_from_world = uniforms::clip_from_view(scene, w / h) * uniforms::view_from_world(scene);
+    let inverse: Mat4 = clip_from_world.inverse();
+    let ndc_x = (2.0 * at[0] as f32 / w) - 1.0;
+    let ndc_y = 1.0 - (2.0 * at[1] as f32 / h);
+    let near = inverse
+        .project_point3(Vec3::new(ndc_x, ndc_y, 0.0))
+        .as_dvec3();
+    let far = inverse
+        .project_point3(Vec3::new(ndc_x, ndc_y, 1.0))
+        .as_dvec3();
+    (near, (far - near).normalize())
+}
+
+/// Where a ray meets the scene: the nearest front face of a visible object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub object: usize,
+    pub triangle: usize,
+    /// Barycentric weights of the triangle's corners (perspective-correct, as the rasteriser's).
+    pub weights: [f64; 3],
+    /// Along the ray.
+    pub distance: f64,
+}
+
+/// The nearest front-facing (counter-clockwise) triangle of a visible object on the ray, in
+/// f64 (Möller–Trumbore), each object's bounding sphere tried first.
+pub fn cast(
+    scene: &Scene,
+    models: &[Option<Arc<Model>>],
+    origin: DVec3,
+    dir: DVec3,
+) -> Option<Hit> {
+    let mut best: Option<Hit> = None;
+    for (object, (o, model)) in scene.objects.iter().zip(models).enumerate() {
+        let Some(model) = model.as_ref().filter(|_| o.visible) else {
+            continue;
+        };
+        let world = o.world_from_object().as_dmat4();
+        let corners: Vec<DVec3> = model
+            .mesh
+            .vertices
+            .iter()
+            .map(|v| world.transform_point3(Vec3::from(v.position).as_dvec3()))
+            .collect();
+        if corners.is_empty() {
+            continue;
+        }
+        let centre = corners.iter().sum::<DVec3>() / corners.len() as f64;
+        let radius = corners
+            .iter()
+            .map(|p| p.distance(centre))
+            .fold(0.0, f64::max);
+        let to_centre = centre - origin;
+        if (to_centre - to_centre.dot(dir) * dir).length() > radius * 1.01 {
+            continue;
+        }
+        for (triangle, tri) in model.mesh.indices.chunks_exact(3).enumerate() {
+            let [a, b, c] = [0, 1, 2].map(|k| corners[tri[k] as usize]);
+            let (e1, e2) = (b - a, c - a);
+            let p = dir.cross(e2);
+            let det = e1.dot(p);
+            if det < 1e-12 {
+                continue; // a back face (culled by the renderer), or seen edge-on
+            }
+            let s = origin - a;
+            let u = s.dot(p) / det;
+            let q = s.cross(e1);
+            let v = dir.dot(q) / det;
+            if u < 0.0 || v < 0.0 || u + v > 1.0 {
+                continue;
+            }
+            let t = e2.dot(q) / det;
+            if t > 0.0 && best.is_none_or(|b| t < b.distance) {
+                best = Some(Hit {
+                    object,
+                    triangle,
+                    weights: [1.0 - u - v, u, v],
+                    distance: t,
+                });
+            }
+        }
+    }
+    best
+}
+
+fn interpolate(values: [Vec3; 3], w: [f64; 3]) -> Vec3 {
+    values[0] * w[0] as f32 + values[1] * w[1] as f32 + values[2] * w[2] as f32
+}
+
+/// The pixel at `pixel` of an image of `size` pixels of `scene`, or None where no object is.
+/// `gpu_surface` is the stored colour an unlit render drew there (then C is the GPU's sample,
+/// textures included); without it C comes from the material (white for a texture).
+pub fn inspect(
+    scene: &Scene,
+    models: &[Option<Arc<Model>>],
+    size: [u32; 2],
+    pixel: [u32; 2],
+    gpu_surface: Option<[u8; 4]>,
+) -> Option<Inspection> {
+    let centre = [pixel[0] as f64 + 0.5, pixel[1] as f64 + 0.5];
+    let (origin, dir) = pixel_ray(scene, size, centre);
+    let hit = cast(scene, models, origin, dir)?;
+    let model = models[hit.object].as_ref()?;
+    let object = &scene.objects[hit.object];
+    let part = model.part_of(hit.triangle);
+    let material = model.part_material(part, object);
+    let space = scene.color_space;
+    let world = object.world_from_object();
+    let normal_matrix = world.inverse().transpose();
+    let tri = &model.mesh.indices[hit.triangle * 3..hit.triangle * 3 + 3];
+    let vertices = [0, 1, 2].map(|k| model.mesh.vertices[tri[k] as usize]);
+    // As the vertex shader makes them: world positions, inverse-transpose normals normalised.
+    let positions = vertices.map(|v| world.transform_point3(Vec3::from(v.position)));
+    let corner_normals = vertices.map(|v| {
+        normal_matrix
+            .transform_vector3(Vec3::from(v.normal))
+            .normalize()
+    });
+    let w = hit.weights;
+    let position = (origin + hit.distance * dir).as_vec3();
+    let uv = interpolate(vertices.map(|v| Vec3::new(v.uv[0], v.uv[1], 0.0)), w);
+    let mut normal = interpolate(corner_normals, w).normalize();
+    if scene.shading == Shading::Flat {
+        let [a, b, c] = positions;
+        let face = (b - a).cross(c - a).normalize();
+        normal = if face.dot(normal) >= 0.0 { face } else { -face };
+    }
+    let (surface, surface_source) = match (gpu_surface, &material.surface) {
+        (_, Surface::Color(c)) => (
+            shading::color_to_working(*c, space),
+            SurfaceSource::Material,
+        ),
+        (Some(stored), _) => (
+            shading::to_working(
+                Vec3::new(stored[0] as f32, stored[1] as f32, stored[2] as f32) / 255.0,
+                space,
+            ),
+            SurfaceSource::Gpu,
+        ),
+        (None, Surface::Checker(ch)) => {
+            let other = shading::checker_is_other(ch.cells, [uv.x, uv.y]);
+            let c = if other { ch.other } else { ch.color };
+            (shading::color_to_working(c, space), SurfaceSource::Material)
+        }
+        (None, Surface::Texture(_)) => (Vec3::ONE, SurfaceSource::Unknown),
+    };
+    let eye = scene.camera.eye;
+    let view = (eye - position).normalize();
+    let blinn = scene.shading.specular() == crate::scene::SpecularTerm::NormalHalf;
+    let k = Reflectance::of(&material);
+    let lighting = Lighting::new(&scene.lights, space);
+    let lit: Vec<usize> = (0..scene.lights.len())
+        .filter(|&i| scene.lights[i].on)
+        .take(crate::limits::MAX_LIGHTS)
+        .collect();
+    let lights: Vec<LightPart> = lighting
+        .sources
+        .iter()
+        .zip(&lit)
+        .map(|(source, &index)| {
+            let at_pixel = shading::light_detail(source, &k, normal, position, view, blinn);
+            // Gouraud's terms are the corners', interpolated; the vectors are shown here.
+            let terms = if scene.shading == Shading::Gouraud {
+                let corner: [LightDetail; 3] = [0, 1, 2].map(|i| {
+                    let v = (eye - positions[i]).normalize();
+                    shading::light_detail(source, &k, corner_normals[i], positions[i], v, false)
+                });
+                LightTerms {
+                    ambient: at_pixel.terms.ambient,
+                    diffuse: interpolate(corner.map(|c| c.terms.diffuse), w),
+                    specular: interpolate(corner.map(|c| c.terms.specular), w),
+                }
+            } else {
+                at_pixel.terms
+            };
+            LightPart {
+                light: index,
+                kind: source.kind,
+                color: scene.lights[index].diffuse.0,
+                l: at_pixel.l,
+                mirror_name: if blinn { "H" } else { "R" },
+                mirror: at_pixel.mirror,
+                distance: at_pixel.distance,
+                attenuation: at_pixel.attenuation,
+                spot: at_pixel.spot,
+                n_dot_l: at_pixel.n_dot_l,
+                cosine: at_pixel.cosine,
+                ambient: terms.ambient * surface,
+                diffuse: terms.diffuse * surface,
+                specular: terms.specular,
+            }
+        })
+        .collect();
+    let total = |f: fn(&LightPart) -> Vec3| lights.iter().map(f).sum::<Vec3>();
+    let terms = LightTerms {
+        ambient: total(|l| l.ambient),
+        diffuse: total(|l| l.diffuse),
+        specular: total(|l| l.specular),
+    };
+    // C is in the terms already: the mode's sum of them, with C = 1.
+    let (sum, stored) = match scene.shading {
+        Shading::Normals => {
+            let shown = (normal * 0.5 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE);
+            (shown, shown)
+        }
+        Shading::Unlit => (surface, shading::to_stored(surface, space)),
+        mode => {
+            let sum = terms.colour(mode, Vec3::ONE);
+            (sum, shading::to_stored(sum, space))
+        }
+    };
+    let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let predicted = [
+        byte(stored.x),
+        byte(stored.y),
+        byte(stored.z),
+        byte(object.opacity),
+    ];
+    let at_edge = at_an_edge(scene, models, size, centre, &hit);
+    Some(Inspection {
+        pixel,
+        size,
+        object: hit.object,
+        object_label: format!("{} {}", object.shape.kind().label(), hit.object + 1),
+        material: material_name(model, part, object, &material),
+        shading: scene.shading,
+        color_space: space,
+        normal_source: normal_source(scene, object),
+        position,
+        normal,
+        view,
+        surface,
+        surface_source,
+        lights,
+        ambient: terms.ambient,
+        diffuse: terms.diffuse,
+        specular: terms.specular,
+        sum,
+        predicted,
+        at_edge,
+        opacity: object.opacity,
+        formula: "built-in formula",
+        gpu: None,
+        difference: None,
+    })
+}
+
+/// Whether a neighbouring pixel centre meets another object, another triangle where that
+/// shows (flat, Gouraud), another checker cell (MSAA mixes both cells' colours, lit, in the pixel), or a
+/// surface far nearer or farther.
+fn at_an_edge(
+    scene: &Scene,
+    models: &[Option<Arc<Model>>],
+    size: [u32; 2],
+    centre: [f64; 2],
+    hit: &Hit,
+) -> bool {
+    let cell = |h: &Hit| {
+        let model = models[h.object].as_ref()?;
+        let material = model.part_material(model.part_of(h.triangle), &scene.objects[h.object]);
+        let Surface::Checker(checker) = material.surface else {
+            return None;
+        };
+        let tri = &model.mesh.indices[h.triangle * 3..h.triangle * 3 + 3];
+        let uv = interpolate(
+            [0, 1, 2].map(|k| {
+                let [s, t] = model.mesh.vertices[tri[k] as usize].uv;
+                Vec3::new(s, t, 0.0)
+            }),
+            h.weights,
+        );
+        Some((
+            (uv.x * checker.cells[0] as f32).floor() as i64,
+            (uv.y * checker.cells[1] as f32).floor() as i64,
+        ))
+    };
+    let here = cell(hit);
+    // Flat's normal and Gouraud's terms change from one triangle to the next.
+    let kinks = matches!(scene.shading, Shading::Flat | Shading::Gouraud);
+    [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)]
+        .iter()
+        .any(|(dx, dy)| {
+            let (origin, dir) = pixel_ray(scene, size, [centre[0] + dx, centre[1] + dy]);
+            match cast(scene, models, origin, dir) {
+                None => true,
+                Some(n) => {
+                    n.object != hit.object
+                        || (kinks && n.triangle != hit.triangle)
+                        || (n.distance - hit.distance).abs() > 0.02 * hit.distance
+                        || cell(&n) != here
+                }
+            }
+        })
+}
+
+fn material_name(
+    model: &Model,
+    part: usize,
+    object: &crate::scene::Object,
+    material: &crate::scene::Material,
+) -> String {
+    let from_file = object.shape.mesh_file().is_some_and(|m| m.file_materials);
+    match model.parts[part].material.as_ref() {
+        Some(file) if from_file && !file.name.is_empty() => {
+            format!("{} (from the file)", file.name)
+        }
+        _ => material
+            .matching_preset()
+            .map_or_else(|| "custom".to_string(), |p| p.label()),
+    }
+}
+
+fn normal_source(scene: &Scene, object: &crate::scene::Object) -> String {
+    let vertex = match object.shape.mesh_file() {
+        Some(mesh) => match mesh.normals {
+            MeshNormals::File => "the file's vertex normals",
+            MeshNormals::Smooth => "smooth vertex normals",
+            MeshNormals::Flat => "flat vertex normals",
+        },
+        None => match scene.normals {
+            NormalSource::FiniteDifference => "vertex normals by finite differences",
+            NormalSource::Analytic => "analytic vertex normals",
+        },
+    };
+    match scene.shading {
+        Shading::Flat => "the triangle's face normal".to_string(),
+        Shading::Gouraud => format!("{vertex}: terms per corner, interpolated"),
+        _ => format!("{vertex}, interpolated"),
+    }
+}
+
+/// The stored pixel `pixel` of `scene` rendered at `size` with `msaa` samples, as a file
+/// would hold it: only that pixel is drawn (a one-pixel tile of the whole image's view, which
+/// covers the same samples as the whole render).
+pub fn gpu_pixel(
+    renderer: &mut crate::render::Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    size: [u32; 2],
+    msaa: u32,
+    pixel: [u32; 2],
+) -> Result<[u8; 4], crate::render::RenderError> {
+    renderer.prepare(scene, base_dir)?;
+    let target = renderer.new_target(1, 1, msaa)?;
+    let origin = [pixel[0] as i32, pixel[1] as i32];
+    let view = uniforms::View::tile(scene, size[0], size[1], origin, [1, 1]);
+    renderer.submit_render_view(scene, &target, &view)?;
+    Ok(renderer.read(&target)?.get_pixel(0, 0).0)
+}
+
+/// [`inspect`] with the GPU's own pixel and its sample of the surface (an unlit render of
+/// the same pixel): what `lightbench inspect` prints. None where no object is.
+pub fn inspect_on_gpu(
+    renderer: &mut crate::render::Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    size: [u32; 2],
+    msaa: u32,
+    pixel: [u32; 2],
+) -> Result<(Option<Inspection>, [u8; 4]), crate::render::RenderError> {
+    let drawn = gpu_pixel(renderer, scene, base_dir, size, msaa, pixel)?;
+    let unlit = Scene {
+        shading: Shading::Unlit,
+        ..scene.clone()
+    };
+    let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel)?;
+    let models = models(scene, renderer.cache().meshes(), base_dir, true);
+    let inspection = inspect(scene, &models, size, pixel, Some(surface)).map(|i| i.with_gpu(drawn));
+    Ok((inspection, drawn))
+}

@@ -1,0 +1,200 @@
+//! The pixel inspector against the GPU: for interior pixels of the course's scene in every mode,
+//! the colour the inspector's formula predicts is the pixel the renderer drew; its vectors are
+//! unit; its terms add up to its colour; `lightbench inspect` prints the same values.
+
+use std::path::Path;
+
+use glam::Vec3;
+use lightbench::inspect::{self, SurfaceSource};
+use lightbench::render::Renderer;
+use lightbench::scene::{ColorSpace, Light, LightKind, Scene, Shading, Srgb};
+
+mod common;
+use common::{gpu, lightbench};
+
+/// Largest difference between the prediction and the GPU's pixel, in 8-bit steps: rounding and
+/// f32 arithmetic, plus C read back from an unlit render as 8 bits for textures. Measured on
+/// lavapipe (llvmpipe 15): at most 1.
+const TOLERANCE: u8 = 1;
+
+const SIZE: [u32; 2] = [320, 240];
+/// One sample: with MSAA a pixel crossed by a triangle's edge averages two fragments' stored
+/// colours, which on the course's busy sphere texture differs from lighting their average C.
+const MSAA: u32 = 1;
+
+/// Compares the prediction with the GPU at every third pixel of `scene` that is not at an edge;
+/// returns how many it compared, how many of them were textured, and the worst difference.
+fn compare(renderer: &mut Renderer, scene: &Scene) -> (usize, usize, u8) {
+    let base = Path::new(".");
+    let unlit = Scene {
+        shading: Shading::Unlit,
+        ..scene.clone()
+    };
+    let surfaces = renderer
+        .render_image(&unlit, base, SIZE[0], SIZE[1], MSAA)
+        .unwrap();
+    let image = renderer
+        .render_image(scene, base, SIZE[0], SIZE[1], MSAA)
+        .unwrap();
+    let mode = scene.shading;
+    let models = inspect::models(scene, renderer.cache().meshes(), base, true);
+    let (mut compared, mut textured, mut worst) = (0, 0, 0);
+    for y in (1..SIZE[1] - 1).step_by(3) {
+        for x in (1..SIZE[0] - 1).step_by(3) {
+            let surface = surfaces.get_pixel(x, y).0;
+            let Some(i) = inspect::inspect(scene, &models, SIZE, [x, y], Some(surface)) else {
+                continue;
+            };
+            for v in [i.normal, i.view]
+                .into_iter()
+                .chain(i.lights.iter().flat_map(|l| [l.l, l.mirror]))
+            {
+                assert!((v.length() - 1.0).abs() < 1e-4, "{v} at ({x}, {y})");
+            }
+            // The terms add up to the colour the mode shows.
+            let shown = match mode {
+                Shading::Ambient => Some(i.ambient),
+                Shading::Diffuse => Some(i.diffuse),
+                Shading::Specular => Some(i.specular),
+                Shading::Unlit | Shading::Normals => None,
+                _ => Some(i.ambient + i.diffuse + i.specular),
+            };
+            if let Some(shown) = shown {
+                assert!(shown.abs_diff_eq(i.sum, 1e-6), "{mode:?} ({x}, {y})");
+            }
+            if i.at_edge {
+                continue;
+            }
+            let i = i.with_gpu(image.get_pixel(x, y).0);
+            let difference = i.difference.unwrap();
+            assert!(
+                difference <= TOLERANCE,
+                "{mode:?} {:?} ({x}, {y}): predicted {:?}, the GPU drew {:?}",
+                scene.color_space,
+                i.predicted,
+                i.gpu
+            );
+            worst = worst.max(difference);
+            compared += 1;
+            textured += usize::from(i.surface_source == SurfaceSource::Gpu);
+        }
+    }
+    (compared, textured, worst)
+}
+
+#[test]
+fn the_prediction_is_the_gpus_pixel_in_every_mode() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    for space in [ColorSpace::Linear, ColorSpace::Gamma] {
+        for &mode in Shading::ALL {
+            let scene = Scene {
+                shading: mode,
+                color_space: space,
+                ..Scene::default()
+            };
+            let (compared, textured, worst) = compare(&mut renderer, &scene);
+            // The course's floor and sphere are textured, its torus checkered: both compared.
+            assert!(
+                compared > 300 && textured > 100,
+                "{mode:?}: {compared} {textured}"
+            );
+            eprintln!("{mode:?} {space:?}: {compared} pixels, worst {worst}");
+        }
+    }
+}
+
+#[test]
+fn every_kind_of_light_is_predicted() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut scene = Scene::default();
+    let point = scene.lights[0].clone();
+    scene.lights = vec![
+        Light {
+            position: Vec3::new(1.0, 2.0, 2.0),
+            attenuation: [0.5, 0.1, 0.05],
+            ..point.clone()
+        },
+        Light {
+            kind: LightKind::Directional,
+            direction: Vec3::new(-0.3, -1.0, -0.4),
+            diffuse: Srgb([0x40, 0x60, 0xc0]),
+            ..point.clone()
+        },
+        Light {
+            kind: LightKind::Spot,
+            position: Vec3::new(-1.5, 3.0, 1.0),
+            direction: Vec3::new(0.4, -1.0, -0.2),
+            inner_deg: 15.0,
+            outer_deg: 30.0,
+            diffuse: Srgb([0xc0, 0x60, 0x30]),
+            ..point
+        },
+    ];
+    for mode in [Shading::Phong, Shading::BlinnPhong, Shading::Gouraud] {
+        scene.shading = mode;
+        let (compared, _, worst) = compare(&mut renderer, &scene);
+        assert!(compared > 300, "{mode:?}: {compared}");
+        eprintln!("{mode:?}, three lights: {compared} pixels, worst {worst}");
+    }
+}
+
+#[test]
+fn inspect_prints_the_inspection_as_json() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let dir = tempfile::tempdir().unwrap();
+    let scene = Scene {
+        shading: Shading::BlinnPhong,
+        ..Scene::default()
+    };
+    std::fs::write(dir.path().join("scene.json"), scene.to_json()).unwrap();
+    for pixel in [[320, 250], [200, 300]] {
+        let (expected, _) =
+            inspect::inspect_on_gpu(&mut renderer, &scene, dir.path(), [640, 360], 4, pixel)
+                .unwrap();
+        let expected = expected.expect("an object at the pixel");
+        assert!(expected.difference <= Some(1), "{expected:?}");
+        assert!(expected.lights.iter().all(|l| l.mirror_name == "H"));
+        let at = format!("{},{}", pixel[0], pixel[1]);
+        let out = lightbench(
+            &[
+                "inspect",
+                "--scene",
+                "scene.json",
+                "--size",
+                "640x360",
+                "--pixel",
+                &at,
+            ],
+            dir.path(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        // Through text both ways: the f32s as JSON writes them.
+        let text = serde_json::to_string(&expected).unwrap();
+        assert_eq!(
+            printed,
+            serde_json::from_str::<serde_json::Value>(&text).unwrap()
+        );
+    }
+    // The background, and a pixel outside the image.
+    let out = lightbench(
+        &["inspect", "--size", "64x64", "--pixel", "0,0"],
+        dir.path(),
+    );
+    let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(printed["object"], serde_json::Value::Null);
+    let out = lightbench(
+        &["inspect", "--size", "64x64", "--pixel", "64,3"],
+        dir.path(),
+    );
+    common::assert_error(&out, &["outside the 64x64 image"]);
+    let out = lightbench(&["inspect", "--pixel", "3"], dir.path());
+    common::assert_error(&out, &["X,Y"]);
+}
