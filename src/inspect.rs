@@ -65,7 +65,8 @@ pub struct Inspection {
     pub material: String,
     pub shading: Shading,
     pub color_space: ColorSpace,
-    /// Which normal this is, in words: "interpolated vertex normals (finite differences)".
+    /// Which normal this is, in words: "finite differences, interpolated" (the vertex
+    /// normals' source), "the triangle's face normal" (flat), "…, per corner" (Gouraud).
     pub normal_source: String,
     pub position: Vec3,
     /// Unit.
@@ -157,65 +158,95 @@ pub struct Hit {
     pub distance: f64,
 }
 
-/// The nearest front-facing (counter-clockwise) triangle of a visible object on the ray, in
-/// f64 (Möller–Trumbore), each object's bounding sphere tried first.
-pub fn cast(
-    scene: &Scene,
-    models: &[Option<Arc<Model>>],
-    origin: DVec3,
-    dir: DVec3,
-) -> Option<Hit> {
-    let mut best: Option<Hit> = None;
-    for (object, (o, model)) in scene.objects.iter().zip(models).enumerate() {
-        let Some(model) = model.as_ref().filter(|_| o.visible) else {
-            continue;
-        };
-        let world = o.world_from_object().as_dmat4();
-        let corners: Vec<DVec3> = model
-            .mesh
-            .vertices
+/// The visible objects' triangles in world space, made once for many rays.
+pub struct Caster<'a> {
+    models: &'a [Option<Arc<Model>>],
+    /// By object: world corners, bounding sphere's centre and radius; None when hidden.
+    objects: Vec<Option<(Vec<DVec3>, DVec3, f64)>>,
+}
+
+impl<'a> Caster<'a> {
+    pub fn new(scene: &Scene, models: &'a [Option<Arc<Model>>]) -> Caster<'a> {
+        let objects = scene
+            .objects
             .iter()
-            .map(|v| world.transform_point3(Vec3::from(v.position).as_dvec3()))
+            .zip(models)
+            .map(|(o, model)| {
+                let model = model.as_ref().filter(|_| o.visible)?;
+                let world = o.world_from_object().as_dmat4();
+                let corners: Vec<DVec3> = model
+                    .mesh
+                    .vertices
+                    .iter()
+                    .map(|v| world.transform_point3(Vec3::from(v.position).as_dvec3()))
+                    .collect();
+                if corners.is_empty() {
+                    return None;
+                }
+                let centre = corners.iter().sum::<DVec3>() / corners.len() as f64;
+                let radius = corners
+                    .iter()
+                    .map(|p| p.distance(centre))
+                    .fold(0.0, f64::max);
+                Some((corners, centre, radius))
+            })
             .collect();
-        if corners.is_empty() {
-            continue;
-        }
-        let centre = corners.iter().sum::<DVec3>() / corners.len() as f64;
-        let radius = corners
-            .iter()
-            .map(|p| p.distance(centre))
-            .fold(0.0, f64::max);
-        let to_centre = centre - origin;
-        if (to_centre - to_centre.dot(dir) * dir).length() > radius * 1.01 {
-            continue;
-        }
-        for (triangle, tri) in model.mesh.indices.chunks_exact(3).enumerate() {
-            let [a, b, c] = [0, 1, 2].map(|k| corners[tri[k] as usize]);
-            let (e1, e2) = (b - a, c - a);
-            let p = dir.cross(e2);
-            let det = e1.dot(p);
-            if det < 1e-12 {
-                continue; // a back face (culled by the renderer), or seen edge-on
-            }
-            let s = origin - a;
-            let u = s.dot(p) / det;
-            let q = s.cross(e1);
-            let v = dir.dot(q) / det;
-            if u < 0.0 || v < 0.0 || u + v > 1.0 {
+        Caster { models, objects }
+    }
+
+    /// The nearest front-facing (counter-clockwise) triangle on the ray (unit `dir`), in f64
+    /// (Möller–Trumbore), each object's bounding sphere tried first.
+    pub fn cast(&self, origin: DVec3, dir: DVec3) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        for (object, (kept, model)) in self.objects.iter().zip(self.models).enumerate() {
+            let (Some((corners, centre, radius)), Some(model)) = (kept, model) else {
+                continue;
+            };
+            let to_centre = *centre - origin;
+            if (to_centre - to_centre.dot(dir) * dir).length() > radius * 1.01 {
                 continue;
             }
-            let t = e2.dot(q) / det;
-            if t > 0.0 && best.is_none_or(|b| t < b.distance) {
-                best = Some(Hit {
-                    object,
-                    triangle,
-                    weights: [1.0 - u - v, u, v],
-                    distance: t,
-                });
+            for (triangle, tri) in model.mesh.indices.chunks_exact(3).enumerate() {
+                let [a, b, c] = [0, 1, 2].map(|k| corners[tri[k] as usize]);
+                let (e1, e2) = (b - a, c - a);
+                let p = dir.cross(e2);
+                let det = e1.dot(p);
+                if det < 1e-12 {
+                    continue; // a back face (culled by the renderer), or seen edge-on
+                }
+                let s = origin - a;
+                let u = s.dot(p) / det;
+                let q = s.cross(e1);
+                let v = dir.dot(q) / det;
+                if u < 0.0 || v < 0.0 || u + v > 1.0 {
+                    continue;
+                }
+                let t = e2.dot(q) / det;
+                if t > 0.0 && best.is_none_or(|b| t < b.distance) {
+                    best = Some(Hit {
+                        object,
+                        triangle,
+                        weights: [1.0 - u - v, u, v],
+                        distance: t,
+                    });
+                }
             }
         }
+        best
     }
-    best
+
+    /// Whether `point` can be seen from `eye`: no surface lies in front of it (by more than
+    /// a small share of its distance, so the surface it lies on does not hide it).
+    pub fn visible_from(&self, eye: Vec3, point: Vec3) -> bool {
+        let (eye, point) = (eye.as_dvec3(), point.as_dvec3());
+        let to = point - eye;
+        let distance = to.length();
+        if distance < 1e-9 {
+            return true;
+        }
+        self.cast(eye, to / distance)
+            .is_none_or(|hit| hit.distance > distance * (1.0 - 1e-3))
+    }
 }
 
 fn interpolate(values: [Vec3; 3], w: [f64; 3]) -> Vec3 {
@@ -234,7 +265,8 @@ pub fn inspect(
 ) -> Option<Inspection> {
     let centre = [pixel[0] as f64 + 0.5, pixel[1] as f64 + 0.5];
     let (origin, dir) = pixel_ray(scene, size, centre);
-    let hit = cast(scene, models, origin, dir)?;
+    let caster = Caster::new(scene, models);
+    let hit = caster.cast(origin, dir)?;
     let model = models[hit.object].as_ref()?;
     let object = &scene.objects[hit.object];
     let part = model.part_of(hit.triangle);
@@ -351,7 +383,7 @@ pub fn inspect(
         byte(stored.z),
         byte(object.opacity),
     ];
-    let at_edge = at_an_edge(scene, models, size, centre, &hit);
+    let at_edge = at_an_edge(scene, &caster, size, centre, &hit);
     Some(Inspection {
         pixel,
         size,
@@ -385,13 +417,13 @@ pub fn inspect(
 /// surface far nearer or farther.
 fn at_an_edge(
     scene: &Scene,
-    models: &[Option<Arc<Model>>],
+    caster: &Caster<'_>,
     size: [u32; 2],
     centre: [f64; 2],
     hit: &Hit,
 ) -> bool {
     let cell = |h: &Hit| {
-        let model = models[h.object].as_ref()?;
+        let model = caster.models[h.object].as_ref()?;
         let material = model.part_material(model.part_of(h.triangle), &scene.objects[h.object]);
         let Surface::Checker(checker) = material.surface else {
             return None;
@@ -416,7 +448,7 @@ fn at_an_edge(
         .iter()
         .any(|(dx, dy)| {
             let (origin, dir) = pixel_ray(scene, size, [centre[0] + dx, centre[1] + dy]);
-            match cast(scene, models, origin, dir) {
+            match caster.cast(origin, dir) {
                 None => true,
                 Some(n) => {
                     n.object != hit.object
@@ -448,18 +480,18 @@ fn material_name(
 fn normal_source(scene: &Scene, object: &crate::scene::Object) -> String {
     let vertex = match object.shape.mesh_file() {
         Some(mesh) => match mesh.normals {
-            MeshNormals::File => "the file's vertex normals",
-            MeshNormals::Smooth => "smooth vertex normals",
-            MeshNormals::Flat => "flat vertex normals",
+            MeshNormals::File => "the file's normals",
+            MeshNormals::Smooth => "smooth normals",
+            MeshNormals::Flat => "flat normals",
         },
         None => match scene.normals {
-            NormalSource::FiniteDifference => "vertex normals by finite differences",
-            NormalSource::Analytic => "analytic vertex normals",
+            NormalSource::FiniteDifference => "finite differences",
+            NormalSource::Analytic => "analytic normals",
         },
     };
     match scene.shading {
         Shading::Flat => "the triangle's face normal".to_string(),
-        Shading::Gouraud => format!("{vertex}: terms per corner, interpolated"),
+        Shading::Gouraud => format!("{vertex}, per corner"),
         _ => format!("{vertex}, interpolated"),
     }
 }

@@ -1812,3 +1812,118 @@ fn while_dragging_the_view_is_drawn_cheaper_and_in_full_once_still() {
     let formats = drag(&mut harness);
     assert!(formats.iter().all(|f| *f == (full, 4)), "{formats:?}");
 }
+
+#[test]
+fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbit() {
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Inspect").click();
+    harness.run();
+    let before = harness.render().unwrap();
+    let scene = harness.state().scene().clone();
+    // Below the middle of the (narrow) view: the torus or the floor.
+    let rect = harness.state().view().viewport_rect.unwrap();
+    let at = rect.center() + egui::vec2(0.0, 0.2 * rect.height());
+    // The pointer's readout, then the pin.
+    harness.hover_at(at);
+    harness.run();
+    let hover = harness.state().view().inspector.hover.clone().unwrap();
+    click_at(&mut harness, at, egui::Modifiers::NONE);
+    let view = harness.state().view();
+    assert_eq!(view.inspector.pins.len(), 1);
+    assert_eq!(
+        view.selected, None,
+        "a click while inspecting pins, it does not select"
+    );
+    let pinned = view.inspector.views[0].inspection.clone().unwrap();
+    let size = view.pane_sizes[0];
+    assert_eq!(pinned.object, hover.object);
+    // The GPU's pixel is in, and the formula predicts it.
+    assert!(pinned.difference.unwrap() <= 1, "{pinned:?}");
+
+    // The same values as `lightbench inspect` of the scene at the viewport's size.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.json"), scene.to_json()).unwrap();
+    let out = common::lightbench(
+        &[
+            "inspect",
+            "--scene",
+            "scene.json",
+            "--size",
+            &format!("{}x{}", size[0], size[1]),
+            "--pixel",
+            &format!("{},{}", pinned.pixel[0], pinned.pixel[1]),
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let shown = serde_json::to_string(&pinned).unwrap();
+    assert_eq!(
+        printed,
+        serde_json::from_str::<serde_json::Value>(&shown).unwrap()
+    );
+    // And the panel shows every row.
+    for (what, value) in lightbench::app::inspector::rows(&pinned) {
+        assert!(
+            harness.query_all_by_label(&value).next().is_some(),
+            "the panel shows {what}: {value}"
+        );
+    }
+
+    // The arrows (N, V, L, R) are drawn: pixels change along them.
+    let after = harness.render().unwrap();
+    let arrows = harness.state().view().inspector.drawn[0].1.clone();
+    assert_eq!(arrows.len(), 4);
+    let changed = arrows
+        .iter()
+        .filter(|a| {
+            a.points.windows(2).any(|w| {
+                let mid = w[0].0 + (w[1].0 - w[0].0) / 2.0;
+                let (x, y) = (mid.x.round() as u32, mid.y.round() as u32);
+                w[0].1
+                    && w[0].0.distance(w[1].0) > 2.0
+                    && before.get_pixel(x, y) != after.get_pixel(x, y)
+            })
+        })
+        .count();
+    assert!(changed >= 3, "{arrows:?}");
+
+    // An orbit: the pin stays on its surface point; the arrows move with the view.
+    let start = arrows[0].points[0].0;
+    drag(
+        &mut harness,
+        at + egui::vec2(0.0, 150.0),
+        egui::vec2(80.0, 0.0),
+    );
+    let inspector = &harness.state().view().inspector;
+    let moved = inspector.views[0].inspection.clone().unwrap();
+    assert!(moved.position.distance(pinned.position) < 0.02, "{moved:?}");
+    assert_ne!(moved.pixel, pinned.pixel);
+    assert!(inspector.drawn[0].1[0].points[0].0.distance(start) > 10.0);
+
+    // Compare mode: the pin's values for every pane.
+    scroll_and_click(&mut harness, "Compare panes");
+    harness.run();
+    harness.get_by_label("Clear pins").click();
+    harness.run();
+    let pane = harness.state().view().pane_rects[0];
+    click_at(
+        &mut harness,
+        pane.center() + egui::vec2(0.0, 0.2 * pane.height()),
+        egui::Modifiers::NONE,
+    );
+    let inspector = &harness.state().view().inspector;
+    assert_eq!(inspector.views.len(), 2);
+    assert!(
+        inspector.views.iter().all(|v| v.inspection.is_some()),
+        "{:?}",
+        inspector
+            .views
+            .iter()
+            .map(|v| (v.pane, v.pixel))
+            .collect::<Vec<_>>()
+    );
+    harness.get_by_label("Clear pins").click();
+    harness.run();
+    assert!(harness.state().view().inspector.pins.is_empty());
+}

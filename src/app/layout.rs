@@ -111,6 +111,7 @@ impl Workbench {
             match &self.status {
                 Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("Error: {text}")),
                 Some(Status { text, .. }) => ui.label(text.as_str()),
+                None if self.view.inspector.active() => ui.weak("Inspecting: click a pixel to pin it (up to 4; a fifth replaces the oldest) · drag: orbit · × in the Inspector removes a pin"),
                 None => ui.weak("Left drag: orbit · right drag: pan · wheel: zoom · click: select · Ctrl-drag: turn it · drag a light's marker (at the edge when out of view): move the light"),
             };
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {

@@ -12,6 +12,7 @@ mod frame_stats;
 pub mod gallery;
 mod history;
 mod input;
+pub mod inspector;
 mod layout;
 mod loading;
 mod lobe;
@@ -428,11 +429,28 @@ impl eframe::App for Workbench {
             .resizable(true)
             .default_size(340.0)
             .show(ui, |ui| self.side_panel(ui));
+        if self.view.inspector.active() || !self.view.inspector.pins.is_empty() {
+            let names: Vec<String> = if self.document.compare.on {
+                (0..self.document.compare.panes.len())
+                    .map(|i| format!("pane {}", i + 1))
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            egui::Panel::right("inspector")
+                .resizable(true)
+                .default_size(360.0)
+                .show(ui, |ui| {
+                    ui.heading("Inspector");
+                    self.view.inspector.panel_ui(ui, &names)
+                });
+        }
         let with = view::Surroundings {
             has_gpu: self.render_state.is_some(),
             meshes: &self.meshes,
             errors: &self.gpu_errors,
             render_seconds: render,
+            cache: self.gpu.as_ref(),
         };
         egui::CentralPanel::no_frame().show(ui, |ui| self.view.ui(ui, &mut self.document, &with));
         let (said, request) = self.gallery.large_view(&ctx, self.dialogs.as_mut());

@@ -74,6 +74,10 @@ impl Workbench {
             {
                 self.document.reset_view();
             }
+            ui.toggle_value(&mut self.view.inspector.on, "Inspect")
+                .on_hover_text(
+                    "Click the viewport to pin a pixel and take its colour apart (or hold I)",
+                );
             ui.checkbox(&mut self.view.show_markers, "Markers")
                 .on_hover_text(
                     "Show the light's marker and the selection's outline over the image",

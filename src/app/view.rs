@@ -45,6 +45,8 @@ pub struct Surroundings<'a> {
     pub errors: &'a Arc<Mutex<Option<String>>>,
     /// The GPU time of the last viewport render measured, in seconds, if one was.
     pub render_seconds: Option<f64>,
+    /// The window device's GPU cache: the inspector draws the GPU's pixels with it.
+    pub cache: Option<&'a Arc<crate::render::GpuCache>>,
 }
 
 /// The view's state: what is selected, how the viewport is drawn and laid out in panes, and
@@ -64,8 +66,12 @@ pub struct View {
     frame_clock: Option<(f64, f64)>,
     /// Whether the lobe plot's angle axis is fitted to the highlights.
     pub lobe_fit: bool,
-    /// Where each pane was on screen last frame, in points (one rect unless comparing).
+    /// Where each pane was on screen last frame, in points (one rect unless comparing), and
+    /// its image's full size in physical pixels.
     pub pane_rects: Vec<Rect>,
+    pub pane_sizes: Vec<[u32; 2]>,
+    /// Pins, the inspector panel's values, the pointer's readout.
+    pub inspector: super::inspector::Inspector,
     /// Where the viewport was on screen last frame, in points.
     pub viewport_rect: Option<Rect>,
     /// The viewport's size in physical pixels last frame.
@@ -90,6 +96,8 @@ impl Default for View {
             frame_clock: None,
             lobe_fit: false,
             pane_rects: Vec::new(),
+            pane_sizes: Vec::new(),
+            inspector: Default::default(),
             viewport_rect: None,
             viewport_px: [0, 0],
             hover: None,
@@ -178,6 +186,13 @@ impl View {
             vec![(rect, size)]
         };
         self.pane_rects = panes.iter().map(|(r, _)| *r).collect();
+        self.pane_sizes = panes.iter().map(|(_, s)| *s).collect();
+        // I held (not while typing in a field): inspect while held.
+        self.inspector.held =
+            ui.input(|i| i.key_down(egui::Key::I)) && !ui.ctx().egui_wants_keyboard_input();
+        if self.inspector.active() && response.hovered() {
+            ui.ctx().set_cursor_icon(egui::CursorIcon::Crosshair);
+        }
         self.navigate(ui, doc, with.meshes, rect, &response);
 
         // Each pane's scene once a frame, after navigation has moved the camera.
@@ -212,8 +227,40 @@ impl View {
                 self.overlays(ui, scene, *pane_rect);
             }
         }
+        let pointer = response
+            .hover_pos()
+            .filter(|_| self.drag.is_none())
+            .map(|p| (self.pane_at(p), p));
+        let inspected: Vec<(Scene, Rect, [u32; 2])> = scenes
+            .iter()
+            .zip(&self.pane_rects)
+            .zip(&self.pane_sizes)
+            .map(|((s, r), z)| (s.clone(), *r, *z))
+            .collect();
+        let changed = self.inspector.update(
+            &inspected,
+            with.meshes,
+            &base_dir,
+            with.cache,
+            self.msaa,
+            level == super::quality::Level::FULL,
+            pointer,
+        );
+        if changed {
+            ui.ctx().request_repaint();
+        }
+        for (pane, (scene, pane_rect, _)) in inspected.iter().enumerate() {
+            let painter = ui.painter_at(*pane_rect);
+            self.inspector
+                .arrows(scene, with.meshes, &base_dir, *pane_rect, pane);
+            self.inspector.draw_arrows(&painter, pane);
+            self.inspector.draw_pins(&painter, scene, *pane_rect, pane);
+        }
         if doc.compare.on {
             self.pane_labels(ui, &doc.compare);
+        }
+        if let Some((_, p)) = pointer.filter(|_| self.inspector.active()) {
+            self.inspector.draw_hover(&ui.painter_at(rect), p);
         }
         if self.show_frame_time {
             self.frame_time_overlay(ui, rect, level);
@@ -366,9 +413,15 @@ impl View {
         {
             let pane = self.pane_at(p);
             let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
-            self.selected_before_click = self.selected;
-            self.selected =
-                navigation::pick(meshes, &doc.pane_scene(pane), &doc.base_dir(), pane_rect, p);
+            let scene = doc.pane_scene(pane);
+            if self.inspector.active() {
+                let size = self.pane_sizes.get(pane).copied().unwrap_or([1, 1]);
+                self.inspector
+                    .pin(&scene, meshes, &doc.base_dir(), pane_rect, size, p);
+            } else {
+                self.selected_before_click = self.selected;
+                self.selected = navigation::pick(meshes, &scene, &doc.base_dir(), pane_rect, p);
+            }
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
