@@ -32,6 +32,7 @@ fn main() {
                     launched: std::time::Instant::now(),
                     meshes: Default::default(),
                     captures_dir: None,
+                    shaders: None,
                 },
             )
         });

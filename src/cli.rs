@@ -32,6 +32,10 @@ pub struct Cli {
     /// still) or always-full [default: the last session's, else adaptive].
     #[arg(long, value_enum, value_name = "QUALITY")]
     pub viewport_quality: Option<ViewportQualityArg>,
+    /// Open the shader lab on this folder: the workbench draws with its scene.wgsl and
+    /// composite.wgsl and reloads them on every save.
+    #[arg(long, value_name = "DIR")]
+    pub shaders: Option<PathBuf>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -65,6 +69,11 @@ pub struct InspectArgs {
     /// Samples a pixel: 1 or 4 [default: 4, or the capture's with --from].
     #[arg(long, value_parser = parse_msaa)]
     pub msaa: Option<u32>,
+    /// Draw with the scene shader (scene.wgsl) in this folder instead of the built-in one
+    /// (the shader lab writes one to start from) [default: the built-in one, or the one a
+    /// picture given with --from was drawn with].
+    #[arg(long, value_name = "DIR")]
+    pub shaders: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Debug)]
@@ -146,6 +155,11 @@ pub struct RenderArgs {
     /// [default: 2048, or the capture's with --from].
     #[arg(long, value_name = "PIXELS", value_parser = parse_tile)]
     pub tile: Option<u32>,
+    /// Draw with the scene shader (scene.wgsl) in this folder instead of the built-in one
+    /// (the shader lab writes one to start from) [default: the built-in one, or the one a
+    /// picture given with --from was drawn with].
+    #[arg(long, value_name = "DIR")]
+    pub shaders: Option<PathBuf>,
     /// Print the time of each stage.
     #[arg(long)]
     pub stats: bool,
@@ -175,6 +189,8 @@ pub enum CliError {
     Sweep(#[from] crate::sweep::SweepError),
     #[error(transparent)]
     Picture(#[from] crate::picture::PictureError),
+    #[error(transparent)]
+    Shader(#[from] crate::render::shaders::ShaderError),
     #[error("{0}")]
     Window(String),
 }
@@ -279,7 +295,18 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                     }
                 }
             }
-            open_window(cli.scene, cli.stats, cli.viewport_quality, meshes).map(|()| None)
+            // A folder whose shader cannot be used is said here, before any window opens.
+            if let Some(folder) = &cli.shaders {
+                crate::render::shaders::custom_from(folder)?;
+            }
+            open_window(
+                cli.scene,
+                cli.stats,
+                cli.viewport_quality,
+                cli.shaders,
+                meshes,
+            )
+            .map(|()| None)
         }
     }
 }
@@ -289,6 +316,7 @@ fn open_window(
     scene: Option<PathBuf>,
     stats: bool,
     quality: Option<ViewportQualityArg>,
+    shaders: Option<PathBuf>,
     meshes: crate::mesh::Meshes,
 ) -> Result<(), CliError> {
     use crate::app::quality::ViewportQuality;
@@ -296,7 +324,7 @@ fn open_window(
         ViewportQualityArg::Adaptive => ViewportQuality::Adaptive,
         ViewportQualityArg::AlwaysFull => ViewportQuality::AlwaysFull,
     });
-    crate::app::run(scene, stats, quality, meshes).map_err(CliError::Window)
+    crate::app::run(scene, stats, quality, shaders, meshes).map_err(CliError::Window)
 }
 
 #[cfg(not(feature = "window"))]
@@ -304,6 +332,7 @@ fn open_window(
     _scene: Option<PathBuf>,
     _stats: bool,
     _quality: Option<ViewportQualityArg>,
+    _shaders: Option<PathBuf>,
     _meshes: crate::mesh::Meshes,
 ) -> Result<(), CliError> {
     Err(CliError::Window(
@@ -375,11 +404,13 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
             "--single renders the scene alone of a compare picture given with --from".into(),
         ));
     }
+    let mut stored_shader = None;
     let (scene, base_dir, stored, mut compare) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None, None),
         (None, Some(capture)) => {
             let metadata = crate::picture::read_metadata(capture)?;
             let compare = metadata.compare.filter(|_| !args.single);
+            stored_shader = metadata.shader;
             (
                 metadata.scene,
                 folder_of(capture),
@@ -416,6 +447,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
 
     let gpu = Gpu::new()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    use_shader(renderer.cache(), args.shaders.as_deref(), stored_shader)?;
     renderer.cache().warm_up(settings.msaa, &scene);
     stages.done("device");
 
@@ -494,13 +526,19 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
 
 /// `lightbench inspect`: the inspection as JSON (the text to print).
 fn inspect(args: &InspectArgs) -> Result<String, CliError> {
-    let (scene, base_dir, stored) = match (&args.scene, &args.from) {
-        (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
+    let (scene, base_dir, stored, stored_shader) = match (&args.scene, &args.from) {
+        (Some(path), _) => (Scene::load(path)?, folder_of(path), None, None),
         (None, Some(capture)) => {
             let metadata = crate::picture::read_metadata(capture)?;
-            (metadata.scene, folder_of(capture), Some(metadata.capture))
+            let capture_dir = folder_of(capture);
+            (
+                metadata.scene,
+                capture_dir,
+                Some(metadata.capture),
+                metadata.shader,
+            )
         }
-        (None, None) => (Scene::default(), PathBuf::from("."), None),
+        (None, None) => (Scene::default(), PathBuf::from("."), None, None),
     };
     let (width, height) = args
         .size
@@ -517,6 +555,7 @@ fn inspect(args: &InspectArgs) -> Result<String, CliError> {
     let msaa = args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4);
     let gpu = Gpu::new()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    use_shader(renderer.cache(), args.shaders.as_deref(), stored_shader)?;
     let (inspection, drawn) = crate::inspect::inspect_on_gpu(
         &mut renderer,
         &scene,
@@ -537,6 +576,23 @@ fn inspect(args: &InspectArgs) -> Result<String, CliError> {
         })),
     };
     Ok(text.map_err(|e| CliError::Usage(e.to_string()))? + "\n")
+}
+
+/// Draws with the scene shader of `folder`, else the one a picture was drawn with, else the
+/// built-in one.
+fn use_shader(
+    cache: &GpuCache,
+    folder: Option<&Path>,
+    stored: Option<crate::render::shaders::CustomShader>,
+) -> Result<(), CliError> {
+    let custom = match folder {
+        Some(folder) => Some(crate::render::shaders::custom_from(folder)?),
+        None => stored,
+    };
+    if custom.is_some() {
+        cache.set_scene_shader(custom)?;
+    }
+    Ok(())
 }
 
 fn folder_of(path: &Path) -> PathBuf {
@@ -608,6 +664,10 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         )));
     }
     let (scene, base_dir, spec) = sweep_spec(args)?;
+    let stored_shader = match &args.from {
+        Some(sheet) => crate::picture::read_metadata(sheet)?.shader,
+        None => None,
+    };
     let mut stages = Stages::new();
     let gpu = Gpu::new()?;
     stages.done("device");
@@ -617,6 +677,7 @@ fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .map_or_else(crate::sweep::default_jobs, |j| j as usize);
     let mut progress = Progress::on_terminal(true);
     let cache = GpuCache::new(&gpu.device, &gpu.queue);
+    use_shader(&cache, None, stored_shader)?;
     let sheet = crate::picture::write_sweep(
         &cache,
         &scene,

@@ -98,7 +98,22 @@ pub struct Inspection {
     pub difference: Option<u8>,
 }
 
+/// What the prediction is, with the built-in shader drawing and with another.
+pub const BUILT_IN_FORMULA: &str = "built-in formula";
+pub const BUILT_IN_FORMULA_CUSTOM_SHADER: &str = "built-in formula (a custom shader draws)";
+
 impl Inspection {
+    /// Says whether a custom shader draws: the prediction is still the built-in formula's,
+    /// and the difference from the GPU's pixel is then what the custom shader changed.
+    pub fn drawn_by_custom_shader(mut self, custom: bool) -> Inspection {
+        self.formula = if custom {
+            BUILT_IN_FORMULA_CUSTOM_SHADER
+        } else {
+            BUILT_IN_FORMULA
+        };
+        self
+    }
+
     /// Records the GPU's pixel and its difference from the prediction.
     pub fn with_gpu(mut self, pixel: [u8; 4]) -> Inspection {
         self.difference = Some(
@@ -406,7 +421,7 @@ pub fn inspect(
         predicted,
         at_edge,
         opacity: object.opacity,
-        formula: "built-in formula",
+        formula: BUILT_IN_FORMULA,
         gpu: None,
         difference: None,
     })
@@ -532,6 +547,8 @@ pub fn inspect_on_gpu(
     };
     let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel)?;
     let models = models(scene, renderer.cache().meshes(), base_dir, true);
-    let inspection = inspect(scene, &models, size, pixel, Some(surface)).map(|i| i.with_gpu(drawn));
+    let custom = renderer.cache().custom_shader().is_some();
+    let inspection = inspect(scene, &models, size, pixel, Some(surface))
+        .map(|i| i.with_gpu(drawn).drawn_by_custom_shader(custom));
     Ok((inspection, drawn))
 }

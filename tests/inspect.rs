@@ -198,3 +198,120 @@ fn inspect_prints_the_inspection_as_json() {
     let out = lightbench(&["inspect", "--pixel", "3"], dir.path());
     common::assert_error(&out, &["X,Y"]);
 }
+
+/// The built-in shader with the specular term dropped.
+fn without_specular() -> String {
+    let source = lightbench::render::SCENE_WGSL.replace(
+        "working = t.ambient * c + t.diffuse * c + t.specular;",
+        "working = t.ambient * c + t.diffuse * c + t.specular * 0.0;",
+    );
+    assert_ne!(source, lightbench::render::SCENE_WGSL);
+    source
+}
+
+#[test]
+fn a_shader_without_the_specular_term_draws_ambient_plus_diffuse() {
+    use lightbench::render::shaders::CustomShader;
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    renderer
+        .cache()
+        .set_scene_shader(Some(CustomShader {
+            folder: "lab".into(),
+            source: without_specular(),
+        }))
+        .unwrap();
+    let scene = Scene::default();
+    let base = Path::new(".");
+    let unlit = Scene {
+        shading: Shading::Unlit,
+        ..scene.clone()
+    };
+    let surfaces = renderer
+        .render_image(&unlit, base, SIZE[0], SIZE[1], MSAA)
+        .unwrap();
+    let image = renderer
+        .render_image(&scene, base, SIZE[0], SIZE[1], MSAA)
+        .unwrap();
+    let models = inspect::models(&scene, renderer.cache().meshes(), base, true);
+    let (mut compared, mut with_specular) = (0, 0);
+    for y in (1..SIZE[1] - 1).step_by(3) {
+        for x in (1..SIZE[0] - 1).step_by(3) {
+            let surface = Some(surfaces.get_pixel(x, y).0);
+            let Some(i) = inspect::inspect(&scene, &models, SIZE, [x, y], surface) else {
+                continue;
+            };
+            if i.at_edge {
+                continue;
+            }
+            let expected =
+                lightbench::shading::to_stored(i.ambient + i.diffuse, scene.color_space) * 255.0;
+            let drawn = image.get_pixel(x, y).0;
+            for c in 0..3 {
+                let d = (drawn[c] as f32 - expected[c].round()).abs();
+                assert!(d <= TOLERANCE as f32, "({x}, {y}): {drawn:?} vs {expected}");
+            }
+            compared += 1;
+            with_specular += usize::from(i.specular.max_element() > 0.01);
+        }
+    }
+    // Where the built-in shader has a highlight too.
+    assert!(
+        compared > 300 && with_specular > 10,
+        "{compared} {with_specular}"
+    );
+}
+
+#[test]
+fn render_and_inspect_draw_with_a_folders_shader_and_say_where_it_is_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let lab = dir.path().join("lab");
+    std::fs::create_dir(&lab).unwrap();
+    std::fs::write(lab.join("scene.wgsl"), without_specular()).unwrap();
+    let run = |args: &[&str]| lightbench(args, dir.path());
+    let size = ["--size", "160x120"];
+    assert!(
+        run(&[&["render", "--out", "builtin.png"], &size[..]].concat())
+            .status
+            .success()
+    );
+    let out = run(&[
+        &["render", "--shaders", "lab", "--out", "lab.png"],
+        &size[..],
+    ]
+    .concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let builtin = image::open(dir.path().join("builtin.png"))
+        .unwrap()
+        .to_rgba8();
+    let drawn = image::open(dir.path().join("lab.png")).unwrap().to_rgba8();
+    assert_ne!(builtin, drawn);
+    // The picture carries its shader: --from draws it again, and inspect says so.
+    let metadata = lightbench::picture::read_metadata(&dir.path().join("lab.png")).unwrap();
+    assert_eq!(metadata.shader.unwrap().source, without_specular());
+    assert!(
+        run(&["render", "--from", "lab.png", "--out", "again.png"])
+            .status
+            .success()
+    );
+    let again = image::open(dir.path().join("again.png"))
+        .unwrap()
+        .to_rgba8();
+    assert_eq!(again, drawn);
+    let out = run(&["inspect", "--from", "lab.png", "--pixel", "80,100"]);
+    let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(printed["formula"], inspect::BUILT_IN_FORMULA_CUSTOM_SHADER);
+    // A mistake at a known place: its file, line and column, exit 1, no picture.
+    let mut lines: Vec<String> = without_specular().lines().map(String::from).collect();
+    lines[199] = "    let broken = ;".into();
+    std::fs::write(lab.join("scene.wgsl"), lines.join("\n")).unwrap();
+    let out = run(&["render", "--shaders", "lab", "--out", "broken.png"]);
+    common::assert_error(&out, &["scene.wgsl:200:18: expected expression"]);
+    assert!(!dir.path().join("broken.png").exists());
+    let out = run(&["render", "--shaders", "nowhere", "--out", "broken.png"]);
+    common::assert_error(&out, &["scene.wgsl"]);
+}

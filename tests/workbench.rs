@@ -82,6 +82,7 @@ fn workbench_with(
                     launched: std::time::Instant::now(),
                     meshes: Default::default(),
                     captures_dir,
+                    shaders: None,
                 },
             )
         });
@@ -1926,4 +1927,143 @@ fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbi
     harness.get_by_label("Clear pins").click();
     harness.run();
     assert!(harness.state().view().inspector.pins.is_empty());
+}
+
+/// Steps the window until `done` holds (a file event and a reload on a thread), at most 5 s;
+/// returns how long it took.
+fn step_until(
+    harness: &mut Harness<'static, Workbench>,
+    done: impl Fn(&Workbench) -> bool,
+) -> std::time::Duration {
+    let started = std::time::Instant::now();
+    while !done(harness.state()) {
+        let lab = harness.state().shader_lab();
+        assert!(
+            started.elapsed().as_secs() < 5,
+            "not within 5 s: {:?} {} {:?}",
+            lab.error,
+            lab.reloading,
+            harness.state().viewport_renders()
+        );
+        harness.step();
+        // The harness draws (runs the paint callbacks) only when asked to.
+        harness.render().expect("the harness renders");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    harness.run();
+    started.elapsed()
+}
+
+/// The viewport's image with the shader lab's window closed (it lies over the viewport).
+fn viewport_under_lab(harness: &mut Harness<'static, Workbench>) -> RgbaImage {
+    harness.get_by_label("Shaders…").click();
+    // The pointer off the button: its hover text lies over the viewport's top.
+    harness.hover_at(egui::pos2(2.0, 995.0));
+    harness.run();
+    let image = viewport_image(harness);
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    image
+}
+
+#[test]
+fn the_shader_lab_reloads_each_save_shows_errors_and_keeps_the_last_good_shader() {
+    let dialogs = Scripted::default();
+    let dir = tempfile::tempdir().unwrap();
+    dialogs.answer(Some(dir.path().to_path_buf()));
+    let mut harness = workbench(dialogs);
+    let builtin = viewport_image(&mut harness);
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    harness.get_by_label("Edit in folder…").click();
+    harness.run();
+    // The built-in shaders, written out; drawing with them changes nothing.
+    let scene_file = dir.path().join("scene.wgsl");
+    let source = std::fs::read_to_string(&scene_file).unwrap();
+    assert_eq!(source, lightbench::render::SCENE_WGSL);
+    assert!(dir.path().join("composite.wgsl").exists());
+    step_until(&mut harness, |w| !w.shader_lab().reloading);
+    assert_eq!(harness.state().shader_lab().error, None);
+    assert_eq!(
+        max_difference(&viewport_under_lab(&mut harness), &builtin),
+        0
+    );
+
+    // A save with an error at a known line: said with its line and column; the image stays.
+    let broken_line = 200;
+    let mut lines: Vec<&str> = source.lines().collect();
+    lines[broken_line - 1] = "    let broken = ;";
+    std::fs::write(&scene_file, lines.join("\n")).unwrap();
+    step_until(&mut harness, |w| w.shader_lab().error.is_some());
+    let error = harness.state().shader_lab().error.clone().unwrap();
+    assert_eq!(
+        error.at.as_ref().map(|a| (a.0, a.1)),
+        Some((200, 18)),
+        "{error}"
+    );
+    let said = error.to_string();
+    assert!(
+        said.contains("scene.wgsl:200:18: expected expression"),
+        "{said}"
+    );
+    harness.get_by_label(&said);
+    assert_eq!(
+        max_difference(&viewport_under_lab(&mut harness), &builtin),
+        0
+    );
+
+    // The fix, which also drops the specular term: the new image within a second, the error gone.
+    let without_specular = source.replace(
+        "working = t.ambient * c + t.diffuse * c + t.specular;",
+        "working = t.ambient * c + t.diffuse * c + t.specular * 0.0;",
+    );
+    assert_ne!(without_specular, source);
+    let renders = harness.state().viewport_renders().unwrap();
+    std::fs::write(&scene_file, &without_specular).unwrap();
+    let took = step_until(&mut harness, |w| {
+        w.shader_lab().error.is_none() && w.viewport_renders().unwrap() > renders
+    });
+    eprintln!("from the save to the new image: {took:?}");
+    assert!(took.as_secs_f64() < 1.0, "{took:?}");
+    let image = viewport_under_lab(&mut harness);
+    assert!(highlight_pixels(&builtin) > 50);
+    assert_eq!(highlight_pixels(&image), 0);
+    // The inspector says the prediction is the built-in formula's.
+    harness.get_by_label("Inspect").click();
+    harness.run();
+    let rect = harness.state().view().viewport_rect.unwrap();
+    click_at(
+        &mut harness,
+        rect.center() + egui::vec2(0.0, 0.2 * rect.height()),
+        egui::Modifiers::NONE,
+    );
+    let pinned = harness.state().view().inspector.views[0]
+        .inspection
+        .clone()
+        .unwrap();
+    assert_eq!(
+        pinned.formula,
+        lightbench::inspect::BUILT_IN_FORMULA_CUSTOM_SHADER
+    );
+    harness.get_by_label("Clear pins").click();
+    harness.run();
+    harness.get_by_label("Inspect").click();
+    harness.run();
+    // A picture records the shader it was drawn with.
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let shot = harness.state().gallery().shots.last().unwrap();
+    let custom = shot
+        .metadata
+        .shader
+        .clone()
+        .expect("the picture records its shader");
+    assert_eq!(custom.source, without_specular);
+
+    // Back to built-in: what `lightbench render` draws again (the gallery's strip has made
+    // the view shorter since the first image).
+    harness.get_by_label("Back to built-in").click();
+    harness.run();
+    let image = viewport_under_lab(&mut harness);
+    assert_viewport_is_render(&harness, &image, "back to built-in");
 }

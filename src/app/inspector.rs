@@ -38,8 +38,9 @@ pub struct PinView {
     pub pixel: Option<[u32; 2]>,
     /// None where the point is out of view or the pixel shows the background.
     pub inspection: Option<Inspection>,
-    /// What it was worked out for: a change of any of these works it out again.
-    key: Option<(Scene, [u32; 2], [u32; 2])>,
+    /// What it was worked out for (with the scene shader's generation): a change of any of
+    /// these works it out again.
+    key: Option<(Scene, [u32; 2], [u32; 2], u64)>,
     /// Whether the GPU's pixel and surface sample are in (they are read once the view is
     /// still: a frame drawn while moving is not the full-quality image).
     gpu_read: bool,
@@ -157,6 +158,7 @@ impl Inspector {
         pointer: Option<(usize, Pos2)>,
     ) -> bool {
         let mut changed = self.views.len() != self.pins.len() * panes.len();
+        let custom = cache.is_some_and(|c| c.custom_shader().is_some());
         let models: Vec<Vec<Option<Arc<Model>>>> = panes
             .iter()
             .map(|(scene, _, _)| inspect::models(scene, meshes, base_dir, false))
@@ -178,11 +180,13 @@ impl Inspector {
                         gpu_read: false,
                     });
                 view.pixel = pixel_of(scene, *rect, *size, pin.point);
-                let key = view.pixel.map(|p| (scene.clone(), *size, p));
+                let generation = cache.map_or(0, |c| c.shader_generation());
+                let key = view.pixel.map(|p| (scene.clone(), *size, p, generation));
                 if key != view.key {
                     changed = true;
                     view.inspection = view.pixel.and_then(|pixel| {
                         inspect::inspect(scene, &models[pane], *size, pixel, None)
+                            .map(|i| i.drawn_by_custom_shader(custom))
                     });
                     view.key = key;
                     view.gpu_read = false;

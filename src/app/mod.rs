@@ -20,6 +20,7 @@ mod navigation;
 mod panels;
 mod pictures;
 pub mod quality;
+pub mod shader_lab;
 pub mod sweep_dialog;
 mod toolbar;
 pub mod view;
@@ -59,6 +60,8 @@ pub struct Options {
     pub meshes: Meshes,
     /// Where captures not yet saved are kept across restarts; None keeps them in memory only.
     pub captures_dir: Option<PathBuf>,
+    /// A folder to draw the shaders of (the shader lab), watched for saves.
+    pub shaders: Option<PathBuf>,
 }
 
 /// What comes back at the next start (eframe persistence; egui keeps the panel layout).
@@ -119,6 +122,8 @@ pub struct Workbench {
     stats: Option<frame_stats::FrameStats>,
     /// What the viewport measures (GPU render time, prepare time).
     times: frame_stats::ViewportTimes,
+    /// The shaders drawn with: built in, or a watched folder's.
+    shader_lab: shader_lab::ShaderLab,
 }
 
 impl Workbench {
@@ -185,7 +190,13 @@ impl Workbench {
                 .stats
                 .then(|| frame_stats::FrameStats::new(options.launched)),
             times,
+            shader_lab: Default::default(),
         };
+        if let (Some(folder), Some(gpu)) = (&options.shaders, &app.gpu) {
+            app.shader_lab
+                .use_folder(folder, false, &gpu.clone(), &cc.egui_ctx);
+            app.shader_lab.open = true;
+        }
         if let Some(path) = options.scene {
             app.open_scene(&path);
         } else if let Some(path) = older_session_file {
@@ -251,6 +262,48 @@ impl Workbench {
     pub fn sweep_dialog_mut(&mut self) -> &mut sweep_dialog::SweepDialog {
         &mut self.sweep
     }
+    pub fn shader_lab(&self) -> &shader_lab::ShaderLab {
+        &self.shader_lab
+    }
+
+    /// The shader lab's reloads done, its window and what it asks for.
+    fn shader_lab_ui(&mut self, ctx: &egui::Context) {
+        let Some(gpu) = self.gpu.clone() else { return };
+        if self.shader_lab.folder.is_some() || self.shader_lab.reloading {
+            let mut renderer = self.render_state.as_ref().map(|r| r.renderer.write());
+            let viewport = renderer.as_mut().and_then(|r| {
+                r.callback_resources
+                    .get_mut::<viewport::ViewportResources>()
+            });
+            let reloaded = self.shader_lab.poll(&gpu, ctx, viewport);
+            // `--stats`: this frame draws the new shader's image.
+            if let (Some(took), Some(_)) = (reloaded, &self.stats) {
+                println!(
+                    "shader reloaded: {:.1} ms from the save to the frame drawing it",
+                    took.as_secs_f64() * 1e3
+                );
+            }
+        }
+        if !self.shader_lab.open {
+            return;
+        }
+        match self.shader_lab.window(ctx) {
+            Some(shader_lab::LabAction::EditInFolder) => match self.dialogs.pick_folder() {
+                Some(folder) => self.shader_lab.use_folder(&folder, true, &gpu, ctx),
+                None => self.report(Ok(files::NO_FILE_CHOSEN.into())),
+            },
+            Some(shader_lab::LabAction::BackToBuiltIn) => {
+                let mut renderer = self.render_state.as_ref().map(|r| r.renderer.write());
+                let viewport = renderer.as_mut().and_then(|r| {
+                    r.callback_resources
+                        .get_mut::<viewport::ViewportResources>()
+                });
+                self.shader_lab.back_to_builtin(&gpu, viewport);
+            }
+            None => {}
+        }
+    }
+
     pub fn status(&self) -> Option<&Status> {
         self.status.as_ref()
     }
@@ -461,6 +514,7 @@ impl eframe::App for Workbench {
             self.gallery_request(request);
         }
         self.sweep_window(&ctx);
+        self.shader_lab_ui(&ctx);
         // A drag is one edit: record it when the button is released. An error said before it
         // is about something else now: it goes.
         if self.document.record(ctx.input(|i| i.pointer.any_down()))

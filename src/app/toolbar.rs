@@ -74,6 +74,8 @@ impl Workbench {
             {
                 self.document.reset_view();
             }
+            ui.toggle_value(&mut self.shader_lab.open, "Shaders…")
+                .on_hover_text("The shader lab: draw with WGSL you edit, reloaded on every save");
             ui.toggle_value(&mut self.view.inspector.on, "Inspect")
                 .on_hover_text(
                     "Click the viewport to pin a pixel and take its colour apart (or hold I)",

@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 use crate::render::{GpuCache, Renderer, Target, sampler_entry, texture_entry};
 use crate::scene::Scene;
 
-const COMPOSITE_WGSL: &str = include_str!("../../shaders/composite.wgsl");
+use crate::render::shaders::COMPOSITE_WGSL;
 
 /// Long-lived GPU state of the viewport, kept in egui-wgpu's callback resources.
 pub struct ViewportResources {
@@ -20,6 +20,7 @@ pub struct ViewportResources {
     panes: Vec<PaneResources>,
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
+    surface_format: wgpu::TextureFormat,
     /// One texel a pixel (full quality); and smooth, for an image drawn smaller while moving.
     nearest: wgpu::Sampler,
     linear: wgpu::Sampler,
@@ -53,7 +54,7 @@ struct PaneResources {
     last_error: Option<String>,
     /// What the image on screen holds: a frame that asks for the same (the pointer moved, a
     /// panel changed) only composites it again.
-    drawn: Option<(Scene, [u32; 2], u32, bool)>,
+    drawn: Option<(Scene, [u32; 2], u32, bool, u64)>,
     /// Scenes rendered into the target.
     renders: u64,
 }
@@ -61,49 +62,11 @@ struct PaneResources {
 impl ViewportResources {
     pub fn new(cache: &Arc<GpuCache>, surface_format: wgpu::TextureFormat) -> Self {
         let device = cache.device();
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("composite.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(COMPOSITE_WGSL.into()),
-        });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("composite"),
             entries: &[texture_entry(0), sampler_entry(1)],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("composite"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("composite"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                // The image holds encoded bytes; a surface that encodes itself gets them decoded.
-                entry_point: Some(if surface_format.is_srgb() {
-                    "fs_srgb_surface"
-                } else {
-                    "fs_main"
-                }),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: surface_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: cache.pipeline_cache(),
-        });
+        let pipeline = composite_pipeline(cache, &layout, surface_format, COMPOSITE_WGSL);
         let nearest = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("composite"),
             // One texel a pixel: nearest keeps the bytes exactly as rendered.
@@ -125,6 +88,7 @@ impl ViewportResources {
             panes: Vec::new(),
             pipeline,
             layout,
+            surface_format,
             nearest,
             linear,
             timestamps,
@@ -132,6 +96,25 @@ impl ViewportResources {
         };
         resources.pane(0);
         resources
+    }
+
+    /// Composites with `source` (a folder's composite.wgsl; None: the built-in one), checked
+    /// by naga first; on an error the one in use stays.
+    pub fn set_composite(&mut self, source: Option<&str>) -> Result<(), String> {
+        let source = source.unwrap_or(COMPOSITE_WGSL);
+        crate::render::shaders::check(crate::render::shaders::COMPOSITE_FILE, source)
+            .map_err(|e| e.to_string())?;
+        let device = self.cache.device().clone();
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let pipeline = composite_pipeline(&self.cache, &self.layout, self.surface_format, source);
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(format!(
+                "{}: the GPU refuses it: {error}",
+                crate::render::shaders::COMPOSITE_FILE
+            ));
+        }
+        self.pipeline = pipeline;
+        Ok(())
     }
 
     /// The single view's renderer (compare mode's first pane).
@@ -228,6 +211,55 @@ impl ViewportResources {
         }
         Ok(())
     }
+}
+
+/// The pipeline that copies a pane's image into egui's pass, from `source` (composite.wgsl).
+fn composite_pipeline(
+    cache: &GpuCache,
+    layout: &wgpu::BindGroupLayout,
+    surface_format: wgpu::TextureFormat,
+    source: &str,
+) -> wgpu::RenderPipeline {
+    let device = cache.device();
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("composite.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("composite"),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("composite"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &shader,
+            // The image holds encoded bytes; a surface that encodes itself gets them decoded.
+            entry_point: Some(if surface_format.is_srgb() {
+                "fs_srgb_surface"
+            } else {
+                "fs_main"
+            }),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: surface_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: cache.pipeline_cache(),
+    })
 }
 
 /// Measures a pane's render on the GPU with two timestamps, read back a few frames later
@@ -389,17 +421,16 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                 .lock()
                 .unwrap_or_else(|p| p.into_inner()) = Some(seconds);
         }
-        let unchanged =
-            viewport
-                .pane(self.pane)
-                .drawn
-                .as_ref()
-                .is_some_and(|(scene, size, msaa, moving)| {
-                    *scene == self.scene
-                        && *size == self.size
-                        && *msaa == self.msaa
-                        && *moving == self.moving
-                });
+        let generation = viewport.cache.shader_generation();
+        let unchanged = viewport.pane(self.pane).drawn.as_ref().is_some_and(
+            |(scene, size, msaa, moving, shader)| {
+                *scene == self.scene
+                    && *size == self.size
+                    && *msaa == self.msaa
+                    && *moving == self.moving
+                    && *shader == generation
+            },
+        );
         // A mesh file still being read (on a thread of the window's): the last image stays.
         if unchanged
             || !viewport
@@ -426,7 +457,13 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                     Some(timer) => timer.time(encoder, |e| renderer.render(scene, target, e)),
                     None => renderer.render(scene, target, encoder),
                 }
-                pane.drawn = Some((self.scene.clone(), self.size, self.msaa, self.moving));
+                pane.drawn = Some((
+                    self.scene.clone(),
+                    self.size,
+                    self.msaa,
+                    self.moving,
+                    generation,
+                ));
                 pane.renders += 1;
             }
             // The last good image stays on screen; the UI shows why it is not updated.

@@ -10,6 +10,7 @@ pub fn run(
     scene: Option<PathBuf>,
     stats: bool,
     quality: Option<super::quality::ViewportQuality>,
+    shaders: Option<PathBuf>,
     meshes: crate::mesh::Meshes,
 ) -> Result<(), String> {
     let launched = std::time::Instant::now();
@@ -41,6 +42,7 @@ pub fn run(
                     launched,
                     meshes,
                     captures_dir: eframe::storage_dir("lightbench").map(|d| d.join("captures")),
+                    shaders,
                 },
             )))
         }),

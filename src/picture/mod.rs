@@ -35,6 +35,10 @@ pub struct Metadata {
     /// A picture of compare mode's panes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compare: Option<Compare>,
+    /// The scene shader, where it was not the built-in one (the shader lab): `--from` draws
+    /// with it again.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shader: Option<crate::render::shaders::CustomShader>,
 }
 
 impl Metadata {
@@ -47,6 +51,7 @@ impl Metadata {
             scene: scene.with_file_paths(base_dir, None),
             sweep: None,
             compare: None,
+            shader: None,
         }
     }
 
@@ -214,7 +219,10 @@ pub fn write_capture(
 ) -> Result<(CaptureTimes, Metadata), PictureError> {
     settings.check()?;
     let mut times = CaptureTimes::default();
-    let metadata = Metadata::of_capture(scene, base_dir, settings);
+    let metadata = Metadata {
+        shader: renderer.cache().custom_shader(),
+        ..Metadata::of_capture(scene, base_dir, settings)
+    };
     match format {
         ImageFormat::Jpeg { .. } => {
             check_jpeg_size(settings.width, settings.height)?;
@@ -284,7 +292,10 @@ pub fn write_compare(
 ) -> Result<(RgbaImage, Metadata), PictureError> {
     let image =
         crate::compare::render_picture(renderer, scene, base_dir, compare, settings, control)?;
-    let metadata = Metadata::of_compare(scene, base_dir, compare, settings);
+    let metadata = Metadata {
+        shader: renderer.cache().custom_shader(),
+        ..Metadata::of_compare(scene, base_dir, compare, settings)
+    };
     write_whole(&image, &metadata, path, format)?;
     Ok((image, metadata))
 }
@@ -301,7 +312,10 @@ pub fn write_sweep(
     control: &mut Control<'_>,
 ) -> Result<(RgbaImage, SweepTimes, Metadata), PictureError> {
     let (sheet, times) = crate::sweep::render_sheet(cache, scene, base_dir, spec, jobs, control)?;
-    let metadata = Metadata::of_sweep(scene, base_dir, spec);
+    let metadata = Metadata {
+        shader: cache.custom_shader(),
+        ..Metadata::of_sweep(scene, base_dir, spec)
+    };
     write_whole(&sheet, &metadata, path, ImageFormat::Png)?;
     Ok((sheet, times, metadata))
 }

@@ -3,6 +3,7 @@
 //! owns (its uniforms, a [`Renderer`]) is small. A change of lighting only rewrites uniforms.
 
 mod gpu;
+pub mod shaders;
 mod target;
 pub mod uniforms;
 
@@ -21,7 +22,7 @@ pub use target::{COLOR_FORMAT, DEPTH_FORMAT, Target, padded_row_bytes, read_pixe
 use uniforms::{FrameUniform, ObjectUniform};
 
 /// The scene shader, built into the binary.
-pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
+pub use shaders::SCENE_WGSL;
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
@@ -112,7 +113,8 @@ struct Shared {
 pub struct GpuCache {
     device: wgpu::Device,
     queue: wgpu::Queue,
-    shader: wgpu::ShaderModule,
+    /// The scene shader: the built-in one, or a folder's ([`GpuCache::set_scene_shader`]).
+    shader: std::sync::RwLock<SceneShader>,
     pipeline_layout: wgpu::PipelineLayout,
     frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
@@ -125,6 +127,14 @@ pub struct GpuCache {
     /// The driver's compiled pipelines, kept between runs where the device can (Vulkan): a
     /// second start makes its pipelines faster than the first.
     pipeline_cache: Option<(wgpu::PipelineCache, std::path::PathBuf)>,
+}
+
+/// The scene shader in use and where it came from.
+struct SceneShader {
+    module: wgpu::ShaderModule,
+    custom: Option<shaders::CustomShader>,
+    /// Counts the changes: a view whose image was drawn with an older one draws again.
+    generation: u64,
 }
 
 /// The folder lightbench keeps what it can make again in: `LIGHTBENCH_CACHE_DIR`, else
@@ -178,6 +188,11 @@ impl GpuCache {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+        });
+        let shader = std::sync::RwLock::new(SceneShader {
+            module: shader,
+            custom: None,
+            generation: 0,
         });
         let uniform_entry = |binding, size: usize| wgpu::BindGroupLayoutEntry {
             binding,
@@ -434,6 +449,85 @@ impl GpuCache {
         if let Some(p) = self.shared().pipelines.get(&key) {
             return p.clone();
         }
+        let shader = self.shader();
+        let pipelines = Arc::new(self.make_pipelines(&shader.module, msaa, lights));
+        drop(shader);
+        let mut shared = self.shared();
+        // Two threads may have made them at once: the first kept wins, the count says so.
+        if let Some(p) = shared.pipelines.get(&key) {
+            return p.clone();
+        }
+        shared.counts.pipelines += 2;
+        shared.pipelines.insert(key, pipelines.clone());
+        pipelines
+    }
+
+    fn shader(&self) -> std::sync::RwLockReadGuard<'_, SceneShader> {
+        self.shader.read().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The scene shader drawn with, where it is not the built-in one.
+    pub fn custom_shader(&self) -> Option<shaders::CustomShader> {
+        self.shader().custom.clone()
+    }
+
+    /// How many times the scene shader has changed.
+    pub fn shader_generation(&self) -> u64 {
+        self.shader().generation
+    }
+
+    /// Draws with `custom`'s scene shader from now on (None: the built-in one). It is checked
+    /// with naga and every pipeline in use is made with it first; on any error the shader in
+    /// use stays, and the error says why. Made on the calling thread: call it off the UI's.
+    pub fn set_scene_shader(
+        &self,
+        custom: Option<shaders::CustomShader>,
+    ) -> Result<(), shaders::ShaderError> {
+        let (file, source) = match &custom {
+            Some(c) => (
+                c.folder.join(shaders::SCENE_FILE).display().to_string(),
+                c.source.as_str(),
+            ),
+            None => (shaders::SCENE_FILE.to_string(), SCENE_WGSL),
+        };
+        shaders::check(&file, source)?;
+        let keys: Vec<(u32, u32)> = self.shared().pipelines.keys().copied().collect();
+        let made = self.guarded(|| {
+            let module = self
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("scene.wgsl"),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                });
+            let pipelines: HashMap<(u32, u32), Arc<Pipelines>> = keys
+                .iter()
+                .map(|&(msaa, lights)| {
+                    (
+                        (msaa, lights),
+                        Arc::new(self.make_pipelines(&module, msaa, lights)),
+                    )
+                })
+                .collect();
+            (module, pipelines)
+        });
+        let (module, pipelines) = made.map_err(|message| shaders::ShaderError {
+            file,
+            at: None,
+            message: format!("the GPU refuses it: {message}"),
+        })?;
+        let mut shader = self.shader.write().unwrap_or_else(|p| p.into_inner());
+        let mut shared = self.shared();
+        shared.counts.pipelines += 2 * pipelines.len() as u32;
+        shared.pipelines = pipelines;
+        shader.module = module;
+        shader.custom = custom;
+        shader.generation += 1;
+        Ok(())
+    }
+
+    /// The opaque and transparent pipelines of `module` for `msaa` samples and `lights`
+    /// lights on.
+    fn make_pipelines(&self, module: &wgpu::ShaderModule, msaa: u32, lights: u32) -> Pipelines {
         let constants = [("LIGHT_COUNT", lights as f64)];
         let options = || wgpu::PipelineCompilationOptions {
             constants: &constants,
@@ -445,7 +539,7 @@ impl GpuCache {
                     label: Some(label),
                     layout: Some(&self.pipeline_layout),
                     vertex: wgpu::VertexState {
-                        module: &self.shader,
+                        module,
                         entry_point: Some("vs_main"),
                         compilation_options: options(),
                         buffers: &[Some(wgpu::VertexBufferLayout {
@@ -471,7 +565,7 @@ impl GpuCache {
                         ..Default::default()
                     },
                     fragment: Some(wgpu::FragmentState {
-                        module: &self.shader,
+                        module,
                         entry_point: Some("fs_main"),
                         compilation_options: options(),
                         targets: &[Some(wgpu::ColorTargetState {
@@ -484,7 +578,7 @@ impl GpuCache {
                     cache: self.pipeline_cache(),
                 })
         };
-        let pipelines = Arc::new(Pipelines {
+        Pipelines {
             opaque: make("scene (opaque)", None, true),
             // Straight alpha "over": colour blends by alpha, coverage accumulates.
             transparent: make(
@@ -503,15 +597,7 @@ impl GpuCache {
                 }),
                 false,
             ),
-        });
-        let mut shared = self.shared();
-        // Two threads may have made them at once: the first kept wins, the count says so.
-        if let Some(p) = shared.pipelines.get(&key) {
-            return p.clone();
         }
-        shared.counts.pipelines += 2;
-        shared.pipelines.insert(key, pipelines.clone());
-        pipelines
     }
 
     /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.

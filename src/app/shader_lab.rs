@@ -1,0 +1,253 @@
+//! The shader lab: the workbench draws with the WGSL of a folder the user edits, reloaded on
+//! every save. The folder is watched (`notify`: the system's file events, no polling); a save
+//! is checked with naga and the pipelines are made again on a thread; an error is shown with
+//! its line and a caret while the last good shader keeps drawing.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::{Duration, Instant};
+
+use crate::render::GpuCache;
+use crate::render::shaders::{self, COMPOSITE_FILE, SCENE_FILE, ShaderError};
+
+/// What a reload on the thread gives back.
+struct Reloaded {
+    scene: Result<(), ShaderError>,
+    /// composite.wgsl's text, checked (the UI thread makes its pipeline); None where the
+    /// folder has none.
+    composite: Option<Result<String, ShaderError>>,
+    /// When the save was seen.
+    saved: Instant,
+}
+
+#[derive(Default)]
+pub struct ShaderLab {
+    /// The lab's window is shown.
+    pub open: bool,
+    /// The folder drawn from; None: the built-in shaders.
+    pub folder: Option<PathBuf>,
+    /// The last save's problem (the shader before it keeps drawing).
+    pub error: Option<ShaderError>,
+    /// The last reload, said in the window ("reloaded in 40 ms").
+    pub said: Option<String>,
+    /// From a save seen to the shader in use, the last time.
+    pub last_reload: Option<Duration>,
+    /// A save seen and its reload not done yet: the frame after it is the new image.
+    pub reloading: bool,
+    watcher: Option<notify::RecommendedWatcher>,
+    saves: Option<Receiver<Instant>>,
+    results: Option<(Sender<Reloaded>, Receiver<Reloaded>)>,
+    /// Another save came while a reload ran: one more after it.
+    again: Option<Instant>,
+}
+
+impl ShaderLab {
+    /// Draws from `folder` from now on, watching it; the built-in shaders are written there
+    /// first where it has none (`write`, "Edit in folder…"). Errors are the lab's to show.
+    pub fn use_folder(
+        &mut self,
+        folder: &Path,
+        write: bool,
+        cache: &Arc<GpuCache>,
+        ctx: &egui::Context,
+    ) {
+        use notify::Watcher;
+        self.stop_watching();
+        if write && let Err(e) = shaders::write_builtin(folder) {
+            self.error = Some(ShaderError {
+                file: folder.display().to_string(),
+                at: None,
+                message: format!("cannot write the shaders there: {e}"),
+            });
+            return;
+        }
+        let (send, saves) = channel();
+        let wake = ctx.clone();
+        let watched = notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
+            let Ok(event) = event else { return };
+            let ours = event.paths.iter().any(|p| {
+                p.file_name()
+                    .is_some_and(|n| n == SCENE_FILE || n == COMPOSITE_FILE)
+            });
+            // Reads do not change a file; everything else (a save, an editor's rename) may.
+            if ours && !matches!(event.kind, notify::EventKind::Access(_)) {
+                let _ = send.send(Instant::now());
+                wake.request_repaint();
+            }
+        })
+        .and_then(|mut w| {
+            w.watch(folder, notify::RecursiveMode::NonRecursive)
+                .map(|()| w)
+        });
+        match watched {
+            Ok(watcher) => self.watcher = Some(watcher),
+            // Still used, read once: the error says it will not follow saves.
+            Err(e) => {
+                log::warn!("cannot watch {}: {e}", folder.display());
+                self.said = Some(format!(
+                    "cannot watch the folder ({e}): saves are not followed"
+                ));
+            }
+        }
+        self.saves = Some(saves);
+        self.folder = Some(folder.to_path_buf());
+        self.reload(cache, ctx, Instant::now());
+    }
+
+    fn stop_watching(&mut self) {
+        self.watcher = None;
+        self.saves = None;
+        self.again = None;
+    }
+
+    /// The built-in shaders again; the folder is left as it is.
+    pub fn back_to_builtin(
+        &mut self,
+        cache: &Arc<GpuCache>,
+        viewport: Option<&mut super::viewport::ViewportResources>,
+    ) {
+        self.stop_watching();
+        self.folder = None;
+        self.error = None;
+        self.said = Some("the built-in shaders".into());
+        if let Err(e) = cache.set_scene_shader(None) {
+            self.error = Some(e);
+        }
+        if let Some(viewport) = viewport {
+            let _ = viewport.set_composite(None);
+        }
+    }
+
+    /// Starts making the folder's shaders on a thread (one at a time; a save during it is
+    /// reloaded after it).
+    fn reload(&mut self, cache: &Arc<GpuCache>, ctx: &egui::Context, saved: Instant) {
+        let Some(folder) = self.folder.clone() else {
+            return;
+        };
+        if self.reloading {
+            self.again = Some(saved);
+            return;
+        }
+        self.reloading = true;
+        let (send, _) = self.results.get_or_insert_with(channel);
+        let send = send.clone();
+        let (cache, ctx) = (cache.clone(), ctx.clone());
+        std::thread::spawn(move || {
+            let scene = shaders::custom_from(&folder).and_then(|c| cache.set_scene_shader(Some(c)));
+            let composite = folder
+                .join(COMPOSITE_FILE)
+                .exists()
+                .then(|| shaders::read(&folder, COMPOSITE_FILE));
+            let _ = send.send(Reloaded {
+                scene,
+                composite,
+                saved,
+            });
+            ctx.request_repaint();
+        });
+    }
+
+    /// Once a frame: starts a reload for the saves seen, and takes in the reloads done (the
+    /// composite's pipeline is made here, with the viewport's). Returns the time from a save
+    /// to its shader in use, when one came in.
+    pub fn poll(
+        &mut self,
+        cache: &Arc<GpuCache>,
+        ctx: &egui::Context,
+        viewport: Option<&mut super::viewport::ViewportResources>,
+    ) -> Option<Duration> {
+        let latest = self.saves.as_ref().and_then(|r| r.try_iter().last());
+        if let Some(saved) = latest {
+            self.reload(cache, ctx, saved);
+        }
+        let done = self.results.as_ref().and_then(|(_, r)| r.try_iter().last());
+        let done = done?;
+        self.reloading = false;
+        let mut error = done.scene.err();
+        if let (Some(Ok(source)), Some(viewport)) = (&done.composite, viewport)
+            && let Err(e) = viewport.set_composite(Some(source))
+        {
+            error.get_or_insert(ShaderError {
+                file: COMPOSITE_FILE.into(),
+                at: None,
+                message: e,
+            });
+        }
+        if let Some(Err(e)) = done.composite {
+            error.get_or_insert(e);
+        }
+        let took = done.saved.elapsed();
+        self.said = Some(match &error {
+            Some(_) => "the last good shader keeps drawing".into(),
+            None => format!("reloaded in {:.0} ms", took.as_secs_f64() * 1e3),
+        });
+        if error.is_none() {
+            self.last_reload = Some(took);
+        }
+        self.error = error;
+        if let Some(saved) = self.again.take() {
+            self.reload(cache, ctx, saved);
+        }
+        self.error.is_none().then_some(took)
+    }
+
+    /// The lab's window.
+    pub fn window(&mut self, ctx: &egui::Context) -> Option<LabAction> {
+        let mut action = None;
+        let mut open = self.open;
+        egui::Window::new("Shader lab")
+            .open(&mut open)
+            .default_width(460.0)
+            .default_pos([16.0, 48.0])
+            .show(ctx, |ui| {
+                match &self.folder {
+                    Some(folder) => {
+                        ui.label(format!("Drawing with the shaders in {}", folder.display()));
+                        ui.weak("Each save is checked and reloaded; the built-in formula's predictions (the inspector) no longer describe what is drawn.");
+                    }
+                    None => {
+                        ui.label("Drawing with the built-in shaders.");
+                    }
+                }
+                ui.horizontal(|ui| {
+                    if ui
+                        .button("Edit in folder…")
+                        .on_hover_text(format!(
+                            "Write {SCENE_FILE} and {COMPOSITE_FILE} into a folder (keeping any there) and draw with them; every save reloads"
+                        ))
+                        .clicked()
+                    {
+                        action = Some(LabAction::EditInFolder);
+                    }
+                    if ui
+                        .add_enabled(self.folder.is_some(), egui::Button::new("Back to built-in"))
+                        .clicked()
+                    {
+                        action = Some(LabAction::BackToBuiltIn);
+                    }
+                });
+                if let Some(said) = &self.said {
+                    ui.weak(said);
+                }
+                if let Some(error) = &self.error {
+                    ui.colored_label(egui::Color32::from_rgb(255, 110, 100), error.to_string());
+                    if let Some(caret) = error.caret() {
+                        ui.label(
+                            egui::RichText::new(caret)
+                                .monospace()
+                                .color(egui::Color32::from_rgb(255, 170, 160)),
+                        );
+                    }
+                }
+            });
+        self.open = open;
+        action
+    }
+}
+
+/// What the lab's window asks the workbench to do.
+pub enum LabAction {
+    EditInFolder,
+    BackToBuiltIn,
+}

@@ -1,0 +1,156 @@
+//! The WGSL the renderer and the viewport draw with: built in (embedded, so the binary needs
+//! no files), or read from a folder (the shader lab, `--shaders DIR`). A folder's shader is
+//! checked with naga before the GPU sees it; an error names the file, line and column.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use wgpu::naga;
+
+/// The scene's shader, as built in.
+pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
+/// The viewport's composite (the rendered image copied into the window), as built in.
+pub const COMPOSITE_WGSL: &str = include_str!("../../shaders/composite.wgsl");
+
+pub const SCENE_FILE: &str = "scene.wgsl";
+pub const COMPOSITE_FILE: &str = "composite.wgsl";
+
+/// The largest shader file read (the built-in ones are 15 KiB).
+const MAX_SHADER_BYTES: u64 = 4 << 20;
+
+/// A scene shader other than the built-in one: what a picture drawn with it records, so that
+/// `--from` draws it again.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CustomShader {
+    /// The folder it was read from.
+    pub folder: PathBuf,
+    /// `scene.wgsl` as it was drawn with.
+    pub source: String,
+}
+
+/// A shader that cannot be used, said as `scene.wgsl:LINE:COL: message` where naga knows the
+/// place.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{}", self.headline())]
+pub struct ShaderError {
+    /// The file, as the user named it (the folder's path and the file's name).
+    pub file: String,
+    /// 1-based line and column, and the line's text.
+    pub at: Option<(u32, u32, String)>,
+    pub message: String,
+}
+
+impl ShaderError {
+    fn headline(&self) -> String {
+        match &self.at {
+            Some((line, column, _)) => format!("{}:{line}:{column}: {}", self.file, self.message),
+            None => format!("{}: {}", self.file, self.message),
+        }
+    }
+
+    /// The line's text with a caret under the column, for a monospace display.
+    pub fn caret(&self) -> Option<String> {
+        let (_, column, text) = self.at.as_ref()?;
+        let before: String = text
+            .chars()
+            .take(column.saturating_sub(1) as usize)
+            .map(|c| if c == '\t' { '\t' } else { ' ' })
+            .collect();
+        Some(format!("{text}\n{before}^"))
+    }
+}
+
+fn error_chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(cause) = source {
+        let more = cause.to_string();
+        if !text.contains(&more) {
+            text += &format!(": {more}");
+        }
+        source = cause.source();
+    }
+    text
+}
+
+/// Parses and validates `source` as WGSL (naga, the same version wgpu uses); `file` names it
+/// in the error.
+pub fn check(file: &str, source: &str) -> Result<(), ShaderError> {
+    let at = |location: Option<naga::SourceLocation>| {
+        location.map(|l| {
+            let text = source
+                .lines()
+                .nth(l.line_number.saturating_sub(1) as usize)
+                .unwrap_or("")
+                .to_string();
+            (l.line_number, l.line_position, text)
+        })
+    };
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| ShaderError {
+        file: file.to_string(),
+        at: at(e.location(source)),
+        message: e.message().to_string(),
+    })?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .map_err(|e| ShaderError {
+        file: file.to_string(),
+        at: at(e.location(source)),
+        message: error_chain(e.as_inner()),
+    })?;
+    Ok(())
+}
+
+/// `file` of `folder`, read (at most a few MiB) and checked.
+pub fn read(folder: &Path, file: &str) -> Result<String, ShaderError> {
+    let path = folder.join(file);
+    let name = path.display().to_string();
+    if !path.exists() {
+        return Err(ShaderError {
+            file: name,
+            at: None,
+            message: format!(
+                "no such file: the folder needs a {file} (the shader lab's \"Edit in folder…\" writes the built-in one there)"
+            ),
+        });
+    }
+    let bytes = crate::limits::read_file(&path, MAX_SHADER_BYTES).map_err(|e| ShaderError {
+        file: name.clone(),
+        at: None,
+        message: e.to_string(),
+    })?;
+    let source = String::from_utf8(bytes).map_err(|_| ShaderError {
+        file: name.clone(),
+        at: None,
+        message: "not UTF-8 text".into(),
+    })?;
+    check(&name, &source)?;
+    Ok(source)
+}
+
+/// The folder's scene shader, as [`crate::render::GpuCache::set_scene_shader`] takes it.
+pub fn custom_from(folder: &Path) -> Result<CustomShader, ShaderError> {
+    Ok(CustomShader {
+        folder: folder.to_path_buf(),
+        source: read(folder, SCENE_FILE)?,
+    })
+}
+
+/// Writes the built-in shaders into `folder` where it has none of its own yet (a file the user
+/// has is never replaced); returns the files written.
+pub fn write_builtin(folder: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut written = Vec::new();
+    for (file, source) in [(SCENE_FILE, SCENE_WGSL), (COMPOSITE_FILE, COMPOSITE_WGSL)] {
+        let path = folder.join(file);
+        if path.exists() {
+            continue;
+        }
+        crate::output::write_atomically(&path, source.as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
