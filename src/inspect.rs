@@ -173,11 +173,12 @@ pub struct Hit {
     pub distance: f64,
 }
 
-/// The visible objects' triangles in world space, made once for many rays.
+/// The visible objects of a scene, for many rays: each model's BVH (made once, kept with the
+/// model) in its object space.
 pub struct Caster<'a> {
     models: &'a [Option<Arc<Model>>],
-    /// By object: world corners, bounding sphere's centre and radius; None when hidden.
-    objects: Vec<Option<(Vec<DVec3>, DVec3, f64)>>,
+    /// By object: world_from_object, or None when hidden or not read.
+    objects: Vec<Option<glam::DMat4>>,
 }
 
 impl<'a> Caster<'a> {
@@ -187,67 +188,28 @@ impl<'a> Caster<'a> {
             .iter()
             .zip(models)
             .map(|(o, model)| {
-                let model = model.as_ref().filter(|_| o.visible)?;
-                let world = o.world_from_object().as_dmat4();
-                let corners: Vec<DVec3> = model
-                    .mesh
-                    .vertices
-                    .iter()
-                    .map(|v| world.transform_point3(Vec3::from(v.position).as_dvec3()))
-                    .collect();
-                if corners.is_empty() {
-                    return None;
-                }
-                let centre = corners.iter().sum::<DVec3>() / corners.len() as f64;
-                let radius = corners
-                    .iter()
-                    .map(|p| p.distance(centre))
-                    .fold(0.0, f64::max);
-                Some((corners, centre, radius))
+                (o.visible && model.is_some()).then(|| o.world_from_object().as_dmat4())
             })
             .collect();
         Caster { models, objects }
     }
 
-    /// The nearest front-facing (counter-clockwise) triangle on the ray (unit `dir`), in f64
-    /// (Möller–Trumbore), each object's bounding sphere tried first.
+    /// The nearest front-facing (counter-clockwise) triangle on the ray (unit `dir`), in f64.
     pub fn cast(&self, origin: DVec3, dir: DVec3) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
-        for (object, (kept, model)) in self.objects.iter().zip(self.models).enumerate() {
-            let (Some((corners, centre, radius)), Some(model)) = (kept, model) else {
-                continue;
-            };
-            let to_centre = *centre - origin;
-            if (to_centre - to_centre.dot(dir) * dir).length() > radius * 1.01 {
-                continue;
-            }
-            for (triangle, tri) in model.mesh.indices.chunks_exact(3).enumerate() {
-                let [a, b, c] = [0, 1, 2].map(|k| corners[tri[k] as usize]);
-                let (e1, e2) = (b - a, c - a);
-                let p = dir.cross(e2);
-                let det = e1.dot(p);
-                if det < 1e-12 {
-                    continue; // a back face (culled by the renderer), or seen edge-on
-                }
-                let s = origin - a;
-                let u = s.dot(p) / det;
-                let q = s.cross(e1);
-                let v = dir.dot(q) / det;
-                if u < 0.0 || v < 0.0 || u + v > 1.0 {
-                    continue;
-                }
-                let t = e2.dot(q) / det;
-                if t > 0.0 && best.is_none_or(|b| t < b.distance) {
-                    best = Some(Hit {
-                        object,
-                        triangle,
-                        weights: [1.0 - u - v, u, v],
-                        distance: t,
-                    });
-                }
-            }
-        }
-        best
+        self.objects
+            .iter()
+            .zip(self.models)
+            .enumerate()
+            .filter_map(|(object, (world, model))| {
+                let (t, triangle, weights) = model.as_ref()?.ray_hit((*world)?, origin, dir)?;
+                Some(Hit {
+                    object,
+                    triangle,
+                    weights,
+                    distance: t,
+                })
+            })
+            .min_by(|a, b| a.distance.total_cmp(&b.distance))
     }
 
     /// Whether `point` can be seen from `eye`: no surface lies in front of it (by more than

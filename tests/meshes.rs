@@ -361,3 +361,63 @@ fn teapot_normals_point_outward_for_almost_every_vertex() {
         "triangles winding against their normals"
     );
 }
+
+/// The BVH's ray casts meet the triangle trying every triangle meets, at the same distance:
+/// from outside and from inside, objects turned and scaled, rays that miss.
+#[test]
+fn the_bvh_finds_what_trying_every_triangle_finds() {
+    use lightbench::scene::{Object, ShapeKind, Surface as Colour};
+    let mut objects = Vec::new();
+    for kind in [
+        ShapeKind::Sphere,
+        ShapeKind::Torus,
+        ShapeKind::Teapot,
+        ShapeKind::Plane,
+    ] {
+        let mut o = Object::new(
+            kind,
+            Vec3::new(0.3, -0.2, 0.1),
+            Colour::Color(lightbench::scene::Srgb([200; 3])),
+        );
+        o.rotation_deg = Vec3::new(30.0, 50.0, -20.0);
+        o.scale = Vec3::new(1.2, 0.7, 1.0);
+        objects.push(o);
+    }
+    let (mut rays, mut hits) = (0, 0);
+    for object in &objects {
+        let model = mesh::Model::whole(mesh::object_mesh(object, NormalSource::Analytic));
+        let world = object.world_from_object();
+        for i in 0..400 {
+            // Eyes on a sphere of radius 4 (and one inside), looking near the centre.
+            let a = i as f32 * 0.7;
+            let eye = if i % 50 == 0 {
+                Vec3::new(0.3, -0.2, 0.1)
+            } else {
+                Vec3::new(a.cos() * 4.0, (a * 0.37).sin() * 3.0, a.sin() * 4.0)
+            };
+            let aim = Vec3::new((a * 1.3).sin(), (a * 0.9).cos(), (a * 2.1).sin()) * 1.3;
+            let dir = (aim - eye).normalize();
+            let brute = mesh::ray_hit_detail(&model.mesh, world, eye, dir);
+            let bvh = model.ray_hit(world.as_dmat4(), eye.as_dvec3(), dir.as_dvec3());
+            match (brute, bvh) {
+                (None, None) => {}
+                (Some(b), Some((t, triangle, _))) => {
+                    // The same triangle, or one at the same distance (an edge shared).
+                    assert!(
+                        triangle == b.triangle || (t as f32 - b.t).abs() < 1e-4,
+                        "{:?} ray {i}: {triangle} at {t}, every triangle: {b:?}",
+                        object.shape.kind()
+                    );
+                    assert!((t as f32 - b.t).abs() < 1e-4 * b.t.max(1.0));
+                    hits += 1;
+                }
+                (b, v) => panic!(
+                    "{:?} ray {i}: every triangle {b:?}, BVH {v:?}",
+                    object.shape.kind()
+                ),
+            }
+            rays += 1;
+        }
+    }
+    assert!(hits > rays / 4 && hits < rays, "{hits} of {rays}");
+}

@@ -1814,6 +1814,12 @@ fn while_dragging_the_view_is_drawn_cheaper_and_in_full_once_still() {
     assert!(formats.iter().all(|f| *f == (full, 4)), "{formats:?}");
 }
 
+/// Where the tests pin: left of the middle and below it (the inspector's window is on the
+/// right), on the floor or the sphere.
+fn pin_spot(rect: egui::Rect) -> egui::Pos2 {
+    rect.left_center() + egui::vec2(0.3 * rect.width(), 0.2 * rect.height())
+}
+
 #[test]
 fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbit() {
     let mut harness = workbench(Scripted::default());
@@ -1821,9 +1827,8 @@ fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbi
     harness.run();
     let before = harness.render().unwrap();
     let scene = harness.state().scene().clone();
-    // Below the middle of the (narrow) view: the torus or the floor.
     let rect = harness.state().view().viewport_rect.unwrap();
-    let at = rect.center() + egui::vec2(0.0, 0.2 * rect.height());
+    let at = pin_spot(rect);
     // The pointer's readout, then the pin.
     harness.hover_at(at);
     harness.run();
@@ -1840,6 +1845,12 @@ fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbi
     assert_eq!(pinned.object, hover.object);
     // The GPU's pixel is in, and the formula predicts it.
     assert!(pinned.difference.unwrap() <= 1, "{pinned:?}");
+    // It is the pixel the viewport shows (the harness draws one pixel a point).
+    let [x, y] = pinned.pixel;
+    let shown = before
+        .get_pixel(rect.left() as u32 + x, rect.top() as u32 + y)
+        .0;
+    assert_eq!(Some(shown), pinned.gpu);
 
     // The same values as `lightbench inspect` of the scene at the viewport's size.
     let dir = tempfile::tempdir().unwrap();
@@ -1908,11 +1919,7 @@ fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbi
     harness.get_by_label("Clear pins").click();
     harness.run();
     let pane = harness.state().view().pane_rects[0];
-    click_at(
-        &mut harness,
-        pane.center() + egui::vec2(0.0, 0.2 * pane.height()),
-        egui::Modifiers::NONE,
-    );
+    click_at(&mut harness, pin_spot(pane), egui::Modifiers::NONE);
     let inspector = &harness.state().view().inspector;
     assert_eq!(inspector.views.len(), 2);
     assert!(
@@ -2032,11 +2039,7 @@ fn the_shader_lab_reloads_each_save_shows_errors_and_keeps_the_last_good_shader(
     harness.get_by_label("Inspect").click();
     harness.run();
     let rect = harness.state().view().viewport_rect.unwrap();
-    click_at(
-        &mut harness,
-        rect.center() + egui::vec2(0.0, 0.2 * rect.height()),
-        egui::Modifiers::NONE,
-    );
+    click_at(&mut harness, pin_spot(rect), egui::Modifiers::NONE);
     let pinned = harness.state().view().inspector.views[0]
         .inspection
         .clone()
@@ -2066,4 +2069,32 @@ fn the_shader_lab_reloads_each_save_shows_errors_and_keeps_the_last_good_shader(
     harness.run();
     let image = viewport_under_lab(&mut harness);
     assert_viewport_is_render(&harness, &image, "back to built-in");
+}
+
+#[test]
+fn holding_i_inspects_while_it_is_held() {
+    let mut harness = workbench(Scripted::default());
+    let rect = harness.state().view().viewport_rect.unwrap();
+    harness.hover_at(rect.center());
+    let key = |pressed| egui::Event::Key {
+        key: egui::Key::I,
+        physical_key: None,
+        pressed,
+        repeat: false,
+        modifiers: egui::Modifiers::NONE,
+    };
+    harness.event(key(true));
+    harness.run();
+    assert!(harness.state().view().inspector.active());
+    // The inspector's window opens over the view: the view stays where it was.
+    assert_eq!(harness.state().view().viewport_rect, Some(rect));
+    click_at(&mut harness, pin_spot(rect), egui::Modifiers::NONE);
+    assert_eq!(harness.state().view().inspector.pins.len(), 1);
+    harness.event(key(false));
+    harness.run();
+    assert!(!harness.state().view().inspector.active());
+    // A click selects again; the pin stays (and so does the panel).
+    click_at(&mut harness, pin_spot(rect), egui::Modifiers::NONE);
+    assert!(harness.state().view().selected.is_some());
+    assert_eq!(harness.state().view().inspector.pins.len(), 1);
 }

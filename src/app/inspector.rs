@@ -192,15 +192,23 @@ impl Inspector {
                     view.gpu_read = false;
                 }
                 if still && !view.gpu_read {
-                    view.gpu_read = true;
-                    changed = true;
-                    if let (Some(cache), Some(pixel)) = (cache, view.pixel) {
-                        let renderer = self.renderer.get_or_insert_with(|| Renderer::on(cache));
-                        match inspect::inspect_on_gpu(renderer, scene, base_dir, *size, msaa, pixel)
-                        {
-                            Ok((inspection, _)) => view.inspection = inspection,
-                            Err(e) => log::warn!("inspector: the GPU's pixel: {e}"),
+                    match (cache, view.pixel) {
+                        (Some(cache), Some(pixel)) => {
+                            let renderer = self.renderer.get_or_insert_with(|| Renderer::on(cache));
+                            // A mesh file still being read is not read here, on the UI thread:
+                            // the pixel is read in a frame after it has come in.
+                            if renderer.ready(scene, base_dir) {
+                                view.gpu_read = true;
+                                changed = true;
+                                match inspect::inspect_on_gpu(
+                                    renderer, scene, base_dir, *size, msaa, pixel,
+                                ) {
+                                    Ok((inspection, _)) => view.inspection = inspection,
+                                    Err(e) => log::warn!("inspector: the GPU's pixel: {e}"),
+                                }
+                            }
                         }
+                        _ => view.gpu_read = true,
                     }
                 }
                 views.push(view);

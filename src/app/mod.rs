@@ -262,6 +262,27 @@ impl Workbench {
     pub fn sweep_dialog_mut(&mut self) -> &mut sweep_dialog::SweepDialog {
         &mut self.sweep
     }
+    /// The inspector's window, while inspecting or while pins are left: over the view's right
+    /// side at first (a window, so that opening it never moves the view under the pointer).
+    fn inspector_window(&mut self, ctx: &egui::Context) {
+        let inspector = &mut self.view.inspector;
+        if !inspector.active() && inspector.pins.is_empty() {
+            return;
+        }
+        let names: Vec<String> = if self.document.compare.on {
+            (0..self.document.compare.panes.len())
+                .map(|i| format!("pane {}", i + 1))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let rect = self.view.viewport_rect.unwrap_or(ctx.content_rect());
+        egui::Window::new("Inspector")
+            .default_pos(rect.right_top() + egui::vec2(-350.0, 8.0))
+            .default_size([340.0, 420.0])
+            .show(ctx, |ui| inspector.panel_ui(ui, &names));
+    }
+
     pub fn shader_lab(&self) -> &shader_lab::ShaderLab {
         &self.shader_lab
     }
@@ -482,22 +503,6 @@ impl eframe::App for Workbench {
             .resizable(true)
             .default_size(340.0)
             .show(ui, |ui| self.side_panel(ui));
-        if self.view.inspector.active() || !self.view.inspector.pins.is_empty() {
-            let names: Vec<String> = if self.document.compare.on {
-                (0..self.document.compare.panes.len())
-                    .map(|i| format!("pane {}", i + 1))
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            egui::Panel::right("inspector")
-                .resizable(true)
-                .default_size(360.0)
-                .show(ui, |ui| {
-                    ui.heading("Inspector");
-                    self.view.inspector.panel_ui(ui, &names)
-                });
-        }
         let with = view::Surroundings {
             has_gpu: self.render_state.is_some(),
             meshes: &self.meshes,
@@ -515,6 +520,7 @@ impl eframe::App for Workbench {
         }
         self.sweep_window(&ctx);
         self.shader_lab_ui(&ctx);
+        self.inspector_window(&ctx);
         // A drag is one edit: record it when the button is released. An error said before it
         // is about something else now: it goes.
         if self.document.record(ctx.input(|i| i.pointer.any_down()))

@@ -100,6 +100,17 @@ fn pickable(
     }
 }
 
+/// Where the pointer's ray meets `model` of `object` (its BVH).
+fn hit_of(model: &mesh::Model, object: &Object, origin: Vec3, dir: Vec3) -> Option<mesh::RayHit> {
+    let world = object.world_from_object().as_dmat4();
+    let (t, triangle, weights) = model.ray_hit(world, origin.as_dvec3(), dir.as_dvec3())?;
+    Some(mesh::RayHit {
+        t: t as f32,
+        triangle,
+        weights: weights.map(|w| w as f32),
+    })
+}
+
 /// The visible object under the pointer, nearest first.
 pub fn pick(
     meshes: &Meshes,
@@ -116,8 +127,8 @@ pub fn pick(
         .filter(|(_, o)| o.visible)
         .filter_map(|(i, o)| {
             let model = pickable(meshes, o, scene, base_dir)?;
-            let hit = mesh::ray_hit(&model.mesh, o.world_from_object(), origin, dir)?;
-            Some((hit, i))
+            let hit = hit_of(&model, o, origin, dir)?;
+            Some((hit.t, i))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, i)| i)
@@ -153,7 +164,7 @@ pub fn mirror_angle(
         .filter(|(_, o)| o.visible)
         .filter_map(|(i, o)| {
             let model = pickable(meshes, o, scene, base_dir)?;
-            let hit = mesh::ray_hit_detail(&model.mesh, o.world_from_object(), origin, dir)?;
+            let hit = hit_of(&model, o, origin, dir)?;
             Some((hit, (o, i), model))
         })
         .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;

@@ -25,6 +25,8 @@ pub struct Model {
     /// What was read but not used as given (faces without texture coordinates, skipped
     /// triangles), in a person's words.
     pub warnings: Vec<String>,
+    /// For ray casts, made the first time one is asked for.
+    bvh: std::sync::OnceLock<super::bvh::Bvh>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -83,6 +85,7 @@ impl Model {
             mesh,
             parts,
             warnings: Vec::new(),
+            bvh: Default::default(),
         }
     }
 
@@ -106,6 +109,24 @@ impl Model {
             .iter()
             .position(|p| p.indices.contains(&first))
             .unwrap_or(0)
+    }
+
+    /// Where a ray meets a front face of this model placed by `world_from_object`: t along
+    /// `dir`, the triangle and its corners' weights (a BVH, made the first time).
+    pub fn ray_hit(
+        &self,
+        world_from_object: glam::DMat4,
+        origin: glam::DVec3,
+        dir: glam::DVec3,
+    ) -> Option<(f64, usize, [f64; 3])> {
+        self.bvh
+            .get_or_init(|| super::bvh::Bvh::new(&self.mesh))
+            .cast(&self.mesh, world_from_object, origin, dir)
+    }
+
+    /// Makes the ray casts' BVH now (on a thread that reads meshes, not at the first cast).
+    pub fn prepare_ray_casts(&self) {
+        self.bvh.get_or_init(|| super::bvh::Bvh::new(&self.mesh));
     }
 
     pub fn triangles(&self) -> u64 {
@@ -757,6 +778,7 @@ fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
         mesh,
         parts,
         warnings: soup.warnings,
+        bvh: Default::default(),
     })
 }
 

@@ -6,6 +6,7 @@
 //! sphere's poles, where ∂pos/∂s vanishes) the vanishing tangent's direction is taken from its
 //! limit, one small step inside the surface, so the normal there is the true one.
 
+pub mod bvh;
 pub mod file;
 pub mod teapot;
 
@@ -353,6 +354,10 @@ impl Meshes {
             Shape::Mesh(mesh) => file::load(&base_dir.join(&mesh.path), mesh, progress),
             _ => Ok(Model::whole(object_mesh(object, normals))),
         };
+        // A file's ray casts are ready when it is (its thread, not the first pointer move).
+        if let (Ok(model), Some(_)) = (&made, object.shape.mesh_file()) {
+            model.prepare_ray_casts();
+        }
         let mut kept = self.lock();
         let model = match made {
             Ok(model) => Arc::new(model),
@@ -383,18 +388,9 @@ pub struct RayHit {
     pub weights: [f32; 3],
 }
 
-/// Where a ray meets a front face of `mesh` (counter-clockwise towards the ray's origin), as
-/// the distance along `dir` (a unit vector), or None. Möller–Trumbore, brute force: for picking.
-pub fn ray_hit(
-    mesh: &Mesh,
-    world_from_object: glam::Mat4,
-    origin: glam::Vec3,
-    dir: glam::Vec3,
-) -> Option<f32> {
-    ray_hit_detail(mesh, world_from_object, origin, dir).map(|hit| hit.t)
-}
-
-/// As [`ray_hit`], with the triangle and the weights (to interpolate normals, say).
+/// Where a ray meets a front face of `mesh` (counter-clockwise towards the ray's origin): the
+/// distance along `dir` (a unit vector), the triangle and its weights. Brute force, every
+/// triangle: the reference [`Model::ray_hit`]'s BVH is checked against.
 pub fn ray_hit_detail(
     mesh: &Mesh,
     world_from_object: glam::Mat4,
