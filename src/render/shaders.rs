@@ -74,8 +74,20 @@ fn error_chain(error: &dyn std::error::Error) -> String {
 }
 
 /// Parses and validates `source` as WGSL (naga, the same version wgpu uses); `file` names it
-/// in the error.
+/// in the error. A panic inside naga on some odd text is an error too, not the end of the
+/// window.
 pub fn check(file: &str, source: &str) -> Result<(), ShaderError> {
+    crate::assets::without_panic(|| check_unguarded(file, source)).unwrap_or_else(|| {
+        Err(ShaderError {
+            file: file.to_string(),
+            at: None,
+            message: "the WGSL checker (naga) failed on this text; look for an unusual construct"
+                .into(),
+        })
+    })
+}
+
+fn check_unguarded(file: &str, source: &str) -> Result<(), ShaderError> {
     let at = |location: Option<naga::SourceLocation>| {
         location.map(|l| {
             let text = source
