@@ -378,11 +378,17 @@ fn panes_of(
                 .map_err(|e| CliError::Usage(format!("--pane {text}: {e}")))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    // Three or four panes side by side are too narrow: the grid, as the window lays them out.
+    let arrangement = if panes.len() > 2 {
+        crate::compare::Arrangement::Grid
+    } else {
+        crate::compare::Arrangement::SideBySide
+    };
     let compare = crate::compare::Compare {
         on: true,
         panes,
         object,
-        ..Default::default()
+        arrangement,
     };
     compare
         .check(scene)

@@ -209,9 +209,14 @@ impl Default for Compare {
 const NEW_PANE_EXPONENTS: [f32; 4] = [10.0, 100.0, 400.0, 1000.0];
 
 impl Compare {
-    /// 2 to 4 panes: new ones start from the last, with a sharper exponent.
+    /// 2 to 4 panes: new ones start from the last, with a sharper exponent. Going from two
+    /// panes to more lays them out in the 2 × 2 grid (side by side, a third or fourth pane is
+    /// too narrow to show the scene); the arrangement can be changed back.
     pub fn set_count(&mut self, count: usize) {
         let count = count.clamp(2, MAX_PANES);
+        if self.panes.len() <= 2 && count > 2 {
+            self.arrangement = Arrangement::Grid;
+        }
         while self.panes.len() < count {
             let mut pane = self.panes.last().cloned().unwrap_or_default();
             pane.exponent = NEW_PANE_EXPONENTS[self.panes.len()];

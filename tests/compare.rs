@@ -85,7 +85,8 @@ fn panes_share_the_picture_side_by_side_or_two_by_two() {
     compare.set_count(4);
     assert_eq!(compare.panes.len(), 4);
     assert!(compare.panes[3].exponent > compare.panes[2].exponent);
-    compare.arrangement = Arrangement::Grid;
+    // More than two panes are laid out in the grid.
+    assert_eq!(compare.arrangement, Arrangement::Grid);
     assert_eq!(
         compare.boxes(100, 60),
         [

@@ -955,8 +955,15 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
     assert!(harness.state().scene().camera.eye.distance(eye) > 0.1);
     assert_panes_show_their_scenes(&mut harness);
 
-    // 4 panes, 2 × 2; undo takes the edits of the panes back too.
+    // 4 panes: the 2 × 2 grid unless asked otherwise; undo takes the edits of the panes back
+    // too.
     harness.get_by_label("4").click();
+    harness.run();
+    assert_eq!(
+        harness.state().compare().arrangement,
+        lightbench::compare::Arrangement::Grid
+    );
+    harness.get_by_label("side by side").click();
     harness.run();
     harness.get_by_label("2 × 2 grid").click();
     harness.run();
@@ -970,6 +977,7 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
     harness.run();
     assert_eq!(harness.state().compare().panes.len(), 4);
     assert_eq!(harness.state().view().pane_rects.len(), 4);
+    harness.state_mut().undo();
     harness.state_mut().undo();
     harness.state_mut().undo();
     harness.run();
@@ -2097,4 +2105,138 @@ fn holding_i_inspects_while_it_is_held() {
     click_at(&mut harness, pin_spot(rect), egui::Modifiers::NONE);
     assert!(harness.state().view().selected.is_some());
     assert_eq!(harness.state().view().inspector.pins.len(), 1);
+}
+
+#[test]
+fn the_selection_outline_is_hidden_behind_nearer_objects() {
+    use lightbench::scene::ShapeKind;
+    let mut harness = workbench(Scripted::default());
+    let plain = harness.render().unwrap();
+    let scene = harness.state().scene().clone();
+    let floor = scene
+        .objects
+        .iter()
+        .position(|o| o.shape.kind() == ShapeKind::Plane)
+        .unwrap();
+    // The floor, near the bottom of the view.
+    let rect = harness.state().view().viewport_rect.unwrap();
+    click_at(
+        &mut harness,
+        rect.center_bottom() - egui::vec2(0.0, 40.0),
+        egui::Modifiers::NONE,
+    );
+    assert_eq!(harness.state().view().selected, Some(floor));
+    let outlined = harness.render().unwrap();
+    // Along the floor's far edge, which passes behind the sphere and the torus: whether each
+    // point is hidden, by every triangle of every other object.
+    let o = &scene.objects[floor];
+    let half = o.shape.half_extents();
+    let world = o.world_from_object();
+    let eye = scene.camera.eye;
+    let hidden = |p: glam::Vec3| {
+        let to = p - eye;
+        scene.objects.iter().enumerate().any(|(i, other)| {
+            let model = lightbench::mesh::Meshes::default()
+                .get(other, scene.normals, Path::new("."))
+                .unwrap();
+            i != floor
+                && lightbench::mesh::ray_hit_detail(
+                    &model.mesh,
+                    other.world_from_object(),
+                    eye,
+                    to.normalize(),
+                )
+                .is_some_and(|h| h.t < to.length() * 0.999)
+        })
+    };
+    let samples: Vec<(bool, bool)> = (0..=200)
+        .filter_map(|k| {
+            let x = -half.x + 2.0 * half.x * k as f32 / 200.0;
+            let p = world.transform_point3(glam::Vec3::new(x, half.y, -half.z));
+            let at = on_screen(&harness, p);
+            rect.shrink(4.0).contains(at).then(|| {
+                let (px, py) = (at.x.round() as u32, at.y.round() as u32);
+                (
+                    hidden(p),
+                    plain.get_pixel(px, py) != outlined.get_pixel(px, py),
+                )
+            })
+        })
+        .collect();
+    // Away from where hidden turns to seen (the line's width), hidden points are not drawn and
+    // seen ones are.
+    let (mut hidden_clear, mut seen_drawn) = (0, 0);
+    for w in samples.windows(5) {
+        let (h, drawn) = w[2];
+        if w.iter().any(|s| s.0 != h) {
+            continue;
+        }
+        if h {
+            assert!(
+                !drawn,
+                "the outline is drawn over a nearer object: {samples:?}"
+            );
+            hidden_clear += 1;
+        } else {
+            seen_drawn += usize::from(drawn);
+        }
+    }
+    assert!(
+        hidden_clear > 5 && seen_drawn > 20,
+        "{hidden_clear} {seen_drawn}"
+    );
+}
+
+/// Every character outside ASCII in the string literals of `src/` (what the window may show).
+fn characters_in_source_strings() -> std::collections::BTreeSet<char> {
+    fn visit(dir: &Path, found: &mut std::collections::BTreeSet<char>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                visit(&path, found);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                for line in std::fs::read_to_string(&path).unwrap().lines() {
+                    if line.trim_start().starts_with("//") {
+                        continue;
+                    }
+                    let (mut inside, mut escaped) = (false, false);
+                    for c in line.chars() {
+                        match c {
+                            '"' if !escaped => inside = !inside,
+                            c if inside && !c.is_ascii() => {
+                                found.insert(c);
+                            }
+                            _ => {}
+                        }
+                        escaped = c == '\\' && !escaped;
+                    }
+                }
+            }
+        }
+    }
+    let mut found = std::collections::BTreeSet::new();
+    visit(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
+        &mut found,
+    );
+    found
+}
+
+#[test]
+fn the_window_has_every_glyph_its_controls_use() {
+    let harness = workbench(Scripted::default());
+    let mut wanted = characters_in_source_strings();
+    assert!(wanted.contains(&'Σ') && wanted.contains(&'…'), "{wanted:?}");
+    // egui's colour picker's copy button.
+    wanted.insert('📋');
+    harness.ctx.fonts_mut(|fonts| {
+        for font in [
+            egui::FontId::proportional(14.0),
+            egui::FontId::monospace(12.0),
+        ] {
+            for c in &wanted {
+                assert!(fonts.has_glyph(&font, *c), "{font:?} has no {c}");
+            }
+        }
+    });
 }

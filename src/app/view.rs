@@ -224,7 +224,7 @@ impl View {
         }
         if self.show_markers {
             for (scene, pane_rect) in scenes.iter().zip(&self.pane_rects) {
-                self.overlays(ui, scene, *pane_rect);
+                self.overlays(ui, scene, with.meshes, &base_dir, *pane_rect);
             }
         }
         let pointer = response
@@ -431,13 +431,23 @@ impl View {
         }
     }
 
-    /// The light's marker and the selection's outline, drawn over the image.
-    fn overlays(&self, ui: &egui::Ui, scene: &Scene, rect: Rect) {
+    /// The light's marker and the selection's outline, drawn over the image. The outline is
+    /// hidden where an object is in front of it (a ray from the eye to points along each edge).
+    fn overlays(
+        &self,
+        ui: &egui::Ui,
+        scene: &Scene,
+        meshes: &Meshes,
+        base_dir: &std::path::Path,
+        rect: Rect,
+    ) {
         let painter = ui.painter_at(rect);
         if let Some(i) = self.selected.filter(|&i| i < scene.objects.len()) {
-            let corners =
-                navigation::bounding_box(scene, i).map(|c| navigation::project(scene, rect, c));
+            let corners = navigation::bounding_box(scene, i);
+            let models = crate::inspect::models(scene, meshes, base_dir, false);
+            let caster = crate::inspect::Caster::new(scene, &models);
             let stroke = Stroke::new(1.5, Color32::from_rgb(80, 200, 255));
+            const STEPS: usize = 16;
             for (a, b) in [
                 (0, 1),
                 (2, 3),
@@ -452,8 +462,19 @@ impl View {
                 (2, 6),
                 (3, 7),
             ] {
-                if let (Some(a), Some(b)) = (corners[a], corners[b]) {
-                    painter.line_segment([a, b], stroke);
+                let points: Vec<Option<egui::Pos2>> = (0..=STEPS)
+                    .map(|k| {
+                        let at = corners[a].lerp(corners[b], k as f32 / STEPS as f32);
+                        caster
+                            .visible_from(scene.camera.eye, at)
+                            .then(|| navigation::project(scene, rect, at))
+                            .flatten()
+                    })
+                    .collect();
+                for pair in points.windows(2) {
+                    if let [Some(p), Some(q)] = pair {
+                        painter.line_segment([*p, *q], stroke);
+                    }
                 }
             }
         }
