@@ -389,6 +389,7 @@ fn panes_of(
         panes,
         object,
         arrangement,
+        framing: crate::compare::Framing::KeepWidth,
     };
     compare
         .check(scene)

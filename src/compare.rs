@@ -21,6 +21,8 @@ pub const COLOURS: [[u8; 3]; 4] = [
     [235, 110, 220],
 ];
 pub const MAX_PANES: usize = 4;
+/// The widest vertical field of view a narrow pane is given.
+const MAX_FRAMED_FOV_DEG: f32 = 170.0;
 
 /// One pane: what it sets instead of the scene's values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -172,6 +174,25 @@ pub enum Arrangement {
     Grid,
 }
 
+/// How a pane narrower than the whole view frames the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Framing {
+    /// As the whole view does: the same horizontal field of view, more seen above and below.
+    #[default]
+    KeepWidth,
+    /// The camera's vertical field of view, cropped at the sides: how compare pictures were
+    /// framed before `framing` was stored (those pictures keep it).
+    Crop,
+}
+
+impl Framing {
+    /// What a compare setting stored without a `framing` had.
+    fn before_it_was_stored() -> Framing {
+        Framing::Crop
+    }
+}
+
 /// Compare mode's settings: on or off, the panes, their arrangement.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -179,6 +200,9 @@ pub struct Compare {
     pub on: bool,
     pub panes: Vec<Pane>,
     pub arrangement: Arrangement,
+    /// Pictures and sessions from before it was stored crop; new compare settings keep width.
+    #[serde(default = "Framing::before_it_was_stored")]
+    pub framing: Framing,
     /// The object whose material the panes set; None for every object.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub object: Option<usize>,
@@ -200,6 +224,7 @@ impl Default for Compare {
                 },
             ],
             arrangement: Arrangement::SideBySide,
+            framing: Framing::KeepWidth,
             object: None,
         }
     }
@@ -254,6 +279,25 @@ impl Compare {
             Some(pane) => pane.scene(base, self.object),
             None => base.clone(),
         }
+    }
+
+    /// The scene pane `i` shows in a view (or picture) of `whole` pixels: its own values, and
+    /// the camera's vertical field of view widened where the pane is narrower than the whole,
+    /// so that it frames the scene as the whole view would (with [`Framing::KeepWidth`]).
+    pub fn framed_scene(&self, i: usize, base: &Scene, whole: [u32; 2]) -> Scene {
+        let mut scene = self.pane_scene(i, base);
+        let Some([_, _, w, h]) = self.boxes(whole[0], whole[1]).get(i).copied() else {
+            return scene;
+        };
+        let whole_aspect = whole[0].max(1) as f32 / whole[1].max(1) as f32;
+        let pane_aspect = w as f32 / h as f32;
+        if self.framing == Framing::KeepWidth && pane_aspect < whole_aspect {
+            let half = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
+            let widened = 2.0 * (half * whole_aspect / pane_aspect).atan();
+            // Below 180°, as a camera must be (a sliver of a pane sees what it can).
+            scene.camera.fov_y_deg = widened.to_degrees().min(MAX_FRAMED_FOV_DEG);
+        }
+        scene
     }
 
     /// Columns × rows of the arrangement.
@@ -322,7 +366,7 @@ pub fn render_picture(
         };
         let mut image = capture::capture_image(
             renderer,
-            &compare.pane_scene(i, scene),
+            &compare.framed_scene(i, scene, [settings.width, settings.height]),
             base_dir,
             &pane_settings,
         )?;

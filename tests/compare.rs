@@ -293,3 +293,37 @@ fn render_with_panes_on_the_command_line_makes_a_compare_picture() {
     );
     common::assert_error(&far, &["--pane", "object 5"]);
 }
+
+/// A pane narrower than the whole view sees what the whole view sees across: its vertical
+/// field of view widens; stored compare settings without `framing` (older pictures) crop.
+#[test]
+fn narrow_panes_keep_the_views_width() {
+    use lightbench::compare::Framing;
+    let scene = Scene::default();
+    let compare = Compare {
+        on: true,
+        ..Compare::default()
+    };
+    assert_eq!(compare.framing, Framing::KeepWidth);
+    let whole = [1200, 600];
+    let half = |deg: f32| (deg.to_radians() / 2.0).tan();
+    for i in 0..2 {
+        let framed = compare.framed_scene(i, &scene, whole);
+        // Each pane is 600x600 (aspect 1) of a 2:1 view: tan(fov/2) doubles.
+        let ratio = half(framed.camera.fov_y_deg) / half(scene.camera.fov_y_deg);
+        assert!((ratio - 2.0).abs() < 1e-4, "{ratio}");
+        framed.validate().unwrap();
+    }
+    // The 2 × 2 grid's panes have the whole view's shape: nothing changes.
+    let mut grid = compare.clone();
+    grid.set_count(4);
+    assert_eq!(grid.framed_scene(3, &scene, whole).camera, scene.camera);
+    // Cropped, as before.
+    let old: Compare = serde_json::from_str(r#"{"on": true, "panes": [{}, {}]}"#).unwrap();
+    assert_eq!(old.framing, Framing::Crop);
+    assert_eq!(old.framed_scene(0, &scene, whole).camera, scene.camera);
+    // A sliver of a pane stays a valid camera.
+    let sliver = compare.framed_scene(0, &scene, [4000, 10]);
+    assert!(sliver.camera.fov_y_deg < 180.0);
+    sliver.validate().unwrap();
+}

@@ -10,7 +10,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use lightbench::compare::{Arrangement, Compare, Pane};
+use lightbench::compare::{Arrangement, Compare, Framing, Pane};
 use lightbench::scene::{ColorSpace, Scene, Shading};
 use sha2::{Digest, Sha256};
 
@@ -156,6 +156,7 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
             },
         ],
         arrangement: Arrangement::Grid,
+        framing: Framing::Crop,
         object: None,
     };
     hashes.insert(
@@ -323,6 +324,8 @@ fn old_compare() -> Compare {
             },
         ],
         arrangement: Arrangement::SideBySide,
+        // How every compare picture was framed before `framing` was stored.
+        framing: Framing::Crop,
         object: None,
     }
 }

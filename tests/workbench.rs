@@ -2240,3 +2240,46 @@ fn the_window_has_every_glyph_its_controls_use() {
         }
     });
 }
+
+#[test]
+fn compare_panes_frame_the_scene_as_the_single_view_does() {
+    let mut harness = workbench(Scripted::default());
+    let whole = harness.state().view().viewport_rect.unwrap();
+    let scene = harness.state().scene().clone();
+    // Where an object's centre shows, as a share of the rect's width from its left.
+    let across = |scene: &Scene, rect: egui::Rect, world: glam::Vec3| {
+        let clip =
+            lightbench::render::uniforms::clip_from_view(scene, rect.width() / rect.height())
+                * lightbench::render::uniforms::view_from_world(scene);
+        (clip.project_point3(world).x + 1.0) / 2.0
+    };
+    let centres: Vec<glam::Vec3> = scene.objects.iter().skip(1).map(|o| o.position).collect();
+    let single: Vec<f32> = centres.iter().map(|c| across(&scene, whole, *c)).collect();
+    harness.get_by_label("Compare panes").click();
+    harness.run();
+    let rects = harness.state().view().pane_rects.clone();
+    assert_eq!(rects.len(), 2);
+    for (i, rect) in rects.iter().enumerate() {
+        let pane = harness.state().pane_scene(i);
+        for (c, s) in centres.iter().zip(&single) {
+            let a = across(&pane, *rect, *c);
+            assert!(
+                (a - s).abs() < 0.01,
+                "pane {i}: {a} across, the single view {s}"
+            );
+        }
+    }
+    // Panes still show what `lightbench render` draws of their scenes.
+    assert_panes_show_their_scenes(&mut harness);
+    // Four panes: the grid, and each pane shows the sphere's highlight.
+    harness.get_by_label("4").click();
+    harness.run();
+    let rects = harness.state().view().pane_rects.clone();
+    assert_eq!(rects.len(), 4);
+    harness.state_mut().view_mut().show_markers = false;
+    harness.run();
+    for (i, rect) in rects.iter().enumerate() {
+        let image = window_part(&mut harness, *rect);
+        assert!(highlight_pixels(&image) > 0, "pane {i} shows no highlight");
+    }
+}

@@ -163,11 +163,12 @@ impl Document {
         }
     }
 
-    /// The scene pane `i` shows: the scene itself unless comparing.
-    pub fn pane_scene(&self, i: usize) -> Scene {
-        match self.compare.panes.get(i).filter(|_| self.compare.on) {
-            Some(pane) => pane.scene(&self.scene, self.compare.object),
-            None => self.scene.clone(),
+    /// The scene pane `i` shows in a viewport of `whole` pixels: the scene itself unless
+    /// comparing.
+    pub fn pane_scene(&self, i: usize, whole: [u32; 2]) -> Scene {
+        match self.compare.on && i < self.compare.panes.len() {
+            true => self.compare.framed_scene(i, &self.scene, whole),
+            false => self.scene.clone(),
         }
     }
 }

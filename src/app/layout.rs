@@ -40,7 +40,7 @@ impl Workbench {
                 section("Specular lobe").show(ui, |ui| {
                     let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected);
                     let hover = self.view.hover.and_then(|h| {
-                        let scene = doc.pane_scene(h.pane);
+                        let scene = doc.pane_scene(h.pane, self.view.viewport_px);
                         Some(lobe::Pointed {
                             curve: h.pane,
                             from_mirror_deg: h.angle_deg,

@@ -39,7 +39,7 @@ pub use gallery::{Gallery, PictureSettings, PictureSize, Shot};
 pub use view::{Hover, View};
 pub use window::{repair_session_file, run, wgpu_configuration};
 
-use crate::compare::Compare;
+use crate::compare::{self, Compare};
 use crate::mesh::Meshes;
 use crate::render::{GpuCache, ResourceCounts};
 use crate::scene::{Camera, Scene};
@@ -156,6 +156,12 @@ impl Workbench {
                 // Panes a picture could not carry are not taken from a session either.
                 let compare = Some(session.compare)
                     .filter(|c| c.check(&session.scene).is_ok())
+                    .map(|c| compare::Compare {
+                        // The window frames panes as the whole view (a session from before
+                        // framing was stored says crop).
+                        framing: compare::Framing::KeepWidth,
+                        ..c
+                    })
                     .unwrap_or_default();
                 Document::new(
                     session.scene,
@@ -328,9 +334,10 @@ impl Workbench {
     pub fn status(&self) -> Option<&Status> {
         self.status.as_ref()
     }
-    /// The scene pane `i` shows: the scene itself unless comparing.
+    /// The scene pane `i` shows (framed for the viewport's size): the scene itself unless
+    /// comparing.
     pub fn pane_scene(&self, i: usize) -> Scene {
-        self.document.pane_scene(i)
+        self.document.pane_scene(i, self.view.viewport_px)
     }
     /// Whether background work (a picture or a save) is still going.
     pub fn busy(&self) -> bool {

@@ -196,7 +196,7 @@ impl View {
         self.navigate(ui, doc, with.meshes, rect, &response);
 
         // Each pane's scene once a frame, after navigation has moved the camera.
-        let scenes: Vec<Scene> = (0..panes.len()).map(|i| doc.pane_scene(i)).collect();
+        let scenes: Vec<Scene> = (0..panes.len()).map(|i| doc.pane_scene(i, size)).collect();
         let base_dir = doc.base_dir();
         // Cheaper while the scenes keep changing; full quality once they have been still.
         let now = ui.input(|i| i.time);
@@ -346,7 +346,7 @@ impl View {
             // Decided where the button went down, not where the pointer is by now.
             let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
             let pane = origin.map_or(0, |p| self.pane_at(p));
-            let pane_scene = doc.pane_scene(pane);
+            let pane_scene = doc.pane_scene(pane, self.viewport_px);
             let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
             let near_light = origin.and_then(|p| self.light_at(&pane_scene, pane_rect, p));
             let ctrl = ui.input(|i| i.modifiers.command);
@@ -373,7 +373,7 @@ impl View {
                 }
                 Some(Drag::MoveLight { pane, light }) => {
                     let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
-                    let pane_scene = doc.pane_scene(pane);
+                    let pane_scene = doc.pane_scene(pane, self.viewport_px);
                     if let (Some(p), Some(mut moved)) =
                         (pointer, pane_scene.lights.get(light).cloned())
                     {
@@ -413,7 +413,7 @@ impl View {
         {
             let pane = self.pane_at(p);
             let pane_rect = self.pane_rects.get(pane).copied().unwrap_or(rect);
-            let scene = doc.pane_scene(pane);
+            let scene = doc.pane_scene(pane, self.viewport_px);
             if self.inspector.active() {
                 let size = self.pane_sizes.get(pane).copied().unwrap_or([1, 1]);
                 self.inspector
