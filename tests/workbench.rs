@@ -698,7 +698,11 @@ fn workbench_keeping_captures_in(dir: &Path) -> Harness<'static, Workbench> {
 
 #[test]
 fn a_picture_is_the_scene_without_the_ui() {
-    let mut harness = workbench(Scripted::default());
+    // A folder whose path is the same at every run and on every machine: the gallery's strip
+    // shows it (and the snapshot below with it).
+    let kept = Path::new("/tmp/lightbench-gallery-snapshot");
+    let _ = std::fs::remove_dir_all(kept);
+    let mut harness = workbench_keeping_captures_in(kept);
     // The viewport's size when the picture is taken (the gallery then takes some of its room).
     let rect = harness.state().view().viewport_rect.unwrap();
     harness.get_by_label("Take a picture").click();
@@ -2282,4 +2286,27 @@ fn compare_panes_frame_the_scene_as_the_single_view_does() {
         let image = window_part(&mut harness, *rect);
         assert!(highlight_pixels(&image) > 0, "pane {i} shows no highlight");
     }
+}
+
+#[test]
+fn the_gallery_says_where_its_captures_are_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = workbench_keeping_captures_in(dir.path());
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let folder = dir.path().display().to_string();
+    harness.get_by_label(&format!("in {folder}"));
+    harness.get_by_label("Copy folder path").click();
+    harness.run();
+    assert_eq!(
+        harness.state().status().map(|s| s.text.clone()),
+        Some(format!("Copied {folder}"))
+    );
+    // The large view names the capture's own file.
+    harness.get_by_label("Capture 1").click();
+    harness.run();
+    let file = harness.state().gallery().shots[0].file.clone();
+    assert!(file.starts_with(dir.path()));
+    harness.get_by_label(&format!("kept as {}", file.display()));
+    harness.get_by_label("Copy path");
 }

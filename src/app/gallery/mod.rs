@@ -407,6 +407,17 @@ impl Gallery {
                 )
                 .on_hover_text(why.as_str());
             }
+            // Where the captures not yet saved are, and their path for a file manager.
+            let folder = self.folder.display().to_string();
+            ui.weak(format!("in {folder}"));
+            if ui
+                .small_button("Copy folder path")
+                .on_hover_text("Put the folder's path on the clipboard")
+                .clicked()
+            {
+                ui.ctx().copy_text(folder.clone());
+                said = Some(Ok(format!("Copied {folder}")));
+            }
             if ui
                 .add_enabled(!self.shots.is_empty(), egui::Button::new("Save all…"))
                 .clicked()
@@ -457,6 +468,17 @@ impl Gallery {
             .open(&mut open)
             .show(ctx, |ui| {
                 ui.label(self.shots[i].describe());
+                ui.horizontal(|ui| {
+                    let file = self.shots[i].file.display().to_string();
+                    ui.weak(format!("kept as {file}"));
+                    if ui
+                        .small_button("Copy path")
+                        .on_hover_text("Put the capture's file path on the clipboard")
+                        .clicked()
+                    {
+                        ui.ctx().copy_text(file);
+                    }
+                });
                 if let Some(saved) = &self.shots[i].saved_to {
                     ui.weak(format!("saved as {}", saved.display()));
                 }
