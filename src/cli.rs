@@ -657,6 +657,8 @@ fn sweep_spec(args: &SweepArgs) -> Result<(Scene, PathBuf, crate::sweep::SweepSp
         cell,
         msaa: args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4),
         wrap: args.wrap.or(stored.as_ref().and_then(|s| s.wrap)),
+        // A sheet rendered again keeps its title's layout (and so its pixels).
+        title: stored.as_ref().map_or(Default::default(), |s| s.title),
     };
     spec.check()?;
     Ok((scene, base_dir, spec))

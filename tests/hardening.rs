@@ -48,6 +48,7 @@ fn a_picture_claiming_msaa_8_is_an_error_not_a_panic() {
         cell: [32, 24],
         msaa: 8,
         wrap: None,
+        title: Default::default(),
     };
     write_picture(
         &dir.path().join("sheet.png"),
@@ -71,6 +72,7 @@ fn a_sheet_with_no_values_or_too_many_is_an_error() {
         cell: [16, 16],
         msaa: 1,
         wrap: None,
+        title: Default::default(),
     };
     spec.across.values.clear();
     write_picture(

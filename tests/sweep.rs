@@ -21,6 +21,7 @@ fn spec(across: &str, down: Option<&str>, cell: [u32; 2]) -> SweepSpec {
         cell,
         msaa: 4,
         wrap: None,
+        title: Default::default(),
     }
 }
 
@@ -391,6 +392,7 @@ fn sweeps_vary_materials_and_lights() {
         cell: [32, 24],
         msaa: 1,
         wrap: None,
+        title: Default::default(),
     };
     let cells = spec.cells(&scene).unwrap();
     assert_eq!(cells.len(), 6);
@@ -410,6 +412,7 @@ fn sweeps_vary_materials_and_lights() {
         cell: [32, 24],
         msaa: 1,
         wrap: None,
+        title: Default::default(),
     }
     .cells(&scene)
     .unwrap();
@@ -439,4 +442,32 @@ fn sweeps_vary_materials_and_lights() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("lights.3.on"), "{e}");
+}
+
+/// A sheet of two narrow cells: its title wraps, and every line fits the sheet.
+#[test]
+fn a_narrow_sheets_title_wraps_within_it() {
+    let scene = Scene::default();
+    let spec = SweepSpec {
+        across: Vary::parse("exponent=10,100", &scene).unwrap(),
+        down: None,
+        cell: [160, 120],
+        msaa: 4,
+        wrap: None,
+        title: Default::default(),
+    };
+    let font = Font::default();
+    let layout = Layout::new(&font, &spec, &scene, &spec.cells(&scene).unwrap());
+    let room = (layout.width - 2 * layout.margin) as f32;
+    for line in &layout.title_lines {
+        assert!(
+            font.width(line, layout.title_px) <= room,
+            "{line:?} wider than {room}"
+        );
+    }
+    let all = layout.title_lines.join(" ");
+    assert!(
+        all.contains("cells 160x120") && all.contains("MSAA 4"),
+        "{all}"
+    );
 }

@@ -18,6 +18,7 @@ fuzz_target!(|data: &[u8]| {
             cell: [16, 16],
             msaa: 1,
             wrap: None,
+            title: Default::default(),
         };
         spec.check_against(&scene).expect("a parsed vary passes the stored checks");
         let cells = spec.cells(&scene).expect("a checked spec makes its cells");

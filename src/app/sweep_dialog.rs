@@ -64,6 +64,7 @@ impl SweepDialog {
             cell: self.cell,
             msaa,
             wrap: None,
+            title: Default::default(),
         };
         spec.check().map_err(|e| e.to_string())?;
         Ok(spec)

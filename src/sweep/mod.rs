@@ -55,6 +55,27 @@ pub struct SweepSpec {
     /// presets, say) instead of one long row.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wrap: Option<u32>,
+    /// How the title's first line (what varies, the cells, MSAA) is laid out; sheets made
+    /// before it was stored kept it on one line, cut at a narrow sheet's edge.
+    #[serde(default = "TitleLayout::before_it_was_stored")]
+    pub title: TitleLayout,
+}
+
+/// How a sheet's title lays out what varies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TitleLayout {
+    /// Wrapped between its parts to the sheet's width.
+    #[default]
+    Wrapped,
+    /// One line, however narrow the sheet.
+    OneLine,
+}
+
+impl TitleLayout {
+    fn before_it_was_stored() -> TitleLayout {
+        TitleLayout::OneLine
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -367,13 +388,30 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
     let varied: Vec<&str> = std::iter::once(spec.across.field.as_str())
         .chain(spec.down.as_ref().map(|d| d.field.as_str()))
         .collect();
-    let mut items = vec![format!(
-        "lightbench sweep: {}, cells {}x{}, MSAA {}",
-        spec.describe(),
-        spec.cell[0],
-        spec.cell[1],
-        spec.msaa
-    )];
+    // What varies and how: one line where it fits, else wrapped between its parts (a sheet of
+    // two narrow cells is narrower than the line).
+    let head = [
+        format!("lightbench sweep: {}", spec.describe()),
+        format!("cells {}x{}", spec.cell[0], spec.cell[1]),
+        format!("MSAA {}", spec.msaa),
+    ];
+    let mut items: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for part in head {
+        let candidate = if line.is_empty() {
+            part.clone()
+        } else {
+            format!("{line}, {part}")
+        };
+        let wraps = spec.title == TitleLayout::Wrapped;
+        if wraps && font.width(&candidate, px) > width && !line.is_empty() {
+            items.push(format!("{line},"));
+            line = format!("       {part}");
+        } else {
+            line = candidate;
+        }
+    }
+    items.push(line);
     let fixed = [
         "shading",
         "color_space",
