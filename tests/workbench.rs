@@ -2310,3 +2310,41 @@ fn the_gallery_says_where_its_captures_are_kept() {
     harness.get_by_label(&format!("kept as {}", file.display()));
     harness.get_by_label("Copy path");
 }
+
+#[test]
+fn the_large_view_fills_its_window_zooms_about_the_pointer_and_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = workbench_keeping_captures_in(dir.path());
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    harness.get_by_label("Capture 1").click();
+    harness.run();
+    let image = harness.get_by_label("The capture, large").rect();
+    // Larger than the fixed 720x480 it had, in a 1000x1000 window.
+    assert!(image.width() > 700.0 && image.height() > 500.0, "{image:?}");
+    let at = image.center() + egui::vec2(100.0, 50.0);
+    harness.hover_at(at);
+    for _ in 0..5 {
+        harness.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, 60.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+            modifiers: egui::Modifiers::NONE,
+        });
+        harness.step();
+    }
+    harness.run();
+    let gallery = harness.state().gallery();
+    assert!(gallery.zoom > 1.5, "zoom {}", gallery.zoom);
+    // About the pointer: the view moved away from it, the more the more it zoomed.
+    assert!(gallery.pan.x < 0.0 && gallery.pan.y < 0.0, "{:?}", gallery.pan);
+    let pan = gallery.pan;
+    drag(&mut harness, at, egui::vec2(-40.0, 30.0));
+    let moved = harness.state().gallery().pan - pan;
+    assert!((moved - egui::vec2(-40.0, 30.0)).length() < 2.0, "{moved:?}");
+    harness.get_by_label("Fit").click();
+    harness.run();
+    assert_eq!(harness.state().gallery().zoom, 1.0);
+    assert_eq!(harness.state().gallery().pan, egui::Vec2::ZERO);
+}

@@ -75,6 +75,9 @@ pub struct Gallery {
     pub job: Option<Job>,
     /// The capture shown large.
     pub viewing: Option<usize>,
+    /// The large view's zoom (1: the capture fits) and how far it is moved, in points.
+    pub zoom: f32,
+    pub pan: egui::Vec2,
     /// Saving captures, in the background.
     pub saving: Option<SaveTask>,
     pub settings: PictureSettings,
@@ -96,6 +99,8 @@ impl Gallery {
             shots: Vec::new(),
             job: None,
             viewing: None,
+            zoom: 1.0,
+            pan: egui::Vec2::ZERO,
             saving: None,
             settings: PictureSettings::default(),
             folder: PathBuf::new(),
@@ -445,6 +450,7 @@ impl Gallery {
                     });
                     if response.clicked() {
                         self.viewing = Some(i);
+                        (self.zoom, self.pan) = (1.0, egui::Vec2::ZERO);
                     }
                 }
             });
@@ -464,8 +470,11 @@ impl Gallery {
         };
         let mut open = true;
         let mut action = None;
+        let screen = ctx.content_rect();
         egui::Window::new(format!("Capture {}", i + 1))
             .open(&mut open)
+            .default_size(screen.size() * 0.75)
+            .resizable(true)
             .show(ctx, |ui| {
                 ui.label(self.shots[i].describe());
                 ui.horizontal(|ui| {
@@ -482,14 +491,53 @@ impl Gallery {
                 if let Some(saved) = &self.shots[i].saved_to {
                     ui.weak(format!("saved as {}", saved.display()));
                 }
-                self.shots[i].show(ui, [720.0, 480.0], true);
                 ui.horizontal(|ui| {
                     for &what in ShotAction::ALL {
                         if ui.button(what.label()).clicked() {
                             action = Some(what);
                         }
                     }
+                    ui.separator();
+                    if ui
+                        .button("Fit")
+                        .on_hover_text("The whole capture in the window")
+                        .clicked()
+                    {
+                        (self.zoom, self.pan) = (1.0, egui::Vec2::ZERO);
+                    }
+                    ui.weak(format!(
+                        "{:.0}% · wheel: zoom · drag: move",
+                        self.zoom * 100.0
+                    ));
                 });
+                // The capture fills the window (resize it to see it larger); the wheel zooms
+                // about the pointer, a drag moves it.
+                let (rect, response) = ui.allocate_exact_size(
+                    ui.available_size().max(egui::vec2(200.0, 150.0)),
+                    egui::Sense::drag(),
+                );
+                response.widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::Role::Image, true, "The capture, large")
+                });
+                if response.hovered() {
+                    let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+                    if scroll != 0.0 {
+                        let before = self.zoom;
+                        self.zoom = (self.zoom * (scroll / 200.0).exp()).clamp(1.0, 32.0);
+                        // The point under the pointer stays under it.
+                        if let Some(p) = response.hover_pos() {
+                            let from_centre = p - rect.center() - self.pan;
+                            self.pan -= from_centre * (self.zoom / before - 1.0);
+                        }
+                    }
+                }
+                if response.dragged() {
+                    self.pan += response.drag_delta();
+                }
+                if self.zoom <= 1.0 {
+                    self.pan = egui::Vec2::ZERO;
+                }
+                self.shots[i].show_zoomed(ui, rect, self.zoom, self.pan);
             });
         if !open {
             self.viewing = None;

@@ -22,7 +22,14 @@ pub struct Shot {
     pub saved_to: Option<PathBuf>,
     thumbnail: Option<egui::TextureHandle>,
     large: Option<egui::TextureHandle>,
+    /// Every pixel, for the large view zoomed in past the preview (read when first needed;
+    /// Err when the file cannot give it, said once).
+    full: Option<Result<egui::TextureHandle, String>>,
 }
+
+/// The largest capture the large view reads whole to zoom into (64 MiB of pixels); a larger
+/// one zooms into its 1024-pixel preview.
+const MAX_ZOOM_PIXELS: u64 = 4096 * 4096;
 
 impl Shot {
     pub fn new(file: PathBuf, preview: RgbaImage, metadata: Metadata) -> Shot {
@@ -33,6 +40,7 @@ impl Shot {
             saved_to: None,
             thumbnail: None,
             large: None,
+            full: None,
         }
     }
 
@@ -69,6 +77,42 @@ impl Shot {
             )
         })
         .clone()
+    }
+
+    /// The capture drawn in `rect` at `zoom` times the size that fits it (1: fitted), moved by
+    /// `pan` points, clipped to `rect`: the large view. Zoomed in past the preview's pixels,
+    /// the whole capture is read to draw from (up to 4096 × 4096).
+    pub fn show_zoomed(&mut self, ui: &egui::Ui, rect: egui::Rect, zoom: f32, pan: egui::Vec2) {
+        let c = &self.metadata.capture;
+        let (w, h) = (c.width as f32, c.height as f32);
+        let scale = (rect.width() / w).min(rect.height() / h) * zoom;
+        let size = egui::vec2(w * scale, h * scale);
+        let shown = egui::Rect::from_center_size(rect.center() + pan, size);
+        let preview_side = self.preview.width().max(self.preview.height()) as f32;
+        let wants_full = size.x.max(size.y) * ui.ctx().pixels_per_point() > preview_side
+            && preview_side < w.max(h)
+            && c.width as u64 * c.height as u64 <= MAX_ZOOM_PIXELS;
+        if wants_full && self.full.is_none() {
+            let ctx = ui.ctx().clone();
+            self.full = Some(
+                picture::read_image(&self.file)
+                    .map(|image| {
+                        let colour = egui::ColorImage::from_rgba_unmultiplied(
+                            [image.width() as usize, image.height() as usize],
+                            image.as_raw(),
+                        );
+                        ctx.load_texture("capture (every pixel)", colour, Default::default())
+                    })
+                    .map_err(|e| e.to_string()),
+            );
+        }
+        let texture = match (&self.full, wants_full) {
+            (Some(Ok(full)), true) => full.clone(),
+            _ => self.texture(ui.ctx(), true),
+        };
+        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        ui.painter_at(rect)
+            .image(texture.id(), shown, uv, egui::Color32::WHITE);
     }
 
     /// The capture fitted in `size` points, aspect kept.
