@@ -2338,13 +2338,51 @@ fn the_large_view_fills_its_window_zooms_about_the_pointer_and_moves() {
     let gallery = harness.state().gallery();
     assert!(gallery.zoom > 1.5, "zoom {}", gallery.zoom);
     // About the pointer: the view moved away from it, the more the more it zoomed.
-    assert!(gallery.pan.x < 0.0 && gallery.pan.y < 0.0, "{:?}", gallery.pan);
+    assert!(
+        gallery.pan.x < 0.0 && gallery.pan.y < 0.0,
+        "{:?}",
+        gallery.pan
+    );
     let pan = gallery.pan;
     drag(&mut harness, at, egui::vec2(-40.0, 30.0));
     let moved = harness.state().gallery().pan - pan;
-    assert!((moved - egui::vec2(-40.0, 30.0)).length() < 2.0, "{moved:?}");
+    assert!(
+        (moved - egui::vec2(-40.0, 30.0)).length() < 2.0,
+        "{moved:?}"
+    );
     harness.get_by_label("Fit").click();
     harness.run();
     assert_eq!(harness.state().gallery().zoom, 1.0);
     assert_eq!(harness.state().gallery().pan, egui::Vec2::ZERO);
+}
+
+#[test]
+fn a_picture_of_another_shape_is_outlined_in_the_view() {
+    use lightbench::app::PictureSize;
+    let mut harness = workbench(Scripted::default());
+    let plain = viewport_image(&mut harness);
+    let rect = harness.state().view().viewport_rect.unwrap();
+    // Narrower than the view (651x950 here): its middle, the sides dimmed.
+    let (w, h) = (rect.width() as u32 / 2, rect.height() as u32);
+    harness.state_mut().picture_settings_mut().size = PictureSize::Fixed(w, h);
+    harness.run();
+    let framed = viewport_image(&mut harness);
+    let luma = |p: &image::Rgba<u8>| p.0[0] as u32 + p.0[1] as u32 + p.0[2] as u32;
+    // A row across the floor: dimmed left of the frame, untouched inside it.
+    let y = plain.height() * 3 / 4;
+    let (left, middle) = (w / 4, plain.width() / 2);
+    assert!(luma(framed.get_pixel(left, y)) < luma(plain.get_pixel(left, y)));
+    assert_eq!(framed.get_pixel(middle, y), plain.get_pixel(middle, y));
+    // And the picture is what the frame holds: the middle of the view, at the view's height.
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let picture = shot_pixels(&harness, 0);
+    assert_eq!(picture.dimensions(), (w, h));
+    // Turned off, the view is what `lightbench render` draws, nothing over it.
+    harness.state_mut().picture_settings_mut().show_frame = false;
+    // The pointer off the toolbar's button (its hover text lies over the view).
+    harness.hover_at(egui::pos2(2.0, 995.0));
+    harness.run();
+    let image = viewport_image(&mut harness);
+    assert_viewport_is_render(&harness, &image, "the view without the frame");
 }

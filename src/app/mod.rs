@@ -516,6 +516,7 @@ impl eframe::App for Workbench {
             errors: &self.gpu_errors,
             render_seconds: render,
             cache: self.gpu.as_ref(),
+            picture_size: self.gallery.settings.framed_size(),
         };
         egui::CentralPanel::no_frame().show(ui, |ui| self.view.ui(ui, &mut self.document, &with));
         let (said, request) = self.gallery.large_view(&ctx, self.dialogs.as_mut());

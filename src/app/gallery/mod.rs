@@ -47,6 +47,18 @@ pub struct PictureSettings {
     pub supersample: u32,
     pub transparent: bool,
     pub jpeg_quality: u8,
+    /// Whether the viewport shows what a picture of another shape takes of the view.
+    pub show_frame: bool,
+}
+
+impl PictureSettings {
+    /// The picture's size where it is not the viewport's and the frame is asked for.
+    pub fn framed_size(&self) -> Option<[u32; 2]> {
+        match self.size {
+            PictureSize::Fixed(w, h) if self.show_frame => Some([w, h]),
+            _ => None,
+        }
+    }
 }
 
 impl Default for PictureSettings {
@@ -55,6 +67,7 @@ impl Default for PictureSettings {
             size: PictureSize::Viewport,
             supersample: 1,
             transparent: false,
+            show_frame: true,
             jpeg_quality: 90,
         }
     }
@@ -359,6 +372,10 @@ impl Gallery {
             ui.radio_value(&mut settings.transparent, true, "transparent")
                 .on_hover_text("Alpha 0 where no object is (straight alpha, no dark edges)");
         });
+        ui.checkbox(&mut settings.show_frame, "Show the picture's frame")
+            .on_hover_text(
+                "When the picture's shape differs from the view's, outline in the view what it takes",
+            );
         ui.horizontal(|ui| {
             let name = ui
                 .label("JPEG quality")
