@@ -2386,3 +2386,23 @@ fn a_picture_of_another_shape_is_outlined_in_the_view() {
     let image = viewport_image(&mut harness);
     assert_viewport_is_render(&harness, &image, "the view without the frame");
 }
+
+#[test]
+fn tab_through_a_number_field_keeps_its_value() {
+    let mut harness = workbench(Scripted::default());
+    harness.state_mut().scene_mut().lights[0].position = glam::Vec3::new(3.456789, -1.234567, 7.0);
+    harness.run();
+    let before = harness.state().scene().lights[0].position;
+    harness
+        .query_by(|n| n.value().is_some_and(|v| v == "x 3.46"))
+        .expect("the light's x field")
+        .click();
+    harness.run();
+    for _ in 0..3 {
+        harness.key_press(egui::Key::Tab);
+        harness.run();
+    }
+    harness.key_press(egui::Key::Escape);
+    harness.run();
+    assert_eq!(harness.state().scene().lights[0].position, before);
+}

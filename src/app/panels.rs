@@ -77,6 +77,24 @@ fn hex_field(ui: &mut Ui, label: &str, colour: &mut Srgb) {
     }
 }
 
+/// A number field shown with `decimals` decimals whatever its value (a dragged light's
+/// position as a typed one). Leaving it with Tab or a click elsewhere, untyped, keeps the value
+/// as it was: egui's field would round it to what it shows.
+fn number(
+    ui: &mut Ui,
+    value: &mut f32,
+    decimals: usize,
+    field: impl for<'b> FnOnce(&'b mut f32) -> DragValue<'b>,
+) -> egui::Response {
+    let before = *value;
+    let response = ui.add(field(value).fixed_decimals(decimals));
+    let scale = 10f32.powi(decimals as i32);
+    if response.lost_focus() && *value != before && *value == (before * scale).round() / scale {
+        *value = before;
+    }
+    response
+}
+
 fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f64) {
     ui.horizontal(|ui| {
         ui.label(label).on_hover_text(hover);
@@ -84,11 +102,9 @@ fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f64) {
             .into_iter()
             .zip([&mut v.x, &mut v.y, &mut v.z])
         {
-            ui.add(
-                DragValue::new(value)
-                    .speed(speed)
-                    .prefix(format!("{axis} ")),
-            )
+            number(ui, value, 2, |v| {
+                DragValue::new(v).speed(speed).prefix(format!("{axis} "))
+            })
             .on_hover_text(format!("{hover} ({axis})"));
         }
     });
@@ -118,8 +134,13 @@ fn attenuation_row(ui: &mut Ui, label: &str, attenuation: &mut [f32; 3]) {
         let hover = "att = 1 / (kc + kl·d + kq·d·d), d the distance to the light: kc constant, kl linear, kq quadratic";
         ui.label(label).on_hover_text(hover);
         for (name, k) in ["kc", "kl", "kq"].into_iter().zip(attenuation.iter_mut()) {
-            ui.add(DragValue::new(k).speed(0.005).range(0.0..=1000.0).prefix(format!("{name} ")))
-                .on_hover_text(hover);
+            number(ui, k, 3, |k| {
+                DragValue::new(k)
+                    .speed(0.005)
+                    .range(0.0..=1000.0)
+                    .prefix(format!("{name} "))
+            })
+            .on_hover_text(hover);
         }
     });
     if attenuation.iter().sum::<f32>() <= 0.0 {
