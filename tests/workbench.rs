@@ -67,8 +67,18 @@ fn workbench_with(
     captures_dir: Option<PathBuf>,
     storage: Option<&'static dyn eframe::Storage>,
 ) -> Harness<'static, Workbench> {
+    workbench_sized([1000.0, 1000.0], dialogs, captures_dir, storage)
+}
+
+/// As [`workbench_with`], in a window of `size` points.
+fn workbench_sized(
+    size: [f32; 2],
+    dialogs: Scripted,
+    captures_dir: Option<PathBuf>,
+    storage: Option<&'static dyn eframe::Storage>,
+) -> Harness<'static, Workbench> {
     let mut harness = Harness::builder()
-        .with_size([1000.0, 1000.0])
+        .with_size(size)
         .wgpu()
         .build_eframe(move |cc| {
             cc.storage = storage;
@@ -2405,4 +2415,57 @@ fn tab_through_a_number_field_keeps_its_value() {
     harness.key_press(egui::Key::Escape);
     harness.run();
     assert_eq!(harness.state().scene().lights[0].position, before);
+}
+
+#[test]
+fn at_1280x720_every_control_can_be_reached() {
+    use egui_kittest::kittest::NodeT;
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = workbench_sized(
+        [1280.0, 720.0],
+        Scripted::default(),
+        Some(dir.path().into()),
+        None,
+    );
+    let window = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0));
+    // With a capture in the gallery, which takes room at the bottom.
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let toolbar = harness.get_by_label("Take a picture").rect();
+    assert!(window.contains_rect(toolbar), "{toolbar:?}");
+    // Every button, checkbox, radio button and number field of the panels: scrolled to, it is
+    // inside the window (and not under the gallery or the status line).
+    let labels: Vec<String> = harness
+        .query_all_by(|n| {
+            use egui::accesskit::Role;
+            matches!(
+                n.role(),
+                Role::Button | Role::CheckBox | Role::RadioButton | Role::SpinButton | Role::Slider
+            )
+        })
+        .filter_map(|n| n.accesskit_node().label())
+        .collect();
+    assert!(labels.len() > 40, "{labels:?}");
+    let gallery_top = harness.get_by_label("Capture 1").rect().top() - 30.0;
+    let mut reached = 0;
+    for label in labels {
+        let Some(node) = harness.query_all_by_label(&label).next() else {
+            continue;
+        };
+        node.scroll_to_me();
+        harness.run();
+        let Some(node) = harness.query_all_by_label(&label).next() else {
+            continue;
+        };
+        let rect = node.rect();
+        if rect.left() < 700.0 {
+            continue; // the toolbar's and the gallery's own, checked above
+        }
+        assert!(
+            window.contains_rect(rect) && rect.bottom() <= gallery_top + 30.0,
+            "{label:?} at {rect:?}, out of reach"
+        );
+        reached += 1;
+    }
+    assert!(reached > 30, "{reached}");
 }
