@@ -509,7 +509,7 @@ pub fn inspect_on_gpu(
     };
     let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel)?;
     let models = models(scene, renderer.cache().meshes(), base_dir, true);
-    let custom = renderer.cache().custom_shader().is_some();
+    let custom = renderer.cache().has_custom_shader();
     let inspection = inspect(scene, &models, size, pixel, Some(surface))
         .map(|i| i.with_gpu(drawn).drawn_by_custom_shader(custom));
     Ok((inspection, drawn))

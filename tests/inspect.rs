@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use glam::Vec3;
+use image::RgbaImage;
 use lightbench::inspect::{self, SurfaceSource};
 use lightbench::render::Renderer;
 use lightbench::scene::{ColorSpace, Light, LightKind, Scene, Shading, Srgb};
@@ -22,9 +23,15 @@ const SIZE: [u32; 2] = [320, 240];
 /// colours, which on the course's busy sphere texture differs from lighting their average C.
 const MSAA: u32 = 1;
 
-/// Compares the prediction with the GPU at every third pixel of `scene` that is not at an edge;
-/// returns how many it compared, how many of them were textured, and the worst difference.
-fn compare(renderer: &mut Renderer, scene: &Scene) -> (usize, usize, u8) {
+/// `scene` rendered unlit (the GPU's surface colours) and as it is, and its CPU models.
+fn rendered(
+    renderer: &mut Renderer,
+    scene: &Scene,
+) -> (
+    RgbaImage,
+    RgbaImage,
+    Vec<Option<std::sync::Arc<lightbench::mesh::Model>>>,
+) {
     let base = Path::new(".");
     let unlit = Scene {
         shading: Shading::Unlit,
@@ -36,8 +43,15 @@ fn compare(renderer: &mut Renderer, scene: &Scene) -> (usize, usize, u8) {
     let image = renderer
         .render_image(scene, base, SIZE[0], SIZE[1], MSAA)
         .unwrap();
-    let mode = scene.shading;
     let models = inspect::models(scene, renderer.cache().meshes(), base, true);
+    (surfaces, image, models)
+}
+
+/// Compares the prediction with the GPU at every third pixel of `scene` that is not at an edge;
+/// returns how many it compared, how many of them were textured, and the worst difference.
+fn compare(renderer: &mut Renderer, scene: &Scene) -> (usize, usize, u8) {
+    let (surfaces, image, models) = rendered(renderer, scene);
+    let mode = scene.shading;
     let (mut compared, mut textured, mut worst) = (0, 0, 0);
     for y in (1..SIZE[1] - 1).step_by(3) {
         for x in (1..SIZE[0] - 1).step_by(3) {
@@ -222,18 +236,7 @@ fn a_shader_without_the_specular_term_draws_ambient_plus_diffuse() {
         }))
         .unwrap();
     let scene = Scene::default();
-    let base = Path::new(".");
-    let unlit = Scene {
-        shading: Shading::Unlit,
-        ..scene.clone()
-    };
-    let surfaces = renderer
-        .render_image(&unlit, base, SIZE[0], SIZE[1], MSAA)
-        .unwrap();
-    let image = renderer
-        .render_image(&scene, base, SIZE[0], SIZE[1], MSAA)
-        .unwrap();
-    let models = inspect::models(&scene, renderer.cache().meshes(), base, true);
+    let (surfaces, image, models) = rendered(&mut renderer, &scene);
     let (mut compared, mut with_specular) = (0, 0);
     for y in (1..SIZE[1] - 1).step_by(3) {
         for x in (1..SIZE[0] - 1).step_by(3) {

@@ -132,6 +132,12 @@ impl Inspector {
         true
     }
 
+    /// Not inspecting and nothing pinned: the pointer's readout goes.
+    pub fn rest(&mut self) {
+        self.hover = None;
+        self.hover_key = None;
+    }
+
     pub fn remove(&mut self, number: usize) {
         self.pins.retain(|p| p.number != number);
         self.views.retain(|v| v.pin != number);
@@ -158,7 +164,7 @@ impl Inspector {
         pointer: Option<(usize, Pos2)>,
     ) -> bool {
         let mut changed = self.views.len() != self.pins.len() * panes.len();
-        let custom = cache.is_some_and(|c| c.custom_shader().is_some());
+        let custom = cache.is_some_and(|c| c.has_custom_shader());
         let models: Vec<Vec<Option<Arc<Model>>>> = panes
             .iter()
             .map(|(scene, _, _)| inspect::models(scene, meshes, base_dir, false))

@@ -296,13 +296,24 @@ impl Workbench {
     /// The shader lab's reloads done, its window and what it asks for.
     fn shader_lab_ui(&mut self, ctx: &egui::Context) {
         let Some(gpu) = self.gpu.clone() else { return };
+        // The viewport's composite pipeline, made again only when a shader for it comes in
+        // (egui's renderer is locked then, not every frame).
+        let render_state = self.render_state.clone();
+        let mut set_composite = |source: Option<&str>| -> Result<(), String> {
+            let Some(render_state) = &render_state else {
+                return Ok(());
+            };
+            let mut renderer = render_state.renderer.write();
+            match renderer
+                .callback_resources
+                .get_mut::<viewport::ViewportResources>()
+            {
+                Some(viewport) => viewport.set_composite(source),
+                None => Ok(()),
+            }
+        };
         if self.shader_lab.folder.is_some() || self.shader_lab.reloading {
-            let mut renderer = self.render_state.as_ref().map(|r| r.renderer.write());
-            let viewport = renderer.as_mut().and_then(|r| {
-                r.callback_resources
-                    .get_mut::<viewport::ViewportResources>()
-            });
-            let reloaded = self.shader_lab.poll(&gpu, ctx, viewport);
+            let reloaded = self.shader_lab.poll(&gpu, ctx, &mut set_composite);
             // `--stats`: this frame draws the new shader's image.
             if let (Some(took), Some(_)) = (reloaded, &self.stats) {
                 println!(
@@ -320,12 +331,7 @@ impl Workbench {
                 None => self.report(Ok(files::NO_FILE_CHOSEN.into())),
             },
             Some(shader_lab::LabAction::BackToBuiltIn) => {
-                let mut renderer = self.render_state.as_ref().map(|r| r.renderer.write());
-                let viewport = renderer.as_mut().and_then(|r| {
-                    r.callback_resources
-                        .get_mut::<viewport::ViewportResources>()
-                });
-                self.shader_lab.back_to_builtin(&gpu, viewport);
+                self.shader_lab.back_to_builtin(&gpu, &mut set_composite)
             }
             None => {}
         }

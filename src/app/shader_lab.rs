@@ -105,7 +105,7 @@ impl ShaderLab {
     pub fn back_to_builtin(
         &mut self,
         cache: &Arc<GpuCache>,
-        viewport: Option<&mut super::viewport::ViewportResources>,
+        set_composite: &mut dyn FnMut(Option<&str>) -> Result<(), String>,
     ) {
         self.stop_watching();
         self.folder = None;
@@ -114,9 +114,7 @@ impl ShaderLab {
         if let Err(e) = cache.set_scene_shader(None) {
             self.error = Some(e);
         }
-        if let Some(viewport) = viewport {
-            let _ = viewport.set_composite(None);
-        }
+        let _ = set_composite(None);
     }
 
     /// Starts making the folder's shaders on a thread (one at a time; a save during it is
@@ -149,13 +147,14 @@ impl ShaderLab {
     }
 
     /// Once a frame: starts a reload for the saves seen, and takes in the reloads done (the
-    /// composite's pipeline is made here, with the viewport's). Returns the time from a save
+    /// composite's pipeline is made here, by `set_composite`, only when one came in). Returns
+    /// the time from a save
     /// to its shader in use, when one came in.
     pub fn poll(
         &mut self,
         cache: &Arc<GpuCache>,
         ctx: &egui::Context,
-        viewport: Option<&mut super::viewport::ViewportResources>,
+        set_composite: &mut dyn FnMut(Option<&str>) -> Result<(), String>,
     ) -> Option<Duration> {
         let latest = self.saves.as_ref().and_then(|r| r.try_iter().last());
         if let Some(saved) = latest {
@@ -165,8 +164,8 @@ impl ShaderLab {
         let done = done?;
         self.reloading = false;
         let mut error = done.scene.err();
-        if let (Some(Ok(source)), Some(viewport)) = (&done.composite, viewport)
-            && let Err(e) = viewport.set_composite(Some(source))
+        if let Some(Ok(source)) = &done.composite
+            && let Err(e) = set_composite(Some(source))
         {
             error.get_or_insert(ShaderError {
                 file: COMPOSITE_FILE.into(),

@@ -233,30 +233,35 @@ impl View {
             .hover_pos()
             .filter(|_| self.drag.is_none())
             .map(|p| (self.pane_at(p), p));
-        let inspected: Vec<(Scene, Rect, [u32; 2])> = scenes
-            .iter()
-            .zip(&self.pane_rects)
-            .zip(&self.pane_sizes)
-            .map(|((s, r), z)| (s.clone(), *r, *z))
-            .collect();
-        let changed = self.inspector.update(
-            &inspected,
-            with.meshes,
-            &base_dir,
-            with.cache,
-            self.msaa,
-            level == super::quality::Level::FULL,
-            pointer,
-        );
-        if changed {
-            ui.ctx().request_repaint();
-        }
-        for (pane, (scene, pane_rect, _)) in inspected.iter().enumerate() {
-            let painter = ui.painter_at(*pane_rect);
-            self.inspector
-                .arrows(scene, with.meshes, &base_dir, *pane_rect, pane);
-            self.inspector.draw_arrows(&painter, pane);
-            self.inspector.draw_pins(&painter, scene, *pane_rect, pane);
+        // Nothing pinned and not inspecting: no inspector work in the frame.
+        if self.inspector.active() || !self.inspector.pins.is_empty() {
+            let inspected: Vec<(Scene, Rect, [u32; 2])> = scenes
+                .iter()
+                .zip(&self.pane_rects)
+                .zip(&self.pane_sizes)
+                .map(|((s, r), z)| (s.clone(), *r, *z))
+                .collect();
+            let changed = self.inspector.update(
+                &inspected,
+                with.meshes,
+                &base_dir,
+                with.cache,
+                self.msaa,
+                level == super::quality::Level::FULL,
+                pointer,
+            );
+            if changed {
+                ui.ctx().request_repaint();
+            }
+            for (pane, (scene, pane_rect, _)) in inspected.iter().enumerate() {
+                let painter = ui.painter_at(*pane_rect);
+                self.inspector
+                    .arrows(scene, with.meshes, &base_dir, *pane_rect, pane);
+                self.inspector.draw_arrows(&painter, pane);
+                self.inspector.draw_pins(&painter, scene, *pane_rect, pane);
+            }
+        } else {
+            self.inspector.rest();
         }
         if doc.compare.on {
             self.pane_labels(ui, &doc.compare);

@@ -471,6 +471,11 @@ impl GpuCache {
         self.shader().custom.clone()
     }
 
+    /// Whether a scene shader other than the built-in one draws (no copy of its source).
+    pub fn has_custom_shader(&self) -> bool {
+        self.shader().custom.is_some()
+    }
+
     /// How many times the scene shader has changed.
     pub fn shader_generation(&self) -> u64 {
         self.shader().generation
