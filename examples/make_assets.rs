@@ -6,6 +6,7 @@ fn main() -> std::io::Result<()> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
     for (name, image) in [
         ("wood", generate::wood(512)),
+        ("planks", generate::planks(512)),
         ("sphere", generate::sphere(1024)),
     ] {
         let path = dir.join(format!("{name}.png"));

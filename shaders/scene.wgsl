@@ -60,6 +60,9 @@ struct Object {
     cells: vec2<f32>,
     material: u32,
     opacity: f32,
+    // The texture's repeats along s and t; `repeats` when they are not (1, 1).
+    uv_scale: vec2<f32>,
+    repeats: u32,
 }
 
 // Keep in sync with `Shading::info` (src/scene/mod.rs): a test reads these constants and checks
@@ -83,6 +86,8 @@ const MATERIAL_CHECKER: u32 = 2u;
 @group(0) @binding(0) var<uniform> frame: Frame;
 // The frame's: anisotropic, or plain for the cheaper frames drawn while the scene moves.
 @group(0) @binding(1) var surface_sampler: sampler;
+// For a texture repeated (`uv_scale` not 1, 1): wraps along t too.
+@group(0) @binding(2) var repeat_sampler: sampler;
 @group(1) @binding(0) var<uniform> object: Object;
 @group(1) @binding(1) var surface_texture: texture_2d<f32>;
 
@@ -280,7 +285,12 @@ fn ambient_sum() -> vec3<f32> {
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Derivatives and texture sampling need uniform control flow: take them before any branch.
     let face = normalize(cross(dpdx(in.world_position), dpdy(in.world_position)));
-    let texel = textureSample(surface_texture, surface_sampler, in.uv).rgb;
+    var texel: vec3<f32>;
+    if object.repeats != 0u {
+        texel = textureSample(surface_texture, repeat_sampler, in.uv * object.uv_scale).rgb;
+    } else {
+        texel = textureSample(surface_texture, surface_sampler, in.uv).rgb;
+    }
     let footprint = fwidth(in.uv);
 
     var n = normalize(in.normal);

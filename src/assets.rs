@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 use image::RgbaImage;
 
 /// Built-in textures, by the name used in `builtin:NAME`.
-const BUILTIN: [(&str, &[u8]); 2] = [
+const BUILTIN: [(&str, &[u8]); 3] = [
     ("wood", include_bytes!("../assets/wood.png")),
+    ("planks", include_bytes!("../assets/planks.png")),
     ("sphere", include_bytes!("../assets/sphere.png")),
 ];
 
@@ -250,6 +251,17 @@ pub mod generate {
 
     /// A floor of wooden planks running along s, with growth rings and fine grain.
     pub fn wood(size: u32) -> RgbaImage {
+        planks_with(size, [1 << 20; 2])
+    }
+
+    /// The wood floor's planks made to tile along s as well as t (its noise wraps), for a
+    /// floor with its texture repeated (`uv_scale`).
+    pub fn planks(size: u32) -> RgbaImage {
+        planks_with(size, [3, 64])
+    }
+
+    /// Planks whose ring warp and grain noise wrap every `periods` lattice cells along s.
+    fn planks_with(size: u32, periods: [i32; 2]) -> RgbaImage {
         const PLANKS: u32 = 5;
         let light = [0.80, 0.58, 0.36];
         let dark = [0.50, 0.30, 0.15];
@@ -262,11 +274,11 @@ pub mod generate {
             let depth = 0.3 + 1.2 * hash(plank, 0, 7);
             let offset = hash(plank, 1, 7) * 10.0;
             let centre = across - 0.5 + 0.8 * (hash(plank, 2, 7) - 0.5);
-            let warp = 0.25 * fbm(u * 3.0 + offset, across * 2.0, 1 << 20, 3, 11);
+            let warp = 0.25 * fbm(u * 3.0 + offset, across * 2.0, periods[0], 3, 11);
             let radius = (centre * centre + depth * depth).sqrt();
             let ring = (radius * 14.0 + warp * 6.0).fract();
             let ring = ring * ring * (3.0 - 2.0 * ring);
-            let grain = fbm(u * 64.0 + offset, across * 4.0, 1 << 20, 2, 13);
+            let grain = fbm(u * 64.0 + offset, across * 4.0, periods[1], 2, 13);
             let mut colour = mix(light, dark, 0.15 + 0.55 * ring + 0.3 * (grain - 0.5));
             // Dark joints between planks.
             let seam = across.min(1.0 - across) * size as f32 / PLANKS as f32;

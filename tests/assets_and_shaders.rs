@@ -33,6 +33,12 @@ fn builtin_textures_are_what_the_generator_makes() {
         generate::wood(512),
         "assets/wood.png: run `cargo run --example make_assets`"
     );
+    let planks = TextureSource::Builtin("planks".into()).load().unwrap();
+    assert_eq!(
+        planks,
+        generate::planks(512),
+        "assets/planks.png: run `cargo run --example make_assets`"
+    );
     let sphere = TextureSource::Builtin("sphere".into()).load().unwrap();
     assert_eq!(
         sphere,

@@ -963,3 +963,96 @@ fn the_teapot_and_a_mesh_from_a_file_match_the_cpu_formula() {
         );
     }
 }
+
+/// The largest difference of any channel between two images of one size.
+fn largest_difference(a: &RgbaImage, b: &RgbaImage) -> u8 {
+    a.pixels()
+        .zip(b.pixels())
+        .flat_map(|(p, q)| (0..3).map(move |c| p.0[c].abs_diff(q.0[c])))
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn a_repeated_texture_is_the_texture_tiled() {
+    // Seen from above, unlit: a plane with the planks repeated 2 × 3 against the same plane with
+    // an image of the planks tiled 2 × 3 shown once. Same texels per pixel, same mip chain, so
+    // the same pixels (the plane's outer rows left out: there t stops where it repeats).
+    let dir = tempfile::tempdir().unwrap();
+    let planks = lightbench::assets::generate::planks(128);
+    let tiled = RgbaImage::from_fn(256, 384, |x, y| *planks.get_pixel(x % 128, y % 128));
+    tiled.save(dir.path().join("tiled.png")).unwrap();
+    planks.save(dir.path().join("planks.png")).unwrap();
+    let plane = |texture: &str, uv_scale: [f32; 2]| {
+        let mut object = Object::new(
+            ShapeKind::Plane,
+            Vec3::ZERO,
+            Surface::Texture(texture.into()),
+        );
+        object.material.uv_scale = uv_scale;
+        Scene {
+            shading: Shading::Unlit,
+            camera: Camera {
+                eye: Vec3::new(0.0, 7.0, 0.0),
+                target: Vec3::ZERO,
+                up: Vec3::new(0.0, 0.0, -1.0),
+                ..Camera::default()
+            },
+            objects: vec![object],
+            ..Scene::default()
+        }
+    };
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut render = |scene: &Scene| {
+        let image = renderer
+            .render_image(scene, dir.path(), 240, 240, 1)
+            .unwrap();
+        image::imageops::crop_imm(&image, 20, 20, 200, 200).to_image()
+    };
+    let repeated = render(&plane("planks.png", [2.0, 3.0]));
+    let tiled = render(&plane("tiled.png", [1.0, 1.0]));
+    let once = render(&plane("planks.png", [1.0, 1.0]));
+    let worst = largest_difference(&repeated, &tiled);
+    assert!(
+        worst <= 1,
+        "the repeated texture differs from the tiled one by {worst}/255"
+    );
+    assert!(
+        largest_difference(&repeated, &once) > 40,
+        "repeating changed nothing"
+    );
+}
+
+#[test]
+fn the_planks_tile_and_the_old_wood_does_not() {
+    // Across the wrap (last column to first), as much change as between neighbours inside.
+    let seam = |image: &RgbaImage| {
+        let (w, h) = image.dimensions();
+        let step = |a: u32, b: u32| -> f64 {
+            (0..h)
+                .map(|y| {
+                    (0..3)
+                        .map(|c| {
+                            let (p, q) = (image.get_pixel(a, y).0[c], image.get_pixel(b, y).0[c]);
+                            f64::from(p.abs_diff(q))
+                        })
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+                / f64::from(h)
+        };
+        let inside = (1..w).map(|x| step(x - 1, x)).sum::<f64>() / f64::from(w - 1);
+        step(w - 1, 0) / inside
+    };
+    let planks = seam(&lightbench::assets::generate::planks(256));
+    let wood = seam(&lightbench::assets::generate::wood(256));
+    assert!(
+        planks < 1.5,
+        "the planks' wrap is {planks:.2} times a step inside"
+    );
+    assert!(
+        wood > 3.0,
+        "the old wood's wrap is only {wood:.2} times a step inside"
+    );
+}

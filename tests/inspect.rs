@@ -310,10 +310,15 @@ fn render_and_inspect_draw_with_a_folders_shader_and_say_where_it_is_wrong() {
     assert_eq!(printed["formula"], inspect::BUILT_IN_FORMULA_CUSTOM_SHADER);
     // A mistake at a known place: its file, line and column, exit 1, no picture.
     let mut lines: Vec<String> = without_specular().lines().map(String::from).collect();
-    lines[199] = "    let broken = ;".into();
+    // A line inside a function, from line 200 on.
+    let at = (199..lines.len())
+        .find(|&i| lines[i].starts_with("    let "))
+        .unwrap();
+    lines[at] = "    let broken = ;".into();
     std::fs::write(lab.join("scene.wgsl"), lines.join("\n")).unwrap();
     let out = run(&["render", "--shaders", "lab", "--out", "broken.png"]);
-    common::assert_error(&out, &["scene.wgsl:200:18: expected expression"]);
+    let said = format!("scene.wgsl:{}:18: expected expression", at + 1);
+    common::assert_error(&out, &[said.as_str()]);
     assert!(!dir.path().join("broken.png").exists());
     let out = run(&["render", "--shaders", "nowhere", "--out", "broken.png"]);
     common::assert_error(&out, &["scene.wgsl"]);

@@ -43,9 +43,19 @@ fn decoded(path: &Path) -> image::RgbaImage {
     image::open(path).expect("an image").to_rgba8()
 }
 
+/// The course's scene as it was when these hashes were recorded (its floor became tiled
+/// planks later): the set is about old scenes drawing the same pixels.
+const COURSE_BEFORE_PLANKS: &str = "tests/fixtures/course-before-planks.json";
+
+fn course_before_planks() -> Scene {
+    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(COURSE_BEFORE_PLANKS))
+        .expect("the fixture loads")
+}
+
 /// Every output of the set, by name.
 fn outputs(dir: &Path) -> BTreeMap<String, String> {
     let mut hashes = BTreeMap::new();
+    std::fs::write(dir.join("course.json"), course_before_planks().to_json()).unwrap();
     // The course scene at 640x360 in each of the nine modes and both colour spaces.
     for space in [ColorSpace::Linear, ColorSpace::Gamma] {
         for mode in [
@@ -62,7 +72,7 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
             let scene = Scene {
                 shading: mode,
                 color_space: space,
-                ..Scene::default()
+                ..course_before_planks()
             };
             let name = format!("course-{mode:?}-{space:?}");
             std::fs::write(dir.join("scene.json"), scene.to_json()).unwrap();
@@ -85,6 +95,8 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
     run_ok(
         &[
             "sweep",
+            "--scene",
+            "course.json",
             "--vary",
             "exponent=5,80",
             "--vary",
@@ -104,6 +116,8 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
     run_ok(
         &[
             "render",
+            "--scene",
+            "course.json",
             "--size",
             "1000x600",
             "--tile",
@@ -121,6 +135,8 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
     run_ok(
         &[
             "render",
+            "--scene",
+            "course.json",
             "--size",
             "320x200",
             "--transparent",
@@ -181,7 +197,7 @@ fn compare_picture(compare: &Compare) -> image::RgbaImage {
     Control::quiet(|control| {
         lightbench::compare::render_picture(
             &mut renderer,
-            &Scene::default(),
+            &course_before_planks(),
             Path::new("."),
             compare,
             &settings,

@@ -18,7 +18,7 @@ const COURSE_SCENE: &str = r##"{
   "background": "#000000ff",
   "objects": [
     { "kind": "plane",  "visible": true, "position": [0, -1, 0], "size": [10, 10],
-      "material": { "texture": "builtin:wood", "shininess": 20 } },
+      "material": { "texture": "builtin:planks", "shininess": 20, "uv_scale": [2, 4] } },
     { "kind": "sphere", "visible": true, "position": [-1.5, 0, 0], "radius": 1,
       "segments": [64, 32], "material": { "texture": "builtin:sphere", "shininess": 20 } },
     { "kind": "torus",  "visible": true, "position": [1.5, 0, 0], "major_radius": 1,
@@ -59,9 +59,12 @@ fn error_of(json: &str) -> String {
 #[test]
 fn the_documented_example_is_the_default_scene() {
     assert_eq!(Scene::from_json(COURSE_SCENE).unwrap(), Scene::default());
+    // The old file is the course's scene as it was then, its floor the untiled wood.
+    let before = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/course-before-planks.json");
     assert_eq!(
         Scene::from_json(OLD_COURSE_SCENE).unwrap(),
-        Scene::default()
+        Scene::load(&before).unwrap()
     );
 }
 
@@ -434,4 +437,26 @@ fn bad_lights_are_one_line_on_the_command_line() {
     );
     common::assert_error(&out, &["bad.json", "lights[0].outer_deg", "got 10"]);
     assert!(!dir.path().join("out.png").exists());
+}
+
+#[test]
+fn a_texture_repeat_is_read_written_only_when_set_and_checked() {
+    let scene = Scene::from_json(
+        r#"{"objects": [{"kind": "plane", "material": {"texture": "builtin:planks", "uv_scale": [3, 0.5]}}]}"#,
+    )
+    .unwrap();
+    assert_eq!(scene.objects[0].material.uv_scale, [3.0, 0.5]);
+    assert_eq!(Scene::from_json(&scene.to_json()).unwrap(), scene);
+    // Once (the default) is not written: files stay what they were before it.
+    let once = Scene::from_json(r#"{"objects": [{"kind": "plane"}]}"#).unwrap();
+    assert!(!once.to_json().contains("uv_scale"));
+    for bad in ["[0, 1]", "[1, -2]", "[1, 1e9]"] {
+        let e = error_of(&format!(
+            r#"{{"objects": [{{"kind": "plane", "material": {{"uv_scale": {bad}}}}}]}}"#
+        ));
+        assert!(
+            e.contains("objects[0].material.uv_scale") && e.contains("between 0.01 and 1000"),
+            "{bad}: {e}"
+        );
+    }
 }

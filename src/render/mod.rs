@@ -120,6 +120,8 @@ pub struct GpuCache {
     object_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     moving_sampler: wgpu::Sampler,
+    repeat_sampler: wgpu::Sampler,
+    moving_repeat_sampler: wgpu::Sampler,
     white: Arc<wgpu::TextureView>,
     /// The CPU meshes, shared with picking.
     cpu_meshes: mesh::Meshes,
@@ -209,6 +211,7 @@ impl GpuCache {
             entries: &[
                 uniform_entry(0, size_of::<FrameUniform>()),
                 sampler_entry(1),
+                sampler_entry(2),
             ],
         });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -237,10 +240,22 @@ impl GpuCache {
         let sampler = device.create_sampler(&surface);
         // While the scene moves: the same, without the anisotropic taps (on a CPU rasteriser
         // they are a third of the frame where a floor is seen at a grazing angle).
-        let moving_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        let moving = wgpu::SamplerDescriptor {
             label: Some("surface (moving)"),
             anisotropy_clamp: 1,
+            ..surface.clone()
+        };
+        let moving_sampler = device.create_sampler(&moving);
+        // A texture repeated wraps along t too.
+        let repeat_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("surface (repeated)"),
+            address_mode_v: wgpu::AddressMode::Repeat,
             ..surface
+        });
+        let moving_repeat_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("surface (repeated, moving)"),
+            address_mode_v: wgpu::AddressMode::Repeat,
+            ..moving
         });
         let white = upload_texture(
             device,
@@ -256,6 +271,8 @@ impl GpuCache {
             object_layout,
             sampler,
             moving_sampler,
+            repeat_sampler,
+            moving_repeat_sampler,
             white: Arc::new(white),
             cpu_meshes: meshes,
             shared: Mutex::new(Shared::default()),
@@ -666,7 +683,7 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let frame = |sampler| {
+        let frame = |sampler, repeat_sampler| {
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("frame"),
                 layout: &cache.frame_layout,
@@ -679,11 +696,15 @@ impl Renderer {
                         binding: 1,
                         resource: wgpu::BindingResource::Sampler(sampler),
                     },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(repeat_sampler),
+                    },
                 ],
             })
         };
-        let frame_bind_group = frame(&cache.sampler);
-        let moving_bind_group = frame(&cache.moving_sampler);
+        let frame_bind_group = frame(&cache.sampler, &cache.repeat_sampler);
+        let moving_bind_group = frame(&cache.moving_sampler, &cache.moving_repeat_sampler);
         Renderer {
             cache: cache.clone(),
             frame_uniform,

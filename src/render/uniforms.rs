@@ -59,11 +59,16 @@ pub struct ObjectUniform {
     pub cells: [f32; 2],
     pub material: u32,
     pub opacity: f32,
+    /// The texture's repeats along s and t, and whether they are not [1, 1] (then a sampler
+    /// that repeats along t too is used; once, the one that stops at the sphere's poles).
+    pub uv_scale: [f32; 2],
+    pub repeats: u32,
+    pub _pad: u32,
 }
 
 const _: () = assert!(std::mem::size_of::<LightUniform>() == 96);
 const _: () = assert!(std::mem::size_of::<FrameUniform>() == 192 + 96 * MAX_LIGHTS);
-const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 224);
+const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 240);
 
 /// clip_from_view for a camera of the scene at an image of `aspect` = width / height.
 pub fn clip_from_view(scene: &Scene, aspect: f32) -> Mat4 {
@@ -192,6 +197,9 @@ impl ObjectUniform {
             cells,
             material,
             opacity: object.opacity,
+            uv_scale: m.uv_scale,
+            repeats: u32::from(m.uv_scale != crate::scene::UV_ONCE),
+            _pad: 0,
         }
     }
 }

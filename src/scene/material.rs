@@ -54,7 +54,17 @@ pub struct Material {
     pub specular: Vec3,
     /// n, the specular exponent: higher gives a smaller, sharper highlight.
     pub shininess: f32,
+    /// How many times a texture repeats across the surface along s and t (OpenGL's GL_REPEAT
+    /// with the texture coordinates scaled). [1, 1]: once, as pictures made before it had.
+    pub uv_scale: [f32; 2],
 }
+
+/// A texture shown once across the surface.
+pub const UV_ONCE: [f32; 2] = [1.0, 1.0];
+
+/// The range of a texture's repeats along s or t.
+pub const MIN_UV_SCALE: f32 = 0.01;
+pub const MAX_UV_SCALE: f32 = 1000.0;
 
 impl Default for Material {
     fn default() -> Self {
@@ -79,6 +89,7 @@ impl Material {
             diffuse: Vec3::ONE,
             specular: Vec3::ONE,
             shininess: DEFAULT_SHININESS,
+            uv_scale: UV_ONCE,
         }
     }
 
@@ -91,14 +102,16 @@ impl Material {
             diffuse: Vec3::from(p.diffuse),
             specular: Vec3::from(p.specular),
             shininess: p.shininess * 128.0,
+            uv_scale: UV_ONCE,
         }
     }
 
-    /// Ka, Kd, Ks and n set from the preset; the surface kept.
+    /// Ka, Kd, Ks and n set from the preset; the surface (and its repeat) kept.
     pub fn apply(&mut self, preset: Preset) {
         let surface = std::mem::take(&mut self.surface);
         *self = Material {
             surface,
+            uv_scale: self.uv_scale,
             ..Material::preset(preset)
         };
     }

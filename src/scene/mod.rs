@@ -18,7 +18,10 @@ use crate::assets::TextureSource;
 
 pub use color::{Srgb, Srgba};
 pub use light::{Light, LightKind};
-pub use material::{Checker, DEFAULT_SHININESS, Material, Preset, PresetValues, Surface};
+pub use material::{
+    Checker, DEFAULT_SHININESS, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, PresetValues,
+    Surface, UV_ONCE,
+};
 
 use light::OldLight;
 
@@ -520,11 +523,19 @@ impl Default for Scene {
             normals: NormalSource::default(),
             background: Srgba([0, 0, 0, 255]),
             objects: vec![
-                Object::new(
-                    ShapeKind::Plane,
-                    Vec3::new(0.0, -1.0, 0.0),
-                    Surface::Texture("builtin:wood".into()),
-                ),
+                // Planks that tile, repeated so that the floor is not magnified in a window:
+                // 2 × 4 of the texture (20 planks across the 10 × 10 floor).
+                Object {
+                    material: Material {
+                        uv_scale: [2.0, 4.0],
+                        ..Material::of(Surface::Texture("builtin:planks".into()))
+                    },
+                    ..Object::new(
+                        ShapeKind::Plane,
+                        Vec3::new(0.0, -1.0, 0.0),
+                        Surface::default(),
+                    )
+                },
                 Object::new(
                     ShapeKind::Sphere,
                     Vec3::new(-1.5, 0.0, 0.0),
@@ -899,6 +910,19 @@ impl Object {
             }
         }
         positive(&format!("{at}.material.shininess"), m.shininess)?;
+        if !m
+            .uv_scale
+            .iter()
+            .all(|r| r.is_finite() && (MIN_UV_SCALE..=MAX_UV_SCALE).contains(r))
+        {
+            return Err(SceneError::invalid(
+                format!("{at}.material.uv_scale"),
+                format!(
+                    "the texture's repeats along s and t must each be between {MIN_UV_SCALE} and {MAX_UV_SCALE}, got {:?}",
+                    m.uv_scale
+                ),
+            ));
+        }
         Ok(())
     }
 }
@@ -1359,6 +1383,9 @@ struct MaterialFile {
     specular: Option<Vec3>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     shininess: Option<f32>,
+    /// Written only where it is not [1, 1], so that files are what they were without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    uv_scale: Option<[f32; 2]>,
 }
 
 impl MaterialFile {
@@ -1390,6 +1417,7 @@ impl MaterialFile {
         material.diffuse = self.diffuse.unwrap_or(material.diffuse);
         material.specular = self.specular.unwrap_or(material.specular);
         material.shininess = self.shininess.unwrap_or(material.shininess);
+        material.uv_scale = self.uv_scale.unwrap_or(material.uv_scale);
         Ok((material, self.shininess.is_some() || self.preset.is_some()))
     }
 }
@@ -1401,6 +1429,7 @@ impl From<Material> for MaterialFile {
             diffuse: Some(material.diffuse),
             specular: Some(material.specular),
             shininess: Some(material.shininess),
+            uv_scale: Some(material.uv_scale).filter(|&r| r != UV_ONCE),
             ..MaterialFile::default()
         };
         match material.surface {
