@@ -12,6 +12,9 @@ pub const MAX_IN_MEMORY_PIXELS: u64 = 1 << 28;
 /// The largest image put on the clipboard, in pixels (it is copied whole, twice).
 pub const MAX_CLIPBOARD_PIXELS: u64 = 8192 * 8192;
 
+/// The most entries lightbench's own file dialog lists in one folder (the rest can be typed).
+pub const MAX_FOLDER_ENTRIES: usize = 10_000;
+
 /// The largest metadata chunk read back from a picture: a scene is a few kilobytes.
 pub const MAX_METADATA_BYTES: usize = 4 << 20;
 

@@ -7,11 +7,17 @@ fn main() -> ExitCode {
         // SAFETY: first thing in main, before any other thread exists.
         unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
-    env_logger::Builder::from_env(
+    let log = env_logger::Builder::from_env(
         env_logger::Env::default()
             .default_filter_or("lightbench=warn,wgpu_core=error,wgpu_hal=off,naga=error"),
     )
-    .init();
+    .build();
+    // rfd's errors are how the window knows the desktop's file dialog could not be shown,
+    // whether or not the log shows them.
+    log::set_max_level(log.filter().max(log::LevelFilter::Error));
+    #[cfg(feature = "window")]
+    let log = lightbench::app::NotingDialogErrors(log);
+    let _ = log::set_boxed_logger(Box::new(log));
     // A panic is a bug, but the user still gets one line and exit code 1, not a trace.
     std::panic::set_hook(Box::new(|info| {
         eprintln!("error: internal error (please report it): {info}");

@@ -9,50 +9,39 @@ use std::sync::{Arc, Mutex};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use image::RgbaImage;
-use lightbench::app::{FileDialogs, Options, Workbench};
+use lightbench::app::{Answer, DialogSpec, FileDialogs, Options, Workbench};
 use lightbench::render::{Gpu, Renderer};
 use lightbench::scene::{Scene, Shading};
 
-/// Answers the file dialogs from a script; records what was asked.
+/// Answers the file dialogs from a script; records the titles of the dialogs asked for.
 #[derive(Clone, Default)]
 struct Scripted {
-    answers: Arc<Mutex<Vec<Option<PathBuf>>>>,
+    answers: Arc<Mutex<Vec<Answer>>>,
     asked: Arc<Mutex<Vec<String>>>,
 }
 
 impl Scripted {
+    /// The next dialog chooses `path` (None: it is cancelled).
     fn answer(&self, path: Option<PathBuf>) {
-        self.answers.lock().unwrap().push(path);
+        let answer = path.map_or(Answer::Cancelled, Answer::Chosen);
+        self.answers.lock().unwrap().push(answer);
     }
-    fn next(&mut self, what: &str) -> Option<PathBuf> {
-        self.asked.lock().unwrap().push(what.to_string());
-        let mut answers = self.answers.lock().unwrap();
-        if answers.is_empty() {
-            None
-        } else {
-            answers.remove(0)
-        }
+    /// The next dialog cannot be shown (a desktop without the XDG portal or zenity).
+    fn cannot_show(&self) {
+        let answer = Answer::CannotShow("no portal, no zenity".into());
+        self.answers.lock().unwrap().push(answer);
     }
 }
 
 impl FileDialogs for Scripted {
-    fn open_scene(&mut self) -> Option<PathBuf> {
-        self.next("open scene")
-    }
-    fn save_scene(&mut self, _suggested: &str) -> Option<PathBuf> {
-        self.next("save scene")
-    }
-    fn open_texture(&mut self) -> Option<PathBuf> {
-        self.next("open texture")
-    }
-    fn open_mesh(&mut self) -> Option<PathBuf> {
-        self.next("open mesh")
-    }
-    fn save_image(&mut self, _suggested: &str) -> Option<PathBuf> {
-        self.next("save image")
-    }
-    fn pick_folder(&mut self) -> Option<PathBuf> {
-        self.next("pick folder")
+    fn ask(&mut self, spec: &DialogSpec, _folder: &Path) -> Answer {
+        self.asked.lock().unwrap().push(spec.title.to_string());
+        let mut answers = self.answers.lock().unwrap();
+        if answers.is_empty() {
+            Answer::Cancelled
+        } else {
+            answers.remove(0)
+        }
     }
 }
 
@@ -403,6 +392,20 @@ fn open_and_save_go_through_the_dialog_seam() {
         "{status:?}"
     );
     assert_eq!(*harness.state().scene(), Scene::default());
+    // Not an edit (the pointer moving, a frame drawn): the error stays a while, then goes.
+    for _ in 0..20 {
+        harness.hover_at(egui::pos2(300.0, 300.0));
+        harness.step();
+    }
+    assert!(harness.state().status().is_some(), "5 s later, still said");
+    for _ in 0..14 {
+        harness.step();
+    }
+    assert_eq!(harness.state().status(), None, "8.5 s later, gone");
+    dialogs.answer(Some(dir.path().join("bad-spot.json")));
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    assert!(harness.state().status().unwrap().is_error);
     // The next edit is about something else: the error goes.
     harness.get_by_label("Gouraud").click();
     harness.run();
@@ -442,11 +445,12 @@ fn open_and_save_go_through_the_dialog_seam() {
     assert_eq!(
         *dialogs.asked.lock().unwrap(),
         [
-            "open scene",
-            "open scene",
-            "open scene",
-            "save scene",
-            "save scene"
+            "Open scene",
+            "Open scene",
+            "Open scene",
+            "Open scene",
+            "Save scene",
+            "Save scene"
         ]
     );
 }
@@ -464,7 +468,7 @@ fn a_broken_texture_is_refused_with_a_message() {
     dialogs.answer(Some(corrupt));
     scroll_and_click(&mut harness, "Load texture…");
     harness.run();
-    assert_eq!(*dialogs.asked.lock().unwrap(), ["open texture"]);
+    assert_eq!(*dialogs.asked.lock().unwrap(), ["Load texture"]);
     let status = harness.state().status().cloned().unwrap();
     assert!(
         status.is_error && status.text.contains("corrupt.png"),
@@ -819,6 +823,115 @@ fn saving_deleting_and_restoring_captures() {
     harness.get_by_label("Delete").click();
     harness.run();
     assert!(harness.state().gallery().shots.is_empty());
+}
+
+#[test]
+fn without_the_desktop_s_dialog_lightbench_s_own_saves_opens_and_asks_before_replacing() {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = dir.path().join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let dialogs = Scripted::default();
+    dialogs.cannot_show();
+    let mut harness = workbench(dialogs.clone());
+    harness.state_mut().picture_settings_mut().size = lightbench::app::PictureSize::Fixed(64, 48);
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    harness.get_by_label("Capture 1").click();
+    harness.run();
+
+    // The desktop's dialog fails: lightbench's own opens, and the status line says so.
+    harness.get_by_label("Save…").click();
+    harness.run();
+    assert!(
+        harness
+            .state()
+            .status()
+            .unwrap()
+            .text
+            .contains("lightbench's own is used")
+    );
+    harness.get_by_label("Save capture");
+    // A name without an ending gets the type's (PNG); a path typed is taken as it is.
+    let name = harness.get_by_label("File name");
+    assert_eq!(name.value().as_deref(), Some("capture-001.png"));
+    name.set_text_value_accesskit(&sub.join("shot").display().to_string());
+    harness.run();
+    harness.get_by_label("Save").click();
+    wait_for_picture(&mut harness);
+    let saved = sub.join("shot.png");
+    assert_eq!(
+        lightbench::picture::read_metadata(&saved).unwrap().scene,
+        *harness.state().scene()
+    );
+
+    // Saving over it asks first; "Keep it" goes back, "Replace" replaces.
+    std::fs::write(&saved, b"not yet replaced").unwrap();
+    harness.get_by_label("Save…").click();
+    harness.run();
+    harness
+        .get_by_label("File name")
+        .set_text_value_accesskit("shot.png");
+    harness.run();
+    harness.get_by_label("Save").click();
+    harness.run();
+    harness.get_by_label("shot.png is there already. Replace it?");
+    harness.get_by_label("Keep it").click();
+    harness.run();
+    assert_eq!(std::fs::read(&saved).unwrap(), b"not yet replaced");
+    harness.get_by_label("Save").click();
+    harness.run();
+    harness.get_by_label("Replace").click();
+    wait_for_picture(&mut harness);
+    assert!(lightbench::picture::read_metadata(&saved).is_ok());
+
+    // The name's ending chooses the type.
+    harness.get_by_label("Save…").click();
+    harness.run();
+    harness
+        .get_by_label("File name")
+        .set_text_value_accesskit("shot.jpg");
+    harness.run();
+    harness.get_by_label("Save").click();
+    wait_for_picture(&mut harness);
+    assert_eq!(
+        &std::fs::read(sub.join("shot.jpg")).unwrap()[..2],
+        [0xff, 0xd8]
+    );
+    // An ending of no type it saves is refused in the dialog, which stays open.
+    harness.get_by_label("Save…").click();
+    harness.run();
+    harness
+        .get_by_label("File name")
+        .set_text_value_accesskit("shot.bmp");
+    harness.run();
+    harness.get_by_label("Save").click();
+    harness.run();
+    harness.get_by_label(
+        "shot.bmp cannot be saved as that type: end the name with .png or .jpg or .jpeg",
+    );
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    assert_eq!(harness.state().status().unwrap().text, "No file chosen");
+    assert!(!sub.join("shot.bmp").exists());
+
+    // Opening: it starts in the last folder; a click on a file and Open.
+    let mut scene = Scene::default();
+    scene.objects[0].material.shininess = 77.0;
+    std::fs::write(sub.join("mine.json"), scene.to_json()).unwrap();
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    harness.get_by_label("mine.json").click();
+    harness.run();
+    harness.get_by_label("Open").click();
+    harness.run();
+    assert_eq!(harness.state().scene().objects[0].material.shininess, 77.0);
+    assert_eq!(
+        harness.state().scene_path(),
+        Some(sub.join("mine.json").as_path())
+    );
+
+    // The desktop's dialog was tried once, and the change said once.
+    assert_eq!(*dialogs.asked.lock().unwrap(), ["Save capture"]);
 }
 
 #[test]
@@ -2019,20 +2132,24 @@ fn the_shader_lab_reloads_each_save_shows_errors_and_keeps_the_last_good_shader(
     );
 
     // A save with an error at a known line: said with its line and column; the image stays.
-    let broken_line = 200;
     let mut lines: Vec<&str> = source.lines().collect();
+    // A line inside a function, from line 200 on.
+    let broken_line = 1
+        + (199..lines.len())
+            .find(|&i| lines[i].starts_with("    let "))
+            .unwrap();
     lines[broken_line - 1] = "    let broken = ;";
     std::fs::write(&scene_file, lines.join("\n")).unwrap();
     step_until(&mut harness, |w| w.shader_lab().error.is_some());
     let error = harness.state().shader_lab().error.clone().unwrap();
     assert_eq!(
         error.at.as_ref().map(|a| (a.0, a.1)),
-        Some((200, 18)),
+        Some((broken_line as u32, 18)),
         "{error}"
     );
     let said = error.to_string();
     assert!(
-        said.contains("scene.wgsl:200:18: expected expression"),
+        said.contains(&format!("scene.wgsl:{broken_line}:18: expected expression")),
         "{said}"
     );
     harness.get_by_label(&said);
@@ -2415,6 +2532,26 @@ fn tab_through_a_number_field_keeps_its_value() {
     harness.key_press(egui::Key::Escape);
     harness.run();
     assert_eq!(harness.state().scene().lights[0].position, before);
+
+    // Every number field shows its one precision: the camera's clip distances and the
+    // objects' sizes too.
+    {
+        let camera = &mut harness.state_mut().scene_mut().camera;
+        (camera.near, camera.far) = (0.1234567, 250.0);
+    }
+    harness.run();
+    scroll_and_click(&mut harness, "Camera");
+    harness.run();
+    scroll_and_click(&mut harness, "Plane 1");
+    harness.run();
+    for shown in ["near 0.123", "far 250.0", "x 10.00", "z 10.00"] {
+        assert!(
+            harness
+                .query_by(|n| n.value().is_some_and(|v| v == shown))
+                .is_some(),
+            "no field shows {shown}"
+        );
+    }
 }
 
 #[test]

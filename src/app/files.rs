@@ -1,66 +1,328 @@
-//! The one seam to the system's file dialogs: tests replace it, so they never open one.
+//! Choosing files: the desktop's dialog where it can be shown, lightbench's own in the window
+//! where it cannot. Each [`FileRequest`] is one purpose (its dialog's title, filters and kind);
+//! what is done with the file chosen is the workbench's (`Workbench::file_chosen`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Said when a file dialog returns nothing: cancelled, or no dialog could be shown (rfd needs
-/// the desktop's file-chooser portal).
-pub const NO_FILE_CHOSEN: &str = "No file chosen. If no dialog appeared, drop the file on the window instead (or use --scene FILE)";
+use super::Workbench;
+use super::file_dialog::{DialogEnd, OwnDialog};
 
-pub trait FileDialogs {
-    fn open_scene(&mut self) -> Option<PathBuf>;
-    fn save_scene(&mut self, suggested_name: &str) -> Option<PathBuf>;
-    fn open_texture(&mut self) -> Option<PathBuf>;
-    fn open_mesh(&mut self) -> Option<PathBuf>;
-    fn save_image(&mut self, suggested_name: &str) -> Option<PathBuf>;
-    fn pick_folder(&mut self) -> Option<PathBuf>;
+/// Said when a file dialog was cancelled.
+pub const NO_FILE_CHOSEN: &str = "No file chosen";
+
+/// What a file is asked for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FileRequest {
+    OpenScene,
+    SaveScene { suggested: String },
+    LoadTexture { object: usize },
+    AddMesh,
+    SaveCapture { shot: usize, suggested: String },
+    SaveAllCaptures,
+    ShaderFolder,
 }
 
-/// The desktop's dialogs, through rfd (the XDG portal on Linux: where there is none, the dialog
-/// returns at once with nothing chosen).
+/// What a dialog picks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pick {
+    /// A file that is there.
+    Open,
+    /// A file name to write (an existing file is replaced once confirmed).
+    Save,
+    /// A folder.
+    Folder,
+}
+
+/// A choice of file type: its name and the extensions it takes (the first is added to a name
+/// typed without one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Filter {
+    pub name: &'static str,
+    pub extensions: &'static [&'static str],
+}
+
+/// One dialog: what both the desktop's and lightbench's own show.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DialogSpec {
+    pub title: &'static str,
+    pub pick: Pick,
+    pub filters: &'static [Filter],
+    pub suggested: Option<String>,
+}
+
+const SCENES: &[Filter] = &[Filter {
+    name: "lightbench scene or capture",
+    extensions: &["json", "png"],
+}];
+const SCENE_FILES: &[Filter] = &[Filter {
+    name: "lightbench scene",
+    extensions: &["json"],
+}];
+const IMAGES: &[Filter] = &[Filter {
+    name: "image (PNG, JPEG)",
+    extensions: &["png", "jpg", "jpeg"],
+}];
+const MESHES: &[Filter] = &[Filter {
+    name: "mesh (OBJ, glTF)",
+    extensions: &["obj", "gltf", "glb"],
+}];
+const CAPTURES: &[Filter] = &[
+    Filter {
+        name: "PNG (keeps the scene)",
+        extensions: &["png"],
+    },
+    Filter {
+        name: "JPEG",
+        extensions: &["jpg", "jpeg"],
+    },
+];
+
+impl FileRequest {
+    pub fn spec(&self) -> DialogSpec {
+        let (title, pick, filters, suggested) = match self {
+            FileRequest::OpenScene => ("Open scene", Pick::Open, SCENES, None),
+            FileRequest::SaveScene { suggested } => {
+                ("Save scene", Pick::Save, SCENE_FILES, Some(suggested))
+            }
+            FileRequest::LoadTexture { .. } => ("Load texture", Pick::Open, IMAGES, None),
+            FileRequest::AddMesh => ("Add mesh", Pick::Open, MESHES, None),
+            FileRequest::SaveCapture { suggested, .. } => {
+                ("Save capture", Pick::Save, CAPTURES, Some(suggested))
+            }
+            FileRequest::SaveAllCaptures => ("Save all captures to…", Pick::Folder, &[][..], None),
+            FileRequest::ShaderFolder => ("Folder for the shaders", Pick::Folder, &[][..], None),
+        };
+        DialogSpec {
+            title,
+            pick,
+            filters,
+            suggested: suggested.cloned(),
+        }
+    }
+}
+
+/// How a desktop dialog ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Answer {
+    Chosen(PathBuf),
+    Cancelled,
+    /// No dialog could be shown (why, for the log).
+    CannotShow(String),
+}
+
+/// The one seam to the desktop's file dialogs: tests replace it, so they never open one.
+pub trait FileDialogs {
+    /// Shows the dialog `spec` describes, starting in `folder`, and waits for it.
+    fn ask(&mut self, spec: &DialogSpec, folder: &Path) -> Answer;
+}
+
+/// The desktop's dialogs, through rfd: the XDG portal on Linux, else zenity. Where neither is
+/// there, rfd returns nothing and logs an error: that error (seen through
+/// [`NotingDialogErrors`], which the program's log must be) is how a dialog that could not be
+/// shown is told from one cancelled.
 pub struct NativeDialogs;
 
 impl FileDialogs for NativeDialogs {
-    fn open_scene(&mut self) -> Option<PathBuf> {
-        rfd::FileDialog::new()
-            .set_title("Open scene")
-            .add_filter("lightbench scene or capture", &["json", "png"])
-            .pick_file()
+    fn ask(&mut self, spec: &DialogSpec, folder: &Path) -> Answer {
+        let mut dialog = rfd::FileDialog::new()
+            .set_title(spec.title)
+            .set_directory(folder);
+        for filter in spec.filters {
+            dialog = dialog.add_filter(filter.name, filter.extensions);
+        }
+        if let Some(name) = &spec.suggested {
+            dialog = dialog.set_file_name(name);
+        }
+        DIALOG_FAILED.store(false, Ordering::SeqCst);
+        let chosen = match spec.pick {
+            Pick::Open => dialog.pick_file(),
+            Pick::Save => dialog.save_file(),
+            Pick::Folder => dialog.pick_folder(),
+        };
+        match chosen {
+            Some(path) => Answer::Chosen(path),
+            None if DIALOG_FAILED.load(Ordering::SeqCst) => Answer::CannotShow(
+                DIALOG_ERROR
+                    .lock()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .take()
+                    .unwrap_or_default(),
+            ),
+            None => Answer::Cancelled,
+        }
+    }
+}
+
+/// Set by the log when rfd says it could not show a dialog.
+static DIALOG_FAILED: AtomicBool = AtomicBool::new(false);
+static DIALOG_ERROR: Mutex<Option<String>> = Mutex::new(None);
+
+/// A log that notes rfd's errors for [`NativeDialogs`] (whatever `inner` shows of them) and
+/// passes every record on to `inner`.
+pub struct NotingDialogErrors<L>(pub L);
+
+impl<L: log::Log> log::Log for NotingDialogErrors<L> {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        is_dialog_error(metadata) || self.0.enabled(metadata)
     }
 
-    fn save_scene(&mut self, suggested_name: &str) -> Option<PathBuf> {
-        rfd::FileDialog::new()
-            .set_title("Save scene")
-            .add_filter("lightbench scene", &["json"])
-            .set_file_name(suggested_name)
-            .save_file()
+    fn log(&self, record: &log::Record) {
+        if is_dialog_error(record.metadata()) {
+            DIALOG_FAILED.store(true, Ordering::SeqCst);
+            *DIALOG_ERROR.lock().unwrap_or_else(|p| p.into_inner()) =
+                Some(record.args().to_string());
+        }
+        if self.0.enabled(record.metadata()) {
+            self.0.log(record);
+        }
     }
 
-    fn open_texture(&mut self) -> Option<PathBuf> {
-        rfd::FileDialog::new()
-            .set_title("Load texture")
-            .add_filter("image", &["png", "jpg", "jpeg"])
-            .pick_file()
+    fn flush(&self) {
+        self.0.flush();
+    }
+}
+
+fn is_dialog_error(metadata: &log::Metadata) -> bool {
+    metadata.level() == log::Level::Error && metadata.target().starts_with("rfd")
+}
+
+/// The file dialogs of the window: the desktop's until it fails once, then lightbench's own,
+/// which stays open across frames until it is answered.
+pub struct Files {
+    dialogs: Box<dyn FileDialogs>,
+    /// The desktop's dialog could not be shown: lightbench's own is used from then on.
+    native_failed: bool,
+    own: Option<OwnDialog>,
+    /// Where the last file was chosen (dialogs start there).
+    last_folder: Option<PathBuf>,
+}
+
+/// How asking for a file ended.
+pub enum Ended {
+    Chosen(FileRequest, PathBuf),
+    Cancelled,
+}
+
+/// What asking for a file did at once.
+pub enum Asked {
+    Now(Ended),
+    /// Lightbench's own dialog is open: what to say the first time it is used instead.
+    OwnDialog(Option<String>),
+}
+
+impl Files {
+    pub fn new(dialogs: Box<dyn FileDialogs>) -> Files {
+        Files {
+            dialogs,
+            native_failed: false,
+            own: None,
+            last_folder: None,
+        }
     }
 
-    fn open_mesh(&mut self) -> Option<PathBuf> {
-        rfd::FileDialog::new()
-            .set_title("Add mesh")
-            .add_filter("mesh (OBJ, glTF)", &["obj", "gltf", "glb"])
-            .pick_file()
+    /// Asks for a file for `request`, starting in the last folder used (else `near`'s folder,
+    /// else the working folder).
+    pub fn ask(&mut self, request: FileRequest, near: Option<&Path>) -> Asked {
+        let spec = request.spec();
+        let folder = self.start_folder(near);
+        let mut first = None;
+        if !self.native_failed {
+            match self.dialogs.ask(&spec, &folder) {
+                Answer::Chosen(path) => {
+                    self.remember(&path, spec.pick);
+                    return Asked::Now(Ended::Chosen(request, path));
+                }
+                Answer::Cancelled => return Asked::Now(Ended::Cancelled),
+                Answer::CannotShow(why) => {
+                    log::warn!("the desktop's file dialog cannot be shown: {why}");
+                    self.native_failed = true;
+                    first = Some(
+                        "The desktop's file dialog cannot be shown here (it needs the XDG desktop portal or zenity): lightbench's own is used instead".to_string(),
+                    );
+                }
+            }
+        }
+        self.own = Some(OwnDialog::new(request, spec, folder));
+        Asked::OwnDialog(first)
     }
 
-    fn save_image(&mut self, suggested_name: &str) -> Option<PathBuf> {
-        rfd::FileDialog::new()
-            .set_title("Save capture")
-            .add_filter("PNG (keeps the scene)", &["png"])
-            .add_filter("JPEG", &["jpg", "jpeg"])
-            .set_file_name(suggested_name)
-            .save_file()
+    /// Lightbench's own dialog, while it is open: the request and file once one is chosen.
+    pub fn show(&mut self, ctx: &egui::Context) -> Option<Ended> {
+        let end = self.own.as_mut()?.show(ctx)?;
+        let own = self.own.take()?;
+        Some(match end {
+            DialogEnd::Chosen(path) => {
+                self.remember(&path, own.spec().pick);
+                Ended::Chosen(own.into_request(), path)
+            }
+            DialogEnd::Cancelled => Ended::Cancelled,
+        })
     }
 
-    fn pick_folder(&mut self) -> Option<PathBuf> {
-        rfd::FileDialog::new()
-            .set_title("Save all captures to…")
-            .pick_folder()
+    /// Whether lightbench's own dialog is open (it takes the keyboard).
+    pub fn showing(&self) -> bool {
+        self.own.is_some()
+    }
+
+    fn start_folder(&self, near: Option<&Path>) -> PathBuf {
+        let near = near.and_then(Path::parent).filter(|p| p.is_dir());
+        self.last_folder
+            .clone()
+            .filter(|p| p.is_dir())
+            .or_else(|| near.map(Path::to_path_buf))
+            .or_else(|| std::env::current_dir().ok())
+            .unwrap_or_else(|| PathBuf::from("/"))
+    }
+
+    fn remember(&mut self, chosen: &Path, pick: Pick) {
+        self.last_folder = match pick {
+            Pick::Folder => Some(chosen.to_path_buf()),
+            Pick::Open | Pick::Save => chosen.parent().map(Path::to_path_buf),
+        };
+    }
+}
+
+impl Workbench {
+    /// Asks for the file `request` needs: what it is for is done once one is chosen (now, or
+    /// in a later frame with lightbench's own dialog).
+    pub(super) fn ask_for_file(&mut self, request: FileRequest) {
+        match self.files.ask(request, self.document.path.as_deref()) {
+            Asked::Now(ended) => self.file_ended(ended),
+            Asked::OwnDialog(Some(first)) => self.report(Ok(first)),
+            Asked::OwnDialog(None) => {}
+        }
+    }
+
+    pub(super) fn file_ended(&mut self, ended: Ended) {
+        let (request, path) = match ended {
+            Ended::Chosen(request, path) => (request, path),
+            Ended::Cancelled => return self.report(Ok(NO_FILE_CHOSEN.into())),
+        };
+        match request {
+            FileRequest::OpenScene => self.open_scene(&path),
+            FileRequest::SaveScene { .. } => self.save_scene(&path),
+            FileRequest::LoadTexture { object } => self.set_texture(object, &path),
+            FileRequest::AddMesh => self.add_mesh(&path),
+            FileRequest::SaveCapture { shot, .. } => {
+                let ctx = self.ctx.clone();
+                if let Err(e) = self.gallery.save_shots(&ctx, vec![(shot, path)]) {
+                    self.report(Err(e));
+                }
+            }
+            FileRequest::SaveAllCaptures => {
+                let ctx = self.ctx.clone();
+                if let Err(e) = self.gallery.save_all(&ctx, &path) {
+                    self.report(Err(e));
+                }
+            }
+            FileRequest::ShaderFolder => {
+                if let Some(gpu) = self.gpu.clone() {
+                    let ctx = self.ctx.clone();
+                    self.shader_lab.use_folder(&path, true, &gpu, &ctx);
+                }
+            }
+        }
     }
 }

@@ -8,6 +8,10 @@ use super::Workbench;
 
 impl Workbench {
     pub(super) fn shortcuts(&mut self, ctx: &egui::Context) {
+        // Lightbench's own file dialog has the keyboard while it is open.
+        if self.files.showing() {
+            return;
+        }
         let redo = [
             KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
             KeyboardShortcut::new(Modifiers::COMMAND, Key::Y),

@@ -3,9 +3,9 @@
 
 use egui::Color32;
 
-use super::files::NO_FILE_CHOSEN;
+use super::files::FileRequest;
 use super::panels::{self, PanelAction};
-use super::{Status, Workbench, lobe};
+use super::{ERROR_SECONDS, Status, Workbench, lobe};
 
 impl Workbench {
     pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
@@ -72,14 +72,10 @@ impl Workbench {
                     Some(PanelAction::Select(i)) => {
                         self.view.selected = (i < self.document.scene.objects.len()).then_some(i)
                     }
-                    Some(PanelAction::LoadTexture(i)) => match self.dialogs.open_texture() {
-                        Some(path) => self.set_texture(i, &path),
-                        None => self.report(Ok(NO_FILE_CHOSEN.into())),
-                    },
-                    Some(PanelAction::AddMesh) => match self.dialogs.open_mesh() {
-                        Some(path) => self.add_mesh(&path),
-                        None => self.report(Ok(NO_FILE_CHOSEN.into())),
-                    },
+                    Some(PanelAction::LoadTexture(i)) => {
+                        self.ask_for_file(FileRequest::LoadTexture { object: i })
+                    }
+                    Some(PanelAction::AddMesh) => self.ask_for_file(FileRequest::AddMesh),
                     None => {}
                 }
                 if let Some(request) = request {
@@ -95,10 +91,14 @@ impl Workbench {
             .unwrap_or_else(|p| p.into_inner())
             .take();
         if let Some(e) = failed {
-            self.status = Some(Status {
-                text: e,
-                is_error: true,
-            });
+            self.report(Err(e));
+        }
+        // An error shown long enough goes with the next frame: it is not about what is done now.
+        let now = ui.input(|i| i.time);
+        if self.status.as_ref().is_some_and(|s| s.is_error)
+            && now - self.status_since > ERROR_SECONDS
+        {
+            self.status = None;
         }
         ui.horizontal(|ui| {
             if let Some(load) = &self.mesh_load {

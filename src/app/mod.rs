@@ -7,6 +7,7 @@
 //! viewport draws it; the renderer then writes only what changed (uniforms for lighting).
 
 pub mod document;
+mod file_dialog;
 mod files;
 mod frame_stats;
 pub mod gallery;
@@ -34,7 +35,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 pub use document::{Document, Outcome};
-pub use files::{FileDialogs, NativeDialogs};
+pub use files::{Answer, DialogSpec, FileDialogs, NativeDialogs, NotingDialogErrors, Pick};
 pub use gallery::{Gallery, PictureSettings, PictureSize, Shot};
 pub use view::{Hover, View};
 pub use window::{repair_session_file, run, wgpu_configuration};
@@ -81,6 +82,10 @@ struct Session {
 
 const SESSION_KEY: &str = "lightbench session";
 
+/// How long an error stays in the status line at least: after that, the next frame drawn (the
+/// next thing done in the window) clears it.
+const ERROR_SECONDS: f64 = 8.0;
+
 /// What every session so far has had, whatever its scene's form: the scene's file.
 #[derive(Deserialize)]
 struct SessionFile {
@@ -99,9 +104,12 @@ pub struct Workbench {
     gallery: Gallery,
     sweep: sweep_dialog::SweepDialog,
     status: Option<Status>,
+    /// When the status was said (egui's clock, seconds).
+    status_since: f64,
     /// Errors from the render thread (a texture that vanished from disk, say).
     gpu_errors: Arc<Mutex<Option<String>>>,
-    dialogs: Box<dyn FileDialogs>,
+    /// The file dialogs: the desktop's, or lightbench's own.
+    files: files::Files,
     /// egui's GPU state, which holds the viewport's; None without wgpu.
     render_state: Option<egui_wgpu::RenderState>,
     /// The window device's GPU cache, shared by the panes, pictures and sweeps.
@@ -182,8 +190,9 @@ impl Workbench {
             gallery,
             sweep: sweep_dialog::SweepDialog::default(),
             status: None,
+            status_since: 0.0,
             gpu_errors: Arc::default(),
-            dialogs: options.dialogs,
+            files: files::Files::new(options.dialogs),
             render_state: cc.wgpu_render_state.clone(),
             meshes: options.meshes,
             gpu,
@@ -326,10 +335,9 @@ impl Workbench {
             return;
         }
         match self.shader_lab.window(ctx) {
-            Some(shader_lab::LabAction::EditInFolder) => match self.dialogs.pick_folder() {
-                Some(folder) => self.shader_lab.use_folder(&folder, true, &gpu, ctx),
-                None => self.report(Ok(files::NO_FILE_CHOSEN.into())),
-            },
+            Some(shader_lab::LabAction::EditInFolder) => {
+                self.ask_for_file(files::FileRequest::ShaderFolder)
+            }
             Some(shader_lab::LabAction::BackToBuiltIn) => {
                 self.shader_lab.back_to_builtin(&gpu, &mut set_composite)
             }
@@ -390,6 +398,7 @@ impl Workbench {
             log::info!("{text}");
         }
         self.status = Some(Status { text, is_error });
+        self.status_since = self.ctx.input(|i| i.time);
     }
 
     /// Opens a scene file, or the scene a lightbench capture (.png) carries; or says why not
@@ -505,11 +514,14 @@ impl eframe::App for Workbench {
         self.mesh_loads();
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
         if !self.gallery.shots.is_empty() {
-            let said = egui::Panel::bottom("gallery")
-                .show(ui, |ui| self.gallery.strip_ui(ui, self.dialogs.as_mut()))
+            let (said, request) = egui::Panel::bottom("gallery")
+                .show(ui, |ui| self.gallery.strip_ui(ui))
                 .inner;
             if let Some(said) = said {
                 self.report(said);
+            }
+            if let Some(request) = request {
+                self.gallery_request(request);
             }
         }
         egui::Panel::right("panels")
@@ -525,7 +537,7 @@ impl eframe::App for Workbench {
             picture_size: self.gallery.settings.framed_size(),
         };
         egui::CentralPanel::no_frame().show(ui, |ui| self.view.ui(ui, &mut self.document, &with));
-        let (said, request) = self.gallery.large_view(&ctx, self.dialogs.as_mut());
+        let (said, request) = self.gallery.large_view(&ctx);
         if let Some(said) = said {
             self.report(said);
         }
@@ -535,6 +547,9 @@ impl eframe::App for Workbench {
         self.sweep_window(&ctx);
         self.shader_lab_ui(&ctx);
         self.inspector_window(&ctx);
+        if let Some(ended) = self.files.show(&ctx) {
+            self.file_ended(ended);
+        }
         // A drag is one edit: record it when the button is released. An error said before it
         // is about something else now: it goes.
         if self.document.record(ctx.input(|i| i.pointer.any_down()))

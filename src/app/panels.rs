@@ -6,8 +6,9 @@ use glam::Vec3;
 
 use crate::compare::{self, Arrangement, Compare};
 use crate::scene::{
-    Checker, ColorSpace, Light, LightKind, Material, MeshFile, MeshNormals, NormalSource, Object,
-    Preset, Scene, Shading, Shape, ShapeKind, Srgb, Srgba, Surface,
+    Checker, ColorSpace, Light, LightKind, MAX_UV_SCALE, MIN_UV_SCALE, Material, MeshFile,
+    MeshNormals, NormalSource, Object, Preset, Scene, Shading, Shape, ShapeKind, Srgb, Srgba,
+    Surface,
 };
 
 /// What a panel asks the app to do beyond editing the scene.
@@ -122,9 +123,11 @@ fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
                 .clamping(SliderClamping::Never),
         )
         .on_hover_text(hover);
-        ui.add(DragValue::new(exponent).speed(0.5).range(0.001..=f32::MAX))
-            .labelled_by(label.id)
-            .on_hover_text(format!("{hover}; type any value above 0"));
+        number(ui, exponent, 1, |e| {
+            DragValue::new(e).speed(0.5).range(0.001..=f32::MAX)
+        })
+        .labelled_by(label.id)
+        .on_hover_text(format!("{hover}; type any value above 0"));
     });
 }
 
@@ -613,19 +616,19 @@ pub fn camera_ui(ui: &mut Ui, scene: &mut Scene) {
     ui.horizontal(|ui| {
         ui.label("Clip")
             .on_hover_text("Nothing nearer than near or farther than far is drawn");
-        ui.add(
-            DragValue::new(&mut camera.near)
+        number(ui, &mut camera.near, 3, |near| {
+            DragValue::new(near)
                 .speed(0.01)
                 .range(0.001..=1000.0)
-                .prefix("near "),
-        );
+                .prefix("near ")
+        });
         let near = camera.near;
-        ui.add(
-            DragValue::new(&mut camera.far)
+        number(ui, &mut camera.far, 1, |far| {
+            DragValue::new(far)
                 .speed(0.5)
                 .range(near * 1.01..=1.0e6)
-                .prefix("far "),
-        );
+                .prefix("far ")
+        });
     });
     let hover = "The colour where no object is, with its alpha";
     labelled(ui, "Background", hover, |ui| {
@@ -760,12 +763,12 @@ fn mesh_ui(ui: &mut Ui, mesh: &mut MeshFile) {
             "Crease°",
             "Computed smooth normals keep edges sharper than this hard (180: smooth everywhere)",
             |ui| {
-                ui.add(
-                    DragValue::new(&mut mesh.crease_deg)
+                number(ui, &mut mesh.crease_deg, 1, |crease| {
+                    DragValue::new(crease)
                         .speed(0.5)
                         .range(0.0..=180.0)
-                        .suffix("°"),
-                )
+                        .suffix("°")
+                })
             },
         );
     });
@@ -789,23 +792,21 @@ fn object_ui(ui: &mut Ui, object: &mut Object, index: usize, quad_budget: u64) {
         Shape::Plane { size } => {
             ui.horizontal(|ui| {
                 ui.label("Size").on_hover_text("Along x and z");
-                ui.add(
-                    DragValue::new(&mut size[0])
-                        .speed(0.05)
-                        .range(0.01..=1000.0)
-                        .prefix("x "),
-                );
-                ui.add(
-                    DragValue::new(&mut size[1])
-                        .speed(0.05)
-                        .range(0.01..=1000.0)
-                        .prefix("z "),
-                );
+                for (axis, side) in ["x", "z"].into_iter().zip(size.iter_mut()) {
+                    number(ui, side, 2, |side| {
+                        DragValue::new(side)
+                            .speed(0.05)
+                            .range(0.01..=1000.0)
+                            .prefix(format!("{axis} "))
+                    });
+                }
             });
         }
         Shape::Sphere { radius } => {
             labelled(ui, "Radius", "The sphere's radius", |ui| {
-                ui.add(DragValue::new(radius).speed(0.01).range(0.001..=1000.0))
+                number(ui, radius, 2, |r| {
+                    DragValue::new(r).speed(0.01).range(0.001..=1000.0)
+                })
             });
         }
         Shape::Torus {
@@ -817,24 +818,22 @@ fn object_ui(ui: &mut Ui, object: &mut Object, index: usize, quad_budget: u64) {
                 "Ring radius",
                 "From the centre to the middle of the tube",
                 |ui| {
-                    ui.add(
-                        DragValue::new(major_radius)
-                            .speed(0.01)
-                            .range(0.001..=1000.0),
-                    )
+                    number(ui, major_radius, 2, |r| {
+                        DragValue::new(r).speed(0.01).range(0.001..=1000.0)
+                    })
                 },
             );
             labelled(ui, "Tube radius", "The tube's own radius", |ui| {
-                ui.add(
-                    DragValue::new(minor_radius)
-                        .speed(0.01)
-                        .range(0.001..=1000.0),
-                )
+                number(ui, minor_radius, 2, |r| {
+                    DragValue::new(r).speed(0.01).range(0.001..=1000.0)
+                })
             });
         }
         Shape::Teapot { size } => {
             labelled(ui, "Size", "1 gives a body of radius 1", |ui| {
-                ui.add(DragValue::new(size).speed(0.01).range(0.001..=1000.0))
+                number(ui, size, 2, |s| {
+                    DragValue::new(s).speed(0.01).range(0.001..=1000.0)
+                })
             });
         }
         Shape::Mesh(mesh) => mesh_ui(ui, mesh),
@@ -894,13 +893,12 @@ fn reflectance_values(ui: &mut Ui, what: &str, k: &mut Vec3) {
         .into_iter()
         .zip([&mut k.x, &mut k.y, &mut k.z])
     {
-        ui.add(
+        number(ui, value, 3, |value| {
             DragValue::new(value)
                 .speed(0.005)
                 .range(0.0..=1.0)
-                .fixed_decimals(3)
-                .prefix(format!("{channel} ")),
-        )
+                .prefix(format!("{channel} "))
+        })
         .on_hover_text(format!("{what} ({channel}), 0..1"));
     }
     let [r, g, b] = k
@@ -1026,6 +1024,23 @@ pub fn material_ui(
                 ui.monospace(path.as_str());
                 if ui.button("Load texture…").clicked() {
                     action = Some(PanelAction::LoadTexture(index));
+                }
+            });
+            ui.horizontal(|ui| {
+                let hover =
+                    "How many times the texture repeats across the surface along s and t (1: once)";
+                ui.label("Repeat").on_hover_text(hover);
+                for (axis, repeat) in ["s", "t"]
+                    .into_iter()
+                    .zip(object.material.uv_scale.iter_mut())
+                {
+                    number(ui, repeat, 2, |r| {
+                        DragValue::new(r)
+                            .speed(0.05)
+                            .range(MIN_UV_SCALE..=MAX_UV_SCALE)
+                            .prefix(format!("{axis} "))
+                    })
+                    .on_hover_text(format!("{hover} ({axis})"));
                 }
             });
         }

@@ -1,6 +1,7 @@
 //! Taking pictures and sweeps from the window: what to capture, into the gallery's background
 //! work; and what the gallery asks of the document.
 
+use super::files::FileRequest;
 use super::{Workbench, gallery, sweep_dialog};
 
 impl Workbench {
@@ -65,6 +66,11 @@ impl Workbench {
     pub(super) fn gallery_request(&mut self, request: gallery::Request) {
         match request {
             gallery::Request::OpenSweep => self.sweep.open = true,
+            gallery::Request::Save { index, name } => self.ask_for_file(FileRequest::SaveCapture {
+                shot: index,
+                suggested: name,
+            }),
+            gallery::Request::SaveAll => self.ask_for_file(FileRequest::SaveAllCaptures),
             gallery::Request::Restore(i) => {
                 if let Some(metadata) = self.gallery.metadata(i).cloned() {
                     self.document.restore(&metadata);

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::Workbench;
-use super::files::NO_FILE_CHOSEN;
+use super::files::FileRequest;
 
 impl Workbench {
     pub(super) fn toolbar(&mut self, ui: &mut egui::Ui) {
@@ -14,17 +14,14 @@ impl Workbench {
                 .on_hover_text("Open a lightbench scene file (.json)")
                 .clicked()
             {
-                match self.dialogs.open_scene() {
-                    Some(path) => self.open_scene(&path),
-                    None => self.report(Ok(NO_FILE_CHOSEN.into())),
-                }
+                self.ask_for_file(FileRequest::OpenScene);
             }
             if ui
                 .button("Save scene…")
                 .on_hover_text("Save the scene as a .json file")
                 .clicked()
             {
-                let name = self
+                let suggested = self
                     .document
                     .path
                     .as_deref()
@@ -32,10 +29,7 @@ impl Workbench {
                     .map_or("scene.json".to_string(), |n| {
                         n.to_string_lossy().into_owned()
                     });
-                match self.dialogs.save_scene(&name) {
-                    Some(path) => self.save_scene(&path),
-                    None => self.report(Ok(NO_FILE_CHOSEN.into())),
-                }
+                self.ask_for_file(FileRequest::SaveScene { suggested });
             }
             ui.separator();
             if ui

@@ -16,7 +16,6 @@ pub use shots::Shot;
 use shots::{THUMBNAIL, capture_name, capture_number, file_for, load_kept, mark_saved};
 
 use super::document::Outcome;
-use super::files::{FileDialogs, NO_FILE_CHOSEN};
 use crate::capture::CaptureSettings;
 use crate::limits::MAX_PICTURE_SIDE;
 use crate::picture::{Metadata, PictureError};
@@ -79,6 +78,10 @@ pub enum Request {
     OpenSweep,
     /// Bring back the scene of capture `index` (undoable).
     Restore(usize),
+    /// Ask where to save capture `index`, suggesting `name`.
+    Save { index: usize, name: String },
+    /// Ask for a folder to save every capture to.
+    SaveAll,
 }
 
 pub struct Gallery {
@@ -414,12 +417,8 @@ impl Gallery {
     }
 
     /// The strip of thumbnails at the bottom of the window, with Save all….
-    pub fn strip_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        dialogs: &mut dyn FileDialogs,
-    ) -> Option<Outcome> {
-        let mut said = None;
+    pub fn strip_ui(&mut self, ui: &mut egui::Ui) -> (Option<Outcome>, Option<Request>) {
+        let (mut said, mut request) = (None, None);
         ui.horizontal(|ui| {
             ui.strong("Gallery");
             if let Some(why) = &self.not_kept {
@@ -444,10 +443,7 @@ impl Gallery {
                 .add_enabled(!self.shots.is_empty(), egui::Button::new("Save all…"))
                 .clicked()
             {
-                said = match dialogs.pick_folder() {
-                    Some(folder) => self.save_all(ui.ctx(), &folder).err().map(Err),
-                    None => Some(Ok(NO_FILE_CHOSEN.to_string())),
-                };
+                request = Some(Request::SaveAll);
             }
         });
         egui::ScrollArea::horizontal().show(ui, |ui| {
@@ -472,15 +468,11 @@ impl Gallery {
                 }
             });
         });
-        said
+        (said, request)
     }
 
     /// The capture shown large, with Save…, Copy, Restore scene and Delete.
-    pub fn large_view(
-        &mut self,
-        ctx: &egui::Context,
-        dialogs: &mut dyn FileDialogs,
-    ) -> (Option<Outcome>, Option<Request>) {
+    pub fn large_view(&mut self, ctx: &egui::Context) -> (Option<Outcome>, Option<Request>) {
         let Some(i) = self.viewing.filter(|&i| i < self.shots.len()) else {
             self.viewing = None;
             return (None, None);
@@ -560,10 +552,10 @@ impl Gallery {
             self.viewing = None;
         }
         let said = match action {
-            Some(ShotAction::Save) => match dialogs.save_image(&capture_name(i + 1)) {
-                Some(path) => self.save_shots(ctx, vec![(i, path)]).err().map(Err),
-                None => Some(Ok(NO_FILE_CHOSEN.to_string())),
-            },
+            Some(ShotAction::Save) => {
+                let name = capture_name(i + 1);
+                return (None, Some(Request::Save { index: i, name }));
+            }
             Some(ShotAction::Copy) => Some(match self.shots[i].full_image() {
                 Ok(image) => {
                     ctx.copy_image(egui::ColorImage::from_rgba_unmultiplied(
