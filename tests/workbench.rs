@@ -819,6 +819,20 @@ fn saving_deleting_and_restoring_captures() {
     harness.get_by_label("Save all…").click();
     wait_for_picture(&mut harness);
     assert!(folder.join("capture-001.png").exists());
+    // Again into the same folder: nothing is replaced unasked.
+    std::fs::write(folder.join("capture-001.png"), b"mine").unwrap();
+    dialogs.answer(Some(folder.clone()));
+    harness.get_by_label("Save all…").click();
+    wait_for_picture(&mut harness);
+    let status = harness.state().status().unwrap().clone();
+    assert!(
+        status.is_error && status.text.contains("has capture-001.png already"),
+        "{status:?}"
+    );
+    assert_eq!(
+        std::fs::read(folder.join("capture-001.png")).unwrap(),
+        b"mine"
+    );
 
     harness.get_by_label("Delete").click();
     harness.run();

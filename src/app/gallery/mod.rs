@@ -285,11 +285,28 @@ impl Gallery {
         Ok(())
     }
 
-    /// Saves every capture into `folder` as capture-001.png, capture-002.png...
+    /// Saves every capture into `folder` as capture-001.png, capture-002.png..., unless a file
+    /// of one of those names is there already (nothing is replaced unasked).
     pub fn save_all(&mut self, ctx: &egui::Context, folder: &Path) -> Result<(), String> {
-        let destinations = (0..self.shots.len())
+        let destinations: Vec<(usize, PathBuf)> = (0..self.shots.len())
             .map(|i| (i, folder.join(capture_name(i + 1))))
             .collect();
+        let there: Vec<&PathBuf> = destinations
+            .iter()
+            .map(|(_, to)| to)
+            .filter(|to| to.exists())
+            .collect();
+        if let Some(first) = there.first() {
+            let name = first.file_name().unwrap_or_default().to_string_lossy();
+            let more = match there.len() - 1 {
+                0 => String::new(),
+                n => format!(" and {n} more of the names it would use"),
+            };
+            return Err(format!(
+                "Nothing saved: {} has {name}{more} already; choose another folder, or save the captures one by one",
+                folder.display()
+            ));
+        }
         self.save_shots(ctx, destinations)
     }
 
