@@ -598,3 +598,26 @@ pub fn rows(i: &Inspection) -> Vec<(String, String)> {
     }
     rows
 }
+
+impl super::Workbench {
+    /// The inspector's window, while inspecting or while pins are left: over the view's right
+    /// side at first (a window, so that opening it never moves the view under the pointer).
+    pub(super) fn inspector_window(&mut self, ctx: &egui::Context) {
+        let inspector = &mut self.view.inspector;
+        if !inspector.active() && inspector.pins.is_empty() {
+            return;
+        }
+        let names: Vec<String> = if self.document.compare.on {
+            (0..self.document.compare.panes.len())
+                .map(|i| format!("pane {}", i + 1))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let rect = self.view.viewport_rect.unwrap_or(ctx.content_rect());
+        egui::Window::new("Inspector")
+            .default_pos(rect.right_top() + egui::vec2(-350.0, 8.0))
+            .default_size([340.0, 420.0])
+            .show(ctx, |ui| inspector.panel_ui(ui, &names));
+    }
+}

@@ -277,72 +277,8 @@ impl Workbench {
     pub fn sweep_dialog_mut(&mut self) -> &mut sweep_dialog::SweepDialog {
         &mut self.sweep
     }
-    /// The inspector's window, while inspecting or while pins are left: over the view's right
-    /// side at first (a window, so that opening it never moves the view under the pointer).
-    fn inspector_window(&mut self, ctx: &egui::Context) {
-        let inspector = &mut self.view.inspector;
-        if !inspector.active() && inspector.pins.is_empty() {
-            return;
-        }
-        let names: Vec<String> = if self.document.compare.on {
-            (0..self.document.compare.panes.len())
-                .map(|i| format!("pane {}", i + 1))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let rect = self.view.viewport_rect.unwrap_or(ctx.content_rect());
-        egui::Window::new("Inspector")
-            .default_pos(rect.right_top() + egui::vec2(-350.0, 8.0))
-            .default_size([340.0, 420.0])
-            .show(ctx, |ui| inspector.panel_ui(ui, &names));
-    }
-
     pub fn shader_lab(&self) -> &shader_lab::ShaderLab {
         &self.shader_lab
-    }
-
-    /// The shader lab's reloads done, its window and what it asks for.
-    fn shader_lab_ui(&mut self, ctx: &egui::Context) {
-        let Some(gpu) = self.gpu.clone() else { return };
-        // The viewport's composite pipeline, made again only when a shader for it comes in
-        // (egui's renderer is locked then, not every frame).
-        let render_state = self.render_state.clone();
-        let mut set_composite = |source: Option<&str>| -> Result<(), String> {
-            let Some(render_state) = &render_state else {
-                return Ok(());
-            };
-            let mut renderer = render_state.renderer.write();
-            match renderer
-                .callback_resources
-                .get_mut::<viewport::ViewportResources>()
-            {
-                Some(viewport) => viewport.set_composite(source),
-                None => Ok(()),
-            }
-        };
-        if self.shader_lab.folder.is_some() || self.shader_lab.reloading {
-            let reloaded = self.shader_lab.poll(&gpu, ctx, &mut set_composite);
-            // `--stats`: this frame draws the new shader's image.
-            if let (Some(took), Some(_)) = (reloaded, &self.stats) {
-                println!(
-                    "shader reloaded: {:.1} ms from the save to the frame drawing it",
-                    took.as_secs_f64() * 1e3
-                );
-            }
-        }
-        if !self.shader_lab.open {
-            return;
-        }
-        match self.shader_lab.window(ctx) {
-            Some(shader_lab::LabAction::EditInFolder) => {
-                self.ask_for_file(files::FileRequest::ShaderFolder)
-            }
-            Some(shader_lab::LabAction::BackToBuiltIn) => {
-                self.shader_lab.back_to_builtin(&gpu, &mut set_composite)
-            }
-            None => {}
-        }
     }
 
     pub fn status(&self) -> Option<&Status> {

@@ -250,3 +250,48 @@ pub enum LabAction {
     EditInFolder,
     BackToBuiltIn,
 }
+
+impl super::Workbench {
+    /// The shader lab's reloads done, its window and what it asks for.
+    pub(super) fn shader_lab_ui(&mut self, ctx: &egui::Context) {
+        let Some(gpu) = self.gpu.clone() else { return };
+        // The viewport's composite pipeline, made again only when a shader for it comes in
+        // (egui's renderer is locked then, not every frame).
+        let render_state = self.render_state.clone();
+        let mut set_composite = |source: Option<&str>| -> Result<(), String> {
+            let Some(render_state) = &render_state else {
+                return Ok(());
+            };
+            let mut renderer = render_state.renderer.write();
+            match renderer
+                .callback_resources
+                .get_mut::<super::viewport::ViewportResources>()
+            {
+                Some(viewport) => viewport.set_composite(source),
+                None => Ok(()),
+            }
+        };
+        if self.shader_lab.folder.is_some() || self.shader_lab.reloading {
+            let reloaded = self.shader_lab.poll(&gpu, ctx, &mut set_composite);
+            // `--stats`: this frame draws the new shader's image.
+            if let (Some(took), Some(_)) = (reloaded, &self.stats) {
+                println!(
+                    "shader reloaded: {:.1} ms from the save to the frame drawing it",
+                    took.as_secs_f64() * 1e3
+                );
+            }
+        }
+        if !self.shader_lab.open {
+            return;
+        }
+        match self.shader_lab.window(ctx) {
+            Some(LabAction::EditInFolder) => {
+                self.ask_for_file(super::files::FileRequest::ShaderFolder)
+            }
+            Some(LabAction::BackToBuiltIn) => {
+                self.shader_lab.back_to_builtin(&gpu, &mut set_composite)
+            }
+            None => {}
+        }
+    }
+}
