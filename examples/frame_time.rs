@@ -4,7 +4,8 @@
 //! `--lights N` the scene's first light is copied to N lights, each 1/N as bright.
 //! `--size WxH` and `--msaa 1` measure another size or sample count (adaptive quality's
 //! levels: `--size 795x638 --msaa 1` is 3/4 of the viewport, `--size 530x425 --msaa 1` half),
-//! `--moving` samples textures as frames drawn while moving do (no anisotropic filtering).
+//! `--moving` samples textures as frames drawn while moving do (no anisotropic filtering);
+//! `--orbit` turns the eye once round the target, 3° a frame, as an orbit drag does.
 //! `cargo run --release --example frame_time [-- [--lights N] [--size WxH] [--msaa N] [FILE.json]]`.
 
 use lightbench::render::{Gpu, Renderer, uniforms};
@@ -16,6 +17,7 @@ fn main() {
     let mut file = None;
     let (mut width, mut height, mut msaa) = (1060, 850, 4);
     let mut moving = false;
+    let mut orbit = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -33,6 +35,7 @@ fn main() {
                 i += 1;
             }
             "--moving" => moving = true,
+            "--orbit" => orbit = true,
             "--msaa" => {
                 msaa = args.get(i + 1).and_then(|n| n.parse().ok()).unwrap_or(4);
                 i += 1;
@@ -62,10 +65,18 @@ fn main() {
         .expect("the scene prepares");
     renderer.set_moving(moving);
     let target = renderer.new_target(width, height, msaa).expect("a target");
-    let view = uniforms::View::whole(&scene, width, height);
     let mut times = Vec::new();
-    for k in 0..35 {
+    let frames = if orbit { 125 } else { 35 };
+    for k in 0..frames {
         let started = std::time::Instant::now();
+        let mut scene = scene.clone();
+        if orbit {
+            // Once round the target, 3° a frame, as an orbit drag moves the eye.
+            let turn = glam::Quat::from_rotation_y((k as f32 * 3.0).to_radians());
+            let c = &mut scene.camera;
+            c.eye = c.target + turn * (c.eye - c.target);
+        }
+        let view = uniforms::View::whole(&scene, width, height);
         renderer
             .submit_render_view(&scene, &target, &view)
             .expect("renders");
