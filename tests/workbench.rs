@@ -865,10 +865,23 @@ fn without_the_desktop_s_dialog_lightbench_s_own_saves_opens_and_asks_before_rep
             .contains("lightbench's own is used")
     );
     harness.get_by_label("Save capture");
-    // A name without an ending gets the type's (PNG); a path typed is taken as it is.
+    // A folder's path typed goes there; a click on a folder goes into it.
     let name = harness.get_by_label("File name");
     assert_eq!(name.value().as_deref(), Some("capture-001.png"));
-    name.set_text_value_accesskit(&sub.join("shot").display().to_string());
+    name.set_text_value_accesskit(&dir.path().display().to_string());
+    harness.run();
+    harness.get_by_label("Save").click();
+    harness.run();
+    harness.get_by_label("sub/").click();
+    harness.run();
+    assert_eq!(
+        harness.get_by_label("Folder").value().as_deref(),
+        Some(sub.display().to_string().as_str())
+    );
+    // A name without an ending gets the type's (PNG).
+    harness
+        .get_by_label("File name")
+        .set_text_value_accesskit("shot");
     harness.run();
     harness.get_by_label("Save").click();
     wait_for_picture(&mut harness);

@@ -324,8 +324,10 @@ impl OwnDialog {
         let result = match self.spec.pick {
             Pick::Folder => Ok(self.folder.clone()),
             Pick::Open if typed.is_empty() => Err("Click a file or type its name".to_string()),
-            Pick::Open if named.is_dir() => {
+            // A folder's name (or path) goes there, as a click on it does.
+            Pick::Open | Pick::Save if !typed.is_empty() && named.is_dir() => {
                 self.go(named);
+                self.name = self.spec.suggested.clone().unwrap_or_default();
                 return None;
             }
             Pick::Open if named.is_file() => Ok(named),
