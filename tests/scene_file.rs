@@ -460,3 +460,36 @@ fn a_texture_repeat_is_read_written_only_when_set_and_checked() {
         );
     }
 }
+
+#[test]
+fn a_value_of_the_wrong_type_is_named_in_the_file_s_words() {
+    for (json, said) in [
+        (
+            r#"{"camera": {"near": "x"}}"#,
+            r#"camera.near (line 1 column 23): expected a number, got "x""#,
+        ),
+        (
+            r#"{"objects": [{"kind": "sphere", "segments": [8, -3]}]}"#,
+            "objects[0].segments[1]",
+        ),
+        (
+            r#"{"objects": [{"kind": "plane", "material": {"uv_scale": [1]}}]}"#,
+            "objects[0].material.uv_scale (line 1 column 59): expected 2 numbers, got 1",
+        ),
+        (
+            r#"{"lights": [{"on": 1}]}"#,
+            "lights[0].on (line 1 column 20): expected a boolean, got 1",
+        ),
+    ] {
+        let e = error_of(json);
+        assert!(e.contains(said), "{json}: {e}");
+        for rust in ["f32", "u32", "usize", "invalid type", "invalid value"] {
+            assert!(!e.contains(rust), "{json}: {e}");
+        }
+    }
+    let e = error_of(r#"{"objects": [{"kind": "sphere", "segments": [8, -3]}]}"#);
+    assert!(
+        e.contains("expected a whole number, 0 or more, got -3"),
+        "{e}"
+    );
+}

@@ -634,8 +634,12 @@ impl Scene {
             } else {
                 format!("{path} (line {} column {})", inner.line(), inner.column())
             };
-            let message = expected_message(&path, &value)
-                .unwrap_or_else(|| without_location(&inner.to_string()));
+            let message = expected_message(&path, &value).unwrap_or_else(|| {
+                in_users_words(
+                    &without_location(&inner.to_string()),
+                    at_path(&value, &path),
+                )
+            });
             parse_error(location, message)
         })?;
         let scene = file.into_scene()?;
@@ -935,6 +939,25 @@ fn without_location(message: &str) -> String {
     }
 }
 
+/// serde's message for a value of the wrong type or range in the file's words: "expected a
+/// number, got \"x\"", not "invalid type: string \"x\", expected f32".
+fn in_users_words(message: &str, got: Option<&serde_json::Value>) -> String {
+    let wrong = message.starts_with("invalid type: ") || message.starts_with("invalid value: ");
+    let Some((_, expected)) = message.split_once(", expected ").filter(|_| wrong) else {
+        return message.to_string();
+    };
+    let expected = match expected {
+        "f32" | "f64" => "a number",
+        "u8" | "u16" | "u32" | "u64" | "usize" => "a whole number, 0 or more",
+        "i8" | "i16" | "i32" | "i64" | "isize" => "a whole number",
+        other => other,
+    };
+    match got {
+        Some(got) => format!("expected {expected}, got {}", describe_json(got)),
+        None => format!("expected {expected}"),
+    }
+}
+
 /// A JSON value as an error shows it: short, and its kind when it is long.
 fn describe_json(value: &serde_json::Value) -> String {
     use serde_json::Value;
@@ -970,7 +993,12 @@ fn at_path<'a>(value: &'a serde_json::Value, path: &str) -> Option<&'a serde_jso
 /// choices of an enum, the count of a vector, the forms of a material.
 fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
     let got = at_path(value, path)?;
-    let field = path.rsplit('.').next()?.split('[').next()?;
+    let last = path.rsplit('.').next()?;
+    let field = last.split('[').next()?;
+    // One of a field's numbers ("segments[1]"): what serde says, in the file's words.
+    if last.contains('[') {
+        return None;
+    }
     // The names the scene file writes, from the enums themselves.
     fn file_names<T: Serialize + strum::VariantArray>() -> Option<String> {
         let names: Vec<String> = T::VARIANTS
@@ -1006,7 +1034,7 @@ fn expected_message(path: &str, value: &serde_json::Value) -> Option<String> {
         "position" | "rotation_deg" | "scale" | "eye" | "target" | "up" | "attenuation"
         | "direction" => 3,
         "ambient" | "diffuse" | "specular" if in_material => 3,
-        "size" | "segments" | "cells" => 2,
+        "size" | "segments" | "cells" | "uv_scale" => 2,
         _ => return None,
     };
     match got {
