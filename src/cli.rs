@@ -374,7 +374,7 @@ fn panes_of(
     let panes = panes
         .iter()
         .map(|text| {
-            serde_json::from_str::<crate::compare::Pane>(text)
+            crate::scene::from_json_in_words::<crate::compare::Pane>(text)
                 .map_err(|e| CliError::Usage(format!("--pane {text}: {e}")))
         })
         .collect::<Result<Vec<_>, _>>()?;

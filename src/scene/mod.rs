@@ -942,8 +942,24 @@ fn without_location(message: &str) -> String {
 /// serde's message for a value of the wrong type or range in the file's words: "expected a
 /// number, got \"x\"", not "invalid type: string \"x\", expected f32".
 fn in_users_words(message: &str, got: Option<&serde_json::Value>) -> String {
-    let wrong = message.starts_with("invalid type: ") || message.starts_with("invalid value: ");
-    let Some((_, expected)) = message.split_once(", expected ").filter(|_| wrong) else {
+    // "invalid length 2, expected a sequence of 3 f32 values" (or "an array of length 3").
+    if let Some((length, expected)) = message
+        .strip_prefix("invalid length ")
+        .and_then(|m| m.split_once(", expected "))
+    {
+        let count = expected
+            .strip_prefix("a sequence of ")
+            .and_then(|e| e.split_once(' '))
+            .map(|(k, _)| k)
+            .or_else(|| expected.strip_prefix("an array of length "));
+        if let Some(count) = count {
+            return format!("expected {count} numbers, got {length}");
+        }
+    }
+    let unexpected = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "));
+    let Some((unexpected, expected)) = unexpected.and_then(|m| m.split_once(", expected ")) else {
         return message.to_string();
     };
     let expected = match expected {
@@ -954,8 +970,29 @@ fn in_users_words(message: &str, got: Option<&serde_json::Value>) -> String {
     };
     match got {
         Some(got) => format!("expected {expected}, got {}", describe_json(got)),
-        None => format!("expected {expected}"),
+        None => format!("expected {expected}, got {unexpected}"),
     }
+}
+
+/// A short JSON text given on the command line (a compare pane) as a `T`, or what is wrong with
+/// it in the scene file's words, with the field it is at.
+pub fn from_json_in_words<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| without_location(&e.to_string()))?;
+    let mut de = serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let message = expected_message(&path, &value).unwrap_or_else(|| {
+            in_users_words(
+                &without_location(&e.into_inner().to_string()),
+                at_path(&value, &path),
+            )
+        });
+        match path.as_str() {
+            "." => message,
+            _ => format!("{path}: {message}"),
+        }
+    })
 }
 
 /// A JSON value as an error shows it: short, and its kind when it is long.
