@@ -2,7 +2,9 @@
 //! 1000) into one small target, waiting for the GPU each time, and prints how much the
 //! process's memory (RSS) grew. On lavapipe's Vulkan it grows about 300 KB per object drawn,
 //! on its GL about 24 KB per frame; a frame with no objects does not grow it.
-//! `cargo run --release --example draw_memory [N]`.
+//! With a scene file after N, that scene instead (100 planes of one quad each: about 190 KB
+//! per plane per frame on lavapipe, so the cost is per draw, not per vertex).
+//! `cargo run --release --example draw_memory [N [SCENE.json]]`.
 
 use lightbench::render::{Gpu, Renderer, uniforms};
 use lightbench::scene::Scene;
@@ -23,10 +25,13 @@ fn main() {
         .unwrap_or(1000);
     let gpu = Gpu::new().unwrap_or_else(|e| panic!("{e}"));
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    let scene = Scene::default();
+    let scene = match std::env::args().nth(2) {
+        Some(path) => Scene::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}")),
+        None => Scene::default(),
+    };
     renderer
         .prepare(&scene, std::path::Path::new("."))
-        .expect("the course scene prepares");
+        .expect("the scene prepares");
     let target = renderer.new_target(48, 48, 1).expect("a small target");
     let view = uniforms::View::whole(&scene, 48, 48);
     let before = rss_kb();
