@@ -29,6 +29,16 @@ fn main() {
         Some(path) => Scene::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}")),
         None => Scene::default(),
     };
+    // LIGHTBENCH_SHADERS=DIR: draw with DIR/scene.wgsl (to find which of the shader's parts
+    // costs).
+    if let Some(dir) = std::env::var_os("LIGHTBENCH_SHADERS") {
+        let custom = lightbench::render::shaders::custom_from(std::path::Path::new(&dir))
+            .unwrap_or_else(|e| panic!("{e}"));
+        renderer
+            .cache()
+            .set_scene_shader(Some(custom))
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
     renderer
         .prepare(&scene, std::path::Path::new("."))
         .expect("the scene prepares");

@@ -216,23 +216,35 @@ fn in_tile(clip: vec4<f32>) -> vec4<f32> {
     return vec4(clip.xy * scale + offset * clip.w, clip.zw);
 }
 
-@vertex
-fn vs_main(in: VertexIn) -> VertexOut {
+// The vertex in the world and on screen, with no lighting.
+fn placed(in: VertexIn) -> VertexOut {
     let world = object.world_from_object * vec4(in.position, 1.0);
-    let normal = normalize((object.world_from_object_normal * vec4(in.normal, 0.0)).xyz);
     var out: VertexOut;
     let clip = frame.clip_from_view * frame.view_from_world * world;
     out.clip_position = in_tile(clip);
     out.world_position = world.xyz;
-    out.normal = normal;
+    out.normal = normalize((object.world_from_object_normal * vec4(in.normal, 0.0)).xyz);
     out.uv = in.uv;
     out.vertex_diffuse = vec3(0.0);
     out.vertex_specular = vec3(0.0);
-    if frame.mode == MODE_GOURAUD {
-        let terms = light_terms(normal, world.xyz, false);
-        out.vertex_diffuse = terms.diffuse;
-        out.vertex_specular = terms.specular;
-    }
+    return out;
+}
+
+// Every mode but Gouraud: the lighting is the fragment stage's.
+@vertex
+fn vs_main(in: VertexIn) -> VertexOut {
+    return placed(in);
+}
+
+// Gouraud: the terms per vertex, interpolated. An entry point (and pipelines) of its own: with
+// the light loop in the vertex stage, lavapipe (Mesa 22.3) grows the process by about 190 KB a
+// draw, even where the loop is not run.
+@vertex
+fn vs_gouraud(in: VertexIn) -> VertexOut {
+    var out = placed(in);
+    let terms = light_terms(out.normal, out.world_position, false);
+    out.vertex_diffuse = terms.diffuse;
+    out.vertex_specular = terms.specular;
     return out;
 }
 

@@ -323,3 +323,49 @@ fn render_and_inspect_draw_with_a_folders_shader_and_say_where_it_is_wrong() {
     let out = run(&["render", "--shaders", "nowhere", "--out", "broken.png"]);
     common::assert_error(&out, &["scene.wgsl"]);
 }
+
+#[test]
+fn a_shader_folder_from_before_the_gouraud_entry_point_still_draws_the_same() {
+    // A folder "Edit in folder…" wrote with the built-in shader as it was before Gouraud had
+    // its own vertex entry point (its vs_main lights Gouraud's vertices itself).
+    let dir = tempfile::tempdir().unwrap();
+    let lab = dir.path().join("lab");
+    std::fs::create_dir(&lab).unwrap();
+    let fixture = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/scene-before-vs-gouraud.wgsl");
+    std::fs::copy(&fixture, lab.join("scene.wgsl")).unwrap();
+    let mut scene = lightbench::scene::Scene {
+        shading: Shading::Gouraud,
+        ..Default::default()
+    };
+    scene.lights[0].position = glam::Vec3::new(2.0, 3.0, 4.0);
+    std::fs::write(dir.path().join("scene.json"), scene.to_json()).unwrap();
+    for (args, out) in [
+        (&["--shaders", "lab"][..], "old.png"),
+        (&[][..], "builtin.png"),
+    ] {
+        let output = lightbench(
+            &[
+                &[
+                    "render",
+                    "--scene",
+                    "scene.json",
+                    "--size",
+                    "160x90",
+                    "--out",
+                    out,
+                ][..],
+                args,
+            ]
+            .concat(),
+            dir.path(),
+        );
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let pixels = |name: &str| image::open(dir.path().join(name)).unwrap().to_rgba8();
+    assert_eq!(pixels("old.png"), pixels("builtin.png"));
+}

@@ -96,12 +96,33 @@ struct CachedTexture {
     used: bool,
 }
 
+/// The vertex entry point of the modes that light per vertex.
+const PER_VERTEX_ENTRY: &str = "vs_gouraud";
+
+/// What a pair of scene pipelines is made for: the sample count, the number of lights that are
+/// on (the shader's `LIGHT_COUNT`) and whether the mode lights per vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct PipelineKey {
+    msaa: u32,
+    lights: u32,
+    per_vertex: bool,
+}
+
+impl PipelineKey {
+    fn of(scene: &Scene, msaa: u32) -> PipelineKey {
+        PipelineKey {
+            msaa,
+            lights: uniforms::lights_on(scene),
+            per_vertex: scene.shading.info().per_vertex,
+        }
+    }
+}
+
 /// What the cache holds that grows and shrinks with the scenes drawn.
 #[derive(Default)]
 struct Shared {
-    /// By sample count.
-    /// By sample count and number of lights that are on (the shader's `LIGHT_COUNT`).
-    pipelines: HashMap<(u32, u32), Arc<Pipelines>>,
+    /// By what they are made for.
+    pipelines: HashMap<PipelineKey, Arc<Pipelines>>,
     meshes: HashMap<MeshKey, Arc<GpuMesh>>,
     textures: HashMap<TextureSource, CachedTexture>,
     counts: ResourceCounts,
@@ -134,6 +155,9 @@ pub struct GpuCache {
 /// The scene shader in use and where it came from.
 struct SceneShader {
     module: wgpu::ShaderModule,
+    /// The vertex entry point of modes that light per vertex: `vs_gouraud`, or `vs_main` in a
+    /// shader written before it (whose `vs_main` lights Gouraud's vertices itself).
+    per_vertex_entry: &'static str,
     custom: Option<shaders::CustomShader>,
     /// Counts the changes: a view whose image was drawn with an older one draws again.
     generation: u64,
@@ -193,6 +217,7 @@ impl GpuCache {
         });
         let shader = std::sync::RwLock::new(SceneShader {
             module: shader,
+            per_vertex_entry: PER_VERTEX_ENTRY,
             custom: None,
             generation: 0,
         });
@@ -337,7 +362,7 @@ impl GpuCache {
     /// Makes the pipelines for `msaa` samples and `scene`'s lights now, rather than at the
     /// first render.
     pub fn warm_up(&self, msaa: u32, scene: &Scene) {
-        self.pipelines(msaa, uniforms::lights_on(scene));
+        self.pipelines(PipelineKey::of(scene, msaa));
     }
 
     /// Whether the texture of `source` is on the device already.
@@ -461,13 +486,12 @@ impl GpuCache {
     /// The pipelines for `msaa` samples and `lights` lights on, made the first time they are
     /// asked for. The light count is a pipeline constant: the shader's light loop then has a
     /// fixed length, which a CPU rasteriser runs far faster than a loop of unknown length.
-    fn pipelines(&self, msaa: u32, lights: u32) -> Arc<Pipelines> {
-        let key = (msaa, lights);
+    fn pipelines(&self, key: PipelineKey) -> Arc<Pipelines> {
         if let Some(p) = self.shared().pipelines.get(&key) {
             return p.clone();
         }
         let shader = self.shader();
-        let pipelines = Arc::new(self.make_pipelines(&shader.module, msaa, lights));
+        let pipelines = Arc::new(self.make_pipelines(&shader, key));
         drop(shader);
         let mut shared = self.shared();
         // Two threads may have made them at once: the first kept wins, the count says so.
@@ -513,7 +537,12 @@ impl GpuCache {
             None => (shaders::SCENE_FILE.to_string(), SCENE_WGSL),
         };
         shaders::check(&file, source)?;
-        let keys: Vec<(u32, u32)> = self.shared().pipelines.keys().copied().collect();
+        let per_vertex_entry = if shaders::has_entry_point(source, PER_VERTEX_ENTRY) {
+            PER_VERTEX_ENTRY
+        } else {
+            "vs_main"
+        };
+        let keys: Vec<PipelineKey> = self.shared().pipelines.keys().copied().collect();
         let made = self.guarded(|| {
             let module = self
                 .device
@@ -521,16 +550,17 @@ impl GpuCache {
                     label: Some("scene.wgsl"),
                     source: wgpu::ShaderSource::Wgsl(source.into()),
                 });
-            let pipelines: HashMap<(u32, u32), Arc<Pipelines>> = keys
+            let shader = SceneShader {
+                module,
+                per_vertex_entry,
+                custom: None,
+                generation: 0,
+            };
+            let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
                 .iter()
-                .map(|&(msaa, lights)| {
-                    (
-                        (msaa, lights),
-                        Arc::new(self.make_pipelines(&module, msaa, lights)),
-                    )
-                })
+                .map(|&key| (key, Arc::new(self.make_pipelines(&shader, key))))
                 .collect();
-            (module, pipelines)
+            (shader.module, pipelines)
         });
         let (module, pipelines) = made.map_err(|message| shaders::ShaderError {
             file,
@@ -542,14 +572,25 @@ impl GpuCache {
         shared.counts.pipelines += 2 * pipelines.len() as u32;
         shared.pipelines = pipelines;
         shader.module = module;
+        shader.per_vertex_entry = per_vertex_entry;
         shader.custom = custom;
         shader.generation += 1;
         Ok(())
     }
 
-    /// The opaque and transparent pipelines of `module` for `msaa` samples and `lights`
-    /// lights on.
-    fn make_pipelines(&self, module: &wgpu::ShaderModule, msaa: u32, lights: u32) -> Pipelines {
+    /// The opaque and transparent pipelines of `shader` for `key`.
+    fn make_pipelines(&self, shader: &SceneShader, key: PipelineKey) -> Pipelines {
+        let PipelineKey {
+            msaa,
+            lights,
+            per_vertex,
+        } = key;
+        let module = &shader.module;
+        let vertex_entry = if per_vertex {
+            shader.per_vertex_entry
+        } else {
+            "vs_main"
+        };
         let constants = [("LIGHT_COUNT", lights as f64)];
         let options = || wgpu::PipelineCompilationOptions {
             constants: &constants,
@@ -562,7 +603,7 @@ impl GpuCache {
                     layout: Some(&self.pipeline_layout),
                     vertex: wgpu::VertexState {
                         module,
-                        entry_point: Some("vs_main"),
+                        entry_point: Some(vertex_entry),
                         compilation_options: options(),
                         buffers: &[Some(wgpu::VertexBufferLayout {
                             array_stride: size_of::<mesh::Vertex>() as u64,
@@ -883,7 +924,7 @@ impl Renderer {
         encoder: &mut wgpu::CommandEncoder,
     ) {
         let frame = FrameUniform::new(scene, view);
-        let pipelines = self.cache.pipelines(target.msaa, frame.light_count);
+        let pipelines = self.cache.pipelines(PipelineKey::of(scene, target.msaa));
         self.cache
             .queue
             .write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));

@@ -116,6 +116,13 @@ fn check_unguarded(file: &str, source: &str) -> Result<(), ShaderError> {
     Ok(())
 }
 
+/// Whether `source` (checked already) has an entry point called `name`.
+pub fn has_entry_point(source: &str, name: &str) -> bool {
+    crate::assets::without_panic(|| naga::front::wgsl::parse_str(source).ok())
+        .flatten()
+        .is_some_and(|module| module.entry_points.iter().any(|e| e.name == name))
+}
+
 /// `file` of `folder`, read (at most a few MiB) and checked.
 pub fn read(folder: &Path, file: &str) -> Result<String, ShaderError> {
     let path = folder.join(file);

@@ -99,6 +99,9 @@ pub struct ShadingInfo {
     pub specular: SpecularTerm,
     /// Whether the light changes what the mode shows.
     pub lit: bool,
+    /// Whether the lighting is worked out per vertex (the shader's `vs_gouraud`, with pipelines
+    /// of its own).
+    pub per_vertex: bool,
 }
 
 impl Shading {
@@ -108,13 +111,14 @@ impl Shading {
     /// The mode's row of the table; a new mode does not compile until it has one.
     pub const fn info(self) -> ShadingInfo {
         use SpecularTerm::{NormalHalf, ReflectionView};
-        let (label, hover, gpu_index, specular, lit) = match self {
+        let (label, hover, gpu_index, specular, lit, per_vertex) = match self {
             Shading::Phong => (
                 "Phong",
                 "Ambient + diffuse + specular per fragment, specular from R·V",
                 0,
                 ReflectionView,
                 true,
+                false,
             ),
             Shading::BlinnPhong => (
                 "Blinn-Phong",
@@ -122,12 +126,14 @@ impl Shading {
                 1,
                 NormalHalf,
                 true,
+                false,
             ),
             Shading::Gouraud => (
                 "Gouraud",
                 "The Phong terms per vertex, interpolated across each triangle",
                 2,
                 ReflectionView,
+                true,
                 true,
             ),
             Shading::Flat => (
@@ -136,12 +142,14 @@ impl Shading {
                 3,
                 ReflectionView,
                 true,
+                false,
             ),
             Shading::Unlit => (
                 "Unlit",
                 "The surface colour C alone: the scene before lighting",
                 4,
                 SpecularTerm::None,
+                false,
                 false,
             ),
             Shading::Normals => (
@@ -150,6 +158,7 @@ impl Shading {
                 5,
                 SpecularTerm::None,
                 false,
+                false,
             ),
             Shading::Ambient => (
                 "Ambient only",
@@ -157,6 +166,7 @@ impl Shading {
                 6,
                 SpecularTerm::None,
                 true,
+                false,
             ),
             Shading::Diffuse => (
                 "Diffuse only",
@@ -164,6 +174,7 @@ impl Shading {
                 7,
                 SpecularTerm::None,
                 true,
+                false,
             ),
             Shading::Specular => (
                 "Specular only",
@@ -171,6 +182,7 @@ impl Shading {
                 8,
                 ReflectionView,
                 true,
+                false,
             ),
         };
         ShadingInfo {
@@ -179,6 +191,7 @@ impl Shading {
             gpu_index,
             specular,
             lit,
+            per_vertex,
         }
     }
 
