@@ -2,9 +2,10 @@
 //! one-triangle pipeline drawn N times a frame for 200 frames into a small target, waiting for
 //! the GPU each frame, with one bind group for every draw or a bind group per draw, and the
 //! RSS growth per draw printed for each, with a texture and sampler bound per draw, and indexed
-//! with a vertex buffer. On lavapipe (Mesa 22.3) none of these grows the process, while
-//! lightbench's own draws grow it by about 190 KB each (`draw_memory`): what costs is in the
-//! scene pipeline's state or shader, not in drawing, binding or buffers as such.
+//! with a vertex buffer. On lavapipe (Mesa 22.3) none of these grows the process: what grew
+//! lightbench's draws by about 190 KB each was its vertex stage, the light loop behind a branch
+//! on a uniform (found with `draw_memory` and `LIGHTBENCH_SHADERS`, taking the shader apart;
+//! Gouraud has its own vertex entry point since).
 //! `cargo run --release --example draw_calls_memory [DRAWS]`.
 
 use lightbench::render::Gpu;
