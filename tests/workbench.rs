@@ -941,10 +941,25 @@ fn without_the_desktop_s_dialog_lightbench_s_own_saves_opens_and_asks_before_rep
     assert_eq!(harness.state().status().unwrap().text, "No file chosen");
     assert!(!sub.join("shot.bmp").exists());
 
-    // Opening: it starts in the last folder; a click on a file and Open.
+    // Save all: a new folder made in the dialog, then chosen.
+    harness.get_by_label("Save all…").click();
+    harness.run();
+    harness.get_by_label("New folder…").click();
+    harness.run();
+    harness
+        .get_by_label("New folder's name")
+        .set_text_value_accesskit("all");
+    harness.run();
+    harness.get_by_label("Make it").click();
+    harness.run();
+    harness.get_by_label("Choose this folder").click();
+    wait_for_picture(&mut harness);
+    assert!(sub.join("all/capture-001.png").exists());
+
+    // Opening: it starts in the last folder (the one just made); a click on a file and Open.
     let mut scene = Scene::default();
     scene.objects[0].material.shininess = 77.0;
-    std::fs::write(sub.join("mine.json"), scene.to_json()).unwrap();
+    std::fs::write(sub.join("all/mine.json"), scene.to_json()).unwrap();
     harness.get_by_label("Open scene…").click();
     harness.run();
     harness.get_by_label("mine.json").click();
@@ -954,7 +969,7 @@ fn without_the_desktop_s_dialog_lightbench_s_own_saves_opens_and_asks_before_rep
     assert_eq!(harness.state().scene().objects[0].material.shininess, 77.0);
     assert_eq!(
         harness.state().scene_path(),
-        Some(sub.join("mine.json").as_path())
+        Some(sub.join("all/mine.json").as_path())
     );
 
     // The desktop's dialog was tried once, and the change said once.

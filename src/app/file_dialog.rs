@@ -42,6 +42,8 @@ pub struct OwnDialog {
     /// A file that is there, to be replaced once confirmed.
     replace: Option<PathBuf>,
     focus_name: bool,
+    /// A folder being named, to be made in the one shown.
+    new_folder: Option<String>,
 }
 
 impl OwnDialog {
@@ -61,6 +63,7 @@ impl OwnDialog {
             problem: None,
             replace: None,
             focus_name: true,
+            new_folder: None,
         };
         dialog.go(folder);
         dialog
@@ -87,6 +90,9 @@ impl OwnDialog {
                 ui.colored_label(Color32::from_rgb(255, 110, 100), problem.as_str());
             }
             let typed_enter = self.name_row(ui);
+            if self.spec.pick != Pick::Open {
+                self.new_folder_row(ui);
+            }
             ui.separator();
             end = self.buttons(ui, double_clicked || typed_enter);
         });
@@ -199,6 +205,54 @@ impl OwnDialog {
                 true
             }
             None => false,
+        }
+    }
+
+    /// "New folder…": a folder made in the one shown, then shown (to save into it).
+    fn new_folder_row(&mut self, ui: &mut egui::Ui) {
+        let Some(name) = &mut self.new_folder else {
+            if ui
+                .button("New folder…")
+                .on_hover_text("Make a folder in this one")
+                .clicked()
+            {
+                self.new_folder = Some(String::new());
+            }
+            return;
+        };
+        let mut make = false;
+        let mut cancel = false;
+        ui.horizontal(|ui| {
+            let label = ui.label("New folder's name");
+            let field = ui
+                .add(egui::TextEdit::singleline(name).desired_width(200.0))
+                .labelled_by(label.id);
+            make = ui.button("Make it").clicked()
+                || (field.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter)));
+            cancel = ui.button("Not now").clicked();
+        });
+        if cancel {
+            self.new_folder = None;
+        } else if make {
+            let name = name.trim().to_string();
+            let folder = self.folder.join(&name);
+            if name.is_empty() || name.contains('/') || name == "." || name == ".." {
+                self.problem = Some("Type the new folder's name (one name, no /)".into());
+            } else {
+                match std::fs::create_dir(&folder) {
+                    Ok(()) => {
+                        self.new_folder = None;
+                        self.go(folder);
+                    }
+                    Err(e) => {
+                        self.problem = Some(format!(
+                            "Cannot make the folder {}: {}",
+                            folder.display(),
+                            e.kind()
+                        ));
+                    }
+                }
+            }
         }
     }
 
