@@ -96,7 +96,8 @@ struct CachedTexture {
     used: bool,
 }
 
-/// The vertex entry point of the modes that light per vertex.
+/// The scene shader's vertex entry point, and the one of the modes that light per vertex.
+const VERTEX_ENTRY: &str = "vs_main";
 const PER_VERTEX_ENTRY: &str = "vs_gouraud";
 
 /// What a pair of scene pipelines is made for: the sample count, the number of lights that are
@@ -483,9 +484,9 @@ impl GpuCache {
             .retain(|_, t| !t.used || Arc::strong_count(&t.view) > 1);
     }
 
-    /// The pipelines for `msaa` samples and `lights` lights on, made the first time they are
-    /// asked for. The light count is a pipeline constant: the shader's light loop then has a
-    /// fixed length, which a CPU rasteriser runs far faster than a loop of unknown length.
+    /// The pipelines for `key`, made the first time they are asked for. The light count is a
+    /// pipeline constant: the shader's light loop then has a fixed length, which a CPU
+    /// rasteriser runs far faster than a loop of unknown length.
     fn pipelines(&self, key: PipelineKey) -> Arc<Pipelines> {
         if let Some(p) = self.shared().pipelines.get(&key) {
             return p.clone();
@@ -540,7 +541,7 @@ impl GpuCache {
         let per_vertex_entry = if shaders::has_entry_point(source, PER_VERTEX_ENTRY) {
             PER_VERTEX_ENTRY
         } else {
-            "vs_main"
+            VERTEX_ENTRY
         };
         let keys: Vec<PipelineKey> = self.shared().pipelines.keys().copied().collect();
         let made = self.guarded(|| {
@@ -589,7 +590,7 @@ impl GpuCache {
         let vertex_entry = if per_vertex {
             shader.per_vertex_entry
         } else {
-            "vs_main"
+            VERTEX_ENTRY
         };
         let constants = [("LIGHT_COUNT", lights as f64)];
         let options = || wgpu::PipelineCompilationOptions {
