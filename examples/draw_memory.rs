@@ -1,9 +1,10 @@
 //! How much memory drawing the course scene again and again takes: renders it N times (default
 //! 1000) into one small target, waiting for the GPU each time, and prints how much the
-//! process's memory (RSS) grew. On lavapipe's Vulkan it grows about 300 KB per object drawn,
-//! on its GL about 24 KB per frame; a frame with no objects does not grow it.
-//! With a scene file after N, that scene instead (100 planes of one quad each: about 190 KB
-//! per plane per frame on lavapipe, so the cost is per draw, not per vertex).
+//! process's memory (RSS) grew: on lavapipe's Vulkan about 25 MB in the first frames, then
+//! nothing. Before Gouraud's lighting had a vertex entry point of its own, it grew about 190 KB
+//! per object drawn, every frame (923 KB a frame of the course scene): the light loop behind a
+//! branch in every mode's vertex stage, found by drawing with parts of the shader taken out
+//! (`LIGHTBENCH_SHADERS=DIR` draws with DIR/scene.wgsl). With a scene file after N, that scene.
 //! `cargo run --release --example draw_memory [N [SCENE.json]]`.
 
 use lightbench::render::{Gpu, Renderer, uniforms};

@@ -60,9 +60,8 @@ struct Object {
     cells: vec2<f32>,
     material: u32,
     opacity: f32,
-    // The texture's repeats along s and t; `repeats` when they are not (1, 1).
+    // The texture's repeats along s and t.
     uv_scale: vec2<f32>,
-    repeats: u32,
 }
 
 // Keep in sync with `Shading::info` (src/scene/mod.rs): a test reads these constants and checks
@@ -298,7 +297,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Derivatives and texture sampling need uniform control flow: take them before any branch.
     let face = normalize(cross(dpdx(in.world_position), dpdy(in.world_position)));
     var texel: vec3<f32>;
-    if object.repeats != 0u {
+    // Repeated, t wraps too; once, t stops at the sphere's poles (the sampler of pictures made
+    // before repeats existed).
+    if any(object.uv_scale != vec2(1.0)) {
         texel = textureSample(surface_texture, repeat_sampler, in.uv * object.uv_scale).rgb;
     } else {
         texel = textureSample(surface_texture, surface_sampler, in.uv).rgb;

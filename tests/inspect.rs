@@ -326,17 +326,20 @@ fn render_and_inspect_draw_with_a_folders_shader_and_say_where_it_is_wrong() {
 
 #[test]
 fn a_shader_folder_from_before_the_gouraud_entry_point_still_draws_the_same() {
-    // A folder "Edit in folder…" wrote with the built-in shader as it was before Gouraud had
-    // its own vertex entry point (its vs_main lights Gouraud's vertices itself).
+    // A folder "Edit in folder…" wrote with the built-in shader of the version before (no
+    // texture repeat, no vs_gouraud: its vs_main lights Gouraud's vertices itself), drawing a
+    // scene of that version.
     let dir = tempfile::tempdir().unwrap();
     let lab = dir.path().join("lab");
     std::fs::create_dir(&lab).unwrap();
     let fixture = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/scene-before-vs-gouraud.wgsl");
     std::fs::copy(&fixture, lab.join("scene.wgsl")).unwrap();
+    let course = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/course-before-planks.json");
     let mut scene = lightbench::scene::Scene {
         shading: Shading::Gouraud,
-        ..Default::default()
+        ..Scene::load(&course).unwrap()
     };
     scene.lights[0].position = glam::Vec3::new(2.0, 3.0, 4.0);
     std::fs::write(dir.path().join("scene.json"), scene.to_json()).unwrap();

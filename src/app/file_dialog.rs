@@ -44,6 +44,8 @@ pub struct OwnDialog {
     focus_name: bool,
     /// A folder being named, to be made in the one shown.
     new_folder: Option<String>,
+    /// The Home button's folder, if there is one.
+    home: Option<PathBuf>,
 }
 
 impl OwnDialog {
@@ -64,6 +66,7 @@ impl OwnDialog {
             replace: None,
             focus_name: true,
             new_folder: None,
+            home: std::env::var_os("HOME").map(PathBuf::from),
         };
         dialog.go(folder);
         dialog
@@ -117,13 +120,14 @@ impl OwnDialog {
             {
                 self.go(parent.to_path_buf());
             }
-            if let Some(home) = std::env::var_os("HOME")
+            if self.home.is_some()
                 && ui
                     .button("Home")
                     .on_hover_text("Your home folder")
                     .clicked()
+                && let Some(home) = self.home.clone()
             {
-                self.go(PathBuf::from(home));
+                self.go(home);
             }
             let field = ui
                 .add(egui::TextEdit::singleline(&mut self.folder_text).desired_width(f32::INFINITY))

@@ -4,7 +4,6 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::Workbench;
 use super::file_dialog::{DialogEnd, OwnDialog};
@@ -135,28 +134,27 @@ impl FileDialogs for NativeDialogs {
         if let Some(name) = &spec.suggested {
             dialog = dialog.set_file_name(name);
         }
-        DIALOG_FAILED.store(false, Ordering::SeqCst);
+        let dialog_error = || {
+            DIALOG_ERROR
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .take()
+        };
+        dialog_error();
         let chosen = match spec.pick {
             Pick::Open => dialog.pick_file(),
             Pick::Save => dialog.save_file(),
             Pick::Folder => dialog.pick_folder(),
         };
-        match chosen {
-            Some(path) => Answer::Chosen(path),
-            None if DIALOG_FAILED.load(Ordering::SeqCst) => Answer::CannotShow(
-                DIALOG_ERROR
-                    .lock()
-                    .unwrap_or_else(|p| p.into_inner())
-                    .take()
-                    .unwrap_or_default(),
-            ),
-            None => Answer::Cancelled,
+        match (chosen, dialog_error()) {
+            (Some(path), _) => Answer::Chosen(path),
+            (None, Some(why)) => Answer::CannotShow(why),
+            (None, None) => Answer::Cancelled,
         }
     }
 }
 
-/// Set by the log when rfd says it could not show a dialog.
-static DIALOG_FAILED: AtomicBool = AtomicBool::new(false);
+/// What rfd last said when it could not show a dialog, set by the log.
 static DIALOG_ERROR: Mutex<Option<String>> = Mutex::new(None);
 
 /// A log that notes rfd's errors for [`NativeDialogs`] (whatever `inner` shows of them) and
@@ -170,7 +168,6 @@ impl<L: log::Log> log::Log for NotingDialogErrors<L> {
 
     fn log(&self, record: &log::Record) {
         if is_dialog_error(record.metadata()) {
-            DIALOG_FAILED.store(true, Ordering::SeqCst);
             *DIALOG_ERROR.lock().unwrap_or_else(|p| p.into_inner()) =
                 Some(record.args().to_string());
         }

@@ -1,6 +1,7 @@
-//! Mesh files read on a thread of their own, with progress, so the window keeps drawing: one
-//! being added, or one the scene needs and the mesh cache does not hold (an edited normals
-//! setting, an undo back to a mesh read long ago).
+//! What the window reads in the background so that it keeps drawing: a scene being opened
+//! (with its meshes and large textures), and mesh files, with progress: one being added, or one
+//! the scene needs and the mesh cache does not hold (an edited normals setting, an undo back to
+//! a mesh read long ago).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -195,5 +196,70 @@ impl Workbench {
             said.push_str(warning);
         }
         self.report(Ok(said));
+    }
+}
+
+/// Opening scenes, on a thread of their own where they have meshes or large textures.
+impl Workbench {
+    /// Opens a scene file, or the scene a lightbench capture (.png) carries; or says why not
+    /// and keeps the current scene.
+    pub fn open_scene(&mut self, path: &std::path::Path) {
+        match super::document::Opened::read(path) {
+            Ok(opened) => self.open(opened),
+            Err(e) => self.report(Err(e)),
+        }
+    }
+
+    /// Loads an opened scene's meshes and textures, on a thread of its own when it has meshes or large textures (the
+    /// window keeps drawing the current scene meanwhile), then makes it the current scene.
+    pub(super) fn open(&mut self, opened: super::document::Opened) {
+        let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS;
+        if large || opened.has_meshes() {
+            let what = match (opened.has_meshes(), large) {
+                (true, true) => "reading its meshes, decoding its textures",
+                (true, false) => "reading its meshes",
+                _ => "decoding its textures",
+            };
+            let message = format!("Opening {}: {what}…", opened.path().display());
+            self.opening = Some(super::document::Opening::start(
+                opened,
+                self.gpu.clone(),
+                self.meshes.clone(),
+                self.ctx.clone(),
+            ));
+            return self.report(Ok(message));
+        }
+        let outcome = opened
+            .load_assets(self.gpu.as_ref(), &self.meshes)
+            .map(|()| opened);
+        self.adopt(outcome);
+    }
+
+    pub(super) fn adopt(&mut self, opened: Result<super::document::Opened, String>) {
+        let outcome = opened.map(|opened| self.document.adopt(opened));
+        if outcome.is_ok() {
+            self.view.selected = None;
+        }
+        self.report(outcome);
+    }
+
+    /// Whether a scene is being opened, or a mesh read, in the background.
+    pub fn opening(&self) -> bool {
+        self.opening.is_some() || self.mesh_load.is_some()
+    }
+
+    /// A scene opened in the background that has come in, made the current one.
+    pub(super) fn scene_opened(&mut self) {
+        if let Some(opened) = self
+            .opening
+            .as_ref()
+            .and_then(super::document::Opening::poll)
+        {
+            self.opening = None;
+            self.adopt(opened);
+            if std::mem::take(&mut self.forget_history_when_open) {
+                self.document.forget_history();
+            }
+        }
     }
 }

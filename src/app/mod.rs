@@ -337,53 +337,6 @@ impl Workbench {
         self.status_since = self.ctx.input(|i| i.time);
     }
 
-    /// Opens a scene file, or the scene a lightbench capture (.png) carries; or says why not
-    /// and keeps the current scene.
-    pub fn open_scene(&mut self, path: &std::path::Path) {
-        match document::Opened::read(path) {
-            Ok(opened) => self.open(opened),
-            Err(e) => self.report(Err(e)),
-        }
-    }
-
-    /// Loads an opened scene's meshes and textures, on a thread of its own when it has meshes or large textures (the
-    /// window keeps drawing the current scene meanwhile), then makes it the current scene.
-    fn open(&mut self, opened: document::Opened) {
-        let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS;
-        if large || opened.has_meshes() {
-            let what = match (opened.has_meshes(), large) {
-                (true, true) => "reading its meshes, decoding its textures",
-                (true, false) => "reading its meshes",
-                _ => "decoding its textures",
-            };
-            let message = format!("Opening {}: {what}…", opened.path().display());
-            self.opening = Some(document::Opening::start(
-                opened,
-                self.gpu.clone(),
-                self.meshes.clone(),
-                self.ctx.clone(),
-            ));
-            return self.report(Ok(message));
-        }
-        let outcome = opened
-            .load_assets(self.gpu.as_ref(), &self.meshes)
-            .map(|()| opened);
-        self.adopt(outcome);
-    }
-
-    fn adopt(&mut self, opened: Result<document::Opened, String>) {
-        let outcome = opened.map(|opened| self.document.adopt(opened));
-        if outcome.is_ok() {
-            self.view.selected = None;
-        }
-        self.report(outcome);
-    }
-
-    /// Whether a scene is being opened, or a mesh read, in the background.
-    pub fn opening(&self) -> bool {
-        self.opening.is_some() || self.mesh_load.is_some()
-    }
-
     /// Saves the scene; textures and meshes inside the file's folder are stored relative to it.
     pub fn save_scene(&mut self, path: &std::path::Path) {
         let outcome = self.document.save(path);
@@ -440,13 +393,7 @@ impl eframe::App for Workbench {
         for outcome in self.gallery.collect() {
             self.report(outcome);
         }
-        if let Some(opened) = self.opening.as_ref().and_then(document::Opening::poll) {
-            self.opening = None;
-            self.adopt(opened);
-            if std::mem::take(&mut self.forget_history_when_open) {
-                self.document.forget_history();
-            }
-        }
+        self.scene_opened();
         self.mesh_loads();
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
         if !self.gallery.shots.is_empty() {

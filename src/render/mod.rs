@@ -492,7 +492,7 @@ impl GpuCache {
             return p.clone();
         }
         let shader = self.shader();
-        let pipelines = Arc::new(self.make_pipelines(&shader, key));
+        let pipelines = Arc::new(self.make_pipelines(&shader.module, shader.per_vertex_entry, key));
         drop(shader);
         let mut shared = self.shared();
         // Two threads may have made them at once: the first kept wins, the count says so.
@@ -537,8 +537,12 @@ impl GpuCache {
             ),
             None => (shaders::SCENE_FILE.to_string(), SCENE_WGSL),
         };
-        shaders::check(&file, source)?;
-        let per_vertex_entry = if shaders::has_entry_point(source, PER_VERTEX_ENTRY) {
+        let checked = shaders::check(&file, source)?;
+        let per_vertex_entry = if checked
+            .entry_points
+            .iter()
+            .any(|e| e.name == PER_VERTEX_ENTRY)
+        {
             PER_VERTEX_ENTRY
         } else {
             VERTEX_ENTRY
@@ -551,17 +555,14 @@ impl GpuCache {
                     label: Some("scene.wgsl"),
                     source: wgpu::ShaderSource::Wgsl(source.into()),
                 });
-            let shader = SceneShader {
-                module,
-                per_vertex_entry,
-                custom: None,
-                generation: 0,
-            };
             let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
                 .iter()
-                .map(|&key| (key, Arc::new(self.make_pipelines(&shader, key))))
+                .map(|&key| {
+                    let made = self.make_pipelines(&module, per_vertex_entry, key);
+                    (key, Arc::new(made))
+                })
                 .collect();
-            (shader.module, pipelines)
+            (module, pipelines)
         });
         let (module, pipelines) = made.map_err(|message| shaders::ShaderError {
             file,
@@ -579,16 +580,21 @@ impl GpuCache {
         Ok(())
     }
 
-    /// The opaque and transparent pipelines of `shader` for `key`.
-    fn make_pipelines(&self, shader: &SceneShader, key: PipelineKey) -> Pipelines {
+    /// The opaque and transparent pipelines of `module` for `key`; `per_vertex_entry` is its
+    /// vertex entry point for modes that light per vertex.
+    fn make_pipelines(
+        &self,
+        module: &wgpu::ShaderModule,
+        per_vertex_entry: &'static str,
+        key: PipelineKey,
+    ) -> Pipelines {
         let PipelineKey {
             msaa,
             lights,
             per_vertex,
         } = key;
-        let module = &shader.module;
         let vertex_entry = if per_vertex {
-            shader.per_vertex_entry
+            per_vertex_entry
         } else {
             VERTEX_ENTRY
         };

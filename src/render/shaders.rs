@@ -75,8 +75,8 @@ fn error_chain(error: &dyn std::error::Error) -> String {
 
 /// Parses and validates `source` as WGSL (naga, the same version wgpu uses); `file` names it
 /// in the error. A panic inside naga on some odd text is an error too, not the end of the
-/// window.
-pub fn check(file: &str, source: &str) -> Result<(), ShaderError> {
+/// window. The module, for what it declares.
+pub fn check(file: &str, source: &str) -> Result<naga::Module, ShaderError> {
     crate::assets::without_panic(|| check_unguarded(file, source)).unwrap_or_else(|| {
         Err(ShaderError {
             file: file.to_string(),
@@ -87,7 +87,7 @@ pub fn check(file: &str, source: &str) -> Result<(), ShaderError> {
     })
 }
 
-fn check_unguarded(file: &str, source: &str) -> Result<(), ShaderError> {
+fn check_unguarded(file: &str, source: &str) -> Result<naga::Module, ShaderError> {
     let at = |location: Option<naga::SourceLocation>| {
         location.map(|l| {
             let text = source
@@ -113,14 +113,7 @@ fn check_unguarded(file: &str, source: &str) -> Result<(), ShaderError> {
         at: at(e.location(source)),
         message: error_chain(e.as_inner()),
     })?;
-    Ok(())
-}
-
-/// Whether `source` (checked already) has an entry point called `name`.
-pub fn has_entry_point(source: &str, name: &str) -> bool {
-    crate::assets::without_panic(|| naga::front::wgsl::parse_str(source).ok())
-        .flatten()
-        .is_some_and(|module| module.entry_points.iter().any(|e| e.name == name))
+    Ok(module)
 }
 
 /// `file` of `folder`, read (at most a few MiB) and checked.

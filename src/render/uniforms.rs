@@ -59,11 +59,10 @@ pub struct ObjectUniform {
     pub cells: [f32; 2],
     pub material: u32,
     pub opacity: f32,
-    /// The texture's repeats along s and t, and whether they are not [1, 1] (then a sampler
-    /// that repeats along t too is used; once, the one that stops at the sphere's poles).
+    /// The texture's repeats along s and t (not [1, 1]: the shader samples with a sampler that
+    /// wraps t too; once, with the one that stops at the sphere's poles).
     pub uv_scale: [f32; 2],
-    pub repeats: u32,
-    pub _pad: u32,
+    pub _pad: [u32; 2],
 }
 
 const _: () = assert!(std::mem::size_of::<LightUniform>() == 96);
@@ -198,8 +197,7 @@ impl ObjectUniform {
             material,
             opacity: object.opacity,
             uv_scale: m.uv_scale,
-            repeats: u32::from(m.uv_scale != crate::scene::UV_ONCE),
-            _pad: 0,
+            _pad: [0; 2],
         }
     }
 }

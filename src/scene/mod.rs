@@ -638,22 +638,13 @@ impl Scene {
                 ),
             ));
         }
-        let mut de = serde_json::Deserializer::from_str(text);
-        let file: SceneFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            let location = if path == "." {
-                format!("line {} column {}", inner.line(), inner.column())
-            } else {
-                format!("{path} (line {} column {})", inner.line(), inner.column())
+        let file: SceneFile = deserialize_in_words(text, &value).map_err(|m| {
+            let at = format!("line {} column {}", m.line, m.column);
+            let location = match m.path.as_str() {
+                "." => at,
+                path => format!("{path} ({at})"),
             };
-            let message = expected_message(&path, &value).unwrap_or_else(|| {
-                in_users_words(
-                    &without_location(&inner.to_string()),
-                    at_path(&value, &path),
-                )
-            });
-            parse_error(location, message)
+            parse_error(location, m.message)
         })?;
         let scene = file.into_scene()?;
         scene.validate()?;
@@ -992,18 +983,38 @@ fn in_users_words(message: &str, got: Option<&serde_json::Value>) -> String {
 pub fn from_json_in_words<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| without_location(&e.to_string()))?;
+    deserialize_in_words(text, &value).map_err(|m| match m.path.as_str() {
+        "." => m.message,
+        path => format!("{path}: {}", m.message),
+    })
+}
+
+/// Where `text` (parsed already as `value`) does not make the value asked for, and why.
+struct Misfit {
+    /// "objects[0].material.uv_scale", or "." for the whole.
+    path: String,
+    line: usize,
+    column: usize,
+    /// In the file's words.
+    message: String,
+}
+
+fn deserialize_in_words<T: serde::de::DeserializeOwned>(
+    text: &str,
+    value: &serde_json::Value,
+) -> Result<T, Misfit> {
     let mut de = serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
-        let message = expected_message(&path, &value).unwrap_or_else(|| {
-            in_users_words(
-                &without_location(&e.into_inner().to_string()),
-                at_path(&value, &path),
-            )
+        let inner = e.into_inner();
+        let message = expected_message(&path, value).unwrap_or_else(|| {
+            in_users_words(&without_location(&inner.to_string()), at_path(value, &path))
         });
-        match path.as_str() {
-            "." => message,
-            _ => format!("{path}: {message}"),
+        Misfit {
+            path,
+            line: inner.line(),
+            column: inner.column(),
+            message,
         }
     })
 }
