@@ -1,35 +1,24 @@
-//! Textures: the built-in ones (made by [`generate`], committed under `assets/` and built into
-//! the binary) and files a user names, decoded under limits with errors that name the path.
+//! Textures decoded: the built-in ones (made by [`generate`], committed under `assets/` and
+//! built into the binary) and files a user names, under limits, with errors that name the
+//! path. What a texture is called lives in the scene ([`TextureSource`]); an image inside a
+//! mesh file comes as bytes from the mesh that holds it ([`decode_named`]).
 
 use std::io::Cursor;
-use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
 
-/// Built-in textures, by the name used in `builtin:NAME`.
-const BUILTIN: [(&str, &[u8]); 3] = [
-    ("wood", include_bytes!("../assets/wood.png")),
-    ("planks", include_bytes!("../assets/planks.png")),
-    ("sphere", include_bytes!("../assets/sphere.png")),
-];
+use crate::scene::{BuiltinTexture, TextureSource};
 
 /// The largest texture side accepted from a file.
 pub use crate::limits::MAX_TEXTURE_SIDE;
 
-pub fn builtin_texture(name: &str) -> Option<&'static [u8]> {
-    BUILTIN
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, bytes)| *bytes)
-}
-
-/// "builtin:wood, builtin:sphere", for error messages.
-pub fn builtin_names() -> String {
-    BUILTIN
-        .iter()
-        .map(|(n, _)| format!("builtin:{n}"))
-        .collect::<Vec<_>>()
-        .join(", ")
+/// The encoded bytes of a built-in texture.
+pub fn builtin_bytes(texture: BuiltinTexture) -> &'static [u8] {
+    match texture {
+        BuiltinTexture::Wood => include_bytes!("../assets/wood.png"),
+        BuiltinTexture::Planks => include_bytes!("../assets/planks.png"),
+        BuiltinTexture::Sphere => include_bytes!("../assets/sphere.png"),
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -40,101 +29,67 @@ pub enum TextureError {
     Decode { path: String, message: String },
 }
 
-/// Where a texture named in a scene lives.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum TextureSource {
-    Builtin(String),
-    File(PathBuf),
-    /// Image `image` inside a glTF file (its binary chunk or a data: URI), named
-    /// `FILE#imageN`.
-    Embedded {
-        file: PathBuf,
-        image: usize,
-    },
-}
-
-/// How an image inside a glTF file is named: `model.glb#image0`.
-const EMBEDDED_MARK: &str = "#image";
-
-impl TextureSource {
-    /// `builtin:NAME`, or a path resolved against `base_dir` (the scene file's folder).
-    pub fn resolve(spec: &str, base_dir: &Path) -> TextureSource {
-        if let Some(name) = spec.strip_prefix("builtin:") {
-            return TextureSource::Builtin(name.to_string());
-        }
-        if let Some((file, image)) = spec.rsplit_once(EMBEDDED_MARK)
-            && let Ok(image) = image.parse()
-            && crate::mesh::file::is_mesh_file(Path::new(file))
-        {
-            return TextureSource::Embedded {
-                file: base_dir.join(file),
-                image,
-            };
-        }
-        TextureSource::File(base_dir.join(spec))
-    }
-
-    /// The texture's size in pixels from its header alone (no decoding), if it can be read.
-    pub fn dimensions(&self) -> Option<(u32, u32)> {
-        match self {
-            TextureSource::Builtin(name) => {
-                image::ImageReader::new(Cursor::new(builtin_texture(name)?))
-                    .with_guessed_format()
-                    .ok()?
-                    .into_dimensions()
-                    .ok()
-            }
-            TextureSource::File(file) => image::ImageReader::open(file)
-                .ok()?
+/// The texture's size in pixels from its header alone (no decoding), if it can be read; None
+/// for an image inside a mesh file.
+pub fn dimensions(source: &TextureSource) -> Option<(u32, u32)> {
+    match source {
+        TextureSource::Builtin(name) => {
+            let bytes = builtin_bytes(BuiltinTexture::named(name)?);
+            image::ImageReader::new(Cursor::new(bytes))
                 .with_guessed_format()
                 .ok()?
                 .into_dimensions()
-                .ok(),
-            TextureSource::Embedded { .. } => None,
+                .ok()
         }
-    }
-
-    /// Reads and decodes the texture (PNG or JPEG) into RGBA, 8 bits a channel.
-    pub fn load(&self) -> Result<RgbaImage, TextureError> {
-        let path = self.to_string();
-        let bytes: std::borrow::Cow<[u8]> = match self {
-            TextureSource::Builtin(name) => builtin_texture(name)
-                .ok_or_else(|| TextureError::Read {
-                    path: path.clone(),
-                    message: format!("no such built-in texture (there are {})", builtin_names()),
-                })?
-                .into(),
-            TextureSource::File(file) => {
-                crate::limits::read_file(file, crate::limits::MAX_TEXTURE_FILE_BYTES)
-                    .map_err(|message| TextureError::Read {
-                        path: path.clone(),
-                        message,
-                    })?
-                    .into()
-            }
-            TextureSource::Embedded { file, image } => {
-                crate::mesh::file::embedded_image(file, *image)
-                    .map_err(|message| TextureError::Read {
-                        path: path.clone(),
-                        message,
-                    })?
-                    .into()
-            }
-        };
-        decode(&bytes).map_err(|message| TextureError::Decode { path, message })
+        TextureSource::File(file) => image::ImageReader::open(file)
+            .ok()?
+            .with_guessed_format()
+            .ok()?
+            .into_dimensions()
+            .ok(),
+        TextureSource::Embedded { .. } => None,
     }
 }
 
-impl std::fmt::Display for TextureSource {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            TextureSource::Builtin(name) => write!(f, "builtin:{name}"),
-            TextureSource::File(path) => write!(f, "{}", path.display()),
-            TextureSource::Embedded { file, image } => {
-                write!(f, "{}{EMBEDDED_MARK}{image}", file.display())
-            }
+/// Reads and decodes a built-in texture or a texture file (PNG or JPEG) into RGBA, 8 bits a
+/// channel. An image inside a mesh file is read with its mesh: give its bytes to
+/// [`decode_named`].
+pub fn load(source: &TextureSource) -> Result<RgbaImage, TextureError> {
+    let path = source.to_string();
+    let read_error = |message: String| TextureError::Read {
+        path: path.clone(),
+        message,
+    };
+    let bytes: std::borrow::Cow<[u8]> = match source {
+        TextureSource::Builtin(name) => BuiltinTexture::named(name)
+            .map(builtin_bytes)
+            .ok_or_else(|| {
+                read_error(format!(
+                    "no such built-in texture (there are {})",
+                    BuiltinTexture::names()
+                ))
+            })?
+            .into(),
+        TextureSource::File(file) => {
+            crate::limits::read_file(file, crate::limits::MAX_TEXTURE_FILE_BYTES)
+                .map_err(read_error)?
+                .into()
         }
-    }
+        TextureSource::Embedded { .. } => {
+            return Err(read_error(
+                "it is an image inside a mesh file, read with the mesh".into(),
+            ));
+        }
+    };
+    decode_named(source, &bytes)
+}
+
+/// Decodes the encoded bytes of the texture `source` names, the error naming it.
+pub fn decode_named(source: &TextureSource, bytes: &[u8]) -> Result<RgbaImage, TextureError> {
+    decode(bytes).map_err(|message| TextureError::Decode {
+        path: source.to_string(),
+        message,
+    })
 }
 
 /// Whether JPEG bytes end with the end-of-image marker, allowing the padding some writers add.
@@ -166,34 +121,10 @@ pub fn decode(bytes: &[u8]) -> Result<RgbaImage, String> {
     if reader.format() == Some(image::ImageFormat::Jpeg) && !ends_with_jpeg_end(bytes) {
         return Err("the JPEG is truncated (it has no end-of-image marker)".into());
     }
-    let image = without_panic(|| reader.decode())
+    let image = crate::guard::without_panic(|| reader.decode())
         .ok_or_else(|| "the image's data is damaged (its decoder gave up)".to_string())?
         .map_err(|e| e.to_string())?;
     Ok(image.to_rgba8())
-}
-
-thread_local! {
-    /// Whether this thread is inside [`without_panic`]: its panics are answered, not printed.
-    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// Runs `work`, which panics on some damaged input it should refuse (the png crate 0.18.1 does
-/// on a palette image whose data runs short, found by the texture fuzz target): None for a
-/// panic, with nothing printed, so the person gets the one-line error and nothing is lost.
-pub(crate) fn without_panic<T>(work: impl FnOnce() -> T) -> Option<T> {
-    static HOOK: std::sync::Once = std::sync::Once::new();
-    HOOK.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !QUIET.with(|q| q.get()) {
-                previous(info);
-            }
-        }));
-    });
-    QUIET.with(|q| q.set(true));
-    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work));
-    QUIET.with(|q| q.set(false));
-    outcome.ok()
 }
 
 /// The generator of the built-in textures. Deterministic: integer hashing and IEEE-exact

@@ -289,8 +289,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                             .map_err(|source| RenderError::Mesh { object, source })?;
                     }
                     if let Some(texture) = o.texture(&folder_of(path)) {
-                        texture
-                            .load()
+                        crate::assets::load(&texture)
                             .map_err(|source| RenderError::Texture { object, source })?;
                     }
                 }

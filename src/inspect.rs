@@ -7,12 +7,14 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use glam::{DVec3, Mat4, Vec3};
+use glam::{DVec3, Vec3};
 use serde::Serialize;
 
-use crate::mesh::{Meshes, Model};
+use crate::mesh::{Caster, Hit, Model};
 use crate::render::uniforms;
-use crate::scene::{ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Surface};
+use crate::scene::{
+    ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Shows, SpecularTerm, Surface,
+};
 use crate::shading::{self, LightDetail, LightTerms, Lighting, Reflectance};
 
 /// Where the surface colour C of an inspection comes from.
@@ -127,103 +129,15 @@ impl Inspection {
     }
 }
 
-/// The CPU models of the scene's objects, by index: a file's only where it has been read
-/// already unless `read_files` (the window's UI thread reads no file).
-pub fn models(
-    scene: &Scene,
-    meshes: &Meshes,
-    base_dir: &Path,
-    read_files: bool,
-) -> Vec<Option<Arc<Model>>> {
-    scene
-        .objects
-        .iter()
-        .map(|o| match o.shape.mesh_file() {
-            Some(_) if !read_files => meshes.kept(o, scene.normals, base_dir),
-            _ => meshes.get(o, scene.normals, base_dir).ok(),
-        })
-        .collect()
-}
-
 /// The ray through a point of an image of `size` pixels (pixel centres at +0.5), from the
 /// near plane: origin and unit direction.
 pub fn pixel_ray(scene: &Scene, size: [u32; 2], at: [f64; 2]) -> (DVec3, DVec3) {
     let [w, h] = size.map(|s| s.max(1) as f32);
-    let clip_from_world = uniforms::clip_from_view(scene, w / h) * uniforms::view_from_world(scene);
-    let inverse: Mat4 = clip_from_world.inverse();
-    let ndc_x = (2.0 * at[0] as f32 / w) - 1.0;
-    let ndc_y = 1.0 - (2.0 * at[1] as f32 / h);
-    let near = inverse
-        .project_point3(Vec3::new(ndc_x, ndc_y, 0.0))
-        .as_dvec3();
-    let far = inverse
-        .project_point3(Vec3::new(ndc_x, ndc_y, 1.0))
-        .as_dvec3();
-    (near, (far - near).normalize())
-}
-
-/// Where a ray meets the scene: the nearest front face of a visible object.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
-    pub object: usize,
-    pub triangle: usize,
-    /// Barycentric weights of the triangle's corners (perspective-correct, as the rasteriser's).
-    pub weights: [f64; 3],
-    /// Along the ray.
-    pub distance: f64,
-}
-
-/// The visible objects of a scene, for many rays: each model's BVH (made once, kept with the
-/// model) in its object space.
-pub struct Caster<'a> {
-    models: &'a [Option<Arc<Model>>],
-    /// By object: world_from_object, or None when hidden or not read.
-    objects: Vec<Option<glam::DMat4>>,
-}
-
-impl<'a> Caster<'a> {
-    pub fn new(scene: &Scene, models: &'a [Option<Arc<Model>>]) -> Caster<'a> {
-        let objects = scene
-            .objects
-            .iter()
-            .zip(models)
-            .map(|(o, model)| {
-                (o.visible && model.is_some()).then(|| o.world_from_object().as_dmat4())
-            })
-            .collect();
-        Caster { models, objects }
-    }
-
-    /// The nearest front-facing (counter-clockwise) triangle on the ray (unit `dir`), in f64.
-    pub fn cast(&self, origin: DVec3, dir: DVec3) -> Option<Hit> {
-        self.objects
-            .iter()
-            .zip(self.models)
-            .enumerate()
-            .filter_map(|(object, (world, model))| {
-                let (t, triangle, weights) = model.as_ref()?.ray_hit((*world)?, origin, dir)?;
-                Some(Hit {
-                    object,
-                    triangle,
-                    weights,
-                    distance: t,
-                })
-            })
-            .min_by(|a, b| a.distance.total_cmp(&b.distance))
-    }
-
-    /// Whether `point` can be seen from `eye`: no surface lies in front of it (by more than
-    /// a small share of its distance, so the surface it lies on does not hide it).
-    pub fn visible_from(&self, eye: Vec3, point: Vec3) -> bool {
-        let (eye, point) = (eye.as_dvec3(), point.as_dvec3());
-        let to = point - eye;
-        let distance = to.length();
-        if distance < 1e-9 {
-            return true;
-        }
-        self.cast(eye, to / distance)
-            .is_none_or(|hit| hit.distance > distance * (1.0 - 1e-3))
-    }
+    let ndc = [
+        (2.0 * at[0] as f32 / w) - 1.0,
+        1.0 - (2.0 * at[1] as f32 / h),
+    ];
+    scene.camera.ray(w / h, ndc)
 }
 
 fn interpolate(values: [Vec3; 3], w: [f64; 3]) -> Vec3 {
@@ -263,8 +177,9 @@ pub fn inspect(
     let w = hit.weights;
     let position = (origin + hit.distance * dir).as_vec3();
     let uv = interpolate(vertices.map(|v| Vec3::new(v.uv[0], v.uv[1], 0.0)), w);
+    let mode = scene.shading.info();
     let mut normal = interpolate(corner_normals, w).normalize();
-    if scene.shading == Shading::Flat {
+    if mode.face_normal {
         let [a, b, c] = positions;
         let face = (b - a).cross(c - a).normalize();
         normal = if face.dot(normal) >= 0.0 { face } else { -face };
@@ -290,7 +205,7 @@ pub fn inspect(
     };
     let eye = scene.camera.eye;
     let view = (eye - position).normalize();
-    let blinn = scene.shading.specular() == crate::scene::SpecularTerm::NormalHalf;
+    let blinn = mode.specular == SpecularTerm::NormalHalf;
     let k = Reflectance::of(&material);
     let lighting = Lighting::new(&scene.lights, space);
     let lit: Vec<usize> = (0..scene.lights.len())
@@ -304,7 +219,7 @@ pub fn inspect(
         .map(|(source, &index)| {
             let at_pixel = shading::light_detail(source, &k, normal, position, view, blinn);
             // Gouraud's terms are the corners', interpolated; the vectors are shown here.
-            let terms = if scene.shading == Shading::Gouraud {
+            let terms = if mode.per_vertex {
                 let corner: [LightDetail; 3] = [0, 1, 2].map(|i| {
                     let v = (eye - positions[i]).normalize();
                     shading::light_detail(source, &k, corner_normals[i], positions[i], v, false)
@@ -342,14 +257,14 @@ pub fn inspect(
         specular: total(|l| l.specular),
     };
     // C is in the terms already: the mode's sum of them, with C = 1.
-    let (sum, stored) = match scene.shading {
-        Shading::Normals => {
-            let shown = (normal * 0.5 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE);
+    let (sum, stored) = match mode.shows {
+        Shows::Normal => {
+            let shown = shading::normal_colour(normal);
             (shown, shown)
         }
-        Shading::Unlit => (surface, shading::to_stored(surface, space)),
-        mode => {
-            let sum = terms.colour(mode, Vec3::ONE);
+        Shows::Surface => (surface, shading::to_stored(surface, space)),
+        Shows::Lighting => {
+            let sum = terms.colour(scene.shading, Vec3::ONE);
             (sum, shading::to_stored(sum, space))
         }
     };
@@ -420,7 +335,8 @@ fn at_an_edge(
     };
     let here = cell(hit);
     // Flat's normal and Gouraud's terms change from one triangle to the next.
-    let kinks = matches!(scene.shading, Shading::Flat | Shading::Gouraud);
+    let mode = scene.shading.info();
+    let kinks = mode.face_normal || mode.per_vertex;
     [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)]
         .iter()
         .any(|(dx, dy)| {
@@ -466,10 +382,13 @@ fn normal_source(scene: &Scene, object: &crate::scene::Object) -> String {
             NormalSource::Analytic => "analytic normals",
         },
     };
-    match scene.shading {
-        Shading::Flat => "the triangle's face normal".to_string(),
-        Shading::Gouraud => format!("{vertex}, per corner"),
-        _ => format!("{vertex}, interpolated"),
+    let mode = scene.shading.info();
+    if mode.face_normal {
+        "the triangle's face normal".to_string()
+    } else if mode.per_vertex {
+        format!("{vertex}, per corner")
+    } else {
+        format!("{vertex}, interpolated")
     }
 }
 
@@ -508,7 +427,7 @@ pub fn inspect_on_gpu(
         ..scene.clone()
     };
     let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel)?;
-    let models = models(scene, renderer.cache().meshes(), base_dir, true);
+    let models = renderer.cache().meshes().of_scene(scene, base_dir, true);
     let custom = renderer.cache().has_custom_shader();
     let inspection = inspect(scene, &models, size, pixel, Some(surface))
         .map(|i| i.with_gpu(drawn).drawn_by_custom_shader(custom));

@@ -11,29 +11,37 @@
 //!   (window, `app`)     `capture`)         (headless)           CPU formula in `shading`)
 //! ```
 //!
-//! The modules, in the order data flows; each imports only those above it:
+//! The modules, lowest first: each uses only the modules before it in [`LAYERS`] (a test reads
+//! every file's paths and fails on one that uses a later module, or on files that use one
+//! another).
 //!
-//! - [`limits`]: every limit on time and memory, stated once.
-//! - [`scene`]: the scene as serde data, with validation; [`assets`]: textures and their decoding.
-//! - [`mesh`]: parametric surfaces, their normals, and the meshes shared by GPU and picking.
+//! - [`limits`]: every limit on time and memory, stated once; [`color`]: sRGB bytes and the
+//!   sRGB curve, once; [`guard`]: decoders that panic on damaged input, answered as damaged;
+//!   [`output`]: writing files whole or not at all; [`text`]: the labels lightbench draws.
+//! - [`scene`]: the scene as plain serde data by concept (camera, lights, materials, shading
+//!   modes, objects, what it names outside itself, validation, the file format, errors in its
+//!   words, edits of one field).
+//! - [`assets`]: textures decoded, built-in and from files.
+//! - [`mesh`]: parametric surfaces, the teapot, mesh files, their models, and the one ray
+//!   caster.
 //! - [`shading`]: the CPU reference of the shader's maths.
-//! - [`render`]: wgpu: the device's shared [`render::GpuCache`], one view's
+//! - [`render`]: wgpu: the device's shared [`render::GpuCache`] and its pipelines, one view's
 //!   [`render::Renderer`], targets, readback.
 //! - [`inspect`]: one pixel's colour taken apart in the formula's terms (the pixel inspector).
 //! - [`capture`]: any size in tiles, supersampling, transparency: pixels, not files.
-//! - [`text`]: the labels lightbench draws itself.
 //! - [`compare`]: 2 to 4 panes of one scene, each with its own exponent and shading.
 //! - [`sweep`]: contact sheets that vary one or two fields.
-//! - [`output`]: writing files whole or not at all.
 //! - [`picture`]: what a picture file is (metadata, PNG, previews) and making one.
-//! - [`cli`] and [`app`]: the command line and the eframe window.
+//! - [`app`] and [`cli`]: the eframe window and the command line.
 
 #[cfg(feature = "window")]
 pub mod app;
 pub mod assets;
 pub mod capture;
 pub mod cli;
+pub mod color;
 pub mod compare;
+pub mod guard;
 pub mod inspect;
 pub mod limits;
 pub mod mesh;
@@ -44,3 +52,9 @@ pub mod scene;
 pub mod shading;
 pub mod sweep;
 pub mod text;
+
+/// The library's modules, lowest first: each may use only those before it.
+pub const LAYERS: &[&str] = &[
+    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "shading", "render",
+    "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
+];

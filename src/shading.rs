@@ -3,25 +3,8 @@
 
 use glam::Vec3;
 
-use crate::scene::{ColorSpace, Light, LightKind, Material, Shading, SpecularTerm, Srgb};
-
-/// sRGB decode, the exact IEC 61966-2-1 curve.
-pub fn srgb_to_linear(c: f32) -> f32 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
-/// sRGB encode, the exact IEC 61966-2-1 curve.
-pub fn linear_to_srgb(c: f32) -> f32 {
-    if c <= 0.0031308 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
-}
+use crate::color::{linear_to_srgb, srgb_to_linear};
+use crate::scene::{ColorSpace, Light, LightKind, Material, Shading, Shows, SpecularTerm, Srgb};
 
 /// A stored (sRGB-encoded) value as the lighting works with it: linear, or as is for `gamma`.
 pub fn to_working(stored: Vec3, space: ColorSpace) -> Vec3 {
@@ -314,15 +297,18 @@ pub fn shade(
             mode.specular() == SpecularTerm::NormalHalf,
         )
     };
-    let working = match mode {
+    let working = match mode.info().shows {
         // Written as is: not a colour, so no colour handling.
-        Shading::Normals => {
-            return (f.normal * 0.5 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE);
-        }
-        Shading::Unlit => f.surface,
-        _ => terms().colour(mode, f.surface),
+        Shows::Normal => return normal_colour(f.normal),
+        Shows::Surface => f.surface,
+        Shows::Lighting => terms().colour(mode, f.surface),
     };
     to_stored(working, space)
+}
+
+/// A unit normal as the normals mode shows it: N·0.5 + 0.5, clamped.
+pub fn normal_colour(n: Vec3) -> Vec3 {
+    (n * 0.5 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE)
 }
 
 /// Gouraud, per vertex: the light terms (without C), which the rasteriser interpolates.

@@ -6,6 +6,7 @@
 //! frame after frame: 100 one-quad planes took 19 MB a frame, a 2048² capture in 16-pixel
 //! tiles 9.9 GB. Gouraud has its own vertex entry point now.
 
+#[path = "suite/common.rs"]
 mod common;
 
 use std::path::Path;

@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::history::History;
-use crate::assets::TextureSource;
 use crate::compare::Compare;
 use crate::mesh::Meshes;
 use crate::picture::Metadata;
 use crate::render::{GpuCache, RenderError};
+use crate::scene::TextureSource;
 use crate::scene::{Camera, Scene, Surface};
 
 /// What an action did, for the status line: a message, or why it failed.
@@ -231,7 +231,7 @@ impl Opened {
     /// How many pixels its textures have, from their headers (nothing decoded).
     pub fn texture_pixels(&self) -> u64 {
         self.textures()
-            .filter_map(|(_, source)| source.dimensions())
+            .filter_map(|(_, source)| crate::assets::dimensions(&source))
             .map(|(w, h)| w as u64 * h as u64)
             .sum()
     }
@@ -306,9 +306,8 @@ fn load_texture(
     source: &TextureSource,
     gpu: Option<&Arc<GpuCache>>,
 ) -> Result<(u32, u32), RenderError> {
-    let image = source
-        .load()
-        .map_err(|source| RenderError::Texture { object, source })?;
+    let image =
+        crate::assets::load(source).map_err(|source| RenderError::Texture { object, source })?;
     if let Some(gpu) = gpu {
         gpu.add_texture(object, source, &image)?;
     }

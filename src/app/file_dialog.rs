@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use egui::{Color32, Key, Modifiers};
 
-use super::files::{DialogSpec, FileRequest, Pick};
+use super::file_request::{DialogSpec, FileRequest, Pick};
 use crate::limits::MAX_FOLDER_ENTRIES;
 
 /// How the dialog ended.

@@ -114,10 +114,10 @@ impl Inspector {
         pos: Pos2,
     ) -> bool {
         let pixel = pixel_at(rect, size, pos);
-        let models = inspect::models(scene, meshes, base_dir, false);
+        let models = meshes.of_scene(scene, base_dir, false);
         let centre = [pixel[0] as f64 + 0.5, pixel[1] as f64 + 0.5];
         let (origin, dir) = inspect::pixel_ray(scene, size, centre);
-        let Some(hit) = inspect::Caster::new(scene, &models).cast(origin, dir) else {
+        let Some(hit) = crate::mesh::Caster::new(scene, &models).cast(origin, dir) else {
             return false;
         };
         let point = (origin + hit.distance * dir).as_vec3();
@@ -167,7 +167,7 @@ impl Inspector {
         let custom = cache.is_some_and(|c| c.has_custom_shader());
         let models: Vec<Vec<Option<Arc<Model>>>> = panes
             .iter()
-            .map(|(scene, _, _)| inspect::models(scene, meshes, base_dir, false))
+            .map(|(scene, _, _)| meshes.of_scene(scene, base_dir, false))
             .collect();
         let mut views = Vec::new();
         for pin in &self.pins {
@@ -280,8 +280,8 @@ impl Inspector {
         rect: Rect,
         pane: usize,
     ) -> Vec<Arrow> {
-        let models = inspect::models(scene, meshes, base_dir, false);
-        let caster = inspect::Caster::new(scene, &models);
+        let models = meshes.of_scene(scene, base_dir, false);
+        let caster = crate::mesh::Caster::new(scene, &models);
         let eye = scene.camera.eye;
         let mut arrows = Vec::new();
         for view in self.views.iter().filter(|v| v.pane == pane) {

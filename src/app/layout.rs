@@ -3,7 +3,7 @@
 
 use egui::Color32;
 
-use super::files::FileRequest;
+use super::file_request::FileRequest;
 use super::panels::{self, PanelAction};
 use super::{ERROR_SECONDS, Status, Workbench, lobe};
 

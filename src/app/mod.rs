@@ -8,6 +8,7 @@
 
 pub mod document;
 mod file_dialog;
+mod file_request;
 mod files;
 mod frame_stats;
 pub mod gallery;
@@ -35,7 +36,8 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 pub use document::{Document, Outcome};
-pub use files::{Answer, DialogSpec, FileDialogs, NativeDialogs, NotingDialogErrors, Pick};
+pub use file_request::{DialogSpec, Pick};
+pub use files::{Answer, FileDialogs, NativeDialogs, NotingDialogErrors};
 pub use gallery::{Gallery, PictureSettings, PictureSize, Shot};
 pub use view::{Hover, View};
 pub use window::{repair_session_file, run, wgpu_configuration};

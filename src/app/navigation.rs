@@ -4,12 +4,13 @@
 use egui::{Pos2, Rect, Vec2};
 use glam::{Mat4, Quat, Vec3};
 
-use crate::mesh::{self, Meshes};
-use crate::render::uniforms;
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::scene::{Camera, Light, LightKind, Object, Scene, SpecularTerm};
+use glam::DVec3;
+
+use crate::mesh::{self, Caster, Hit, Meshes};
+use crate::scene::{Camera, Light, LightKind, Scene, SpecularTerm};
 
 /// Radians of orbit per point of drag.
 const ORBIT_SPEED: f32 = 0.008;
@@ -52,17 +53,16 @@ pub fn zoom(camera: &mut Camera, scroll_points: f32) {
 }
 
 fn clip_from_world(scene: &Scene, rect: Rect) -> Mat4 {
-    uniforms::clip_from_view(scene, rect.width() / rect.height()) * uniforms::view_from_world(scene)
+    scene.camera.clip_from_world(rect.width() / rect.height())
 }
 
 /// The ray from the eye through the point `pos` of the viewport `rect`: (origin, unit direction).
-pub fn pointer_ray(scene: &Scene, rect: Rect, pos: Pos2) -> (Vec3, Vec3) {
+pub fn pointer_ray(scene: &Scene, rect: Rect, pos: Pos2) -> (DVec3, DVec3) {
     let ndc_x = (pos.x - rect.left()) / rect.width() * 2.0 - 1.0;
     let ndc_y = 1.0 - (pos.y - rect.top()) / rect.height() * 2.0;
-    let inverse = clip_from_world(scene, rect).inverse();
-    let near = inverse.project_point3(Vec3::new(ndc_x, ndc_y, 0.0));
-    let far = inverse.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
-    (near, (far - near).normalize())
+    scene
+        .camera
+        .ray(rect.width() / rect.height(), [ndc_x, ndc_y])
 }
 
 /// Where a world point shows in the viewport, or None behind the eye.
@@ -81,34 +81,25 @@ pub fn project(scene: &Scene, rect: Rect, world: Vec3) -> Option<Pos2> {
 /// Where an off-screen point lies, seen from the viewport's centre: a unit screen direction
 /// (y down), also for points behind the eye.
 pub fn offscreen_direction(scene: &Scene, world: Vec3) -> Option<Vec2> {
-    let view = uniforms::view_from_world(scene).transform_point3(world);
+    let view = scene.camera.view_from_world().transform_point3(world);
     let dir = Vec2::new(view.x, -view.y);
     (dir.length() > 1e-6).then(|| dir.normalized())
 }
 
-/// The mesh of `object` to cast the pointer's ray on: a parametric one is made if needed, a
-/// file's only if the renderer has read it already (the UI thread reads no file).
-fn pickable(
+/// The nearest visible object under the pointer: what the one caster hits, on the meshes made
+/// already or made now for a parametric shape (the UI thread reads no file).
+fn hit_under(
     meshes: &Meshes,
-    object: &Object,
     scene: &Scene,
     base_dir: &Path,
-) -> Option<Arc<mesh::Model>> {
-    match object.shape.mesh_file() {
-        Some(_) => meshes.kept(object, scene.normals, base_dir),
-        None => meshes.get(object, scene.normals, base_dir).ok(),
-    }
-}
-
-/// Where the pointer's ray meets `model` of `object` (its BVH).
-fn hit_of(model: &mesh::Model, object: &Object, origin: Vec3, dir: Vec3) -> Option<mesh::RayHit> {
-    let world = object.world_from_object().as_dmat4();
-    let (t, triangle, weights) = model.ray_hit(world, origin.as_dvec3(), dir.as_dvec3())?;
-    Some(mesh::RayHit {
-        t: t as f32,
-        triangle,
-        weights: weights.map(|w| w as f32),
-    })
+    rect: Rect,
+    pos: Pos2,
+) -> Option<(Hit, Arc<mesh::Model>, DVec3, DVec3)> {
+    let (origin, dir) = pointer_ray(scene, rect, pos);
+    let models = meshes.of_scene(scene, base_dir, false);
+    let hit = Caster::new(scene, &models).cast(origin, dir)?;
+    let model = models[hit.object].clone()?;
+    Some((hit, model, origin, dir))
 }
 
 /// The visible object under the pointer, nearest first.
@@ -119,19 +110,7 @@ pub fn pick(
     rect: Rect,
     pos: Pos2,
 ) -> Option<usize> {
-    let (origin, dir) = pointer_ray(scene, rect, pos);
-    scene
-        .objects
-        .iter()
-        .enumerate()
-        .filter(|(_, o)| o.visible)
-        .filter_map(|(i, o)| {
-            let model = pickable(meshes, o, scene, base_dir)?;
-            let hit = hit_of(&model, o, origin, dir)?;
-            Some((hit.t, i))
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, i)| i)
+    hit_under(meshes, scene, base_dir, rect, pos).map(|(hit, ..)| hit.object)
 }
 
 /// Where the eye is from a light's mirror direction at one surface point.
@@ -156,25 +135,14 @@ pub fn mirror_angle(
     rect: Rect,
     pos: Pos2,
 ) -> Option<MirrorAngle> {
-    let (origin, dir) = pointer_ray(scene, rect, pos);
-    let (hit, object, mesh) = scene
-        .objects
-        .iter()
-        .enumerate()
-        .filter(|(_, o)| o.visible)
-        .filter_map(|(i, o)| {
-            let model = pickable(meshes, o, scene, base_dir)?;
-            let hit = hit_of(&model, o, origin, dir)?;
-            Some((hit, (o, i), model))
-        })
-        .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
-    let (object, index) = object;
-    let mesh = &mesh.mesh;
+    let (hit, model, origin, dir) = hit_under(meshes, scene, base_dir, rect, pos)?;
+    let (object, index) = (&scene.objects[hit.object], hit.object);
+    let mesh = &model.mesh;
     let corners = &mesh.indices[hit.triangle * 3..hit.triangle * 3 + 3];
     let normal: Vec3 = corners
         .iter()
         .zip(hit.weights)
-        .map(|(&i, w)| Vec3::from(mesh.vertices[i as usize].normal) * w)
+        .map(|(&i, w)| Vec3::from(mesh.vertices[i as usize].normal) * w as f32)
         .sum();
     let n = object
         .world_from_object()
@@ -182,7 +150,7 @@ pub fn mirror_angle(
         .transpose()
         .transform_vector3(normal)
         .normalize();
-    let p = origin + dir * hit.t;
+    let p = (origin + dir * hit.distance).as_vec3();
     let (l, _) =
         crate::shading::incidence(&crate::shading::Source::new(light, scene.color_space), p);
     let v = (scene.camera.eye - p).normalize();
@@ -205,6 +173,7 @@ pub fn mirror_angle(
 /// The point under the pointer in the plane through `through` that faces the camera.
 pub fn in_facing_plane(scene: &Scene, rect: Rect, pos: Pos2, through: Vec3) -> Option<Vec3> {
     let (origin, dir) = pointer_ray(scene, rect, pos);
+    let (origin, dir) = (origin.as_vec3(), dir.as_vec3());
     let normal = (scene.camera.target - scene.camera.eye).normalize();
     let denominator = dir.dot(normal);
     if denominator.abs() < 1e-6 {

@@ -901,9 +901,7 @@ fn reflectance_values(ui: &mut Ui, what: &str, k: &mut Vec3) {
         })
         .on_hover_text(format!("{what} ({channel}), 0..1"));
     }
-    let [r, g, b] = k
-        .to_array()
-        .map(|c| (crate::shading::linear_to_srgb(c) * 255.0).round() as u8);
+    let Srgb([r, g, b]) = Srgb::from_linear(k.to_array());
     let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
     ui.painter()
         .rect_filled(rect, 2.0, egui::Color32::from_rgb(r, g, b));
@@ -921,9 +919,7 @@ fn preset_swatch(ui: &mut Ui, preset: Preset) {
         let n_dot_l = n.dot(light).max(0.0);
         let cosine = crate::shading::mirror_cosine(n, light, Vec3::Z, false).max(0.0);
         let c = k.ambient * 0.4 + k.diffuse * n_dot_l + k.specular * cosine.powf(k.shininess);
-        let [r, g, b] = c
-            .to_array()
-            .map(|c| (crate::shading::linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0).round() as u8);
+        let Srgb([r, g, b]) = Srgb::from_linear(c.to_array());
         egui::Color32::from_rgb(r, g, b)
     };
     // Rings from the rim in: each ring's colour at its normal, facing the light's side.

@@ -1,7 +1,7 @@
 //! Taking pictures and sweeps from the window: what to capture, into the gallery's background
 //! work; and what the gallery asks of the document.
 
-use super::files::FileRequest;
+use super::file_request::FileRequest;
 use super::{Workbench, gallery, sweep_dialog};
 
 impl Workbench {

@@ -286,7 +286,7 @@ impl super::Workbench {
         }
         match self.shader_lab.window(ctx) {
             Some(LabAction::EditInFolder) => {
-                self.ask_for_file(super::files::FileRequest::ShaderFolder)
+                self.ask_for_file(super::file_request::FileRequest::ShaderFolder)
             }
             Some(LabAction::BackToBuiltIn) => {
                 self.shader_lab.back_to_builtin(&gpu, &mut set_composite)

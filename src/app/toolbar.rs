@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::Workbench;
-use super::files::FileRequest;
+use super::file_request::FileRequest;
 
 impl Workbench {
     pub(super) fn toolbar(&mut self, ui: &mut egui::Ui) {

@@ -453,8 +453,8 @@ impl View {
         let painter = ui.painter_at(rect);
         if let Some(i) = self.selected.filter(|&i| i < scene.objects.len()) {
             let corners = navigation::bounding_box(scene, i);
-            let models = crate::inspect::models(scene, meshes, base_dir, false);
-            let caster = crate::inspect::Caster::new(scene, &models);
+            let models = meshes.of_scene(scene, base_dir, false);
+            let caster = crate::mesh::Caster::new(scene, &models);
             let stroke = Stroke::new(1.5, Color32::from_rgb(80, 200, 255));
             const STEPS: usize = 16;
             for (a, b) in [

@@ -8,132 +8,13 @@
 
 use std::collections::HashMap;
 use std::io::Read;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::{Mesh, Vertex};
+use super::{FileMaterial, Mesh, Model, Part, Vertex};
 use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MESH_TRIANGLES};
-use crate::scene::{Material, MeshFile, MeshNormals, Srgb, Surface};
-
-/// A mesh and its parts: index ranges of `mesh`, each with the material its file gave it.
-#[derive(Clone, Debug, Default)]
-pub struct Model {
-    pub mesh: Mesh,
-    pub parts: Vec<Part>,
-    /// What was read but not used as given (faces without texture coordinates, skipped
-    /// triangles), in a person's words.
-    pub warnings: Vec<String>,
-    /// For ray casts, made the first time one is asked for.
-    bvh: std::sync::OnceLock<super::bvh::Bvh>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Part {
-    pub indices: Range<u32>,
-    /// What the file says of this part's material; None where it says nothing.
-    pub material: Option<FileMaterial>,
-}
-
-/// A material as a mesh file gives it: what it leaves out comes from the object's material.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct FileMaterial {
-    pub name: String,
-    pub surface: Option<Surface>,
-    pub ambient: Option<Vec3>,
-    pub diffuse: Option<Vec3>,
-    pub specular: Option<Vec3>,
-    pub shininess: Option<f32>,
-}
-
-impl FileMaterial {
-    /// This material, over `base` where it says nothing.
-    pub fn over(&self, base: &Material) -> Material {
-        let unit = |k: Vec3| k.clamp(Vec3::ZERO, Vec3::ONE);
-        Material {
-            surface: self.surface.clone().unwrap_or_else(|| base.surface.clone()),
-            ambient: self.ambient.map_or(base.ambient, unit),
-            diffuse: self.diffuse.map_or(base.diffuse, unit),
-            specular: self.specular.map_or(base.specular, unit),
-            shininess: self
-                .shininess
-                .map_or(base.shininess, |n| n.clamp(1.0, 10_000.0)),
-            uv_scale: base.uv_scale,
-        }
-    }
-}
-
-impl Material {
-    /// This material with what a compare pane sets over it.
-    pub fn with_pane(mut self, pane: &crate::scene::PaneMaterial) -> Material {
-        self.ambient = pane.ambient.unwrap_or(self.ambient);
-        self.diffuse = pane.diffuse.unwrap_or(self.diffuse);
-        self.specular = pane.specular.unwrap_or(self.specular);
-        self.shininess = pane.shininess.unwrap_or(self.shininess);
-        self
-    }
-}
-
-impl Model {
-    /// One part, drawn with the object's material: a parametric shape.
-    pub fn whole(mesh: Mesh) -> Model {
-        let parts = vec![Part {
-            indices: 0..mesh.indices.len() as u32,
-            material: None,
-        }];
-        Model {
-            mesh,
-            parts,
-            warnings: Vec::new(),
-            bvh: Default::default(),
-        }
-    }
-
-    /// The material part `part` is drawn with: its file's over the object's where the object
-    /// asks for the file's materials (with what a compare pane sets over them), else the
-    /// object's.
-    pub fn part_material(&self, part: usize, object: &crate::scene::Object) -> Material {
-        let file = self.parts.get(part).and_then(|p| p.material.as_ref());
-        match (file, object.shape.mesh_file()) {
-            (Some(file), Some(mesh)) if mesh.file_materials => {
-                file.over(&object.material).with_pane(&mesh.pane)
-            }
-            _ => object.material.clone(),
-        }
-    }
-
-    /// The part triangle `triangle` belongs to.
-    pub fn part_of(&self, triangle: usize) -> usize {
-        let first = (triangle * 3) as u32;
-        self.parts
-            .iter()
-            .position(|p| p.indices.contains(&first))
-            .unwrap_or(0)
-    }
-
-    /// Where a ray meets a front face of this model placed by `world_from_object`: t along
-    /// `dir`, the triangle and its corners' weights (a BVH, made the first time).
-    pub fn ray_hit(
-        &self,
-        world_from_object: glam::DMat4,
-        origin: glam::DVec3,
-        dir: glam::DVec3,
-    ) -> Option<(f64, usize, [f64; 3])> {
-        self.bvh
-            .get_or_init(|| super::bvh::Bvh::new(&self.mesh))
-            .cast(&self.mesh, world_from_object, origin, dir)
-    }
-
-    /// Makes the ray casts' BVH now (on a thread that reads meshes, not at the first cast).
-    pub fn prepare_ray_casts(&self) {
-        self.bvh.get_or_init(|| super::bvh::Bvh::new(&self.mesh));
-    }
-
-    pub fn triangles(&self) -> u64 {
-        self.mesh.indices.len() as u64 / 3
-    }
-}
+use crate::scene::{MeshFile, MeshFormat, MeshNormals, Srgb, Surface, TextureSource};
 
 /// Why a mesh file cannot be used, with the file named.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -153,36 +34,6 @@ impl MeshFileError {
     }
 }
 
-/// The file formats read, by extension.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Format {
-    Obj,
-    Gltf,
-}
-
-fn format_of(path: &Path) -> Result<Format, String> {
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match extension.as_deref() {
-        Some("obj") => Ok(Format::Obj),
-        Some("gltf" | "glb") => Ok(Format::Gltf),
-        Some(other) => Err(format!(
-            "lightbench reads OBJ (.obj) and glTF (.gltf, .glb) meshes, not .{other} files"
-        )),
-        None => Err(
-            "lightbench reads OBJ (.obj) and glTF (.gltf, .glb) meshes; this file has no extension"
-                .into(),
-        ),
-    }
-}
-
-/// Whether `path` names a file lightbench reads as a mesh (by its extension).
-pub fn is_mesh_file(path: &Path) -> bool {
-    format_of(path).is_ok()
-}
-
 /// Reads the mesh file at `path` (already resolved) as `options` say. `progress` hears the
 /// share done, 0 to 1, now and then.
 pub fn load(
@@ -191,7 +42,7 @@ pub fn load(
     progress: &dyn Fn(f32),
 ) -> Result<Model, MeshFileError> {
     let fail = MeshFileError::at(path);
-    format_of(path).map_err(fail)?;
+    MeshFormat::of(path).map_err(fail)?;
     let bytes = crate::limits::read_file(path, MAX_MESH_FILE_BYTES).map_err(fail)?;
     progress(0.05);
     from_bytes(&bytes, path, options, progress)
@@ -206,14 +57,14 @@ pub fn from_bytes(
     progress: &dyn Fn(f32),
 ) -> Result<Model, MeshFileError> {
     let fail = MeshFileError::at(path);
-    let format = format_of(path).map_err(fail)?;
+    let format = MeshFormat::of(path).map_err(fail)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let read = || match format {
-        Format::Obj => read_obj(bytes, dir, progress),
-        Format::Gltf => read_gltf(bytes, path, dir),
+        MeshFormat::Obj => read_obj(bytes, dir, progress),
+        MeshFormat::Gltf => read_gltf(bytes, path, dir),
     };
     // A damaged file a reader panics on is refused like any other damaged file.
-    let soup = crate::assets::without_panic(read)
+    let soup = crate::guard::without_panic(read)
         .unwrap_or_else(|| Err("it is damaged (its reader gave up on it)".into()))
         .map_err(fail)?;
     progress(0.8);
@@ -231,6 +82,7 @@ struct Soup {
     /// Per part: its material.
     materials: Vec<Option<FileMaterial>>,
     warnings: Vec<String>,
+    images: Vec<super::FileImage>,
 }
 
 #[derive(Clone, Copy)]
@@ -531,6 +383,15 @@ fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, String> {
     for material in gltf.document.materials() {
         soup.materials
             .push(Some(gltf_material(&material, path, dir)));
+        if let Some(info) = material.pbr_metallic_roughness().base_color_texture() {
+            let image = info.texture().source();
+            if !soup.images.iter().any(|(i, _)| *i == image.index())
+                && let Some(bytes) = embedded_image(&image, &buffers)
+            {
+                soup.images
+                    .push((image.index(), bytes.map(std::sync::Arc::from)));
+            }
+        }
     }
     let mut skipped_modes = 0;
     for (mesh, world) in instances {
@@ -606,7 +467,7 @@ fn gltf_material(material: &gltf::Material<'_>, path: &Path, dir: &Path) -> File
             gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
                 absolute(&uri_file(dir, uri)).display().to_string()
             }
-            _ => crate::assets::TextureSource::Embedded {
+            _ => TextureSource::Embedded {
                 file: absolute(path),
                 image: image.index(),
             }
@@ -626,9 +487,7 @@ fn gltf_material(material: &gltf::Material<'_>, path: &Path, dir: &Path) -> File
         // The factor is linear; a colour is stored as sRGB.
         None => FileMaterial {
             name: material.name().unwrap_or_default().to_string(),
-            surface: Some(Surface::Color(Srgb(factor.to_array().map(|c| {
-                (crate::shading::linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0).round() as u8
-            })))),
+            surface: Some(Surface::Color(Srgb::from_linear(factor.to_array()))),
             ambient: Some(Vec3::ONE),
             diffuse: Some(Vec3::ONE),
             ..FileMaterial::default()
@@ -636,32 +495,20 @@ fn gltf_material(material: &gltf::Material<'_>, path: &Path, dir: &Path) -> File
     }
 }
 
-/// The encoded bytes of image `index` of the glTF at `path` (in its binary chunk, a buffer,
-/// or a data: URI).
-pub fn embedded_image(path: &Path, index: usize) -> Result<Vec<u8>, String> {
-    let bytes = crate::limits::read_file(path, MAX_MESH_FILE_BYTES)?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("not a valid glTF ({e})"))?;
-    let image = gltf
-        .document
-        .images()
-        .nth(index)
-        .ok_or_else(|| format!("it has no image {index}"))?;
+/// The encoded bytes of an image inside the glTF (in a buffer, or a data: URI); None for an
+/// image in a file of its own, which is a texture file like any other.
+fn embedded_image(image: &gltf::Image<'_>, buffers: &[Vec<u8>]) -> Option<Result<Vec<u8>, String>> {
     match image.source() {
-        gltf::image::Source::Uri { uri, .. } => match data_uri(uri) {
-            Some(data) => data,
-            None => crate::limits::read_file(
-                &uri_file(path.parent().unwrap_or(Path::new(".")), uri),
-                crate::limits::MAX_TEXTURE_FILE_BYTES,
-            ),
-        },
+        gltf::image::Source::Uri { uri, .. } => data_uri(uri),
         gltf::image::Source::View { view, .. } => {
-            let buffers = gltf_buffers(&gltf, path.parent().unwrap_or(Path::new(".")))?;
             let range = view.offset()..view.offset() + view.length();
-            buffers
-                .get(view.buffer().index())
-                .and_then(|b| b.get(range))
-                .map(<[u8]>::to_vec)
-                .ok_or_else(|| "its image data is outside its buffer".into())
+            Some(
+                buffers
+                    .get(view.buffer().index())
+                    .and_then(|b| b.get(range))
+                    .map(<[u8]>::to_vec)
+                    .ok_or_else(|| "its image data is outside its buffer".into()),
+            )
         }
     }
 }
@@ -775,12 +622,7 @@ fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, String> {
             }),
         }
     }
-    Ok(Model {
-        mesh,
-        parts,
-        warnings: soup.warnings,
-        bvh: Default::default(),
-    })
+    Ok(Model::new(mesh, parts, soup.warnings, soup.images))
 }
 
 /// A corner's normal as `options` ask: the file's (computed where it has none), smooth with

@@ -6,17 +6,26 @@
 //! sphere's poles, where ∂pos/∂s vanishes) the vanishing tangent's direction is taken from its
 //! limit, one small step inside the surface, so the normal there is the true one.
 
-pub mod bvh;
-pub mod file;
-pub mod teapot;
+//!
+//! Beside them: [`teapot`] (Newell's patches), [`file`] (meshes read from OBJ and glTF files),
+//! [`model`] (a mesh with its parts, ready to draw and cast rays on), [`cache`] (the meshes
+//! made once and shared), [`ray`] (the one ray caster) on the [`bvh`].
 
-use std::sync::{Arc, Mutex};
+pub mod bvh;
+mod cache;
+pub mod file;
+mod model;
+mod ray;
+pub mod teapot;
 
 use glam::DVec3;
 
-use crate::scene::{MeshNormals, NormalSource, Object, Shape, ShapeKind};
+use crate::scene::{NormalSource, Object, Shape};
 
-pub use file::{FileMaterial, MeshFileError, Model, Part};
+pub use cache::{MeshKey, Meshes};
+pub use file::MeshFileError;
+pub use model::{FileImage, FileMaterial, Model, Part};
+pub use ray::{Caster, Hit, RayHit, ray_hit_detail};
 
 /// One vertex as the GPU reads it. Keep in sync with `VertexIn` in `shaders/scene.wgsl`.
 #[repr(C)]
@@ -217,215 +226,4 @@ pub fn object_mesh(object: &Object, normals: NormalSource) -> Mesh {
         mesh.indices.extend(grid.indices.iter().map(|i| i + offset));
     }
     mesh
-}
-
-/// What decides an object's mesh: objects with equal keys share one, on the CPU and the GPU.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct MeshKey {
-    kind: ShapeKind,
-    dimensions: [u32; 2],
-    segments: [u32; 2],
-    normals: NormalSource,
-    /// A mesh's file (resolved), its normals and whether it is fitted.
-    file: Option<(std::path::PathBuf, MeshNormals, bool)>,
-}
-
-impl MeshKey {
-    /// The key of `object`'s mesh, its file (if any) resolved against `base_dir`.
-    pub fn of(object: &Object, normals: NormalSource, base_dir: &std::path::Path) -> MeshKey {
-        match &object.shape {
-            Shape::Mesh(mesh) => MeshKey {
-                kind: ShapeKind::Mesh,
-                dimensions: object.shape.dimension_bits(),
-                // Neither decides a mesh read from a file.
-                segments: [0, 0],
-                normals: NormalSource::default(),
-                file: Some((base_dir.join(&mesh.path), mesh.normals, mesh.fit)),
-            },
-            _ => MeshKey {
-                kind: object.shape.kind(),
-                dimensions: object.shape.dimension_bits(),
-                segments: object.segments,
-                normals,
-                file: None,
-            },
-        }
-    }
-}
-
-/// Meshes tessellated or read once and shared: the renderer uploads them, picking and the
-/// lobe's pointer ray cast on them. The most recently used few are kept.
-#[derive(Clone, Default)]
-pub struct Meshes(Arc<Mutex<Kept>>);
-
-#[derive(Default)]
-struct Kept {
-    /// The most recently used first.
-    models: Vec<(MeshKey, Arc<Model>)>,
-    /// Files that could not be read, and why: not read again each frame.
-    failed: Vec<(MeshKey, MeshFileError)>,
-}
-
-/// How many meshes [`Meshes`] keeps: a scene's few shapes, and the ones a slider just left;
-/// and at most a scene's worth of quads among them, however large each is.
-const KEPT_MESHES: usize = 16;
-
-impl Meshes {
-    /// The model of `object` (a mesh's file resolved against `base_dir`), made now if it is
-    /// not kept already. Only a mesh file can fail.
-    pub fn get(
-        &self,
-        object: &Object,
-        normals: NormalSource,
-        base_dir: &std::path::Path,
-    ) -> Result<Arc<Model>, MeshFileError> {
-        self.get_with_progress(object, normals, base_dir, &|_| {})
-    }
-
-    /// The kept model of `object`, if it is kept: nothing is read or tessellated.
-    pub fn kept(
-        &self,
-        object: &Object,
-        normals: NormalSource,
-        base_dir: &std::path::Path,
-    ) -> Option<Arc<Model>> {
-        let key = MeshKey::of(object, normals, base_dir);
-        let kept = self.lock();
-        kept.models
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, m)| m.clone())
-    }
-
-    /// Whether drawing `object` reads no file: it is parametric, or its file's model (or why
-    /// it cannot be read) is kept.
-    pub fn ready(
-        &self,
-        object: &Object,
-        normals: NormalSource,
-        base_dir: &std::path::Path,
-    ) -> bool {
-        if object.shape.mesh_file().is_none() {
-            return true;
-        }
-        let key = MeshKey::of(object, normals, base_dir);
-        let kept = self.lock();
-        kept.models.iter().any(|(k, _)| *k == key) || kept.failed.iter().any(|(k, _)| *k == key)
-    }
-
-    /// Forgets that `object`'s file could not be read, so the next use tries again.
-    pub fn forget_failure(
-        &self,
-        object: &Object,
-        normals: NormalSource,
-        base_dir: &std::path::Path,
-    ) {
-        let key = MeshKey::of(object, normals, base_dir);
-        self.lock().failed.retain(|(k, _)| *k != key);
-    }
-
-    fn lock(&self) -> std::sync::MutexGuard<'_, Kept> {
-        self.0.lock().unwrap_or_else(|p| p.into_inner())
-    }
-
-    /// As [`Meshes::get`], telling `progress` how far a file being read is (0 to 1).
-    pub fn get_with_progress(
-        &self,
-        object: &Object,
-        normals: NormalSource,
-        base_dir: &std::path::Path,
-        progress: &dyn Fn(f32),
-    ) -> Result<Arc<Model>, MeshFileError> {
-        let key = MeshKey::of(object, normals, base_dir);
-        {
-            let mut kept = self.lock();
-            if let Some(i) = kept.models.iter().position(|(k, _)| *k == key) {
-                let entry = kept.models.remove(i);
-                let model = entry.1.clone();
-                kept.models.insert(0, entry);
-                return Ok(model);
-            }
-            if let Some((_, e)) = kept.failed.iter().find(|(k, _)| *k == key) {
-                return Err(e.clone());
-            }
-        }
-        // Made outside the lock: other threads keep using the meshes they have.
-        let made = match &object.shape {
-            Shape::Mesh(mesh) => file::load(&base_dir.join(&mesh.path), mesh, progress),
-            _ => Ok(Model::whole(object_mesh(object, normals))),
-        };
-        // A file's ray casts are ready when it is (its thread, not the first pointer move).
-        if let (Ok(model), Some(_)) = (&made, object.shape.mesh_file()) {
-            model.prepare_ray_casts();
-        }
-        let mut kept = self.lock();
-        let model = match made {
-            Ok(model) => Arc::new(model),
-            Err(e) => {
-                kept.failed.insert(0, (key, e.clone()));
-                kept.failed.truncate(KEPT_MESHES);
-                return Err(e);
-            }
-        };
-        kept.models.insert(0, (key, model.clone()));
-        kept.models.truncate(KEPT_MESHES);
-        // The most recent first, until the triangles kept reach a scene's limit.
-        let mut triangles = 0;
-        kept.models.retain(|(_, m)| {
-            triangles += m.triangles();
-            triangles <= crate::limits::MAX_SCENE_TRIANGLES || Arc::ptr_eq(m, &model)
-        });
-        Ok(model)
-    }
-}
-
-/// Where a ray meets a front face of a mesh: the distance along the ray, the triangle, and the
-/// hit's barycentric weights of the triangle's three corners.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RayHit {
-    pub t: f32,
-    pub triangle: usize,
-    pub weights: [f32; 3],
-}
-
-/// Where a ray meets a front face of `mesh` (counter-clockwise towards the ray's origin): the
-/// distance along `dir` (a unit vector), the triangle and its weights. Brute force, every
-/// triangle: the reference [`Model::ray_hit`]'s BVH is checked against.
-pub fn ray_hit_detail(
-    mesh: &Mesh,
-    world_from_object: glam::Mat4,
-    origin: glam::Vec3,
-    dir: glam::Vec3,
-) -> Option<RayHit> {
-    let positions: Vec<glam::Vec3> = mesh
-        .vertices
-        .iter()
-        .map(|v| world_from_object.transform_point3(glam::Vec3::from(v.position)))
-        .collect();
-    let mut nearest: Option<RayHit> = None;
-    for (triangle, tri) in mesh.indices.chunks_exact(3).enumerate() {
-        let [a, b, c] = [0, 1, 2].map(|k| positions[tri[k] as usize]);
-        let (e1, e2) = (b - a, c - a);
-        let p = dir.cross(e2);
-        let det = e1.dot(p);
-        if det < 1e-12 {
-            continue; // a back face, or seen edge-on
-        }
-        let s = origin - a;
-        let u = s.dot(p) / det;
-        let q = s.cross(e1);
-        let v = dir.dot(q) / det;
-        if u < 0.0 || v < 0.0 || u + v > 1.0 {
-            continue;
-        }
-        let t = e2.dot(q) / det;
-        if t > 0.0 && nearest.is_none_or(|n| t < n.t) {
-            nearest = Some(RayHit {
-                t,
-                triangle,
-                weights: [1.0 - u - v, u, v],
-            });
-        }
-    }
-    nearest
 }

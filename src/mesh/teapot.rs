@@ -92,14 +92,9 @@ pub fn patches(size: f64) -> Vec<BezierPatch> {
 /// The teapot's height in Newell's units (from the bottom at 0 to the knob at 3.15).
 const HEIGHT: f64 = 3.15;
 
-/// Half the sides of the box around a teapot of `size`, centred on the origin: the spout
-/// reaches x = 3.525 (Newell's units), the handle −3, the body ±2 in z.
-pub fn half_extents(size: f32) -> glam::Vec3 {
-    glam::Vec3::new(3.525, HEIGHT as f32 / 2.0, 2.0) * (size / 2.0)
-}
-
-/// The number of patches.
-pub const PATCH_COUNT: usize = 32;
+// The scene's table states the patches and the bounds; these are they.
+const _: () = assert!(PATCHES.len() as u64 == crate::scene::TEAPOT_PATCHES);
+const _: () = assert!(HEIGHT as f32 / 2.0 == crate::scene::TEAPOT_HALF_EXTENTS.y);
 
 // Keep the rows as published: four control points a line.
 pub const POINTS: [[f32; 3]; 306] = [

@@ -372,12 +372,12 @@ pub fn save_copy(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), Picture
 
 /// A picture file's pixels, whole (for the clipboard and JPEG copies).
 pub fn read_image(file: &Path) -> Result<RgbaImage, PictureError> {
-    crate::assets::TextureSource::File(file.to_path_buf())
-        .load()
-        .map_err(|e| PictureError::File {
+    crate::assets::load(&crate::scene::TextureSource::File(file.to_path_buf())).map_err(|e| {
+        PictureError::File {
             path: file.display().to_string(),
             message: e.to_string(),
-        })
+        }
+    })
 }
 
 /// A JPEG is encoded from the whole image in memory.

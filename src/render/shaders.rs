@@ -77,7 +77,7 @@ fn error_chain(error: &dyn std::error::Error) -> String {
 /// in the error. A panic inside naga on some odd text is an error too, not the end of the
 /// window. The module, for what it declares.
 pub fn check(file: &str, source: &str) -> Result<naga::Module, ShaderError> {
-    crate::assets::without_panic(|| check_unguarded(file, source)).unwrap_or_else(|| {
+    crate::guard::without_panic(|| check_unguarded(file, source)).unwrap_or_else(|| {
         Err(ShaderError {
             file: file.to_string(),
             at: None,

@@ -4,7 +4,7 @@ use bytemuck::Zeroable;
 use glam::{Mat4, Vec3, Vec4};
 
 use crate::limits::MAX_LIGHTS;
-use crate::scene::{ColorSpace, LightKind, Material, Object, Scene, Surface};
+use crate::scene::{ColorSpace, Material, Object, Scene, Surface};
 use crate::shading::{Lighting, Source, color_to_working};
 
 /// Keep in sync with `Frame` in shaders/scene.wgsl.
@@ -69,18 +69,6 @@ const _: () = assert!(std::mem::size_of::<LightUniform>() == 96);
 const _: () = assert!(std::mem::size_of::<FrameUniform>() == 192 + 96 * MAX_LIGHTS);
 const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 240);
 
-/// clip_from_view for a camera of the scene at an image of `aspect` = width / height.
-pub fn clip_from_view(scene: &Scene, aspect: f32) -> Mat4 {
-    let c = &scene.camera;
-    // Right-handed view space, NDC z in 0..1 and y up: wgpu's (and Direct3D's) convention.
-    glam::camera::rh::proj::directx::perspective(c.fov_y_deg.to_radians(), aspect, c.near, c.far)
-}
-
-pub fn view_from_world(scene: &Scene) -> Mat4 {
-    let c = &scene.camera;
-    glam::camera::rh::view::look_at_mat4(c.eye, c.target, c.up)
-}
-
 /// What part of the camera's view a render fills: all of it, or one tile of a larger image.
 ///
 /// The shader snaps each vertex to 1/256 pixel of the *whole* image and only then moves it into
@@ -106,7 +94,7 @@ impl View {
     /// The tile of `size` pixels at `origin` (from the top left) of a `width`×`height` image.
     pub fn tile(scene: &Scene, width: u32, height: u32, origin: [i32; 2], size: [u32; 2]) -> View {
         View {
-            clip_from_view: clip_from_view(scene, width as f32 / height as f32),
+            clip_from_view: scene.camera.clip_from_view(width as f32 / height as f32),
             image: [width, height],
             origin,
             size,
@@ -127,7 +115,7 @@ impl FrameUniform {
             *slot = LightUniform::new(source);
         }
         FrameUniform {
-            view_from_world: view_from_world(scene),
+            view_from_world: scene.camera.view_from_world(),
             clip_from_view: view.clip_from_view,
             eye: scene.camera.eye.extend(1.0),
             image_origin: Vec4::new(
@@ -154,11 +142,7 @@ impl LightUniform {
         let [kc, kl, kq] = source.attenuation;
         LightUniform {
             position: source.position.to_array(),
-            kind: match source.kind {
-                LightKind::Point => 0,
-                LightKind::Directional => 1,
-                LightKind::Spot => 2,
-            },
+            kind: source.kind.gpu_index(),
             direction: source.direction.to_array(),
             cos_inner: source.cos_inner,
             ambient: source.ambient.to_array(),

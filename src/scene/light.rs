@@ -3,7 +3,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use super::Srgb;
+use crate::color::Srgb;
 
 /// What kind of light it is; the fields of [`Light`] it uses follow from it.
 #[derive(
@@ -47,6 +47,15 @@ impl LightKind {
             LightKind::Point => "Point",
             LightKind::Directional => "Directional",
             LightKind::Spot => "Spot",
+        }
+    }
+
+    /// The shader's number for the kind: `LIGHT_*` in shaders/scene.wgsl (a test checks them).
+    pub fn gpu_index(self) -> u32 {
+        match self {
+            LightKind::Point => 0,
+            LightKind::Directional => 1,
+            LightKind::Spot => 2,
         }
     }
 

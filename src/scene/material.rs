@@ -5,7 +5,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use super::Srgb;
+use crate::color::Srgb;
 
 /// The surface colour C.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,6 +41,9 @@ impl Default for Checker {
     }
 }
 
+/// What an object's `material` says for a mesh's own materials, short for `{"file": true}`.
+pub const FROM_FILE: &str = "file";
+
 /// The shininess a material has when neither it nor the scene's old `light.exponent` gives one.
 pub const DEFAULT_SHININESS: f32 = 20.0;
 
@@ -74,9 +77,9 @@ impl Default for Material {
 
 impl Material {
     /// Where its texture is, relative paths resolved against `base_dir`; None without one.
-    pub fn texture(&self, base_dir: &std::path::Path) -> Option<crate::assets::TextureSource> {
+    pub fn texture(&self, base_dir: &std::path::Path) -> Option<super::TextureSource> {
         match &self.surface {
-            Surface::Texture(spec) => Some(crate::assets::TextureSource::resolve(spec, base_dir)),
+            Surface::Texture(spec) => Some(super::TextureSource::resolve(spec, base_dir)),
             Surface::Color(_) | Surface::Checker(_) => None,
         }
     }

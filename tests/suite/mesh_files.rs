@@ -1,12 +1,12 @@
 //! Meshes from files (OBJ, glTF): normals as asked, fitting, the file's materials, the same
 //! pixels from either format, and one clear error for each kind of bad file.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use lightbench::mesh::{self, Meshes, Model};
+use lightbench::mesh::{Meshes, Model};
 use lightbench::render::Renderer;
 use lightbench::scene::{
     MeshFile, MeshNormals, NormalSource, Object, Scene, Shading, Shape, ShapeKind, Srgb, Surface,
@@ -546,7 +546,6 @@ fn the_teapot_sweeps_like_any_object() {
     .unwrap();
     let bad = common::lightbench(&["render", "--scene", "bad.json"], d);
     common::assert_error(&bad, &["objects[0]", "a teapot's `size` is one number"]);
-    let _ = mesh::teapot::PATCH_COUNT;
 }
 
 /// Found by the mesh_file fuzz target: one vertex 10^18 away made fitted triangles so small

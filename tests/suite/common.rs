@@ -1,6 +1,6 @@
-//! What several test binaries share: the binary as a user runs it, and the GPU adapter (a test
-//! that finds none fails and says what it saw).
-// Each test binary compiles its own copy and uses part of it.
+//! What the tests share: the binary as a user runs it, and the GPU adapter (a test that finds
+//! none fails and says what it saw).
+// The memory test compiles its own copy and uses part of it.
 #![allow(dead_code)]
 
 use std::path::Path;

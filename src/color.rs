@@ -1,4 +1,5 @@
-//! Colours as a user types them: sRGB hex strings, `#rrggbb` or `#rrggbbaa`.
+//! Colour as every layer shares it: sRGB-encoded bytes as a user types them (`#rrggbb` or
+//! `#rrggbbaa`), and the sRGB curve between stored values and linear light, written once.
 
 use std::fmt;
 
@@ -20,11 +21,34 @@ impl Srgb {
     pub fn to_unit(self) -> [f32; 3] {
         self.0.map(|c| c as f32 / 255.0)
     }
+
+    /// Linear light (clamped to 0..1) encoded as sRGB bytes, rounded.
+    pub fn from_linear(linear: [f32; 3]) -> Srgb {
+        Srgb(linear.map(|c| (linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0).round() as u8))
+    }
 }
 
 impl Srgba {
     pub fn to_unit(self) -> [f32; 4] {
         self.0.map(|c| c as f32 / 255.0)
+    }
+}
+
+/// sRGB decode, the exact IEC 61966-2-1 curve.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// sRGB encode, the exact IEC 61966-2-1 curve.
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
     }
 }
 

@@ -8,7 +8,7 @@ use lightbench::render::Renderer;
 use lightbench::scene::{Scene, Shading, Srgb};
 use lightbench::shading;
 
-mod common;
+use crate::common;
 
 /// The lobe comes from the shading code itself, on one axis for both: the eye's angle from R.
 /// Its half-intensity angle is the closed form acos(0.5^(1/n)) for Phong (R·V), and twice that

@@ -9,7 +9,7 @@ use lightbench::output::ImageFormat;
 use lightbench::render::Renderer;
 use lightbench::scene::{Object, Scene, Shading, ShapeKind, Srgb, Surface};
 
-mod common;
+use crate::common;
 use common::lightbench;
 
 fn renderer() -> Renderer {

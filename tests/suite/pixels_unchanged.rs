@@ -14,7 +14,7 @@ use lightbench::compare::{Arrangement, Compare, Framing, Pane};
 use lightbench::scene::{ColorSpace, Scene, Shading};
 use sha2::{Digest, Sha256};
 
-mod common;
+use crate::common;
 
 const FIXTURE: &str = "tests/fixtures/pixel_hashes.txt";
 

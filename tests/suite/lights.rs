@@ -6,11 +6,11 @@ use std::path::Path;
 
 use glam::Vec3;
 use image::RgbaImage;
+use lightbench::color::srgb_to_linear;
 use lightbench::render::Renderer;
 use lightbench::scene::{ColorSpace, Light, LightKind, Preset, Scene, Shading, Srgb};
-use lightbench::shading::srgb_to_linear;
 
-mod common;
+use crate::common;
 
 fn render(renderer: &mut Renderer, scene: &Scene) -> RgbaImage {
     renderer

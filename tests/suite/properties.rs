@@ -11,7 +11,7 @@ use lightbench::scene::{
 };
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 
 /// Numbers, now and then with the edges that break things: zero, negatives, tiny, huge,
 /// not finite. `wild` says how often: 0 never.

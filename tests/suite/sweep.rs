@@ -10,7 +10,7 @@ use lightbench::scene::{Scene, Shading};
 use lightbench::sweep::{self, Layout, SweepError, SweepSpec, Vary};
 use lightbench::text::Font;
 
-mod common;
+use crate::common;
 use common::{gpu, lightbench};
 
 fn spec(across: &str, down: Option<&str>, cell: [u32; 2]) -> SweepSpec {

@@ -1,6 +1,7 @@
 //! The WGSL files validate, and the built-in textures are what their generator makes.
 
-use lightbench::assets::{self, TextureSource, generate};
+use lightbench::assets::{self, generate};
+use lightbench::scene::{BuiltinTexture, TextureSource};
 use wgpu::naga;
 
 #[test]
@@ -27,19 +28,19 @@ fn every_wgsl_file_validates() {
 
 #[test]
 fn builtin_textures_are_what_the_generator_makes() {
-    let wood = TextureSource::Builtin("wood".into()).load().unwrap();
+    let wood = assets::load(&TextureSource::Builtin("wood".into())).unwrap();
     assert_eq!(
         wood,
         generate::wood(512),
         "assets/wood.png: run `cargo run --example make_assets`"
     );
-    let planks = TextureSource::Builtin("planks".into()).load().unwrap();
+    let planks = assets::load(&TextureSource::Builtin("planks".into())).unwrap();
     assert_eq!(
         planks,
         generate::planks(512),
         "assets/planks.png: run `cargo run --example make_assets`"
     );
-    let sphere = TextureSource::Builtin("sphere".into()).load().unwrap();
+    let sphere = assets::load(&TextureSource::Builtin("sphere".into())).unwrap();
     assert_eq!(
         sphere,
         generate::sphere(1024),
@@ -51,7 +52,7 @@ fn builtin_textures_are_what_the_generator_makes() {
 fn texture_errors_name_the_path() {
     let dir = tempfile::tempdir().unwrap();
     let missing = TextureSource::resolve("nothing.png", dir.path());
-    let e = missing.load().unwrap_err().to_string();
+    let e = assets::load(&missing).unwrap_err().to_string();
     assert!(
         e.starts_with("cannot read texture") && e.contains("nothing.png"),
         "{e}"
@@ -62,8 +63,7 @@ fn texture_errors_name_the_path() {
         b"\x89PNG\r\n\x1a\nnot really",
     )
     .unwrap();
-    let e = TextureSource::resolve("corrupt.png", dir.path())
-        .load()
+    let e = assets::load(&TextureSource::resolve("corrupt.png", dir.path()))
         .unwrap_err()
         .to_string();
     assert!(
@@ -72,18 +72,16 @@ fn texture_errors_name_the_path() {
     );
 
     std::fs::write(dir.path().join("notes.txt"), b"hello").unwrap();
-    let e = TextureSource::resolve("notes.txt", dir.path())
-        .load()
+    let e = assets::load(&TextureSource::resolve("notes.txt", dir.path()))
         .unwrap_err()
         .to_string();
     assert!(e.contains("notes.txt"), "{e}");
 
-    let e = TextureSource::Builtin("marble".into())
-        .load()
+    let e = assets::load(&TextureSource::Builtin("marble".into()))
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("builtin:marble") && e.contains(&assets::builtin_names()),
+        e.contains("builtin:marble") && e.contains(&BuiltinTexture::names()),
         "{e}"
     );
 }
@@ -120,15 +118,12 @@ fn the_checker_filter_is_the_share_of_the_footprint_on_other() {
     assert!((checker_other_share(cells, [0.25, 0.1], [0.02, 0.01]) - 0.5).abs() < 1e-5);
 }
 
-/// The shader's `MODE_*` constants are the Rust table's GPU numbers, one for one: a mode added
-/// on one side only, or numbered differently, fails here.
-#[test]
-fn the_shaders_mode_numbers_are_the_rust_tables() {
-    use lightbench::scene::Shading;
+/// The `PREFIX*` constants of the built-in scene shader, by name.
+fn shader_constants(prefix: &str) -> std::collections::BTreeMap<String, u32> {
     let module = naga::front::wgsl::parse_str(lightbench::render::SCENE_WGSL).unwrap();
     let mut in_wgsl = std::collections::BTreeMap::new();
     for (_, constant) in module.constants.iter() {
-        let Some(name) = constant.name.as_deref().filter(|n| n.starts_with("MODE_")) else {
+        let Some(name) = constant.name.as_deref().filter(|n| n.starts_with(prefix)) else {
             continue;
         };
         let value = match module.global_expressions[constant.init] {
@@ -137,20 +132,54 @@ fn the_shaders_mode_numbers_are_the_rust_tables() {
         };
         in_wgsl.insert(name.to_string(), value);
     }
-    let in_rust: std::collections::BTreeMap<String, u32> = Shading::ALL
+    in_wgsl
+}
+
+/// A table's GPU numbers under the shader's names: the scene file's name, upper-cased
+/// (`blinn_phong` is `MODE_BLINN_PHONG`); numbered 0.. without gaps, so they index the table.
+fn rust_numbers<T: serde::Serialize>(
+    prefix: &str,
+    all: &[T],
+    number: impl Fn(&T) -> u32,
+) -> std::collections::BTreeMap<String, u32> {
+    let table: std::collections::BTreeMap<String, u32> = all
         .iter()
-        .map(|mode| {
-            // The scene file's name, upper-cased: blinn_phong is MODE_BLINN_PHONG.
-            let file_name = serde_json::to_value(mode).unwrap();
-            let name = format!("MODE_{}", file_name.as_str().unwrap().to_uppercase());
-            (name, mode.info().gpu_index)
+        .map(|item| {
+            let file_name = serde_json::to_value(item).unwrap();
+            let name = format!("{prefix}{}", file_name.as_str().unwrap().to_uppercase());
+            (name, number(item))
         })
         .collect();
-    assert_eq!(in_wgsl, in_rust);
-    // Numbered 0.. without gaps, so the numbers index the table.
-    let mut numbers: Vec<u32> = in_rust.values().copied().collect();
+    let mut numbers: Vec<u32> = table.values().copied().collect();
     numbers.sort();
-    assert_eq!(numbers, (0..Shading::ALL.len() as u32).collect::<Vec<_>>());
+    assert_eq!(
+        numbers,
+        (0..all.len() as u32).collect::<Vec<_>>(),
+        "{table:?}"
+    );
+    table
+}
+
+/// The shader's `MODE_*` constants are the Rust table's GPU numbers, one for one: a mode added
+/// on one side only, or numbered differently, fails here.
+#[test]
+fn the_shaders_mode_numbers_are_the_rust_tables() {
+    use lightbench::scene::Shading;
+    assert_eq!(
+        shader_constants("MODE_"),
+        rust_numbers("MODE_", Shading::ALL, |mode| mode.info().gpu_index)
+    );
+}
+
+/// The same for the light kinds: `LIGHT_POINT`, `LIGHT_DIRECTIONAL`, `LIGHT_SPOT` (and not the
+/// `LIGHT_COUNT` override, which is no kind).
+#[test]
+fn the_shaders_light_kind_numbers_are_the_rust_tables() {
+    use lightbench::scene::LightKind;
+    assert_eq!(
+        shader_constants("LIGHT_"),
+        rust_numbers("LIGHT_", LightKind::ALL, |kind| kind.gpu_index())
+    );
 }
 
 /// Every object kind has a name, a label and a default shape of its own kind.

@@ -9,7 +9,7 @@ use lightbench::picture::{self, Metadata};
 use lightbench::scene::Scene;
 use lightbench::sweep::{SweepSpec, Vary};
 
-mod common;
+use crate::common;
 use common::{assert_error, lightbench};
 
 fn write_picture(path: &Path, metadata: &Metadata) {

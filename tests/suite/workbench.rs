@@ -1,7 +1,7 @@
 //! The workbench window, driven as a user drives it: egui_kittest builds the real app on a
 //! wgpu adapter, finds controls by their labels and looks at the viewport's pixels.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -295,8 +295,7 @@ fn clicking_an_object_selects_it_and_ctrl_drag_turns_it() {
     // The course's sphere sits left of centre.
     let scene = harness.state().scene().clone();
     let aspect = rect.width() / rect.height();
-    let clip = lightbench::render::uniforms::clip_from_view(&scene, aspect)
-        * lightbench::render::uniforms::view_from_world(&scene);
+    let clip = scene.camera.clip_from_world(aspect);
     let ndc = clip.project_point3(scene.objects[1].position);
     let at = egui::pos2(
         rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
@@ -513,8 +512,7 @@ fn dragging_the_light_marker_moves_the_light_across_the_view() {
     harness.run();
     let rect = harness.state().view().viewport_rect.unwrap();
     let scene = harness.state().scene().clone();
-    let clip = lightbench::render::uniforms::clip_from_view(&scene, rect.width() / rect.height())
-        * lightbench::render::uniforms::view_from_world(&scene);
+    let clip = scene.camera.clip_from_world(rect.width() / rect.height());
     let ndc = clip.project_point3(scene.lights[0].position);
     let at = egui::pos2(
         rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
@@ -1473,8 +1471,7 @@ fn scroll_and_click(harness: &mut Harness<'static, Workbench>, label: &str) {
 fn on_screen(harness: &Harness<'static, Workbench>, world: glam::Vec3) -> egui::Pos2 {
     let rect = harness.state().view().viewport_rect.unwrap();
     let scene = harness.state().scene();
-    let clip = lightbench::render::uniforms::clip_from_view(scene, rect.width() / rect.height())
-        * lightbench::render::uniforms::view_from_world(scene);
+    let clip = scene.camera.clip_from_world(rect.width() / rect.height());
     let ndc = clip.project_point3(world);
     egui::pos2(
         rect.left() + (ndc.x + 1.0) / 2.0 * rect.width(),
@@ -1544,7 +1541,9 @@ fn dragging_the_edge_marker_of_a_light_out_of_view_moves_the_light() {
     let scene = harness.state().scene().clone();
     let rect = harness.state().view().viewport_rect.unwrap();
     // Where the marker is: from the centre towards the light, at the edge (14 points in).
-    let view = lightbench::render::uniforms::view_from_world(&scene)
+    let view = scene
+        .camera
+        .view_from_world()
         .transform_point3(scene.lights[0].position);
     let towards = egui::vec2(view.x, -view.y).normalized();
     let inside = rect.shrink(14.0);
@@ -1584,9 +1583,7 @@ fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
 
     let image = viewport_image(&mut harness);
     let (w, h) = image.dimensions();
-    let inverse = (lightbench::render::uniforms::clip_from_view(&scene, w as f32 / h as f32)
-        * lightbench::render::uniforms::view_from_world(&scene))
-    .inverse();
+    let inverse = (scene.camera.clip_from_world(w as f32 / h as f32)).inverse();
     let object = &scene.objects[1];
     let model = lightbench::mesh::Meshes::default()
         .get(object, scene.normals, std::path::Path::new("."))
@@ -2421,9 +2418,7 @@ fn compare_panes_frame_the_scene_as_the_single_view_does() {
     let scene = harness.state().scene().clone();
     // Where an object's centre shows, as a share of the rect's width from its left.
     let across = |scene: &Scene, rect: egui::Rect, world: glam::Vec3| {
-        let clip =
-            lightbench::render::uniforms::clip_from_view(scene, rect.width() / rect.height())
-                * lightbench::render::uniforms::view_from_world(scene);
+        let clip = scene.camera.clip_from_world(rect.width() / rect.height());
         (clip.project_point3(world).x + 1.0) / 2.0
     };
     let centres: Vec<glam::Vec3> = scene.objects.iter().skip(1).map(|o| o.position).collect();

@@ -13,7 +13,7 @@ use std::path::Path;
 use glam::{DVec3, Mat4, Vec3};
 use image::RgbaImage;
 use lightbench::mesh;
-use lightbench::render::{Renderer, uniforms};
+use lightbench::render::Renderer;
 use lightbench::scene::{
     Camera, Checker, ColorSpace, Light, NormalSource, Object, Scene, Shading, ShapeKind, Srgb,
     Srgba, Surface,
@@ -25,7 +25,7 @@ use lightbench::shading::{self, Fragment, LightTerms, Lighting, Reflectance};
 /// compared pixel of every mode within 1, most exact.
 const TOLERANCE: u8 = 1;
 
-mod common;
+use crate::common;
 use common::gpu;
 
 /// A uniform 4x4 texture, so its colour is known at every sample whatever the filtering.
@@ -231,8 +231,7 @@ struct CpuView {
 
 fn cpu_view(scene: &Scene, width: u32, height: u32) -> CpuView {
     let meshes = world_meshes(scene);
-    let clip_from_world = uniforms::clip_from_view(scene, width as f32 / height as f32)
-        * uniforms::view_from_world(scene);
+    let clip_from_world = scene.camera.clip_from_world(width as f32 / height as f32);
     let inverse = clip_from_world.inverse();
     let (mut hits, mut origins, mut dirs) = (Vec::new(), Vec::new(), Vec::new());
     for y in 0..height {
@@ -877,9 +876,7 @@ fn a_spot_lights_its_cone_and_fades_at_its_edges_as_the_formula_says() {
     // Inside, on the ramp and outside all occur in what was compared.
     let floor_y = -1.0f32;
     let mut seen = [0; 3];
-    let inverse = (uniforms::clip_from_view(&scene, width as f32 / height as f32)
-        * uniforms::view_from_world(&scene))
-    .inverse();
+    let inverse = (scene.camera.clip_from_world(width as f32 / height as f32)).inverse();
     for y in 0..height {
         for x in 0..width {
             let (origin, dir) = pixel_ray(inverse, x, y, width, height);

@@ -10,7 +10,7 @@ use lightbench::inspect::{self, SurfaceSource};
 use lightbench::render::Renderer;
 use lightbench::scene::{ColorSpace, Light, LightKind, Scene, Shading, Srgb};
 
-mod common;
+use crate::common;
 use common::{gpu, lightbench};
 
 /// Largest difference between the prediction and the GPU's pixel, in 8-bit steps: rounding and
@@ -43,7 +43,7 @@ fn rendered(
     let image = renderer
         .render_image(scene, base, SIZE[0], SIZE[1], MSAA)
         .unwrap();
-    let models = inspect::models(scene, renderer.cache().meshes(), base, true);
+    let models = renderer.cache().meshes().of_scene(scene, base, true);
     (surfaces, image, models)
 }
 

@@ -2,7 +2,7 @@
 
 use lightbench::scene::{Scene, Shading, Shape, Srgb, Surface};
 
-mod common;
+use crate::common;
 
 /// The example of the scene file format, as the README shows it.
 const COURSE_SCENE: &str = r##"{

@@ -1,0 +1,451 @@
+//! What every view on one device shares, made once: the pipelines (from
+//! [`ScenePipelines`]), meshes, textures, samplers and bind group layouts. Views
+//! ([`super::Renderer`]) hold it through an `Arc`; the window's panes, its capture jobs and
+//! sweep workers all draw through one.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+
+use wgpu::util::DeviceExt;
+
+use super::pipelines::{PipelineKey, Pipelines, ScenePipelines};
+use super::uniforms::{FrameUniform, ObjectUniform};
+use super::{RenderError, ResourceCounts, guarded, sampler_entry, shaders, texture_entry};
+use crate::assets::TextureError;
+use crate::mesh::{self, MeshKey, Model};
+use crate::scene::{NormalSource, Object, Scene, TextureSource};
+
+pub(super) struct GpuMesh {
+    pub(super) vertices: wgpu::Buffer,
+    pub(super) indices: wgpu::Buffer,
+}
+
+/// A texture in the cache, and whether a view has used it yet (one made ahead of its first
+/// use, by a scene being opened, is kept until then).
+struct CachedTexture {
+    view: Arc<wgpu::TextureView>,
+    used: bool,
+}
+
+/// What the cache holds that grows and shrinks with the scenes drawn.
+#[derive(Default)]
+struct Shared {
+    meshes: HashMap<MeshKey, Arc<GpuMesh>>,
+    textures: HashMap<TextureSource, CachedTexture>,
+    counts: ResourceCounts,
+}
+
+/// A texture a view draws: the object it is for, where it lives, and the model of the mesh file
+/// whose material names it (an image inside that file is decoded from the bytes the file was
+/// read with).
+pub(super) struct TextureUse {
+    pub(super) object: usize,
+    pub(super) source: Option<TextureSource>,
+    pub(super) file: Option<Arc<Model>>,
+}
+
+/// Decodes the texture of `source`: a built-in one, a file, or an image inside the mesh file
+/// `file` was read from.
+pub fn decode_texture(
+    source: &TextureSource,
+    file: Option<&Model>,
+) -> Result<image::RgbaImage, TextureError> {
+    match (source, file) {
+        (TextureSource::Embedded { image, .. }, Some(model)) => {
+            match model.embedded_image(*image) {
+                Ok(bytes) => crate::assets::decode_named(source, &bytes),
+                Err(message) => Err(TextureError::Read {
+                    path: source.to_string(),
+                    message,
+                }),
+            }
+        }
+        _ => crate::assets::load(source),
+    }
+}
+
+/// What every view on one device shares, made once: the shader's pipelines, meshes, textures
+/// and the samplers.
+pub struct GpuCache {
+    pub(super) device: wgpu::Device,
+    pub(super) queue: wgpu::Queue,
+    pipelines: ScenePipelines,
+    pub(super) frame_layout: wgpu::BindGroupLayout,
+    pub(super) object_layout: wgpu::BindGroupLayout,
+    pub(super) sampler: wgpu::Sampler,
+    pub(super) moving_sampler: wgpu::Sampler,
+    pub(super) repeat_sampler: wgpu::Sampler,
+    pub(super) moving_repeat_sampler: wgpu::Sampler,
+    pub(super) white: Arc<wgpu::TextureView>,
+    /// The CPU meshes, shared with picking.
+    pub(super) cpu_meshes: mesh::Meshes,
+    shared: Mutex<Shared>,
+}
+
+impl GpuCache {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Arc<GpuCache> {
+        GpuCache::with_meshes(device, queue, mesh::Meshes::default())
+    }
+
+    /// A cache whose CPU meshes are `meshes`: the ones read already are not read again.
+    pub fn with_meshes(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        meshes: mesh::Meshes,
+    ) -> Arc<GpuCache> {
+        let uniform_entry = |binding, size: usize| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: wgpu::BufferSize::new(size as u64),
+            },
+            count: None,
+        };
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[
+                uniform_entry(0, size_of::<FrameUniform>()),
+                sampler_entry(1),
+                sampler_entry(2),
+            ],
+        });
+        let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("object"),
+            entries: &[
+                uniform_entry(0, size_of::<ObjectUniform>()),
+                texture_entry(1),
+            ],
+        });
+        let pipelines = ScenePipelines::new(device, [&frame_layout, &object_layout]);
+        let surface = wgpu::SamplerDescriptor {
+            label: Some("surface"),
+            // s wraps (the seam of sphere and torus), t stops at the poles.
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            anisotropy_clamp: 8,
+            ..Default::default()
+        };
+        let sampler = device.create_sampler(&surface);
+        // While the scene moves: the same, without the anisotropic taps (on a CPU rasteriser
+        // they are a third of the frame where a floor is seen at a grazing angle).
+        let moving = wgpu::SamplerDescriptor {
+            label: Some("surface (moving)"),
+            anisotropy_clamp: 1,
+            ..surface.clone()
+        };
+        let moving_sampler = device.create_sampler(&moving);
+        // A texture repeated wraps along t too.
+        let repeat_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("surface (repeated)"),
+            address_mode_v: wgpu::AddressMode::Repeat,
+            ..surface
+        });
+        let moving_repeat_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("surface (repeated, moving)"),
+            address_mode_v: wgpu::AddressMode::Repeat,
+            ..moving
+        });
+        let white = upload_texture(
+            device,
+            queue,
+            &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
+        );
+        Arc::new(GpuCache {
+            device: device.clone(),
+            queue: queue.clone(),
+            pipelines,
+            frame_layout,
+            object_layout,
+            sampler,
+            moving_sampler,
+            repeat_sampler,
+            moving_repeat_sampler,
+            white: Arc::new(white),
+            cpu_meshes: meshes,
+            shared: Mutex::new(Shared::default()),
+        })
+    }
+
+    /// The pipeline cache, for other pipelines made on this device (the viewport's).
+    pub fn pipeline_cache(&self) -> Option<&wgpu::PipelineCache> {
+        self.pipelines.pipeline_cache()
+    }
+
+    /// Writes the driver's compiled pipelines to the cache folder, for the next start.
+    pub fn save_pipeline_cache(&self) {
+        self.pipelines.save_cache();
+    }
+
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The meshes on the CPU, as picking and ray casts use them.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    pub fn meshes(&self) -> &mesh::Meshes {
+        &self.cpu_meshes
+    }
+
+    fn shared(&self) -> std::sync::MutexGuard<'_, Shared> {
+        self.shared.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// What the cache has made so far (bind groups are the views' own: 0 here).
+    pub fn counts(&self) -> ResourceCounts {
+        ResourceCounts {
+            pipelines: self.pipelines.count(),
+            ..self.shared().counts
+        }
+    }
+
+    /// The largest texture side this device takes.
+    pub fn max_texture_side(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
+    }
+
+    /// Makes the pipelines for `msaa` samples and `scene`'s lights now, rather than at the
+    /// first render.
+    pub fn warm_up(&self, msaa: u32, scene: &Scene) {
+        self.pipelines.get(PipelineKey::of(scene, msaa));
+    }
+
+    /// Whether the texture of `source` is on the device already.
+    fn has_texture(&self, source: &TextureSource) -> bool {
+        self.shared().textures.contains_key(source)
+    }
+
+    /// Puts a texture decoded elsewhere (a scene being opened checks its textures) on the
+    /// device, replacing any it had for `source`, so drawing it decodes nothing again. Too
+    /// large for the device: an error naming object `object`.
+    pub fn add_texture(
+        &self,
+        object: usize,
+        source: &TextureSource,
+        image: &image::RgbaImage,
+    ) -> Result<(), RenderError> {
+        self.check_texture_size(object, source, image)?;
+        // Replaces what was there: the file may have changed since; views bind the new one.
+        self.keep_texture(source.clone(), image);
+        Ok(())
+    }
+
+    /// Uploads `image` and keeps it as the texture of `source`.
+    fn keep_texture(&self, source: TextureSource, image: &image::RgbaImage) {
+        let view = Arc::new(upload_texture(&self.device, &self.queue, image));
+        let mut shared = self.shared();
+        shared.counts.textures += 1;
+        shared
+            .textures
+            .insert(source, CachedTexture { view, used: false });
+    }
+
+    fn check_texture_size(
+        &self,
+        object: usize,
+        source: &TextureSource,
+        image: &image::RgbaImage,
+    ) -> Result<(), RenderError> {
+        let max = self.max_texture_side();
+        if image.width() > max || image.height() > max {
+            return Err(RenderError::TextureTooLarge {
+                object,
+                path: source.to_string(),
+                width: image.width(),
+                height: image.height(),
+                max,
+            });
+        }
+        Ok(())
+    }
+
+    /// The textures of `sources` (each with the object it is for), decoded and uploaded where
+    /// they are new. Every new one is decoded before any is kept, so a bad one changes nothing.
+    pub(super) fn textures(
+        &self,
+        sources: &[TextureUse],
+    ) -> Result<Vec<Option<Arc<wgpu::TextureView>>>, RenderError> {
+        let mut loaded: Vec<(TextureSource, image::RgbaImage)> = Vec::new();
+        for TextureUse {
+            object,
+            source,
+            file,
+        } in sources
+        {
+            let (object, Some(source)) = (*object, source) else {
+                continue;
+            };
+            if self.has_texture(source) || loaded.iter().any(|(s, _)| s == source) {
+                continue;
+            }
+            // Decoded outside the lock: other views keep drawing meanwhile.
+            let image = decode_texture(source, file.as_deref())
+                .map_err(|source| RenderError::Texture { object, source })?;
+            self.check_texture_size(object, source, &image)?;
+            loaded.push((source.clone(), image));
+        }
+        for (source, image) in loaded {
+            self.keep_texture(source, &image);
+        }
+        let mut shared = self.shared();
+        Ok(sources
+            .iter()
+            .map(|TextureUse { source, .. }| {
+                let texture = shared.textures.get_mut(source.as_ref()?)?;
+                texture.used = true;
+                Some(texture.view.clone())
+            })
+            .collect())
+    }
+
+    /// The GPU mesh of `object` and its CPU model (for its parts), uploaded if it is new.
+    pub(super) fn mesh(
+        &self,
+        index: usize,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &Path,
+    ) -> Result<(Arc<GpuMesh>, Arc<mesh::Model>), RenderError> {
+        let model = self
+            .cpu_meshes
+            .get(object, normals, base_dir)
+            .map_err(|source| RenderError::Mesh {
+                object: index,
+                source,
+            })?;
+        let key = MeshKey::of(object, normals, base_dir);
+        if let Some(mesh) = self.shared().meshes.get(&key) {
+            return Ok((mesh.clone(), model));
+        }
+        let mesh = Arc::new(upload_mesh(&self.device, &model.mesh));
+        let mut shared = self.shared();
+        shared.counts.meshes += 1;
+        Ok((shared.meshes.entry(key).or_insert(mesh).clone(), model))
+    }
+
+    /// Drops the meshes and textures no view holds any more.
+    pub(super) fn forget_unused(&self) {
+        let mut shared = self.shared();
+        shared.meshes.retain(|_, mesh| Arc::strong_count(mesh) > 1);
+        shared
+            .textures
+            .retain(|_, t| !t.used || Arc::strong_count(&t.view) > 1);
+    }
+
+    /// The pipelines for `key`, made the first time a view asks.
+    pub(super) fn pipelines(&self, key: PipelineKey) -> Arc<Pipelines> {
+        self.pipelines.get(key)
+    }
+
+    /// The scene shader drawn with, where it is not the built-in one.
+    pub fn custom_shader(&self) -> Option<shaders::CustomShader> {
+        self.pipelines.custom_shader()
+    }
+
+    /// Whether a scene shader other than the built-in one draws (no copy of its source).
+    pub fn has_custom_shader(&self) -> bool {
+        self.pipelines.has_custom_shader()
+    }
+
+    /// How many times the scene shader has changed.
+    pub fn shader_generation(&self) -> u64 {
+        self.pipelines.generation()
+    }
+
+    /// Draws with `custom`'s scene shader from now on (None: the built-in one); see
+    /// [`ScenePipelines::set_scene_shader`].
+    pub fn set_scene_shader(
+        &self,
+        custom: Option<shaders::CustomShader>,
+    ) -> Result<(), shaders::ShaderError> {
+        self.pipelines.set_scene_shader(custom)
+    }
+
+    /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
+    pub(super) fn guarded<T>(&self, work: impl FnOnce() -> T) -> Result<T, String> {
+        guarded(&self.device, work)
+    }
+}
+
+fn upload_mesh(device: &wgpu::Device, mesh: &mesh::Mesh) -> GpuMesh {
+    GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh vertices"),
+            contents: bytemuck::cast_slice(&mesh.vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh indices"),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+    }
+}
+
+/// Uploads an RGBA8 image with its full mip chain (filtered on the CPU) as stored bytes; the
+/// shader decodes sRGB when the scene lights in linear.
+fn upload_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    image: &image::RgbaImage,
+) -> wgpu::TextureView {
+    let levels = 32 - image.width().max(image.height()).leading_zeros();
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("surface texture"),
+        size: wgpu::Extent3d {
+            width: image.width(),
+            height: image.height(),
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: levels,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    let mut level_image = std::borrow::Cow::Borrowed(image);
+    for level in 0..levels {
+        if level > 0 {
+            let (w, h) = (
+                (level_image.width() / 2).max(1),
+                (level_image.height() / 2).max(1),
+            );
+            level_image = std::borrow::Cow::Owned(image::imageops::resize(
+                level_image.as_ref(),
+                w,
+                h,
+                image::imageops::FilterType::Triangle,
+            ));
+        }
+        let (w, h) = level_image.dimensions();
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: level,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            level_image.as_raw(),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * w),
+                rows_per_image: Some(h),
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+    texture.create_view(&Default::default())
+}

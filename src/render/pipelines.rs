@@ -1,0 +1,354 @@
+//! The scene shader and the pipelines made from it: one pair (opaque, transparent) for each
+//! sample count, number of lights on and vertex stage, made the first time a view asks, kept
+//! for every view of the device; and the driver's pipeline cache kept between runs.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex, RwLock};
+
+use super::shaders::{self, SCENE_WGSL};
+use super::{COLOR_FORMAT, DEPTH_FORMAT, guarded, uniforms};
+use crate::mesh;
+use crate::scene::Scene;
+
+/// The scene shader's vertex entry point, and the one of the modes that light per vertex.
+const VERTEX_ENTRY: &str = "vs_main";
+const PER_VERTEX_ENTRY: &str = "vs_gouraud";
+
+/// What a pair of scene pipelines is made for: the sample count, the number of lights that are
+/// on (the shader's `LIGHT_COUNT`) and whether the mode lights per vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    msaa: u32,
+    lights: u32,
+    per_vertex: bool,
+}
+
+impl PipelineKey {
+    pub fn of(scene: &Scene, msaa: u32) -> PipelineKey {
+        PipelineKey {
+            msaa,
+            lights: uniforms::lights_on(scene),
+            per_vertex: scene.shading.info().per_vertex,
+        }
+    }
+}
+
+/// The two pipelines one scene is drawn with.
+pub struct Pipelines {
+    pub opaque: wgpu::RenderPipeline,
+    pub transparent: wgpu::RenderPipeline,
+}
+
+/// The scene shader in use and where it came from.
+struct SceneShader {
+    module: wgpu::ShaderModule,
+    /// The vertex entry point of modes that light per vertex: `vs_gouraud`, or `vs_main` in a
+    /// shader written before it (whose `vs_main` lights Gouraud's vertices itself).
+    per_vertex_entry: &'static str,
+    custom: Option<shaders::CustomShader>,
+    /// Counts the changes: a view whose image was drawn with an older one draws again.
+    generation: u64,
+}
+
+/// The device's scene shader and every pipeline made from it.
+pub struct ScenePipelines {
+    device: wgpu::Device,
+    layout: wgpu::PipelineLayout,
+    shader: RwLock<SceneShader>,
+    made: Mutex<Made>,
+    /// The driver's compiled pipelines, kept between runs where the device can (Vulkan): a
+    /// second start makes its pipelines faster than the first.
+    cache: Option<(wgpu::PipelineCache, PathBuf)>,
+}
+
+/// The pipelines made, by what they are made for, and how many have been made in all.
+#[derive(Default)]
+struct Made {
+    pipelines: HashMap<PipelineKey, Arc<Pipelines>>,
+    count: u32,
+}
+
+/// The folder lightbench keeps what it can make again in: `LIGHTBENCH_CACHE_DIR`, else
+/// `$XDG_CACHE_HOME/lightbench`, else `~/.cache/lightbench`.
+pub fn cache_dir() -> Option<PathBuf> {
+    let var = |name| {
+        std::env::var_os(name)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    var("LIGHTBENCH_CACHE_DIR")
+        .or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("lightbench")))
+        .or_else(|| var("HOME").map(|d| d.join(".cache/lightbench")))
+}
+
+/// The largest pipeline cache read back (lightbench's few pipelines take far less).
+const MAX_PIPELINE_CACHE_BYTES: u64 = 64 << 20;
+
+/// The device's pipeline cache, with what an earlier run saved for this adapter and driver.
+fn open_pipeline_cache(device: &wgpu::Device) -> Option<(wgpu::PipelineCache, PathBuf)> {
+    if !device.features().contains(wgpu::Features::PIPELINE_CACHE) {
+        return None;
+    }
+    let key = wgpu::util::pipeline_cache_key(&device.adapter_info())?;
+    let file = cache_dir()?.join(key);
+    let data = crate::limits::read_file(&file, MAX_PIPELINE_CACHE_BYTES).ok();
+    // SAFETY: the data is what `PipelineCache::get_data` returned in an earlier run, saved by
+    // `save_cache` under this adapter's cache key; wgpu checks its header (adapter, driver,
+    // wgpu's format) and, with `fallback`, starts empty when it does not match.
+    let cache = unsafe {
+        device.create_pipeline_cache(&wgpu::PipelineCacheDescriptor {
+            label: Some("lightbench pipelines"),
+            data: data.as_deref(),
+            fallback: true,
+        })
+    };
+    Some((cache, file))
+}
+
+impl ScenePipelines {
+    /// The built-in shader, no pipeline made yet; `layouts` are the frame's and an object's
+    /// bind group layouts.
+    pub fn new(device: &wgpu::Device, layouts: [&wgpu::BindGroupLayout; 2]) -> ScenePipelines {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(layouts[0]), Some(layouts[1])],
+            immediate_size: 0,
+        });
+        ScenePipelines {
+            device: device.clone(),
+            layout,
+            shader: RwLock::new(SceneShader {
+                module,
+                per_vertex_entry: PER_VERTEX_ENTRY,
+                custom: None,
+                generation: 0,
+            }),
+            made: Mutex::default(),
+            cache: open_pipeline_cache(device),
+        }
+    }
+
+    /// The pipeline cache, for other pipelines made on this device (the viewport's).
+    pub fn pipeline_cache(&self) -> Option<&wgpu::PipelineCache> {
+        self.cache.as_ref().map(|(cache, _)| cache)
+    }
+
+    /// Writes the driver's compiled pipelines to the cache folder, for the next start; a
+    /// failure only costs that start some time, so it is logged, not shown.
+    pub fn save_cache(&self) {
+        let Some((cache, file)) = &self.cache else {
+            return;
+        };
+        let Some(data) = cache.get_data() else {
+            return;
+        };
+        if std::fs::read(file).is_ok_and(|old| old == data) {
+            return;
+        }
+        let written = file
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .map_err(|e| e.to_string())
+            .and_then(|()| crate::output::write_atomically(file, &data).map_err(|e| e.to_string()));
+        if let Err(e) = written {
+            log::warn!("cannot save the pipeline cache {}: {e}", file.display());
+        }
+    }
+
+    fn made(&self) -> std::sync::MutexGuard<'_, Made> {
+        self.made.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    fn shader(&self) -> std::sync::RwLockReadGuard<'_, SceneShader> {
+        self.shader.read().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// How many pipelines have been made.
+    pub fn count(&self) -> u32 {
+        self.made().count
+    }
+
+    /// The pipelines for `key`, made the first time they are asked for. The light count is a
+    /// pipeline constant: the shader's light loop then has a fixed length, which a CPU
+    /// rasteriser runs far faster than a loop of unknown length.
+    pub fn get(&self, key: PipelineKey) -> Arc<Pipelines> {
+        if let Some(p) = self.made().pipelines.get(&key) {
+            return p.clone();
+        }
+        let shader = self.shader();
+        let pipelines = Arc::new(self.make(&shader.module, shader.per_vertex_entry, key));
+        drop(shader);
+        let mut made = self.made();
+        // Two threads may have made them at once: the first kept wins, the count says so.
+        if let Some(p) = made.pipelines.get(&key) {
+            return p.clone();
+        }
+        made.count += 2;
+        made.pipelines.insert(key, pipelines.clone());
+        pipelines
+    }
+
+    /// The scene shader drawn with, where it is not the built-in one.
+    pub fn custom_shader(&self) -> Option<shaders::CustomShader> {
+        self.shader().custom.clone()
+    }
+
+    /// Whether a scene shader other than the built-in one draws (no copy of its source).
+    pub fn has_custom_shader(&self) -> bool {
+        self.shader().custom.is_some()
+    }
+
+    /// How many times the scene shader has changed.
+    pub fn generation(&self) -> u64 {
+        self.shader().generation
+    }
+
+    /// Draws with `custom`'s scene shader from now on (None: the built-in one). It is checked
+    /// with naga and every pipeline in use is made with it first; on any error the shader in
+    /// use stays, and the error says why. Made on the calling thread: call it off the UI's.
+    pub fn set_scene_shader(
+        &self,
+        custom: Option<shaders::CustomShader>,
+    ) -> Result<(), shaders::ShaderError> {
+        let (file, source) = match &custom {
+            Some(c) => (
+                c.folder.join(shaders::SCENE_FILE).display().to_string(),
+                c.source.as_str(),
+            ),
+            None => (shaders::SCENE_FILE.to_string(), SCENE_WGSL),
+        };
+        let checked = shaders::check(&file, source)?;
+        let per_vertex_entry = if checked
+            .entry_points
+            .iter()
+            .any(|e| e.name == PER_VERTEX_ENTRY)
+        {
+            PER_VERTEX_ENTRY
+        } else {
+            VERTEX_ENTRY
+        };
+        let keys: Vec<PipelineKey> = self.made().pipelines.keys().copied().collect();
+        let made = guarded(&self.device, || {
+            let module = self
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("scene.wgsl"),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                });
+            let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
+                .iter()
+                .map(|&key| (key, Arc::new(self.make(&module, per_vertex_entry, key))))
+                .collect();
+            (module, pipelines)
+        });
+        let (module, pipelines) = made.map_err(|message| shaders::ShaderError {
+            file,
+            at: None,
+            message: format!("the GPU refuses it: {message}"),
+        })?;
+        let mut shader = self.shader.write().unwrap_or_else(|p| p.into_inner());
+        let mut made = self.made();
+        made.count += 2 * pipelines.len() as u32;
+        made.pipelines = pipelines;
+        shader.module = module;
+        shader.per_vertex_entry = per_vertex_entry;
+        shader.custom = custom;
+        shader.generation += 1;
+        Ok(())
+    }
+
+    /// The opaque and transparent pipelines of `module` for `key`; `per_vertex_entry` is its
+    /// vertex entry point for modes that light per vertex.
+    fn make(
+        &self,
+        module: &wgpu::ShaderModule,
+        per_vertex_entry: &'static str,
+        key: PipelineKey,
+    ) -> Pipelines {
+        let PipelineKey {
+            msaa,
+            lights,
+            per_vertex,
+        } = key;
+        let vertex_entry = if per_vertex {
+            per_vertex_entry
+        } else {
+            VERTEX_ENTRY
+        };
+        let constants = [("LIGHT_COUNT", lights as f64)];
+        let options = || wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
+        let make = |label, blend, depth_write_enabled| {
+            self.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&self.layout),
+                    vertex: wgpu::VertexState {
+                        module,
+                        entry_point: Some(vertex_entry),
+                        compilation_options: options(),
+                        buffers: &[Some(wgpu::VertexBufferLayout {
+                            array_stride: size_of::<mesh::Vertex>() as u64,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
+                        })],
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        front_face: wgpu::FrontFace::Ccw,
+                        cull_mode: Some(wgpu::Face::Back),
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(depth_write_enabled),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: wgpu::MultisampleState {
+                        count: msaa,
+                        ..Default::default()
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: options(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: COLOR_FORMAT,
+                            blend,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: self.pipeline_cache(),
+                })
+        };
+        Pipelines {
+            opaque: make("scene (opaque)", None, true),
+            // Straight alpha "over": colour blends by alpha, coverage accumulates.
+            transparent: make(
+                "scene (transparent)",
+                Some(wgpu::BlendState {
+                    color: wgpu::BlendComponent {
+                        src_factor: wgpu::BlendFactor::SrcAlpha,
+                        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                        operation: wgpu::BlendOperation::Add,
+                    },
+                    alpha: wgpu::BlendComponent {
+                        src_factor: wgpu::BlendFactor::One,
+                        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                        operation: wgpu::BlendOperation::Add,
+                    },
+                }),
+                false,
+            ),
+        }
+    }
+}

@@ -1,0 +1,301 @@
+//! Every value of a scene against its range, the error naming the field and the value.
+
+use glam::Vec3;
+
+use super::{
+    BuiltinTexture, Light, MAX_QUADS, MAX_UV_SCALE, MIN_UV_SCALE, Object, Scene, SceneError, Shape,
+    Surface,
+};
+
+impl Scene {
+    /// Checks every value against its range; the error names the field and the value.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let c = &self.camera;
+        finite_vec("camera.eye", c.eye)?;
+        finite_vec("camera.target", c.target)?;
+        finite_vec("camera.up", c.up)?;
+        if !(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
+            return Err(SceneError::invalid(
+                "camera.fov_y_deg",
+                format!("must be between 0 and 180 degrees, got {}", c.fov_y_deg),
+            ));
+        }
+        positive("camera.near", c.near)?;
+        if !(c.far.is_finite() && c.far > c.near) {
+            return Err(SceneError::invalid(
+                "camera.far",
+                format!("must be greater than near ({}), got {}", c.near, c.far),
+            ));
+        }
+        let forward = c.target - c.eye;
+        if c.target == c.eye {
+            return Err(SceneError::invalid(
+                "camera.target",
+                format!(
+                    "must differ from the eye, got {:?} for both",
+                    c.eye.to_array()
+                ),
+            ));
+        }
+        if forward.length() < 1e-6 {
+            return Err(SceneError::invalid(
+                "camera.target",
+                format!(
+                    "is too close to the eye ({:?} and {:?}): they must be at least 1e-6 apart",
+                    c.target.to_array(),
+                    c.eye.to_array()
+                ),
+            ));
+        }
+        if forward.normalize().cross(c.up).length() < 1e-4 {
+            return Err(SceneError::invalid(
+                "camera.up",
+                format!(
+                    "must not point along the view direction, got {:?}",
+                    c.up.to_array()
+                ),
+            ));
+        }
+
+        if self.lights.len() > crate::limits::MAX_LIGHTS {
+            return Err(SceneError::invalid(
+                "lights",
+                format!(
+                    "{} lights, at most {} allowed",
+                    self.lights.len(),
+                    crate::limits::MAX_LIGHTS
+                ),
+            ));
+        }
+        for (i, light) in self.lights.iter().enumerate() {
+            validate_light(&format!("lights[{i}]"), light)?;
+        }
+
+        if self.objects.len() > crate::limits::MAX_OBJECTS {
+            return Err(SceneError::invalid(
+                "objects",
+                format!(
+                    "{} objects, at most {} allowed",
+                    self.objects.len(),
+                    crate::limits::MAX_OBJECTS
+                ),
+            ));
+        }
+        for (i, object) in self.objects.iter().enumerate() {
+            object.validate(&format!("objects[{i}]"))?;
+        }
+        let quads = self.quads();
+        if quads > crate::limits::MAX_SCENE_QUADS {
+            return Err(SceneError::invalid(
+                "objects",
+                format!(
+                    "{quads} quads in all (the segments of every object), at most {} allowed",
+                    crate::limits::MAX_SCENE_QUADS
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Object {
+    fn validate(&self, at: &str) -> Result<(), SceneError> {
+        finite_vec(&format!("{at}.position"), self.position)?;
+        finite_vec(&format!("{at}.rotation_deg"), self.rotation_deg)?;
+        if !self.scale.is_finite() || self.scale.min_element() <= 0.0 {
+            return Err(SceneError::invalid(
+                format!("{at}.scale"),
+                format!(
+                    "each component must be a finite number > 0, got {:?}",
+                    self.scale.to_array()
+                ),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.opacity) {
+            return Err(SceneError::invalid(
+                format!("{at}.opacity"),
+                format!("must be between 0 and 1, got {}", self.opacity),
+            ));
+        }
+        match &self.shape {
+            Shape::Plane { size } => {
+                if !size.iter().all(|s| s.is_finite() && *s > 0.0) {
+                    return Err(SceneError::invalid(
+                        format!("{at}.size"),
+                        format!("each side must be a finite number > 0, got {size:?}"),
+                    ));
+                }
+            }
+            Shape::Sphere { radius } => positive(&format!("{at}.radius"), *radius)?,
+            Shape::Torus {
+                major_radius,
+                minor_radius,
+            } => {
+                positive(&format!("{at}.major_radius"), *major_radius)?;
+                positive(&format!("{at}.minor_radius"), *minor_radius)?;
+            }
+            Shape::Teapot { size } => positive(&format!("{at}.size"), *size)?,
+            Shape::Mesh(file) => {
+                if file.path.trim().is_empty() {
+                    return Err(SceneError::invalid(
+                        format!("{at}.path"),
+                        "must name an OBJ, .gltf or .glb file, got \"\"",
+                    ));
+                }
+                if !(0.0..=180.0).contains(&file.crease_deg) {
+                    return Err(SceneError::invalid(
+                        format!("{at}.crease_deg"),
+                        format!("must be between 0 and 180 degrees, got {}", file.crease_deg),
+                    ));
+                }
+            }
+        }
+        let kind = self.shape.kind();
+        let min = kind.min_segments();
+        let [s, t] = self.segments;
+        if s < min[0] || t < min[1] {
+            return Err(SceneError::invalid(
+                format!("{at}.segments"),
+                format!("a {} needs at least {min:?}, got [{s}, {t}]", kind.name()),
+            ));
+        }
+        if self.quads() > MAX_QUADS {
+            let per_patch = match kind.grids() {
+                1 => String::new(),
+                n => format!(" (on each of its {n} patches)"),
+            };
+            return Err(SceneError::invalid(
+                format!("{at}.segments"),
+                format!("[{s}, {t}]{per_patch} is more than {MAX_QUADS} quads"),
+            ));
+        }
+        let m = &self.material;
+        match &m.surface {
+            Surface::Color(_) => {}
+            Surface::Texture(path) => {
+                if path.trim().is_empty() {
+                    return Err(SceneError::invalid(
+                        format!("{at}.material.texture"),
+                        "must name a file or builtin:NAME, got \"\"",
+                    ));
+                }
+                if let Some(name) = path.strip_prefix("builtin:")
+                    && BuiltinTexture::named(name).is_none()
+                {
+                    return Err(SceneError::invalid(
+                        format!("{at}.material.texture"),
+                        format!(
+                            "no built-in texture \"{path}\" (there are {})",
+                            BuiltinTexture::names()
+                        ),
+                    ));
+                }
+            }
+            Surface::Checker(checker) => {
+                if checker.cells.contains(&0) {
+                    return Err(SceneError::invalid(
+                        format!("{at}.material.checker.cells"),
+                        format!("each count must be at least 1, got {:?}", checker.cells),
+                    ));
+                }
+            }
+        }
+        for (name, k) in [
+            ("ambient", m.ambient),
+            ("diffuse", m.diffuse),
+            ("specular", m.specular),
+        ] {
+            if !k.to_array().iter().all(|c| (0.0..=1.0).contains(c)) {
+                return Err(SceneError::invalid(
+                    format!("{at}.material.{name}"),
+                    format!(
+                        "each of the 3 reflectances must be between 0 and 1, got {:?}",
+                        k.to_array()
+                    ),
+                ));
+            }
+        }
+        positive(&format!("{at}.material.shininess"), m.shininess)?;
+        if !m
+            .uv_scale
+            .iter()
+            .all(|r| r.is_finite() && (MIN_UV_SCALE..=MAX_UV_SCALE).contains(r))
+        {
+            return Err(SceneError::invalid(
+                format!("{at}.material.uv_scale"),
+                format!(
+                    "the texture's repeats along s and t must each be between {MIN_UV_SCALE} and {MAX_UV_SCALE}, got {:?}",
+                    m.uv_scale
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A light's values, named under `at` ("lights[2]", or "light" for the old single light).
+pub(super) fn validate_light(at: &str, light: &Light) -> Result<(), SceneError> {
+    let kind = light.kind;
+    if kind.has_position() {
+        finite_vec(&format!("{at}.position"), light.position)?;
+        let [kc, kl, kq] = light.attenuation;
+        if !light.attenuation.iter().all(|k| k.is_finite() && *k >= 0.0) || kc + kl + kq <= 0.0 {
+            return Err(SceneError::invalid(
+                format!("{at}.attenuation"),
+                format!("[kc, kl, kq] must be finite, >= 0 and not all 0, got [{kc}, {kl}, {kq}]"),
+            ));
+        }
+    }
+    if kind.has_direction() {
+        finite_vec(&format!("{at}.direction"), light.direction)?;
+        if light.direction.length() < 1e-6 {
+            return Err(SceneError::invalid(
+                format!("{at}.direction"),
+                format!(
+                    "must not be zero (it is where the light travels), got {:?}",
+                    light.direction.to_array()
+                ),
+            ));
+        }
+    }
+    if kind.has_cone() {
+        let (inner, outer) = (light.inner_deg, light.outer_deg);
+        if !(inner > 0.0 && inner < 90.0) {
+            return Err(SceneError::invalid(
+                format!("{at}.inner_deg"),
+                format!("must be between 0 and 90 degrees, got {inner}"),
+            ));
+        }
+        if !(outer > inner && outer < 90.0) {
+            return Err(SceneError::invalid(
+                format!("{at}.outer_deg"),
+                format!(
+                    "must be greater than inner_deg ({inner}) and less than 90 degrees, got {outer}"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn finite_vec(field: &str, v: Vec3) -> Result<(), SceneError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            field,
+            format!("must be finite, got {:?}", v.to_array()),
+        ))
+    }
+}
+
+pub(super) fn positive(field: &str, value: f32) -> Result<(), SceneError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            field,
+            format!("must be a finite number > 0, got {value}"),
+        ))
+    }
+}

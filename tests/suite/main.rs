@@ -1,0 +1,22 @@
+//! Every test of lightbench but the memory test (`tests/memory.rs`, a process of its own so
+//! that only it is counted), in one binary: one link of the GPU and window stack, not sixteen.
+//! Each module is what one binary was; run one with `cargo test --test suite NAME::`.
+
+mod common;
+
+mod assets_and_shaders;
+mod capture;
+mod cli;
+mod compare;
+mod gpu;
+mod hardening;
+mod inspect;
+mod layers;
+mod lights;
+mod mesh_files;
+mod meshes;
+mod pixels_unchanged;
+mod properties;
+mod scene_file;
+mod sweep;
+mod workbench;
