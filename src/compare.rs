@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::capture::{self, CaptureError, CaptureSettings, Control};
 use crate::render::Renderer;
-use crate::scene::{Preset, Scene, Shading, Srgb};
+use crate::scene::edit::{Edit, EditError};
+use crate::scene::{Material, Preset, Scene, Shading, Srgb};
 use crate::text::Font;
 
 /// The panes' names and key colours (sRGB), in the window and in pictures.
@@ -24,103 +25,155 @@ pub const MAX_PANES: usize = 4;
 /// The widest vertical field of view a narrow pane is given.
 const MAX_FRAMED_FOV_DEG: f32 = 170.0;
 
-/// One pane: what it sets instead of the scene's values.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+/// The fields a pane sets on the compared objects (every object, or the one
+/// [`Compare::object`] names): their own material's, and over a mesh's own materials.
+pub const SHININESS: &str = "material.shininess";
+pub const KA: &str = "material.ambient";
+pub const KD: &str = "material.diffuse";
+pub const KS: &str = "material.specular";
+/// Ka, Kd, Ks and n from a preset of the classic table, C kept; applied before the pane's own
+/// Ka, Kd, Ks and n, which go over it.
+pub const PRESET: &str = "material.preset";
+/// The pane's shading mode.
+pub const SHADING: &str = "shading";
+/// The first light's values (as the old single light named them).
+pub const LA: &str = "light.ambient";
+pub const LD: &str = "light.diffuse";
+pub const LS: &str = "light.specular";
+pub const LIGHT_POSITION: &str = "light.position";
+pub const ATTENUATION: &str = "light.attenuation";
+
+/// One pane: the fields it sets over the scene's, as [`Edit`]s. `material.*` fields are the
+/// compared objects' ([`SHININESS`], [`KA`], [`KD`], [`KS`], [`PRESET`]); any other field is
+/// the scene's own (`shading`, `light.diffuse`, `color_space`, `lights.1.on`, ...).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Pane {
-    /// The shininess n of the compared objects (see [`Compare::object`]).
-    pub exponent: f32,
-    pub shading: Shading,
-    /// The compared objects' Ka, Kd and Ks from this preset (their surface colour kept); the
-    /// exponent stays the pane's.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub preset: Option<Preset>,
-    /// The compared objects' Ka, Kd, Ks in this pane only (over the preset's).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub ka: Option<Vec3>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub kd: Option<Vec3>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub ks: Option<Vec3>,
-    /// Values of the first light in this pane only; None takes the scene's.
-    pub ambient: Option<Srgb>,
-    pub diffuse: Option<Srgb>,
-    pub specular: Option<Srgb>,
-    pub position: Option<Vec3>,
-    pub attenuation: Option<[f32; 3]>,
+    pub edits: Vec<Edit>,
 }
 
 impl Default for Pane {
+    /// The course's exponent in Phong.
     fn default() -> Pane {
-        Pane {
-            exponent: 20.0,
-            shading: Shading::Phong,
-            preset: None,
-            ka: None,
-            kd: None,
-            ks: None,
-            ambient: None,
-            diffuse: None,
-            specular: None,
-            position: None,
-            attenuation: None,
-        }
+        Pane::new(20.0, Shading::Phong)
     }
 }
 
 impl Pane {
-    /// The scene as this pane shows it: its material on `object` (every object for None),
-    /// its values on the first light.
-    pub fn scene(&self, base: &Scene, object: Option<usize>) -> Scene {
-        let mut scene = base.clone();
-        for (i, o) in scene.objects.iter_mut().enumerate() {
-            if object.is_some_and(|chosen| chosen != i) {
-                continue;
-            }
-            let m = &mut o.material;
-            if let Some(preset) = self.preset {
-                m.apply(preset);
-            }
-            m.ambient = self.ka.unwrap_or(m.ambient);
-            m.diffuse = self.kd.unwrap_or(m.diffuse);
-            m.specular = self.ks.unwrap_or(m.specular);
-            m.shininess = self.exponent;
-            // A mesh drawn with its file's materials takes over them what the pane sets: the
-            // values just given to its own material.
-            if let crate::scene::Shape::Mesh(mesh) = &mut o.shape {
-                let preset = self.preset.is_some();
-                mesh.pane = crate::scene::PaneMaterial {
-                    ambient: (preset || self.ka.is_some()).then_some(m.ambient),
-                    diffuse: (preset || self.kd.is_some()).then_some(m.diffuse),
-                    specular: (preset || self.ks.is_some()).then_some(m.specular),
-                    shininess: Some(m.shininess),
-                };
-            }
+    /// A pane of exponent `n` in mode `shading`.
+    pub fn new(n: f32, shading: Shading) -> Pane {
+        Pane {
+            edits: vec![Edit::new(SHININESS, n), Edit::new(SHADING, shading)],
         }
-        if let Some(light) = scene.lights.first_mut() {
-            light.ambient = self.ambient.unwrap_or(light.ambient);
-            light.diffuse = self.diffuse.unwrap_or(light.diffuse);
-            light.specular = self.specular.unwrap_or(light.specular);
-            light.position = self.position.unwrap_or(light.position);
-            light.attenuation = self.attenuation.unwrap_or(light.attenuation);
-        }
-        scene.shading = self.shading;
-        scene
     }
 
-    /// "A  Phong  n 20", then any light value this pane sets itself.
+    /// The value the pane gives `field`, if it gives one.
+    pub fn get<T: serde::de::DeserializeOwned>(&self, field: &str) -> Option<T> {
+        let edit = self.edits.iter().find(|e| e.field == field)?;
+        serde_json::from_value(edit.value.clone()).ok()
+    }
+
+    /// Gives `field` `value` (None: the scene's own again), where it was in the list or last.
+    pub fn set<T: Serialize>(&mut self, field: &str, value: Option<T>) {
+        let at = self.edits.iter().position(|e| e.field == field);
+        match (at, value) {
+            (Some(i), Some(value)) => self.edits[i] = Edit::new(field, value),
+            (None, Some(value)) => self.edits.push(Edit::new(field, value)),
+            (Some(i), None) => {
+                self.edits.remove(i);
+            }
+            (None, None) => {}
+        }
+    }
+
+    /// This pane with `field` set to `value` too.
+    pub fn with<T: Serialize>(mut self, field: &str, value: T) -> Pane {
+        self.set(field, Some(value));
+        self
+    }
+
+    /// The pane's exponent, if it sets one.
+    pub fn exponent(&self) -> Option<f32> {
+        self.get(SHININESS)
+    }
+
+    /// The scene's edits this pane makes of `base`, with `object` the compared one (None for
+    /// every object): its material fields on each compared object's material (and over a mesh's
+    /// own materials), its preset first.
+    pub fn edits(&self, base: &Scene, object: Option<usize>) -> Result<Vec<Edit>, EditError> {
+        let compared: Vec<usize> = match object {
+            Some(i) => (i < base.objects.len()).then_some(i).into_iter().collect(),
+            None => (0..base.objects.len()).collect(),
+        };
+        let presets = self.edits.iter().filter(|e| e.field == PRESET);
+        let rest = self.edits.iter().filter(|e| e.field != PRESET);
+        let mut edits = Vec::new();
+        for edit in presets.chain(rest) {
+            let Some(name) = edit.field.strip_prefix("material.") else {
+                // A light value with no light to take it: nothing to set.
+                if !(edit.field.starts_with("light.") && base.lights.is_empty()) {
+                    edits.push(edit.clone());
+                }
+                continue;
+            };
+            let values = if edit.field == PRESET {
+                let preset: Preset =
+                    serde_json::from_value(edit.value.clone()).map_err(|e| EditError::Value {
+                        field: PRESET.into(),
+                        value: edit.value.to_string(),
+                        message: e.to_string(),
+                    })?;
+                let m = Material::preset(preset);
+                vec![
+                    Edit::new("ambient", m.ambient),
+                    Edit::new("diffuse", m.diffuse),
+                    Edit::new("specular", m.specular),
+                    Edit::new("shininess", m.shininess),
+                ]
+            } else {
+                vec![Edit::new(name, &edit.value)]
+            };
+            for &i in &compared {
+                let over = base.objects[i]
+                    .shape
+                    .mesh_file()
+                    .is_some_and(|m| m.file_materials);
+                for value in &values {
+                    edits.push(Edit::new(
+                        format!("objects.{i}.material.{}", value.field),
+                        &value.value,
+                    ));
+                    if over {
+                        edits.push(Edit::new(
+                            format!("objects.{i}.material.over.{}", value.field),
+                            &value.value,
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(edits)
+    }
+
+    /// The scene as this pane shows it: its material on `object` (every object for None),
+    /// its other fields on the scene.
+    pub fn scene(&self, base: &Scene, object: Option<usize>) -> Result<Scene, EditError> {
+        base.with_edits(&self.edits(base, object)?)
+    }
+
+    /// "A  Phong  n 20", then the other values this pane sets itself.
     pub fn label(&self, index: usize) -> String {
-        let mut label = format!(
-            "{}  {}  n {}",
-            NAMES[index % MAX_PANES],
-            self.shading.label(),
-            trim_number(self.exponent)
-        );
-        if let Some(preset) = self.preset {
+        let mut label = NAMES[index % MAX_PANES].to_string();
+        if let Some(mode) = self.get::<Shading>(SHADING) {
+            label += &format!("  {}", mode.label());
+        }
+        if let Some(n) = self.exponent() {
+            label += &format!("  n {}", trim_number(n));
+        }
+        if let Some(preset) = self.get::<Preset>(PRESET) {
             label += &format!("  {}", preset.label());
         }
-        for (name, value) in [("Ka", self.ka), ("Kd", self.kd), ("Ks", self.ks)] {
-            if let Some(k) = value {
+        for (name, field) in [("Ka", KA), ("Kd", KD), ("Ks", KS)] {
+            if let Some(k) = self.get::<Vec3>(field) {
                 label += &format!(
                     "  {name} {}, {}, {}",
                     trim_number(k.x),
@@ -129,16 +182,12 @@ impl Pane {
                 );
             }
         }
-        for (name, value) in [
-            ("La", self.ambient),
-            ("Ld", self.diffuse),
-            ("Ls", self.specular),
-        ] {
-            if let Some(c) = value {
+        for (name, field) in [("La", LA), ("Ld", LD), ("Ls", LS)] {
+            if let Some(c) = self.get::<Srgb>(field) {
                 label += &format!("  {name} {c}");
             }
         }
-        if let Some(p) = self.position {
+        if let Some(p) = self.get::<Vec3>(LIGHT_POSITION) {
             label += &format!(
                 "  light {}, {}, {}",
                 trim_number(p.x),
@@ -146,7 +195,7 @@ impl Pane {
                 trim_number(p.z)
             );
         }
-        if let Some([kc, kl, kq]) = self.attenuation {
+        if let Some([kc, kl, kq]) = self.get::<[f32; 3]>(ATTENUATION) {
             label += &format!(
                 "  att {}, {}, {}",
                 trim_number(kc),
@@ -154,7 +203,138 @@ impl Pane {
                 trim_number(kq)
             );
         }
+        // Any other field, as the scene file writes it.
+        const SAID: [&str; 11] = [
+            SHADING,
+            SHININESS,
+            PRESET,
+            KA,
+            KD,
+            KS,
+            LA,
+            LD,
+            LS,
+            LIGHT_POSITION,
+            ATTENUATION,
+        ];
+        for edit in self
+            .edits
+            .iter()
+            .filter(|e| !SAID.contains(&e.field.as_str()))
+        {
+            label += &format!("  {} {}", edit.field, shown(&edit.value));
+        }
         label
+    }
+}
+
+/// A value as a label shows it: `#646464`, `20`, `10, 0, 10`, `blinn_phong`.
+fn shown(value: &serde_json::Value) -> String {
+    use serde_json::Value;
+    match value {
+        Value::String(s) => s.clone(),
+        Value::Array(items) => items.iter().map(shown).collect::<Vec<_>>().join(", "),
+        Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| trim_number(x as f32)),
+        other => other.to_string(),
+    }
+}
+
+/// A pane as pictures and sessions store it: the fields it sets (`set`), or the form compare
+/// pictures had before panes were edits: an exponent and a shading mode always (20 and Phong
+/// by default), a preset, Ka, Kd, Ks and the first light's values if given.
+#[derive(Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct PaneFile {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    set: Option<Vec<Edit>>,
+    #[serde(deserialize_with = "present", skip_serializing_if = "Option::is_none")]
+    exponent: Option<f32>,
+    #[serde(deserialize_with = "present", skip_serializing_if = "Option::is_none")]
+    shading: Option<Shading>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    preset: Option<Preset>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ka: Option<Vec3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kd: Option<Vec3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ks: Option<Vec3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ambient: Option<Srgb>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    diffuse: Option<Srgb>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    specular: Option<Srgb>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    position: Option<Vec3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    attenuation: Option<[f32; 3]>,
+}
+
+/// A field that is there, as the value itself (a session's RON writes `exponent: 20.0`, not
+/// `Some(20.0)`): None only when absent.
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    deserializer: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(deserializer).map(Some)
+}
+
+impl TryFrom<PaneFile> for Pane {
+    type Error = String;
+
+    fn try_from(file: PaneFile) -> Result<Pane, String> {
+        let old = [
+            file.exponent.is_some(),
+            file.shading.is_some(),
+            file.preset.is_some(),
+            file.ka.is_some(),
+            file.kd.is_some(),
+            file.ks.is_some(),
+            file.ambient.is_some(),
+            file.diffuse.is_some(),
+            file.specular.is_some(),
+            file.position.is_some(),
+            file.attenuation.is_some(),
+        ];
+        if let Some(set) = file.set {
+            if old.contains(&true) {
+                return Err(
+                    "a pane gives its fields in `set`, or (as older pictures did) by name, not both"
+                        .into(),
+                );
+            }
+            return Ok(Pane { edits: set });
+        }
+        let mut pane = Pane::new(
+            file.exponent.unwrap_or(20.0),
+            file.shading.unwrap_or_default(),
+        );
+        pane.set(PRESET, file.preset);
+        pane.set(KA, file.ka);
+        pane.set(KD, file.kd);
+        pane.set(KS, file.ks);
+        pane.set(LA, file.ambient);
+        pane.set(LD, file.diffuse);
+        pane.set(LS, file.specular);
+        pane.set(LIGHT_POSITION, file.position);
+        pane.set(ATTENUATION, file.attenuation);
+        Ok(pane)
+    }
+}
+
+impl Serialize for Pane {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        PaneFile {
+            set: Some(self.edits.clone()),
+            ..PaneFile::default()
+        }
+        .serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for Pane {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Pane, D::Error> {
+        Pane::try_from(PaneFile::deserialize(deserializer)?).map_err(serde::de::Error::custom)
     }
 }
 
@@ -214,14 +394,8 @@ impl Default for Compare {
         Compare {
             on: false,
             panes: vec![
-                Pane {
-                    exponent: 10.0,
-                    ..Pane::default()
-                },
-                Pane {
-                    exponent: 100.0,
-                    ..Pane::default()
-                },
+                Pane::new(10.0, Shading::Phong),
+                Pane::new(100.0, Shading::Phong),
             ],
             arrangement: Arrangement::SideBySide,
             framing: Framing::KeepWidth,
@@ -244,7 +418,7 @@ impl Compare {
         }
         while self.panes.len() < count {
             let mut pane = self.panes.last().cloned().unwrap_or_default();
-            pane.exponent = NEW_PANE_EXPONENTS[self.panes.len()];
+            pane.set(SHININESS, Some(NEW_PANE_EXPONENTS[self.panes.len()]));
             self.panes.push(pane);
         }
         self.panes.truncate(count);
@@ -265,27 +439,36 @@ impl Compare {
                 scene.objects.len()
             ));
         }
-        for (i, name) in NAMES.iter().enumerate().take(count) {
-            self.pane_scene(i, scene)
-                .validate()
+        for (pane, name) in self.panes.iter().zip(NAMES) {
+            pane.scene(scene, self.object)
                 .map_err(|e| format!("pane {name}: {e}"))?;
         }
         Ok(())
     }
 
-    /// The scene as pane `i` shows it.
+    /// The scene as pane `i` shows it. Panes are checked when they are read
+    /// ([`Compare::check`]) and the window sets only values a scene takes; one that still makes
+    /// no scene (an object it named removed since) shows the scene as it is, and says so once.
     pub fn pane_scene(&self, i: usize, base: &Scene) -> Scene {
-        match self.panes.get(i) {
-            Some(pane) => pane.scene(base, self.object),
-            None => base.clone(),
-        }
+        let Some(pane) = self.panes.get(i) else {
+            return base.clone();
+        };
+        pane.scene(base, self.object).unwrap_or_else(|e| {
+            log::warn!("pane {}: {e}", NAMES[i % MAX_PANES]);
+            base.clone()
+        })
     }
 
     /// The scene pane `i` shows in a view (or picture) of `whole` pixels: its own values, and
     /// the camera's vertical field of view widened where the pane is narrower than the whole,
     /// so that it frames the scene as the whole view would (with [`Framing::KeepWidth`]).
     pub fn framed_scene(&self, i: usize, base: &Scene, whole: [u32; 2]) -> Scene {
-        let mut scene = self.pane_scene(i, base);
+        self.frame(i, self.pane_scene(i, base), whole)
+    }
+
+    /// Pane `i`'s `scene` framed for a view (or picture) of `whole` pixels (see
+    /// [`Compare::framed_scene`]).
+    pub fn frame(&self, i: usize, mut scene: Scene, whole: [u32; 2]) -> Scene {
         let Some([_, _, w, h]) = self.boxes(whole[0], whole[1]).get(i).copied() else {
             return scene;
         };

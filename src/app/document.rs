@@ -26,6 +26,10 @@ pub struct Document {
     /// Where "Reset view" puts the camera: the scene's own camera when it was opened.
     pub home_camera: Camera,
     history: History,
+    /// The panes' scenes as they were last made, with what they were made of: each is made
+    /// through the scene file's parser (50 µs for the course's scene, 12 ms for 1000 objects),
+    /// so a frame's several uses share one, made again only when the scene or a pane changes.
+    pane_scenes: std::cell::RefCell<Option<(Scene, Compare, Vec<Scene>)>>,
 }
 
 impl Default for Document {
@@ -52,6 +56,7 @@ impl Document {
             compare,
             path,
             home_camera,
+            pane_scenes: Default::default(),
         }
     }
 
@@ -166,11 +171,54 @@ impl Document {
     /// The scene pane `i` shows in a viewport of `whole` pixels: the scene itself unless
     /// comparing.
     pub fn pane_scene(&self, i: usize, whole: [u32; 2]) -> Scene {
-        match self.compare.on && i < self.compare.panes.len() {
-            true => self.compare.framed_scene(i, &self.scene, whole),
-            false => self.scene.clone(),
+        if !(self.compare.on && i < self.compare.panes.len()) {
+            return self.scene.clone();
         }
+        // An orbit moves the camera alone: the panes' scenes stay, with the camera now.
+        let sets_camera =
+            |pane: &crate::compare::Pane| pane.edits.iter().any(|e| e.field.starts_with("camera."));
+        let moved_only = !self.compare.panes.iter().any(sets_camera);
+        let mut kept = self.pane_scenes.borrow_mut();
+        let current = kept.as_ref().is_some_and(|(scene, compare, _)| {
+            *compare == self.compare
+                && if moved_only {
+                    same_but_camera(scene, &self.scene)
+                } else {
+                    *scene == self.scene
+                }
+        });
+        if !current {
+            let scenes = (0..self.compare.panes.len())
+                .map(|i| self.compare.pane_scene(i, &self.scene))
+                .collect();
+            *kept = Some((self.scene.clone(), self.compare.clone(), scenes));
+        }
+        let mut scene = kept.as_ref().expect("made above").2[i].clone();
+        if moved_only {
+            scene.camera = self.scene.camera.clone();
+        }
+        self.compare.frame(i, scene, whole)
     }
+}
+
+/// Whether two scenes differ in their camera alone (every other field named, so that a new one
+/// is compared too).
+fn same_but_camera(a: &Scene, b: &Scene) -> bool {
+    let Scene {
+        camera: _,
+        lights,
+        shading,
+        color_space,
+        normals,
+        background,
+        objects,
+    } = a;
+    *lights == b.lights
+        && *shading == b.shading
+        && *color_space == b.color_space
+        && *normals == b.normals
+        && *background == b.background
+        && *objects == b.objects
 }
 
 /// A scene read from its file (a scene file or a picture), its textures not yet loaded.

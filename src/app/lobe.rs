@@ -79,12 +79,19 @@ pub fn curves(scene: &Scene, compare: &Compare, object: Option<usize>) -> Vec<Cu
             .enumerate()
             .map(|(i, pane)| {
                 let [r, g, b] = compare::COLOURS[i];
+                // The exponent and the mode the pane's scene has (its own, or the scene's).
+                let shown = compare.pane_scene(i, scene);
+                let compared = compare.object.unwrap_or(0);
+                let n = shown
+                    .objects
+                    .get(compared)
+                    .map_or(crate::scene::DEFAULT_SHININESS, |o| o.material.shininess);
                 Curve::new(
                     compare::NAMES[i].to_string(),
                     pane.label(i),
                     Color32::from_rgb(r, g, b),
-                    pane.exponent,
-                    pane.shading,
+                    n,
+                    shown.shading,
                 )
             })
             .collect()

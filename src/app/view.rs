@@ -8,6 +8,7 @@ use egui::{Color32, PointerButton, Rect, Sense, Stroke};
 
 use super::document::Document;
 use super::{navigation, viewport};
+use crate::compare;
 use crate::mesh::Meshes;
 use crate::scene::Scene;
 
@@ -390,8 +391,12 @@ impl View {
                         // A pane with a position of its own for the first light moves that.
                         let on = doc.compare.on;
                         match doc.compare.panes.get_mut(pane) {
-                            Some(own) if on && light == 0 && own.position.is_some() => {
-                                own.position = Some(moved.position)
+                            Some(own)
+                                if on
+                                    && light == 0
+                                    && own.get::<glam::Vec3>(compare::LIGHT_POSITION).is_some() =>
+                            {
+                                own.set(compare::LIGHT_POSITION, Some(moved.position))
                             }
                             _ => {
                                 if let Some(l) = doc.scene.lights.get_mut(light) {

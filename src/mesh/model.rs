@@ -7,7 +7,7 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use super::Mesh;
-use crate::scene::{Material, Object, PaneMaterial, Surface};
+use crate::scene::{Material, Object, Surface};
 
 /// An image inside a mesh file, by its number there: its encoded bytes, or why they cannot be
 /// had.
@@ -64,17 +64,6 @@ impl FileMaterial {
     }
 }
 
-impl Material {
-    /// This material with what a compare pane sets over it.
-    pub fn with_pane(mut self, pane: &PaneMaterial) -> Material {
-        self.ambient = pane.ambient.unwrap_or(self.ambient);
-        self.diffuse = pane.diffuse.unwrap_or(self.diffuse);
-        self.specular = pane.specular.unwrap_or(self.specular);
-        self.shininess = pane.shininess.unwrap_or(self.shininess);
-        self
-    }
-}
-
 impl Model {
     /// One part, drawn with the object's material: a parametric shape.
     pub fn whole(mesh: Mesh) -> Model {
@@ -101,13 +90,12 @@ impl Model {
     }
 
     /// The material part `part` is drawn with: its file's over the object's where the object
-    /// asks for the file's materials (with what a compare pane sets over them), else the
-    /// object's.
+    /// asks for the file's materials (with what the scene sets over them), else the object's.
     pub fn part_material(&self, part: usize, object: &Object) -> Material {
         let file = self.parts.get(part).and_then(|p| p.material.as_ref());
         match (file, object.shape.mesh_file()) {
             (Some(file), Some(mesh)) if mesh.file_materials => {
-                file.over(&object.material).with_pane(&mesh.pane)
+                mesh.over.over(file.over(&object.material))
             }
             _ => object.material.clone(),
         }

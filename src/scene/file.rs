@@ -14,7 +14,7 @@ use super::validate::{positive, validate_light};
 use super::words::{describe_json, deserialize_in_words, without_location};
 use super::{
     Camera, Checker, ColorSpace, DEFAULT_CREASE_DEG, DEFAULT_SHININESS, FROM_FILE, Light, Material,
-    MeshFile, MeshNormals, NormalSource, Object, PaneMaterial, Preset, Scene, SceneError, Shading,
+    MaterialOver, MeshFile, MeshNormals, NormalSource, Object, Preset, Scene, SceneError, Shading,
     Shape, ShapeKind, Srgb, Srgba, Surface, UV_ONCE,
 };
 
@@ -263,7 +263,7 @@ impl TryFrom<ObjectFile> for ObjectEntry {
                 crease_deg: file.crease_deg.unwrap_or(DEFAULT_CREASE_DEG),
                 fit: file.fit.unwrap_or(true),
                 file_materials: file.material.0.file == Some(true),
-                pane: PaneMaterial::default(),
+                over: file.material.0.over.clone().unwrap_or_default(),
             }),
         };
         if file.material.0.file.is_some() && kind != ShapeKind::Mesh {
@@ -271,6 +271,12 @@ impl TryFrom<ObjectFile> for ObjectEntry {
                 "a material's `file` is for meshes (their file's own materials); a {} has none",
                 kind.name()
             ));
+        }
+        if file.material.0.over.is_some() && file.material.0.file != Some(true) {
+            return Err(
+                "a material's `over` sets values over a mesh's own materials: it goes with `\"file\": true`"
+                    .into(),
+            );
         }
         let from_file = file.material.0.file == Some(true);
         let (material, shininess_given) = file.material.0.into_material()?;
@@ -313,6 +319,11 @@ impl From<Object> for ObjectFile {
             segments: Some(object.segments),
             material: MaterialEntry(MaterialFile {
                 file: from_file.then_some(true),
+                over: object
+                    .shape
+                    .mesh_file()
+                    .map(|m| m.over.clone())
+                    .filter(|o| from_file && !o.is_empty()),
                 ..MaterialFile::from(object.material)
             }),
         };
@@ -370,6 +381,9 @@ struct MaterialFile {
     /// A mesh's own materials (its file's) over this one, part by part.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     file: Option<bool>,
+    /// With `file`: values in place of the file's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    over: Option<MaterialOver>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     color: Option<Srgb>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -62,6 +62,36 @@ pub struct Material {
     pub uv_scale: [f32; 2],
 }
 
+/// Reflectances and a shininess set in place of others' (a mesh file's materials'): None keeps
+/// theirs. The scene file writes it as a mesh's `"over"`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialOver {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ambient: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diffuse: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specular: Option<Vec3>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shininess: Option<f32>,
+}
+
+impl MaterialOver {
+    pub fn is_empty(&self) -> bool {
+        *self == MaterialOver::default()
+    }
+
+    /// `material` with these values in place of its own.
+    pub fn over(&self, mut material: Material) -> Material {
+        material.ambient = self.ambient.unwrap_or(material.ambient);
+        material.diffuse = self.diffuse.unwrap_or(material.diffuse);
+        material.specular = self.specular.unwrap_or(material.specular);
+        material.shininess = self.shininess.unwrap_or(material.shininess);
+        material
+    }
+}
+
 /// A texture shown once across the surface.
 pub const UV_ONCE: [f32; 2] = [1.0, 1.0];
 

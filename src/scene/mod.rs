@@ -10,9 +10,10 @@
 //! table each), [`mode`] (the shading modes' table, colour spaces, normal sources),
 //! [`object`] (the object kinds' table), [`source`] (what a scene names outside itself),
 //! [`validate`] (every range), [`file`] (the file format and its migrations), [`words`] (errors
-//! in the file's words).
+//! in the file's words) and [`edit`] (one field of a scene set to a value: sweeps, compare panes).
 
 mod camera;
+pub mod edit;
 mod file;
 mod light;
 mod material;
@@ -32,13 +33,13 @@ pub use crate::limits::MAX_QUADS;
 pub use camera::Camera;
 pub use light::{Light, LightKind};
 pub use material::{
-    Checker, DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset,
-    PresetValues, Surface, UV_ONCE,
+    Checker, DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, MaterialOver,
+    Preset, PresetValues, Surface, UV_ONCE,
 };
 pub use mode::{ColorSpace, NormalSource, Shading, ShadingInfo, Shows, SpecularTerm};
 pub use object::{
-    DEFAULT_CREASE_DEG, MeshFile, MeshNormals, Object, PaneMaterial, Shape, ShapeKind,
-    TEAPOT_HALF_EXTENTS, TEAPOT_PATCHES,
+    DEFAULT_CREASE_DEG, MeshFile, MeshNormals, Object, Shape, ShapeKind, TEAPOT_HALF_EXTENTS,
+    TEAPOT_PATCHES,
 };
 pub use source::{BuiltinTexture, MeshFormat, TextureSource};
 pub use words::from_json_in_words;

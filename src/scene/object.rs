@@ -6,7 +6,7 @@ use std::path::Path;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use super::{Material, Surface, TextureSource};
+use super::{Material, MaterialOver, Surface, TextureSource};
 
 /// One object of the scene: a parametric shape, its placement and its material.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,18 +61,9 @@ pub struct MeshFile {
     /// The file's own materials (an OBJ's MTL, a glTF's base colour), part by part, rather
     /// than the object's material.
     pub file_materials: bool,
-    /// What a compare pane sets over the file's materials (its exponent, its Ka, Kd, Ks): made
-    /// for the pane's scene, never written to a file.
-    pub pane: PaneMaterial,
-}
-
-/// A compare pane's values over a mesh's own materials; None keeps the file's.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PaneMaterial {
-    pub ambient: Option<Vec3>,
-    pub diffuse: Option<Vec3>,
-    pub specular: Option<Vec3>,
-    pub shininess: Option<f32>,
+    /// With the file's materials: values the scene sets in place of theirs (a compare pane's
+    /// exponent over a model's materials, say); none by default.
+    pub over: MaterialOver,
 }
 
 impl Default for MeshFile {
@@ -83,7 +74,7 @@ impl Default for MeshFile {
             crease_deg: DEFAULT_CREASE_DEG,
             fit: true,
             file_materials: false,
-            pane: PaneMaterial::default(),
+            over: MaterialOver::default(),
         }
     }
 }

@@ -200,22 +200,22 @@ impl Object {
                 }
             }
         }
-        for (name, k) in [
-            ("ambient", m.ambient),
-            ("diffuse", m.diffuse),
-            ("specular", m.specular),
-        ] {
-            if !k.to_array().iter().all(|c| (0.0..=1.0).contains(c)) {
-                return Err(SceneError::invalid(
-                    format!("{at}.material.{name}"),
-                    format!(
-                        "each of the 3 reflectances must be between 0 and 1, got {:?}",
-                        k.to_array()
-                    ),
-                ));
+        reflectances(&format!("{at}.material"), m.ambient, m.diffuse, m.specular)?;
+        positive(&format!("{at}.material.shininess"), m.shininess)?;
+        if let Some(mesh) = self.shape.mesh_file() {
+            let over = &mesh.over;
+            let at = format!("{at}.material.over");
+            let unset = |k: Option<Vec3>| k.unwrap_or(Vec3::ZERO);
+            reflectances(
+                &at,
+                unset(over.ambient),
+                unset(over.diffuse),
+                unset(over.specular),
+            )?;
+            if let Some(n) = over.shininess {
+                positive(&format!("{at}.shininess"), n)?;
             }
         }
-        positive(&format!("{at}.material.shininess"), m.shininess)?;
         if !m
             .uv_scale
             .iter()
@@ -271,6 +271,26 @@ pub(super) fn validate_light(at: &str, light: &Light) -> Result<(), SceneError> 
                 format!("{at}.outer_deg"),
                 format!(
                     "must be greater than inner_deg ({inner}) and less than 90 degrees, got {outer}"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Ka, Kd and Ks under `at`: each channel 0..1.
+fn reflectances(at: &str, ambient: Vec3, diffuse: Vec3, specular: Vec3) -> Result<(), SceneError> {
+    for (name, k) in [
+        ("ambient", ambient),
+        ("diffuse", diffuse),
+        ("specular", specular),
+    ] {
+        if !k.to_array().iter().all(|c| (0.0..=1.0).contains(c)) {
+            return Err(SceneError::invalid(
+                format!("{at}.{name}"),
+                format!(
+                    "each of the 3 reflectances must be between 0 and 1, got {:?}",
+                    k.to_array()
                 ),
             ));
         }

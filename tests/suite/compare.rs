@@ -41,13 +41,9 @@ fn the_half_intensity_angle_is_acos_of_half_to_the_one_over_n() {
 #[test]
 fn a_pane_sets_its_own_values_on_the_shared_scene() {
     let scene = Scene::default();
-    let pane = Pane {
-        exponent: 64.0,
-        shading: Shading::BlinnPhong,
-        specular: Some(Srgb([255, 0, 0])),
-        ..Pane::default()
-    };
-    let shown = pane.scene(&scene, None);
+    let pane =
+        Pane::new(64.0, Shading::BlinnPhong).with(lightbench::compare::LS, Srgb([255, 0, 0]));
+    let shown = pane.scene(&scene, None).unwrap();
     assert!(shown.objects.iter().all(|o| o.material.shininess == 64.0));
     assert_eq!(shown.shading, Shading::BlinnPhong);
     assert_eq!(shown.lights[0].specular, Srgb([255, 0, 0]));
@@ -60,12 +56,9 @@ fn a_pane_sets_its_own_values_on_the_shared_scene() {
     assert_eq!(pane.label(2), "C  Blinn-Phong  n 64  Ls #ff0000");
     // A pane with a preset on one object: that object's Ka, Kd, Ks, its surface kept; the
     // others as they were.
-    let pane = Pane {
-        preset: Some(lightbench::scene::Preset::Gold),
-        exponent: 51.2,
-        ..Pane::default()
-    };
-    let shown = pane.scene(&scene, Some(1));
+    let pane = Pane::new(51.2, lightbench::scene::Shading::Phong)
+        .with(lightbench::compare::PRESET, lightbench::scene::Preset::Gold);
+    let shown = pane.scene(&scene, Some(1)).unwrap();
     let gold = lightbench::scene::Material::preset(lightbench::scene::Preset::Gold);
     assert_eq!(shown.objects[1].material.diffuse, gold.diffuse);
     assert_eq!(shown.objects[1].material.shininess, 51.2);
@@ -84,7 +77,7 @@ fn panes_share_the_picture_side_by_side_or_two_by_two() {
     assert_eq!(compare.boxes(101, 50), [[0, 0, 50, 50], [50, 0, 51, 50]]);
     compare.set_count(4);
     assert_eq!(compare.panes.len(), 4);
-    assert!(compare.panes[3].exponent > compare.panes[2].exponent);
+    assert!(compare.panes[3].exponent() > compare.panes[2].exponent());
     // More than two panes are laid out in the grid.
     assert_eq!(compare.arrangement, Arrangement::Grid);
     assert_eq!(
@@ -256,7 +249,7 @@ fn render_with_panes_on_the_command_line_makes_a_compare_picture() {
     assert_eq!(compare.panes.len(), 2);
     assert_eq!(compare.object, Some(0));
     assert_eq!(
-        compare.panes[0].preset,
+        compare.panes[0].get(lightbench::compare::PRESET),
         Some(lightbench::scene::Preset::Gold)
     );
     // Pane B's scene: jade on the teapot, the plane as it was.
@@ -326,4 +319,116 @@ fn narrow_panes_keep_the_views_width() {
     let sliver = compare.framed_scene(0, &scene, [4000, 10]);
     assert!(sliver.camera.fov_y_deg < 180.0);
     sliver.validate().unwrap();
+}
+
+/// A pane is a list of edits: any field of the scene, not only the ones the panel shows, set
+/// on the pane's scene and said in its label; and its edits are checked as a scene file's are.
+#[test]
+fn a_pane_can_set_any_field_of_the_scene() {
+    use lightbench::scene::ColorSpace;
+    let scene = Scene::default();
+    let pane = Pane::new(30.0, Shading::Phong)
+        .with("color_space", ColorSpace::Gamma)
+        .with("lights.0.on", false);
+    let shown = pane.scene(&scene, None).unwrap();
+    assert_eq!(shown.color_space, ColorSpace::Gamma);
+    assert!(!shown.lights[0].on);
+    assert_eq!(
+        pane.label(1),
+        "B  Phong  n 30  color_space gamma  lights.0.on false"
+    );
+    let bad = Pane::new(30.0, Shading::Phong).with("color_space", "sepia");
+    let e = bad.scene(&scene, None).unwrap_err().to_string();
+    assert!(e.contains("color_space") && e.contains("sepia"), "{e}");
+    let compare = Compare {
+        panes: vec![Pane::default(), bad],
+        ..Compare::default()
+    };
+    let e = compare.check(&scene).unwrap_err();
+    assert!(e.starts_with("pane B: color_space=sepia"), "{e}");
+}
+
+/// Compare pictures and sessions written before panes were edits name a pane's values (an
+/// exponent and a mode always, the rest if set): they read as the same panes, in JSON (a
+/// picture's metadata) and in RON (eframe's session), and are written back as edits.
+#[test]
+fn panes_in_the_form_before_edits_read_as_they_were() {
+    use lightbench::compare::{KS, LD};
+    // As lightbench before this change wrote them (its `Compare`, serialised).
+    let json = r##"{"on":true,"panes":[{"exponent":10.0,"shading":"phong","ambient":null,"diffuse":null,"specular":null,"position":null,"attenuation":null},{"exponent":300.0,"shading":"blinn_phong","ks":[0.5,0.25,1.0],"ambient":null,"diffuse":"#ff8000","specular":null,"position":null,"attenuation":null}],"arrangement":"side_by_side","framing":"keep_width","object":1}"##;
+    let ron_text = r##"(on:true,panes:[(exponent:10.0,shading:phong,ambient:None,diffuse:None,specular:None,position:None,attenuation:None),(exponent:300.0,shading:blinn_phong,ks:Some((0.5,0.25,1.0)),ambient:None,diffuse:Some("#ff8000"),specular:None,position:None,attenuation:None)],arrangement:side_by_side,framing:keep_width,object:Some(1))"##;
+    let expected = vec![
+        Pane::new(10.0, Shading::Phong),
+        Pane::new(300.0, Shading::BlinnPhong)
+            .with(KS, glam::Vec3::new(0.5, 0.25, 1.0))
+            .with(LD, Srgb([255, 128, 0])),
+    ];
+    let from_json: Compare = serde_json::from_str(json).unwrap();
+    let from_ron: Compare = ron::from_str(ron_text).unwrap();
+    assert_eq!(from_json.panes, expected);
+    assert_eq!(from_ron.panes, expected);
+    assert_eq!(from_json.object, Some(1));
+    // Written as edits, and read back the same, in both.
+    let written = serde_json::to_string(&from_json).unwrap();
+    assert!(
+        written.contains(r#""set":[{"field":"material.shininess","value":10.0}"#),
+        "{written}"
+    );
+    assert_eq!(
+        serde_json::from_str::<Compare>(&written).unwrap(),
+        from_json
+    );
+    let written = ron::to_string(&from_ron).unwrap();
+    assert_eq!(ron::from_str::<Compare>(&written).unwrap(), from_ron);
+    // An old-form pane that says nothing still has the course's exponent and Phong.
+    let empty: Pane = serde_json::from_str("{}").unwrap();
+    assert_eq!(empty, Pane::new(20.0, Shading::Phong));
+    // Both forms at once is an error, not a guess.
+    let both = serde_json::from_str::<Pane>(r#"{"exponent": 5, "set": []}"#).unwrap_err();
+    assert!(both.to_string().contains("not both"), "{both}");
+}
+
+/// `render --pane` takes a pane's edits too: a field the panel has no control for.
+#[test]
+fn render_with_a_pane_of_edits_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let out = common::lightbench(
+        &[
+            "render",
+            "--size",
+            "160x60",
+            "--pane",
+            r#"{"exponent": 20}"#,
+            "--pane",
+            r#"{"set": [{"field": "color_space", "value": "gamma"}, {"field": "material.shininess", "value": 5}]}"#,
+            "--out",
+            "panes.png",
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let metadata = lightbench::picture::read_metadata(&d.join("panes.png")).unwrap();
+    let compare = metadata.compare.expect("a compare picture");
+    let b = compare.pane_scene(1, &metadata.scene);
+    assert_eq!(b.color_space, lightbench::scene::ColorSpace::Gamma);
+    assert!(b.objects.iter().all(|o| o.material.shininess == 5.0));
+    let bad = common::lightbench(
+        &[
+            "render",
+            "--pane",
+            "{}",
+            "--pane",
+            r#"{"set": [{"field": "colour_space", "value": "gamma"}]}"#,
+            "--out",
+            "x.png",
+        ],
+        d,
+    );
+    common::assert_error(&bad, &["--pane", "pane B", "colour_space"]);
+    assert!(!d.join("x.png").exists());
 }

@@ -680,19 +680,10 @@ fn compare_panes_set_their_values_over_a_meshs_own_materials() {
     let compare = Compare {
         on: true,
         panes: vec![
-            Pane {
-                exponent: 50.0,
-                ..Pane::default()
-            },
-            Pane {
-                exponent: 3.0,
-                ..Pane::default()
-            },
-            Pane {
-                exponent: 50.0,
-                preset: Some(lightbench::scene::Preset::Gold),
-                ..Pane::default()
-            },
+            Pane::new(50.0, lightbench::scene::Shading::Phong),
+            Pane::new(3.0, lightbench::scene::Shading::Phong),
+            Pane::new(50.0, lightbench::scene::Shading::Phong)
+                .with(lightbench::compare::PRESET, lightbench::scene::Preset::Gold),
         ],
         object: Some(0),
         ..Compare::default()

@@ -155,21 +155,12 @@ fn outputs(dir: &Path) -> BTreeMap<String, String> {
     let compare = Compare {
         on: true,
         panes: vec![
-            Pane {
-                exponent: 8.0,
-                ..Pane::default()
-            },
-            Pane {
-                exponent: 120.0,
-                shading: Shading::BlinnPhong,
-                ..Pane::default()
-            },
-            Pane {
-                exponent: 40.0,
-                shading: Shading::Gouraud,
-                position: Some(glam::Vec3::new(-5.0, 4.0, 3.0)),
-                ..Pane::default()
-            },
+            Pane::new(8.0, lightbench::scene::Shading::Phong),
+            Pane::new(120.0, Shading::BlinnPhong),
+            Pane::new(40.0, Shading::Gouraud).with(
+                lightbench::compare::LIGHT_POSITION,
+                glam::Vec3::new(-5.0, 4.0, 3.0),
+            ),
         ],
         arrangement: Arrangement::Grid,
         framing: Framing::Crop,
@@ -322,22 +313,13 @@ fn old_compare() -> Compare {
     Compare {
         on: true,
         panes: vec![
-            Pane {
-                exponent: 6.0,
-                ..Pane::default()
-            },
-            Pane {
-                exponent: 200.0,
-                shading: Shading::BlinnPhong,
-                diffuse: Some(lightbench::scene::Srgb([255, 200, 120])),
-                ..Pane::default()
-            },
-            Pane {
-                exponent: 30.0,
-                shading: Shading::Specular,
-                attenuation: Some([1.0, 0.1, 0.0]),
-                ..Pane::default()
-            },
+            Pane::new(6.0, lightbench::scene::Shading::Phong),
+            Pane::new(200.0, Shading::BlinnPhong).with(
+                lightbench::compare::LD,
+                lightbench::scene::Srgb([255, 200, 120]),
+            ),
+            Pane::new(30.0, Shading::Specular)
+                .with(lightbench::compare::ATTENUATION, [1.0, 0.1, 0.0]),
         ],
         arrangement: Arrangement::SideBySide,
         // How every compare picture was framed before `framing` was stored.

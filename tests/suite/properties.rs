@@ -165,6 +165,11 @@ fn object(wild: u32) -> impl Strategy<Value = Object> {
                     mesh.crease_deg = t as f32 * 8.0;
                     mesh.fit = s % 2 == 0;
                     mesh.file_materials = t % 2 == 0;
+                    // Values over the file's, from the same numbers (wild ones among them).
+                    if mesh.file_materials && s % 3 == 0 {
+                        mesh.over.shininess = Some(material.shininess);
+                        mesh.over.specular = Some(material.specular);
+                    }
                 }
                 object.material = material;
                 object.rotation_deg = rotation_deg;

@@ -493,3 +493,46 @@ fn a_value_of_the_wrong_type_is_named_in_the_file_s_words() {
         "{e}"
     );
 }
+
+/// A mesh drawn with its file's materials may have values set over them (`over`): read and
+/// written back, checked like any material's, and refused where there are no file materials.
+#[test]
+fn a_mesh_with_its_files_materials_takes_values_over_them() {
+    let text = r#"{"objects": [{"kind": "mesh", "path": "cube.obj",
+        "material": {"file": true, "over": {"shininess": 50, "specular": [1, 0.5, 0]}}}]}"#;
+    let scene = Scene::from_json(text).unwrap();
+    let Some(mesh) = scene.objects[0].shape.mesh_file() else {
+        panic!("a mesh")
+    };
+    assert_eq!(mesh.over.shininess, Some(50.0));
+    assert_eq!(mesh.over.specular, Some(glam::Vec3::new(1.0, 0.5, 0.0)));
+    assert_eq!(mesh.over.ambient, None);
+    assert_eq!(Scene::from_json(&scene.to_json()).unwrap(), scene);
+    // Without values over them, nothing is written: files are as they were.
+    let plain = Scene::from_json(
+        r#"{"objects": [{"kind": "mesh", "path": "cube.obj", "material": "file"}]}"#,
+    )
+    .unwrap();
+    assert!(!plain.to_json().contains("over"));
+    for (bad, words) in [
+        (
+            r#"{"objects": [{"kind": "mesh", "path": "c.obj", "material": {"over": {"shininess": 5}}}]}"#,
+            "`over` sets values over a mesh's own materials",
+        ),
+        (
+            r#"{"objects": [{"kind": "mesh", "path": "c.obj", "material": {"file": true, "over": {"ambient": [2, 0, 0]}}}]}"#,
+            "objects[0].material.over.ambient: each of the 3 reflectances must be between 0 and 1",
+        ),
+        (
+            r#"{"objects": [{"kind": "mesh", "path": "c.obj", "material": {"file": true, "over": {"shininess": 0}}}]}"#,
+            "objects[0].material.over.shininess: must be a finite number > 0",
+        ),
+        (
+            r#"{"objects": [{"kind": "mesh", "path": "c.obj", "material": {"file": true, "over": {"shine": 5}}}]}"#,
+            "unknown field `shine`",
+        ),
+    ] {
+        let e = Scene::from_json(bad).unwrap_err().to_string();
+        assert!(e.contains(words), "{bad}: {e}");
+    }
+}

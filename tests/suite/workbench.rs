@@ -1101,7 +1101,7 @@ fn compare_panes_show_their_own_exponents_and_orbit_together() {
         .get_by_label("B exponent n")
         .set_value_accesskit(400.0);
     harness.run();
-    assert_eq!(harness.state().compare().panes[1].exponent, 400.0);
+    assert_eq!(harness.state().compare().panes[1].exponent(), Some(400.0));
     harness.get_by_label("B  Phong  n 400");
     assert_panes_show_their_scenes(&mut harness);
     let rects = harness.state().view().pane_rects.clone();
@@ -1161,7 +1161,8 @@ fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() 
     ));
     harness.get_by_label("Compare panes").click();
     harness.run();
-    harness.state_mut().compare_mut().panes[1].shading = Shading::BlinnPhong;
+    harness.state_mut().compare_mut().panes[1]
+        .set(lightbench::compare::SHADING, Some(Shading::BlinnPhong));
     harness.run();
     harness.get_by_label(&format!(
         "A  Phong  n 10: half intensity at {:.1}° (R·V)",
@@ -1222,13 +1223,13 @@ fn a_picture_in_compare_mode_is_every_pane_labelled() {
     assert_eq!(image.get_pixel(image.width() * 3 / 4, 0).0, [r, g, b, 255]);
     // Restoring it brings the panes back.
     harness.state_mut().compare_mut().on = false;
-    harness.state_mut().compare_mut().panes[0].exponent = 3.0;
+    harness.state_mut().compare_mut().panes[0].set(lightbench::compare::SHININESS, Some(3.0));
     harness.get_by_label("Capture 1").click();
     harness.run();
     harness.get_by_label("Restore scene").click();
     harness.run();
     assert!(harness.state().compare().on);
-    assert_eq!(harness.state().compare().panes[0].exponent, 10.0);
+    assert_eq!(harness.state().compare().panes[0].exponent(), Some(10.0));
 }
 
 #[test]
@@ -1809,7 +1810,8 @@ fn compare_mode_compares_the_selected_objects_material() {
     scroll_and_click(&mut harness, "Compare panes");
     harness.run();
     assert_eq!(harness.state().compare().object, Some(1));
-    harness.state_mut().compare_mut().panes[1].preset = Some(Preset::Chrome);
+    harness.state_mut().compare_mut().panes[1]
+        .set(lightbench::compare::PRESET, Some(Preset::Chrome));
     harness.run();
     let b = harness.state().pane_scene(1);
     assert_eq!(b.objects[1].material.shininess, 100.0);

@@ -1,13 +1,11 @@
 //! Sweeps: a grid of renders that vary one field of the scene along a row, or two (across ×
 //! down), laid out as one labelled contact sheet that carries its spec and its scene.
 //!
-//! Fields are the scene file's paths (`shading`, `objects.2.opacity`, `lights.1.diffuse`,
-//! `objects.1.material.shininess`), and three of a scene's own: `light.exponent` (every
-//! object's shininess, as the old single light's exponent was), `light.FIELD` (the first
-//! light's field) and `objects.N.material.preset` (the object gets that preset's material). A
-//! field of `light` or `camera` may drop its prefix (`exponent`). Values are parsed against
-//! the field's current JSON value, then the scene is read back through its own parser and
-//! validation, so a value is accepted exactly when a scene file with it would be.
+//! Each cell is the scene with one or two [`Edit`]s (the fields they name are
+//! [`crate::scene::edit`]'s; one of `light` or `camera` may drop its prefix: `exponent`).
+//! Values are typed as text and parsed against the field's current value, then the scene is
+//! read back through its own parser and validation, so a value is accepted exactly when a
+//! scene file with it would be.
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -20,7 +18,8 @@ use serde_json::Value;
 use crate::capture::{self, CaptureError, CaptureSettings, Control};
 use crate::limits::{MAX_IN_MEMORY_PIXELS, MAX_PICTURE_SIDE};
 use crate::render::{GpuCache, Renderer};
-use crate::scene::{Scene, SceneError};
+use crate::scene::Scene;
+use crate::scene::edit::{Edit, EditError, SceneJson, value_like};
 use crate::text;
 
 /// The most values one field may take in a sweep.
@@ -82,16 +81,8 @@ impl TitleLayout {
 pub enum SweepError {
     #[error("--vary {0}: expected FIELD=VALUE,VALUE,... such as exponent=1,16,256")]
     Syntax(String),
-    #[error("unknown field `{field}`; fields that can vary: {known}")]
-    UnknownField { field: String, known: String },
-    #[error("`{field}` is a group of fields; vary one of them: {known}")]
-    Group { field: String, known: String },
-    #[error("{field}={value}: {message}")]
-    Value {
-        field: String,
-        value: String,
-        message: String,
-    },
+    #[error(transparent)]
+    Edit(#[from] EditError),
     #[error("{0}")]
     Spec(String),
     #[error(transparent)]
@@ -104,8 +95,8 @@ impl Vary {
     pub fn parse(text: &str, scene: &Scene) -> Result<Vary, SweepError> {
         let syntax = || SweepError::Syntax(text.to_string());
         let (field, values) = text.split_once('=').ok_or_else(syntax)?;
-        let json = scene_json(scene);
-        let (field, current) = resolve(field.trim(), &json)?;
+        let json = SceneJson::of(scene);
+        let (field, current) = json.resolve(field.trim())?;
         let separator = if current.is_array() { ';' } else { ',' };
         let values: Vec<String> = values
             .split(separator)
@@ -122,18 +113,19 @@ impl Vary {
     /// Checks a vary that was not typed (one a sheet stored) as a typed one is checked: the
     /// field exists, 1 to 64 values, each of which makes a valid scene.
     pub fn check(&self, scene: &Scene) -> Result<(), SweepError> {
-        let json = scene_json(scene);
-        let (field, _) = resolve(&self.field, &json)?;
+        let json = SceneJson::of(scene);
+        let (field, _) = json.resolve(&self.field)?;
         if field != self.field {
-            return Err(SweepError::UnknownField {
+            return Err(EditError::UnknownField {
                 field: self.field.clone(),
-                known: known_fields(&json),
-            });
+                known: json.known_fields(),
+            }
+            .into());
         }
         self.check_values(&json)
     }
 
-    fn check_values(&self, json: &Value) -> Result<(), SweepError> {
+    fn check_values(&self, json: &SceneJson) -> Result<(), SweepError> {
         self.check_count()?;
         // Every value must make a valid scene on its own.
         for value in &self.values {
@@ -244,7 +236,7 @@ impl SweepSpec {
     /// Every cell's scene, row by row.
     pub fn cells(&self, scene: &Scene) -> Result<Vec<Cell>, SweepError> {
         self.check()?;
-        let json = scene_json(scene);
+        let json = SceneJson::of(scene);
         let down: Vec<Option<&String>> = match &self.down {
             Some(d) => d.values.iter().map(Some).collect(),
             None => vec![None],
@@ -384,7 +376,7 @@ impl Layout {
 
 /// The title: what varies, then every lighting setting that stays fixed, wrapped to `width`.
 fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32) -> Vec<String> {
-    let json = scene_json(scene);
+    let json = SceneJson::of(scene);
     let varied: Vec<&str> = std::iter::once(spec.across.field.as_str())
         .chain(spec.down.as_ref().map(|d| d.field.as_str()))
         .collect();
@@ -424,15 +416,7 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
         "light.attenuation",
     ];
     // What the old single light's names cannot say: several lights, several shininesses.
-    let shininesses: Vec<&Value> = json["objects"]
-        .as_array()
-        .map(|objects| {
-            objects
-                .iter()
-                .map(|o| &o["material"]["shininess"])
-                .collect()
-        })
-        .unwrap_or_default();
+    let shininesses: Vec<&Value> = json.each_object("material.shininess");
     // A varied material (a preset) varies the shininess too.
     let varies_material = varied.iter().any(|f| f.contains(".material."));
     let one_shininess = !varies_material && shininesses.windows(2).all(|w| w[0] == w[1]);
@@ -441,7 +425,7 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
         if *field == "light.exponent" && !one_shininess {
             continue;
         }
-        let Some(value) = current(&json, field) else {
+        let Some(value) = json.current(field) else {
             continue;
         };
         fixed_items.push(format!("{field} {}", show(value)));
@@ -467,9 +451,10 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
 /// A cell's caption for one field: `field value`; a preset by its name alone (`preset gold`),
 /// the object it is on being in the title.
 fn caption(field: &str, value: &str) -> String {
-    match target(field) {
-        Target::Preset(_) => format!("preset {value}"),
-        Target::Path(_) | Target::EveryShininess => format!("{field} {value}"),
+    if field.ends_with(".material.preset") {
+        format!("preset {value}")
+    } else {
+        format!("{field} {value}")
     }
 }
 
@@ -607,225 +592,43 @@ fn blank_sheet(font: &text::Font, layout: &Layout, cells: &[Cell]) -> RgbaImage 
     sheet
 }
 
-fn scene_json(scene: &Scene) -> Value {
-    serde_json::to_value(scene).expect("a scene always serialises")
-}
-
-/// The field `name` names (as given, or under `light.` or `camera.`) and its current value.
-fn resolve<'a>(name: &str, json: &'a Value) -> Result<(String, &'a Value), SweepError> {
-    if name == "light" {
-        let known: Vec<String> = OLD_LIGHT_FIELDS
-            .iter()
-            .map(|f| format!("light.{f}"))
-            .chain(["light.exponent".to_string()])
-            .collect();
-        return Err(SweepError::Group {
-            field: name.to_string(),
-            known: known.join(", "),
+/// The scene `json` with each (field, typed value) set, through the scene file's parser and
+/// checks; an error says the value as it was typed.
+fn scene_with(json: &SceneJson, typed: &[(&str, &str)]) -> Result<Scene, SweepError> {
+    let mut edits = Vec::with_capacity(typed.len());
+    for (field, text) in typed {
+        let error = |message: String| EditError::Value {
+            field: field.to_string(),
+            value: text.to_string(),
+            message,
+        };
+        let current = json
+            .current(field)
+            .ok_or_else(|| error("no such field".into()))?;
+        // A preset's value is its name, whatever the material holds now.
+        let value = match current {
+            Value::Null => Value::String(text.to_string()),
+            current => value_like(current, text).map_err(error)?,
+        };
+        edits.push(Edit {
+            field: field.to_string(),
+            value,
         });
     }
-    let candidates = [
-        name.to_string(),
-        format!("light.{name}"),
-        format!("camera.{name}"),
-    ];
-    for path in candidates {
-        if let Some(value) = current(json, &path) {
-            if let Value::Object(fields) = value {
-                let known: Vec<String> = fields.keys().map(|k| format!("{path}.{k}")).collect();
-                return Err(SweepError::Group {
-                    field: path,
-                    known: known.join(", "),
-                });
-            }
-            return Ok((path, value));
-        }
-    }
-    // objects.N.FIELD with no object N: say how many there are.
-    let mut parts = name.split('.');
-    if let (Some("objects"), Some(Ok(n))) = (parts.next(), parts.next().map(str::parse::<usize>)) {
-        let count = json["objects"].as_array().map_or(0, Vec::len);
-        if n >= count {
-            return Err(SweepError::Spec(format!(
-                "{name}: there is no object {n} (the scene has {count}, numbered from 0)"
-            )));
-        }
-    }
-    Err(SweepError::UnknownField {
-        field: name.to_string(),
-        known: known_fields(json),
-    })
-}
-
-/// The leaves a person is likely to vary, for error messages.
-fn known_fields(json: &Value) -> String {
-    let mut known = Vec::new();
-    if let Value::Object(top) = json {
-        for (key, value) in top {
-            match value {
-                Value::Object(group) => {
-                    known.extend(group.keys().map(|k| format!("{key}.{k}")));
-                }
-                Value::Array(_) => known.push(format!("{key}.N.FIELD")),
-                _ => known.push(key.clone()),
-            }
-        }
-    }
-    known.push("objects.N.material.preset".into());
-    known.push("light.exponent (every object's shininess)".into());
-    format!(
-        "{} (light.* is the first light; light.* and camera.* may drop their prefix)",
-        known.join(", ")
-    )
-}
-
-/// The first light's fields under their old single light's names (`light.diffuse`).
-const OLD_LIGHT_FIELDS: [&str; 5] = ["ambient", "diffuse", "specular", "position", "attenuation"];
-
-/// What a field sets: a path of the scene's JSON, or one of the sweep's own fields.
-enum Target {
-    Path(String),
-    /// `light.exponent`: every object's shininess.
-    EveryShininess,
-    /// `objects.N.material.preset`: object N's whole material.
-    Preset(usize),
-}
-
-fn target(field: &str) -> Target {
-    if field == "light.exponent" {
-        return Target::EveryShininess;
-    }
-    if let Some(name) = field.strip_prefix("light.")
-        && OLD_LIGHT_FIELDS.contains(&name)
-    {
-        return Target::Path(format!("lights.0.{name}"));
-    }
-    let parts: Vec<&str> = field.split('.').collect();
-    if let ["objects", n, "material", "preset"] = parts[..]
-        && let Ok(n) = n.parse()
-    {
-        return Target::Preset(n);
-    }
-    Target::Path(field.to_string())
-}
-
-/// A preset has no current value in the JSON (the material is written out): any text goes to
-/// the scene's parser.
-static NO_VALUE: Value = Value::Null;
-
-/// The current value of `field`.
-fn current<'a>(json: &'a Value, field: &str) -> Option<&'a Value> {
-    match target(field) {
-        Target::Path(path) => lookup(json, &path),
-        Target::EveryShininess => lookup(json, "objects.0.material.shininess"),
-        Target::Preset(n) => lookup(json, &format!("objects.{n}")).map(|_| &NO_VALUE),
-    }
-}
-
-/// Sets `field` to `value`; None when there is no such field.
-fn set(json: &mut Value, field: &str, text: &str) -> Option<Result<(), String>> {
-    match target(field) {
-        Target::Path(path) => {
-            let slot = lookup_mut(json, &path)?;
-            Some(convert(slot, text).map(|value| *slot = value))
-        }
-        Target::EveryShininess => {
-            let objects = json.get_mut("objects")?.as_array_mut()?;
-            let mut outcome = Ok(());
-            for object in objects {
-                let slot = lookup_mut(object, "material.shininess")?;
-                outcome = outcome.and(convert(slot, text).map(|value| *slot = value));
-            }
-            Some(outcome)
-        }
-        Target::Preset(n) => {
-            let object = lookup_mut(json, &format!("objects.{n}"))?;
-            object["material"] = serde_json::json!({ "preset": text });
-            Some(Ok(()))
-        }
-    }
-}
-
-fn lookup<'a>(json: &'a Value, path: &str) -> Option<&'a Value> {
-    path.split('.')
-        .try_fold(json, |value, segment| match value {
-            Value::Object(fields) => fields.get(segment),
-            Value::Array(items) => items.get(segment.parse::<usize>().ok()?),
-            _ => None,
-        })
-}
-
-fn lookup_mut<'a>(json: &'a mut Value, path: &str) -> Option<&'a mut Value> {
-    path.split('.')
-        .try_fold(json, |value, segment| match value {
-            Value::Object(fields) => fields.get_mut(segment),
-            Value::Array(items) => items.get_mut(segment.parse::<usize>().ok()?),
-            _ => None,
-        })
-}
-
-/// `text` as a JSON value of the same kind as `current`.
-fn convert(current: &Value, text: &str) -> Result<Value, String> {
-    match current {
-        Value::Number(_) => {
-            if let Ok(n) = text.parse::<i64>() {
-                return Ok(Value::from(n));
-            }
-            text.parse::<f64>()
-                .ok()
-                .and_then(serde_json::Number::from_f64)
-                .map(Value::Number)
-                .ok_or_else(|| "not a number".to_string())
-        }
-        Value::Bool(_) => text
-            .parse::<bool>()
-            .map(Value::Bool)
-            .map_err(|_| "expected true or false".to_string()),
-        Value::Array(items) => {
-            let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-            if parts.len() != items.len() {
-                return Err(format!(
-                    "expected {} values separated by commas (and `;` between the sweep's values)",
-                    items.len()
-                ));
-            }
-            parts
+    json.scene_with(&edits).map_err(|e| match e {
+        // Said with the value as it was typed (`0.50`, not 0.5).
+        EditError::Value { field, message, .. } => {
+            let text = typed
                 .iter()
-                .zip(items)
-                .map(|(part, item)| convert(item, part))
-                .collect::<Result<Vec<_>, _>>()
-                .map(Value::Array)
+                .find(|(f, _)| *f == field)
+                .map_or("", |(_, t)| *t);
+            EditError::Value {
+                field,
+                value: text.to_string(),
+                message,
+            }
+            .into()
         }
-        _ => Ok(Value::String(text.to_string())),
-    }
-}
-
-/// The scene `json` with each (field, value) set, through the scene file's parser and checks.
-fn scene_with(json: &Value, edits: &[(&str, &str)]) -> Result<Scene, SweepError> {
-    let mut json = json.clone();
-    for (field, value) in edits {
-        let error = |message: String| SweepError::Value {
-            field: field.to_string(),
-            value: value.to_string(),
-            message,
-        };
-        set(&mut json, field, value)
-            .ok_or_else(|| error("no such field".into()))?
-            .map_err(error)?;
-    }
-    let text = json.to_string();
-    Scene::from_json(&text).map_err(|e| {
-        let (field, value) = edits.last().copied().unwrap_or_default();
-        let message = match e {
-            // The JSON was made here: its line and column mean nothing to the person.
-            SceneError::Parse { message, .. } => message,
-            SceneError::Invalid { field, message, .. } => format!("{field}: {message}"),
-            other => other.to_string(),
-        };
-        SweepError::Value {
-            field: field.to_string(),
-            value: value.to_string(),
-            message,
-        }
+        other => other.into(),
     })
 }

@@ -1,0 +1,205 @@
+//! The Material panel.
+
+use egui::{DragValue, Ui};
+
+use super::PanelAction;
+use super::widgets::{colour, exponent_row, number, preset_swatch, reflectance_values};
+use crate::scene::{Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, Scene, Shape, Surface};
+
+/// With no object selected: the shininess of every object at once (the course's one exponent).
+fn every_object_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
+    ui.weak("Every object (select one, in the view or in Objects, to edit its own material)");
+    let Some(first) = scene.objects.first() else {
+        return;
+    };
+    let mut n = first.material.shininess;
+    let differ = scene.objects.iter().any(|o| o.material.shininess != n);
+    let before = n;
+    ui.add_enabled_ui(!per_pane, |ui| {
+        exponent_row(ui, "Shininess n", &mut n);
+    })
+    .response
+    .on_disabled_hover_text("Compare mode: each pane has its own exponent (Compare panel)");
+    if differ {
+        ui.weak("The objects' shininesses differ: this sets them all");
+    }
+    if n != before {
+        for object in &mut scene.objects {
+            object.material.shininess = n;
+        }
+    }
+}
+
+/// The selected object's material: its surface colour C (a colour, a texture, a checkerboard),
+/// a preset from the classic OpenGL table, Ka, Kd, Ks and the shininess n. `compared` is the
+/// object compare mode's panes set (Some(None) for every object) while comparing: their
+/// exponent is each pane's, and this one is shown disabled.
+pub fn material_ui(
+    ui: &mut Ui,
+    scene: &mut Scene,
+    selected: Option<usize>,
+    compared: Option<Option<usize>>,
+) -> Option<PanelAction> {
+    let Some(index) = selected.filter(|&i| i < scene.objects.len()) else {
+        every_object_ui(ui, scene, compared.is_some());
+        return None;
+    };
+    let object = &mut scene.objects[index];
+    let mut action = None;
+    ui.strong(format!("{} {}", object.shape.kind().label(), index + 1));
+    if let Shape::Mesh(mesh) = &mut object.shape
+        && mesh.file_materials
+    {
+        ui.horizontal_wrapped(|ui| {
+            ui.weak("Drawn with its file's materials; these apply where the file says nothing.");
+            if ui
+                .small_button("Use these everywhere")
+                .on_hover_text("Turn off \"Materials from the file\" (in Objects)")
+                .clicked()
+            {
+                mesh.file_materials = false;
+            }
+        });
+    }
+    ui.horizontal(|ui| {
+        ui.label("Surface C")
+            .on_hover_text("The surface colour C: a colour, a texture or a checkerboard");
+        let current = match &object.material.surface {
+            Surface::Color(_) => 0,
+            Surface::Texture(_) => 1,
+            Surface::Checker(_) => 2,
+        };
+        if ui.selectable_label(current == 0, "colour").clicked() && current != 0 {
+            object.material.surface = Surface::default();
+        }
+        if ui
+            .selectable_label(current == 1, "texture")
+            .on_hover_text("Load a PNG or JPEG, or drop one on the view")
+            .clicked()
+        {
+            action = Some(PanelAction::LoadTexture(index));
+        }
+        if ui.selectable_label(current == 2, "checker").clicked() && current != 2 {
+            object.material.surface = Surface::Checker(Checker::default());
+        }
+    });
+    match &mut object.material.surface {
+        Surface::Color(c) => {
+            colour(ui, "Colour C", "The surface colour", c);
+        }
+        Surface::Texture(path) => {
+            ui.horizontal(|ui| {
+                ui.label("Texture").on_hover_text("Mapped by (s, t)");
+                ui.monospace(path.as_str());
+                if ui.button("Load texture…").clicked() {
+                    action = Some(PanelAction::LoadTexture(index));
+                }
+            });
+            ui.horizontal(|ui| {
+                let hover =
+                    "How many times the texture repeats across the surface along s and t (1: once)";
+                ui.label("Repeat").on_hover_text(hover);
+                for (axis, repeat) in ["s", "t"]
+                    .into_iter()
+                    .zip(object.material.uv_scale.iter_mut())
+                {
+                    number(ui, repeat, 2, |r| {
+                        DragValue::new(r)
+                            .speed(0.05)
+                            .range(MIN_UV_SCALE..=MAX_UV_SCALE)
+                            .prefix(format!("{axis} "))
+                    })
+                    .on_hover_text(format!("{hover} ({axis})"));
+                }
+            });
+        }
+        Surface::Checker(checker) => {
+            colour(
+                ui,
+                "Checker colour",
+                "Where floor(cells.x·s) + floor(cells.y·t) is even",
+                &mut checker.color,
+            );
+            colour(ui, "Checker other", "Where it is odd", &mut checker.other);
+            ui.horizontal(|ui| {
+                ui.label("Cells")
+                    .on_hover_text("How many checks along s and along t");
+                ui.add(
+                    DragValue::new(&mut checker.cells[0])
+                        .range(1..=1000)
+                        .prefix("s "),
+                );
+                ui.add(
+                    DragValue::new(&mut checker.cells[1])
+                        .range(1..=1000)
+                        .prefix("t "),
+                );
+            });
+        }
+    }
+    let m = &mut object.material;
+    ui.horizontal(|ui| {
+        let label = ui.label("Preset").on_hover_text(
+            "Ka, Kd, Ks and n from the classic OpenGL material table (teapots.c, Kilgard 1994); C becomes white",
+        );
+        let current = m.matching_preset();
+        let text = current.map_or("custom".to_string(), Preset::label);
+        egui::ComboBox::from_id_salt("material preset")
+            .selected_text(text)
+            .height(400.0)
+            .show_ui(ui, |ui| {
+                for &preset in Preset::ALL {
+                    ui.horizontal(|ui| {
+                        preset_swatch(ui, preset);
+                        if ui
+                            .selectable_label(current == Some(preset), preset.label())
+                            .clicked()
+                        {
+                            *m = Material::preset(preset);
+                        }
+                    });
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if ui
+            .small_button("Course")
+            .on_hover_text("Ka = Kd = Ks = 1, n 20: the course's material (the surface kept)")
+            .clicked()
+        {
+            let surface = std::mem::take(&mut m.surface);
+            *m = Material::of(surface);
+        }
+    });
+    for (what, hover, k) in [
+        (
+            "Ambient Ka",
+            "Ka: how much of La the surface reflects, per channel",
+            &mut m.ambient,
+        ),
+        (
+            "Diffuse Kd",
+            "Kd: how much of Ld the surface reflects, per channel",
+            &mut m.diffuse,
+        ),
+        (
+            "Specular Ks",
+            "Ks: how much of Ls the highlight reflects, per channel",
+            &mut m.specular,
+        ),
+    ] {
+        ui.horizontal(|ui| {
+            ui.label(what).on_hover_text(hover);
+            reflectance_values(ui, what, k);
+        });
+    }
+    let per_pane = compared.is_some_and(|c| c.is_none_or(|i| i == index));
+    ui.add_enabled_ui(!per_pane, |ui| {
+        exponent_row(ui, "Shininess n", &mut m.shininess);
+    })
+    .response
+    .on_disabled_hover_text(
+        "Compare mode: each pane has its own exponent for this object (Compare panel)",
+    );
+    action
+}

@@ -1,0 +1,183 @@
+//! The controls the panels share: labelled fields, colours with their hex, numbers that keep
+//! their value, the exponent's slider, reflectances and preset swatches.
+
+use egui::{DragValue, Slider, SliderClamping, Ui};
+use glam::Vec3;
+
+use crate::scene::{Material, Preset, Srgb};
+
+/// A control with a label before it, the label naming it for screen readers and tests.
+pub(super) fn labelled(
+    ui: &mut Ui,
+    label: &str,
+    hover: &str,
+    add: impl FnOnce(&mut Ui) -> egui::Response,
+) -> egui::Response {
+    ui.horizontal(|ui| {
+        let label = ui.label(label).on_hover_text(hover);
+        add(ui).labelled_by(label.id).on_hover_text(hover)
+    })
+    .inner
+}
+
+pub(super) fn colour(ui: &mut Ui, label: &str, hover: &str, colour: &mut Srgb) -> egui::Response {
+    ui.horizontal(|ui| {
+        let name = ui.label(label).on_hover_text(hover);
+        let picker = egui::color_picker::color_edit_button_srgb(ui, &mut colour.0)
+            .labelled_by(name.id)
+            .on_hover_text(hover);
+        hex_field(ui, label, colour);
+        picker
+    })
+    .inner
+}
+
+/// The colour as the scene file writes it, `#rrggbb`, to read or type: what is typed is taken
+/// once it is a colour, and shown as written again when the field is left.
+pub(super) fn hex_field(ui: &mut Ui, label: &str, colour: &mut Srgb) {
+    let id = ui.make_persistent_id(("hex", label));
+    let mut text = ui
+        .data(|d| d.get_temp::<String>(id))
+        .unwrap_or_else(|| colour.to_string());
+    let response = ui.add(
+        egui::TextEdit::singleline(&mut text)
+            .desired_width(72.0)
+            .char_limit(7)
+            .font(egui::TextStyle::Monospace),
+    );
+    let response = response.on_hover_text(format!("{label} as #rrggbb"));
+    response.widget_info(|| {
+        let mut info = egui::WidgetInfo::text_edit(true, text.clone(), text.clone(), "#rrggbb");
+        info.label = Some(format!("{label} hex"));
+        info
+    });
+    if response.changed()
+        && let Ok(typed) = text.trim().parse::<Srgb>()
+    {
+        *colour = typed;
+    }
+    if response.has_focus() {
+        ui.data_mut(|d| d.insert_temp(id, text));
+    } else {
+        ui.data_mut(|d| d.remove::<String>(id));
+    }
+}
+
+/// A number field shown with `decimals` decimals whatever its value (a dragged light's
+/// position as a typed one). Leaving it with Tab or a click elsewhere, untyped, keeps the value
+/// as it was: egui's field would round it to what it shows.
+pub(super) fn number(
+    ui: &mut Ui,
+    value: &mut f32,
+    decimals: usize,
+    field: impl for<'b> FnOnce(&'b mut f32) -> DragValue<'b>,
+) -> egui::Response {
+    let before = *value;
+    let response = ui.add(field(value).fixed_decimals(decimals));
+    let scale = 10f32.powi(decimals as i32);
+    if response.lost_focus() && *value != before && *value == (before * scale).round() / scale {
+        *value = before;
+    }
+    response
+}
+
+pub(super) fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f64) {
+    ui.horizontal(|ui| {
+        ui.label(label).on_hover_text(hover);
+        for (axis, value) in ["x", "y", "z"]
+            .into_iter()
+            .zip([&mut v.x, &mut v.y, &mut v.z])
+        {
+            number(ui, value, 2, |v| {
+                DragValue::new(v).speed(speed).prefix(format!("{axis} "))
+            })
+            .on_hover_text(format!("{hover} ({axis})"));
+        }
+    });
+}
+
+/// The specular exponent: a logarithmic slider and a number, labelled `label`.
+pub(super) fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
+    let hover = "n_s, the specular exponent: higher = smaller, sharper highlight";
+    ui.horizontal(|ui| {
+        let label = ui.label(label).on_hover_text(hover);
+        ui.add(
+            Slider::new(exponent, 1.0..=1024.0)
+                .logarithmic(true)
+                .show_value(false)
+                .clamping(SliderClamping::Never),
+        )
+        .on_hover_text(hover);
+        number(ui, exponent, 1, |e| {
+            DragValue::new(e).speed(0.5).range(0.001..=f32::MAX)
+        })
+        .labelled_by(label.id)
+        .on_hover_text(format!("{hover}; type any value above 0"));
+    });
+}
+
+/// kc, kl, kq on one row, kept from all reaching 0 (att needs a denominator above 0).
+pub(super) fn attenuation_row(ui: &mut Ui, label: &str, attenuation: &mut [f32; 3]) {
+    ui.horizontal(|ui| {
+        let hover = "att = 1 / (kc + kl·d + kq·d·d), d the distance to the light: kc constant, kl linear, kq quadratic";
+        ui.label(label).on_hover_text(hover);
+        for (name, k) in ["kc", "kl", "kq"].into_iter().zip(attenuation.iter_mut()) {
+            number(ui, k, 3, |k| {
+                DragValue::new(k)
+                    .speed(0.005)
+                    .range(0.0..=1000.0)
+                    .prefix(format!("{name} "))
+            })
+            .on_hover_text(hover);
+        }
+    });
+    if attenuation.iter().sum::<f32>() <= 0.0 {
+        attenuation[0] = 0.001;
+    }
+}
+
+/// Ka, Kd or Ks: three numbers 0..1 and a swatch of the colour they make.
+pub(super) fn reflectance_values(ui: &mut Ui, what: &str, k: &mut Vec3) {
+    for (channel, value) in ["r", "g", "b"]
+        .into_iter()
+        .zip([&mut k.x, &mut k.y, &mut k.z])
+    {
+        number(ui, value, 3, |value| {
+            DragValue::new(value)
+                .speed(0.005)
+                .range(0.0..=1.0)
+                .prefix(format!("{channel} "))
+        })
+        .on_hover_text(format!("{what} ({channel}), 0..1"));
+    }
+    let Srgb([r, g, b]) = Srgb::from_linear(k.to_array());
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+    ui.painter()
+        .rect_filled(rect, 2.0, egui::Color32::from_rgb(r, g, b));
+}
+
+/// A preset's swatch: a small ball lit by a white light from the upper left, its colour from
+/// the preset's Ka, Kd and Ks at a few points of the sphere (the CPU formula, C white).
+pub(super) fn preset_swatch(ui: &mut Ui, preset: Preset) {
+    let m = Material::preset(preset);
+    let k = crate::shading::Reflectance::of(&m);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(16.0, 16.0), egui::Sense::hover());
+    let painter = ui.painter();
+    let light = Vec3::new(-0.5, 0.6, 1.0).normalize();
+    let colour_at = |n: Vec3| {
+        let n_dot_l = n.dot(light).max(0.0);
+        let cosine = crate::shading::mirror_cosine(n, light, Vec3::Z, false).max(0.0);
+        let c = k.ambient * 0.4 + k.diffuse * n_dot_l + k.specular * cosine.powf(k.shininess);
+        let Srgb([r, g, b]) = Srgb::from_linear(c.to_array());
+        egui::Color32::from_rgb(r, g, b)
+    };
+    // Rings from the rim in: each ring's colour at its normal, facing the light's side.
+    let centre = rect.center();
+    for step in 0..6 {
+        let radius = 7.5 * (1.0 - step as f32 / 6.0);
+        let offset = (1.0 - radius / 7.5) * egui::vec2(-2.5, -2.5);
+        let z = (1.0 - (radius / 7.5).powi(2)).max(0.0).sqrt();
+        let n = (Vec3::new(-0.5, 0.6, 0.0) * (1.0 - z) + Vec3::Z * z.max(0.3)).normalize();
+        painter.circle_filled(centre + offset, radius, colour_at(n));
+    }
+}
