@@ -6,11 +6,15 @@ use std::sync::{Arc, Mutex};
 
 use egui::{Color32, PointerButton, Rect, Sense, Stroke};
 
+mod frame;
+mod markers;
+
 use super::document::Document;
 use super::{navigation, viewport};
 use crate::compare;
 use crate::mesh::Meshes;
 use crate::scene::Scene;
+use frame::picture_frame;
 
 /// What a drag in the viewport does, decided when it starts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -495,185 +499,5 @@ impl View {
         for (i, light) in scene.lights.iter().enumerate() {
             self.light_overlay(&painter, scene, rect, i, light);
         }
-    }
-
-    /// The light whose marker is within reach of `pos`, nearest first.
-    fn light_at(&self, scene: &Scene, rect: Rect, pos: egui::Pos2) -> Option<usize> {
-        scene
-            .lights
-            .iter()
-            .enumerate()
-            .filter_map(|(i, light)| {
-                let handle = navigation::light_handle(scene, light);
-                let at = navigation::marker(scene, rect, handle)?.at();
-                let distance = at.distance(pos);
-                (distance < 14.0).then_some((distance, i))
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, i)| i)
-    }
-
-    /// One light's marker: a sun for a point light, a sun with its cone for a spot, an arrow
-    /// for a directional light; hollow and grey when off, brighter when selected, and at the
-    /// edge (pointing the way, still draggable) when out of view.
-    fn light_overlay(
-        &self,
-        painter: &egui::Painter,
-        scene: &Scene,
-        rect: Rect,
-        index: usize,
-        light: &crate::scene::Light,
-    ) {
-        use crate::scene::LightKind;
-        let selected = index == self.selected_light;
-        let colour = match (light.on, selected) {
-            (false, _) => Color32::from_gray(150),
-            (true, true) => Color32::from_rgb(255, 220, 80),
-            (true, false) => Color32::from_rgb(230, 190, 120),
-        };
-        let width = if selected { 2.0 } else { 1.5 };
-        let handle = navigation::light_handle(scene, light);
-        let Some(marker) = navigation::marker(scene, rect, handle) else {
-            return;
-        };
-        let name = light.title(index);
-        match marker {
-            navigation::Marker::InView(at) => {
-                let project = |p: glam::Vec3| navigation::project(scene, rect, p);
-                let d = light.direction.normalize_or_zero();
-                match light.kind {
-                    LightKind::Directional => {
-                        // The arrow from its tail (the handle) towards the target.
-                        if let Some(head) = project(scene.camera.target) {
-                            let shaft = head - at;
-                            let tip = at + shaft * 0.6;
-                            painter.line_segment([at, tip], Stroke::new(width + 0.5, colour));
-                            if shaft.length() > 1.0 {
-                                let back = -shaft.normalized() * 9.0;
-                                let side = egui::vec2(-back.y, back.x) * 0.5;
-                                painter.line_segment(
-                                    [tip, tip + back + side],
-                                    Stroke::new(width, colour),
-                                );
-                                painter.line_segment(
-                                    [tip, tip + back - side],
-                                    Stroke::new(width, colour),
-                                );
-                            }
-                        }
-                        painter.circle_stroke(at, 5.0, Stroke::new(width, colour));
-                    }
-                    LightKind::Point | LightKind::Spot => {
-                        if light.kind == LightKind::Spot {
-                            // The cone's axis and its outer edges, in the plane that faces the
-                            // camera.
-                            let reach = 1.5;
-                            let view = (scene.camera.target - scene.camera.eye).normalize();
-                            let side = d.cross(view).normalize_or_zero();
-                            let (sin, cos) = light.outer_deg.to_radians().sin_cos();
-                            let p = light.position;
-                            for end in [
-                                p + d * reach,
-                                p + (d * cos + side * sin) * reach,
-                                p + (d * cos - side * sin) * reach,
-                            ] {
-                                if let Some(end) = project(end) {
-                                    painter.line_segment([at, end], Stroke::new(1.0, colour));
-                                }
-                            }
-                        }
-                        if light.on {
-                            painter.circle(at, 6.0, colour, Stroke::new(1.0, Color32::BLACK));
-                        } else {
-                            painter.circle_stroke(at, 6.0, Stroke::new(width, colour));
-                        }
-                        for k in 0..8 {
-                            let angle = k as f32 * std::f32::consts::FRAC_PI_4;
-                            let dir = egui::vec2(angle.cos(), angle.sin());
-                            painter.line_segment(
-                                [at + dir * 9.0, at + dir * 13.0],
-                                Stroke::new(width, colour),
-                            );
-                        }
-                    }
-                }
-                if selected && scene.lights.len() > 1 {
-                    painter.text(
-                        at + egui::vec2(14.0, -14.0),
-                        egui::Align2::LEFT_BOTTOM,
-                        name,
-                        egui::FontId::proportional(12.0),
-                        colour,
-                    );
-                }
-            }
-            // Out of view (the course's light is behind the camera): a hollow marker at the
-            // edge, pointing the way; dragging it brings the light into view.
-            navigation::Marker::Edge { at, towards } => {
-                painter.circle_stroke(at, 6.0, Stroke::new(width, colour));
-                painter.line_segment(
-                    [at + towards * 8.0, at + towards * 13.0],
-                    Stroke::new(2.0, colour),
-                );
-                let align = if towards.x > 0.0 {
-                    egui::Align2::RIGHT_CENTER
-                } else {
-                    egui::Align2::LEFT_CENTER
-                };
-                let label = if scene.lights.len() > 1 {
-                    format!("{name} (out of view: drag to bring it in)")
-                } else {
-                    "light (out of view: drag to bring it in)".to_string()
-                };
-                painter.text(
-                    at - towards * 12.0,
-                    align,
-                    label,
-                    egui::FontId::proportional(12.0),
-                    colour,
-                );
-            }
-        }
-    }
-}
-
-/// What a picture of `picture` pixels takes of the view on `rect`: the same vertical field of
-/// view, so a narrower picture is the middle of the view (outlined, the sides dimmed) and a wider
-/// one shows more at the sides than the view (said in the corner). Nothing when the shapes match.
-fn picture_frame(ui: &egui::Ui, rect: Rect, picture: [u32; 2]) {
-    let aspect = picture[0].max(1) as f32 / picture[1].max(1) as f32;
-    let width = rect.height() * aspect;
-    if (width - rect.width()).abs() < 2.0 {
-        return;
-    }
-    let painter = ui.painter_at(rect);
-    let label = format!("picture {}x{}", picture[0], picture[1]);
-    let font = egui::FontId::proportional(13.0);
-    if width < rect.width() {
-        let frame = Rect::from_center_size(rect.center(), egui::vec2(width, rect.height()));
-        let dim = Color32::from_black_alpha(140);
-        painter.rect_filled(Rect::from_min_max(rect.min, frame.left_bottom()), 0.0, dim);
-        painter.rect_filled(Rect::from_min_max(frame.right_top(), rect.max), 0.0, dim);
-        painter.rect_stroke(
-            frame,
-            0.0,
-            Stroke::new(1.0, Color32::from_gray(220)),
-            egui::StrokeKind::Inside,
-        );
-        painter.text(
-            frame.left_bottom() + egui::vec2(6.0, -6.0),
-            egui::Align2::LEFT_BOTTOM,
-            label,
-            font,
-            Color32::from_gray(230),
-        );
-    } else {
-        painter.text(
-            rect.left_bottom() + egui::vec2(6.0, -6.0),
-            egui::Align2::LEFT_BOTTOM,
-            format!("{label}: wider than the view, it shows more at the sides"),
-            font,
-            Color32::from_gray(230),
-        );
     }
 }

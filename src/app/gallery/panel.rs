@@ -1,0 +1,293 @@
+//! What the gallery shows: the Capture panel, the strip of pictures taken, and a picture's
+//! large view with what can be done with it.
+
+use egui::DragValue;
+
+use super::shots::{THUMBNAIL, capture_name};
+use super::{Gallery, PRESETS, PictureSize, Request};
+use crate::app::document::Outcome;
+use crate::limits::MAX_PICTURE_SIDE;
+
+impl Gallery {
+    /// The Capture panel: size, supersampling, background, JPEG quality, Sweep… and Take a
+    /// picture (or the running job's progress and Cancel).
+    pub fn capture_ui(&mut self, ui: &mut egui::Ui, viewport_px: [u32; 2]) -> Option<Request> {
+        let mut request = None;
+        let settings = &mut self.settings;
+        ui.horizontal(|ui| {
+            let name = ui
+                .label("Size")
+                .on_hover_text("The picture's size, whatever the window's");
+            let label = match settings.size {
+                PictureSize::Viewport => {
+                    format!("viewport ({}x{})", viewport_px[0], viewport_px[1])
+                }
+                PictureSize::Fixed(w, h) => format!("{w}x{h}"),
+            };
+            egui::ComboBox::from_id_salt("picture size")
+                .selected_text(label)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut settings.size, PictureSize::Viewport, "viewport size");
+                    for (w, h) in PRESETS {
+                        ui.selectable_value(
+                            &mut settings.size,
+                            PictureSize::Fixed(w, h),
+                            format!("{w}x{h}"),
+                        );
+                    }
+                })
+                .response
+                .labelled_by(name.id);
+        });
+        ui.horizontal(|ui| {
+            ui.label("Typed");
+            let (mut w, mut h) = match settings.size {
+                PictureSize::Fixed(w, h) => (w, h),
+                PictureSize::Viewport => (viewport_px[0].max(1), viewport_px[1].max(1)),
+            };
+            let max = MAX_PICTURE_SIDE;
+            let changed = ui
+                .add(DragValue::new(&mut w).range(1..=max).prefix("W "))
+                .changed()
+                | ui.add(DragValue::new(&mut h).range(1..=max).prefix("H "))
+                    .changed();
+            if changed {
+                settings.size = PictureSize::Fixed(w, h);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Supersample")
+                .on_hover_text("Render larger and filter down, on top of MSAA");
+            for (n, name) in [(1, "off"), (2, "2 × 2"), (4, "4 × 4")] {
+                ui.radio_value(&mut settings.supersample, n, name);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("Background");
+            ui.radio_value(&mut settings.transparent, false, "opaque");
+            ui.radio_value(&mut settings.transparent, true, "transparent")
+                .on_hover_text("Alpha 0 where no object is (straight alpha, no dark edges)");
+        });
+        ui.checkbox(&mut settings.show_frame, "Show the picture's frame")
+            .on_hover_text(
+                "When the picture's shape differs from the view's, outline in the view what it takes",
+            );
+        ui.horizontal(|ui| {
+            let name = ui
+                .label("JPEG quality")
+                .on_hover_text("For captures saved as .jpg");
+            ui.add(DragValue::new(&mut settings.jpeg_quality).range(1..=100))
+                .labelled_by(name.id);
+        });
+        if ui
+            .button("Sweep…")
+            .on_hover_text("A contact sheet that varies one or two fields, into the gallery")
+            .clicked()
+        {
+            request = Some(Request::OpenSweep);
+        }
+        match &self.job {
+            Some(job) => {
+                let share = job.progress();
+                let mut cancel = false;
+                ui.horizontal(|ui| {
+                    ui.add(
+                        egui::ProgressBar::new(share)
+                            .show_percentage()
+                            .desired_width(180.0),
+                    );
+                    cancel = ui.button("Cancel").clicked();
+                });
+                if cancel {
+                    job.cancel();
+                }
+            }
+            None => {
+                ui.weak("Take a picture is in the toolbar (Ctrl+P)");
+            }
+        }
+        request
+    }
+
+    /// The strip of thumbnails at the bottom of the window, with Save all….
+    pub fn strip_ui(&mut self, ui: &mut egui::Ui) -> (Option<Outcome>, Option<Request>) {
+        let (mut said, mut request) = (None, None);
+        ui.horizontal(|ui| {
+            ui.strong("Gallery");
+            if let Some(why) = &self.not_kept {
+                ui.colored_label(
+                    egui::Color32::from_rgb(255, 190, 90),
+                    "Not kept across sessions: save the captures you want",
+                )
+                .on_hover_text(why.as_str());
+            }
+            // Where the captures not yet saved are, and their path for a file manager.
+            let folder = self.folder.display().to_string();
+            ui.weak(format!("in {folder}"));
+            if ui
+                .small_button("Copy folder path")
+                .on_hover_text("Put the folder's path on the clipboard")
+                .clicked()
+            {
+                ui.ctx().copy_text(folder.clone());
+                said = Some(Ok(format!("Copied {folder}")));
+            }
+            if ui
+                .add_enabled(!self.shots.is_empty(), egui::Button::new("Save all…"))
+                .clicked()
+            {
+                request = Some(Request::SaveAll);
+            }
+        });
+        egui::ScrollArea::horizontal().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for (i, shot) in self.shots.iter_mut().enumerate() {
+                    let response = shot.show(ui, THUMBNAIL, false).on_hover_text(format!(
+                        "Capture {}: {} (click to see it large)",
+                        i + 1,
+                        shot.describe()
+                    ));
+                    response.widget_info(|| {
+                        egui::WidgetInfo::labeled(
+                            egui::Role::Image,
+                            true,
+                            format!("Capture {}", i + 1),
+                        )
+                    });
+                    if response.clicked() {
+                        self.viewing = Some(i);
+                        (self.zoom, self.pan) = (1.0, egui::Vec2::ZERO);
+                    }
+                }
+            });
+        });
+        (said, request)
+    }
+
+    /// The capture shown large, with Save…, Copy, Restore scene and Delete.
+    pub fn large_view(&mut self, ctx: &egui::Context) -> (Option<Outcome>, Option<Request>) {
+        let Some(i) = self.viewing.filter(|&i| i < self.shots.len()) else {
+            self.viewing = None;
+            return (None, None);
+        };
+        let mut open = true;
+        let mut action = None;
+        let screen = ctx.content_rect();
+        egui::Window::new(format!("Capture {}", i + 1))
+            .open(&mut open)
+            .default_size(screen.size() * 0.75)
+            .resizable(true)
+            .show(ctx, |ui| {
+                ui.label(self.shots[i].describe());
+                ui.horizontal(|ui| {
+                    let file = self.shots[i].file.display().to_string();
+                    ui.weak(format!("kept as {file}"));
+                    if ui
+                        .small_button("Copy path")
+                        .on_hover_text("Put the capture's file path on the clipboard")
+                        .clicked()
+                    {
+                        ui.ctx().copy_text(file);
+                    }
+                });
+                if let Some(saved) = &self.shots[i].saved_to {
+                    ui.weak(format!("saved as {}", saved.display()));
+                }
+                ui.horizontal(|ui| {
+                    for &what in ShotAction::ALL {
+                        if ui.button(what.label()).clicked() {
+                            action = Some(what);
+                        }
+                    }
+                    ui.separator();
+                    if ui
+                        .button("Fit")
+                        .on_hover_text("The whole capture in the window")
+                        .clicked()
+                    {
+                        (self.zoom, self.pan) = (1.0, egui::Vec2::ZERO);
+                    }
+                    ui.weak(format!(
+                        "{:.0}% · wheel: zoom · drag: move",
+                        self.zoom * 100.0
+                    ));
+                });
+                // The capture fills the window (resize it to see it larger); the wheel zooms
+                // about the pointer, a drag moves it.
+                let (rect, response) = ui.allocate_exact_size(
+                    ui.available_size().max(egui::vec2(200.0, 150.0)),
+                    egui::Sense::drag(),
+                );
+                response.widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::Role::Image, true, "The capture, large")
+                });
+                if response.hovered() {
+                    let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+                    if scroll != 0.0 {
+                        let before = self.zoom;
+                        self.zoom = (self.zoom * (scroll / 200.0).exp()).clamp(1.0, 32.0);
+                        // The point under the pointer stays under it.
+                        if let Some(p) = response.hover_pos() {
+                            let from_centre = p - rect.center() - self.pan;
+                            self.pan -= from_centre * (self.zoom / before - 1.0);
+                        }
+                    }
+                }
+                if response.dragged() {
+                    self.pan += response.drag_delta();
+                }
+                if self.zoom <= 1.0 {
+                    self.pan = egui::Vec2::ZERO;
+                }
+                self.shots[i].show_zoomed(ui, rect, self.zoom, self.pan);
+            });
+        if !open {
+            self.viewing = None;
+        }
+        let said = match action {
+            Some(ShotAction::Save) => {
+                let name = capture_name(i + 1);
+                return (None, Some(Request::Save { index: i, name }));
+            }
+            Some(ShotAction::Copy) => Some(match self.shots[i].full_image() {
+                Ok(image) => {
+                    ctx.copy_image(egui::ColorImage::from_rgba_unmultiplied(
+                        [image.width() as usize, image.height() as usize],
+                        image.as_raw(),
+                    ));
+                    Ok("Copied the capture to the clipboard".to_string())
+                }
+                Err(e) => Err(format!("Cannot copy the capture: {e}")),
+            }),
+            Some(ShotAction::Restore) => return (None, Some(Request::Restore(i))),
+            Some(ShotAction::Delete) => {
+                self.delete_shot(i);
+                None
+            }
+            None => None,
+        };
+        (said, None)
+    }
+}
+
+/// What the large view of a capture offers, in the order of its buttons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::VariantArray)]
+enum ShotAction {
+    Save,
+    Copy,
+    Restore,
+    Delete,
+}
+
+impl ShotAction {
+    const ALL: &'static [ShotAction] = <ShotAction as strum::VariantArray>::VARIANTS;
+
+    fn label(self) -> &'static str {
+        match self {
+            ShotAction::Save => "Save…",
+            ShotAction::Copy => "Copy",
+            ShotAction::Restore => "Restore scene",
+            ShotAction::Delete => "Delete",
+        }
+    }
+}

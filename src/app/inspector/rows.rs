@@ -1,0 +1,92 @@
+//! One inspection as the inspector's column shows it: (what, value) rows in the course's terms.
+
+use glam::Vec3;
+
+use crate::inspect::{Inspection, SurfaceSource};
+
+/// A vector as the panel shows it.
+fn vector(v: Vec3) -> String {
+    format!("{:+.3} {:+.3} {:+.3}", v.x, v.y, v.z)
+}
+
+/// An RGB in the working space as the panel shows it.
+pub(super) fn rgb(v: Vec3) -> String {
+    format!("{:.3} {:.3} {:.3}", v.x, v.y, v.z)
+}
+
+fn bytes(v: [u8; 4]) -> String {
+    format!("{} {} {} ({})", v[0], v[1], v[2], v[3])
+}
+
+/// The rows of one inspection, as (what, value) pairs: the panel's column and its tests.
+pub fn rows(i: &Inspection) -> Vec<(String, String)> {
+    let mut rows = vec![
+        ("Object".to_string(), i.object_label.clone()),
+        ("Material".into(), i.material.clone()),
+        ("Pixel".into(), format!("{}, {}", i.pixel[0], i.pixel[1])),
+        ("Position".into(), vector(i.position)),
+        ("N".into(), vector(i.normal)),
+        ("N is".into(), i.normal_source.clone()),
+        ("V".into(), vector(i.view)),
+        (
+            "C".into(),
+            format!(
+                "{} ({})",
+                rgb(i.surface),
+                match i.surface_source {
+                    SurfaceSource::Material => "material",
+                    SurfaceSource::Gpu => "GPU sample",
+                    SurfaceSource::Unknown => "texture, not sampled yet",
+                }
+            ),
+        ),
+    ];
+    for light in &i.lights {
+        let name = format!("Light {}", light.light + 1);
+        let m = light.mirror_name;
+        rows.push((format!("{name}: L"), vector(light.l)));
+        rows.push((format!("{name}: {m}"), vector(light.mirror)));
+        rows.push((
+            format!("{name}: distance"),
+            light
+                .distance
+                .map_or("— (directional)".into(), |d| format!("{d:.3}")),
+        ));
+        rows.push((format!("{name}: att"), format!("{:.4}", light.attenuation)));
+        rows.push((format!("{name}: spot"), format!("{:.4}", light.spot)));
+        rows.push((format!("{name}: N·L"), format!("{:+.4}", light.n_dot_l)));
+        let cosine = if m == "H" { "N·H" } else { "R·V" };
+        rows.push((format!("{name}: {cosine}"), format!("{:+.4}", light.cosine)));
+        rows.push((format!("{name}: ambient"), rgb(light.ambient)));
+        rows.push((format!("{name}: diffuse"), rgb(light.diffuse)));
+        rows.push((format!("{name}: specular"), rgb(light.specular)));
+    }
+    rows.push(("Ambient".into(), rgb(i.ambient)));
+    rows.push(("Diffuse".into(), rgb(i.diffuse)));
+    rows.push(("Specular".into(), rgb(i.specular)));
+    rows.push((format!("Sum ({})", i.shading.label()), rgb(i.sum)));
+    rows.push((
+        "Predicted".into(),
+        format!("{} {}", bytes(i.predicted), i.formula),
+    ));
+    rows.push((
+        "GPU drew".into(),
+        i.gpu
+            .map_or("— (read once the view is still)".into(), bytes),
+    ));
+    rows.push((
+        "Difference".into(),
+        match (i.difference, i.at_edge) {
+            (Some(d), false) => format!("{d}/255"),
+            (Some(d), true) => format!("{d}/255 (at an edge: coverage decides)"),
+            (None, _) => "—".into(),
+        },
+    ));
+    if i.opacity < 1.0 {
+        rows.push((
+            "Note".into(),
+            "translucent: blended over what is behind, which the prediction leaves out".into(),
+        ));
+    }
+    rows
+}

@@ -1,0 +1,83 @@
+//! The command line's values (sizes, pixels, choices, tiles) and what the commands share of
+//! their files: a scene's folder, the shader to draw with.
+
+use std::path::{Path, PathBuf};
+
+use super::CliError;
+use crate::render::GpuCache;
+
+/// "1280x720" → (1280, 720).
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let parsed = text
+        .split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?)));
+    match parsed {
+        Some((0, _) | (_, 0)) => Err(format!("each side must be at least 1 pixel, got {text}")),
+        Some(size) => Ok(size),
+        None => Err(format!("expected WxH such as 1280x720, got \"{text}\"")),
+    }
+}
+
+/// "120,80" → (120, 80).
+pub(super) fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
+    text.split_once(',')
+        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
+        .ok_or_else(|| format!("expected X,Y such as 120,80 (from the top left), got \"{text}\""))
+}
+
+/// One of `allowed`, or an error that lists them ("must be 1, 2 or 4").
+pub(super) fn parse_choice(text: &str, allowed: &[u32]) -> Result<u32, String> {
+    match text.parse::<u32>() {
+        Ok(n) if allowed.contains(&n) => Ok(n),
+        _ => {
+            let names: Vec<String> = allowed.iter().map(u32::to_string).collect();
+            let (last, rest) = names.split_last().expect("choices are given");
+            let list = if rest.is_empty() {
+                last.clone()
+            } else {
+                format!("{} or {last}", rest.join(", "))
+            };
+            Err(format!("must be {list}, got \"{text}\""))
+        }
+    }
+}
+
+/// A tile's side: 16 pixels or more.
+pub(super) fn parse_tile(text: &str) -> Result<u32, String> {
+    match text.trim().parse::<u32>() {
+        Ok(n) if n >= 16 => Ok(n),
+        Ok(n) => Err(format!("the tile side must be 16 pixels or more, got {n}")),
+        Err(_) => Err(format!(
+            "expected a number of pixels, 16 or more, got \"{text}\""
+        )),
+    }
+}
+
+pub(super) fn parse_supersample(text: &str) -> Result<u32, String> {
+    parse_choice(text, &[1, 2, 4])
+}
+
+pub(super) fn parse_msaa(text: &str) -> Result<u32, String> {
+    parse_choice(text, &[1, 4])
+}
+
+/// Draws with the scene shader of `folder`, else the one a picture was drawn with, else the
+/// built-in one.
+pub(super) fn use_shader(
+    cache: &GpuCache,
+    folder: Option<&Path>,
+    stored: Option<crate::render::shaders::CustomShader>,
+) -> Result<(), CliError> {
+    let custom = match folder {
+        Some(folder) => Some(crate::render::shaders::custom_from(folder)?),
+        None => stored,
+    };
+    if custom.is_some() {
+        cache.set_scene_shader(custom)?;
+    }
+    Ok(())
+}
+
+pub(super) fn folder_of(path: &Path) -> PathBuf {
+    path.parent().unwrap_or(Path::new(".")).to_path_buf()
+}

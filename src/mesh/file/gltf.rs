@@ -1,0 +1,270 @@
+//! glTF 2.0: `.gltf` with its buffers (files or data: URIs), and `.glb`.
+
+use std::path::{Path, PathBuf};
+
+use glam::{Mat4, Vec2, Vec3};
+
+use super::soup::{Corner, Soup, absolute, too_many};
+use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MESH_TRIANGLES};
+use crate::mesh::FileMaterial;
+use crate::scene::{Srgb, Surface, TextureSource};
+
+/// The bytes of a data: URI (base64 only), or None if `uri` is not one.
+fn data_uri(uri: &str) -> Option<Result<Vec<u8>, String>> {
+    use base64::Engine;
+    let rest = uri.strip_prefix("data:")?;
+    let (header, data) = rest.split_once(',').unwrap_or((rest, ""));
+    if !header.ends_with(";base64") {
+        return Some(Err("a data: URI that is not base64".into()));
+    }
+    Some(
+        base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .map_err(|e| format!("a data: URI that is not valid base64 ({e})")),
+    )
+}
+
+/// A relative URI as a file beside the glTF (percent-escapes decoded).
+fn uri_file(dir: &Path, uri: &str) -> PathBuf {
+    let mut bytes = Vec::with_capacity(uri.len());
+    let raw = uri.as_bytes();
+    let mut i = 0;
+    while i < raw.len() {
+        let hex = |b: u8| (b as char).to_digit(16);
+        if raw[i] == b'%'
+            && let (Some(h), Some(l)) = (
+                raw.get(i + 1).copied().and_then(hex),
+                raw.get(i + 2).copied().and_then(hex),
+            )
+        {
+            bytes.push((h * 16 + l) as u8);
+            i += 3;
+        } else {
+            bytes.push(raw[i]);
+            i += 1;
+        }
+    }
+    dir.join(String::from_utf8_lossy(&bytes).as_ref())
+}
+
+/// A glTF's buffers, each checked to hold the bytes it declares.
+fn gltf_buffers(gltf: &gltf::Gltf, dir: &Path) -> Result<Vec<Vec<u8>>, String> {
+    let mut buffers = Vec::new();
+    for buffer in gltf.document.buffers() {
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf
+                .blob
+                .clone()
+                .ok_or("it names a binary chunk it does not have")?,
+            gltf::buffer::Source::Uri(uri) => match data_uri(uri) {
+                Some(data) => data?,
+                None => {
+                    let file = uri_file(dir, uri);
+                    crate::limits::read_file(&file, MAX_MESH_FILE_BYTES)
+                        .map_err(|e| format!("its buffer {} cannot be read: {e}", file.display()))?
+                }
+            },
+        };
+        if data.len() < buffer.length() {
+            return Err(format!(
+                "it is truncated: buffer {} has {} of the {} bytes it declares",
+                buffer.index(),
+                data.len(),
+                buffer.length()
+            ));
+        }
+        buffers.push(data);
+    }
+    Ok(buffers)
+}
+
+/// Every mesh the default scene (else the first, else none: every mesh) places, with its
+/// node's transform.
+fn gltf_instances(document: &gltf::Document) -> Vec<(gltf::Mesh<'_>, Mat4)> {
+    fn walk<'a>(node: gltf::Node<'a>, parent: Mat4, out: &mut Vec<(gltf::Mesh<'a>, Mat4)>) {
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if let Some(mesh) = node.mesh() {
+            out.push((mesh, world));
+        }
+        for child in node.children() {
+            walk(child, world, out);
+        }
+    }
+    let mut out = Vec::new();
+    match document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+    {
+        Some(scene) => {
+            for node in scene.nodes() {
+                walk(node, Mat4::IDENTITY, &mut out);
+            }
+        }
+        None => out.extend(document.meshes().map(|m| (m, Mat4::IDENTITY))),
+    }
+    out
+}
+
+pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, String> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| match e {
+        gltf::Error::Validation(errors) => {
+            let (at, what) = &errors[0];
+            format!("it is not a valid glTF file ({at}: {what})")
+        }
+        other => format!("it is not a valid glTF file ({other})"),
+    })?;
+    let instances = gltf_instances(&gltf.document);
+    let mut triangles = 0u64;
+    for (mesh, _) in &instances {
+        for primitive in mesh.primitives() {
+            let count = match (
+                primitive.indices(),
+                primitive.get(&gltf::Semantic::Positions),
+            ) {
+                (Some(indices), _) => indices.count(),
+                (None, Some(positions)) => positions.count(),
+                (None, None) => 0,
+            };
+            triangles += count as u64 / 3;
+        }
+    }
+    if triangles > MAX_MESH_TRIANGLES {
+        return Err(too_many(triangles));
+    }
+    let buffers = gltf_buffers(&gltf, dir)?;
+
+    let mut soup = Soup::default();
+    // Part 0: primitives with no material; part i + 1: material i.
+    soup.materials.push(None);
+    for material in gltf.document.materials() {
+        soup.materials
+            .push(Some(gltf_material(&material, path, dir)));
+        if let Some(info) = material.pbr_metallic_roughness().base_color_texture() {
+            let image = info.texture().source();
+            if !soup.images.iter().any(|(i, _)| *i == image.index())
+                && let Some(bytes) = embedded_image(&image, &buffers)
+            {
+                soup.images
+                    .push((image.index(), bytes.map(std::sync::Arc::from)));
+            }
+        }
+    }
+    let mut skipped_modes = 0;
+    for (mesh, world) in instances {
+        let normal_matrix = Mat4::from_mat3(glam::Mat3::from_mat4(world).inverse().transpose());
+        // A mirroring transform turns the triangles' winding over: turn it back.
+        let mirrored = world.determinant() < 0.0;
+        for primitive in mesh.primitives() {
+            if primitive.mode() != gltf::mesh::Mode::Triangles {
+                skipped_modes += 1;
+                continue;
+            }
+            let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+            let Some(positions) = reader.read_positions() else {
+                continue;
+            };
+            let positions: Vec<Vec3> = positions
+                .map(|p| world.transform_point3(Vec3::from(p)))
+                .collect();
+            let normals: Option<Vec<Vec3>> = reader.read_normals().map(|n| {
+                n.map(|n| normal_matrix.transform_vector3(Vec3::from(n)))
+                    .collect()
+            });
+            let uvs: Option<Vec<Vec2>> = reader
+                .read_tex_coords(0)
+                .map(|uv| uv.into_f32().map(Vec2::from).collect());
+            let indices: Vec<u32> = match reader.read_indices() {
+                Some(indices) => indices.into_u32().collect(),
+                None => (0..positions.len() as u32).collect(),
+            };
+            let part = primitive.material().index().map_or(0, |i| i as u32 + 1);
+            for triangle in indices.chunks_exact(3) {
+                let mut corners = [0, 1, 2].map(|k| {
+                    let i = triangle[k] as usize;
+                    Some(Corner {
+                        position: *positions.get(i)?,
+                        normal: normals
+                            .as_ref()
+                            .and_then(|n| n.get(i).copied())
+                            .unwrap_or(Vec3::ZERO),
+                        uv: uvs.as_ref().and_then(|uv| uv.get(i).copied()),
+                    })
+                });
+                if mirrored {
+                    corners.swap(1, 2);
+                }
+                let [Some(a), Some(b), Some(c)] = corners else {
+                    return Err(
+                        "it is damaged (a triangle names a vertex that is not there)".into(),
+                    );
+                };
+                soup.corners.extend([a, b, c]);
+                soup.parts.push(part);
+            }
+        }
+    }
+    if skipped_modes > 0 {
+        soup.warnings.push(format!(
+            "{skipped_modes} primitives are points, lines or strips, not triangles: skipped"
+        ));
+    }
+    Ok(soup)
+}
+
+/// A glTF material: its base colour (factor and texture) as the surface; the rest (it has no
+/// Phong terms) comes from the object's material.
+fn gltf_material(material: &gltf::Material<'_>, path: &Path, dir: &Path) -> FileMaterial {
+    let pbr = material.pbr_metallic_roughness();
+    let [r, g, b, _] = pbr.base_color_factor();
+    let factor = Vec3::new(r, g, b);
+    let texture = pbr.base_color_texture().map(|info| {
+        let image = info.texture().source();
+        let spec = match image.source() {
+            gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+                absolute(&uri_file(dir, uri)).display().to_string()
+            }
+            _ => TextureSource::Embedded {
+                file: absolute(path),
+                image: image.index(),
+            }
+            .to_string(),
+        };
+        Surface::Texture(spec)
+    });
+    match texture {
+        // The factor scales the texture: as Ka and Kd, since the texture is the colour C.
+        Some(surface) => FileMaterial {
+            name: material.name().unwrap_or_default().to_string(),
+            surface: Some(surface),
+            ambient: Some(factor),
+            diffuse: Some(factor),
+            ..FileMaterial::default()
+        },
+        // The factor is linear; a colour is stored as sRGB.
+        None => FileMaterial {
+            name: material.name().unwrap_or_default().to_string(),
+            surface: Some(Surface::Color(Srgb::from_linear(factor.to_array()))),
+            ambient: Some(Vec3::ONE),
+            diffuse: Some(Vec3::ONE),
+            ..FileMaterial::default()
+        },
+    }
+}
+
+/// The encoded bytes of an image inside the glTF (in a buffer, or a data: URI); None for an
+/// image in a file of its own, which is a texture file like any other.
+fn embedded_image(image: &gltf::Image<'_>, buffers: &[Vec<u8>]) -> Option<Result<Vec<u8>, String>> {
+    match image.source() {
+        gltf::image::Source::Uri { uri, .. } => data_uri(uri),
+        gltf::image::Source::View { view, .. } => {
+            let range = view.offset()..view.offset() + view.length();
+            Some(
+                buffers
+                    .get(view.buffer().index())
+                    .and_then(|b| b.get(range))
+                    .map(<[u8]>::to_vec)
+                    .ok_or_else(|| "its image data is outside its buffer".into()),
+            )
+        }
+    }
+}

@@ -1,0 +1,157 @@
+//! OBJ files, triangulated, with their MTL materials.
+
+use std::io::Read;
+use std::path::Path;
+
+use glam::{Vec2, Vec3};
+
+use super::soup::{Corner, Soup, absolute, too_many};
+use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MESH_TRIANGLES};
+use crate::mesh::FileMaterial;
+use crate::scene::{Srgb, Surface};
+
+/// Counts the triangles of an OBJ's faces (a face of n corners makes n − 2) without parsing
+/// it, so a file over the limit is refused before its meshes are built.
+fn obj_triangles(bytes: &[u8]) -> u64 {
+    bytes
+        .split(|&b| b == b'\n')
+        .filter(|line| line.starts_with(b"f ") || line.starts_with(b"f\t"))
+        .map(|line| {
+            let corners = line[1..]
+                .split(|b| b.is_ascii_whitespace())
+                .filter(|t| !t.is_empty())
+                .count() as u64;
+            corners.saturating_sub(2)
+        })
+        .sum()
+}
+
+/// A reader that reports how far through its bytes it is.
+struct Counting<'a> {
+    bytes: &'a [u8],
+    at: usize,
+    reported: usize,
+    progress: &'a dyn Fn(f32),
+}
+
+impl Read for Counting<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = buf.len().min(self.bytes.len() - self.at);
+        buf[..n].copy_from_slice(&self.bytes[self.at..self.at + n]);
+        self.at += n;
+        if self.at - self.reported > 1 << 20 {
+            self.reported = self.at;
+            (self.progress)(0.05 + 0.7 * self.at as f32 / self.bytes.len().max(1) as f32);
+        }
+        Ok(n)
+    }
+}
+
+pub(super) fn read_obj(bytes: &[u8], dir: &Path, progress: &dyn Fn(f32)) -> Result<Soup, String> {
+    // Text, as far as its start shows (a character cut at the end of the start is fine).
+    let start = &bytes[..bytes.len().min(4096)];
+    let invalid = matches!(std::str::from_utf8(start), Err(e) if e.error_len().is_some());
+    if invalid || start.contains(&0) {
+        return Err("it is not an OBJ file (an OBJ is text)".into());
+    }
+    let triangles = obj_triangles(bytes);
+    if triangles > MAX_MESH_TRIANGLES {
+        return Err(too_many(triangles));
+    }
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let mut reader = std::io::BufReader::new(Counting {
+        bytes,
+        at: 0,
+        reported: 0,
+        progress,
+    });
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| {
+        let file = dir.join(mtl);
+        let text = crate::limits::read_file(&file, MAX_MESH_FILE_BYTES)
+            .map_err(|_| tobj::LoadError::OpenFileFailed)?;
+        tobj::load_mtl_buf(&mut std::io::Cursor::new(text))
+    })
+    .map_err(|e| format!("it is not a valid OBJ file ({e})"))?;
+
+    let mut soup = Soup::default();
+    let materials = match materials {
+        Ok(materials) => materials,
+        Err(e) => {
+            soup.warnings.push(format!(
+                "its materials (MTL) could not be read ({e}): the object's material is used"
+            ));
+            Vec::new()
+        }
+    };
+    // Part 0: faces with no material; part i + 1: material i.
+    soup.materials.push(None);
+    for material in &materials {
+        soup.materials
+            .push(Some(mtl_material(material, dir, &mut soup.warnings)));
+    }
+    for model in &models {
+        let mesh = &model.mesh;
+        let part = match mesh.material_id {
+            Some(id) if id < materials.len() => id as u32 + 1,
+            _ => 0,
+        };
+        let has_normals = mesh.normals.len() == mesh.positions.len();
+        let has_uvs = mesh.texcoords.len() / 2 == mesh.positions.len() / 3;
+        let corner = |i: u32| -> Option<Corner> {
+            let i = i as usize;
+            let p = mesh.positions.get(3 * i..3 * i + 3)?;
+            Some(Corner {
+                position: Vec3::new(p[0], p[1], p[2]),
+                normal: match has_normals {
+                    true => Vec3::from_slice(&mesh.normals[3 * i..3 * i + 3]),
+                    false => Vec3::ZERO,
+                },
+                // OBJ's v runs up the image; the texture's rows run down.
+                uv: has_uvs
+                    .then(|| Vec2::new(mesh.texcoords[2 * i], 1.0 - mesh.texcoords[2 * i + 1])),
+            })
+        };
+        for triangle in mesh.indices.chunks_exact(3) {
+            let corners = [0, 1, 2].map(|k| corner(triangle[k]));
+            let [Some(a), Some(b), Some(c)] = corners else {
+                return Err("it is damaged (a face names a vertex that is not there)".into());
+            };
+            soup.corners.extend([a, b, c]);
+            soup.parts.push(part);
+        }
+    }
+    Ok(soup)
+}
+
+/// An MTL material: Ka, Kd, Ks and Ns as OpenGL's, a diffuse map as the surface (its colour
+/// then scaled by Kd, as MTL means it).
+fn mtl_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> FileMaterial {
+    let texture = m.diffuse_texture.as_deref().and_then(|name| {
+        // Options (-s 1 1 1 ...) come before the name.
+        let name = name.split_whitespace().last()?;
+        let file = dir.join(name.replace('\\', "/"));
+        if file.is_file() {
+            Some(Surface::Texture(absolute(&file).display().to_string()))
+        } else {
+            warnings.push(format!(
+                "material {}: its texture {} is not there; its colour is used",
+                m.name,
+                file.display()
+            ));
+            None
+        }
+    });
+    FileMaterial {
+        name: m.name.clone(),
+        surface: Some(texture.unwrap_or(Surface::Color(Srgb::WHITE))),
+        ambient: m.ambient.map(Vec3::from),
+        diffuse: m.diffuse.map(Vec3::from),
+        specular: m.specular.map(Vec3::from),
+        shininess: m.shininess,
+    }
+}
