@@ -72,7 +72,7 @@ pub fn load(source: &TextureSource) -> Result<RgbaImage, TextureError> {
             .into(),
         TextureSource::File(file) => {
             crate::limits::read_file(file, crate::limits::MAX_TEXTURE_FILE_BYTES)
-                .map_err(read_error)?
+                .map_err(|e| read_error(e.to_string()))?
                 .into()
         }
         TextureSource::Embedded { .. } => {
@@ -86,9 +86,9 @@ pub fn load(source: &TextureSource) -> Result<RgbaImage, TextureError> {
 
 /// Decodes the encoded bytes of the texture `source` names, the error naming it.
 pub fn decode_named(source: &TextureSource, bytes: &[u8]) -> Result<RgbaImage, TextureError> {
-    decode(bytes).map_err(|message| TextureError::Decode {
+    decode(bytes).map_err(|e| TextureError::Decode {
         path: source.to_string(),
-        message,
+        message: e.to_string(),
     })
 }
 
@@ -101,11 +101,27 @@ fn ends_with_jpeg_end(bytes: &[u8]) -> bool {
     bytes[..end].ends_with(&[0xff, 0xd9])
 }
 
+/// Why bytes are no texture.
+#[derive(Debug, thiserror::Error)]
+pub enum DecodeError {
+    #[error("{0:?} is not supported (use PNG or JPEG)")]
+    Unsupported(image::ImageFormat),
+    #[error("not a PNG or JPEG file")]
+    NotAnImage,
+    #[error("the JPEG is truncated (it has no end-of-image marker)")]
+    TruncatedJpeg,
+    /// Its decoder panicked on it (see [`crate::guard`]).
+    #[error("the image's data is damaged (its decoder gave up)")]
+    Damaged,
+    #[error("{0}")]
+    Image(#[from] image::ImageError),
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+}
+
 /// Decodes PNG or JPEG bytes under limits that keep a hostile file from exhausting memory.
-pub fn decode(bytes: &[u8]) -> Result<RgbaImage, String> {
-    let mut reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| e.to_string())?;
+pub fn decode(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
+    let mut reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format()?;
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_TEXTURE_SIDE);
     limits.max_image_height = Some(MAX_TEXTURE_SIDE);
@@ -113,17 +129,15 @@ pub fn decode(bytes: &[u8]) -> Result<RgbaImage, String> {
     reader.limits(limits);
     match reader.format() {
         Some(image::ImageFormat::Png | image::ImageFormat::Jpeg) => {}
-        Some(other) => return Err(format!("{other:?} is not supported (use PNG or JPEG)")),
-        None => return Err("not a PNG or JPEG file".into()),
+        Some(other) => return Err(DecodeError::Unsupported(other)),
+        None => return Err(DecodeError::NotAnImage),
     }
     // The JPEG decoder fills in what is missing from a file cut short; lightbench does not
     // draw half a texture: a JPEG must end with its end-of-image marker (FF D9).
     if reader.format() == Some(image::ImageFormat::Jpeg) && !ends_with_jpeg_end(bytes) {
-        return Err("the JPEG is truncated (it has no end-of-image marker)".into());
+        return Err(DecodeError::TruncatedJpeg);
     }
-    let image = crate::guard::without_panic(|| reader.decode())
-        .ok_or_else(|| "the image's data is damaged (its decoder gave up)".to_string())?
-        .map_err(|e| e.to_string())?;
+    let image = crate::guard::without_panic(|| reader.decode()).ok_or(DecodeError::Damaged)??;
     Ok(image.to_rgba8())
 }
 

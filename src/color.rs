@@ -64,27 +64,32 @@ fn parse_hex(text: &str) -> Option<Vec<u8>> {
         .collect()
 }
 
+/// Text that is no `#rrggbb` (or, with alpha, `#rrggbbaa`) colour.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum NotAColour {
+    #[error("expected a colour like \"#ff8800\", got \"{0}\"")]
+    Rgb(String),
+    #[error("expected a colour like \"#ff8800\" or \"#ff880080\", got \"{0}\"")]
+    Rgba(String),
+}
+
 impl std::str::FromStr for Srgb {
-    type Err = String;
-    fn from_str(text: &str) -> Result<Self, String> {
+    type Err = NotAColour;
+    fn from_str(text: &str) -> Result<Self, NotAColour> {
         match parse_hex(text).as_deref() {
             Some(&[r, g, b]) => Ok(Srgb([r, g, b])),
-            _ => Err(format!(
-                "expected a colour like \"#ff8800\", got \"{text}\""
-            )),
+            _ => Err(NotAColour::Rgb(text.to_string())),
         }
     }
 }
 
 impl std::str::FromStr for Srgba {
-    type Err = String;
-    fn from_str(text: &str) -> Result<Self, String> {
+    type Err = NotAColour;
+    fn from_str(text: &str) -> Result<Self, NotAColour> {
         match parse_hex(text).as_deref() {
             Some(&[r, g, b]) => Ok(Srgba([r, g, b, 255])),
             Some(&[r, g, b, a]) => Ok(Srgba([r, g, b, a])),
-            _ => Err(format!(
-                "expected a colour like \"#ff8800\" or \"#ff880080\", got \"{text}\""
-            )),
+            _ => Err(NotAColour::Rgba(text.to_string())),
         }
     }
 }

@@ -404,6 +404,20 @@ impl Default for Compare {
     }
 }
 
+/// Why panes (read from a picture, a session or the command line) cannot be shown.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CompareError {
+    #[error("{0} panes, 2 to {MAX_PANES} allowed")]
+    Count(usize),
+    #[error("the panes compare object {object}, and the scene has {count} (numbered from 0)")]
+    NoObject { object: usize, count: usize },
+    #[error("pane {name}: {source}")]
+    Pane {
+        name: &'static str,
+        source: EditError,
+    },
+}
+
 /// Exponents new panes start with, each a step sharper.
 const NEW_PANE_EXPONENTS: [f32; 4] = [10.0, 100.0, 400.0, 1000.0];
 
@@ -426,22 +440,22 @@ impl Compare {
 
     /// 2 to 4 panes, each of which makes a valid scene of `scene` (its exponent, its own
     /// light values): what panes read from a picture must pass.
-    pub fn check(&self, scene: &Scene) -> Result<(), String> {
+    pub fn check(&self, scene: &Scene) -> Result<(), CompareError> {
         let count = self.panes.len();
         if !(2..=MAX_PANES).contains(&count) {
-            return Err(format!("{count} panes, 2 to {MAX_PANES} allowed"));
+            return Err(CompareError::Count(count));
         }
         if let Some(object) = self.object
             && object >= scene.objects.len()
         {
-            return Err(format!(
-                "the panes compare object {object}, and the scene has {} (numbered from 0)",
-                scene.objects.len()
-            ));
+            return Err(CompareError::NoObject {
+                object,
+                count: scene.objects.len(),
+            });
         }
         for (pane, name) in self.panes.iter().zip(NAMES) {
             pane.scene(scene, self.object)
-                .map_err(|e| format!("pane {name}: {e}"))?;
+                .map_err(|source| CompareError::Pane { name, source })?;
         }
         Ok(())
     }

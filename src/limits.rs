@@ -97,36 +97,46 @@ pub fn check_in_memory(
     }
 }
 
+/// Why a file could not be read whole, in words the file's name goes before.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    #[error("it is a folder, not a file")]
+    Folder,
+    #[error("it is not a regular file (a pipe or a device cannot be read)")]
+    NotRegular,
+    #[error("it is {} MiB, larger than the {} MiB allowed", .size.div_ceil(1 << 20), .max >> 20)]
+    TooLarge { size: u64, max: u64 },
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+}
+
 /// Reads a whole file of at most `max` bytes. Only regular files are read (a FIFO or a device
 /// would block or never end), and the size is checked before reading, then enforced while
-/// reading (a file that grows). The error is a message for a person.
-pub fn read_file(path: &std::path::Path, max: u64) -> Result<Vec<u8>, String> {
+/// reading (a file that grows).
+pub fn read_file(path: &std::path::Path, max: u64) -> Result<Vec<u8>, ReadError> {
     use std::io::Read;
-    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
         return Err(if meta.is_dir() {
-            "it is a folder, not a file".into()
+            ReadError::Folder
         } else {
-            "it is not a regular file (a pipe or a device cannot be read)".into()
+            ReadError::NotRegular
         });
     }
-    let too_large = |size: u64| {
-        format!(
-            "it is {} MiB, larger than the {} MiB allowed",
-            size.div_ceil(1 << 20),
-            max >> 20
-        )
-    };
     if meta.len() > max {
-        return Err(too_large(meta.len()));
+        return Err(ReadError::TooLarge {
+            size: meta.len(),
+            max,
+        });
     }
-    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let file = std::fs::File::open(path)?;
     let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(max + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| e.to_string())?;
+    file.take(max + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > max {
-        return Err(too_large(bytes.len() as u64));
+        return Err(ReadError::TooLarge {
+            size: bytes.len() as u64,
+            max,
+        });
     }
     Ok(bytes)
 }

@@ -43,21 +43,18 @@ impl ImageFormat {
 }
 
 /// Encodes `image` in `format` into memory.
-pub fn encode(image: &RgbaImage, format: ImageFormat) -> Result<Vec<u8>, String> {
+pub fn encode(image: &RgbaImage, format: ImageFormat) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();
     match format {
-        ImageFormat::Png => image
-            .write_to(
-                &mut std::io::Cursor::new(&mut bytes),
-                image::ImageFormat::Png,
-            )
-            .map_err(|e| e.to_string())?,
+        ImageFormat::Png => image.write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )?,
         ImageFormat::Jpeg { quality } => {
             // JPEG has no alpha.
             let rgb = image::DynamicImage::ImageRgba8(image.clone()).to_rgb8();
             image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, quality)
-                .encode_image(&rgb)
-                .map_err(|e| e.to_string())?
+                .encode_image(&rgb)?
         }
     }
     Ok(bytes)
@@ -200,9 +197,9 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 
 /// Encodes and writes `image` to `path`, whole or not at all.
 pub fn save_image(image: &RgbaImage, path: &Path, format: ImageFormat) -> Result<(), OutputError> {
-    let bytes = encode(image, format).map_err(|message| OutputError::Encode {
+    let bytes = encode(image, format).map_err(|e| OutputError::Encode {
         path: path.display().to_string(),
-        message,
+        message: e.to_string(),
     })?;
     write_atomically(path, &bytes)
 }

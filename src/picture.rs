@@ -243,7 +243,7 @@ pub fn write_capture(
                     settings.height,
                     &metadata,
                 )
-                .map_err(write_error)?;
+                .map_err(|e| write_error(e.to_string()))?;
                 let mut stream = writer
                     .stream_writer()
                     .map_err(|e| write_error(e.to_string()))?;
@@ -328,14 +328,14 @@ fn write_whole(
     path: &Path,
     format: ImageFormat,
 ) -> Result<[f64; 2], PictureError> {
-    let encode_error = |message| OutputError::Encode {
+    let encode_error = |e: &dyn std::fmt::Display| OutputError::Encode {
         path: path.display().to_string(),
-        message,
+        message: e.to_string(),
     };
     let started = std::time::Instant::now();
     let bytes = match format {
-        ImageFormat::Png => png_bytes(image, metadata).map_err(encode_error)?,
-        jpeg => crate::output::encode(image, jpeg).map_err(encode_error)?,
+        ImageFormat::Png => png_bytes(image, metadata).map_err(|e| encode_error(&e))?,
+        jpeg => crate::output::encode(image, jpeg).map_err(|e| encode_error(&e))?,
     };
     let encoded = started.elapsed().as_secs_f64();
     let started = std::time::Instant::now();
@@ -396,7 +396,7 @@ fn png_writer<W: Write>(
     width: u32,
     height: u32,
     metadata: &Metadata,
-) -> Result<png::Writer<W>, String> {
+) -> Result<png::Writer<W>, PngError> {
     let mut encoder = png::Encoder::new(out, width, height);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
@@ -404,26 +404,31 @@ fn png_writer<W: Write>(
     let json = serde_json::to_string(metadata).expect("metadata serialises");
     // What lightbench writes, it reads back: the reader's limit is the writer's.
     if json.len() > MAX_METADATA_BYTES {
-        return Err(format!(
-            "the scene is too large to embed in the picture ({:.1} MiB of metadata, at most {} MiB)",
-            json.len() as f64 / (1 << 20) as f64,
-            MAX_METADATA_BYTES >> 20
-        ));
+        return Err(PngError::MetadataTooLarge { bytes: json.len() });
     }
-    encoder
-        .add_itxt_chunk(METADATA_KEYWORD.to_string(), json)
-        .map_err(|e| e.to_string())?;
-    encoder.write_header().map_err(|e| e.to_string())
+    encoder.add_itxt_chunk(METADATA_KEYWORD.to_string(), json)?;
+    Ok(encoder.write_header()?)
+}
+
+/// Why a picture's PNG cannot be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PngError {
+    #[error(
+        "the scene is too large to embed in the picture ({:.1} MiB of metadata, at most {} MiB)",
+        *.bytes as f64 / (1 << 20) as f64,
+        MAX_METADATA_BYTES >> 20
+    )]
+    MetadataTooLarge { bytes: usize },
+    #[error("{0}")]
+    Png(#[from] png::EncodingError),
 }
 
 /// A finished picture as PNG bytes, with its metadata.
-pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, String> {
+pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, PngError> {
     let mut bytes = Vec::new();
     let mut writer = png_writer(&mut bytes, image.width(), image.height(), metadata)?;
-    writer
-        .write_image_data(image.as_raw())
-        .map_err(|e| e.to_string())?;
-    writer.finish().map_err(|e| e.to_string())?;
+    writer.write_image_data(image.as_raw())?;
+    writer.finish()?;
     Ok(bytes)
 }
 

@@ -91,7 +91,7 @@ impl Workbench {
             .unwrap_or_else(|p| p.into_inner())
             .take();
         if let Some(e) = failed {
-            self.report(Err(e));
+            self.report(Err(e.to_string()));
         }
         // An error shown long enough goes with the next frame: it is not about what is done now.
         let now = ui.input(|i| i.time);

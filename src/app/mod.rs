@@ -109,7 +109,7 @@ pub struct Workbench {
     /// When the status was said (egui's clock, seconds).
     status_since: f64,
     /// Errors from the render thread (a texture that vanished from disk, say).
-    gpu_errors: Arc<Mutex<Option<String>>>,
+    gpu_errors: Arc<Mutex<Option<crate::render::RenderError>>>,
     /// The file dialogs: the desktop's, or lightbench's own.
     files: files::Files,
     /// egui's GPU state, which holds the viewport's; None without wgpu.

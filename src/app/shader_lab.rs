@@ -105,7 +105,7 @@ impl ShaderLab {
     pub fn back_to_builtin(
         &mut self,
         cache: &Arc<GpuCache>,
-        set_composite: &mut dyn FnMut(Option<&str>) -> Result<(), String>,
+        set_composite: &mut dyn FnMut(Option<&str>) -> Result<(), ShaderError>,
     ) {
         self.stop_watching();
         self.folder = None;
@@ -154,7 +154,7 @@ impl ShaderLab {
         &mut self,
         cache: &Arc<GpuCache>,
         ctx: &egui::Context,
-        set_composite: &mut dyn FnMut(Option<&str>) -> Result<(), String>,
+        set_composite: &mut dyn FnMut(Option<&str>) -> Result<(), ShaderError>,
     ) -> Option<Duration> {
         let latest = self.saves.as_ref().and_then(|r| r.try_iter().last());
         if let Some(saved) = latest {
@@ -167,11 +167,7 @@ impl ShaderLab {
         if let Some(Ok(source)) = &done.composite
             && let Err(e) = set_composite(Some(source))
         {
-            error.get_or_insert(ShaderError {
-                file: COMPOSITE_FILE.into(),
-                at: None,
-                message: e,
-            });
+            error.get_or_insert(e);
         }
         if let Some(Err(e)) = done.composite {
             error.get_or_insert(e);
@@ -258,7 +254,7 @@ impl super::Workbench {
         // The viewport's composite pipeline, made again only when a shader for it comes in
         // (egui's renderer is locked then, not every frame).
         let render_state = self.render_state.clone();
-        let mut set_composite = |source: Option<&str>| -> Result<(), String> {
+        let mut set_composite = |source: Option<&str>| -> Result<(), ShaderError> {
             let Some(render_state) = &render_state else {
                 return Ok(());
             };

@@ -47,7 +47,7 @@ pub struct Hover {
 pub struct Surroundings<'a> {
     pub has_gpu: bool,
     pub meshes: &'a Meshes,
-    pub errors: &'a Arc<Mutex<Option<String>>>,
+    pub errors: &'a Arc<Mutex<Option<crate::render::RenderError>>>,
     /// The GPU time of the last viewport render measured, in seconds, if one was.
     pub render_seconds: Option<f64>,
     /// The window device's GPU cache: the inspector draws the GPU's pixels with it.

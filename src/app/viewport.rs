@@ -8,10 +8,10 @@
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-use crate::render::{GpuCache, Renderer, Target, sampler_entry, texture_entry};
+use crate::render::{GpuCache, RenderError, Renderer, Target, sampler_entry, texture_entry};
 use crate::scene::Scene;
 
-use crate::render::shaders::COMPOSITE_WGSL;
+use crate::render::shaders::{COMPOSITE_FILE, COMPOSITE_WGSL, ShaderError};
 
 /// Long-lived GPU state of the viewport, kept in egui-wgpu's callback resources.
 pub struct ViewportResources {
@@ -100,18 +100,18 @@ impl ViewportResources {
 
     /// Composites with `source` (a folder's composite.wgsl; None: the built-in one), checked
     /// by naga first; on an error the one in use stays.
-    pub fn set_composite(&mut self, source: Option<&str>) -> Result<(), String> {
+    pub fn set_composite(&mut self, source: Option<&str>) -> Result<(), ShaderError> {
         let source = source.unwrap_or(COMPOSITE_WGSL);
-        crate::render::shaders::check(crate::render::shaders::COMPOSITE_FILE, source)
-            .map_err(|e| e.to_string())?;
+        crate::render::shaders::check(COMPOSITE_FILE, source)?;
         let device = self.cache.device().clone();
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let pipeline = composite_pipeline(&self.cache, &self.layout, self.surface_format, source);
         if let Some(error) = pollster::block_on(scope.pop()) {
-            return Err(format!(
-                "{}: the GPU refuses it: {error}",
-                crate::render::shaders::COMPOSITE_FILE
-            ));
+            return Err(ShaderError {
+                file: COMPOSITE_FILE.into(),
+                at: None,
+                message: format!("the GPU refuses it: {error}"),
+            });
         }
         self.pipeline = pipeline;
         Ok(())
@@ -164,7 +164,7 @@ impl ViewportResources {
         size: [u32; 2],
         msaa: u32,
         smooth: bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), RenderError> {
         self.pane(index);
         // Disjoint fields: the pane mutably, the shared GPU objects by reference.
         let (pane, device, layout) = (&mut self.panes[index], self.cache.device(), &self.layout);
@@ -180,10 +180,7 @@ impl ViewportResources {
             None => {
                 // The one on screen and one more are kept: full quality and moving.
                 pane.targets.truncate(1);
-                let target = pane
-                    .renderer
-                    .new_target(size[0], size[1], msaa)
-                    .map_err(|e| e.to_string())?;
+                let target = pane.renderer.new_target(size[0], size[1], msaa)?;
                 let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("composite"),
                     layout,
@@ -393,7 +390,7 @@ pub struct ViewportCallback {
     /// A frame drawn while the scene moves (cheaper texture filtering).
     pub moving: bool,
     /// Where a failure is reported to the UI (shown on the next frame).
-    pub errors: Arc<Mutex<Option<String>>>,
+    pub errors: Arc<Mutex<Option<RenderError>>>,
 }
 
 impl egui_wgpu::CallbackTrait for ViewportCallback {
@@ -444,7 +441,6 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
             .pane(self.pane)
             .renderer
             .prepare(&self.scene, &self.base_dir)
-            .map_err(|e| e.to_string())
             .and_then(|()| viewport.ensure_target(self.pane, self.size, self.msaa, self.reduced));
         let pane = viewport.pane(self.pane);
         match result {
@@ -470,10 +466,11 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
             Err(e) => {
                 pane.drawn = None;
                 // Once per new error, not once per frame.
-                if pane.last_error.as_ref() != Some(&e) {
-                    log::error!("viewport: {e}");
-                    *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
-                    pane.last_error = Some(e);
+                let said = e.to_string();
+                if pane.last_error.as_ref() != Some(&said) {
+                    log::error!("viewport: {said}");
+                    *self.errors.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+                    pane.last_error = Some(said);
                 }
             }
         }

@@ -187,30 +187,25 @@ impl SceneJson {
     }
 
     /// Sets the edit's field; an object named on its path that is not there yet is made (the
-    /// scene's parser refuses a field it does not know). Err where the path leads nowhere.
-    fn set(&mut self, edit: &Edit) -> Result<(), String> {
+    /// scene's parser refuses a field it does not know). None where the path leads nowhere.
+    fn set(&mut self, edit: &Edit) -> Option<()> {
         let json = &mut self.0;
-        let nowhere = || "no such field".to_string();
         match target(&edit.field) {
             Target::Path(path) => {
-                *make_path(json, &path).ok_or_else(nowhere)? = edit.value.clone();
+                *make_path(json, &path)? = edit.value.clone();
             }
             Target::EveryShininess => {
-                let objects = json
-                    .get_mut("objects")
-                    .and_then(Value::as_array_mut)
-                    .ok_or_else(nowhere)?;
+                let objects = json.get_mut("objects").and_then(Value::as_array_mut)?;
                 for object in objects {
-                    *make_path(object, "material.shininess").ok_or_else(nowhere)? =
-                        edit.value.clone();
+                    *make_path(object, "material.shininess")? = edit.value.clone();
                 }
             }
             Target::Preset(n) => {
-                let object = lookup_mut(json, &format!("objects.{n}")).ok_or_else(nowhere)?;
+                let object = lookup_mut(json, &format!("objects.{n}"))?;
                 object["material"] = serde_json::json!({ "preset": edit.value });
             }
         }
-        Ok(())
+        Some(())
     }
 
     /// The scene with `edits` made, in order, read back through the scene file's parser and
@@ -224,7 +219,8 @@ impl SceneJson {
             message,
         };
         for edit in edits {
-            json.set(edit).map_err(|m| value_error(edit, m))?;
+            json.set(edit)
+                .ok_or_else(|| value_error(edit, "no such field".into()))?;
         }
         Scene::from_json(&json.0.to_string()).map_err(|e| {
             let message = match e {
@@ -294,9 +290,20 @@ fn make_path<'a>(json: &'a mut Value, path: &str) -> Option<&'a mut Value> {
         })
 }
 
+/// Why a typed value is not of its field's kind.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum TypedValueError {
+    #[error("not a number")]
+    NotANumber,
+    #[error("expected true or false")]
+    NotTrueOrFalse,
+    #[error("expected {0} values separated by commas (and `;` between the sweep's values)")]
+    Count(usize),
+}
+
 /// `text` as a JSON value of the same kind as `current`: how a sweep's typed values become an
 /// edit's.
-pub fn value_like(current: &Value, text: &str) -> Result<Value, String> {
+pub fn value_like(current: &Value, text: &str) -> Result<Value, TypedValueError> {
     match current {
         Value::Number(_) => {
             if let Ok(n) = text.parse::<i64>() {
@@ -306,19 +313,16 @@ pub fn value_like(current: &Value, text: &str) -> Result<Value, String> {
                 .ok()
                 .and_then(serde_json::Number::from_f64)
                 .map(Value::Number)
-                .ok_or_else(|| "not a number".to_string())
+                .ok_or(TypedValueError::NotANumber)
         }
         Value::Bool(_) => text
             .parse::<bool>()
             .map(Value::Bool)
-            .map_err(|_| "expected true or false".to_string()),
+            .map_err(|_| TypedValueError::NotTrueOrFalse),
         Value::Array(items) => {
             let parts: Vec<&str> = text.split(',').map(str::trim).collect();
             if parts.len() != items.len() {
-                return Err(format!(
-                    "expected {} values separated by commas (and `;` between the sweep's values)",
-                    items.len()
-                ));
+                return Err(TypedValueError::Count(items.len()));
             }
             parts
                 .iter()

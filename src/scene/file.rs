@@ -70,7 +70,7 @@ impl Scene {
             message,
         };
         let bytes = crate::limits::read_file(path, crate::limits::MAX_SCENE_FILE_BYTES)
-            .map_err(read_error)?;
+            .map_err(|e| read_error(e.to_string()))?;
         let text = match String::from_utf8(bytes) {
             Ok(text) => text,
             Err(e) => {

@@ -41,8 +41,8 @@ pub use object::{
     DEFAULT_CREASE_DEG, MeshFile, MeshNormals, Object, Shape, ShapeKind, TEAPOT_HALF_EXTENTS,
     TEAPOT_PATCHES,
 };
-pub use source::{BuiltinTexture, MeshFormat, TextureSource};
-pub use words::from_json_in_words;
+pub use source::{BuiltinTexture, MeshFormat, NotAMesh, TextureSource};
+pub use words::{Misfit, from_json_in_words};
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Scene {

@@ -107,7 +107,7 @@ pub enum MeshFormat {
 
 impl MeshFormat {
     /// The format of the file at `path`, or why lightbench does not read it as a mesh.
-    pub fn of(path: &Path) -> Result<MeshFormat, String> {
+    pub fn of(path: &Path) -> Result<MeshFormat, NotAMesh> {
         let extension = path
             .extension()
             .and_then(|e| e.to_str())
@@ -115,13 +115,19 @@ impl MeshFormat {
         match extension.as_deref() {
             Some("obj") => Ok(MeshFormat::Obj),
             Some("gltf" | "glb") => Ok(MeshFormat::Gltf),
-            Some(other) => Err(format!(
-                "lightbench reads OBJ (.obj) and glTF (.gltf, .glb) meshes, not .{other} files"
-            )),
-            None => Err(
-                "lightbench reads OBJ (.obj) and glTF (.gltf, .glb) meshes; this file has no extension"
-                    .into(),
-            ),
+            Some(other) => Err(NotAMesh::Extension(other.to_string())),
+            None => Err(NotAMesh::NoExtension),
         }
     }
+}
+
+/// Why a file is not read as a mesh: its extension.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum NotAMesh {
+    #[error("lightbench reads OBJ (.obj) and glTF (.gltf, .glb) meshes, not .{0} files")]
+    Extension(String),
+    #[error(
+        "lightbench reads OBJ (.obj) and glTF (.gltf, .glb) meshes; this file has no extension"
+    )]
+    NoExtension,
 }

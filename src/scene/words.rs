@@ -52,23 +52,27 @@ fn in_users_words(message: &str, got: Option<&serde_json::Value>) -> String {
 
 /// A short JSON text given on the command line (a compare pane) as a `T`, or what is wrong with
 /// it in the scene file's words, with the field it is at.
-pub fn from_json_in_words<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
-    let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| without_location(&e.to_string()))?;
-    deserialize_in_words(text, &value).map_err(|m| match m.path.as_str() {
-        "." => m.message,
-        path => format!("{path}: {}", m.message),
-    })
+pub fn from_json_in_words<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, Misfit> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| Misfit {
+        path: ".".into(),
+        line: e.line(),
+        column: e.column(),
+        message: without_location(&e.to_string()),
+    })?;
+    deserialize_in_words(text, &value)
 }
 
-/// Where `text` (parsed already as `value`) does not make the value asked for, and why.
-pub(super) struct Misfit {
+/// Where a JSON text does not make the value asked for, and why, in the scene file's words:
+/// said as `path: message` (the message alone for the whole).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{}", match self.path.as_str() { "." => self.message.clone(), path => format!("{path}: {}", self.message) })]
+pub struct Misfit {
     /// "objects[0].material.uv_scale", or "." for the whole.
-    pub(super) path: String,
-    pub(super) line: usize,
-    pub(super) column: usize,
+    pub path: String,
+    pub line: usize,
+    pub column: usize,
     /// In the file's words.
-    pub(super) message: String,
+    pub message: String,
 }
 
 pub(super) fn deserialize_in_words<T: serde::de::DeserializeOwned>(

@@ -297,7 +297,7 @@ fn scene_with(json: &SceneJson, typed: &[(&str, &str)]) -> Result<Scene, SweepEr
         // A preset's value is its name, whatever the material holds now.
         let value = match current {
             Value::Null => Value::String(text.to_string()),
-            current => value_like(current, text).map_err(error)?,
+            current => value_like(current, text).map_err(|e| error(e.to_string()))?,
         };
         edits.push(Edit {
             field: field.to_string(),

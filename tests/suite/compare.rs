@@ -344,7 +344,7 @@ fn a_pane_can_set_any_field_of_the_scene() {
         panes: vec![Pane::default(), bad],
         ..Compare::default()
     };
-    let e = compare.check(&scene).unwrap_err();
+    let e = compare.check(&scene).unwrap_err().to_string();
     assert!(e.starts_with("pane B: color_space=sepia"), "{e}");
 }
 

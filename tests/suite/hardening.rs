@@ -454,7 +454,7 @@ fn metadata_is_limited_once_for_writing_and_reading() {
         &Metadata::of_capture(&scene, dir.path(), &settings()),
     )
     .unwrap_err();
-    assert!(e.contains("too large to embed"), "{e}");
+    assert!(e.to_string().contains("too large to embed"), "{e}");
 }
 
 /// Item 3: a session file whose zoom factor winit would panic on (0, −1, NaN, 1e-9) is
@@ -615,7 +615,7 @@ fn a_png_that_panics_its_decoder_is_a_one_line_error() {
     let e = outcome
         .expect("decoding panicked")
         .expect_err("a damaged image");
-    assert!(e.contains("damaged"), "{e}");
+    assert!(e.to_string().contains("damaged"), "{e}");
 
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(&fixture, dir.path().join("bad.png")).unwrap();

@@ -47,8 +47,9 @@ pub fn load(
     progress: &dyn Fn(f32),
 ) -> Result<Model, MeshFileError> {
     let fail = MeshFileError::at(path);
-    MeshFormat::of(path).map_err(fail)?;
-    let bytes = crate::limits::read_file(path, MAX_MESH_FILE_BYTES).map_err(fail)?;
+    MeshFormat::of(path).map_err(|e| fail(e.to_string()))?;
+    let bytes =
+        crate::limits::read_file(path, MAX_MESH_FILE_BYTES).map_err(|e| fail(e.to_string()))?;
     progress(0.05);
     from_bytes(&bytes, path, options, progress)
 }
@@ -62,7 +63,7 @@ pub fn from_bytes(
     progress: &dyn Fn(f32),
 ) -> Result<Model, MeshFileError> {
     let fail = MeshFileError::at(path);
-    let format = MeshFormat::of(path).map_err(fail)?;
+    let format = MeshFormat::of(path).map_err(|e| fail(e.to_string()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let read = || match format {
         MeshFormat::Obj => obj::read_obj(bytes, dir, progress),
