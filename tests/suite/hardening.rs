@@ -131,8 +131,9 @@ fn devices_pipes_and_huge_files_are_refused_before_reading() {
             dir.path(),
         );
         assert_error(&out, &["pipe.json", "not a regular file"]);
+        // A bound against a hang (a read of the pipe would wait for ever), not a measure.
         assert!(
-            started.elapsed().as_secs() < 20,
+            started.elapsed().as_secs() < 120,
             "it did not wait on the pipe"
         );
         std::fs::write(

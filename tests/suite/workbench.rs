@@ -674,7 +674,8 @@ fn a_collapsed_viewport_draws_nothing_and_survives() {
 
 /// Runs frames until the background work (a capture, a save) is done.
 fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
-    for _ in 0..3000 {
+    let started = std::time::Instant::now();
+    while started.elapsed().as_secs() < HANG_SECONDS {
         harness.step();
         if !harness.state().busy() {
             break;
@@ -687,7 +688,8 @@ fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
 
 /// Runs frames until a scene opening in the background has opened (or failed).
 fn wait_for_opening(harness: &mut Harness<'static, Workbench>) {
-    for _ in 0..2000 {
+    let started = std::time::Instant::now();
+    while started.elapsed().as_secs() < HANG_SECONDS {
         if !harness.state().opening() {
             break;
         }
@@ -2112,18 +2114,19 @@ fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbi
     assert!(harness.state().view().inspector.pins.is_empty());
 }
 
-/// Steps the window until `done` holds (a file event and a reload on a thread), at most 5 s;
-/// returns how long it took.
-fn step_until(
-    harness: &mut Harness<'static, Workbench>,
-    done: impl Fn(&Workbench) -> bool,
-) -> std::time::Duration {
+/// How long [`step_until`] waits for a file event and a reload before it calls it a hang: a
+/// bound against hangs, not a measure (the reload's time is bench/shader_reload.sh's; a busy
+/// machine takes seconds).
+const HANG_SECONDS: u64 = 120;
+
+/// Steps the window until `done` holds (a file event and a reload on a thread).
+fn step_until(harness: &mut Harness<'static, Workbench>, done: impl Fn(&Workbench) -> bool) {
     let started = std::time::Instant::now();
     while !done(harness.state()) {
         let lab = harness.state().shader_lab();
         assert!(
-            started.elapsed().as_secs() < 5,
-            "not within 5 s: {:?} {} {:?}",
+            started.elapsed().as_secs() < HANG_SECONDS,
+            "not within {HANG_SECONDS} s: {:?} {} {:?}",
             lab.error,
             lab.reloading,
             harness.state().viewport_renders()
@@ -2134,7 +2137,6 @@ fn step_until(
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
     harness.run();
-    started.elapsed()
 }
 
 /// The viewport's image with the shader lab's window closed (it lies over the viewport).
@@ -2207,11 +2209,10 @@ fn the_shader_lab_reloads_each_save_shows_errors_and_keeps_the_last_good_shader(
     assert_ne!(without_specular, source);
     let renders = harness.state().viewport_renders().unwrap();
     std::fs::write(&scene_file, &without_specular).unwrap();
-    let took = step_until(&mut harness, |w| {
+    // The new image comes (how soon is bench/shader_reload.sh's to say).
+    step_until(&mut harness, |w| {
         w.shader_lab().error.is_none() && w.viewport_renders().unwrap() > renders
     });
-    eprintln!("from the save to the new image: {took:?}");
-    assert!(took.as_secs_f64() < 1.0, "{took:?}");
     let image = viewport_under_lab(&mut harness);
     assert!(highlight_pixels(&builtin) > 50);
     assert_eq!(highlight_pixels(&image), 0);
