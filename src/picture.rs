@@ -335,7 +335,9 @@ fn write_whole(
     let started = std::time::Instant::now();
     let bytes = match format {
         ImageFormat::Png => png_bytes(image, metadata).map_err(|e| encode_error(&e))?,
-        jpeg => crate::output::encode(image, jpeg).map_err(|e| encode_error(&e))?,
+        jpeg @ ImageFormat::Jpeg { .. } => {
+            crate::output::encode(image, jpeg).map_err(|e| encode_error(&e))?
+        }
     };
     let encoded = started.elapsed().as_secs_f64();
     let started = std::time::Instant::now();
@@ -360,7 +362,7 @@ pub fn save_copy(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), Picture
             out.commit()?;
             Ok(())
         }
-        jpeg => {
+        jpeg @ ImageFormat::Jpeg { .. } => {
             let metadata = read_metadata(file)?;
             check_jpeg_size(metadata.capture.width, metadata.capture.height)?;
             let image = read_image(file)?;

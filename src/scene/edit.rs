@@ -227,7 +227,7 @@ impl SceneJson {
                 // The JSON was made here: its line and column mean nothing to the person.
                 SceneError::Parse { message, .. } => message,
                 SceneError::Invalid { field, message, .. } => format!("{field}: {message}"),
-                other => other.to_string(),
+                read @ SceneError::Read { .. } => read.to_string(),
             };
             match edits.last() {
                 Some(edit) => value_error(edit, message),
