@@ -781,6 +781,13 @@ fn many_lights_scene(texture: String) -> Scene {
     scene.objects[2].material.specular = Vec3::new(0.2, 0.4, 1.0);
     scene.objects[2].material.shininess = 60.0;
     scene.objects[3].material.apply(Preset::Ruby);
+    // A new kind of light is tested here once the scene has one: it fails until then.
+    for kind in LightKind::ALL {
+        assert!(
+            scene.lights.iter().any(|l| l.on && l.kind == *kind),
+            "the scene has no {kind:?} light on"
+        );
+    }
     scene
 }
 

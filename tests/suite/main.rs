@@ -8,6 +8,7 @@ mod assets_and_shaders;
 mod capture;
 mod cli;
 mod compare;
+mod docs;
 mod gpu;
 mod hardening;
 mod inspect;

@@ -5,7 +5,7 @@
 //! Hashes depend on the adapter (rasterisation rules and float rounding differ between GPUs),
 //! so they are kept per adapter in `tests/fixtures/pixel_hashes.txt`. An adapter with none
 //! recorded fails with the line to run: `LIGHTBENCH_RECORD_HASHES=1 cargo test --test
-//! pixels_unchanged` records them (do that on code whose pixels are known good).
+//! suite pixels_unchanged::` records them (do that on code whose pixels are known good).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -234,7 +234,7 @@ fn the_pixels_are_what_they_were_before_the_restructuring() {
     }
     let Some(expected) = recorded.get(&adapter) else {
         panic!(
-            "no pixel hashes recorded for the adapter {adapter:?} (recorded: {:?}); on known-good code run LIGHTBENCH_RECORD_HASHES=1 cargo test --test pixels_unchanged",
+            "no pixel hashes recorded for the adapter {adapter:?} (recorded: {:?}); on known-good code run LIGHTBENCH_RECORD_HASHES=1 cargo test --test suite pixels_unchanged::",
             recorded.keys().collect::<Vec<_>>()
         );
     };
