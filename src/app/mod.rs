@@ -17,7 +17,7 @@ mod input;
 pub mod inspector;
 mod layout;
 mod loading;
-mod lobe;
+pub mod lobe;
 mod navigation;
 mod panels;
 mod pictures;

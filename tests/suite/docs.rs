@@ -90,7 +90,9 @@ fn the_readme_is_a_front_door_to_the_manual() {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let lines = readme.lines().count();
     assert!(lines <= 200, "README.md has {lines} lines");
-    let commands = readme.find("## The two commands").expect("the two commands");
+    let commands = readme
+        .find("## The two commands")
+        .expect("the two commands");
     let tour = readme.find("## A five-minute tour").expect("a tour");
     assert!(commands < tour, "the two commands come first");
     assert!(readme[commands..tour].contains("cargo run --release"));

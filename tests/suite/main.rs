@@ -1,5 +1,6 @@
 //! Every test of lightbench but the memory test (`tests/memory.rs`, a process of its own so
-//! that only it is counted), in one binary: one link of the GPU and window stack, not sixteen.
+//! that only it is counted), in one binary: one link of the GPU and window stack, not sixteen
+//! (the library and the binary have no test binaries of their own: `test = false`).
 //! Each module is what one binary was; run one with `cargo test --test suite NAME::`.
 
 mod common;
@@ -14,10 +15,12 @@ mod hardening;
 mod inspect;
 mod layers;
 mod lights;
+mod lobe;
 mod mesh_files;
 mod meshes;
 mod pixels_unchanged;
 mod properties;
+mod quality;
 mod scene_file;
 mod sweep;
 mod workbench;
