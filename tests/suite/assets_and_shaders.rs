@@ -160,22 +160,16 @@ fn rust_numbers<T: serde::Serialize>(
     table
 }
 
-/// The shader's `MODE_*` constants are the Rust table's GPU numbers, one for one: a mode added
-/// on one side only, or numbered differently, fails here.
+/// The shader's `MODE_*` and `LIGHT_*` constants are the Rust tables' GPU numbers, one for one:
+/// a mode or a light kind added on one side only, or numbered differently, fails here (the
+/// `LIGHT_COUNT` override is no kind, and no constant).
 #[test]
-fn the_shaders_mode_numbers_are_the_rust_tables() {
-    use lightbench::scene::Shading;
+fn the_shaders_mode_and_light_kind_numbers_are_the_rust_tables() {
+    use lightbench::scene::{LightKind, Shading};
     assert_eq!(
         shader_constants("MODE_"),
         rust_numbers("MODE_", Shading::ALL, |mode| mode.info().gpu_index)
     );
-}
-
-/// The same for the light kinds: `LIGHT_POINT`, `LIGHT_DIRECTIONAL`, `LIGHT_SPOT` (and not the
-/// `LIGHT_COUNT` override, which is no kind).
-#[test]
-fn the_shaders_light_kind_numbers_are_the_rust_tables() {
-    use lightbench::scene::LightKind;
     assert_eq!(
         shader_constants("LIGHT_"),
         rust_numbers("LIGHT_", LightKind::ALL, |kind| kind.gpu_index())
