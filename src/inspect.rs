@@ -36,8 +36,8 @@ pub struct LightPart {
     /// The light's index in the scene's list.
     pub light: usize,
     pub kind: LightKind,
-    /// Its diffuse colour as stored, for the arrows and the panel.
-    pub color: [u8; 3],
+    /// Its diffuse colour Ld in the working colour space, 0..1, as every colour here is.
+    pub color: Vec3,
     pub l: Vec3,
     /// "R" (Phong) or "H" (Blinn-Phong).
     pub mirror_name: &'static str,
@@ -63,7 +63,8 @@ pub struct Inspection {
     pub object: usize,
     /// "Sphere 2", as the panels name it.
     pub object_label: String,
-    /// The material's preset name, the file's material name, or "custom".
+    /// The material's preset name, "Course" for the course's, the file's material name, or
+    /// "custom".
     pub material: String,
     pub shading: Shading,
     pub color_space: ColorSpace,
@@ -235,7 +236,7 @@ pub fn inspect(
             LightPart {
                 light: index,
                 kind: source.kind,
-                color: scene.lights[index].diffuse.0,
+                color: source.diffuse,
                 l: at_pixel.l,
                 mirror_name: if blinn { "H" } else { "R" },
                 mirror: at_pixel.mirror,
@@ -364,9 +365,7 @@ fn material_name(
         Some(file) if from_file && !file.name.is_empty() => {
             format!("{} (from the file)", file.name)
         }
-        _ => material
-            .matching_preset()
-            .map_or_else(|| "custom".to_string(), |p| p.label()),
+        _ => material.reflectance_name(),
     }
 }
 

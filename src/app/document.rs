@@ -83,14 +83,17 @@ impl Document {
     }
 
     /// Saves the scene; textures and meshes inside the file's folder are stored relative to it.
+    /// The undo history stays: its steps name their files as the saved scene does.
     pub fn save(&mut self, path: &Path) -> Outcome {
         let dir = path.parent().unwrap_or(Path::new("."));
-        let scene = self.scene.with_file_paths(&self.base_dir(), Some(dir));
+        let base_dir = self.base_dir();
+        let relative_to_file = |scene: &Scene| scene.with_file_paths(&base_dir, Some(dir));
+        let scene = relative_to_file(&self.scene);
         match crate::output::write_atomically(path, scene.to_json().as_bytes()) {
             Ok(()) => {
                 self.scene = scene;
+                self.history.rewrite(relative_to_file);
                 self.path = Some(path.to_path_buf());
-                self.history = History::new(&self.scene, &self.compare);
                 Ok(format!("Saved {}", path.display()))
             }
             Err(e) => Err(format!("Cannot save the scene: {e}")),
@@ -119,12 +122,13 @@ impl Document {
         Ok(format!("Texture {} ({width}x{height})", path.display()))
     }
 
-    /// Takes back the last edit; whether there was one.
-    pub fn undo(&mut self) -> bool {
+    /// Takes back the last edit; what it changed, if there was one.
+    pub fn undo(&mut self) -> Option<String> {
         self.history.undo(&mut self.scene, &mut self.compare)
     }
 
-    pub fn redo(&mut self) -> bool {
+    /// Makes the last edit taken back again; what it changes, if there was one.
+    pub fn redo(&mut self) -> Option<String> {
         self.history.redo(&mut self.scene, &mut self.compare)
     }
 

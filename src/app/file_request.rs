@@ -69,7 +69,28 @@ const CAPTURES: &[Filter] = &[
     },
 ];
 
+/// What kind of file a request is for: each kind's dialogs start in the folder the last one of
+/// that kind was chosen in (a scene is not looked for in the shader lab's folder).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FileKind {
+    Scene,
+    Texture,
+    Mesh,
+    Picture,
+    ShaderFolder,
+}
+
 impl FileRequest {
+    pub fn kind(&self) -> FileKind {
+        match self {
+            FileRequest::OpenScene | FileRequest::SaveScene { .. } => FileKind::Scene,
+            FileRequest::LoadTexture { .. } => FileKind::Texture,
+            FileRequest::AddMesh => FileKind::Mesh,
+            FileRequest::SaveCapture { .. } | FileRequest::SaveAllCaptures => FileKind::Picture,
+            FileRequest::ShaderFolder => FileKind::ShaderFolder,
+        }
+    }
+
     pub fn spec(&self) -> DialogSpec {
         let (title, pick, filters, suggested) = match self {
             FileRequest::OpenScene => ("Open scene", Pick::Open, SCENES, None),

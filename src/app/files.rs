@@ -2,12 +2,13 @@
 //! where it cannot. Each [`FileRequest`] is one purpose (its dialog's title, filters and kind);
 //! what is done with the file chosen is the workbench's (`Workbench::file_chosen`).
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use super::Workbench;
 use super::file_dialog::{DialogEnd, OwnDialog};
-use super::file_request::{DialogSpec, FileRequest, Pick};
+use super::file_request::{DialogSpec, FileKind, FileRequest, Pick};
 
 /// Said when a file dialog was cancelled.
 pub const NO_FILE_CHOSEN: &str = "No file chosen";
@@ -102,8 +103,8 @@ pub struct Files {
     /// The desktop's dialog could not be shown: lightbench's own is used from then on.
     native_failed: bool,
     own: Option<OwnDialog>,
-    /// Where the last file was chosen (dialogs start there).
-    last_folder: Option<PathBuf>,
+    /// Where the last file of each kind was chosen (its dialogs start there).
+    last_folders: HashMap<FileKind, PathBuf>,
 }
 
 /// How asking for a file ended.
@@ -125,20 +126,21 @@ impl Files {
             dialogs,
             native_failed: false,
             own: None,
-            last_folder: None,
+            last_folders: HashMap::new(),
         }
     }
 
-    /// Asks for a file for `request`, starting in the last folder used (else `near`'s folder,
-    /// else the working folder).
+    /// Asks for a file for `request`, starting in the folder the last file of its kind was
+    /// chosen in (else `near`'s folder, else the working folder).
     pub fn ask(&mut self, request: FileRequest, near: Option<&Path>) -> Asked {
         let spec = request.spec();
-        let folder = self.start_folder(near);
+        let kind = request.kind();
+        let folder = self.start_folder(kind, near);
         let mut first = None;
         if !self.native_failed {
             match self.dialogs.ask(&spec, &folder) {
                 Answer::Chosen(path) => {
-                    self.remember(&path, spec.pick);
+                    self.remember(kind, &path, spec.pick);
                     return Asked::Now(Ended::Chosen(request, path));
                 }
                 Answer::Cancelled => return Asked::Now(Ended::Cancelled),
@@ -159,10 +161,12 @@ impl Files {
     pub fn show(&mut self, ctx: &egui::Context) -> Option<Ended> {
         let end = self.own.as_mut()?.show(ctx)?;
         let own = self.own.take()?;
+        let own_pick = own.spec().pick;
         Some(match end {
             DialogEnd::Chosen(path) => {
-                self.remember(&path, own.spec().pick);
-                Ended::Chosen(own.into_request(), path)
+                let request = own.into_request();
+                self.remember(request.kind(), &path, own_pick);
+                Ended::Chosen(request, path)
             }
             DialogEnd::Cancelled => Ended::Cancelled,
         })
@@ -173,21 +177,25 @@ impl Files {
         self.own.is_some()
     }
 
-    fn start_folder(&self, near: Option<&Path>) -> PathBuf {
+    fn start_folder(&self, kind: FileKind, near: Option<&Path>) -> PathBuf {
         let near = near.and_then(Path::parent).filter(|p| p.is_dir());
-        self.last_folder
-            .clone()
+        self.last_folders
+            .get(&kind)
+            .cloned()
             .filter(|p| p.is_dir())
             .or_else(|| near.map(Path::to_path_buf))
             .or_else(|| std::env::current_dir().ok())
             .unwrap_or_else(|| PathBuf::from("/"))
     }
 
-    fn remember(&mut self, chosen: &Path, pick: Pick) {
-        self.last_folder = match pick {
+    fn remember(&mut self, kind: FileKind, chosen: &Path, pick: Pick) {
+        let folder = match pick {
             Pick::Folder => Some(chosen.to_path_buf()),
             Pick::Open | Pick::Save => chosen.parent().map(Path::to_path_buf),
         };
+        if let Some(folder) = folder {
+            self.last_folders.insert(kind, folder);
+        }
     }
 }
 

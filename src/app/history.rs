@@ -62,6 +62,72 @@ fn with_view_of(mut scene: Scene, view: &Scene) -> Scene {
     scene
 }
 
+/// What differs between two steps, in a person's words: "Sphere 2: material.shininess",
+/// "Light 2 added", "shading", "the compare panes".
+fn what_changed(before: &Snapshot, after: &Snapshot) -> String {
+    use serde_json::Value;
+    let json = |scene: &Scene| serde_json::to_value(scene).unwrap_or(Value::Null);
+    let (a, b) = (json(&before.scene), json(&after.scene));
+    // The name of item `i` of a list: "Sphere 2", "Light 1".
+    let name = |list: &str, i: usize, scene: &Scene| match list {
+        "objects" => scene
+            .objects
+            .get(i)
+            .map_or(format!("object {}", i + 1), |o| {
+                format!("{} {}", o.shape.kind().label(), i + 1)
+            }),
+        _ => format!("Light {}", i + 1),
+    };
+    // The first path where two values differ, below `at`.
+    fn first_difference(a: &Value, b: &Value, at: String) -> Option<String> {
+        match (a, b) {
+            (Value::Object(x), Value::Object(y)) => x
+                .iter()
+                .filter_map(|(k, v)| {
+                    let here = if at.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{at}.{k}")
+                    };
+                    match y.get(k) {
+                        Some(w) => first_difference(v, w, here),
+                        None => Some(here),
+                    }
+                })
+                .next()
+                .or_else(|| {
+                    y.keys().find(|k| !x.contains_key(*k)).map(|k| {
+                        if at.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{at}.{k}")
+                        }
+                    })
+                }),
+            _ if a == b => None,
+            _ => Some(at),
+        }
+    }
+    for list in ["objects", "lights"] {
+        let (x, y) = (a[list].as_array(), b[list].as_array());
+        let (Some(x), Some(y)) = (x, y) else { continue };
+        let first = (0..x.len().max(y.len())).find(|&i| x.get(i) != y.get(i));
+        let Some(i) = first else { continue };
+        return match (x.len(), y.len()) {
+            (n, m) if m > n => format!("{} added", name(list, i, &after.scene)),
+            (n, m) if m < n => format!("{} removed", name(list, i, &before.scene)),
+            _ => match first_difference(&x[i], &y[i], String::new()) {
+                Some(field) => format!("{}: {field}", name(list, i, &after.scene)),
+                None => name(list, i, &after.scene),
+            },
+        };
+    }
+    match first_difference(&a, &b, String::new()) {
+        Some(field) => field,
+        None => "the compare panes".into(),
+    }
+}
+
 impl History {
     pub fn new(scene: &Scene, compare: &Compare) -> History {
         History {
@@ -104,27 +170,39 @@ impl History {
         !self.redo.is_empty()
     }
 
-    /// Steps back one edit; true if there was one.
-    pub fn undo(&mut self, scene: &mut Scene, compare: &mut Compare) -> bool {
+    /// Steps back one edit; what it changed, if there was one.
+    pub fn undo(&mut self, scene: &mut Scene, compare: &mut Compare) -> Option<String> {
         // An edit still in progress is recorded first, so undo takes back exactly that.
         self.record(scene, compare, false);
-        let Some(previous) = self.undo.pop() else {
-            return false;
-        };
-        self.redo
-            .push(std::mem::replace(&mut self.committed, previous));
+        let previous = self.undo.pop()?;
+        let undone = std::mem::replace(&mut self.committed, previous);
+        let said = what_changed(&self.committed, &undone);
+        self.redo.push(undone);
         self.restore(scene, compare);
-        true
+        Some(said)
     }
 
-    /// Steps forward one undone edit; true if there was one.
-    pub fn redo(&mut self, scene: &mut Scene, compare: &mut Compare) -> bool {
-        let Some(next) = self.redo.pop() else {
-            return false;
-        };
+    /// Steps forward one undone edit; what it changes, if there was one.
+    pub fn redo(&mut self, scene: &mut Scene, compare: &mut Compare) -> Option<String> {
+        let next = self.redo.pop()?;
+        let said = what_changed(&self.committed, &next);
         self.undo.push(std::mem::replace(&mut self.committed, next));
         self.restore(scene, compare);
-        true
+        Some(said)
+    }
+
+    /// Every scene kept, the one now included, as `rewrite` makes it: a save that names the
+    /// scene's files relative to its new folder names them so in every step too, so that
+    /// undoing after a save finds the same files. Records nothing.
+    pub fn rewrite(&mut self, rewrite: impl Fn(&Scene) -> Scene) {
+        for snapshot in self
+            .undo
+            .iter_mut()
+            .chain(&mut self.redo)
+            .chain(std::iter::once(&mut self.committed))
+        {
+            snapshot.scene = rewrite(&snapshot.scene);
+        }
     }
 
     fn restore(&self, scene: &mut Scene, compare: &mut Compare) {

@@ -18,6 +18,7 @@ impl Workbench {
         ];
         let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
         let picture = KeyboardShortcut::new(Modifiers::COMMAND, Key::P);
+        let quit = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
         // Redo first: Ctrl+Shift+Z also matches Ctrl+Z when shift is ignored.
         if redo
             .iter()
@@ -29,6 +30,10 @@ impl Workbench {
         }
         if ctx.input_mut(|i| i.consume_shortcut(&picture)) {
             self.take_picture(ctx);
+        }
+        // Closing saves the session, as the window's close button does.
+        if ctx.input_mut(|i| i.consume_shortcut(&quit)) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
     }
 

@@ -311,7 +311,9 @@ impl Inspector {
             add(format!("N{n}"), Color32::WHITE, i.normal);
             add(format!("V{n}"), Color32::from_rgb(120, 220, 120), i.view);
             for light in &i.lights {
-                let [r, g, b] = light.color;
+                // Shown as the image shows colours: stored (sRGB-encoded in linear).
+                let stored = crate::shading::to_stored(light.color, i.color_space);
+                let [r, g, b] = stored.to_array().map(|c| (c * 255.0).round() as u8);
                 let color = Color32::from_rgb(r.max(60), g.max(60), b.max(60));
                 let tag = if i.lights.len() > 1 {
                     format!("{}", light.light + 1)

@@ -53,11 +53,32 @@ impl Workbench {
                 section("Compare").show(ui, |ui| {
                     panels::compare_ui(ui, &mut doc.compare, &doc.scene, selected)
                 });
-                if let Some(a) = section("Objects")
-                    .show(ui, |ui| panels::objects_ui(ui, &mut doc.scene, selected))
+                let [w, h] = self.view.viewport_px.map(|s| s.max(1) as f32);
+                let count = doc.scene.objects.len();
+                let objects = section("Objects").show(ui, |ui| {
+                    panels::objects_ui(ui, &mut doc.scene, selected, w / h)
+                });
+                // A folded panel keeps nothing in place: its header stands for its buttons.
+                let (objects_action, objects_at) = objects
                     .body_returned
-                    .flatten()
-                {
+                    .unwrap_or((None, objects.header_response.rect.top()));
+                // Added: the add buttons stay where they are, whatever opens above them in the
+                // next frames (the new object's row, its material).
+                match self.keep_objects_at.take() {
+                    Some((was, _)) if (objects_at - was).abs() > 0.5 => {
+                        ui.scroll_with_delta(egui::vec2(0.0, was - objects_at));
+                        ui.ctx().request_repaint();
+                    }
+                    Some((was, frames)) if frames > 0 => {
+                        self.keep_objects_at = Some((was, frames - 1));
+                    }
+                    _ => {}
+                }
+                if doc.scene.objects.len() > count {
+                    self.keep_objects_at = Some((objects_at, 3));
+                    ui.ctx().request_repaint();
+                }
+                if let Some(a) = objects_action {
                     action = Some(a);
                 }
                 let viewport_px = self.view.viewport_px;
@@ -76,6 +97,10 @@ impl Workbench {
                         self.ask_for_file(FileRequest::LoadTexture { object: i })
                     }
                     Some(PanelAction::AddMesh) => self.ask_for_file(FileRequest::AddMesh),
+                    Some(PanelAction::Removed(name)) => {
+                        self.view.selected = None;
+                        self.report(Ok(format!("Removed {name}: Ctrl+Z brings it back")));
+                    }
                     None => {}
                 }
                 if let Some(request) = request {

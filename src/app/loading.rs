@@ -180,6 +180,9 @@ impl Workbench {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         let scene = &mut self.document.scene;
+        // In view, on no other object (a fitted mesh fills the unit box).
+        let [w, h] = self.view.viewport_px.map(|s| s.max(1) as f32);
+        object.position = scene.free_place(&object.shape, w / h);
         scene.objects.push(object);
         self.view.selected = Some(scene.objects.len() - 1);
         let mut said = format!(

@@ -150,13 +150,18 @@ pub fn angle_range(curves: &[Curve], fit: bool) -> f32 {
     }
 }
 
+/// How far past its range the angle axis runs, so that the label at its end is drawn.
+const AXIS_MARGIN: f64 = 1.03;
+
 /// Grid steps that label useful angles over 0..`range`.
 pub fn angle_steps(range: f32) -> [f64; 3] {
     match range {
         r if r <= 6.0 => [0.25, 1.0, 5.0],
         r if r <= 20.0 => [1.0, 5.0, 10.0],
         r if r <= 45.0 => [1.0, 5.0, 15.0],
-        _ => [5.0, 15.0, 45.0],
+        // Labelled every 30°: 0, 30, 60 and 90 (the axis runs a little past 90 so that its
+        // last label shows).
+        _ => [5.0, 15.0, 30.0],
     }
 }
 
@@ -182,9 +187,17 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, fit: &mut 
         .x_axis_label("degrees from the mirror direction R")
         .y_axis_label("specular / Ls")
         .show(ui, |plot| {
-            plot.set_plot_bounds_x(0.0..=range as f64);
+            plot.set_plot_bounds_x(0.0..=range as f64 * AXIS_MARGIN);
             plot.set_plot_bounds_y(0.0..=1.05);
-            for curve in curves.iter().filter(|c| c.has_highlight()) {
+            // Each curve's half-intensity marker its own shape: two panes' markers at nearly the
+            // same angle (n 400 and 1000 on the whole axis) stay told apart.
+            let shapes = [
+                MarkerShape::Diamond,
+                MarkerShape::Circle,
+                MarkerShape::Square,
+                MarkerShape::Up,
+            ];
+            for (i, curve) in curves.iter().enumerate().filter(|(_, c)| c.has_highlight()) {
                 let points: Vec<[f64; 2]> = (0..=360)
                     .map(|k| {
                         let angle = k as f32 * range / 360.0;
@@ -195,7 +208,7 @@ pub fn lobe_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, fit: &mut 
                 plot.line(Line::new(&curve.key, points).color(curve.colour).width(2.0));
                 plot.points(
                     Points::new(&curve.key, vec![[curve.half_deg as f64, 0.5]])
-                        .shape(MarkerShape::Diamond)
+                        .shape(shapes[i % shapes.len()])
                         .radius(4.0)
                         .color(curve.colour),
                 );

@@ -80,6 +80,13 @@ struct Session {
     quality: quality::ViewportQuality,
     #[serde(default)]
     show_frame_time: bool,
+    /// Whether the gallery's strip shows its thumbnails.
+    #[serde(default = "shown")]
+    gallery_open: bool,
+}
+
+fn shown() -> bool {
+    true
 }
 
 const SESSION_KEY: &str = "lightbench session";
@@ -126,6 +133,10 @@ pub struct Workbench {
     forget_history_when_open: bool,
     /// Making the pipelines at start (warm start), on a thread of its own.
     warm_up: Option<std::thread::JoinHandle<()>>,
+    /// Where the Objects panel's header was when an object was added: the panels scroll so
+    /// that it stays there (the new object's material opening above would push it down, and
+    /// put another button under the pointer).
+    keep_objects_at: Option<(f32, u32)>,
     /// Woken by background work.
     ctx: egui::Context,
     /// `--stats`: the frame's stages, printed once a second.
@@ -158,8 +169,10 @@ impl Workbench {
             _ => None,
         };
         let mut view = View::default();
+        let mut gallery_open = true;
         let document = match saved.filter(|s| s.scene.validate().is_ok()) {
             Some(session) => {
+                gallery_open = session.gallery_open;
                 view.msaa = if session.msaa == 1 { 1 } else { 4 };
                 view.quality.setting = session.quality;
                 view.show_frame_time = session.show_frame_time;
@@ -185,7 +198,8 @@ impl Workbench {
         if let Some(quality) = options.quality {
             view.quality.setting = quality;
         }
-        let (gallery, problem) = Gallery::open(options.captures_dir);
+        let (mut gallery, problem) = Gallery::open(options.captures_dir);
+        gallery.strip_open = gallery_open;
         let mut app = Workbench {
             document,
             view,
@@ -202,6 +216,7 @@ impl Workbench {
             mesh_load: None,
             forget_history_when_open: false,
             warm_up: None,
+            keep_objects_at: None,
             ctx: cc.egui_ctx.clone(),
             stats: options
                 .stats
@@ -269,6 +284,9 @@ impl Workbench {
     }
     pub fn gallery(&self) -> &Gallery {
         &self.gallery
+    }
+    pub fn gallery_mut(&mut self) -> &mut Gallery {
+        &mut self.gallery
     }
     pub fn picture_settings_mut(&mut self) -> &mut PictureSettings {
         &mut self.gallery.settings
@@ -351,15 +369,19 @@ impl Workbench {
         self.report(outcome);
     }
 
+    /// Takes back the last edit, and says what it was.
     pub fn undo(&mut self) {
-        if self.document.undo() {
+        if let Some(what) = self.document.undo() {
             self.view.keep_selection_in(&self.document.scene);
+            self.report(Ok(format!("Undone: {what} (Ctrl+Shift+Z redoes it)")));
         }
     }
 
+    /// Makes the last edit taken back again, and says what it was.
     pub fn redo(&mut self) {
-        if self.document.redo() {
+        if let Some(what) = self.document.redo() {
             self.view.keep_selection_in(&self.document.scene);
+            self.report(Ok(format!("Redone: {what}")));
         }
     }
 
@@ -389,6 +411,7 @@ impl eframe::App for Workbench {
         };
         let render = self.times.take_render();
         let ctx = ui.ctx().clone();
+        let selection = (self.view.selected, self.view.selected_light);
         self.shortcuts(&ctx);
         self.dropped_files(&ctx);
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
@@ -437,10 +460,15 @@ impl eframe::App for Workbench {
         }
         // A drag is one edit: record it when the button is released. An error said before it
         // is about something else now: it goes.
-        if self.document.record(ctx.input(|i| i.pointer.any_down()))
-            && self.status.as_ref().is_some_and(|s| s.is_error)
-        {
+        let edited = self.document.record(ctx.input(|i| i.pointer.any_down()));
+        if edited && self.status.as_ref().is_some_and(|s| s.is_error) {
             self.status = None;
+        }
+        // An edit made by a control drawn after what shows it (a light added below the list
+        // of lights, a new selection) shows in the next frame: ask for it now, not at the
+        // pointer's next move.
+        if edited || selection != (self.view.selected, self.view.selected_light) {
+            ctx.request_repaint();
         }
         self.count_frame(started, render, frame.info().cpu_usage);
     }
@@ -459,6 +487,7 @@ impl eframe::App for Workbench {
             compare: doc.compare.clone(),
             quality: self.view.quality.setting,
             show_frame_time: self.view.show_frame_time,
+            gallery_open: self.gallery.strip_open,
         };
         eframe::set_value(storage, SESSION_KEY, &session);
     }

@@ -250,18 +250,3 @@ pub fn drag_light(scene: &Scene, rect: Rect, pos: Pos2, light: &mut Light) {
         }
     }
 }
-
-/// The corners of an object's bounding box in world space, for the selection outline.
-pub fn bounding_box(scene: &Scene, index: usize) -> [Vec3; 8] {
-    let object = &scene.objects[index];
-    let half = object.shape.half_extents();
-    let world = object.world_from_object();
-    std::array::from_fn(|i| {
-        let corner = Vec3::new(
-            if i & 1 == 0 { -half.x } else { half.x },
-            if i & 2 == 0 { -half.y } else { half.y },
-            if i & 4 == 0 { -half.z } else { half.z },
-        );
-        world.transform_point3(corner)
-    })
-}

@@ -461,7 +461,7 @@ impl View {
     ) {
         let painter = ui.painter_at(rect);
         if let Some(i) = self.selected.filter(|&i| i < scene.objects.len()) {
-            let corners = navigation::bounding_box(scene, i);
+            let corners = scene.objects[i].world_corners();
             let models = meshes.of_scene(scene, base_dir, false);
             let caster = crate::mesh::Caster::new(scene, &models);
             let stroke = Stroke::new(1.5, Color32::from_rgb(80, 200, 255));

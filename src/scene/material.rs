@@ -149,6 +149,25 @@ impl Material {
         };
     }
 
+    /// Whether these are the course's reflectances: Ka = Kd = Ks = 1 and n 20.
+    pub fn is_course(&self) -> bool {
+        let course = Material::of(Surface::default());
+        self.ambient == course.ambient
+            && self.diffuse == course.diffuse
+            && self.specular == course.specular
+            && self.shininess == course.shininess
+    }
+
+    /// What the panels and the inspector call these reflectances: the preset whose Ka, Kd, Ks
+    /// and n they are, "Course" for the course's, else "custom".
+    pub fn reflectance_name(&self) -> String {
+        match self.matching_preset() {
+            Some(preset) => preset.label(),
+            None if self.is_course() => "Course".into(),
+            None => "custom".into(),
+        }
+    }
+
     /// The preset whose Ka, Kd, Ks and n these are, if any (the panel shows its name).
     pub fn matching_preset(&self) -> Option<Preset> {
         Preset::ALL.iter().copied().find(|p| {

@@ -8,7 +8,7 @@
 //!
 //! One file a concept: [`camera`] (the view and its matrices), [`light`] and [`material`] (one
 //! table each), [`mode`] (the shading modes' table, colour spaces, normal sources),
-//! [`object`] (the object kinds' table), [`source`] (what a scene names outside itself),
+//! [`object`] (the object kinds' table), [`place`] (where a new object goes), [`source`] (what a scene names outside itself),
 //! [`validate`] (every range), [`file`] (the file format and its migrations), [`words`] (errors
 //! in the file's words) and [`edit`] (one field of a scene set to a value: sweeps, compare panes).
 
@@ -19,6 +19,7 @@ mod light;
 mod material;
 mod mode;
 mod object;
+mod place;
 mod source;
 mod validate;
 mod words;

@@ -536,3 +536,48 @@ fn a_mesh_with_its_files_materials_takes_values_over_them() {
         assert!(e.contains(words), "{bad}: {e}");
     }
 }
+
+/// A new object of any kind is placed in view of the course's camera (a 16:9 view), its box
+/// apart from every other object's, and as near the camera's target as that allows.
+#[test]
+fn a_new_object_is_placed_in_view_on_no_other_object() {
+    use lightbench::scene::ShapeKind;
+    let scene = Scene::default();
+    let aspect = 16.0 / 9.0;
+    for &kind in ShapeKind::ALL {
+        let shape = kind.default_shape();
+        let place = scene.free_place(&shape, aspect);
+        let mut object = lightbench::scene::Object::new(kind, place, Surface::default());
+        object.shape = shape;
+        let (lo, hi) = object.world_bounds();
+        for other in &scene.objects {
+            let (a, b) = other.world_bounds();
+            let depth = hi.min(b) - lo.max(a);
+            assert!(
+                depth.min_element() <= 1e-3,
+                "{kind:?} at {place} overlaps {:?}",
+                (a, b)
+            );
+        }
+        // Wholly in view, but for a plane larger than the view: its middle, then.
+        let clip = scene.camera.clip_from_world(aspect);
+        let in_view = |p: glam::Vec3| {
+            let ndc = clip.project_point3(p);
+            ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0
+        };
+        if kind == ShapeKind::Plane {
+            assert!(in_view(place), "{kind:?} at {place}");
+        } else {
+            for corner in object.world_corners() {
+                assert!(in_view(corner), "{kind:?} at {place}: {corner}");
+            }
+        }
+        // Near the target, but for the plane, which crosses every object near it.
+        if kind != ShapeKind::Plane {
+            assert!(
+                place.distance(scene.camera.target) < 6.0,
+                "{kind:?} at {place}"
+            );
+        }
+    }
+}

@@ -13,11 +13,13 @@ use lightbench::app::{Answer, DialogSpec, FileDialogs, Options, Workbench};
 use lightbench::render::{Gpu, Renderer};
 use lightbench::scene::{Scene, Shading};
 
-/// Answers the file dialogs from a script; records the titles of the dialogs asked for.
+/// Answers the file dialogs from a script; records the titles of the dialogs asked for, and
+/// the folder each started in.
 #[derive(Clone, Default)]
 struct Scripted {
     answers: Arc<Mutex<Vec<Answer>>>,
     asked: Arc<Mutex<Vec<String>>>,
+    folders: Arc<Mutex<Vec<PathBuf>>>,
 }
 
 impl Scripted {
@@ -34,8 +36,9 @@ impl Scripted {
 }
 
 impl FileDialogs for Scripted {
-    fn ask(&mut self, spec: &DialogSpec, _folder: &Path) -> Answer {
+    fn ask(&mut self, spec: &DialogSpec, folder: &Path) -> Answer {
         self.asked.lock().unwrap().push(spec.title.to_string());
+        self.folders.lock().unwrap().push(folder.to_path_buf());
         let mut answers = self.answers.lock().unwrap();
         if answers.is_empty() {
             Answer::Cancelled
@@ -956,11 +959,24 @@ fn without_the_desktop_s_dialog_lightbench_s_own_saves_opens_and_asks_before_rep
     wait_for_picture(&mut harness);
     assert!(sub.join("all/capture-001.png").exists());
 
-    // Opening: it starts in the last folder (the one just made); a click on a file and Open.
+    // Opening: a scene's dialog starts in the last folder a scene was chosen in (none yet,
+    // and not the pictures' one); the folder typed goes there, then a click on a file and
+    // Open.
     let mut scene = Scene::default();
     scene.objects[0].material.shininess = 77.0;
     std::fs::write(sub.join("all/mine.json"), scene.to_json()).unwrap();
     harness.get_by_label("Open scene…").click();
+    harness.run();
+    assert_ne!(
+        harness.get_by_label("Folder").value().as_deref(),
+        Some(sub.join("all").display().to_string().as_str()),
+        "a scene is not looked for where the pictures went"
+    );
+    harness
+        .get_by_label("File name")
+        .set_text_value_accesskit(&sub.join("all").display().to_string());
+    harness.run();
+    harness.get_by_label("Open").click();
     harness.run();
     harness.get_by_label("mine.json").click();
     harness.run();
@@ -2645,4 +2661,338 @@ fn at_1280x720_every_control_can_be_reached() {
         reached += 1;
     }
     assert!(reached > 30, "{reached}");
+}
+
+/// Saving touches no history: an edit made before a save is undone after it (Undo stays
+/// enabled), and a texture named relative to the old folder is still found once the scene's
+/// file is elsewhere, in the steps undone too.
+#[test]
+fn saving_a_scene_keeps_its_undo_history() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("tex")).unwrap();
+    std::fs::create_dir_all(dir.path().join("other")).unwrap();
+    image::RgbaImage::from_pixel(4, 4, image::Rgba([200, 40, 40, 255]))
+        .save(dir.path().join("tex/red.png"))
+        .unwrap();
+    let opened = dir.path().join("scene.json");
+    std::fs::write(
+        &opened,
+        r#"{"objects": [{"kind": "sphere", "material": {"texture": "tex/red.png"}}]}"#,
+    )
+    .unwrap();
+    let dialogs = Scripted::default();
+    let mut harness = workbench(dialogs.clone());
+    dialogs.answer(Some(opened));
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    wait_for_opening(&mut harness);
+    harness.get_by_label("Gouraud").click();
+    harness.run();
+    dialogs.answer(Some(dir.path().join("other/saved.json")));
+    harness.get_by_label("Save scene…").click();
+    harness.run();
+    assert!(
+        harness.state().status().unwrap().text.starts_with("Saved"),
+        "{:?}",
+        harness.state().status()
+    );
+    // The texture, named from the new file's folder (outside it: absolute).
+    let red = std::path::absolute(dir.path().join("tex/red.png")).unwrap();
+    let named = |harness: &Harness<'static, Workbench>| match &harness.state().scene().objects[0]
+        .material
+        .surface
+    {
+        lightbench::scene::Surface::Texture(path) => PathBuf::from(path),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(named(&harness), red);
+    harness.get_by_label("Undo").click();
+    harness.run();
+    assert_eq!(
+        harness.state().scene().shading,
+        Shading::Phong,
+        "undone after the save"
+    );
+    assert_eq!(
+        named(&harness),
+        red,
+        "the undone step names the file as the saved scene does"
+    );
+    harness.get_by_label("Redo").click();
+    harness.run();
+    assert_eq!(harness.state().scene().shading, Shading::Gouraud);
+}
+
+/// Each kind of file remembers its own folder: after a scene opened from one folder and a
+/// shader folder chosen elsewhere, Save scene… starts where the scene came from.
+#[test]
+fn each_kind_of_file_remembers_its_own_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let (scenes, lab) = (dir.path().join("scenes"), dir.path().join("lab"));
+    std::fs::create_dir_all(&scenes).unwrap();
+    std::fs::create_dir_all(&lab).unwrap();
+    let scene = scenes.join("a.json");
+    std::fs::write(&scene, "{}").unwrap();
+    let dialogs = Scripted::default();
+    let mut harness = workbench(dialogs.clone());
+    dialogs.answer(Some(scene.clone()));
+    harness.get_by_label("Open scene…").click();
+    harness.run();
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    dialogs.answer(Some(lab.clone()));
+    harness.get_by_label("Edit in folder…").click();
+    harness.run();
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    dialogs.answer(None);
+    harness.get_by_label("Save scene…").click();
+    harness.run();
+    assert_eq!(
+        *dialogs.asked.lock().unwrap(),
+        ["Open scene", "Folder for the shaders", "Save scene"]
+    );
+    let folders = dialogs.folders.lock().unwrap().clone();
+    assert_eq!(
+        folders[2], scenes,
+        "Save scene starts where the scene was opened"
+    );
+}
+
+/// **+ Sphere** under the pointer: the new object is placed in view on no other object and
+/// selected, and the button stays under the pointer (its material opening above does not push
+/// the Objects panel down); **Remove** says so, and Ctrl+Z brings it back, saying what it undid.
+#[test]
+fn adding_keeps_the_pointer_on_its_button_and_removing_can_be_undone() {
+    let mut harness = workbench_sized([1400.0, 900.0], Scripted::default(), None, None);
+    harness.run();
+    harness.get_by_label("+ Sphere").scroll_to_me();
+    harness.run();
+    let at = harness.get_by_label("+ Sphere").rect().center();
+    click_at(&mut harness, at, egui::Modifiers::NONE);
+    for _ in 0..4 {
+        harness.step();
+    }
+    harness.run();
+    let scene = harness.state().scene().clone();
+    assert_eq!(scene.objects.len(), 4);
+    assert_eq!(harness.state().view().selected, Some(3));
+    assert!(
+        harness.get_by_label("+ Sphere").rect().contains(at),
+        "the pointer at {at:?} is on {:?}",
+        harness.get_by_label("+ Sphere").rect()
+    );
+    // Its box touches no other's.
+    let new = scene.objects[3].world_bounds();
+    for other in &scene.objects[..3] {
+        let (lo, hi) = other.world_bounds();
+        let depth = new.1.min(hi) - new.0.max(lo);
+        assert!(
+            depth.min_element() <= 1e-3,
+            "{new:?} overlaps {:?}",
+            (lo, hi)
+        );
+    }
+    // Plane 1's Remove, on its row of the Objects panel (the lights have theirs too).
+    let row = harness.get_by_label("Plane 1").rect().center().y;
+    let remove = harness
+        .get_all_by_label("Remove")
+        .map(|n| n.rect())
+        .find(|r| (r.center().y - row).abs() < 4.0)
+        .expect("Plane 1's Remove")
+        .center();
+    click_at(&mut harness, remove, egui::Modifiers::NONE);
+    assert_eq!(harness.state().scene().objects.len(), 3);
+    assert_eq!(
+        harness.state().status().unwrap().text,
+        "Removed Plane 1: Ctrl+Z brings it back"
+    );
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().objects.len(), 4);
+    assert_eq!(harness.state().scene().objects[0], scene.objects[0]);
+    assert_eq!(
+        harness.state().status().unwrap().text,
+        "Undone: Plane 1 removed (Ctrl+Shift+Z redoes it)"
+    );
+}
+
+/// A light added below the list of lights shows in the list in the frame after the click, and
+/// is the one selected. (That the window asks for that frame, with the pointer still, is seen
+/// in the real window: the harness runs every frame it is asked to, and egui asks for one
+/// after a click of its own.)
+#[test]
+fn a_light_added_shows_in_the_list_the_frame_after() {
+    let mut harness = workbench(Scripted::default());
+    harness.run();
+    let at = harness.get_by_label("+ Point").rect().center();
+    harness.event(egui::Event::PointerMoved(at));
+    harness.run();
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+        harness.step();
+    }
+    assert_eq!(harness.state().scene().lights.len(), 2);
+    harness.step();
+    harness.get_by_label("Light 2 (point)");
+    assert_eq!(harness.state().view().selected_light, 1);
+}
+
+/// A colour typed without its `#` is taken; the background has its hex field too.
+#[test]
+fn hex_colours_without_the_hash_and_the_background_s_hex() {
+    let mut harness = workbench(Scripted::default());
+    harness.run();
+    harness
+        .get_by_label("Diffuse Ld hex")
+        .set_text_value_accesskit("ff8000");
+    harness.run();
+    assert_eq!(
+        harness.state().scene().lights[0].diffuse,
+        lightbench::scene::Srgb([255, 128, 0])
+    );
+    scroll_and_click(&mut harness, "Camera");
+    harness.run();
+    harness.get_by_label("Background hex").scroll_to_me();
+    harness.run();
+    harness
+        .get_by_label("Background hex")
+        .set_text_value_accesskit("#10203040");
+    harness.run();
+    assert_eq!(
+        harness.state().scene().background,
+        lightbench::scene::Srgba([16, 32, 48, 64])
+    );
+}
+
+/// The shininess slider takes the row the panel leaves (not egui's 100 points), says what it
+/// is in the label's words, and with Shift held moves n a tenth as far.
+#[test]
+fn the_shininess_slider_is_wide_and_shift_drags_finely() {
+    let mut harness = workbench(Scripted::default());
+    harness.run();
+    let slider = harness
+        .get_all_by_role(egui::accesskit::Role::Slider)
+        .next()
+        .expect("the Shininess n slider")
+        .rect();
+    // egui's own is 100 points; here the row's width less the number's.
+    assert!(slider.width() >= 150.0, "{slider:?}");
+    let drag = |harness: &mut Harness<'static, Workbench>, modifiers: egui::Modifiers| {
+        harness
+            .state_mut()
+            .scene_mut()
+            .objects
+            .iter_mut()
+            .for_each(|o| o.material.shininess = 20.0);
+        harness.run();
+        let from = slider.center();
+        // The modifiers held down through the drag.
+        harness.event(egui::Event::ModifiersChanged(modifiers));
+        harness.event(egui::Event::PointerMoved(from));
+        harness.event(egui::Event::PointerButton {
+            pos: from,
+            button: egui::PointerButton::Primary,
+            pressed: true,
+            modifiers,
+        });
+        harness.step();
+        for dx in [10.0, 20.0, 30.0, 40.0] {
+            harness.event(egui::Event::PointerMoved(from + egui::vec2(dx, 0.0)));
+            harness.step();
+        }
+        harness.event(egui::Event::PointerButton {
+            pos: from + egui::vec2(40.0, 0.0),
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers,
+        });
+        harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+        harness.run();
+        harness.state().scene().objects[0].material.shininess
+    };
+    let plain = drag(&mut harness, egui::Modifiers::NONE);
+    let fine = drag(&mut harness, egui::Modifiers::SHIFT);
+    let doublings = |n: f32| (n / 20.0).log2();
+    assert!(doublings(plain) > 0.5, "{plain}");
+    assert!(
+        doublings(fine) > 0.0 && doublings(fine) < doublings(plain) / 3.0,
+        "plain {plain}, fine {fine}"
+    );
+}
+
+/// The gallery's strip folds to one line (the view gets its height back) and stays folded
+/// across a restart; a capture saved only as JPEG (no scene in it) comes back after a
+/// restart, while one saved as PNG is kept by that file.
+#[test]
+fn the_gallery_folds_and_a_jpeg_saved_capture_comes_back() {
+    use eframe::App;
+    let dir = tempfile::tempdir().unwrap();
+    let kept = dir.path().join("kept");
+    let dialogs = Scripted::default();
+    let mut harness = workbench_with(dialogs.clone(), Some(kept.clone()), None);
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let height = harness.state().view().viewport_rect.unwrap().height();
+    harness.get_by_label("⏷ Gallery").click();
+    harness.run();
+    assert!(
+        harness.query_by_label("Capture 1").is_none(),
+        "folded: no thumbnails"
+    );
+    harness.get_by_label("2 pictures");
+    assert!(harness.state().view().viewport_rect.unwrap().height() > height + 50.0);
+    harness.get_by_label("⏵ Gallery").click();
+    harness.run();
+    // Capture 1 as JPEG, capture 2 as PNG.
+    for (i, name) in [(1, "one.jpg"), (2, "two.png")] {
+        dialogs.answer(Some(dir.path().join(name)));
+        harness.get_by_label(&format!("Capture {i}")).click();
+        harness.run();
+        harness.get_by_label("Save…").click();
+        wait_for_picture(&mut harness);
+        harness.key_press(egui::Key::Escape);
+        harness.run();
+        harness.state_mut().gallery_mut().viewing = None;
+        harness.run();
+    }
+    assert!(dir.path().join("one.jpg").exists() && dir.path().join("two.png").exists());
+    harness.get_by_label("⏷ Gallery").click();
+    harness.run();
+    let mut storage = MemoryStorage::default();
+    harness.state_mut().save(&mut storage);
+    let storage: &'static MemoryStorage = Box::leak(Box::new(storage));
+    let mut again = workbench_with(Scripted::default(), Some(kept), Some(storage));
+    again.run();
+    assert!(!again.state().gallery().strip_open, "still folded");
+    let shots = &again.state().gallery().shots;
+    assert_eq!(
+        shots.len(),
+        1,
+        "the JPEG's capture is back, the PNG's is not"
+    );
+}
+
+/// The course's material is called what it is: "Course" in the Material panel's preset and in
+/// the inspector, "custom" once edited.
+#[test]
+fn the_course_material_is_named_course() {
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Sphere 2").click();
+    harness.run();
+    harness.get_by_label("Course");
+    let material = &harness.state().scene().objects[1].material;
+    assert_eq!(material.reflectance_name(), "Course");
+    let mut edited = material.clone();
+    edited.shininess = 33.0;
+    assert_eq!(edited.reflectance_name(), "custom");
+    edited.apply(lightbench::scene::Preset::Gold);
+    assert_eq!(edited.reflectance_name(), "Gold");
 }

@@ -89,6 +89,8 @@ pub struct Gallery {
     pub job: Option<Job>,
     /// The capture shown large.
     pub viewing: Option<usize>,
+    /// Whether the strip shows its thumbnails (folded: one line).
+    pub strip_open: bool,
     /// The large view's zoom (1: the capture fits) and how far it is moved, in points.
     pub zoom: f32,
     pub pan: egui::Vec2,
@@ -113,6 +115,7 @@ impl Gallery {
             shots: Vec::new(),
             job: None,
             viewing: None,
+            strip_open: true,
             zoom: 1.0,
             pan: egui::Vec2::ZERO,
             saving: None,
@@ -238,8 +241,13 @@ impl Gallery {
                     Ok(to) => {
                         let keeps_across_sessions = self._session_folder.is_none();
                         if let Some(shot) = self.shots.iter_mut().find(|s| s.file == file) {
+                            // Saved as a PNG, the picture (and its scene) is kept there: the
+                            // gallery's copy need not come back. A JPEG carries no scene: the
+                            // gallery keeps its PNG until the capture is deleted.
+                            let png = crate::output::ImageFormat::from_path(&to, 90)
+                                .is_ok_and(|f| f == crate::output::ImageFormat::Png);
                             shot.saved_to = Some(to.clone());
-                            if keeps_across_sessions {
+                            if keeps_across_sessions && png {
                                 shot.file = mark_saved(&shot.file);
                             }
                         }

@@ -113,7 +113,25 @@ impl Gallery {
     pub fn strip_ui(&mut self, ui: &mut egui::Ui) -> (Option<Outcome>, Option<Request>) {
         let (mut said, mut request) = (None, None);
         ui.horizontal(|ui| {
-            ui.strong("Gallery");
+            // Folded, the strip is its one line: the view gets the thumbnails' height back.
+            let (arrow, hover) = if self.strip_open {
+                ("⏷ Gallery", "Fold the gallery to one line")
+            } else {
+                ("⏵ Gallery", "Show the gallery's pictures")
+            };
+            if ui
+                .selectable_label(self.strip_open, egui::RichText::new(arrow).strong())
+                .on_hover_text(hover)
+                .clicked()
+            {
+                self.strip_open = !self.strip_open;
+            }
+            if !self.strip_open {
+                ui.weak(match self.shots.len() {
+                    1 => "1 picture".to_string(),
+                    n => format!("{n} pictures"),
+                });
+            }
             if let Some(why) = &self.not_kept {
                 ui.colored_label(
                     egui::Color32::from_rgb(255, 190, 90),
@@ -139,6 +157,9 @@ impl Gallery {
                 request = Some(Request::SaveAll);
             }
         });
+        if !self.strip_open {
+            return (said, request);
+        }
         egui::ScrollArea::horizontal().show(ui, |ui| {
             ui.horizontal(|ui| {
                 for (i, shot) in self.shots.iter_mut().enumerate() {
@@ -180,8 +201,14 @@ impl Gallery {
             .show(ctx, |ui| {
                 ui.label(self.shots[i].describe());
                 ui.horizontal(|ui| {
-                    let file = self.shots[i].file.display().to_string();
-                    ui.weak(format!("kept as {file}"));
+                    // Its own file: the one it was saved as (a PNG), else where it is kept.
+                    let shot = &self.shots[i];
+                    let (said, file) = match &shot.saved_to {
+                        Some(to) if shot.kept_elsewhere() => ("saved as", to),
+                        _ => ("kept as", &shot.file),
+                    };
+                    let file = file.display().to_string();
+                    ui.weak(format!("{said} {file}"));
                     if ui
                         .small_button("Copy path")
                         .on_hover_text("Put the capture's file path on the clipboard")
@@ -190,7 +217,11 @@ impl Gallery {
                         ui.ctx().copy_text(file);
                     }
                 });
-                if let Some(saved) = &self.shots[i].saved_to {
+                if let Some(saved) = self.shots[i]
+                    .saved_to
+                    .as_ref()
+                    .filter(|_| !self.shots[i].kept_elsewhere())
+                {
                     ui.weak(format!("saved as {}", saved.display()));
                 }
                 ui.horizontal(|ui| {

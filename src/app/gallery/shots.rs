@@ -165,6 +165,19 @@ pub fn file_for(dir: &Path, number: usize) -> PathBuf {
     dir.join(capture_name(number))
 }
 
+impl Shot {
+    /// Whether the picture is kept by the file it was saved as (a PNG, with its scene), the
+    /// gallery's own copy marked to go at the next start.
+    pub fn kept_elsewhere(&self) -> bool {
+        self.file
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with(SAVED_MARK))
+    }
+}
+
+/// What a kept capture's file name starts with once it is saved as a PNG elsewhere.
+const SAVED_MARK: &str = ".saved-";
+
 /// Marks a kept capture as saved, so the next session does not bring it back; returns where
 /// the file is now.
 pub fn mark_saved(file: &Path) -> PathBuf {
@@ -172,10 +185,10 @@ pub fn mark_saved(file: &Path) -> PathBuf {
         return file.to_path_buf();
     };
     let name = name.to_string_lossy();
-    if name.starts_with(".saved-") {
+    if name.starts_with(SAVED_MARK) {
         return file.to_path_buf();
     }
-    let renamed = dir.join(format!(".saved-{name}"));
+    let renamed = dir.join(format!("{SAVED_MARK}{name}"));
     match std::fs::rename(file, &renamed) {
         Ok(()) => renamed,
         Err(_) => file.to_path_buf(),
@@ -189,7 +202,7 @@ pub fn load_kept(dir: &Path) -> (Vec<Shot>, Vec<String>) {
     for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
         let path = entry.path();
         let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with(".saved-") || name.starts_with(".lightbench-") {
+        if name.starts_with(SAVED_MARK) || name.starts_with(".lightbench-") {
             let _ = std::fs::remove_file(&path);
         } else if name.starts_with("capture-") && name.ends_with(".png") {
             paths.push(path);

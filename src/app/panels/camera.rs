@@ -2,7 +2,7 @@
 
 use egui::{DragValue, Slider, Ui};
 
-use super::widgets::{labelled, number, vec3};
+use super::widgets::{hex_field, labelled, number, vec3};
 use crate::scene::{Scene, Srgba};
 
 /// Field of view, near and far, the camera's placement, background.
@@ -64,6 +64,7 @@ pub fn camera_ui(ui: &mut Ui, scene: &mut Scene) {
         if response.changed() {
             scene.background = Srgba(colour.to_srgba_unmultiplied());
         }
+        hex_field(ui, "Background", &mut scene.background);
         response
     });
 }

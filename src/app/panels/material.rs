@@ -143,7 +143,7 @@ pub fn material_ui(
             "Ka, Kd, Ks and n from the classic OpenGL material table (teapots.c, Kilgard 1994); C becomes white",
         );
         let current = m.matching_preset();
-        let text = current.map_or("custom".to_string(), Preset::label);
+        let text = m.reflectance_name();
         egui::ComboBox::from_id_salt("material preset")
             .selected_text(text)
             .height(400.0)
@@ -167,8 +167,12 @@ pub fn material_ui(
             .on_hover_text("Ka = Kd = Ks = 1, n 20: the course's material (the surface kept)")
             .clicked()
         {
+            // The surface and its repeat kept: the course's floor stays tiled.
             let surface = std::mem::take(&mut m.surface);
-            *m = Material::of(surface);
+            *m = Material {
+                uv_scale: m.uv_scale,
+                ..Material::of(surface)
+            };
         }
     });
     for (what, hover, k) in [

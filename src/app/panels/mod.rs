@@ -18,11 +18,13 @@ pub use objects::objects_ui;
 pub use shading::{shading_ui, viewport_quality_ui};
 
 /// What a panel asks the app to do beyond editing the scene.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PanelAction {
     /// Pick a texture file for this object.
     LoadTexture(usize),
     /// Pick a mesh file (OBJ, glTF) to add.
     AddMesh,
     Select(usize),
+    /// An object was removed (its name, to say how to bring it back).
+    Removed(String),
 }

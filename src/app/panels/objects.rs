@@ -9,7 +9,14 @@ use crate::scene::{MeshFile, MeshNormals, Object, Scene, Shape, ShapeKind, Surfa
 
 /// One line per object (select, show or hide), the selected one's fields in full, and buttons
 /// to add or remove objects.
-pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Option<PanelAction> {
+/// `aspect` is the view's: a new object is placed where it is seen. Returns what the app is
+/// asked to do, and where the add buttons' row starts (the app keeps it under the pointer).
+pub fn objects_ui(
+    ui: &mut Ui,
+    scene: &mut Scene,
+    selected: Option<usize>,
+    aspect: f32,
+) -> (Option<PanelAction>, f32) {
     let mut action = None;
     let mut remove = None;
     for (i, object) in scene.objects.iter_mut().enumerate() {
@@ -34,17 +41,18 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
             }
             if ui
                 .small_button("Remove")
-                .on_hover_text(format!("Remove {name}"))
+                .on_hover_text(format!("Remove {name} (Ctrl+Z brings it back)"))
                 .clicked()
             {
-                remove = Some(i);
+                remove = Some((i, name));
             }
         });
     }
-    if let Some(i) = remove {
+    if let Some((i, name)) = remove {
         scene.objects.remove(i);
-        return Some(PanelAction::Select(usize::MAX));
+        return (Some(PanelAction::Removed(name)), ui.cursor().top());
     }
+    let buttons_at = ui.cursor().top();
     let full = scene.objects.len() >= crate::limits::MAX_OBJECTS;
     let budget = crate::limits::MAX_SCENE_QUADS.saturating_sub(scene.quads());
     // Wrapped: five buttons would widen the panel (and shrink the view).
@@ -68,7 +76,7 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
             let fits = !full && kind.grids() * s as u64 * t as u64 <= budget;
             if ui
                 .add_enabled(fits, egui::Button::new(format!("+ {}", kind.label())))
-                .on_hover_text("Add one at the origin")
+                .on_hover_text("Add one in view, where it touches no other object")
                 .on_disabled_hover_text(format!(
                     "A scene has at most {} objects and {} quads in all",
                     crate::limits::MAX_OBJECTS,
@@ -76,9 +84,10 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
                 ))
                 .clicked()
             {
+                let place = scene.free_place(&kind.default_shape(), aspect);
                 scene
                     .objects
-                    .push(Object::new(kind, Vec3::ZERO, Surface::default()));
+                    .push(Object::new(kind, place, Surface::default()));
                 action = Some(PanelAction::Select(scene.objects.len() - 1));
             }
         }
@@ -90,7 +99,7 @@ pub fn objects_ui(ui: &mut Ui, scene: &mut Scene, selected: Option<usize>) -> Op
         let budget = crate::limits::MAX_SCENE_QUADS.saturating_sub(others);
         object_ui(ui, &mut scene.objects[i], i, budget);
     }
-    action
+    (action, buttons_at)
 }
 
 /// A mesh object's file, normals and materials.

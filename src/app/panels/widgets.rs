@@ -32,31 +32,47 @@ pub(super) fn colour(ui: &mut Ui, label: &str, hover: &str, colour: &mut Srgb) -
     .inner
 }
 
-/// The colour as the scene file writes it, `#rrggbb`, to read or type: what is typed is taken
-/// once it is a colour, and shown as written again when the field is left.
-pub(super) fn hex_field(ui: &mut Ui, label: &str, colour: &mut Srgb) {
+/// The colour as the scene file writes it, `#rrggbb` (or `#rrggbbaa` with alpha), to read or
+/// type, the `#` optional: what is typed is taken once it is a colour, and shown as written
+/// again when the field is left; while it is none, the field says what it takes.
+pub(super) fn hex_field<C>(ui: &mut Ui, label: &str, colour: &mut C)
+where
+    C: std::str::FromStr + std::fmt::Display,
+    C::Err: std::fmt::Display,
+{
     let id = ui.make_persistent_id(("hex", label));
     let mut text = ui
         .data(|d| d.get_temp::<String>(id))
         .unwrap_or_else(|| colour.to_string());
+    let form = if text.trim_start_matches('#').len() > 6 || colour.to_string().len() > 7 {
+        "#rrggbbaa"
+    } else {
+        "#rrggbb"
+    };
     let response = ui.add(
         egui::TextEdit::singleline(&mut text)
-            .desired_width(72.0)
-            .char_limit(7)
+            .desired_width(if form.len() > 7 { 90.0 } else { 72.0 })
+            .char_limit(12)
             .font(egui::TextStyle::Monospace),
     );
-    let response = response.on_hover_text(format!("{label} as #rrggbb"));
+    let response = response.on_hover_text(format!("{label} as {form} (the # may be left out)"));
     response.widget_info(|| {
-        let mut info = egui::WidgetInfo::text_edit(true, text.clone(), text.clone(), "#rrggbb");
+        let mut info = egui::WidgetInfo::text_edit(true, text.clone(), text.clone(), form);
         info.label = Some(format!("{label} hex"));
         info
     });
+    let parsed = text.trim().parse::<C>();
+    let why_not = parsed.as_ref().err().map(ToString::to_string);
     if response.changed()
-        && let Ok(typed) = text.trim().parse::<Srgb>()
+        && let Ok(typed) = parsed
     {
         *colour = typed;
     }
     if response.has_focus() {
+        if let Some(why_not) = why_not {
+            ui.colored_label(ui.visuals().error_fg_color, "not a colour")
+                .on_hover_text(why_not);
+        }
         ui.data_mut(|d| d.insert_temp(id, text));
     } else {
         ui.data_mut(|d| d.remove::<String>(id));
@@ -98,16 +114,29 @@ pub(super) fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f
 
 /// The specular exponent: a logarithmic slider and a number, labelled `label`.
 pub(super) fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
-    let hover = "n_s, the specular exponent: higher = smaller, sharper highlight";
+    let hover = "Shininess n, the specular exponent: higher = smaller, sharper highlight. \
+                 Hold Shift while dragging for fine steps";
     ui.horizontal(|ui| {
         let label = ui.label(label).on_hover_text(hover);
-        ui.add(
-            Slider::new(exponent, 1.0..=1024.0)
-                .logarithmic(true)
-                .show_value(false)
-                .clamping(SliderClamping::Never),
-        )
-        .on_hover_text(hover);
+        // As wide as the row leaves beside the number: 1 to 1024 is ten doublings.
+        ui.spacing_mut().slider_width = (ui.available_width() - 76.0).max(120.0);
+        let before = *exponent;
+        let slider = ui
+            .add(
+                Slider::new(exponent, 1.0..=1024.0)
+                    .logarithmic(true)
+                    .show_value(false)
+                    .clamping(SliderClamping::Never),
+            )
+            .on_hover_text(hover);
+        // Shift: the drag moves n a tenth as far (in doublings) as the slider would, from
+        // where it was (the slider itself would jump to the pointer, on the press too).
+        let held = slider.is_pointer_button_down_on() || slider.drag_stopped();
+        if held && ui.input(|i| i.modifiers.shift) {
+            let doublings_per_point = 10.0 / ui.spacing().slider_width;
+            let dx = slider.drag_delta().x;
+            *exponent = before * 2f32.powf(dx * doublings_per_point / 10.0);
+        }
         number(ui, exponent, 1, |e| {
             DragValue::new(e).speed(0.5).range(0.001..=f32::MAX)
         })
