@@ -186,7 +186,8 @@ impl Document {
         let current = kept.as_ref().is_some_and(|(scene, compare, _)| {
             *compare == self.compare
                 && if moved_only {
-                    same_but_camera(scene, &self.scene)
+                    // Where the camera is aside, the same scene (its camera is copied below).
+                    super::history::same_edit(scene, &self.scene)
                 } else {
                     *scene == self.scene
                 }
@@ -203,26 +204,6 @@ impl Document {
         }
         self.compare.frame(i, scene, whole)
     }
-}
-
-/// Whether two scenes differ in their camera alone (every other field named, so that a new one
-/// is compared too).
-fn same_but_camera(a: &Scene, b: &Scene) -> bool {
-    let Scene {
-        camera: _,
-        lights,
-        shading,
-        color_space,
-        normals,
-        background,
-        objects,
-    } = a;
-    *lights == b.lights
-        && *shading == b.shading
-        && *color_space == b.color_space
-        && *normals == b.normals
-        && *background == b.background
-        && *objects == b.objects
 }
 
 /// A scene read from its file (a scene file or a picture), its textures not yet loaded.

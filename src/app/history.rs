@@ -25,7 +25,7 @@ pub struct History {
 /// Whether two scenes differ by more than where the camera is.
 /// Called every frame: compares in place, no copy. The exhaustive patterns make a new field of
 /// `Scene` or `Camera` a compile error here until it is decided whether it is an edit.
-fn same_edit(a: &Scene, b: &Scene) -> bool {
+pub(super) fn same_edit(a: &Scene, b: &Scene) -> bool {
     let Scene {
         camera,
         lights,
