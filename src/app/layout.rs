@@ -38,7 +38,10 @@ impl Workbench {
                     );
                 });
                 section("Specular lobe").show(ui, |ui| {
-                    let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected);
+                    let viewport_px = self.view.viewport_px;
+                    let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected, |i| {
+                        doc.pane_scene(i, viewport_px)
+                    });
                     let hover = self.view.hover.and_then(|h| {
                         let scene = doc.pane_scene(h.pane, self.view.viewport_px);
                         Some(lobe::Pointed {

@@ -75,9 +75,15 @@ impl Curve {
     }
 }
 
-/// The curves to plot: one per pane when comparing (its exponent), else the shininess of
-/// `object` (the selected one, or the first).
-pub fn curves(scene: &Scene, compare: &Compare, object: Option<usize>) -> Vec<Curve> {
+/// The curves to plot: one per pane when comparing (its exponent, from its scene as
+/// `pane_scene` makes it: the window's, made once a change), else the shininess of `object`
+/// (the selected one, or the first).
+pub fn curves(
+    scene: &Scene,
+    compare: &Compare,
+    object: Option<usize>,
+    pane_scene: impl Fn(usize) -> Scene,
+) -> Vec<Curve> {
     if compare.on {
         compare
             .panes
@@ -86,7 +92,7 @@ pub fn curves(scene: &Scene, compare: &Compare, object: Option<usize>) -> Vec<Cu
             .map(|(i, pane)| {
                 let [r, g, b] = compare::COLOURS[i];
                 // The exponent and the mode the pane's scene has (its own, or the scene's).
-                let shown = compare.pane_scene(i, scene);
+                let shown = pane_scene(i);
                 let compared = compare.object.unwrap_or(0);
                 let n = shown
                     .objects
