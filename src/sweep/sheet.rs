@@ -121,7 +121,7 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
         } else {
             format!("{line}, {part}")
         };
-        let wraps = spec.title == TitleLayout::Wrapped;
+        let wraps = spec.title != TitleLayout::OneLine;
         if wraps && font.width(&candidate, px) > width && !line.is_empty() {
             items.push(format!("{line},"));
             line = format!("       {part}");
@@ -146,15 +146,30 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
     // A varied material (a preset) varies the shininess too.
     let varies_material = varied.iter().any(|f| f.contains(".material."));
     let one_shininess = !varies_material && shininesses.windows(2).all(|w| w[0] == w[1]);
+    let rounded = spec.title == TitleLayout::Rounded;
+    // A first light that is off lights nothing: its values say nothing of the cells.
+    let light_off = rounded && scene.lights.first().is_some_and(|l| !l.on);
     let mut fixed_items: Vec<String> = Vec::new();
     for field in fixed.iter().filter(|f| !varied.contains(f)) {
         if *field == "light.exponent" && !one_shininess {
             continue;
         }
+        let of_the_light = field.starts_with("light.") && *field != "light.exponent";
+        if light_off && of_the_light {
+            if !fixed_items.iter().any(|i| i == "light 1 off") {
+                fixed_items.push("light 1 off".into());
+            }
+            continue;
+        }
         let Some(value) = json.current(field) else {
             continue;
         };
-        fixed_items.push(format!("{field} {}", show(value)));
+        let shown = match (rounded, *field) {
+            (false, _) => show(value),
+            (true, "light.attenuation") => rounded_show(value, 3),
+            (true, _) => rounded_show(value, 2),
+        };
+        fixed_items.push(format!("{field} {shown}"));
     }
     if scene.lights.len() != 1 {
         let on = scene.lights.iter().filter(|l| l.on).count();
@@ -172,6 +187,36 @@ fn title(font: &text::Font, spec: &SweepSpec, scene: &Scene, px: f32, width: f32
     }
     items.push(line);
     items
+}
+
+/// A JSON value as the panels show it: numbers to `decimals` places, trailing zeros dropped
+/// (`-0.62, 2.15, 4`), text as it is.
+fn rounded_show(value: &Value, decimals: usize) -> String {
+    match value {
+        Value::Array(items) => items
+            .iter()
+            .map(|v| rounded_show(v, decimals))
+            .collect::<Vec<_>>()
+            .join(", "),
+        Value::Number(n) => match n.as_f64() {
+            Some(x) => {
+                let text = format!("{x:.decimals$}");
+                let text = if text.contains('.') {
+                    text.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    &text
+                };
+                // -0 reads as 0.
+                if text == "-0" {
+                    "0".into()
+                } else {
+                    text.to_string()
+                }
+            }
+            None => n.to_string(),
+        },
+        other => show(other),
+    }
 }
 
 /// A JSON value as a label shows it: `#646464`, `20`, `10, 0, 10`.

@@ -37,20 +37,25 @@ pub struct SweepSpec {
     /// presets, say) instead of one long row.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wrap: Option<u32>,
-    /// How the title's first line (what varies, the cells, MSAA) is laid out; sheets made
-    /// before it was stored kept it on one line, cut at a narrow sheet's edge.
+    /// How the title is laid out and written; a sheet keeps the form it was made with, so
+    /// that it renders again as it was (sheets made before it was stored: one line).
     #[serde(default = "TitleLayout::before_it_was_stored")]
     pub title: TitleLayout,
 }
 
-/// How a sheet's title lays out what varies.
+/// How a sheet's title lays out what varies, and writes what stays fixed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TitleLayout {
-    /// Wrapped between its parts to the sheet's width.
+    /// Wrapped to the sheet's width; numbers at the panels' precision (positions and
+    /// directions 2 decimals, attenuation 3, others at most 2), and a first light that is off
+    /// said so, not its values.
     #[default]
+    Rounded,
+    /// Wrapped between its parts to the sheet's width, numbers as the scene file writes them
+    /// (sheets made before titles were rounded).
     Wrapped,
-    /// One line, however narrow the sheet.
+    /// One line, however narrow the sheet, numbers as written.
     OneLine,
 }
 

@@ -471,3 +471,45 @@ fn a_narrow_sheets_title_wraps_within_it() {
         "{all}"
     );
 }
+
+/// A sheet's title says its fixed values at the panels' precision, and that a first light
+/// that is off is off (not its values); a sheet made before (its title form `wrapped`) keeps
+/// the numbers as the scene file writes them, so it renders again as it was.
+#[test]
+fn a_sheets_title_rounds_as_the_panels_do_and_says_a_light_is_off() {
+    use lightbench::sweep::TitleLayout;
+    let mut scene = Scene::default();
+    scene.lights[0].position = glam::Vec3::new(-0.618_584_97, 2.148_472_5, 4.0);
+    scene.lights[0].attenuation = [1.0, 0.012_345, 0.0];
+    let title = |scene: &Scene, form: TitleLayout| {
+        let spec = SweepSpec {
+            across: Vary::parse("exponent=10,100", scene).unwrap(),
+            down: None,
+            cell: [320, 240],
+            msaa: 4,
+            wrap: None,
+            title: form,
+        };
+        let font = Font::default();
+        Layout::new(&font, &spec, scene, &spec.cells(scene).unwrap())
+            .title_lines
+            .join(" ")
+    };
+    let rounded = title(&scene, TitleLayout::default());
+    assert!(
+        rounded.contains("light.position -0.62, 2.15, 4"),
+        "{rounded}"
+    );
+    assert!(
+        rounded.contains("light.attenuation 1, 0.012, 0"),
+        "{rounded}"
+    );
+    let before = title(&scene, TitleLayout::Wrapped);
+    assert!(before.contains("light.position -0.6185849"), "{before}");
+    scene.lights[0].on = false;
+    let off = title(&scene, TitleLayout::default());
+    assert!(
+        off.contains("light 1 off") && !off.contains("light.position"),
+        "{off}"
+    );
+}
