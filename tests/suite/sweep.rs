@@ -479,7 +479,7 @@ fn a_narrow_sheets_title_wraps_within_it() {
 fn a_sheets_title_rounds_as_the_panels_do_and_says_a_light_is_off() {
     use lightbench::sweep::TitleLayout;
     let mut scene = Scene::default();
-    scene.lights[0].position = glam::Vec3::new(-0.618_584_97, 2.148_472_5, 4.0);
+    scene.lights[0].position = glam::Vec3::new(-0.618_584_97_f64 as f32, 2.148_472_5, 4.0);
     scene.lights[0].attenuation = [1.0, 0.012_345, 0.0];
     let title = |scene: &Scene, form: TitleLayout| {
         let spec = SweepSpec {
