@@ -18,9 +18,19 @@ impl Workbench {
                 let doc = &mut self.document;
                 let per_pane = doc.compare.on;
                 let section = |name| egui::CollapsingHeader::new(name).default_open(true);
-                section("Lights").show(ui, |ui| {
+                let lights = doc.scene.lights.len();
+                let shown = section("Lights").show(ui, |ui| {
                     panels::lights_ui(ui, &mut doc.scene, &mut self.view.selected_light)
                 });
+                let at = shown
+                    .body_returned
+                    .unwrap_or(shown.header_response.rect.top());
+                keep_buttons(
+                    ui,
+                    &mut self.keep_buttons_at[0],
+                    at,
+                    doc.scene.lights.len() > lights,
+                );
                 let selected = self.view.selected;
                 let compared = doc.compare.on.then_some(doc.compare.object);
                 let mut action = section("Material")
@@ -65,22 +75,8 @@ impl Workbench {
                 let (objects_action, objects_at) = objects
                     .body_returned
                     .unwrap_or((None, objects.header_response.rect.top()));
-                // Added: the add buttons stay where they are, whatever opens above them in the
-                // next frames (the new object's row, its material).
-                match self.keep_objects_at.take() {
-                    Some((was, _)) if (objects_at - was).abs() > 0.5 => {
-                        ui.scroll_with_delta(egui::vec2(0.0, was - objects_at));
-                        ui.ctx().request_repaint();
-                    }
-                    Some((was, frames)) if frames > 0 => {
-                        self.keep_objects_at = Some((was, frames - 1));
-                    }
-                    _ => {}
-                }
-                if doc.scene.objects.len() > count {
-                    self.keep_objects_at = Some((objects_at, 3));
-                    ui.ctx().request_repaint();
-                }
+                let grew = doc.scene.objects.len() > count;
+                keep_buttons(ui, &mut self.keep_buttons_at[1], objects_at, grew);
                 if let Some(a) = objects_action {
                     action = Some(a);
                 }
@@ -147,5 +143,24 @@ impl Workbench {
                 ui.weak(name);
             });
         });
+    }
+}
+
+/// Keeps a list's add buttons, at `at` this frame, where they were when an item was added
+/// (`grew`): what opens above them in the next frames (the new row, its fields, a new object's
+/// material) scrolls the panels instead of moving them, so the pointer stays on the button it
+/// pressed. `kept`: where they were, and for how many frames more to watch.
+fn keep_buttons(ui: &mut egui::Ui, kept: &mut Option<(f32, u32)>, at: f32, grew: bool) {
+    match kept.take() {
+        Some((was, _)) if (at - was).abs() > 0.5 => {
+            ui.scroll_with_delta(egui::vec2(0.0, was - at));
+            ui.ctx().request_repaint();
+        }
+        Some((was, frames)) if frames > 0 => *kept = Some((was, frames - 1)),
+        _ => {}
+    }
+    if grew {
+        *kept = Some((at, 3));
+        ui.ctx().request_repaint();
     }
 }

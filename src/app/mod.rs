@@ -133,10 +133,10 @@ pub struct Workbench {
     forget_history_when_open: bool,
     /// Making the pipelines at start (warm start), on a thread of its own.
     warm_up: Option<std::thread::JoinHandle<()>>,
-    /// Where the Objects panel's header was when an object was added: the panels scroll so
-    /// that it stays there (the new object's material opening above would push it down, and
-    /// put another button under the pointer).
-    keep_objects_at: Option<(f32, u32)>,
+    /// Where the Lights [0] and Objects [1] add buttons were when an item was added: the
+    /// panels scroll so that they stay there (what opens above would push them down, and put
+    /// another button under the pointer).
+    keep_buttons_at: [Option<(f32, u32)>; 2],
     /// Woken by background work.
     ctx: egui::Context,
     /// `--stats`: the frame's stages, printed once a second.
@@ -216,7 +216,7 @@ impl Workbench {
             mesh_load: None,
             forget_history_when_open: false,
             warm_up: None,
-            keep_objects_at: None,
+            keep_buttons_at: [None; 2],
             ctx: cc.egui_ctx.clone(),
             stats: options
                 .stats

@@ -2817,8 +2817,8 @@ fn adding_keeps_the_pointer_on_its_button_and_removing_can_be_undone() {
     );
 }
 
-/// A light added below the list of lights shows in the list in the frame after the click, and
-/// is the one selected. (That the window asks for that frame, with the pointer still, is seen
+/// A light added below the list of lights shows in the list in the frame after the click, is
+/// the one selected, and its add button stays under the pointer. (That the window asks for that frame, with the pointer still, is seen
 /// in the real window: the harness runs every frame it is asked to, and egui asks for one
 /// after a click of its own.)
 #[test]
@@ -2841,6 +2841,13 @@ fn a_light_added_shows_in_the_list_the_frame_after() {
     harness.step();
     harness.get_by_label("Light 2 (point)");
     assert_eq!(harness.state().view().selected_light, 1);
+    // The new row above the buttons and its fields below do not move them off the pointer.
+    harness.run();
+    assert!(
+        harness.get_by_label("+ Point").rect().contains(at),
+        "the pointer at {at:?} is on {:?}",
+        harness.get_by_label("+ Point").rect()
+    );
 }
 
 /// A colour typed without its `#` is taken; the background has its hex field too.

@@ -7,8 +7,9 @@ use super::widgets::{attenuation_row, colour, labelled, vec3};
 use crate::scene::{Light, LightKind, Scene};
 
 /// Lights: the list (on/off, select, remove), buttons to add each kind or duplicate the
-/// selected one, and the selected light's fields.
-pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) {
+/// selected one, and the selected light's fields. Returns where the add buttons' row starts
+/// (the app keeps it under the pointer when a light is added).
+pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) -> f32 {
     let mut remove = None;
     for (i, light) in scene.lights.iter_mut().enumerate() {
         ui.horizontal(|ui| {
@@ -43,6 +44,7 @@ pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) {
         scene.lights.remove(i);
         *selected = (*selected).min(scene.lights.len().saturating_sub(1));
     }
+    let buttons_at = ui.cursor().top();
     let room = scene.lights.len() < crate::limits::MAX_LIGHTS;
     let full = format!("A scene has at most {} lights", crate::limits::MAX_LIGHTS);
     ui.horizontal_wrapped(|ui| {
@@ -74,11 +76,12 @@ pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) {
     });
     if scene.lights.is_empty() {
         ui.weak("No lights: only the unlit and normals modes show anything");
-        return;
+        return buttons_at;
     }
     let index = (*selected).min(scene.lights.len() - 1);
     ui.separator();
     light_ui(ui, &mut scene.lights[index], index);
+    buttons_at
 }
 
 /// One light's fields: what its kind takes.
