@@ -2539,6 +2539,65 @@ fn the_large_view_fills_its_window_zooms_about_the_pointer_and_moves() {
     assert_eq!(harness.state().gallery().pan, egui::Vec2::ZERO);
 }
 
+/// One wheel notch over the large view.
+fn wheel_notch(harness: &mut Harness<'static, Workbench>, lines: f32) {
+    harness.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Line,
+        delta: egui::vec2(0.0, lines),
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Unknown,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run();
+}
+
+/// The large view says its true scale (screen pixels per capture pixel, from the size of the
+/// area the capture fits), a wheel notch goes to the next of an image viewer's stops, and 1:1
+/// shows the capture pixel for pixel.
+#[test]
+fn the_large_view_says_its_true_scale_and_the_wheel_steps_through_stops() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = workbench_keeping_captures_in(dir.path());
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    harness.get_by_label("Capture 1").click();
+    harness.run();
+    let area = harness.get_by_label("The capture, large").rect();
+    let capture = harness.state().gallery().shots[0].metadata.capture.clone();
+    let ppp = harness.ctx.pixels_per_point();
+    let fit =
+        (area.width() / capture.width as f32).min(area.height() / capture.height as f32) * ppp;
+    let percent = |scale: f32| format!("{:.0}%", scale * 100.0);
+    harness.get_by_label(&format!("{} (fit)", percent(fit)));
+    let stops = [
+        10.0, 25.0, 33.3, 50.0, 66.7, 100.0, 150.0, 200.0, 300.0, 400.0, 600.0, 800.0, 1200.0,
+        1600.0, 2400.0, 3200.0,
+    ]
+    .map(|p: f32| p / 100.0);
+    harness.hover_at(area.center());
+    harness.run();
+    wheel_notch(&mut harness, 1.0);
+    let next = stops.into_iter().find(|&s| s > fit * 1.05).unwrap();
+    harness.get_by_label(&percent(next));
+    assert!((harness.state().gallery().zoom * fit - next).abs() < 1e-4);
+    // Four more notches: four stops on, not a runaway factor.
+    for _ in 0..4 {
+        wheel_notch(&mut harness, 1.0);
+    }
+    let at = stops.iter().position(|&s| s == next).unwrap() + 4;
+    harness.get_by_label(&percent(stops[at]));
+    harness.get_by_label("1:1").click();
+    harness.run();
+    harness.get_by_label("100%");
+    // Out past the fitted scale: it stops there.
+    harness.hover_at(area.center());
+    for _ in 0..stops.len() {
+        wheel_notch(&mut harness, -1.0);
+    }
+    harness.get_by_label(&format!("{} (fit)", percent(fit)));
+    assert_eq!(harness.state().gallery().zoom, 1.0);
+}
+
 #[test]
 fn a_picture_of_another_shape_is_outlined_in_the_view() {
     use lightbench::app::PictureSize;

@@ -6,6 +6,7 @@
 mod jobs;
 mod panel;
 mod shots;
+mod zoom;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -94,6 +95,8 @@ pub struct Gallery {
     /// The large view's zoom (1: the capture fits) and how far it is moved, in points.
     pub zoom: f32,
     pub pan: egui::Vec2,
+    /// Wheel scrolling short of a notch, in points (a touchpad's), kept for the next frame.
+    wheel: f32,
     /// Saving captures, in the background.
     pub saving: Option<SaveTask>,
     pub settings: PictureSettings,
@@ -118,6 +121,7 @@ impl Gallery {
             strip_open: true,
             zoom: 1.0,
             pan: egui::Vec2::ZERO,
+            wheel: 0.0,
             saving: None,
             settings: PictureSettings::default(),
             folder: PathBuf::new(),

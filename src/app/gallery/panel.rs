@@ -4,7 +4,7 @@
 use egui::DragValue;
 
 use super::shots::{THUMBNAIL, capture_name};
-use super::{Gallery, PRESETS, PictureSize, Request};
+use super::{Gallery, PRESETS, PictureSize, Request, zoom};
 use crate::app::document::Outcome;
 use crate::limits::MAX_PICTURE_SIDE;
 
@@ -194,6 +194,7 @@ impl Gallery {
         let mut open = true;
         let mut action = None;
         let screen = ctx.content_rect();
+        let (mut actual, mut readout) = (false, egui::Rect::NOTHING);
         egui::Window::new(format!("Capture {}", i + 1))
             .open(&mut open)
             .default_size(screen.size() * 0.75)
@@ -238,13 +239,21 @@ impl Gallery {
                     {
                         (self.zoom, self.pan) = (1.0, egui::Vec2::ZERO);
                     }
-                    ui.weak(format!(
-                        "{:.0}% · wheel: zoom · drag: move",
-                        self.zoom * 100.0
-                    ));
+                    actual = ui
+                        .button("1:1")
+                        .on_hover_text("One pixel of the capture on one pixel of the screen")
+                        .clicked();
+                    // The scale is said once the view's size is known, below.
+                    let font = egui::TextStyle::Body.resolve(ui.style());
+                    let widest = ui
+                        .painter()
+                        .layout_no_wrap(zoom::WIDEST.into(), font, egui::Color32::WHITE)
+                        .size();
+                    readout = ui.allocate_space(widest).1;
+                    ui.weak("wheel: zoom · drag: move");
                 });
-                // The capture fills the window (resize it to see it larger); the wheel zooms
-                // about the pointer, a drag moves it.
+                // The capture fills the window (resize it to see it larger); the wheel steps
+                // its scale about the pointer, a drag moves it.
                 let (rect, response) = ui.allocate_exact_size(
                     ui.available_size().max(egui::vec2(200.0, 150.0)),
                     egui::Sense::drag(),
@@ -252,17 +261,37 @@ impl Gallery {
                 response.widget_info(|| {
                     egui::WidgetInfo::labeled(egui::Role::Image, true, "The capture, large")
                 });
+                // Screen pixels per capture pixel with the capture fitted.
+                let fit = self.shots[i].fitted_scale(rect) * ui.ctx().pixels_per_point();
+                if actual {
+                    (self.zoom, self.pan) = (1.0 / fit, egui::Vec2::ZERO);
+                }
                 if response.hovered() {
-                    let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-                    if scroll != 0.0 {
+                    let line = ui.ctx().options(|o| o.input_options.line_scroll_speed);
+                    self.wheel += ui.input(|input| {
+                        let wheel = |e: &egui::Event| match e {
+                            egui::Event::MouseWheel { unit, delta, .. } => match unit {
+                                egui::MouseWheelUnit::Point => delta.y,
+                                egui::MouseWheelUnit::Line | egui::MouseWheelUnit::Page => {
+                                    delta.y * line
+                                }
+                            },
+                            _ => 0.0,
+                        };
+                        input.events.iter().map(wheel).sum::<f32>()
+                    });
+                    let notches = zoom::notches(&mut self.wheel, line);
+                    if notches != 0 {
                         let before = self.zoom;
-                        self.zoom = (self.zoom * (scroll / 200.0).exp()).clamp(1.0, 32.0);
+                        self.zoom = zoom::step(fit * before, fit, notches) / fit;
                         // The point under the pointer stays under it.
                         if let Some(p) = response.hover_pos() {
                             let from_centre = p - rect.center() - self.pan;
                             self.pan -= from_centre * (self.zoom / before - 1.0);
                         }
                     }
+                } else {
+                    self.wheel = 0.0;
                 }
                 if response.dragged() {
                     self.pan += response.drag_delta();
@@ -270,6 +299,18 @@ impl Gallery {
                 if self.zoom <= 1.0 {
                     self.pan = egui::Vec2::ZERO;
                 }
+                let fitted = (self.zoom - 1.0).abs() < 1e-4;
+                ui.scope_builder(
+                    egui::UiBuilder::new()
+                        .max_rect(readout)
+                        .layout(egui::Layout::left_to_right(egui::Align::Center)),
+                    |ui| {
+                        ui.weak(zoom::readout(fit * self.zoom, fitted))
+                            .on_hover_text(
+                                "The capture's scale: at 100% one pixel of it is one of the screen",
+                            )
+                    },
+                );
                 self.shots[i].show_zoomed(ui, rect, self.zoom, self.pan);
             });
         if !open {

@@ -83,9 +83,9 @@ impl Shot {
     /// `pan` points, clipped to `rect`: the large view. Zoomed in past the preview's pixels,
     /// the whole capture is read to draw from (up to 4096 × 4096).
     pub fn show_zoomed(&mut self, ui: &egui::Ui, rect: egui::Rect, zoom: f32, pan: egui::Vec2) {
+        let scale = self.fitted_scale(rect) * zoom;
         let c = &self.metadata.capture;
         let (w, h) = (c.width as f32, c.height as f32);
-        let scale = (rect.width() / w).min(rect.height() / h) * zoom;
         let size = egui::vec2(w * scale, h * scale);
         let shown = egui::Rect::from_center_size(rect.center() + pan, size);
         let preview_side = self.preview.width().max(self.preview.height()) as f32;
@@ -113,6 +113,12 @@ impl Shot {
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         ui.painter_at(rect)
             .image(texture.id(), shown, uv, egui::Color32::WHITE);
+    }
+
+    /// Points per capture pixel with the capture fitted in `rect`, aspect kept.
+    pub fn fitted_scale(&self, rect: egui::Rect) -> f32 {
+        let c = &self.metadata.capture;
+        (rect.width() / c.width as f32).min(rect.height() / c.height as f32)
     }
 
     /// The capture fitted in `size` points, aspect kept.
