@@ -85,6 +85,8 @@ pub struct View {
     pub viewport_px: [u32; 2],
     /// The lit pixel under the pointer, if any.
     pub hover: Option<Hover>,
+    /// The lights' marker labels drawn last frame: each one's text and box, in points.
+    pub marker_labels: Vec<(String, Rect)>,
     drag: Option<Drag>,
     /// The selection before the last click: a double-click (reset view) puts it back, so its
     /// first click does not also select.
@@ -108,6 +110,7 @@ impl Default for View {
             viewport_rect: None,
             viewport_px: [0, 0],
             hover: None,
+            marker_labels: Vec::new(),
             drag: None,
             selected_before_click: None,
         }
@@ -229,9 +232,11 @@ impl View {
                 },
             ));
         }
+        self.marker_labels.clear();
         if self.show_markers {
             for (scene, pane_rect) in scenes.iter().zip(&self.pane_rects) {
-                self.overlays(ui, scene, with.meshes, &base_dir, *pane_rect);
+                let labels = self.overlays(ui, scene, with.meshes, &base_dir, *pane_rect);
+                self.marker_labels.extend(labels);
             }
         }
         let pointer = response
@@ -458,7 +463,7 @@ impl View {
         meshes: &Meshes,
         base_dir: &std::path::Path,
         rect: Rect,
-    ) {
+    ) -> Vec<(String, Rect)> {
         let painter = ui.painter_at(rect);
         if let Some(i) = self.selected.filter(|&i| i < scene.objects.len()) {
             let corners = scene.objects[i].world_corners();
@@ -496,8 +501,22 @@ impl View {
                 }
             }
         }
-        for (i, light) in scene.lights.iter().enumerate() {
-            self.light_overlay(&painter, scene, rect, i, light);
-        }
+        let marks: Vec<_> = (scene.lights.iter().enumerate())
+            .filter_map(|(i, light)| self.light_overlay(&painter, scene, rect, i, light))
+            .collect();
+        // The objects' boxes on screen, for the labels to keep off; one filling half the pane
+        // or more is the ground or a backdrop, which a label hides nothing of.
+        let objects: Vec<Rect> = (scene.objects.iter())
+            .filter_map(|object| {
+                let corners = object.world_corners();
+                let on_screen: Option<Vec<egui::Pos2>> = (corners.iter())
+                    .map(|&c| navigation::project(scene, rect, c))
+                    .collect();
+                let on_screen = on_screen?;
+                Some(Rect::from_points(&on_screen))
+            })
+            .filter(|r| r.area() < rect.area() * 0.5)
+            .collect();
+        markers::place_labels(&painter, rect, marks, &objects)
     }
 }

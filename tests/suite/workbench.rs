@@ -1583,6 +1583,69 @@ fn dragging_the_edge_marker_of_a_light_out_of_view_moves_the_light() {
     );
 }
 
+/// A light's name keeps off the other lights' markers: with a spot just up and to the right of
+/// the selected point light, where its name would go, the name goes elsewhere, in the view and
+/// on no marker; the out-of-view light's label too.
+#[test]
+fn marker_labels_cover_no_other_marker() {
+    use lightbench::scene::{Light, LightKind};
+    let mut harness = workbench(Scripted::default());
+    harness.run();
+    let camera = harness.state().scene().camera.clone();
+    let world_from_view = camera.view_from_world().inverse();
+    let (right, up) = (
+        world_from_view.transform_vector3(glam::Vec3::X),
+        world_from_view.transform_vector3(glam::Vec3::Y),
+    );
+    let point = camera.target + up * 1.5;
+    {
+        let scene = harness.state_mut().scene_mut();
+        scene.lights[0].position = point;
+        let mut spot = Light::new(LightKind::Spot);
+        spot.position = point + (right + up) * 0.3;
+        scene.lights.push(spot);
+        // A third, behind the camera: its marker at the view's edge.
+        scene.lights.push(Light {
+            position: camera.eye + (camera.eye - camera.target) + right * 4.0,
+            ..Light::new(LightKind::Point)
+        });
+    }
+    harness.state_mut().view_mut().selected_light = 0;
+    harness.run();
+    let lights = harness.state().scene().lights.clone();
+    let (at, spot_at) = (
+        on_screen(&harness, lights[0].position),
+        on_screen(&harness, lights[1].position),
+    );
+    let offset = spot_at - at;
+    assert!(
+        (15.0..60.0).contains(&offset.x) && (-60.0..-15.0).contains(&offset.y),
+        "the spot is up and to the right of the point light: {offset:?}"
+    );
+    let view = harness.state().view();
+    let viewport = view.viewport_rect.unwrap();
+    let labels = view.marker_labels.clone();
+    let name = labels
+        .iter()
+        .find(|(text, _)| text == "Light 1 (point)")
+        .map(|l| l.1)
+        .expect("the selected light's name");
+    let spot_marker = egui::Rect::from_center_size(spot_at, egui::Vec2::splat(26.0));
+    assert!(
+        !name.intersects(spot_marker),
+        "{name:?} covers the spot's marker at {spot_at:?}"
+    );
+    let edge = labels
+        .iter()
+        .find(|(text, _)| text == "Light 3 (point): out of view, drag it in")
+        .map(|l| l.1)
+        .unwrap_or_else(|| panic!("the label of the light out of view in {labels:?}"));
+    for label in [name, edge] {
+        assert!(viewport.contains_rect(label), "{label:?} in {viewport:?}");
+    }
+    assert!(!edge.intersects(name));
+}
+
 /// A preset chosen in the Material panel's menu: the object's Ka, Kd, Ks and n become the
 /// table's, and the viewport's pixels on it are the CPU formula's.
 #[test]
