@@ -32,7 +32,10 @@ use crate::scene::Scene;
     about = "A lighting workbench: the Phong model, live and headless"
 )]
 pub struct Cli {
-    /// Open this scene file in the workbench window.
+    /// A scene file (.json) or a lightbench capture (.png, its scene) to open in the window.
+    #[arg(value_name = "FILE", conflicts_with = "scene")]
+    pub file: Option<PathBuf>,
+    /// Open this scene file (or a capture's scene) in the workbench window, as FILE does.
     #[arg(long, value_name = "FILE.json")]
     pub scene: Option<PathBuf>,
     /// Print the window's frames per second, and the median time of each stage of its frames,
@@ -98,8 +101,9 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
             // A bad scene file stops here, with one line, before any window opens. The
             // meshes read to know go on to the window, which reads them no more.
             let meshes = crate::mesh::Meshes::default();
-            if let Some(path) = &cli.scene {
-                let scene = Scene::load(path)?;
+            let file = cli.file.or(cli.scene);
+            if let Some(path) = &file {
+                let scene = window_scene(path)?;
                 // Its meshes and textures too: a scene the window cannot show is no reason
                 // to open it.
                 for (object, o) in scene.objects.iter().enumerate() {
@@ -118,16 +122,27 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
             if let Some(folder) = &cli.shaders {
                 crate::render::shaders::custom_from(folder)?;
             }
-            open_window(
-                cli.scene,
-                cli.stats,
-                cli.viewport_quality,
-                cli.shaders,
-                meshes,
-            )
-            .map(|()| None)
+            open_window(file, cli.stats, cli.viewport_quality, cli.shaders, meshes).map(|()| None)
         }
     }
+}
+
+/// The scene the window is to open: a scene file's, or a capture's (as Open scene… takes
+/// them). A file that is not there, named like a command, says which the commands are.
+fn window_scene(path: &std::path::Path) -> Result<Scene, CliError> {
+    let is_capture = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if is_capture {
+        return Ok(crate::picture::read_metadata(path)?.scene);
+    }
+    if path.extension().is_none() && !path.exists() {
+        return Err(CliError::Usage(format!(
+            "{} is not a command (render, sweep, inspect) nor a file to open",
+            path.display()
+        )));
+    }
+    Ok(Scene::load(path)?)
 }
 
 #[cfg(feature = "window")]

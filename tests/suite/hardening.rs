@@ -632,3 +632,50 @@ fn a_png_that_panics_its_decoder_is_a_one_line_error() {
     common::assert_error(&out, &["bad.png", "damaged"]);
     assert!(!dir.path().join("out.png").exists());
 }
+
+/// `lightbench FILE` opens a scene file or a capture's scene, as Open scene… does: checked the
+/// same way before the window opens (here, a texture gone since the capture was made); a word
+/// that is neither a command nor a file says which the commands are; FILE and --scene together
+/// are refused.
+#[test]
+fn the_window_opens_a_file_given_alone_a_scene_or_a_capture() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.png"), b"not a png at all").unwrap();
+    std::fs::write(
+        dir.path().join("s.json"),
+        r#"{"objects": [{"kind": "sphere", "material": {"texture": "bad.png"}}]}"#,
+    )
+    .unwrap();
+    let out = lightbench(&["s.json"], dir.path());
+    assert_error(&out, &["objects[0].material.texture", "bad.png"]);
+    // A capture whose texture has gone since.
+    image::RgbaImage::from_pixel(4, 4, image::Rgba([200, 100, 50, 255]))
+        .save(dir.path().join("wood.png"))
+        .unwrap();
+    std::fs::write(
+        dir.path().join("t.json"),
+        r#"{"objects": [{"kind": "sphere", "material": {"texture": "wood.png"}}]}"#,
+    )
+    .unwrap();
+    let out = lightbench(
+        &[
+            "render", "--scene", "t.json", "--size", "32x32", "--out", "shot.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_file(dir.path().join("wood.png")).unwrap();
+    let out = lightbench(&["shot.png"], dir.path());
+    assert_error(&out, &["objects[0].material.texture", "wood.png"]);
+    let out = lightbench(&["--scene", "shot.png"], dir.path());
+    assert_error(&out, &["objects[0].material.texture", "wood.png"]);
+    // Neither a command nor a file.
+    let out = lightbench(&["rendr"], dir.path());
+    assert_error(&out, &["rendr is not a command (render, sweep, inspect)"]);
+    let out = lightbench(&["s.json", "--scene", "t.json"], dir.path());
+    assert_error(&out, &["--scene"]);
+}
