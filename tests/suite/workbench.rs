@@ -2939,6 +2939,36 @@ fn adding_keeps_the_pointer_on_its_button_and_removing_can_be_undone() {
     );
 }
 
+/// A panel control's hover text shows beside the panels, level with the control, covering no
+/// control of theirs (egui's own opened below Remove, over + Point).
+#[test]
+fn hover_text_shows_beside_the_panels_covering_none_of_their_controls() {
+    let mut harness = workbench(Scripted::default());
+    harness.run();
+    // The light's Remove, the top one (the objects have theirs).
+    let remove = harness
+        .get_all_by_label("Remove")
+        .map(|n| n.rect())
+        .min_by(|a, b| a.top().total_cmp(&b.top()))
+        .unwrap();
+    harness.hover_at(remove.center());
+    for _ in 0..90 {
+        harness.step();
+    }
+    let tip = harness.get_by_label("Remove Light 1 (point)").rect();
+    let add = harness.get_by_label("+ Point").rect();
+    assert!(!tip.intersects(add), "{tip:?} covers + Point at {add:?}");
+    let panel_left = harness.get_by_label("Lights").rect().left();
+    assert!(
+        tip.right() < panel_left,
+        "{tip:?} beside the panels, left of {panel_left}"
+    );
+    assert!(
+        (tip.top() - remove.top()).abs() < 8.0,
+        "{tip:?} level with Remove at {remove:?}"
+    );
+}
+
 /// A light added below the list of lights shows in the list in the frame after the click, is
 /// the one selected, and its add button stays under the pointer. (That the window asks for that frame, with the pointer still, is seen
 /// in the real window: the harness runs every frame it is asked to, and egui asks for one

@@ -2,7 +2,7 @@
 
 use egui::{DragValue, Slider, Ui};
 
-use super::widgets::{hex_field, labelled, number, vec3};
+use super::widgets::{Hint, hex_field, labelled, number, vec3};
 use crate::scene::{Scene, Srgba};
 
 /// Field of view, near and far, the camera's placement, background.
@@ -37,7 +37,7 @@ pub fn camera_ui(ui: &mut Ui, scene: &mut Scene) {
     );
     ui.horizontal(|ui| {
         ui.label("Clip")
-            .on_hover_text("Nothing nearer than near or farther than far is drawn");
+            .hint(ui, "Nothing nearer than near or farther than far is drawn");
         number(ui, &mut camera.near, 3, |near| {
             DragValue::new(near)
                 .speed(0.01)

@@ -4,7 +4,7 @@ use egui::Ui;
 use glam::Vec3;
 
 use super::widgets::{
-    attenuation_row, exponent_row, hex_field, preset_swatch, reflectance_values, vec3,
+    Hint, attenuation_row, exponent_row, hex_field, preset_swatch, reflectance_values, vec3,
 };
 use crate::compare::{self, Arrangement, Compare};
 use crate::scene::{Material, Preset, Scene, Shading, Srgb};
@@ -15,7 +15,7 @@ use crate::scene::{Material, Preset, Scene, Shading, Srgb};
 pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: Option<usize>) {
     if ui
         .checkbox(&mut compare.on, "Compare panes")
-        .on_hover_text(
+        .hint(ui,
             "Split the view into panes that share the scene, camera and lights, each with its own exponent, material and shading",
         )
         .changed()
@@ -34,7 +34,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
     {
         ui.horizontal(|ui| {
             let hover = "The object whose material (exponent, preset, Ka, Kd, Ks) each pane sets; the others keep theirs";
-            let label = ui.label("Panes set").on_hover_text(hover);
+            let label = ui.label("Panes set").hint(ui, hover);
             egui::ComboBox::from_id_salt("compared object")
                 .selected_text(compared.map_or("every object".to_string(), object_name))
                 .show_ui(ui, |ui| {
@@ -45,7 +45,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
                 })
                 .response
                 .labelled_by(label.id)
-                .on_hover_text(hover);
+                .hint(ui, hover);
         });
         ui.horizontal(|ui| {
             ui.label("Panes");
@@ -84,7 +84,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
                     .show_ui(ui, |ui| {
                         for &mode in Shading::ALL {
                             ui.selectable_value(&mut pane.shading, mode, mode.label())
-                                .on_hover_text(mode.info().hover);
+                                .hint(ui, mode.info().hover);
                         }
                     })
                     .response
@@ -113,7 +113,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
                     })
                     .response
                     .labelled_by(label.id)
-                    .on_hover_text("Ka, Kd, Ks and n from the classic OpenGL table for the compared object, in this pane");
+                    .hint(ui, "Ka, Kd, Ks and n from the classic OpenGL table for the compared object, in this pane");
             });
             let mut base = base_material.clone();
             if let Some(preset) = pane.preset {
@@ -128,7 +128,10 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
                     let mut on = own.is_some();
                     if ui
                         .checkbox(&mut on, format!("{name} own {what}"))
-                        .on_hover_text(format!("This pane's own {what} for the compared object"))
+                        .hint(
+                            ui,
+                            format!("This pane's own {what} for the compared object"),
+                        )
                         .changed()
                     {
                         *own = on.then_some(shared);
@@ -147,9 +150,10 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
                     let mut on = own.is_some();
                     if ui
                         .checkbox(&mut on, format!("{name} own {what}"))
-                        .on_hover_text(format!(
-                            "This pane's own {what} instead of the first light's"
-                        ))
+                        .hint(
+                            ui,
+                            format!("This pane's own {what} instead of the first light's"),
+                        )
                         .changed()
                     {
                         *own = on.then_some(shared);
@@ -163,7 +167,8 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
             let mut on = pane.position.is_some();
             if ui
                 .checkbox(&mut on, format!("{name} own light position"))
-                .on_hover_text(
+                .hint(
+                    ui,
                     "This pane's first light sits elsewhere (drag its marker in the pane)",
                 )
                 .changed()
@@ -182,7 +187,7 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
             let mut on = pane.attenuation.is_some();
             if ui
                 .checkbox(&mut on, format!("{name} own attenuation"))
-                .on_hover_text("This pane's own kc, kl, kq")
+                .hint(ui, "This pane's own kc, kl, kq")
                 .changed()
             {
                 pane.attenuation = on.then_some(light.attenuation);

@@ -3,7 +3,7 @@
 use egui::{Slider, Ui};
 use glam::Vec3;
 
-use super::widgets::{attenuation_row, colour, labelled, vec3};
+use super::widgets::{Hint, attenuation_row, colour, labelled, vec3};
 use crate::scene::{Light, LightKind, Scene};
 
 /// Lights: the list (on/off, select, remove), buttons to add each kind or duplicate the
@@ -15,7 +15,7 @@ pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) -> f32 {
         ui.horizontal(|ui| {
             let title = light.title(i);
             ui.checkbox(&mut light.on, "")
-                .on_hover_text(format!("Turn {title} on or off"))
+                .hint(ui, format!("Turn {title} on or off"))
                 .widget_info(|| {
                     egui::WidgetInfo::selected(
                         egui::Role::CheckBox,
@@ -26,14 +26,14 @@ pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) -> f32 {
                 });
             if ui
                 .selectable_label(*selected == i, &title)
-                .on_hover_text("Edit this light (or drag its marker in the view)")
+                .hint(ui, "Edit this light (or drag its marker in the view)")
                 .clicked()
             {
                 *selected = i;
             }
             if ui
                 .small_button("Remove")
-                .on_hover_text(format!("Remove {title}"))
+                .hint(ui, format!("Remove {title}"))
                 .clicked()
             {
                 remove = Some(i);
@@ -51,7 +51,7 @@ pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) -> f32 {
         for &kind in LightKind::ALL {
             if ui
                 .add_enabled(room, egui::Button::new(format!("+ {}", kind.label())))
-                .on_hover_text(format!("Add a {} light", kind.name()))
+                .hint(ui, format!("Add a {} light", kind.name()))
                 .on_disabled_hover_text(&full)
                 .clicked()
             {
@@ -62,7 +62,7 @@ pub fn lights_ui(ui: &mut Ui, scene: &mut Scene, selected: &mut usize) -> f32 {
         let can_duplicate = room && *selected < scene.lights.len();
         if ui
             .add_enabled(can_duplicate, egui::Button::new("Duplicate"))
-            .on_hover_text("Add a copy of the selected light")
+            .hint(ui, "Add a copy of the selected light")
             .on_disabled_hover_text(&full)
             .clicked()
         {

@@ -3,7 +3,7 @@
 use egui::{DragValue, Ui};
 
 use super::PanelAction;
-use super::widgets::{colour, exponent_row, number, preset_swatch, reflectance_values};
+use super::widgets::{Hint, colour, exponent_row, number, preset_swatch, reflectance_values};
 use crate::scene::{Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, Scene, Shape, Surface};
 
 /// With no object selected: the shininess of every object at once (the course's one exponent).
@@ -54,7 +54,7 @@ pub fn material_ui(
             ui.weak("Drawn with its file's materials; these apply where the file says nothing.");
             if ui
                 .small_button("Use these everywhere")
-                .on_hover_text("Turn off \"Materials from the file\" (in Objects)")
+                .hint(ui, "Turn off \"Materials from the file\" (in Objects)")
                 .clicked()
             {
                 mesh.file_materials = false;
@@ -62,8 +62,10 @@ pub fn material_ui(
         });
     }
     ui.horizontal(|ui| {
-        ui.label("Surface C")
-            .on_hover_text("The surface colour C: a colour, a texture or a checkerboard");
+        ui.label("Surface C").hint(
+            ui,
+            "The surface colour C: a colour, a texture or a checkerboard",
+        );
         let current = match &object.material.surface {
             Surface::Color(_) => 0,
             Surface::Texture(_) => 1,
@@ -74,7 +76,7 @@ pub fn material_ui(
         }
         if ui
             .selectable_label(current == 1, "texture")
-            .on_hover_text("Load a PNG or JPEG, or drop one on the view")
+            .hint(ui, "Load a PNG or JPEG, or drop one on the view")
             .clicked()
         {
             action = Some(PanelAction::LoadTexture(index));
@@ -89,7 +91,7 @@ pub fn material_ui(
         }
         Surface::Texture(path) => {
             ui.horizontal(|ui| {
-                ui.label("Texture").on_hover_text("Mapped by (s, t)");
+                ui.label("Texture").hint(ui, "Mapped by (s, t)");
                 ui.monospace(path.as_str());
                 if ui.button("Load texture…").clicked() {
                     action = Some(PanelAction::LoadTexture(index));
@@ -98,7 +100,7 @@ pub fn material_ui(
             ui.horizontal(|ui| {
                 let hover =
                     "How many times the texture repeats across the surface along s and t (1: once)";
-                ui.label("Repeat").on_hover_text(hover);
+                ui.label("Repeat").hint(ui, hover);
                 for (axis, repeat) in ["s", "t"]
                     .into_iter()
                     .zip(object.material.uv_scale.iter_mut())
@@ -109,7 +111,7 @@ pub fn material_ui(
                             .range(MIN_UV_SCALE..=MAX_UV_SCALE)
                             .prefix(format!("{axis} "))
                     })
-                    .on_hover_text(format!("{hover} ({axis})"));
+                    .hint(ui, format!("{hover} ({axis})"));
                 }
             });
         }
@@ -123,7 +125,7 @@ pub fn material_ui(
             colour(ui, "Checker other", "Where it is odd", &mut checker.other);
             ui.horizontal(|ui| {
                 ui.label("Cells")
-                    .on_hover_text("How many checks along s and along t");
+                    .hint(ui, "How many checks along s and along t");
                 ui.add(
                     DragValue::new(&mut checker.cells[0])
                         .range(1..=1000)
@@ -139,7 +141,7 @@ pub fn material_ui(
     }
     let m = &mut object.material;
     ui.horizontal(|ui| {
-        let label = ui.label("Preset").on_hover_text(
+        let label = ui.label("Preset").hint(ui,
             "Ka, Kd, Ks and n from the classic OpenGL material table (teapots.c, Kilgard 1994); C becomes white",
         );
         let current = m.matching_preset();
@@ -164,7 +166,7 @@ pub fn material_ui(
             .labelled_by(label.id);
         if ui
             .small_button("Course")
-            .on_hover_text("Ka = Kd = Ks = 1, n 20: the course's material (the surface kept)")
+            .hint(ui, "Ka = Kd = Ks = 1, n 20: the course's material (the surface kept)")
             .clicked()
         {
             // The surface and its repeat kept: the course's floor stays tiled.
@@ -193,7 +195,7 @@ pub fn material_ui(
         ),
     ] {
         ui.horizontal(|ui| {
-            ui.label(what).on_hover_text(hover);
+            ui.label(what).hint(ui, hover);
             reflectance_values(ui, what, k);
         });
     }

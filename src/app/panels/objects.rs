@@ -4,7 +4,7 @@ use egui::{DragValue, Slider, Ui};
 use glam::Vec3;
 
 use super::PanelAction;
-use super::widgets::{labelled, number, vec3};
+use super::widgets::{Hint, labelled, number, vec3};
 use crate::scene::{MeshFile, MeshNormals, Object, Scene, Shape, ShapeKind, Surface};
 
 /// One line per object (select, show or hide), the selected one's fields in full, and buttons
@@ -23,7 +23,7 @@ pub fn objects_ui(
         ui.horizontal(|ui| {
             let name = format!("{} {}", object.shape.kind().label(), i + 1);
             ui.checkbox(&mut object.visible, "")
-                .on_hover_text(format!("Show or hide {name}"))
+                .hint(ui, format!("Show or hide {name}"))
                 .widget_info(|| {
                     egui::WidgetInfo::selected(
                         egui::Role::CheckBox,
@@ -34,14 +34,14 @@ pub fn objects_ui(
                 });
             if ui
                 .selectable_label(selected == Some(i), &name)
-                .on_hover_text("Select (or click it in the view)")
+                .hint(ui, "Select (or click it in the view)")
                 .clicked()
             {
                 action = Some(PanelAction::Select(i));
             }
             if ui
                 .small_button("Remove")
-                .on_hover_text(format!("Remove {name} (Ctrl+Z brings it back)"))
+                .hint(ui, format!("Remove {name} (Ctrl+Z brings it back)"))
                 .clicked()
             {
                 remove = Some((i, name));
@@ -61,7 +61,10 @@ pub fn objects_ui(
             if kind == ShapeKind::Mesh {
                 if ui
                     .add_enabled(!full, egui::Button::new("+ Mesh…"))
-                    .on_hover_text("Add an OBJ, .gltf or .glb file (or drop one on the window)")
+                    .hint(
+                        ui,
+                        "Add an OBJ, .gltf or .glb file (or drop one on the window)",
+                    )
                     .on_disabled_hover_text(format!(
                         "A scene has at most {} objects",
                         crate::limits::MAX_OBJECTS
@@ -76,7 +79,7 @@ pub fn objects_ui(
             let fits = !full && kind.grids() * s as u64 * t as u64 <= budget;
             if ui
                 .add_enabled(fits, egui::Button::new(format!("+ {}", kind.label())))
-                .on_hover_text("Add one in view, where it touches no other object")
+                .hint(ui, "Add one in view, where it touches no other object")
                 .on_disabled_hover_text(format!(
                     "A scene has at most {} objects and {} quads in all",
                     crate::limits::MAX_OBJECTS,
@@ -142,10 +145,12 @@ fn mesh_ui(ui: &mut Ui, mesh: &mut MeshFile) {
             },
         );
     });
-    ui.checkbox(&mut mesh.fit, "Fit to a unit size")
-        .on_hover_text("Centred on its position, its largest side 2, whatever the file's units");
+    ui.checkbox(&mut mesh.fit, "Fit to a unit size").hint(
+        ui,
+        "Centred on its position, its largest side 2, whatever the file's units",
+    );
     ui.checkbox(&mut mesh.file_materials, "Materials from the file")
-        .on_hover_text("The file's own materials (MTL, glTF base colour), part by part; off: the Material panel's");
+        .hint(ui, "The file's own materials (MTL, glTF base colour), part by part; off: the Material panel's");
 }
 
 fn mesh_normals_label(normals: MeshNormals) -> &'static str {
@@ -161,7 +166,7 @@ fn object_ui(ui: &mut Ui, object: &mut Object, index: usize, quad_budget: u64) {
     match &mut object.shape {
         Shape::Plane { size } => {
             ui.horizontal(|ui| {
-                ui.label("Size").on_hover_text("Along x and z");
+                ui.label("Size").hint(ui, "Along x and z");
                 for (axis, side) in ["x", "z"].into_iter().zip(size.iter_mut()) {
                     number(ui, side, 2, |side| {
                         DragValue::new(side)
@@ -216,9 +221,9 @@ fn object_ui(ui: &mut Ui, object: &mut Object, index: usize, quad_budget: u64) {
                 1 => "Tessellation: quads along s and along t. More is smoother (and Gouraud closer to Phong)".to_string(),
                 n => format!("Tessellation of each of its {n} patches: quads along s and along t"),
             };
-            ui.label("Segments").on_hover_text(&hover);
-            ui.add(DragValue::new(&mut object.segments[0]).range(min[0]..=2048).prefix("s ")).on_hover_text(&hover);
-            ui.add(DragValue::new(&mut object.segments[1]).range(min[1]..=2048).prefix("t ")).on_hover_text(&hover);
+            ui.label("Segments").hint(ui, &hover);
+            ui.add(DragValue::new(&mut object.segments[0]).range(min[0]..=2048).prefix("s ")).hint(ui, &hover);
+            ui.add(DragValue::new(&mut object.segments[1]).range(min[1]..=2048).prefix("t ")).hint(ui, &hover);
         });
         // Within the scene's limit on quads: t gives way.
         let grids = kind.grids();

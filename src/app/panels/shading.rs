@@ -2,6 +2,7 @@
 
 use egui::Ui;
 
+use super::widgets::Hint;
 use crate::scene::{ColorSpace, NormalSource, Scene, Shading};
 
 /// Shading mode, colour space, normal source, MSAA. With `per_pane` (compare mode) the mode is
@@ -13,7 +14,7 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
             .show(ui, |ui| {
                 for (i, &mode) in Shading::ALL.iter().enumerate() {
                     ui.radio_value(&mut scene.shading, mode, mode.label())
-                        .on_hover_text(mode.info().hover);
+                        .hint(ui, mode.info().hover);
                     if i % 3 == 2 {
                         ui.end_row();
                     }
@@ -25,11 +26,13 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
     ui.horizontal(|ui| {
         ui.label("Colours");
         ui.radio_value(&mut scene.color_space, ColorSpace::Linear, "linear")
-            .on_hover_text(
+            .hint(
+                ui,
                 "Decode sRGB colours and textures, light in linear, encode once: physically right",
             );
         ui.radio_value(&mut scene.color_space, ColorSpace::Gamma, "gamma")
-            .on_hover_text(
+            .hint(
+                ui,
                 "The course's arithmetic on the stored values (byte / 255), written as is",
             );
     });
@@ -40,16 +43,19 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
             NormalSource::FiniteDifference,
             "finite difference",
         )
-        .on_hover_text("The course's way: N = −(dpos/ds × dpos/dt), by small differences");
+        .hint(
+            ui,
+            "The course's way: N = −(dpos/ds × dpos/dt), by small differences",
+        );
         ui.radio_value(&mut scene.normals, NormalSource::Analytic, "analytic")
-            .on_hover_text("The exact normal of the surface");
+            .hint(ui, "The exact normal of the surface");
     });
     ui.horizontal(|ui| {
         ui.label("MSAA");
         ui.radio_value(msaa, 1, "1×")
-            .on_hover_text("One sample a pixel: edges are jagged");
+            .hint(ui, "One sample a pixel: edges are jagged");
         ui.radio_value(msaa, 4, "4×")
-            .on_hover_text("Four samples a pixel: smooth edges");
+            .hint(ui, "Four samples a pixel: smooth edges");
     });
 }
 
@@ -61,14 +67,15 @@ pub fn viewport_quality_ui(
 ) {
     use crate::app::quality::ViewportQuality;
     ui.horizontal(|ui| {
-        ui.label("Viewport quality").on_hover_text(
+        ui.label("Viewport quality").hint(ui,
             "Adaptive: while a drag or a slider moves the scene, the view is drawn cheaper (MSAA 1, then fewer pixels) to keep up, and in full once it is still. Pictures are always full quality",
         );
         for &q in <ViewportQuality as strum::VariantArray>::VARIANTS {
             ui.radio_value(quality, q, q.label());
         }
     });
-    ui.checkbox(show_frame_time, "Frame time").on_hover_text(
+    ui.checkbox(show_frame_time, "Frame time").hint(
+        ui,
         "The last frame's time and the quality it was drawn at, in the view's corner",
     );
 }

@@ -6,6 +6,52 @@ use glam::Vec3;
 
 use crate::scene::{Material, Preset, Srgb};
 
+/// Hover text for the panels' controls, shown beside the panels (over the view), level with
+/// the control: egui's own opens below it, over the next row's buttons (Remove's over
+/// + Sphere). The text also describes the control for screen readers, as egui's does.
+pub(super) trait Hint {
+    fn hint(self, ui: &Ui, text: impl Into<egui::WidgetText>) -> Self;
+}
+
+impl Hint for egui::Response {
+    fn hint(self, ui: &Ui, text: impl Into<egui::WidgetText>) -> Self {
+        let text = text.into();
+        describe(&self, text.text());
+        let edge = ui.clip_rect().left() - 6.0;
+        let beside = egui::Rect::from_x_y_ranges(edge..=edge, self.rect.y_range());
+        let mut tooltip = egui::containers::Tooltip::for_enabled(&self);
+        tooltip.popup = tooltip
+            .popup
+            .anchor(beside)
+            .align(egui::RectAlign::LEFT_START)
+            .align_alternatives(&[egui::RectAlign::LEFT_END, egui::RectAlign::BOTTOM_START]);
+        tooltip.show(|ui| {
+            ui.set_max_width(ui.spacing().tooltip_width);
+            ui.label(text);
+        });
+        self
+    }
+}
+
+/// The hover text as the control's description, and its name where it has none (a colour
+/// swatch): what egui's hover text does for screen readers and tests.
+fn describe(response: &egui::Response, text: &str) {
+    if !response.ctx.has_accesskit_node(response.id) {
+        return;
+    }
+    response.ctx.accesskit_node_builder(response.id, |node| {
+        if node.description().is_none() {
+            node.set_description(text);
+        }
+        if node.role() != egui::accesskit::Role::Label
+            && node.labelled_by().is_empty()
+            && node.label().is_none_or(str::is_empty)
+        {
+            node.set_label(text);
+        }
+    });
+}
+
 /// A control with a label before it, the label naming it for screen readers and tests.
 pub(super) fn labelled(
     ui: &mut Ui,
@@ -14,18 +60,18 @@ pub(super) fn labelled(
     add: impl FnOnce(&mut Ui) -> egui::Response,
 ) -> egui::Response {
     ui.horizontal(|ui| {
-        let label = ui.label(label).on_hover_text(hover);
-        add(ui).labelled_by(label.id).on_hover_text(hover)
+        let label = ui.label(label).hint(ui, hover);
+        add(ui).labelled_by(label.id).hint(ui, hover)
     })
     .inner
 }
 
 pub(super) fn colour(ui: &mut Ui, label: &str, hover: &str, colour: &mut Srgb) -> egui::Response {
     ui.horizontal(|ui| {
-        let name = ui.label(label).on_hover_text(hover);
+        let name = ui.label(label).hint(ui, hover);
         let picker = egui::color_picker::color_edit_button_srgb(ui, &mut colour.0)
             .labelled_by(name.id)
-            .on_hover_text(hover);
+            .hint(ui, hover);
         hex_field(ui, label, colour);
         picker
     })
@@ -55,7 +101,7 @@ where
             .char_limit(12)
             .font(egui::TextStyle::Monospace),
     );
-    let response = response.on_hover_text(format!("{label} as {form} (the # may be left out)"));
+    let response = response.hint(ui, format!("{label} as {form} (the # may be left out)"));
     response.widget_info(|| {
         let mut info = egui::WidgetInfo::text_edit(true, text.clone(), text.clone(), form);
         info.label = Some(format!("{label} hex"));
@@ -71,7 +117,7 @@ where
     if response.has_focus() {
         if let Some(why_not) = why_not {
             ui.colored_label(ui.visuals().error_fg_color, "not a colour")
-                .on_hover_text(why_not);
+                .hint(ui, why_not);
         }
         ui.data_mut(|d| d.insert_temp(id, text));
     } else {
@@ -99,7 +145,7 @@ pub(super) fn number(
 
 pub(super) fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f64) {
     ui.horizontal(|ui| {
-        ui.label(label).on_hover_text(hover);
+        ui.label(label).hint(ui, hover);
         for (axis, value) in ["x", "y", "z"]
             .into_iter()
             .zip([&mut v.x, &mut v.y, &mut v.z])
@@ -107,7 +153,7 @@ pub(super) fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f
             number(ui, value, 2, |v| {
                 DragValue::new(v).speed(speed).prefix(format!("{axis} "))
             })
-            .on_hover_text(format!("{hover} ({axis})"));
+            .hint(ui, format!("{hover} ({axis})"));
         }
     });
 }
@@ -117,7 +163,7 @@ pub(super) fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
     let hover = "Shininess n, the specular exponent: higher = smaller, sharper highlight. \
                  Hold Shift while dragging for fine steps";
     ui.horizontal(|ui| {
-        let label = ui.label(label).on_hover_text(hover);
+        let label = ui.label(label).hint(ui, hover);
         // As wide as the row leaves beside the number: 1 to 1024 is ten doublings.
         ui.spacing_mut().slider_width = (ui.available_width() - 76.0).max(120.0);
         let before = *exponent;
@@ -128,7 +174,7 @@ pub(super) fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
                     .show_value(false)
                     .clamping(SliderClamping::Never),
             )
-            .on_hover_text(hover);
+            .hint(ui, hover);
         // Shift: the drag moves n a tenth as far (in doublings) as the slider would, from
         // where it was (the slider itself would jump to the pointer, on the press too).
         let held = slider.is_pointer_button_down_on() || slider.drag_stopped();
@@ -141,7 +187,7 @@ pub(super) fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
             DragValue::new(e).speed(0.5).range(0.001..=f32::MAX)
         })
         .labelled_by(label.id)
-        .on_hover_text(format!("{hover}; type any value above 0"));
+        .hint(ui, format!("{hover}; type any value above 0"));
     });
 }
 
@@ -149,7 +195,7 @@ pub(super) fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
 pub(super) fn attenuation_row(ui: &mut Ui, label: &str, attenuation: &mut [f32; 3]) {
     ui.horizontal(|ui| {
         let hover = "att = 1 / (kc + kl·d + kq·d·d), d the distance to the light: kc constant, kl linear, kq quadratic";
-        ui.label(label).on_hover_text(hover);
+        ui.label(label).hint(ui, hover);
         for (name, k) in ["kc", "kl", "kq"].into_iter().zip(attenuation.iter_mut()) {
             number(ui, k, 3, |k| {
                 DragValue::new(k)
@@ -157,7 +203,7 @@ pub(super) fn attenuation_row(ui: &mut Ui, label: &str, attenuation: &mut [f32; 
                     .range(0.0..=1000.0)
                     .prefix(format!("{name} "))
             })
-            .on_hover_text(hover);
+            .hint(ui, hover);
         }
     });
     if attenuation.iter().sum::<f32>() <= 0.0 {
@@ -177,7 +223,7 @@ pub(super) fn reflectance_values(ui: &mut Ui, what: &str, k: &mut Vec3) {
                 .range(0.0..=1.0)
                 .prefix(format!("{channel} "))
         })
-        .on_hover_text(format!("{what} ({channel}), 0..1"));
+        .hint(ui, format!("{what} ({channel}), 0..1"));
     }
     let Srgb([r, g, b]) = Srgb::from_linear(k.to_array());
     let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
