@@ -36,8 +36,13 @@ pub enum Arrangement {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Framing {
-    /// As the whole view does: the same horizontal field of view, more seen above and below.
+    /// The objects as large as the pane allows: the camera's own vertical field of view where
+    /// every object the whole view shows across (the ground and backdrops aside) fits, else
+    /// widened just enough for them, up to [`Framing::KeepWidth`].
     #[default]
+    Fit,
+    /// As the whole view does: the same horizontal field of view, more seen above and below
+    /// (the window's framing before `fit`; its pictures keep it).
     KeepWidth,
     /// The camera's vertical field of view, cropped at the sides: how compare pictures were
     /// framed before `framing` was stored (those pictures keep it).
@@ -76,7 +81,7 @@ impl Default for Compare {
                 Pane::new(100.0, Shading::Phong),
             ],
             arrangement: Arrangement::SideBySide,
-            framing: Framing::KeepWidth,
+            framing: Framing::Fit,
             object: None,
         }
     }
@@ -151,9 +156,9 @@ impl Compare {
         })
     }
 
-    /// The scene pane `i` shows in a view (or picture) of `whole` pixels: its own values, and
-    /// the camera's vertical field of view widened where the pane is narrower than the whole,
-    /// so that it frames the scene as the whole view would (with [`Framing::KeepWidth`]).
+    /// The scene pane `i` shows in a view (or picture) of `whole` pixels: its own values, and,
+    /// where the pane is narrower than the whole, the camera's vertical field of view widened
+    /// as its [`Framing`] says (to fit the objects, or to see as far across as the whole).
     pub fn framed_scene(&self, i: usize, base: &Scene, whole: [u32; 2]) -> Scene {
         self.frame(i, self.pane_scene(i, base), whole)
     }
@@ -166,12 +171,25 @@ impl Compare {
         };
         let whole_aspect = whole[0].max(1) as f32 / whole[1].max(1) as f32;
         let pane_aspect = w as f32 / h as f32;
-        if self.framing == Framing::KeepWidth && pane_aspect < whole_aspect {
-            let half = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
-            let widened = 2.0 * (half * whole_aspect / pane_aspect).atan();
-            // Below 180°, as a camera must be (a sliver of a pane sees what it can).
-            scene.camera.fov_y_deg = widened.to_degrees().min(MAX_FRAMED_FOV_DEG);
+        if pane_aspect >= whole_aspect {
+            return scene;
         }
+        // tan of half the vertical field of view: the camera's, and the one that sees as far
+        // across as the whole view.
+        let half = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
+        let keep_width = half * whole_aspect / pane_aspect;
+        let framed = match self.framing {
+            Framing::Crop => return scene,
+            Framing::KeepWidth => keep_width,
+            Framing::Fit => match objects_across(&scene) {
+                Some(across) => {
+                    (across.min(half * whole_aspect) / pane_aspect).clamp(half, keep_width)
+                }
+                None => keep_width,
+            },
+        };
+        // Below 180°, as a camera must be (a sliver of a pane sees what it can).
+        scene.camera.fov_y_deg = (2.0 * framed.atan()).to_degrees().min(MAX_FRAMED_FOV_DEG);
         scene
     }
 
@@ -278,4 +296,24 @@ fn draw_label(font: &Font, image: &mut RgbaImage, px: f32, text: &str, colour: [
         }
     }
     font.draw(image, pad as f32, pad as f32, px, text, colour);
+}
+
+/// How far across the scene's objects reach as the camera sees them: the largest |x| / depth of
+/// the corners of their boxes in front of it (tan of the half-angle), the ground and backdrops
+/// (flat boxes) and hidden objects aside; None where nothing is left.
+fn objects_across(scene: &Scene) -> Option<f32> {
+    let view = scene.camera.view_from_world();
+    scene
+        .objects
+        .iter()
+        .filter(|o| o.visible)
+        .filter(|o| {
+            let half = o.shape.half_extents();
+            half.min_element() > half.max_element() * 0.01
+        })
+        .flat_map(|o| o.world_corners())
+        .map(|corner| view.transform_point3(corner))
+        .filter(|v| -v.z > scene.camera.near)
+        .map(|v| v.x.abs() / -v.z)
+        .reduce(f32::max)
 }

@@ -180,9 +180,9 @@ impl Workbench {
                 let compare = Some(session.compare)
                     .filter(|c| c.check(&session.scene).is_ok())
                     .map(|c| compare::Compare {
-                        // The window frames panes as the whole view (a session from before
-                        // framing was stored says crop).
-                        framing: compare::Framing::KeepWidth,
+                        // The window frames panes to fit the objects (a session from before
+                        // says keep_width, or crop).
+                        framing: compare::Framing::Fit,
                         ..c
                     })
                     .unwrap_or_default();

@@ -91,7 +91,7 @@ pub(super) fn panes_of(
         panes,
         object,
         arrangement,
-        framing: crate::compare::Framing::KeepWidth,
+        framing: crate::compare::Framing::Fit,
     };
     compare
         .check(scene)

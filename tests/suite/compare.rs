@@ -295,9 +295,9 @@ fn narrow_panes_keep_the_views_width() {
     let scene = Scene::default();
     let compare = Compare {
         on: true,
+        framing: Framing::KeepWidth,
         ..Compare::default()
     };
-    assert_eq!(compare.framing, Framing::KeepWidth);
     let whole = [1200, 600];
     let half = |deg: f32| (deg.to_radians() / 2.0).tan();
     for i in 0..2 {
@@ -319,6 +319,52 @@ fn narrow_panes_keep_the_views_width() {
     let sliver = compare.framed_scene(0, &scene, [4000, 10]);
     assert!(sliver.camera.fov_y_deg < 180.0);
     sliver.validate().unwrap();
+}
+
+/// Two panes side by side at 1280x720 (930x548 of view, each pane 465x548) fit the objects:
+/// every corner of the sphere's and the torus's boxes in the pane, reaching near its sides, at
+/// 1.77 times the size keeping the whole view's width gave them; never a narrower vertical
+/// view than the camera's. New compare settings fit; a scene of nothing but the ground keeps
+/// the width.
+#[test]
+fn narrow_panes_fit_the_objects() {
+    use lightbench::compare::Framing;
+    let scene = Scene::default();
+    let fit = Compare {
+        on: true,
+        ..Compare::default()
+    };
+    assert_eq!(fit.framing, Framing::Fit);
+    let keep = Compare {
+        framing: Framing::KeepWidth,
+        ..fit.clone()
+    };
+    let whole = [930, 548];
+    let aspect = 465.0 / 548.0;
+    let half = |deg: f32| (deg.to_radians() / 2.0).tan();
+    for i in 0..2 {
+        let framed = fit.framed_scene(i, &scene, whole);
+        framed.validate().unwrap();
+        let fov = framed.camera.fov_y_deg;
+        assert!(fov >= scene.camera.fov_y_deg, "{fov}");
+        let clip = framed.camera.clip_from_world(aspect);
+        let widest = scene.objects[1..]
+            .iter()
+            .flat_map(|o| o.world_corners())
+            .map(|c| clip.project_point3(c).x.abs())
+            .fold(0.0, f32::max);
+        assert!((0.9..=1.0 + 1e-4).contains(&widest), "{widest}");
+        let kept = keep.framed_scene(i, &scene, whole).camera.fov_y_deg;
+        let larger = half(kept) / half(fov);
+        assert!(larger > 1.7, "{larger} times as large as keeping the width");
+    }
+    // Only the floor: as wide as the whole view.
+    let mut floor = scene.clone();
+    floor.objects.truncate(1);
+    assert_eq!(
+        fit.framed_scene(0, &floor, whole).camera,
+        keep.framed_scene(0, &floor, whole).camera
+    );
 }
 
 /// A pane is a list of edits: any field of the scene, not only the ones the panel shows, set
