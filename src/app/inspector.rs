@@ -11,6 +11,7 @@ use std::sync::Arc;
 use egui::{Color32, Pos2, Rect, Stroke};
 use glam::Vec3;
 
+mod panel;
 mod rows;
 
 use super::navigation;
@@ -433,110 +434,5 @@ impl Inspector {
         let area = Rect::from_min_size(at, galley.size()).expand(4.0);
         painter.rect_filled(area, 3.0, Color32::from_black_alpha(190));
         painter.galley(at, galley, Color32::WHITE);
-    }
-
-    /// The Inspector panel: one column per pin (per pin and pane when comparing).
-    pub fn panel_ui(&mut self, ui: &mut egui::Ui, pane_names: &[String]) {
-        ui.horizontal(|ui| {
-            ui.checkbox(&mut self.through_objects, "Arrows through objects")
-                .on_hover_text("Draw the arrows where objects hide them too, fainter");
-            if ui
-                .add_enabled(!self.pins.is_empty(), egui::Button::new("Clear pins"))
-                .clicked()
-            {
-                self.clear();
-            }
-        });
-        if self.pins.is_empty() {
-            ui.label(format!(
-                "Click the viewport to pin a pixel (up to {MAX_PINS}): its colour taken apart \
-                 in the formula's terms, with N, V, L and R drawn from the surface."
-            ));
-            return;
-        }
-        let mut remove = None;
-        let columns: Vec<(String, Vec<(String, String)>)> = self
-            .views
-            .iter()
-            .map(|v| {
-                let mut title = format!("#{}", v.pin);
-                if pane_names.len() > 1 {
-                    title += &format!(" · {}", pane_names.get(v.pane).map_or("", String::as_str));
-                }
-                let rows = match (&v.inspection, v.pixel) {
-                    (Some(i), _) => rows(i),
-                    (None, Some(p)) => {
-                        vec![("Pixel".into(), format!("{}, {}: background", p[0], p[1]))]
-                    }
-                    (None, None) => vec![("Pixel".into(), "out of view".into())],
-                };
-                (title, rows)
-            })
-            .collect();
-        let names: Vec<String> = columns
-            .iter()
-            .max_by_key(|(_, rows)| rows.len())
-            .map(|(_, rows)| rows.iter().map(|(n, _)| n.clone()).collect())
-            .unwrap_or_default();
-        egui::ScrollArea::both()
-            .auto_shrink(false)
-            .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
-            .show(ui, |ui| {
-                egui::Grid::new("inspector grid")
-                    .striped(true)
-                    .num_columns(columns.len() + 1)
-                    .show(ui, |ui| {
-                        ui.label("");
-                        for (k, (title, _)) in columns.iter().enumerate() {
-                            ui.horizontal(|ui| {
-                                ui.strong(title);
-                                if self.views[k].pane == 0
-                                    && ui
-                                        .small_button("×")
-                                        .on_hover_text("Remove this pin")
-                                        .clicked()
-                                {
-                                    remove = Some(self.views[k].pin);
-                                }
-                            });
-                        }
-                        ui.end_row();
-                        for name in &names {
-                            ui.label(name);
-                            for (_, rows) in &columns {
-                                let value =
-                                    rows.iter().find(|(n, _)| n == name).map_or("", |(_, v)| v);
-                                ui.label(egui::RichText::new(value).monospace().small());
-                            }
-                            ui.end_row();
-                        }
-                    });
-            });
-        if let Some(number) = remove {
-            self.remove(number);
-        }
-    }
-}
-
-impl super::Workbench {
-    /// The inspector's window, while inspecting or while pins are left: over the view's right
-    /// side at first (a window, so that opening it never moves the view under the pointer).
-    pub(super) fn inspector_window(&mut self, ctx: &egui::Context) {
-        let inspector = &mut self.view.inspector;
-        if !inspector.active() && inspector.pins.is_empty() {
-            return;
-        }
-        let names: Vec<String> = if self.document.compare.on {
-            (0..self.document.compare.panes.len())
-                .map(|i| format!("pane {}", i + 1))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let rect = self.view.viewport_rect.unwrap_or(ctx.content_rect());
-        egui::Window::new("Inspector")
-            .default_pos(rect.right_top() + egui::vec2(-350.0, 8.0))
-            .default_size([340.0, 420.0])
-            .show(ctx, |ui| inspector.panel_ui(ui, &names));
     }
 }

@@ -2193,6 +2193,63 @@ fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbi
     assert!(harness.state().view().inspector.pins.is_empty());
 }
 
+/// The inspector at 1280x720 with four panes: a pin's four columns, titles and values, all
+/// across inside its window, the values in the body's size (as tall as the names beside
+/// them).
+#[test]
+fn the_inspector_shows_every_column_at_1280x720_with_four_panes() {
+    let mut harness = workbench_sized([1280.0, 720.0], Scripted::default(), None, None);
+    harness.run();
+    scroll_and_click(&mut harness, "Compare panes");
+    harness.run();
+    harness.get_by_label("4").click();
+    harness.run();
+    harness.get_by_label("Inspect").click();
+    harness.run();
+    let pane = harness.state().view().pane_rects[0];
+    click_at(&mut harness, pin_spot(pane), egui::Modifiers::NONE);
+    harness.run();
+    let views = harness.state().view().inspector.views.clone();
+    assert_eq!(views.len(), 4);
+    let window = harness
+        .query_all_by_label("Inspector")
+        .map(|n| n.rect())
+        .max_by(|a, b| a.area().total_cmp(&b.area()))
+        .unwrap();
+    let inside =
+        |r: egui::Rect| r.left() >= window.left() - 0.5 && r.right() <= window.right() + 0.5;
+    for (k, view) in views.iter().enumerate() {
+        let title = harness.get_by_label(&format!("#1 · pane {}", k + 1)).rect();
+        assert!(inside(title), "column {k}'s title {title:?} in {window:?}");
+        let inspection = view.inspection.clone().expect("the pin is on a surface");
+        for (name, value) in lightbench::app::inspector::rows(&inspection) {
+            for shown in harness.query_all_by_label(&value) {
+                assert!(
+                    inside(shown.rect()),
+                    "{name} {value} at {:?} in {window:?}",
+                    shown.rect()
+                );
+            }
+        }
+    }
+    let name = harness
+        .query_all_by_label("Position")
+        .map(|n| n.rect())
+        .find(|r| window.contains_rect(*r))
+        .unwrap();
+    let value = vector_text(views[0].inspection.as_ref().unwrap().position);
+    let value = harness.get_all_by_label(&value).next().unwrap().rect();
+    assert!(
+        value.height() >= name.height() - 1.0,
+        "a value {value:?} as tall as its name {name:?}"
+    );
+}
+
+/// A vector as the inspector writes it.
+fn vector_text(v: glam::Vec3) -> String {
+    format!("{:+.3} {:+.3} {:+.3}", v.x, v.y, v.z)
+}
+
 /// How long [`step_until`] waits for a file event and a reload before it calls it a hang: a
 /// bound against hangs, not a measure (the reload's time is bench/shader_reload.sh's; a busy
 /// machine takes seconds).
