@@ -47,6 +47,11 @@ impl Workbench {
                         &mut self.view.show_frame_time,
                     );
                 });
+                // Compare above the lobe plot: the plot's readout grows with the panes, and
+                // nothing above a control may move when it is used.
+                section("Compare").show(ui, |ui| {
+                    panels::compare_ui(ui, &mut doc.compare, &doc.scene, selected)
+                });
                 section("Specular lobe").show(ui, |ui| {
                     let viewport_px = self.view.viewport_px;
                     let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected, |i| {
@@ -62,9 +67,6 @@ impl Workbench {
                         })
                     });
                     lobe::lobe_ui(ui, &curves, hover, &mut self.view.lobe_fit);
-                });
-                section("Compare").show(ui, |ui| {
-                    panels::compare_ui(ui, &mut doc.compare, &doc.scene, selected)
                 });
                 let [w, h] = self.view.viewport_px.map(|s| s.max(1) as f32);
                 let count = doc.scene.objects.len();

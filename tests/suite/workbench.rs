@@ -2193,6 +2193,67 @@ fn inspecting_pins_a_pixel_shows_its_terms_draws_its_vectors_and_follows_an_orbi
     assert!(harness.state().view().inspector.pins.is_empty());
 }
 
+/// Compare mode's panel at 1280x720 is a table, one row a pane: going from 2 to 4 panes and
+/// back leaves the Panes choice where it was; the lobe plot and every pane's exponent are on
+/// screen together; a pane's details (preset, own values) open on demand, below the table,
+/// moving none of its rows.
+#[test]
+fn the_compare_panel_is_a_table_of_panes_that_stays_put() {
+    let mut harness = workbench_sized([1280.0, 720.0], Scripted::default(), None, None);
+    harness.run();
+    scroll_and_click(&mut harness, "Compare panes");
+    harness.run();
+    let panes = harness.get_by_label("Panes").rect();
+    for count in ["4", "2", "4"] {
+        harness.get_by_label(count).click();
+        harness.run();
+        assert_eq!(
+            harness.get_by_label("Panes").rect(),
+            panes,
+            "choosing {count} panes moved the choice"
+        );
+    }
+    let names = ["A", "B", "C", "D"];
+    let row = |harness: &Harness<'static, Workbench>, name: &str| {
+        harness.get_by_label(&format!("{name} exponent n")).rect()
+    };
+    let rows = names.map(|name| row(&harness, name));
+    for pair in rows.windows(2) {
+        let apart = pair[1].top() - pair[0].top();
+        assert!((10.0..=30.0).contains(&apart), "rows {apart} apart: {rows:?}");
+    }
+    assert!(harness.query_by_label("A preset").is_none());
+    // From the table's first row to the plot's last line, D's summary, fits in the panel's
+    // height: scrolled to show the one, the other is on screen too.
+    let curve = harness.state().compare().panes[3].exponent().unwrap();
+    let last_curve = format!("D  Phong  n {curve}: half intensity at");
+    let summary = harness.get_by_label_contains(&last_curve).rect();
+    let plot = harness.get_by_label("Fit the angle axis to the highlights").rect();
+    let header = harness.get_by_label("Compare panes").rect();
+    assert!(plot.top() > rows[3].bottom(), "the plot {plot:?} below the table");
+    let panel = harness.get_by_label("Lights").rect();
+    let height = 720.0 - panel.top() - 25.0;
+    let span = summary.bottom() - header.top();
+    assert!(
+        span < height,
+        "from Compare panes to the plot's last line {span} points, the panel {height}"
+    );
+    // Details on demand: below the table, the rows where they were.
+    let rows = names.map(|name| row(&harness, name));
+    harness.get_by_label("A details").click();
+    harness.run();
+    let preset = harness.get_by_label("A preset").rect();
+    assert!(preset.top() > rows[3].bottom(), "{preset:?} below {rows:?}");
+    assert_eq!(names.map(|name| row(&harness, name)), rows);
+    harness.get_by_label("A own Ks").click();
+    harness.run();
+    let ks: Option<glam::Vec3> = harness.state().compare().panes[0].get(lightbench::compare::KS);
+    assert!(ks.is_some());
+    harness.get_by_label("A details").click();
+    harness.run();
+    assert!(harness.query_by_label("A preset").is_none());
+}
+
 /// The inspector at 1280x720 with four panes: a pin's four columns, titles and values, all
 /// across inside its window, the values in the body's size (as tall as the names beside
 /// them).

@@ -4,7 +4,7 @@ use egui::Ui;
 use glam::Vec3;
 
 use super::widgets::{
-    Hint, attenuation_row, exponent_row, hex_field, preset_swatch, reflectance_values, vec3,
+    Hint, attenuation_row, exponent_controls, hex_field, preset_swatch, reflectance_values, vec3,
 };
 use crate::compare::{self, Arrangement, Compare};
 use crate::scene::{Material, Preset, Scene, Shading, Srgb};
@@ -66,139 +66,223 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
                 ui.radio_value(&mut compare.arrangement, Arrangement::Grid, "2 × 2 grid")
             });
         });
-        for (i, pane) in compare.panes.iter_mut().enumerate() {
-            let shown = PaneFields::of(pane, scene, compared);
-            let mut fields = shown.clone();
-            let pane_ref = pane;
-            let pane = &mut fields;
-            let [r, g, b] = compare::COLOURS[i];
-            let key = egui::Color32::from_rgb(r, g, b);
-            let name = compare::NAMES[i];
-            ui.separator();
-            ui.colored_label(key, egui::RichText::new(format!("Pane {name}")).strong());
-            exponent_row(ui, &format!("{name} exponent n"), &mut pane.exponent);
-            ui.horizontal(|ui| {
-                let label = ui.label(format!("{name} shading"));
-                egui::ComboBox::from_id_salt(("pane shading", i))
-                    .selected_text(pane.shading.label())
-                    .show_ui(ui, |ui| {
-                        for &mode in Shading::ALL {
-                            ui.selectable_value(&mut pane.shading, mode, mode.label())
-                                .hint(ui, mode.info().hover);
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id);
-            });
-            ui.horizontal(|ui| {
-                let label = ui.label(format!("{name} preset"));
-                let text = pane.preset.map_or("the object's own".to_string(), Preset::label);
-                egui::ComboBox::from_id_salt(("pane preset", i))
-                    .selected_text(text)
-                    .height(400.0)
-                    .show_ui(ui, |ui| {
-                        ui.selectable_value(&mut pane.preset, None, "the object's own");
-                        for &preset in Preset::ALL {
-                            let chosen = ui
-                                .horizontal(|ui| {
-                                    preset_swatch(ui, preset);
-                                    ui.selectable_value(&mut pane.preset, Some(preset), preset.label())
-                                })
-                                .inner;
-                            if chosen.clicked() {
-                                // The preset's shininess becomes the pane's exponent.
-                                pane.exponent = Material::preset(preset).shininess;
-                            }
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id)
-                    .hint(ui, "Ka, Kd, Ks and n from the classic OpenGL table for the compared object, in this pane");
-            });
-            let mut base = base_material.clone();
-            if let Some(preset) = pane.preset {
-                base.apply(preset);
-            }
-            for (what, own, shared) in [
-                ("Ka", &mut pane.ka, base.ambient),
-                ("Kd", &mut pane.kd, base.diffuse),
-                ("Ks", &mut pane.ks, base.specular),
-            ] {
-                ui.horizontal(|ui| {
-                    let mut on = own.is_some();
-                    if ui
-                        .checkbox(&mut on, format!("{name} own {what}"))
-                        .hint(
-                            ui,
-                            format!("This pane's own {what} for the compared object"),
-                        )
-                        .changed()
-                    {
-                        *own = on.then_some(shared);
+        // One row a pane: its exponent and shading, and a toggle for the rest of its values,
+        // which open below the whole table, so no row moves when details open or close.
+        let mut fields: Vec<PaneFields> = compare
+            .panes
+            .iter()
+            .map(|pane| PaneFields::of(pane, scene, compared))
+            .collect();
+        let shown = fields.clone();
+        let mut open: Vec<bool> = (0..fields.len())
+            .map(|i| ui.data(|d| d.get_temp(details_id(i)).unwrap_or(false)))
+            .collect();
+        // The sliders take what the rows leave: every other part of a row has a fixed width
+        // (the number's at least NUMBER_WIDTH, its text at most 6 characters), so the table
+        // never pushes the panel wider, which would widen the sliders, and so on.
+        let slider_width = (ui.available_width() - 272.0).clamp(30.0, 240.0);
+        egui::Grid::new("compare panes")
+            .num_columns(4)
+            .spacing([6.0, 4.0])
+            .show(ui, |ui| {
+                ui.weak("Pane");
+                ui.weak("Exponent n");
+                ui.weak("Shading");
+                ui.weak("More");
+                ui.end_row();
+                for (i, pane) in fields.iter_mut().enumerate() {
+                    let name = compare::NAMES[i];
+                    ui.colored_label(key(i), egui::RichText::new(name).strong());
+                    ui.horizontal(|ui| {
+                        ui.spacing_mut().interact_size.x = NUMBER_WIDTH;
+                        let number = exponent_controls(ui, slider_width, &mut pane.exponent);
+                        named(&number, format!("{name} exponent n"));
+                    });
+                    shading_choice(ui, i, &mut pane.shading);
+                    let own = pane.own_count();
+                    let text = match (open[i], own) {
+                        (true, _) => "less".to_string(),
+                        (false, 0) => "more".to_string(),
+                        (false, n) => format!("{n} own"),
+                    };
+                    let toggle = ui.selectable_label(open[i], text).hint(
+                        ui,
+                        format!(
+                            "Pane {name}'s preset, its own Ka, Kd, Ks and its own light values, shown below the table"
+                        ),
+                    );
+                    named(&toggle, format!("{name} details"));
+                    if toggle.clicked() {
+                        open[i] = !open[i];
+                        ui.data_mut(|d| d.insert_temp(details_id(i), open[i]));
                     }
-                    if let Some(k) = own {
-                        reflectance_values(ui, what, k);
-                    }
-                });
-            }
-            ui.horizontal_wrapped(|ui| {
-                for (what, own, shared) in [
-                    ("La", &mut pane.ambient, light.ambient),
-                    ("Ld", &mut pane.diffuse, light.diffuse),
-                    ("Ls", &mut pane.specular, light.specular),
-                ] {
-                    let mut on = own.is_some();
-                    if ui
-                        .checkbox(&mut on, format!("{name} own {what}"))
-                        .hint(
-                            ui,
-                            format!("This pane's own {what} instead of the first light's"),
-                        )
-                        .changed()
-                    {
-                        *own = on.then_some(shared);
-                    }
-                    if let Some(c) = own {
-                        egui::color_picker::color_edit_button_srgb(ui, &mut c.0);
-                        hex_field(ui, &format!("{name} {what}"), c);
-                    }
+                    ui.end_row();
                 }
             });
-            let mut on = pane.position.is_some();
-            if ui
-                .checkbox(&mut on, format!("{name} own light position"))
-                .hint(
-                    ui,
-                    "This pane's first light sits elsewhere (drag its marker in the pane)",
-                )
-                .changed()
-            {
-                pane.position = on.then_some(light.position);
-            }
-            if let Some(p) = &mut pane.position {
-                vec3(
-                    ui,
-                    &format!("{name} light"),
-                    "This pane's light position",
-                    p,
-                    0.05,
-                );
-            }
-            let mut on = pane.attenuation.is_some();
-            if ui
-                .checkbox(&mut on, format!("{name} own attenuation"))
-                .hint(ui, "This pane's own kc, kl, kq")
-                .changed()
-            {
-                pane.attenuation = on.then_some(light.attenuation);
-            }
-            if let Some(k) = &mut pane.attenuation {
-                attenuation_row(ui, &format!("{name} attenuation"), k);
-            }
-            if fields != shown {
-                fields.write(pane_ref);
+        for (i, pane) in fields.iter_mut().enumerate() {
+            if open[i] {
+                pane_details(ui, i, pane, &base_material, &light);
             }
         }
+        for ((pane, fields), shown) in compare.panes.iter_mut().zip(&fields).zip(&shown) {
+            if fields != shown {
+                fields.write(pane);
+            }
+        }
+    }
+}
+
+/// The exponent's number in the table: room for "1024.0" and "1.5e4".
+const NUMBER_WIDTH: f32 = 58.0;
+
+/// Pane `i`'s key colour, as its label in the view and its curve in the lobe plot.
+fn key(i: usize) -> egui::Color32 {
+    let [r, g, b] = compare::COLOURS[i % compare::MAX_PANES];
+    egui::Color32::from_rgb(r, g, b)
+}
+
+/// Where the panel remembers whether pane `i`'s details are open.
+fn details_id(i: usize) -> egui::Id {
+    egui::Id::unique(("compare pane details", i))
+}
+
+fn shading_choice(ui: &mut Ui, i: usize, shading: &mut Shading) {
+    let name = compare::NAMES[i];
+    let choice = egui::ComboBox::from_id_salt(("pane shading", i))
+        .selected_text(shading.label())
+        .width(90.0)
+        .show_ui(ui, |ui| {
+            for &mode in Shading::ALL {
+                ui.selectable_value(shading, mode, mode.label())
+                    .hint(ui, mode.info().hover);
+            }
+        })
+        .response;
+    named(&choice, format!("{name} shading"));
+    choice.hint(ui, format!("Pane {name}'s shading mode"));
+}
+
+/// Names a control that has no label beside it (the table's header names its column), for
+/// screen readers and tests.
+fn named(response: &egui::Response, name: String) {
+    response
+        .ctx
+        .accesskit_node_builder(response.id, |node| node.set_label(name));
+}
+
+/// Pane `i`'s values beyond its exponent and shading: its preset, its own Ka, Kd, Ks for the
+/// compared object and its own values of the first light.
+fn pane_details(
+    ui: &mut Ui,
+    i: usize,
+    pane: &mut PaneFields,
+    base_material: &Material,
+    light: &crate::scene::Light,
+) {
+    let name = compare::NAMES[i];
+    ui.separator();
+    ui.colored_label(key(i), egui::RichText::new(format!("Pane {name}")).strong());
+    ui.horizontal(|ui| {
+        let label = ui.label(format!("{name} preset"));
+        let text = pane.preset.map_or("the object's own".to_string(), Preset::label);
+        egui::ComboBox::from_id_salt(("pane preset", i))
+            .selected_text(text)
+            .height(400.0)
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut pane.preset, None, "the object's own");
+                for &preset in Preset::ALL {
+                    let chosen = ui
+                        .horizontal(|ui| {
+                            preset_swatch(ui, preset);
+                            ui.selectable_value(&mut pane.preset, Some(preset), preset.label())
+                        })
+                        .inner;
+                    if chosen.clicked() {
+                        // The preset's shininess becomes the pane's exponent.
+                        pane.exponent = Material::preset(preset).shininess;
+                    }
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .hint(
+                ui,
+                "Ka, Kd, Ks and n from the classic OpenGL table for the compared object, in this pane",
+            );
+    });
+    let mut base = base_material.clone();
+    if let Some(preset) = pane.preset {
+        base.apply(preset);
+    }
+    for (what, own, shared) in [
+        ("Ka", &mut pane.ka, base.ambient),
+        ("Kd", &mut pane.kd, base.diffuse),
+        ("Ks", &mut pane.ks, base.specular),
+    ] {
+        ui.horizontal(|ui| {
+            let mut on = own.is_some();
+            if ui
+                .checkbox(&mut on, format!("{name} own {what}"))
+                .hint(ui, format!("This pane's own {what} for the compared object"))
+                .changed()
+            {
+                *own = on.then_some(shared);
+            }
+            if let Some(k) = own {
+                reflectance_values(ui, what, k);
+            }
+        });
+    }
+    ui.horizontal_wrapped(|ui| {
+        for (what, own, shared) in [
+            ("La", &mut pane.ambient, light.ambient),
+            ("Ld", &mut pane.diffuse, light.diffuse),
+            ("Ls", &mut pane.specular, light.specular),
+        ] {
+            let mut on = own.is_some();
+            if ui
+                .checkbox(&mut on, format!("{name} own {what}"))
+                .hint(ui, format!("This pane's own {what} instead of the first light's"))
+                .changed()
+            {
+                *own = on.then_some(shared);
+            }
+            if let Some(c) = own {
+                egui::color_picker::color_edit_button_srgb(ui, &mut c.0);
+                hex_field(ui, &format!("{name} {what}"), c);
+            }
+        }
+    });
+    let mut on = pane.position.is_some();
+    if ui
+        .checkbox(&mut on, format!("{name} own light position"))
+        .hint(
+            ui,
+            "This pane's first light sits elsewhere (drag its marker in the pane)",
+        )
+        .changed()
+    {
+        pane.position = on.then_some(light.position);
+    }
+    if let Some(p) = &mut pane.position {
+        vec3(
+            ui,
+            &format!("{name} light"),
+            "This pane's light position",
+            p,
+            0.05,
+        );
+    }
+    let mut on = pane.attenuation.is_some();
+    if ui
+        .checkbox(&mut on, format!("{name} own attenuation"))
+        .hint(ui, "This pane's own kc, kl, kq")
+        .changed()
+    {
+        pane.attenuation = on.then_some(light.attenuation);
+    }
+    if let Some(k) = &mut pane.attenuation {
+        attenuation_row(ui, &format!("{name} attenuation"), k);
     }
 }
 
@@ -238,6 +322,24 @@ impl PaneFields {
             position: pane.get(compare::LIGHT_POSITION),
             attenuation: pane.get(compare::ATTENUATION),
         }
+    }
+
+    /// How many of the values behind "more" the pane sets.
+    fn own_count(&self) -> usize {
+        [
+            self.preset.is_some(),
+            self.ka.is_some(),
+            self.kd.is_some(),
+            self.ks.is_some(),
+            self.ambient.is_some(),
+            self.diffuse.is_some(),
+            self.specular.is_some(),
+            self.position.is_some(),
+            self.attenuation.is_some(),
+        ]
+        .into_iter()
+        .filter(|&own| own)
+        .count()
     }
 
     /// Writes these values into `pane`'s edits (each in its place; a new one last).

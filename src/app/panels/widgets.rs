@@ -160,35 +160,56 @@ pub(super) fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f
 
 /// The specular exponent: a logarithmic slider and a number, labelled `label`.
 pub(super) fn exponent_row(ui: &mut Ui, label: &str, exponent: &mut f32) {
-    let hover = "Shininess n, the specular exponent: higher = smaller, sharper highlight. \
-                 Hold Shift while dragging for fine steps";
     ui.horizontal(|ui| {
-        let label = ui.label(label).hint(ui, hover);
+        let label = ui.label(label).hint(ui, EXPONENT_HOVER);
         // As wide as the row leaves beside the number: 1 to 1024 is ten doublings.
-        ui.spacing_mut().slider_width = (ui.available_width() - 76.0).max(120.0);
-        let before = *exponent;
-        let slider = ui
-            .add(
-                Slider::new(exponent, 1.0..=1024.0)
-                    .logarithmic(true)
-                    .show_value(false)
-                    .clamping(SliderClamping::Never),
-            )
-            .hint(ui, hover);
-        // Shift: the drag moves n a tenth as far (in doublings) as the slider would, from
-        // where it was (the slider itself would jump to the pointer, on the press too).
-        let held = slider.is_pointer_button_down_on() || slider.drag_stopped();
-        if held && ui.input(|i| i.modifiers.shift) {
-            let doublings_per_point = 10.0 / ui.spacing().slider_width;
-            let dx = slider.drag_delta().x;
-            *exponent = before * 2f32.powf(dx * doublings_per_point / 10.0);
-        }
-        number(ui, exponent, 1, |e| {
-            DragValue::new(e).speed(0.5).range(0.001..=f32::MAX)
-        })
-        .labelled_by(label.id)
-        .hint(ui, format!("{hover}; type any value above 0"));
+        let width = (ui.available_width() - 76.0).max(120.0);
+        exponent_controls(ui, width, exponent).labelled_by(label.id);
     });
+}
+
+const EXPONENT_HOVER: &str = "Shininess n, the specular exponent: higher = smaller, sharper \
+                              highlight. Hold Shift while dragging for fine steps";
+
+/// The exponent's logarithmic slider, `slider_width` wide, and its number; returns the
+/// number's response, for the caller to name.
+pub(super) fn exponent_controls(
+    ui: &mut Ui,
+    slider_width: f32,
+    exponent: &mut f32,
+) -> egui::Response {
+    ui.spacing_mut().slider_width = slider_width;
+    let before = *exponent;
+    let slider = ui
+        .add(
+            Slider::new(exponent, 1.0..=1024.0)
+                .logarithmic(true)
+                .show_value(false)
+                .clamping(SliderClamping::Never),
+        )
+        .hint(ui, EXPONENT_HOVER);
+    // Shift: the drag moves n a tenth as far (in doublings) as the slider would, from
+    // where it was (the slider itself would jump to the pointer, on the press too).
+    let held = slider.is_pointer_button_down_on() || slider.drag_stopped();
+    if held && ui.input(|i| i.modifiers.shift) {
+        let doublings_per_point = 10.0 / ui.spacing().slider_width;
+        let dx = slider.drag_delta().x;
+        *exponent = before * 2f32.powf(dx * doublings_per_point / 10.0);
+    }
+    number(ui, exponent, 1, |e| {
+        DragValue::new(e)
+            .speed(0.5)
+            .range(0.001..=f32::MAX)
+            // Never wider than 6 characters: 10000 and up as 1.0e4.
+            .custom_formatter(|n, _| {
+                if n < 10_000.0 {
+                    format!("{n:.1}")
+                } else {
+                    format!("{n:.1e}")
+                }
+            })
+    })
+    .hint(ui, format!("{EXPONENT_HOVER}; type any value above 0"))
 }
 
 /// kc, kl, kq on one row, kept from all reaching 0 (att needs a denominator above 0).
