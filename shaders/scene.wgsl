@@ -42,6 +42,10 @@ struct Frame {
     color_space: u32,
     // The lights that are on: the first `light_count` of `lights`.
     light_count: u32,
+    // The lit modes' value is multiplied by this (2^exposure_ev), then tone mapped (`TONE_*`).
+    // Where a shader written before these fields had padding: it still reads `lights` right.
+    exposure: f32,
+    tone_mapping: u32,
     lights: array<Light, MAX_LIGHTS>,
 }
 
@@ -77,6 +81,13 @@ const MODE_DIFFUSE: u32 = 7u;
 const MODE_SPECULAR: u32 = 8u;
 
 const SPACE_LINEAR: u32 = 0u;
+
+// Keep in sync with `ToneMapping::gpu_index` (src/scene/mode.rs): a test checks them.
+const TONE_NONE: u32 = 0u;
+const TONE_REINHARD: u32 = 1u;
+const TONE_ACES: u32 = 2u;
+const TONE_AGX: u32 = 3u;
+const TONE_KHRONOS_NEUTRAL: u32 = 4u;
 
 const MATERIAL_COLOR: u32 = 0u;
 const MATERIAL_TEXTURE: u32 = 1u;
@@ -127,6 +138,80 @@ fn to_stored(working: vec3<f32>) -> vec3<f32> {
         return linear_to_srgb(clamped);
     }
     return clamped;
+}
+
+// Exposure and the tone mapper (the CPU reference is src/tone.rs, line for line); `to_stored`
+// clamps and encodes afterwards.
+fn tone_map(working: vec3<f32>) -> vec3<f32> {
+    let x = working * frame.exposure;
+    switch frame.tone_mapping {
+        case TONE_REINHARD: {
+            return x / (vec3(1.0) + x);
+        }
+        case TONE_ACES: {
+            return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3(0.0), vec3(1.0));
+        }
+        case TONE_AGX: {
+            return agx(x);
+        }
+        case TONE_KHRONOS_NEUTRAL: {
+            return khronos_neutral(x);
+        }
+        default: {
+            return x;
+        }
+    }
+}
+
+// AgX as three.js draws it from r160: see `agx` in src/tone.rs for where its numbers come from.
+fn agx(x: vec3<f32>) -> vec3<f32> {
+    let srgb_to_rec2020 = mat3x3<f32>(
+        vec3(0.6274, 0.0691, 0.0164),
+        vec3(0.3293, 0.9195, 0.0880),
+        vec3(0.0433, 0.0113, 0.8956),
+    );
+    let rec2020_to_srgb = mat3x3<f32>(
+        vec3(1.6605, -0.1246, -0.0182),
+        vec3(-0.5876, 1.1329, -0.1006),
+        vec3(-0.0728, -0.0083, 1.1187),
+    );
+    let inset = mat3x3<f32>(
+        vec3(0.85662715, 0.13731897, 0.11189821),
+        vec3(0.09512124, 0.761242, 0.07679942),
+        vec3(0.04825161, 0.10143904, 0.81130237),
+    );
+    let outset = mat3x3<f32>(
+        vec3(1.1271006, -0.14132976, -0.14132976),
+        vec3(-0.11060664, 1.1578237, -0.11060664),
+        vec3(-0.016493939, -0.016493939, 1.2519364),
+    );
+    let min_ev = -12.47393;
+    let max_ev = 4.026069;
+    let c = inset * (srgb_to_rec2020 * x);
+    let e = clamp((log2(max(c, vec3(1e-10))) - min_ev) / (max_ev - min_ev), vec3(0.0), vec3(1.0));
+    let e2 = e * e;
+    let e4 = e2 * e2;
+    let sigmoid = 15.5 * e4 * e2 - 40.14 * e4 * e + 31.96 * e4 - 6.868 * e2 * e + 0.4298 * e2
+        + 0.1191 * e - 0.00232;
+    let linear = pow(max(outset * sigmoid, vec3(0.0)), vec3(2.2));
+    return clamp(rec2020_to_srgb * linear, vec3(0.0), vec3(1.0));
+}
+
+// Khronos PBR Neutral: compression from 0.76, desaturation 0.15.
+fn khronos_neutral(x: vec3<f32>) -> vec3<f32> {
+    let start = 0.8 - 0.04;
+    let desaturation = 0.15;
+    let low = min(x.r, min(x.g, x.b));
+    let offset = select(0.04, low - 6.25 * low * low, low < 0.08);
+    let c = x - offset;
+    let peak = max(c.r, max(c.g, c.b));
+    if peak < start {
+        return c;
+    }
+    let d = 1.0 - start;
+    let new_peak = 1.0 - d * d / (peak + d - start);
+    let g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
+    return mix(c * (new_peak / peak), vec3(new_peak), g);
 }
 
 struct LightTerms {
@@ -340,6 +425,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             // A mode this shader does not know: magenta, never another mode's image.
             working = vec3(1.0, 0.0, 1.0);
         }
+    }
+    // The lit modes through exposure and the tone mapper; the surface colour C as it is.
+    if frame.mode != MODE_UNLIT {
+        working = tone_map(working);
     }
     return vec4(to_stored(working), object.opacity);
 }

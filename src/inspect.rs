@@ -266,7 +266,7 @@ pub fn inspect(
         Shows::Surface => (surface, shading::to_stored(surface, space)),
         Shows::Lighting => {
             let sum = terms.colour(scene.shading, Vec3::ONE);
-            (sum, shading::to_stored(sum, space))
+            (sum, shading::Output::of(scene).lit(sum))
         }
     };
     let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;

@@ -24,6 +24,7 @@
 //! - [`assets`]: textures decoded, built-in and from files.
 //! - [`mesh`]: parametric surfaces, the teapot, mesh files, their models, and the one ray
 //!   caster.
+//! - [`tone`]: exposure and the tone mappers (the CPU reference of the shader's).
 //! - [`shading`]: the CPU reference of the shader's maths.
 //! - [`render`]: wgpu: the device's shared [`render::GpuCache`] and its pipelines, one view's
 //!   [`render::Renderer`], targets, readback.
@@ -52,9 +53,10 @@ pub mod scene;
 pub mod shading;
 pub mod sweep;
 pub mod text;
+pub mod tone;
 
 /// The library's modules, lowest first: each may use only those before it.
 pub const LAYERS: &[&str] = &[
-    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "shading", "render",
-    "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
+    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "tone", "shading",
+    "render", "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
 ];

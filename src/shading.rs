@@ -4,7 +4,10 @@
 use glam::Vec3;
 
 use crate::color::{linear_to_srgb, srgb_to_linear};
-use crate::scene::{ColorSpace, Light, LightKind, Material, Shading, Shows, SpecularTerm, Srgb};
+use crate::scene::{
+    ColorSpace, Light, LightKind, Material, Scene, Shading, Shows, SpecularTerm, Srgb, ToneMapping,
+};
+use crate::tone::{exposure_scale, tone_map};
 
 /// A stored (sRGB-encoded) value as the lighting works with it: linear, or as is for `gamma`.
 pub fn to_working(stored: Vec3, space: ColorSpace) -> Vec3 {
@@ -20,6 +23,48 @@ pub fn to_stored(working: Vec3, space: ColorSpace) -> Vec3 {
     match space {
         ColorSpace::Linear => clamped.map(linear_to_srgb),
         ColorSpace::Gamma => clamped,
+    }
+}
+
+/// What a lit mode's value passes through to become the stored colour: the exposure, the tone
+/// mapper, then the colour space's clamp and encoding. The unlit modes skip the first two.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    pub space: ColorSpace,
+    /// 2^exposure_ev.
+    pub exposure: f32,
+    pub tone_mapping: ToneMapping,
+}
+
+impl Output {
+    pub fn of(scene: &Scene) -> Output {
+        Output {
+            space: scene.color_space,
+            exposure: exposure_scale(scene.exposure_ev),
+            tone_mapping: scene.tone_mapping,
+        }
+    }
+
+    /// The course's output in `space`: no exposure, clamped.
+    pub fn plain(space: ColorSpace) -> Output {
+        Output {
+            space,
+            exposure: 1.0,
+            tone_mapping: ToneMapping::None,
+        }
+    }
+
+    /// A lit value after exposure, before tone mapping: what an HDR capture holds.
+    pub fn exposed(&self, working: Vec3) -> Vec3 {
+        working * self.exposure
+    }
+
+    /// A lit value as the picture stores it.
+    pub fn lit(&self, working: Vec3) -> Vec3 {
+        to_stored(
+            tone_map(self.tone_mapping, self.exposed(working)),
+            self.space,
+        )
     }
 }
 
@@ -49,9 +94,9 @@ impl Source {
             kind: light.kind,
             position: light.position,
             direction: light.direction.normalize_or_zero(),
-            ambient: color_to_working(light.ambient, space),
-            diffuse: color_to_working(light.diffuse, space),
-            specular: color_to_working(light.specular, space),
+            ambient: color_to_working(light.ambient, space) * light.intensity,
+            diffuse: color_to_working(light.diffuse, space) * light.intensity,
+            specular: color_to_working(light.specular, space) * light.intensity,
             attenuation: light.attenuation,
             cos_inner: light.inner_deg.to_radians().cos(),
             cos_outer: light.outer_deg.to_radians().cos(),
@@ -281,7 +326,7 @@ pub struct Fragment {
 /// `gouraud` is evaluated by [`gouraud_vertex`] and [`gouraud_fragment`].
 pub fn shade(
     mode: Shading,
-    space: ColorSpace,
+    output: &Output,
     lighting: &Lighting,
     k: &Reflectance,
     eye: Vec3,
@@ -297,13 +342,12 @@ pub fn shade(
             mode.specular() == SpecularTerm::NormalHalf,
         )
     };
-    let working = match mode.info().shows {
+    match mode.info().shows {
         // Written as is: not a colour, so no colour handling.
-        Shows::Normal => return normal_colour(f.normal),
-        Shows::Surface => f.surface,
-        Shows::Lighting => terms().colour(mode, f.surface),
-    };
-    to_stored(working, space)
+        Shows::Normal => normal_colour(f.normal),
+        Shows::Surface => to_stored(f.surface, output.space),
+        Shows::Lighting => output.lit(terms().colour(mode, f.surface)),
+    }
 }
 
 /// A unit normal as the normals mode shows it: N·0.5 + 0.5, clamped.
@@ -323,11 +367,8 @@ pub fn gouraud_vertex(
 }
 
 /// Gouraud, per fragment: interpolated terms and the surface colour sampled here.
-pub fn gouraud_fragment(space: ColorSpace, terms: &LightTerms, surface: Vec3) -> Vec3 {
-    to_stored(
-        terms.ambient * surface + terms.diffuse * surface + terms.specular,
-        space,
-    )
+pub fn gouraud_fragment(output: &Output, terms: &LightTerms, surface: Vec3) -> Vec3 {
+    output.lit(terms.ambient * surface + terms.diffuse * surface + terms.specular)
 }
 
 /// How much of a footprint `width` wide centred on `x` lies on the odd cells of a row of unit

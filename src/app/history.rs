@@ -31,6 +31,8 @@ pub(super) fn same_edit(a: &Scene, b: &Scene) -> bool {
         lights,
         shading,
         color_space,
+        exposure_ev,
+        tone_mapping,
         normals,
         background,
         objects,
@@ -49,6 +51,8 @@ pub(super) fn same_edit(a: &Scene, b: &Scene) -> bool {
         && *lights == b.lights
         && *shading == b.shading
         && *color_space == b.color_space
+        && *exposure_ev == b.exposure_ev
+        && *tone_mapping == b.tone_mapping
         && *normals == b.normals
         && *background == b.background
         && *objects == b.objects

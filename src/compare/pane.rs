@@ -5,7 +5,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::scene::edit::{Edit, EditError};
-use crate::scene::{Material, Preset, Scene, Shading, Srgb};
+use crate::scene::{Material, Preset, Scene, Shading, Srgb, ToneMapping};
 
 /// The panes' names and key colours (sRGB), in the window and in pictures.
 pub const NAMES: [&str; 4] = ["A", "B", "C", "D"];
@@ -34,6 +34,10 @@ pub const LD: &str = "light.diffuse";
 pub const LS: &str = "light.specular";
 pub const LIGHT_POSITION: &str = "light.position";
 pub const ATTENUATION: &str = "light.attenuation";
+pub const LIGHT_INTENSITY: &str = "light.intensity";
+/// The pane's exposure and tone mapper.
+pub const EXPOSURE: &str = "exposure_ev";
+pub const TONE_MAPPING: &str = "tone_mapping";
 
 /// One pane: the fields it sets over the scene's, as [`Edit`]s. `material.*` fields are the
 /// compared objects' ([`SHININESS`], [`KA`], [`KD`], [`KS`], [`PRESET`]); any other field is
@@ -164,6 +168,12 @@ impl Pane {
         if let Some(preset) = self.get::<Preset>(PRESET) {
             label += &format!("  {}", preset.label());
         }
+        if let Some(tone) = self.get::<ToneMapping>(TONE_MAPPING) {
+            label += &format!("  {}", tone.label());
+        }
+        if let Some(ev) = self.get::<f32>(EXPOSURE) {
+            label += &format!("  EV {}", trim_number(ev));
+        }
         for (name, field) in [("Ka", KA), ("Kd", KD), ("Ks", KS)] {
             if let Some(k) = self.get::<Vec3>(field) {
                 label += &format!(
@@ -187,6 +197,9 @@ impl Pane {
                 trim_number(p.z)
             );
         }
+        if let Some(i) = self.get::<f32>(LIGHT_INTENSITY) {
+            label += &format!("  intensity {}", trim_number(i));
+        }
         if let Some([kc, kl, kq]) = self.get::<[f32; 3]>(ATTENUATION) {
             label += &format!(
                 "  att {}, {}, {}",
@@ -196,10 +209,13 @@ impl Pane {
             );
         }
         // Any other field, as the scene file writes it.
-        const SAID: [&str; 11] = [
+        const SAID: [&str; 14] = [
             SHADING,
             SHININESS,
             PRESET,
+            TONE_MAPPING,
+            EXPOSURE,
+            LIGHT_INTENSITY,
             KA,
             KD,
             KS,

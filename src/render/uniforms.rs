@@ -22,7 +22,11 @@ pub struct FrameUniform {
     pub color_space: u32,
     /// The lights that are on: the first `light_count` of `lights`.
     pub light_count: u32,
-    pub _pad: [u32; 3],
+    /// The lit modes' value is multiplied by this (2^exposure_ev), then tone mapped.
+    pub exposure: f32,
+    /// `TONE_*` in shaders/scene.wgsl.
+    pub tone_mapping: u32,
+    pub _pad: u32,
     pub lights: [LightUniform; MAX_LIGHTS],
 }
 
@@ -131,7 +135,9 @@ impl FrameUniform {
                 ColorSpace::Gamma => 1,
             },
             light_count: lights_on(scene),
-            _pad: [0; 3],
+            exposure: crate::tone::exposure_scale(scene.exposure_ev),
+            tone_mapping: scene.tone_mapping.gpu_index(),
+            _pad: 0,
             lights,
         }
     }

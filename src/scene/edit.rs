@@ -53,7 +53,14 @@ pub enum EditError {
 }
 
 /// The first light's fields under the old single light's names (`light.diffuse`).
-const OLD_LIGHT_FIELDS: [&str; 5] = ["ambient", "diffuse", "specular", "position", "attenuation"];
+const OLD_LIGHT_FIELDS: [&str; 6] = [
+    "ambient",
+    "diffuse",
+    "specular",
+    "position",
+    "attenuation",
+    "intensity",
+];
 
 /// What a field sets: a path of the scene's JSON, or one of the scene's own fields.
 enum Target {
@@ -88,7 +95,24 @@ pub struct SceneJson(Value);
 
 impl SceneJson {
     pub fn of(scene: &Scene) -> SceneJson {
-        SceneJson(serde_json::to_value(scene).expect("a scene always serialises"))
+        let mut json = serde_json::to_value(scene).expect("a scene always serialises");
+        // Fields the file leaves out at their defaults are there to be found and varied.
+        if let Value::Object(top) = &mut json {
+            top.entry("exposure_ev")
+                .or_insert(serde_json::json!(scene.exposure_ev));
+            top.entry("tone_mapping")
+                .or_insert(serde_json::json!(scene.tone_mapping));
+            if let Some(Value::Array(lights)) = top.get_mut("lights") {
+                for (light, of) in lights.iter_mut().zip(&scene.lights) {
+                    if let Value::Object(fields) = light {
+                        fields
+                            .entry("intensity")
+                            .or_insert(serde_json::json!(of.intensity));
+                    }
+                }
+            }
+        }
+        SceneJson(json)
     }
 
     /// The field `name` names (as given, or under `light.` or `camera.`, which a field may

@@ -15,7 +15,7 @@ use super::words::{describe_json, deserialize_in_words, without_location};
 use super::{
     Camera, Checker, ColorSpace, DEFAULT_CREASE_DEG, DEFAULT_SHININESS, FROM_FILE, Light, Material,
     MaterialOver, MeshFile, MeshNormals, NormalSource, Object, Preset, Scene, SceneError, Shading,
-    Shape, ShapeKind, Srgb, Srgba, Surface, UV_ONCE,
+    Shape, ShapeKind, Srgb, Srgba, Surface, ToneMapping, UV_ONCE,
 };
 
 impl Scene {
@@ -469,6 +469,8 @@ struct SceneFile {
     lights: Option<Vec<Light>>,
     shading: Shading,
     color_space: ColorSpace,
+    exposure_ev: f32,
+    tone_mapping: ToneMapping,
     normals: NormalSource,
     background: Srgba,
     #[serde(deserialize_with = "present")]
@@ -491,6 +493,8 @@ impl Default for SceneFile {
             lights: None,
             shading: scene.shading,
             color_space: scene.color_space,
+            exposure_ev: scene.exposure_ev,
+            tone_mapping: scene.tone_mapping,
             normals: scene.normals,
             background: scene.background,
             objects: None,
@@ -545,6 +549,8 @@ impl SceneFile {
             lights,
             shading: self.shading,
             color_space: self.color_space,
+            exposure_ev: self.exposure_ev,
+            tone_mapping: self.tone_mapping,
             normals: self.normals,
             background: self.background,
             objects,

@@ -100,6 +100,9 @@ pub struct Light {
     pub ambient: Srgb,
     pub diffuse: Srgb,
     pub specular: Srgb,
+    /// What La, Ld and Ls are multiplied by (in the working colour space): above 1, a light
+    /// brighter than white. 0 to [`MAX_INTENSITY`].
+    pub intensity: f32,
     pub on: bool,
     /// What the panel calls it; empty for none.
     pub name: String,
@@ -110,6 +113,8 @@ pub const DEFAULT_DIRECTION: Vec3 = Vec3::new(0.0, -1.0, 0.0);
 pub const DEFAULT_ATTENUATION: [f32; 3] = [1.0, 0.0, 0.0];
 pub const DEFAULT_CONE_DEG: [f32; 2] = [12.5, 17.5];
 pub const DEFAULT_AMBIENT: Srgb = Srgb([0x64, 0x64, 0x64]);
+/// The brightest a light may be, times its colours: the panel's slider and the file's check.
+pub const MAX_INTENSITY: f32 = 1000.0;
 
 impl Default for Light {
     /// The course's light: a white point light at (10, 0, 10), no attenuation.
@@ -124,6 +129,7 @@ impl Default for Light {
             ambient: DEFAULT_AMBIENT,
             diffuse: Srgb::WHITE,
             specular: Srgb::WHITE,
+            intensity: 1.0,
             on: true,
             name: String::new(),
         }
@@ -194,6 +200,9 @@ pub(super) struct LightFile {
     diffuse: Srgb,
     #[serde(default = "white")]
     specular: Srgb,
+    /// Written only when not 1: files without it are what they were.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    intensity: f32,
     #[serde(default = "yes")]
     on: bool,
     #[serde(default, skip_serializing_if = "String::is_empty")]
@@ -208,6 +217,12 @@ fn white() -> Srgb {
 }
 fn yes() -> bool {
     true
+}
+fn one() -> f32 {
+    1.0
+}
+fn is_one(x: &f32) -> bool {
+    *x == 1.0
 }
 
 impl TryFrom<LightFile> for Light {
@@ -250,6 +265,7 @@ impl TryFrom<LightFile> for Light {
             ambient: file.ambient,
             diffuse: file.diffuse,
             specular: file.specular,
+            intensity: file.intensity,
             on: file.on,
             name: file.name,
         })
@@ -269,6 +285,7 @@ impl From<Light> for LightFile {
             ambient: light.ambient,
             diffuse: light.diffuse,
             specular: light.specular,
+            intensity: light.intensity,
             on: light.on,
             name: light.name,
         }

@@ -32,12 +32,15 @@ use serde::Serialize;
 pub use crate::color::{Srgb, Srgba};
 pub use crate::limits::MAX_QUADS;
 pub use camera::Camera;
-pub use light::{Light, LightKind};
+pub use light::{Light, LightKind, MAX_INTENSITY};
 pub use material::{
     Checker, DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, MaterialOver,
     Preset, PresetValues, Surface, UV_ONCE,
 };
-pub use mode::{ColorSpace, NormalSource, Shading, ShadingInfo, Shows, SpecularTerm};
+pub use mode::{
+    ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Shading, ShadingInfo, Shows, SpecularTerm,
+    ToneMapping,
+};
 pub use object::{
     DEFAULT_CREASE_DEG, MeshFile, MeshNormals, Object, Shape, ShapeKind, TEAPOT_HALF_EXTENTS,
     TEAPOT_PATCHES,
@@ -52,10 +55,25 @@ pub struct Scene {
     pub lights: Vec<Light>,
     pub shading: Shading,
     pub color_space: ColorSpace,
+    /// The lit modes' value is multiplied by 2^exposure_ev before tone mapping. Written only
+    /// when not 0, as `tone_mapping` only when not `none`: files and pictures from before are
+    /// what they were.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub exposure_ev: f32,
+    #[serde(skip_serializing_if = "is_no_tone_mapping")]
+    pub tone_mapping: ToneMapping,
     pub normals: NormalSource,
     /// Clear colour where no object is, written to the image as given.
     pub background: Srgba,
     pub objects: Vec<Object>,
+}
+
+fn is_zero(x: &f32) -> bool {
+    *x == 0.0
+}
+
+fn is_no_tone_mapping(t: &ToneMapping) -> bool {
+    *t == ToneMapping::None
 }
 
 impl Default for Scene {
@@ -66,6 +84,8 @@ impl Default for Scene {
             lights: vec![Light::default()],
             shading: Shading::default(),
             color_space: ColorSpace::default(),
+            exposure_ev: 0.0,
+            tone_mapping: ToneMapping::None,
             normals: NormalSource::default(),
             background: Srgba([0, 0, 0, 255]),
             objects: vec![

@@ -205,3 +205,71 @@ pub enum NormalSource {
     /// The exact normal of the surface.
     Analytic,
 }
+
+/// What takes the lit value (after exposure) into the 0..1 a picture holds: at `None` the
+/// course's clamp, exactly the pixels of before.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize, strum::VariantArray,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum ToneMapping {
+    /// Clamped to 0..1: whatever passes 1 is white (or a saturated channel).
+    #[default]
+    None,
+    /// x / (1 + x) per channel.
+    Reinhard,
+    /// Narkowicz's 2015 fit of ACES filmic, clamped.
+    Aces,
+    /// AgX as three.js r160 to r180 draws it (its matrices and sigmoid polynomial).
+    Agx,
+    /// Khronos PBR Neutral: untouched below 0.76, compressed and desaturated above.
+    KhronosNeutral,
+}
+
+impl ToneMapping {
+    /// Every tone mapper, in the order the panel offers them.
+    pub const ALL: &'static [ToneMapping] = <ToneMapping as strum::VariantArray>::VARIANTS;
+
+    /// As the panels and pane labels name it.
+    pub const fn label(self) -> &'static str {
+        match self {
+            ToneMapping::None => "None (clamp)",
+            ToneMapping::Reinhard => "Reinhard",
+            ToneMapping::Aces => "ACES (Narkowicz)",
+            ToneMapping::Agx => "AgX",
+            ToneMapping::KhronosNeutral => "Khronos PBR Neutral",
+        }
+    }
+
+    pub const fn hover(self) -> &'static str {
+        match self {
+            ToneMapping::None => {
+                "Each channel clamped to 0..1, as the course does: a highlight past 1 turns flat white"
+            }
+            ToneMapping::Reinhard => "x / (1 + x) per channel: never reaches 1, dims mid-tones",
+            ToneMapping::Aces => {
+                "Narkowicz's fit of the ACES filmic curve: contrasty, saturated highlights pass to white"
+            }
+            ToneMapping::Agx => {
+                "AgX (as three.js draws it): a log encoding and a sigmoid; bright colours desaturate towards white"
+            }
+            ToneMapping::KhronosNeutral => {
+                "Khronos PBR Neutral: values below 0.76 kept as they are, brighter ones compressed"
+            }
+        }
+    }
+
+    /// The shader's number for it: `TONE_*` in shaders/scene.wgsl (a test checks them).
+    pub const fn gpu_index(self) -> u32 {
+        match self {
+            ToneMapping::None => 0,
+            ToneMapping::Reinhard => 1,
+            ToneMapping::Aces => 2,
+            ToneMapping::Agx => 3,
+            ToneMapping::KhronosNeutral => 4,
+        }
+    }
+}
+
+/// The exposure a scene may set, in stops (EV): the lit value is multiplied by 2^EV.
+pub const EXPOSURE_EV_RANGE: std::ops::RangeInclusive<f32> = -10.0..=10.0;

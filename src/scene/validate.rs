@@ -3,13 +3,24 @@
 use glam::Vec3;
 
 use super::{
-    BuiltinTexture, Light, MAX_QUADS, MAX_UV_SCALE, MIN_UV_SCALE, Object, Scene, SceneError, Shape,
-    Surface,
+    BuiltinTexture, EXPOSURE_EV_RANGE, Light, MAX_INTENSITY, MAX_QUADS, MAX_UV_SCALE, MIN_UV_SCALE,
+    Object, Scene, SceneError, Shape, Surface,
 };
 
 impl Scene {
     /// Checks every value against its range; the error names the field and the value.
     pub fn validate(&self) -> Result<(), SceneError> {
+        let ev = self.exposure_ev;
+        if !EXPOSURE_EV_RANGE.contains(&ev) {
+            return Err(SceneError::invalid(
+                "exposure_ev",
+                format!(
+                    "must be a number of stops from {} to {}, got {ev}",
+                    EXPOSURE_EV_RANGE.start(),
+                    EXPOSURE_EV_RANGE.end()
+                ),
+            ));
+        }
         let c = &self.camera;
         finite_vec("camera.eye", c.eye)?;
         finite_vec("camera.target", c.target)?;
@@ -236,6 +247,15 @@ impl Object {
 /// A light's values, named under `at` ("lights[2]", or "light" for the old single light).
 pub(super) fn validate_light(at: &str, light: &Light) -> Result<(), SceneError> {
     let kind = light.kind;
+    let intensity = light.intensity;
+    if !(0.0..=MAX_INTENSITY).contains(&intensity) {
+        return Err(SceneError::invalid(
+            format!("{at}.intensity"),
+            format!(
+                "must be a number from 0 to {MAX_INTENSITY} (what La, Ld and Ls are multiplied by), got {intensity}"
+            ),
+        ));
+    }
     if kind.has_position() {
         finite_vec(&format!("{at}.position"), light.position)?;
         let [kc, kl, kq] = light.attenuation;

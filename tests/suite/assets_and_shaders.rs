@@ -160,12 +160,16 @@ fn rust_numbers<T: serde::Serialize>(
     table
 }
 
-/// The shader's `MODE_*` and `LIGHT_*` constants are the Rust tables' GPU numbers, one for one:
-/// a mode or a light kind added on one side only, or numbered differently, fails here (the
-/// `LIGHT_COUNT` override is no kind, and no constant).
+/// The shader's `MODE_*`, `LIGHT_*` and `TONE_*` constants are the Rust tables' GPU numbers,
+/// one for one: a mode, a light kind or a tone mapper added on one side only, or numbered
+/// differently, fails here (the `LIGHT_COUNT` override is no kind, and no constant).
 #[test]
 fn the_shaders_mode_and_light_kind_numbers_are_the_rust_tables() {
-    use lightbench::scene::{LightKind, Shading};
+    use lightbench::scene::{LightKind, Shading, ToneMapping};
+    assert_eq!(
+        shader_constants("TONE_"),
+        rust_numbers("TONE_", ToneMapping::ALL, |tone| tone.gpu_index())
+    );
     assert_eq!(
         shader_constants("MODE_"),
         rust_numbers("MODE_", Shading::ALL, |mode| mode.info().gpu_index)

@@ -308,14 +308,21 @@ fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Exp
             diffuse: interpolate(terms.map(|t| t.diffuse), w),
             specular: interpolate(terms.map(|t| t.specular), w),
         };
-        shading::gouraud_fragment(space, &interpolated, surface)
+        shading::gouraud_fragment(&shading::Output::of(scene), &interpolated, surface)
     } else {
         let fragment = Fragment {
             surface,
             normal,
             position,
         };
-        shading::shade(scene.shading, space, &lighting, &k, eye, &fragment)
+        shading::shade(
+            scene.shading,
+            &shading::Output::of(scene),
+            &lighting,
+            &k,
+            eye,
+            &fragment,
+        )
     };
     Some((
         stored.extend(object.opacity).to_array(),
@@ -1059,4 +1066,53 @@ fn the_planks_tile_and_the_old_wood_does_not() {
         wood > 3.0,
         "the old wood's wrap is only {wood:.2} times a step inside"
     );
+}
+
+/// Lights brighter than white through every tone mapper and an exposure, in both colour
+/// spaces: the GPU's pixels are the CPU formula's (`tone::tone_map`, `shading::Output`), the
+/// highlights that passed 1 included.
+#[test]
+fn every_tone_mapper_with_bright_lights_matches_the_cpu_formula() {
+    use lightbench::scene::ToneMapping;
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let texel = [0x80, 0xc0, 0x40];
+    let mut scene = many_lights_scene(uniform_texture(dir.path(), texel));
+    // Bright enough that sums pass 1 everywhere lit; not so bright that f32's last bits of
+    // cosⁿ (the GPU's and the CPU's differ there) are multiplied past 1/255.
+    for (light, intensity) in scene.lights.iter_mut().zip([2.0, 2.0, 1.5, 2.0, 1.0]) {
+        light.intensity = intensity;
+    }
+    scene.exposure_ev = 0.25;
+    let (width, height) = (160, 120);
+    let view = cpu_view(&scene, width, height);
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut past_one = 0;
+    for space in [ColorSpace::Linear, ColorSpace::Gamma] {
+        for &tone in ToneMapping::ALL {
+            for mode in [
+                Shading::Phong,
+                Shading::BlinnPhong,
+                Shading::Gouraud,
+                Shading::Specular,
+            ] {
+                scene.shading = mode;
+                scene.color_space = space;
+                scene.tone_mapping = tone;
+                let image = renderer
+                    .render_image(&scene, dir.path(), width, height, 1)
+                    .unwrap();
+                let compared = compare(&scene, &view, texel, &image);
+                assert!(
+                    compared > 6000,
+                    "{mode:?} {space:?} {tone:?}: only {compared} pixels compared"
+                );
+                if tone == ToneMapping::None && mode == Shading::Phong {
+                    past_one = image.pixels().filter(|p| p.0[..3].contains(&255)).count();
+                }
+            }
+        }
+    }
+    // The lights do pass 1: clamped, many pixels are saturated.
+    assert!(past_one > 1000, "{past_one} saturated pixels");
 }

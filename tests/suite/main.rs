@@ -23,4 +23,5 @@ mod properties;
 mod quality;
 mod scene_file;
 mod sweep;
+mod tone;
 mod workbench;

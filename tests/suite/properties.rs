@@ -7,7 +7,7 @@ use glam::Vec3;
 use lightbench::render::Renderer;
 use lightbench::scene::{
     Camera, Checker, ColorSpace, Light, LightKind, Material, NormalSource, Object, Preset, Scene,
-    Shading, ShapeKind, Srgb, Srgba, Surface,
+    Shading, ShapeKind, Srgb, Srgba, Surface, ToneMapping,
 };
 use proptest::prelude::*;
 
@@ -97,7 +97,7 @@ fn light(wild: u32) -> impl Strategy<Value = Light> {
         vec3(wild),
         (colour(), colour(), colour()),
         (number(wild), number(wild), number(wild)),
-        (number(wild), number(wild)),
+        (number(wild), number(wild), number(wild)),
         any::<bool>(),
         "[a-z ]{0,8}",
     )
@@ -108,7 +108,7 @@ fn light(wild: u32) -> impl Strategy<Value = Light> {
                 direction,
                 (ambient, diffuse, specular),
                 (kc, kl, kq),
-                (inner, outer),
+                (inner, outer, intensity),
                 on,
                 name,
             )| {
@@ -120,6 +120,12 @@ fn light(wild: u32) -> impl Strategy<Value = Light> {
                     specular,
                     on,
                     name,
+                    // Often 1 (not written), else 0..20 or an edge.
+                    intensity: if intensity > 10.0 {
+                        1.0
+                    } else {
+                        intensity.abs() * 2.0
+                    },
                     ..Light::default()
                 };
                 if kind.has_position() {
@@ -195,12 +201,14 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
             any::<bool>(),
             any::<bool>(),
             any::<[u8; 4]>(),
+            0..ToneMapping::ALL.len(),
+            n(),
         ),
         proptest::collection::vec(object(wild), 0..4),
     )
         .prop_map(|(camera, lights, modes, objects)| {
             let (eye, target, up, fov_y_deg, near, far) = camera;
-            let (shading, gamma, analytic, background) = modes;
+            let (shading, gamma, analytic, background, tone, ev) = modes;
             Scene {
                 camera: Camera {
                     eye,
@@ -217,6 +225,9 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
                 } else {
                     ColorSpace::Linear
                 },
+                // Often 0 (not written); -20..20 (half out of range) or an edge.
+                exposure_ev: if ev > 10.0 { 0.0 } else { ev },
+                tone_mapping: ToneMapping::ALL[tone],
                 normals: if analytic {
                     NormalSource::Analytic
                 } else {

@@ -266,7 +266,7 @@ fn hiding_the_torus_removes_its_pixels_and_undo_brings_them_back() {
     let mut harness = workbench(Scripted::default());
     let shown = viewport_image(&mut harness);
     assert!(orange_pixels(&shown) > 1000);
-    harness.get_by_label("Visible: Torus 3").click();
+    scroll_and_click(&mut harness, "Visible: Torus 3");
     harness.run();
     let hidden = viewport_image(&mut harness);
     assert_eq!(orange_pixels(&hidden), 0, "the torus is gone");
@@ -1712,7 +1712,7 @@ fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
             };
             let expected = lightbench::shading::shade(
                 scene.shading,
-                scene.color_space,
+                &lightbench::shading::Output::of(&scene),
                 &lighting,
                 &k,
                 scene.camera.eye,
@@ -2220,7 +2220,10 @@ fn the_compare_panel_is_a_table_of_panes_that_stays_put() {
     let rows = names.map(|name| row(&harness, name));
     for pair in rows.windows(2) {
         let apart = pair[1].top() - pair[0].top();
-        assert!((10.0..=30.0).contains(&apart), "rows {apart} apart: {rows:?}");
+        assert!(
+            (10.0..=30.0).contains(&apart),
+            "rows {apart} apart: {rows:?}"
+        );
     }
     assert!(harness.query_by_label("A preset").is_none());
     // From the table's first row to the plot's last line, D's summary, fits in the panel's
@@ -2228,9 +2231,14 @@ fn the_compare_panel_is_a_table_of_panes_that_stays_put() {
     let curve = harness.state().compare().panes[3].exponent().unwrap();
     let last_curve = format!("D  Phong  n {curve}: half intensity at");
     let summary = harness.get_by_label_contains(&last_curve).rect();
-    let plot = harness.get_by_label("Fit the angle axis to the highlights").rect();
+    let plot = harness
+        .get_by_label("Fit the angle axis to the highlights")
+        .rect();
     let header = harness.get_by_label("Compare panes").rect();
-    assert!(plot.top() > rows[3].bottom(), "the plot {plot:?} below the table");
+    assert!(
+        plot.top() > rows[3].bottom(),
+        "the plot {plot:?} below the table"
+    );
     let panel = harness.get_by_label("Lights").rect();
     let height = 720.0 - panel.top() - 25.0;
     let span = summary.bottom() - header.top();
@@ -2247,6 +2255,27 @@ fn the_compare_panel_is_a_table_of_panes_that_stays_put() {
     assert_eq!(names.map(|name| row(&harness, name)), rows);
     harness.get_by_label("A own Ks").click();
     harness.run();
+    // The longest shading names and an exponent of six figures neither widen the panel nor
+    // keep it moving (each part of a row has its width).
+    for (i, mode) in [
+        Shading::Specular,
+        Shading::BlinnPhong,
+        Shading::Ambient,
+        Shading::Gouraud,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let pane = &mut harness.state_mut().compare_mut().panes[i];
+        pane.set(lightbench::compare::SHADING, Some(mode));
+        pane.set(lightbench::compare::SHININESS, Some(123_456.0f32));
+    }
+    harness.run();
+    assert_eq!(
+        harness.get_by_label("Panes").rect(),
+        panes,
+        "the panel widened"
+    );
     let ks: Option<glam::Vec3> = harness.state().compare().panes[0].get(lightbench::compare::KS);
     assert!(ks.is_some());
     harness.get_by_label("A details").click();
@@ -3153,11 +3182,12 @@ fn hex_colours_without_the_hash_and_the_background_s_hex() {
 fn the_shininess_slider_is_wide_and_shift_drags_finely() {
     let mut harness = workbench(Scripted::default());
     harness.run();
+    let row = harness.get_by_label("Shininess n").rect();
     let slider = harness
         .get_all_by_role(egui::accesskit::Role::Slider)
-        .next()
-        .expect("the Shininess n slider")
-        .rect();
+        .map(|s| s.rect())
+        .find(|s| s.center().y > row.top() && s.center().y < row.bottom())
+        .expect("the Shininess n slider");
     // egui's own is 100 points; here the row's width less the number's.
     assert!(slider.width() >= 150.0, "{slider:?}");
     let drag = |harness: &mut Harness<'static, Workbench>, modifiers: egui::Modifiers| {

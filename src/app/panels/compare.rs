@@ -3,11 +3,13 @@
 use egui::Ui;
 use glam::Vec3;
 
+use super::lights::intensity_row;
+use super::shading::{exposure_row, tone_mapping_row};
 use super::widgets::{
     Hint, attenuation_row, exponent_controls, hex_field, preset_swatch, reflectance_values, vec3,
 };
 use crate::compare::{self, Arrangement, Compare};
-use crate::scene::{Material, Preset, Scene, Shading, Srgb};
+use crate::scene::{Material, Preset, Scene, Shading, Srgb, ToneMapping};
 
 /// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
 /// and any light value of its own, colour-keyed to the pane.
@@ -27,7 +29,6 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
     if !compare.on {
         return;
     }
-    let light = scene.lights.first().cloned().unwrap_or_default();
     let compared = compare.object.filter(|&i| i < scene.objects.len());
     let object_name = |i: usize| format!("{} {}", scene.objects[i].shape.kind().label(), i + 1);
     let base_material = compared.map_or(Material::default(), |i| scene.objects[i].material.clone());
@@ -78,50 +79,55 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
             .map(|i| ui.data(|d| d.get_temp(details_id(i)).unwrap_or(false)))
             .collect();
         // The sliders take what the rows leave: every other part of a row has a fixed width
-        // (the number's at least NUMBER_WIDTH, its text at most 6 characters), so the table
-        // never pushes the panel wider, which would widen the sliders, and so on.
-        let slider_width = (ui.available_width() - 272.0).clamp(30.0, 240.0);
+        // (the number's text at most 6 characters, the shading's cut short), so the table
+        // never pushes the panel wider, which would widen the sliders, and so on. 50 points
+        // for the slider's margins and the spaces between (measured 44).
+        let rest = KEY_WIDTH + NUMBER_WIDTH + SHADING_WIDTH + 50.0;
+        let slider_width = (ui.available_width() - rest).clamp(30.0, 240.0);
+        let details_hover = "Click a pane's letter for the rest of its values: its preset, its own \
+                             Ka, Kd, Ks, light values, exposure and tone mapper, shown below the \
+                             table (·2: the pane sets two of them)";
         egui::Grid::new("compare panes")
-            .num_columns(4)
+            .num_columns(3)
             .spacing([6.0, 4.0])
             .show(ui, |ui| {
-                ui.weak("Pane");
+                ui.weak("Pane").hint(ui, details_hover);
                 ui.weak("Exponent n");
                 ui.weak("Shading");
-                ui.weak("More");
                 ui.end_row();
                 for (i, pane) in fields.iter_mut().enumerate() {
                     let name = compare::NAMES[i];
-                    ui.colored_label(key(i), egui::RichText::new(name).strong());
+                    // The pane's letter, in its colour, opens and closes its details.
+                    let text = match pane.own_count() {
+                        0 => name.to_string(),
+                        n => format!("{name}·{n}"),
+                    };
+                    let toggle = ui
+                        .add_sized(
+                            [KEY_WIDTH, 20.0],
+                            egui::Button::selectable(
+                                open[i],
+                                egui::RichText::new(text).strong().color(key(i)),
+                            ),
+                        )
+                        .hint(ui, details_hover);
+                    named(&toggle, format!("{name} details"));
+                    if toggle.clicked() {
+                        open[i] = !open[i];
+                        ui.data_mut(|d| d.insert_temp(details_id(i), open[i]));
+                    }
                     ui.horizontal(|ui| {
                         ui.spacing_mut().interact_size.x = NUMBER_WIDTH;
                         let number = exponent_controls(ui, slider_width, &mut pane.exponent);
                         named(&number, format!("{name} exponent n"));
                     });
                     shading_choice(ui, i, &mut pane.shading);
-                    let own = pane.own_count();
-                    let text = match (open[i], own) {
-                        (true, _) => "less".to_string(),
-                        (false, 0) => "more".to_string(),
-                        (false, n) => format!("{n} own"),
-                    };
-                    let toggle = ui.selectable_label(open[i], text).hint(
-                        ui,
-                        format!(
-                            "Pane {name}'s preset, its own Ka, Kd, Ks and its own light values, shown below the table"
-                        ),
-                    );
-                    named(&toggle, format!("{name} details"));
-                    if toggle.clicked() {
-                        open[i] = !open[i];
-                        ui.data_mut(|d| d.insert_temp(details_id(i), open[i]));
-                    }
                     ui.end_row();
                 }
             });
         for (i, pane) in fields.iter_mut().enumerate() {
             if open[i] {
-                pane_details(ui, i, pane, &base_material, &light);
+                pane_details(ui, i, pane, &base_material, scene);
             }
         }
         for ((pane, fields), shown) in compare.panes.iter_mut().zip(&fields).zip(&shown) {
@@ -132,8 +138,11 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
     }
 }
 
-/// The exponent's number in the table: room for "1024.0" and "1.5e4".
-const NUMBER_WIDTH: f32 = 58.0;
+/// The widths of the table's parts beside the slider: the pane's letter ("A", "A·2"), the
+/// exponent's number (room for "1024.0" and "1.5e4"), the shading choice.
+const KEY_WIDTH: f32 = 34.0;
+const NUMBER_WIDTH: f32 = 54.0;
+const SHADING_WIDTH: f32 = 88.0;
 
 /// Pane `i`'s key colour, as its label in the view and its curve in the lobe plot.
 fn key(i: usize) -> egui::Color32 {
@@ -150,7 +159,8 @@ fn shading_choice(ui: &mut Ui, i: usize, shading: &mut Shading) {
     let name = compare::NAMES[i];
     let choice = egui::ComboBox::from_id_salt(("pane shading", i))
         .selected_text(shading.label())
-        .width(90.0)
+        .width(SHADING_WIDTH)
+        .truncate()
         .show_ui(ui, |ui| {
             for &mode in Shading::ALL {
                 ui.selectable_value(shading, mode, mode.label())
@@ -177,8 +187,9 @@ fn pane_details(
     i: usize,
     pane: &mut PaneFields,
     base_material: &Material,
-    light: &crate::scene::Light,
+    scene: &Scene,
 ) {
+    let light = &scene.lights.first().cloned().unwrap_or_default();
     let name = compare::NAMES[i];
     ui.separator();
     ui.colored_label(key(i), egui::RichText::new(format!("Pane {name}")).strong());
@@ -223,7 +234,10 @@ fn pane_details(
             let mut on = own.is_some();
             if ui
                 .checkbox(&mut on, format!("{name} own {what}"))
-                .hint(ui, format!("This pane's own {what} for the compared object"))
+                .hint(
+                    ui,
+                    format!("This pane's own {what} for the compared object"),
+                )
                 .changed()
             {
                 *own = on.then_some(shared);
@@ -242,7 +256,10 @@ fn pane_details(
             let mut on = own.is_some();
             if ui
                 .checkbox(&mut on, format!("{name} own {what}"))
-                .hint(ui, format!("This pane's own {what} instead of the first light's"))
+                .hint(
+                    ui,
+                    format!("This pane's own {what} instead of the first light's"),
+                )
                 .changed()
             {
                 *own = on.then_some(shared);
@@ -284,6 +301,50 @@ fn pane_details(
     if let Some(k) = &mut pane.attenuation {
         attenuation_row(ui, &format!("{name} attenuation"), k);
     }
+    let mut on = pane.intensity.is_some();
+    if ui
+        .checkbox(&mut on, format!("{name} own intensity"))
+        .hint(
+            ui,
+            "This pane's first light's intensity (what La, Ld, Ls are multiplied by)",
+        )
+        .changed()
+    {
+        pane.intensity = on.then_some(light.intensity);
+    }
+    if let Some(i) = &mut pane.intensity {
+        intensity_row(ui, &format!("{name} intensity"), i);
+    }
+    let mut on = pane.exposure.is_some();
+    if ui
+        .checkbox(&mut on, format!("{name} own exposure"))
+        .hint(ui, "This pane's exposure, in stops, instead of the scene's")
+        .changed()
+    {
+        pane.exposure = on.then_some(scene.exposure_ev);
+    }
+    if let Some(ev) = &mut pane.exposure {
+        exposure_row(ui, &format!("{name} exposure EV"), ev);
+    }
+    let mut on = pane.tone_mapping.is_some();
+    if ui
+        .checkbox(&mut on, format!("{name} own tone mapping"))
+        .hint(
+            ui,
+            "This pane's tone mapper instead of the scene's: four panes can show one highlight under four",
+        )
+        .changed()
+    {
+        pane.tone_mapping = on.then_some(scene.tone_mapping);
+    }
+    if let Some(tone) = &mut pane.tone_mapping {
+        tone_mapping_row(
+            ui,
+            &format!("{name} tone mapping"),
+            &format!("pane tone {i}"),
+            tone,
+        );
+    }
 }
 
 /// What the panel shows of one pane: its fields' values, read from its edits (the scene's own
@@ -301,6 +362,9 @@ struct PaneFields {
     specular: Option<Srgb>,
     position: Option<Vec3>,
     attenuation: Option<[f32; 3]>,
+    intensity: Option<f32>,
+    exposure: Option<f32>,
+    tone_mapping: Option<ToneMapping>,
 }
 
 impl PaneFields {
@@ -321,6 +385,9 @@ impl PaneFields {
             specular: pane.get(compare::LS),
             position: pane.get(compare::LIGHT_POSITION),
             attenuation: pane.get(compare::ATTENUATION),
+            intensity: pane.get(compare::LIGHT_INTENSITY),
+            exposure: pane.get(compare::EXPOSURE),
+            tone_mapping: pane.get(compare::TONE_MAPPING),
         }
     }
 
@@ -336,6 +403,9 @@ impl PaneFields {
             self.specular.is_some(),
             self.position.is_some(),
             self.attenuation.is_some(),
+            self.intensity.is_some(),
+            self.exposure.is_some(),
+            self.tone_mapping.is_some(),
         ]
         .into_iter()
         .filter(|&own| own)
@@ -355,5 +425,8 @@ impl PaneFields {
         pane.set(compare::LS, self.specular);
         pane.set(compare::LIGHT_POSITION, self.position);
         pane.set(compare::ATTENUATION, self.attenuation);
+        pane.set(compare::LIGHT_INTENSITY, self.intensity);
+        pane.set(compare::EXPOSURE, self.exposure);
+        pane.set(compare::TONE_MAPPING, self.tone_mapping);
     }
 }

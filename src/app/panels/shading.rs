@@ -2,8 +2,8 @@
 
 use egui::Ui;
 
-use super::widgets::Hint;
-use crate::scene::{ColorSpace, NormalSource, Scene, Shading};
+use super::widgets::{Hint, number};
+use crate::scene::{ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Scene, Shading, ToneMapping};
 
 /// Shading mode, colour space, normal source, MSAA. With `per_pane` (compare mode) the mode is
 /// each pane's and these are shown disabled.
@@ -50,12 +50,58 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
         ui.radio_value(&mut scene.normals, NormalSource::Analytic, "analytic")
             .hint(ui, "The exact normal of the surface");
     });
+    exposure_row(ui, "Exposure EV", &mut scene.exposure_ev);
+    tone_mapping_row(ui, "Tone mapping", "tone mapping", &mut scene.tone_mapping);
     ui.horizontal(|ui| {
         ui.label("MSAA");
         ui.radio_value(msaa, 1, "1×")
             .hint(ui, "One sample a pixel: edges are jagged");
         ui.radio_value(msaa, 4, "4×")
             .hint(ui, "Four samples a pixel: smooth edges");
+    });
+}
+
+pub(super) const EXPOSURE_HOVER: &str = "Stops of exposure: the lit modes' value is multiplied by \
+     2^EV before tone mapping (+1 doubles it, −1 halves it). Unlit and Normals show colours as they are";
+
+/// The exposure in stops: a slider from −10 to 10 and its number.
+pub(super) fn exposure_row(ui: &mut Ui, label: &str, ev: &mut f32) {
+    ui.horizontal(|ui| {
+        let name = ui.label(label).hint(ui, EXPOSURE_HOVER);
+        ui.spacing_mut().slider_width = (ui.available_width() - 76.0).max(120.0);
+        ui.add(
+            egui::Slider::new(ev, EXPOSURE_EV_RANGE)
+                .step_by(0.1)
+                .show_value(false),
+        )
+        .labelled_by(name.id)
+        .hint(ui, EXPOSURE_HOVER);
+        number(ui, ev, 1, |ev| {
+            egui::DragValue::new(ev)
+                .speed(0.05)
+                .range(EXPOSURE_EV_RANGE)
+        })
+        .labelled_by(name.id)
+        .hint(ui, EXPOSURE_HOVER);
+    });
+}
+
+/// The tone mapper: what takes the exposed value, which may pass 1, into the picture's 0..1.
+pub(super) fn tone_mapping_row(ui: &mut Ui, label: &str, salt: &str, tone: &mut ToneMapping) {
+    let hover = "What takes the lit value (after exposure), which may pass 1, into the 0..1 a \
+                 picture holds. None clamps, as the course does";
+    ui.horizontal(|ui| {
+        let name = ui.label(label).hint(ui, hover);
+        egui::ComboBox::from_id_salt(salt)
+            .selected_text(tone.label())
+            .show_ui(ui, |ui| {
+                for &t in ToneMapping::ALL {
+                    ui.selectable_value(tone, t, t.label()).hint(ui, t.hover());
+                }
+            })
+            .response
+            .labelled_by(name.id)
+            .hint(ui, hover);
     });
 }
 
