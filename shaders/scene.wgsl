@@ -46,6 +46,8 @@ struct Frame {
     // Where a shader written before these fields had padding: it still reads `lights` right.
     exposure: f32,
     tone_mapping: u32,
+    // 1: the lit modes show the exposed value's luminance in false colour (`false_colour`).
+    false_colour: u32,
     lights: array<Light, MAX_LIGHTS>,
 }
 
@@ -212,6 +214,36 @@ fn khronos_neutral(x: vec3<f32>) -> vec3<f32> {
     let new_peak = 1.0 - d * d / (peak + d - start);
     let g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
     return mix(c * (new_peak / peak), vec3(new_peak), g);
+}
+
+// The false-colour view: the exposed value's Rec. 709 luminance in stops from 1.0, one colour a
+// band, white stripes where a channel passed 1. `false_colour` in src/tone.rs, whose
+// FALSE_COLOUR_BANDS these are (a test renders every band).
+fn false_colour(exposed: vec3<f32>, pixel: vec2<i32>) -> vec3<f32> {
+    if max(exposed.r, max(exposed.g, exposed.b)) > 1.0 && ((pixel.x + pixel.y) >> 2u) % 2 == 0 {
+        return vec3(1.0);
+    }
+    var stops = array<f32, 10>(-1e30, -7.0, -6.0, -5.0, -4.0, -3.0, -2.0, -1.0, 0.0, 2.0);
+    var colours = array<vec3<f32>, 10>(
+        vec3(16.0, 16.0, 32.0),
+        vec3(48.0, 24.0, 112.0),
+        vec3(32.0, 64.0, 200.0),
+        vec3(24.0, 140.0, 230.0),
+        vec3(40.0, 190.0, 170.0),
+        vec3(70.0, 180.0, 70.0),
+        vec3(170.0, 210.0, 60.0),
+        vec3(240.0, 220.0, 70.0),
+        vec3(240.0, 120.0, 40.0),
+        vec3(230.0, 40.0, 140.0),
+    );
+    let ev = log2(max(dot(exposed, vec3(0.2126, 0.7152, 0.0722)), 0.0));
+    var colour = colours[0];
+    for (var i = 1u; i < 10u; i++) {
+        if ev >= stops[i] {
+            colour = colours[i];
+        }
+    }
+    return colour / 255.0;
 }
 
 struct LightTerms {
@@ -426,8 +458,13 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             working = vec3(1.0, 0.0, 1.0);
         }
     }
-    // The lit modes through exposure and the tone mapper; the surface colour C as it is.
+    // The lit modes through exposure and the tone mapper (or shown in false colour); the
+    // surface colour C as it is.
     if frame.mode != MODE_UNLIT {
+        if frame.false_colour != 0u {
+            let pixel = vec2<i32>(floor(in.clip_position.xy)) + vec2<i32>(frame.image_origin.zw);
+            return vec4(false_colour(working * frame.exposure, pixel), object.opacity);
+        }
         working = tone_map(working);
     }
     return vec4(to_stored(working), object.opacity);

@@ -92,3 +92,50 @@ fn khronos_neutral(x: Vec3) -> Vec3 {
     let g = 1.0 - 1.0 / (DESATURATION * (peak - new_peak) + 1.0);
     c.lerp(Vec3::splat(new_peak), g)
 }
+
+/// The false-colour view's bands: the Rec. 709 luminance of the exposed value, in stops (EV)
+/// from 1.0, each band the colour it is shown in (sRGB bytes, written as they are). A band
+/// holds the luminances from its stop up to the next band's; the first takes everything
+/// darker, the last everything brighter.
+pub const FALSE_COLOUR_BANDS: [(f32, [u8; 3]); 10] = [
+    (f32::NEG_INFINITY, [16, 16, 32]),
+    (-7.0, [48, 24, 112]),
+    (-6.0, [32, 64, 200]),
+    (-5.0, [24, 140, 230]),
+    (-4.0, [40, 190, 170]),
+    (-3.0, [70, 180, 70]),
+    (-2.0, [170, 210, 60]),
+    (-1.0, [240, 220, 70]),
+    (0.0, [240, 120, 40]),
+    (2.0, [230, 40, 140]),
+];
+
+/// Where a pixel whose value passed 1 in some channel (before tone mapping) is striped:
+/// diagonal stripes of white, 4 pixels wide, 4 apart (x + y, in 4s, even).
+pub const STRIPE_SHIFT: i32 = 2;
+
+/// Rec. 709 luminance of a linear value.
+pub fn luminance(x: Vec3) -> f32 {
+    x.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// The luminance of `exposed` in stops from 1.0 (−∞ for black).
+pub fn stops(exposed: Vec3) -> f32 {
+    luminance(exposed).max(0.0).log2()
+}
+
+/// The false-colour view of the exposed value at image pixel `pixel`: its band's colour, or
+/// white on the stripes where a channel passed 1. Stored values (0..1), not encoded again.
+pub fn false_colour(exposed: Vec3, pixel: [i32; 2]) -> Vec3 {
+    let past_one = exposed.max_element() > 1.0;
+    if past_one && ((pixel[0] + pixel[1]) >> STRIPE_SHIFT) & 1 == 0 {
+        return Vec3::ONE;
+    }
+    let ev = stops(exposed);
+    let band = FALSE_COLOUR_BANDS
+        .iter()
+        .rev()
+        .find(|(from, _)| ev >= *from)
+        .unwrap_or(&FALSE_COLOUR_BANDS[0]);
+    Vec3::from(band.1.map(|c| c as f32 / 255.0))
+}

@@ -33,6 +33,7 @@ pub(super) fn same_edit(a: &Scene, b: &Scene) -> bool {
         color_space,
         exposure_ev,
         tone_mapping,
+        false_colour,
         normals,
         background,
         objects,
@@ -53,6 +54,7 @@ pub(super) fn same_edit(a: &Scene, b: &Scene) -> bool {
         && *color_space == b.color_space
         && *exposure_ev == b.exposure_ev
         && *tone_mapping == b.tone_mapping
+        && *false_colour == b.false_colour
         && *normals == b.normals
         && *background == b.background
         && *objects == b.objects

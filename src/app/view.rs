@@ -7,6 +7,7 @@ use std::sync::{Arc, Mutex};
 use egui::{Color32, PointerButton, Rect, Sense, Stroke};
 
 mod frame;
+mod legend;
 mod markers;
 
 use super::document::Document;
@@ -283,6 +284,9 @@ impl View {
         }
         if self.show_frame_time {
             self.frame_time_overlay(ui, rect, level);
+        }
+        if scenes.iter().any(|s| s.false_colour) {
+            legend::false_colour_legend(ui, rect);
         }
         self.hover = match response.hover_pos() {
             Some(p) if self.drag.is_none() => {

@@ -38,6 +38,7 @@ pub const LIGHT_INTENSITY: &str = "light.intensity";
 /// The pane's exposure and tone mapper.
 pub const EXPOSURE: &str = "exposure_ev";
 pub const TONE_MAPPING: &str = "tone_mapping";
+pub const FALSE_COLOUR: &str = "false_colour";
 
 /// One pane: the fields it sets over the scene's, as [`Edit`]s. `material.*` fields are the
 /// compared objects' ([`SHININESS`], [`KA`], [`KD`], [`KS`], [`PRESET`]); any other field is
@@ -174,6 +175,9 @@ impl Pane {
         if let Some(ev) = self.get::<f32>(EXPOSURE) {
             label += &format!("  EV {}", trim_number(ev));
         }
+        if let Some(on) = self.get::<bool>(FALSE_COLOUR) {
+            label += if on { "  false colour" } else { "  picture" };
+        }
         for (name, field) in [("Ka", KA), ("Kd", KD), ("Ks", KS)] {
             if let Some(k) = self.get::<Vec3>(field) {
                 label += &format!(
@@ -209,7 +213,8 @@ impl Pane {
             );
         }
         // Any other field, as the scene file writes it.
-        const SAID: [&str; 14] = [
+        const SAID: [&str; 15] = [
+            FALSE_COLOUR,
             SHADING,
             SHININESS,
             PRESET,

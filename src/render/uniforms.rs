@@ -26,7 +26,8 @@ pub struct FrameUniform {
     pub exposure: f32,
     /// `TONE_*` in shaders/scene.wgsl.
     pub tone_mapping: u32,
-    pub _pad: u32,
+    /// 1: the lit modes in false colour.
+    pub false_colour: u32,
     pub lights: [LightUniform; MAX_LIGHTS],
 }
 
@@ -137,7 +138,7 @@ impl FrameUniform {
             light_count: lights_on(scene),
             exposure: crate::tone::exposure_scale(scene.exposure_ev),
             tone_mapping: scene.tone_mapping.gpu_index(),
-            _pad: 0,
+            false_colour: u32::from(scene.false_colour),
             lights,
         }
     }

@@ -102,6 +102,8 @@ impl SceneJson {
                 .or_insert(serde_json::json!(scene.exposure_ev));
             top.entry("tone_mapping")
                 .or_insert(serde_json::json!(scene.tone_mapping));
+            top.entry("false_colour")
+                .or_insert(serde_json::json!(scene.false_colour));
             if let Some(Value::Array(lights)) = top.get_mut("lights") {
                 for (light, of) in lights.iter_mut().zip(&scene.lights) {
                     if let Value::Object(fields) = light {

@@ -471,6 +471,7 @@ struct SceneFile {
     color_space: ColorSpace,
     exposure_ev: f32,
     tone_mapping: ToneMapping,
+    false_colour: bool,
     normals: NormalSource,
     background: Srgba,
     #[serde(deserialize_with = "present")]
@@ -495,6 +496,7 @@ impl Default for SceneFile {
             color_space: scene.color_space,
             exposure_ev: scene.exposure_ev,
             tone_mapping: scene.tone_mapping,
+            false_colour: scene.false_colour,
             normals: scene.normals,
             background: scene.background,
             objects: None,
@@ -551,6 +553,7 @@ impl SceneFile {
             color_space: self.color_space,
             exposure_ev: self.exposure_ev,
             tone_mapping: self.tone_mapping,
+            false_colour: self.false_colour,
             normals: self.normals,
             background: self.background,
             objects,

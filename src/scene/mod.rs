@@ -62,6 +62,10 @@ pub struct Scene {
     pub exposure_ev: f32,
     #[serde(skip_serializing_if = "is_no_tone_mapping")]
     pub tone_mapping: ToneMapping,
+    /// The lit modes show the exposed value's luminance in stops, in false colour, instead of
+    /// the picture (written only when on).
+    #[serde(skip_serializing_if = "is_false")]
+    pub false_colour: bool,
     pub normals: NormalSource,
     /// Clear colour where no object is, written to the image as given.
     pub background: Srgba,
@@ -70,6 +74,10 @@ pub struct Scene {
 
 fn is_zero(x: &f32) -> bool {
     *x == 0.0
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn is_no_tone_mapping(t: &ToneMapping) -> bool {
@@ -86,6 +94,7 @@ impl Default for Scene {
             color_space: ColorSpace::default(),
             exposure_ev: 0.0,
             tone_mapping: ToneMapping::None,
+            false_colour: false,
             normals: NormalSource::default(),
             background: Srgba([0, 0, 0, 255]),
             objects: vec![

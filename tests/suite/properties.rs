@@ -203,12 +203,13 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
             any::<[u8; 4]>(),
             0..ToneMapping::ALL.len(),
             n(),
+            any::<bool>(),
         ),
         proptest::collection::vec(object(wild), 0..4),
     )
         .prop_map(|(camera, lights, modes, objects)| {
             let (eye, target, up, fov_y_deg, near, far) = camera;
-            let (shading, gamma, analytic, background, tone, ev) = modes;
+            let (shading, gamma, analytic, background, tone, ev, false_colour) = modes;
             Scene {
                 camera: Camera {
                     eye,
@@ -228,6 +229,7 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
                 // Often 0 (not written); -20..20 (half out of range) or an edge.
                 exposure_ev: if ev > 10.0 { 0.0 } else { ev },
                 tone_mapping: ToneMapping::ALL[tone],
+                false_colour,
                 normals: if analytic {
                     NormalSource::Analytic
                 } else {

@@ -215,3 +215,60 @@ fn the_scene_files_intensity_exposure_and_tone_mapping() {
     common::assert_error(&out, &["exposure_ev"]);
     assert!(!dir.path().join("x.png").exists());
 }
+
+/// The false-colour view: a plane of one value in the middle of each band shows that band's
+/// colour (the shader's table is `FALSE_COLOUR_BANDS`), and where a channel passes 1 the white
+/// stripes are where `tone::false_colour` puts them, pixel for pixel; exposure moves the value
+/// between bands.
+#[test]
+fn false_colour_shows_each_band_and_stripes_what_passed_one() {
+    use lightbench::tone::{FALSE_COLOUR_BANDS, false_colour};
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut check = |scene: &Scene, value: f32| {
+        let image = renderer.render_image(scene, dir.path(), 16, 16, 1).unwrap();
+        let exposed = Vec3::splat(value) * exposure_scale(scene.exposure_ev);
+        let mut striped = 0;
+        for (x, y, p) in image.enumerate_pixels() {
+            let expected = false_colour(exposed, [x as i32, y as i32]) * 255.0;
+            let got = Vec3::new(p.0[0] as f32, p.0[1] as f32, p.0[2] as f32);
+            assert!(
+                (got - expected).abs().max_element() <= 0.5 + 1e-3,
+                "value {value} at ({x}, {y}): {got} against {expected}"
+            );
+            striped += usize::from(p.0[..3] == [255, 255, 255]);
+        }
+        striped
+    };
+    let stops = FALSE_COLOUR_BANDS.map(|(from, _)| from);
+    for (i, from) in stops.iter().enumerate() {
+        // The middle of the band (the first: a stop below the second's start).
+        let ev = if i == 0 { stops[1] - 1.0 } else { from + 0.5 };
+        let value = ev.exp2();
+        let mut scene = lit_plane(2.0 * value);
+        scene.false_colour = true;
+        let striped = check(&scene, value);
+        assert_eq!(
+            striped > 0,
+            value > 1.0,
+            "band {i} (value {value}): {striped} striped"
+        );
+        if value > 1.0 {
+            // Half the pixels, in diagonal stripes.
+            assert_eq!(striped, 128, "band {i}");
+        }
+    }
+    // One stop down: 1.41 (past 1, striped) becomes 0.71, the band below 0 EV, no stripes.
+    let mut scene = lit_plane(2.0 * 2f32.sqrt());
+    scene.false_colour = true;
+    assert_eq!(check(&scene, 2f32.sqrt()), 128);
+    scene.exposure_ev = -1.0;
+    assert_eq!(check(&scene, 2f32.sqrt()), 0);
+    // The picture, not false colour, for Unlit.
+    scene.shading = Shading::Unlit;
+    let image = renderer
+        .render_image(&scene, dir.path(), 16, 16, 1)
+        .unwrap();
+    assert_eq!(image.get_pixel(8, 8).0, [255, 255, 255, 255]);
+}

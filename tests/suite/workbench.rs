@@ -464,7 +464,7 @@ fn a_broken_texture_is_refused_with_a_message() {
     std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\nnope").unwrap();
     let dialogs = Scripted::default();
     let mut harness = workbench(dialogs.clone());
-    harness.get_by_label("Sphere 2").click();
+    scroll_and_click(&mut harness, "Sphere 2");
     harness.run();
     assert_eq!(harness.state().view().selected, Some(1));
     dialogs.answer(Some(corrupt));
@@ -624,7 +624,7 @@ fn dropped_files_open_scenes_and_give_textures() {
         "{status:?}"
     );
 
-    harness.get_by_label("Sphere 2").click();
+    scroll_and_click(&mut harness, "Sphere 2");
     harness.run();
     drop_file(&mut harness, &red);
     match &harness.state().scene().objects[1].material.surface {
@@ -1652,7 +1652,7 @@ fn marker_labels_cover_no_other_marker() {
 fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
     use lightbench::scene::{Material, Preset};
     let mut harness = workbench(Scripted::default());
-    harness.get_by_label("Sphere 2").click();
+    scroll_and_click(&mut harness, "Sphere 2");
     harness.run();
     harness.get_by_label("Preset").scroll_to_me();
     harness.run();
@@ -1886,7 +1886,7 @@ fn colours_are_typed_and_shown_in_hex() {
 fn compare_mode_compares_the_selected_objects_material() {
     use lightbench::scene::Preset;
     let mut harness = workbench(Scripted::default());
-    harness.get_by_label("Sphere 2").click();
+    scroll_and_click(&mut harness, "Sphere 2");
     harness.run();
     scroll_and_click(&mut harness, "Compare panes");
     harness.run();
@@ -3292,7 +3292,7 @@ fn the_gallery_folds_and_a_jpeg_saved_capture_comes_back() {
 #[test]
 fn the_course_material_is_named_course() {
     let mut harness = workbench(Scripted::default());
-    harness.get_by_label("Sphere 2").click();
+    scroll_and_click(&mut harness, "Sphere 2");
     harness.run();
     harness.get_by_label("Course");
     let material = &harness.state().scene().objects[1].material;
@@ -3302,4 +3302,33 @@ fn the_course_material_is_named_course() {
     assert_eq!(edited.reflectance_name(), "custom");
     edited.apply(lightbench::scene::Preset::Gold);
     assert_eq!(edited.reflectance_name(), "Gold");
+}
+
+/// False colour (EV) in the Shading panel: the view shows the stops (the floor in the bands
+/// below 0 EV, the highlights striped), the legend in the view's corner, and undo puts the
+/// picture back.
+#[test]
+fn false_colour_shows_the_stops_with_their_legend() {
+    let mut harness = workbench(Scripted::default());
+    let picture = viewport_image(&mut harness);
+    scroll_and_click(&mut harness, "False colour (EV)");
+    harness.run();
+    assert!(harness.state().scene().false_colour);
+    let rect = harness.state().view().viewport_rect.unwrap();
+    let shown = window_part(&mut harness, rect);
+    let band = |[r, g, b]: [u8; 3]| shown.pixels().filter(|p| p.0[..3] == [r, g, b]).count();
+    // Every band's colour is somewhere (the legend's swatches, at least); the lit scene fills
+    // the bands below 0 EV with many pixels.
+    for (_, colour) in lightbench::tone::FALSE_COLOUR_BANDS {
+        assert!(band(colour) > 50, "{colour:?}: {} pixels", band(colour));
+    }
+    let lit: usize = lightbench::tone::FALSE_COLOUR_BANDS[3..8]
+        .iter()
+        .map(|(_, c)| band(*c))
+        .sum();
+    assert!(lit > 20_000, "{lit} pixels in the bands from -5 to 0 EV");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert!(!harness.state().scene().false_colour);
+    assert!(max_difference(&viewport_image(&mut harness), &picture) <= 1);
 }

@@ -4,7 +4,7 @@ use egui::Ui;
 use glam::Vec3;
 
 use super::lights::intensity_row;
-use super::shading::{exposure_row, tone_mapping_row};
+use super::shading::{FALSE_COLOUR_HOVER, exposure_row, tone_mapping_row};
 use super::widgets::{
     Hint, attenuation_row, exponent_controls, hex_field, preset_swatch, reflectance_values, vec3,
 };
@@ -345,6 +345,26 @@ fn pane_details(
             tone,
         );
     }
+    ui.horizontal(|ui| {
+        let label = ui
+            .label(format!("{name} shows"))
+            .hint(ui, FALSE_COLOUR_HOVER);
+        let text = |v: Option<bool>| match v {
+            None => "what the scene shows",
+            Some(false) => "the picture",
+            Some(true) => "false colour (EV)",
+        };
+        egui::ComboBox::from_id_salt(("pane shows", i))
+            .selected_text(text(pane.false_colour))
+            .show_ui(ui, |ui| {
+                for v in [None, Some(false), Some(true)] {
+                    ui.selectable_value(&mut pane.false_colour, v, text(v));
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .hint(ui, FALSE_COLOUR_HOVER);
+    });
 }
 
 /// What the panel shows of one pane: its fields' values, read from its edits (the scene's own
@@ -365,6 +385,7 @@ struct PaneFields {
     intensity: Option<f32>,
     exposure: Option<f32>,
     tone_mapping: Option<ToneMapping>,
+    false_colour: Option<bool>,
 }
 
 impl PaneFields {
@@ -388,6 +409,7 @@ impl PaneFields {
             intensity: pane.get(compare::LIGHT_INTENSITY),
             exposure: pane.get(compare::EXPOSURE),
             tone_mapping: pane.get(compare::TONE_MAPPING),
+            false_colour: pane.get(compare::FALSE_COLOUR),
         }
     }
 
@@ -406,6 +428,7 @@ impl PaneFields {
             self.intensity.is_some(),
             self.exposure.is_some(),
             self.tone_mapping.is_some(),
+            self.false_colour.is_some(),
         ]
         .into_iter()
         .filter(|&own| own)
@@ -428,5 +451,6 @@ impl PaneFields {
         pane.set(compare::LIGHT_INTENSITY, self.intensity);
         pane.set(compare::EXPOSURE, self.exposure);
         pane.set(compare::TONE_MAPPING, self.tone_mapping);
+        pane.set(compare::FALSE_COLOUR, self.false_colour);
     }
 }

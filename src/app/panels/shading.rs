@@ -52,6 +52,8 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
     });
     exposure_row(ui, "Exposure EV", &mut scene.exposure_ev);
     tone_mapping_row(ui, "Tone mapping", "tone mapping", &mut scene.tone_mapping);
+    ui.checkbox(&mut scene.false_colour, "False colour (EV)")
+        .hint(ui, FALSE_COLOUR_HOVER);
     ui.horizontal(|ui| {
         ui.label("MSAA");
         ui.radio_value(msaa, 1, "1×")
@@ -63,6 +65,10 @@ pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool
 
 pub(super) const EXPOSURE_HOVER: &str = "Stops of exposure: the lit modes' value is multiplied by \
      2^EV before tone mapping (+1 doubles it, −1 halves it). Unlit and Normals show colours as they are";
+
+pub(super) const FALSE_COLOUR_HOVER: &str = "Show the lit value after exposure, before tone \
+     mapping, as its luminance in stops from 1.0: one colour a stop (the legend is in the view's \
+     corner), white stripes where a channel passed 1";
 
 /// The exposure in stops: a slider from −10 to 10 and its number.
 pub(super) fn exposure_row(ui: &mut Ui, label: &str, ev: &mut f32) {
