@@ -14,8 +14,10 @@ use crate::mesh::{Caster, Hit, Model};
 use crate::render::uniforms;
 use crate::scene::{
     ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Shows, SpecularTerm, Surface,
+    ToneMapping,
 };
 use crate::shading::{self, LightDetail, LightTerms, Lighting, Reflectance};
+use crate::tone;
 
 /// Where the surface colour C of an inspection comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -84,8 +86,16 @@ pub struct Inspection {
     pub ambient: Vec3,
     pub diffuse: Vec3,
     pub specular: Vec3,
-    /// The working colour the mode makes of them (before clamping and encoding).
+    /// The working colour the mode makes of them (before exposure, tone mapping, clamping and
+    /// encoding).
     pub sum: Vec3,
+    /// In the lit modes: `sum` after exposure (what an HDR capture holds, what false colour
+    /// measures), and after the tone mapper; None where the mode shows colours as they are.
+    pub exposed: Option<Vec3>,
+    pub tone_mapped: Option<Vec3>,
+    pub exposure_ev: f32,
+    pub tone_mapping: ToneMapping,
+    pub false_colour: bool,
     /// The stored colour the CPU formula predicts, 0 to 255 (alpha is the opacity).
     pub predicted: [u8; 4],
     /// Whether a neighbouring pixel centre lies on another object or triangle (or far nearer
@@ -258,17 +268,25 @@ pub fn inspect(
         specular: total(|l| l.specular),
     };
     // C is in the terms already: the mode's sum of them, with C = 1.
-    let (sum, stored) = match mode.shows {
+    let output = shading::Output::of(scene);
+    let (sum, exposed, stored) = match mode.shows {
         Shows::Normal => {
             let shown = shading::normal_colour(normal);
-            (shown, shown)
+            (shown, None, shown)
         }
-        Shows::Surface => (surface, shading::to_stored(surface, space)),
+        Shows::Surface => (surface, None, shading::to_stored(surface, space)),
         Shows::Lighting => {
             let sum = terms.colour(scene.shading, Vec3::ONE);
-            (sum, shading::Output::of(scene).lit(sum))
+            let exposed = output.exposed(sum);
+            let stored = if scene.false_colour {
+                tone::false_colour(exposed, pixel.map(|p| p as i32))
+            } else {
+                output.lit(sum)
+            };
+            (sum, Some(exposed), stored)
         }
     };
+    let tone_mapped = exposed.map(|e| tone::tone_map(scene.tone_mapping, e));
     let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
     let predicted = [
         byte(stored.x),
@@ -296,6 +314,11 @@ pub fn inspect(
         diffuse: terms.diffuse,
         specular: terms.specular,
         sum,
+        exposed,
+        tone_mapped,
+        exposure_ev: scene.exposure_ev,
+        tone_mapping: scene.tone_mapping,
+        false_colour: scene.false_colour,
         predicted,
         at_edge,
         opacity: object.opacity,

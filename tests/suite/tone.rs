@@ -272,3 +272,43 @@ fn false_colour_shows_each_band_and_stripes_what_passed_one() {
         .unwrap();
     assert_eq!(image.get_pixel(8, 8).0, [255, 255, 255, 255]);
 }
+
+/// The inspector's prediction goes through exposure, the tone mapper or false colour as the
+/// GPU does, and it says each stage: the sum, after exposure, after tone mapping.
+#[test]
+fn the_inspector_says_the_value_before_and_after_exposure_and_tone_mapping() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut scene = lit_plane(6.0); // 3.0 in every channel
+    scene.exposure_ev = -1.0;
+    for (tone, false_colour) in [
+        (ToneMapping::Aces, false),
+        (ToneMapping::Agx, false),
+        (ToneMapping::Reinhard, true),
+    ] {
+        scene.tone_mapping = tone;
+        scene.false_colour = false_colour;
+        // Pixels on and off the stripes.
+        for pixel in [[8, 8], [9, 8], [10, 8]] {
+            let (i, drawn) = lightbench::inspect::inspect_on_gpu(
+                &mut renderer,
+                &scene,
+                dir.path(),
+                [16, 16],
+                1,
+                pixel,
+            )
+            .unwrap();
+            let i = i.expect("the plane fills the picture").with_gpu(drawn);
+            assert!((i.sum - Vec3::splat(3.0)).abs().max_element() < 1e-4, "{:?}", i.sum);
+            assert_eq!(i.exposed, Some(i.sum * 0.5));
+            assert_eq!(i.tone_mapped, Some(tone_map(tone, i.sum * 0.5)));
+            assert!(
+                i.difference.unwrap() <= 1,
+                "{tone:?} false colour {false_colour} at {pixel:?}: predicted {:?}, drawn {drawn:?}",
+                i.predicted
+            );
+        }
+    }
+}

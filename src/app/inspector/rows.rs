@@ -65,6 +65,28 @@ pub fn rows(i: &Inspection) -> Vec<(String, String)> {
     rows.push(("Diffuse".into(), rgb(i.diffuse)));
     rows.push(("Specular".into(), rgb(i.specular)));
     rows.push((format!("Sum ({})", i.shading.label()), rgb(i.sum)));
+    if let (Some(exposed), Some(tone_mapped)) = (i.exposed, i.tone_mapped) {
+        let ev = i.exposure_ev;
+        rows.push((format!("After exposure (EV {ev:+.1})"), rgb(exposed)));
+        rows.push((
+            format!("After tone mapping ({})", i.tone_mapping.label()),
+            rgb(tone_mapped),
+        ));
+        if i.false_colour {
+            let stops = crate::tone::stops(exposed);
+            rows.push((
+                "False colour".into(),
+                format!(
+                    "{stops:+.2} EV of luminance{}",
+                    if exposed.max_element() > 1.0 {
+                        ", a channel past 1 (striped)"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
+    }
     rows.push((
         "Predicted".into(),
         format!("{} {}", bytes(i.predicted), i.formula),
