@@ -301,7 +301,11 @@ fn the_inspector_says_the_value_before_and_after_exposure_and_tone_mapping() {
             )
             .unwrap();
             let i = i.expect("the plane fills the picture").with_gpu(drawn);
-            assert!((i.sum - Vec3::splat(3.0)).abs().max_element() < 1e-4, "{:?}", i.sum);
+            assert!(
+                (i.sum - Vec3::splat(3.0)).abs().max_element() < 1e-4,
+                "{:?}",
+                i.sum
+            );
             assert_eq!(i.exposed, Some(i.sum * 0.5));
             assert_eq!(i.tone_mapped, Some(tone_map(tone, i.sum * 0.5)));
             assert!(
