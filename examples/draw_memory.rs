@@ -43,7 +43,9 @@ fn main() {
     renderer
         .prepare(&scene, std::path::Path::new("."))
         .expect("the scene prepares");
-    let target = renderer.new_target(48, 48, 1).expect("a small target");
+    let target = renderer
+        .new_target(48, 48, 1, lightbench::render::Pixels::Display)
+        .expect("a small target");
     let view = uniforms::View::whole(&scene, 48, 48);
     let before = rss_kb();
     for _ in 0..frames {

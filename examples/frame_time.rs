@@ -64,7 +64,9 @@ fn main() {
         .prepare(&scene, std::path::Path::new("."))
         .expect("the scene prepares");
     renderer.set_moving(moving);
-    let target = renderer.new_target(width, height, msaa).expect("a target");
+    let target = renderer
+        .new_target(width, height, msaa, lightbench::render::Pixels::Display)
+        .expect("a target");
     let mut times = Vec::new();
     let frames = if orbit { 125 } else { 35 };
     for k in 0..frames {

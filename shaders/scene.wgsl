@@ -25,6 +25,13 @@ const MAX_LIGHTS: u32 = 8u;
 // the course's one light a third of a frame).
 override LIGHT_COUNT: u32 = 1u;
 
+// True for a float target (EXR captures): the lit modes write their value after exposure and
+// before tone mapping, unclamped (at most a half float's largest), and the unlit ones theirs;
+// nothing is encoded. Colours made for the screen (normals, false colour) are written as the
+// working values their bytes stand for. `Pixels::Radiance` in src/render/target.rs.
+override RADIANCE: bool = false;
+const RADIANCE_MAX: f32 = 65504.0;
+
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;
 const LIGHT_SPOT: u32 = 2u;
@@ -425,7 +432,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 
     var n = normalize(in.normal);
     if frame.mode == MODE_NORMALS {
-        return vec4(clamp(n * 0.5 + 0.5, vec3(0.0), vec3(1.0)), object.opacity);
+        return vec4(shown(clamp(n * 0.5 + 0.5, vec3(0.0), vec3(1.0))), object.opacity);
     }
     if frame.mode == MODE_FLAT {
         // The triangle's own normal, turned to the side the vertex normals face.
@@ -463,9 +470,25 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     if frame.mode != MODE_UNLIT {
         if frame.false_colour != 0u {
             let pixel = vec2<i32>(floor(in.clip_position.xy)) + vec2<i32>(frame.image_origin.zw);
-            return vec4(false_colour(working * frame.exposure, pixel), object.opacity);
+            return vec4(shown(false_colour(working * frame.exposure, pixel)), object.opacity);
         }
-        working = tone_map(working);
+        if RADIANCE {
+            working *= frame.exposure;
+        } else {
+            working = tone_map(working);
+        }
+    }
+    if RADIANCE {
+        return vec4(min(working, vec3(RADIANCE_MAX)), object.opacity);
     }
     return vec4(to_stored(working), object.opacity);
+}
+
+// A colour made for the screen (stored values): as it is, or in a float target the working
+// value it stands for.
+fn shown(stored: vec3<f32>) -> vec3<f32> {
+    if RADIANCE {
+        return to_working(stored);
+    }
+    return stored;
 }

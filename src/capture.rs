@@ -10,7 +10,7 @@ use image::RgbaImage;
 use serde::{Deserialize, Serialize};
 
 use crate::limits::MAX_PICTURE_SIDE;
-use crate::render::{RenderError, Renderer, uniforms, unpremultiply};
+use crate::render::{Pixels, RenderError, Renderer, Target, uniforms, unpremultiply};
 use crate::scene::Scene;
 
 /// The default side of a tile, in rendered pixels (before supersampling is filtered down).
@@ -114,28 +114,95 @@ pub fn tiles(width: u32, height: u32, side: u32, multiple: u32) -> Vec<Vec<Tile>
         .collect()
 }
 
+/// What a capture's bands hold: bytes as PNG files show them, or radiance (`f32`) as EXR
+/// files keep it.
+pub trait Sample: Copy + Default {
+    /// The target's pixels rendered for this kind of sample.
+    const PIXELS: Pixels;
+    /// What a box of samples sums into.
+    type Sum: Copy + Default + std::ops::AddAssign;
+    /// The target's samples as rendered (premultiplied), RGBA, row after row.
+    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<Self>, RenderError>;
+    fn widen(self) -> Self::Sum;
+    fn mean(sum: Self::Sum, count: u32) -> Self;
+    /// A finished band, before it is handed on: bytes become straight alpha (what PNG files
+    /// hold) and `tap` sees them; radiance stays premultiplied (what EXR files hold).
+    fn finish(band: &mut [Self], tap: &mut dyn FnMut(&[u8]));
+}
+
+impl Sample for u8 {
+    const PIXELS: Pixels = Pixels::Display;
+    type Sum = u32;
+    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<u8>, RenderError> {
+        Ok(renderer.read_premultiplied(target)?.into_raw())
+    }
+    fn widen(self) -> u32 {
+        self as u32
+    }
+    fn mean(sum: u32, count: u32) -> u8 {
+        ((sum + count / 2) / count) as u8
+    }
+    fn finish(band: &mut [u8], tap: &mut dyn FnMut(&[u8])) {
+        unpremultiply(band);
+        tap(band);
+    }
+}
+
+impl Sample for f32 {
+    const PIXELS: Pixels = Pixels::Radiance;
+    type Sum = f32;
+    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<f32>, RenderError> {
+        renderer.read_radiance(target)
+    }
+    fn widen(self) -> f32 {
+        self
+    }
+    fn mean(sum: f32, count: u32) -> f32 {
+        sum / count as f32
+    }
+    fn finish(_: &mut [f32], _: &mut dyn FnMut(&[u8])) {}
+}
+
+/// The `width`×`height` rectangle at (`x`, `y`) of RGBA `pixels` `full_width` wide.
+fn crop<T: Copy>(pixels: &[T], full_width: u32, [x, y, width, height]: [u32; 4]) -> Vec<T> {
+    let mut out = Vec::with_capacity(width as usize * height as usize * 4);
+    for row in y..y + height {
+        let at = (row * full_width + x) as usize * 4;
+        out.extend_from_slice(&pixels[at..at + width as usize * 4]);
+    }
+    out
+}
+
 /// Averages `factor`×`factor` blocks of premultiplied RGBA: the supersampling filter.
-fn box_filter(pixels: &[u8], width: u32, height: u32, factor: u32) -> std::borrow::Cow<'_, [u8]> {
+fn box_filter<T: Sample>(
+    pixels: &[T],
+    width: u32,
+    height: u32,
+    factor: u32,
+) -> std::borrow::Cow<'_, [T]>
+where
+    [T]: ToOwned<Owned = Vec<T>>,
+{
     if factor == 1 {
         return pixels.into();
     }
     let (out_w, out_h) = (width / factor, height / factor);
-    let mut out = vec![0u8; (out_w * out_h * 4) as usize];
+    let mut out = vec![T::default(); (out_w * out_h * 4) as usize];
     let n = factor * factor;
     for y in 0..out_h {
         for x in 0..out_w {
-            let mut sum = [0u32; 4];
+            let mut sum = [T::Sum::default(); 4];
             for dy in 0..factor {
                 let row = ((y * factor + dy) * width + x * factor) as usize * 4;
                 for dx in 0..factor as usize {
                     for c in 0..4 {
-                        sum[c] += pixels[row + dx * 4 + c] as u32;
+                        sum[c] += pixels[row + dx * 4 + c].widen();
                     }
                 }
             }
             let at = ((y * out_w + x) * 4) as usize;
             for c in 0..4 {
-                out[at + c] = ((sum[c] + n / 2) / n) as u8;
+                out[at + c] = T::mean(sum[c], n);
             }
         }
     }
@@ -172,16 +239,17 @@ pub struct CaptureTimes {
     pub tiles: usize,
 }
 
-/// Renders `scene` as `settings` say and hands each finished band of output rows (straight
-/// RGBA, `settings.width` wide) to `rows`, top to bottom.
+/// Renders `scene` as `settings` say and hands each finished band of output rows (RGBA,
+/// `settings.width` wide: bytes with straight alpha, or premultiplied radiance, as
+/// [`Sample::finish`] says) to `rows`, top to bottom.
 /// `rows` may fail with an error of its own (writing a file, say).
-pub fn render_bands<E: From<CaptureError>>(
+pub fn render_bands<T: Sample, E: From<CaptureError>>(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
     settings: &CaptureSettings,
     control: &mut Control<'_>,
-    rows: &mut dyn FnMut(&[u8]) -> Result<(), E>,
+    rows: &mut dyn FnMut(&[T]) -> Result<(), E>,
     times: &mut CaptureTimes,
 ) -> Result<(), E> {
     settings.check()?;
@@ -210,7 +278,7 @@ pub fn render_bands<E: From<CaptureError>>(
     let out_width = settings.width as usize;
     for band in bands {
         let band_height = (band[0].height / ss) as usize;
-        let mut band_pixels = vec![0u8; out_width * band_height * 4];
+        let mut band_pixels = vec![T::default(); out_width * band_height * 4];
         for tile in band {
             if control.cancel.load(Ordering::Relaxed) {
                 return Err(CaptureError::Cancelled.into());
@@ -226,7 +294,7 @@ pub fn render_bands<E: From<CaptureError>>(
                 drop(target.take());
                 target = Some(
                     renderer
-                        .new_target(target_w, target_h, settings.msaa)
+                        .new_target(target_w, target_h, settings.msaa, T::PIXELS)
                         .map_err(CaptureError::from)?,
                 );
             }
@@ -243,15 +311,13 @@ pub fn render_bands<E: From<CaptureError>>(
                 .map_err(CaptureError::from)?;
             times.render += started.elapsed().as_secs_f64();
             let started = std::time::Instant::now();
-            let pixels = renderer
-                .read_premultiplied(target)
-                .map_err(CaptureError::from)?;
+            let pixels = T::read(renderer, target).map_err(CaptureError::from)?;
             let pixels = if m == 0 {
                 pixels
             } else {
-                image::imageops::crop_imm(&pixels, m, m, tile.width, tile.height).to_image()
+                crop(&pixels, target_w, [m, m, tile.width, tile.height])
             };
-            let filtered = box_filter(pixels.as_raw(), tile.width, tile.height, ss);
+            let filtered = box_filter(&pixels, tile.width, tile.height, ss);
             let (tile_w, tile_x) = ((tile.width / ss) as usize, (tile.x / ss) as usize);
             for (row, line) in filtered.chunks_exact(tile_w * 4).enumerate() {
                 let at = (row * out_width + tile_x) * 4;
@@ -262,8 +328,7 @@ pub fn render_bands<E: From<CaptureError>>(
             times.tiles += 1;
             (control.progress)(done as f32 / total as f32);
         }
-        unpremultiply(&mut band_pixels);
-        (control.tap)(&band_pixels);
+        T::finish(&mut band_pixels, control.tap);
         rows(&band_pixels)?;
     }
     Ok(())
@@ -294,7 +359,7 @@ pub fn capture_image_with(
         "write a PNG (streamed in tiles) instead",
     )?;
     let mut pixels = Vec::with_capacity(settings.width as usize * settings.height as usize * 4);
-    render_bands::<CaptureError>(
+    render_bands::<u8, CaptureError>(
         renderer,
         scene,
         base_dir,

@@ -426,7 +426,7 @@ pub fn gpu_pixel(
     pixel: [u32; 2],
 ) -> Result<[u8; 4], crate::render::RenderError> {
     renderer.prepare(scene, base_dir)?;
-    let target = renderer.new_target(1, 1, msaa)?;
+    let target = renderer.new_target(1, 1, msaa, crate::render::Pixels::Display)?;
     let origin = [pixel[0] as i32, pixel[1] as i32];
     let view = uniforms::View::tile(scene, size[0], size[1], origin, [1, 1]);
     renderer.submit_render_view(scene, &target, &view)?;

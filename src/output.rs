@@ -1,5 +1,5 @@
-//! Writing images: PNG or JPEG by the file's extension, whole or not at all (a temporary file
-//! in the same folder, renamed over the target only once it is complete).
+//! Writing images: PNG, JPEG or EXR by the file's extension, whole or not at all (a temporary
+//! file in the same folder, renamed over the target only once it is complete).
 
 use std::io::Write;
 use std::path::Path;
@@ -9,12 +9,49 @@ use image::RgbaImage;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ImageFormat {
     Png,
-    Jpeg { quality: u8 },
+    Jpeg {
+        quality: u8,
+    },
+    /// OpenEXR: the lit value in linear light (after exposure, before tone mapping).
+    Exr {
+        float: ExrFloat,
+    },
+}
+
+/// The floats an EXR holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ExrFloat {
+    /// 16-bit (half): what most tools expect, half the size.
+    #[default]
+    Half,
+    /// 32-bit.
+    Full,
+}
+
+impl ExrFloat {
+    /// 16 or 32.
+    pub fn bits(self) -> u32 {
+        match self {
+            ExrFloat::Half => 16,
+            ExrFloat::Full => 32,
+        }
+    }
+
+    /// 16 → half, 32 → full; any other number is an error that says what is allowed.
+    pub fn from_bits(bits: u32) -> Result<ExrFloat, String> {
+        match bits {
+            16 => Ok(ExrFloat::Half),
+            32 => Ok(ExrFloat::Full),
+            other => Err(format!(
+                "an EXR holds 16-bit (half) or 32-bit floats, got {other}"
+            )),
+        }
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
-    #[error("cannot tell the image format of {0}: name it .png, .jpg or .jpeg")]
+    #[error("cannot tell the image format of {0}: name it .png, .jpg, .jpeg or .exr")]
     UnknownFormat(String),
     #[error("JPEG quality must be 1 to 100, got {0}")]
     JpegQuality(u8),
@@ -25,7 +62,7 @@ pub enum OutputError {
 }
 
 impl ImageFormat {
-    /// The format `path`'s extension names.
+    /// The format `path`'s extension names (an EXR in half floats).
     pub fn from_path(path: &Path, jpeg_quality: u8) -> Result<ImageFormat, OutputError> {
         let extension = path
             .extension()
@@ -37,26 +74,19 @@ impl ImageFormat {
                 quality: jpeg_quality,
             }),
             Some("jpg" | "jpeg") => Err(OutputError::JpegQuality(jpeg_quality)),
+            Some("exr") => Ok(ImageFormat::Exr {
+                float: ExrFloat::Half,
+            }),
             _ => Err(OutputError::UnknownFormat(path.display().to_string())),
         }
     }
 }
 
-/// Encodes `image` in `format` into memory.
-pub fn encode(image: &RgbaImage, format: ImageFormat) -> Result<Vec<u8>, image::ImageError> {
+/// Encodes `image` as a JPEG of `quality` into memory (JPEG has no alpha: it is dropped).
+pub fn encode_jpeg(image: &RgbaImage, quality: u8) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();
-    match format {
-        ImageFormat::Png => image.write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )?,
-        ImageFormat::Jpeg { quality } => {
-            // JPEG has no alpha.
-            let rgb = image::DynamicImage::ImageRgba8(image.clone()).to_rgb8();
-            image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, quality)
-                .encode_image(&rgb)?
-        }
-    }
+    let rgb = image::DynamicImage::ImageRgba8(image.clone()).to_rgb8();
+    image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, quality).encode_image(&rgb)?;
     Ok(bytes)
 }
 
@@ -195,9 +225,9 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     file.commit()
 }
 
-/// Encodes and writes `image` to `path`, whole or not at all.
-pub fn save_image(image: &RgbaImage, path: &Path, format: ImageFormat) -> Result<(), OutputError> {
-    let bytes = encode(image, format).map_err(|e| OutputError::Encode {
+/// Encodes `image` as a JPEG and writes it to `path`, whole or not at all.
+pub fn save_jpeg(image: &RgbaImage, path: &Path, quality: u8) -> Result<(), OutputError> {
+    let bytes = encode_jpeg(image, quality).map_err(|e| OutputError::Encode {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;

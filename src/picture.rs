@@ -1,8 +1,11 @@
 //! Pictures: what a picture file lightbench writes is, and making one. The metadata every PNG
-//! carries (the scene, the capture settings, and a compare picture's panes or a sheet's sweep
-//! as plain data), PNG with metadata in and out, previews, and "make this picture and write it
-//! to this path" for a capture, a compare picture and a sweep sheet. The command line and the
-//! gallery both call it; `capture`, `compare` and `sweep` make pixels and know nothing of files.
+//! (and EXR) carries (the scene, the capture settings, and a compare picture's panes or a
+//! sheet's sweep as plain data), PNG with metadata in and out (EXR in `exr.rs`), previews, and
+//! "make this picture and write it to this path" for a capture, a compare picture and a sweep
+//! sheet. The command line and the gallery both call it; `capture`, `compare` and `sweep` make
+//! pixels and know nothing of files.
+
+mod openexr;
 
 use std::io::Write;
 use std::path::Path;
@@ -14,12 +17,13 @@ use serde::{Deserialize, Serialize};
 use crate::capture::{self, CaptureError, CaptureSettings, CaptureTimes, Control};
 use crate::compare::Compare;
 use crate::limits::{self, MAX_METADATA_BYTES};
-use crate::output::{ImageFormat, OutputError};
+use crate::output::{ExrFloat, ImageFormat, OutputError};
 use crate::render::{GpuCache, Renderer};
 use crate::scene::{Scene, SceneError};
 use crate::sweep::{SweepError, SweepSpec, SweepTimes};
 
-/// The PNG text chunk (iTXt) keyword that holds a picture's [`Metadata`].
+/// The PNG text chunk (iTXt) keyword, and the EXR header's string attribute, that holds a
+/// picture's [`Metadata`].
 pub const METADATA_KEYWORD: &str = "lightbench";
 
 /// What a picture's PNG carries: enough to make it again.
@@ -121,6 +125,8 @@ pub enum PictureError {
     Output(#[from] OutputError),
     #[error(transparent)]
     TooLarge(#[from] limits::TooLargeForMemory),
+    #[error(transparent)]
+    Metadata(#[from] PngError),
     /// A picture file that cannot be used: the path, and why.
     #[error("{path}: {message}")]
     File { path: String, message: String },
@@ -205,8 +211,9 @@ pub fn preview_of(image: &RgbaImage, max: u32) -> RgbaImage {
     preview.image
 }
 
-/// Renders a capture straight into a file: a PNG streamed band by band with the metadata
-/// embedded (memory stays at one band of tiles), or a JPEG. Written whole or not at all.
+/// Renders a capture straight into a file: a PNG or an EXR streamed band by band with the
+/// metadata embedded (memory stays at one band of tiles), or a JPEG. Written whole or not at
+/// all.
 /// Returns what each stage took and the metadata written.
 pub fn write_capture(
     renderer: &mut Renderer,
@@ -230,6 +237,12 @@ pub fn write_capture(
             [times.encode, times.write] = write_whole(&image, &metadata, path, format)?;
             Ok((times, metadata))
         }
+        ImageFormat::Exr { float } => {
+            times = write_exr(
+                renderer, scene, base_dir, settings, path, float, &metadata, control,
+            )?;
+            Ok((times, metadata))
+        }
         ImageFormat::Png => {
             let write_error = |message: String| OutputError::Write {
                 path: path.display().to_string(),
@@ -248,7 +261,7 @@ pub fn write_capture(
                     .stream_writer()
                     .map_err(|e| write_error(e.to_string()))?;
                 let mut encode = 0.0;
-                capture::render_bands::<PictureError>(
+                capture::render_bands::<u8, PictureError>(
                     renderer,
                     scene,
                     base_dir,
@@ -277,6 +290,68 @@ pub fn write_capture(
     }
 }
 
+/// Renders a capture's radiance into an EXR of `float`s, a block of lines at a time as the
+/// bands arrive. Returns what each stage took.
+#[allow(clippy::too_many_arguments)]
+fn write_exr(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    settings: &CaptureSettings,
+    path: &Path,
+    float: ExrFloat,
+    metadata: &Metadata,
+    control: &mut Control<'_>,
+) -> Result<CaptureTimes, PictureError> {
+    if !renderer.cache().draws_radiance() {
+        return Err(PictureError::File {
+            path: path.display().to_string(),
+            message: "the scene shader in use was written before EXR captures (it has no \
+                      `override RADIANCE`): write the shaders again from the shader lab, or \
+                      capture a PNG"
+                .into(),
+        });
+    }
+    let json = metadata_json(metadata)?;
+    let mut times = CaptureTimes::default();
+    let mut file = crate::output::AtomicFile::create(path)?;
+    let encode_error = |message: String| {
+        PictureError::from(OutputError::Encode {
+            path: path.display().to_string(),
+            message,
+        })
+    };
+    let mut encode = 0.0;
+    openexr::write(
+        std::io::BufWriter::new(file.as_file_mut()),
+        [settings.width, settings.height],
+        float,
+        &json,
+        |rows| {
+            capture::render_bands::<f32, PictureError>(
+                renderer,
+                scene,
+                base_dir,
+                settings,
+                control,
+                &mut |band| {
+                    let started = std::time::Instant::now();
+                    rows(band)?;
+                    encode += started.elapsed().as_secs_f64();
+                    Ok(())
+                },
+                &mut times,
+            )
+        },
+        encode_error,
+    )?;
+    times.encode += encode;
+    let started = std::time::Instant::now();
+    file.commit()?;
+    times.write = started.elapsed().as_secs_f64();
+    Ok(times)
+}
+
 /// A picture of compare mode's panes, written as one PNG (with the panes in its metadata) or
 /// JPEG; the picture (the gallery previews it) and its metadata are returned.
 #[allow(clippy::too_many_arguments)]
@@ -290,6 +365,10 @@ pub fn write_compare(
     format: ImageFormat,
     control: &mut Control<'_>,
 ) -> Result<(RgbaImage, Metadata), PictureError> {
+    // Refused before the work, not after.
+    if let ImageFormat::Exr { .. } = format {
+        return Err(exr_of_one_capture(path));
+    }
     let image =
         crate::compare::render_picture(renderer, scene, base_dir, compare, settings, control)?;
     let metadata = Metadata {
@@ -335,9 +414,10 @@ fn write_whole(
     let started = std::time::Instant::now();
     let bytes = match format {
         ImageFormat::Png => png_bytes(image, metadata).map_err(|e| encode_error(&e))?,
-        jpeg @ ImageFormat::Jpeg { .. } => {
-            crate::output::encode(image, jpeg).map_err(|e| encode_error(&e))?
+        ImageFormat::Jpeg { quality } => {
+            crate::output::encode_jpeg(image, quality).map_err(|e| encode_error(&e))?
         }
+        ImageFormat::Exr { .. } => return Err(exr_of_one_capture(path)),
     };
     let encoded = started.elapsed().as_secs_f64();
     let started = std::time::Instant::now();
@@ -345,10 +425,65 @@ fn write_whole(
     Ok([encoded, started.elapsed().as_secs_f64()])
 }
 
-/// Writes picture `file` to `to`: PNG (a copy, metadata included) or JPEG, by the extension.
-/// Written whole or not at all.
-pub fn save_copy(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), PictureError> {
+/// An EXR holds one capture's light: compare pictures and sweep sheets are made of labelled
+/// 8-bit pictures.
+fn exr_of_one_capture(path: &Path) -> PictureError {
+    PictureError::File {
+        path: path.display().to_string(),
+        message: "an EXR holds a single capture's light: compare pictures and sweep sheets are \
+                  PNG or JPEG (--single renders a compare picture's scene alone)"
+            .into(),
+    }
+}
+
+/// Writes picture `file` to `to`: PNG (a copy, metadata included), JPEG, or EXR (the capture
+/// rendered again from its metadata on `cache`'s device, followed by `control`), by the
+/// extension. Written whole or not at all.
+pub fn save_copy(
+    file: &Path,
+    to: &Path,
+    jpeg_quality: u8,
+    cache: Option<&Arc<GpuCache>>,
+    control: &mut Control<'_>,
+) -> Result<(), PictureError> {
     match ImageFormat::from_path(to, jpeg_quality)? {
+        exr @ ImageFormat::Exr { .. } => {
+            let Some(cache) = cache else {
+                return Err(PictureError::File {
+                    path: to.display().to_string(),
+                    message: "an EXR is the capture rendered again, and there is no GPU".into(),
+                });
+            };
+            let metadata = read_metadata(file)?;
+            if metadata.compare.is_some() || metadata.sweep.is_some() {
+                return Err(exr_of_one_capture(to));
+            }
+            // Drawn with the shader the picture was: the window's own, or a device cache of
+            // its own with the picture's.
+            let cache = if cache.custom_shader() == metadata.shader {
+                cache.clone()
+            } else {
+                let own = GpuCache::new(cache.device(), cache.queue());
+                own.set_scene_shader(metadata.shader.clone())
+                    .map_err(|e| PictureError::File {
+                        path: file.display().to_string(),
+                        message: e.to_string(),
+                    })?;
+                own
+            };
+            let mut renderer = Renderer::on(&cache);
+            let base_dir = file.parent().unwrap_or(Path::new("."));
+            write_capture(
+                &mut renderer,
+                &metadata.scene,
+                base_dir,
+                &metadata.capture,
+                to,
+                exr,
+                control,
+            )?;
+            Ok(())
+        }
         ImageFormat::Png => {
             let mut source = std::fs::File::open(file).map_err(|e| PictureError::File {
                 path: file.display().to_string(),
@@ -362,11 +497,11 @@ pub fn save_copy(file: &Path, to: &Path, jpeg_quality: u8) -> Result<(), Picture
             out.commit()?;
             Ok(())
         }
-        jpeg @ ImageFormat::Jpeg { .. } => {
+        ImageFormat::Jpeg { quality } => {
             let metadata = read_metadata(file)?;
             check_jpeg_size(metadata.capture.width, metadata.capture.height)?;
             let image = read_image(file)?;
-            crate::output::save_image(&image, to, jpeg)?;
+            crate::output::save_jpeg(&image, to, quality)?;
             Ok(())
         }
     }
@@ -403,16 +538,21 @@ fn png_writer<W: Write>(
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_compression(png::Compression::Fast);
-    let json = serde_json::to_string(metadata).expect("metadata serialises");
-    // What lightbench writes, it reads back: the reader's limit is the writer's.
-    if json.len() > MAX_METADATA_BYTES {
-        return Err(PngError::MetadataTooLarge { bytes: json.len() });
-    }
-    encoder.add_itxt_chunk(METADATA_KEYWORD.to_string(), json)?;
+    encoder.add_itxt_chunk(METADATA_KEYWORD.to_string(), metadata_json(metadata)?)?;
     Ok(encoder.write_header()?)
 }
 
-/// Why a picture's PNG cannot be made.
+/// `metadata` as the JSON a picture carries: what lightbench writes, it reads back, so the
+/// reader's limit is the writer's.
+fn metadata_json(metadata: &Metadata) -> Result<String, PngError> {
+    let json = serde_json::to_string(metadata).expect("metadata serialises");
+    if json.len() > MAX_METADATA_BYTES {
+        return Err(PngError::MetadataTooLarge { bytes: json.len() });
+    }
+    Ok(json)
+}
+
+/// Why a picture's PNG (or EXR) cannot be made.
 #[derive(Debug, thiserror::Error)]
 pub enum PngError {
     #[error(
@@ -468,11 +608,43 @@ pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
     metadata_from(std::io::BufReader::new(file), &path.display().to_string())
 }
 
-/// As [`read_metadata`], from a picture's bytes; `name` names it in errors.
+/// As [`read_metadata`], from a picture's bytes (PNG or EXR); `name` names it in errors.
 pub fn metadata_from(
-    reader: impl std::io::BufRead + std::io::Seek,
+    mut reader: impl std::io::BufRead + std::io::Seek,
     name: &str,
 ) -> Result<Metadata, PictureError> {
+    let error = |message: String| PictureError::File {
+        path: name.to_string(),
+        message,
+    };
+    let too_large = || {
+        error(format!(
+            "its metadata is larger than {} MiB",
+            MAX_METADATA_BYTES >> 20
+        ))
+    };
+    let is_exr = reader
+        .fill_buf()
+        .is_ok_and(|start| start.starts_with(&openexr::MAGIC));
+    let text = if is_exr {
+        openexr::metadata_text(reader, MAX_METADATA_BYTES).map_err(|e| match e {
+            openexr::MetadataError::NotACapture => {
+                error("not a lightbench capture: it carries no lightbench metadata".into())
+            }
+            openexr::MetadataError::TooLarge => too_large(),
+            openexr::MetadataError::Damaged(message) => error(message),
+        })?
+    } else {
+        png_metadata_text(reader, name)?
+    };
+    metadata_of(&text, name)
+}
+
+/// The text of a PNG's metadata chunk, the whole file read through.
+fn png_metadata_text(
+    reader: impl std::io::BufRead + std::io::Seek,
+    name: &str,
+) -> Result<String, PictureError> {
     let error = |message: String| PictureError::File {
         path: name.to_string(),
         message,
@@ -528,7 +700,16 @@ pub fn metadata_from(
     if text.len() > MAX_METADATA_BYTES {
         return Err(too_large());
     }
-    let metadata: Metadata = serde_json::from_str(&text)
+    Ok(text)
+}
+
+/// A picture's metadata from its JSON `text`, checked as what a person types is.
+fn metadata_of(text: &str, name: &str) -> Result<Metadata, PictureError> {
+    let error = |message: String| PictureError::File {
+        path: name.to_string(),
+        message,
+    };
+    let metadata: Metadata = serde_json::from_str(text)
         .map_err(|e| error(format!("malformed lightbench metadata: {e}")))?;
     metadata
         .scene

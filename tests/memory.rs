@@ -47,7 +47,9 @@ fn drawing_a_scene_again_and_again_grows_no_memory() {
             })
             .collect();
         renderer.prepare(&scene, Path::new(".")).unwrap();
-        let target = renderer.new_target(48, 48, 1).unwrap();
+        let target = renderer
+            .new_target(48, 48, 1, lightbench::render::Pixels::Display)
+            .unwrap();
         let view = uniforms::View::whole(&scene, 48, 48);
         let mut draw = |frames: usize| {
             for _ in 0..frames {

@@ -426,10 +426,14 @@ impl OwnDialog {
                         .iter()
                         .flat_map(|f| f.extensions.iter().map(|e| format!(".{e}")))
                         .collect();
+                    let endings = match endings.split_last() {
+                        Some((last, [])) => last.clone(),
+                        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+                        None => String::new(),
+                    };
                     return Err(format!(
-                        "{} cannot be saved as that type: end the name with {}",
+                        "{} cannot be saved as that type: end the name with {endings}",
                         named.file_name().unwrap_or_default().to_string_lossy(),
-                        endings.join(" or ")
                     ));
                 }
             },

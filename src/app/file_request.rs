@@ -67,6 +67,10 @@ const CAPTURES: &[Filter] = &[
         name: "JPEG",
         extensions: &["jpg", "jpeg"],
     },
+    Filter {
+        name: "EXR (linear light before tone mapping, keeps the scene)",
+        extensions: &["exr"],
+    },
 ];
 
 /// What kind of file a request is for: each kind's dialogs start in the folder the last one of

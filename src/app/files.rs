@@ -222,13 +222,18 @@ impl Workbench {
             FileRequest::AddMesh => self.add_mesh(&path),
             FileRequest::SaveCapture { shot, .. } => {
                 let ctx = self.ctx.clone();
-                if let Err(e) = self.gallery.save_shots(&ctx, vec![(shot, path)]) {
+                let gpu = self.gpu.clone();
+                if let Err(e) = self
+                    .gallery
+                    .save_shots(&ctx, gpu.as_ref(), vec![(shot, path)])
+                {
                     self.report(Err(e));
                 }
             }
             FileRequest::SaveAllCaptures => {
                 let ctx = self.ctx.clone();
-                if let Err(e) = self.gallery.save_all(&ctx, &path) {
+                let gpu = self.gpu.clone();
+                if let Err(e) = self.gallery.save_all(&ctx, gpu.as_ref(), &path) {
                     self.report(Err(e));
                 }
             }

@@ -180,7 +180,12 @@ impl ViewportResources {
             None => {
                 // The one on screen and one more are kept: full quality and moving.
                 pane.targets.truncate(1);
-                let target = pane.renderer.new_target(size[0], size[1], msaa)?;
+                let target = pane.renderer.new_target(
+                    size[0],
+                    size[1],
+                    msaa,
+                    crate::render::Pixels::Display,
+                )?;
                 let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("composite"),
                     layout,

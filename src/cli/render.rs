@@ -8,7 +8,7 @@ use super::CliError;
 use super::report::{Progress, Stages};
 use super::values::{folder_of, parse_msaa, parse_size, parse_supersample, parse_tile, use_shader};
 use crate::capture::CaptureSettings;
-use crate::output::ImageFormat;
+use crate::output::{ExrFloat, ImageFormat};
 use crate::render::{Gpu, Renderer};
 use crate::scene::Scene;
 
@@ -17,8 +17,8 @@ pub struct RenderArgs {
     /// Scene file (JSON); without it, the course's scene.
     #[arg(long, value_name = "FILE.json", conflicts_with = "from")]
     pub scene: Option<PathBuf>,
-    /// Render again the scene and settings a lightbench PNG carries (a compare picture: all its
-    /// panes, with their labels).
+    /// Render again the scene and settings a lightbench PNG or EXR carries (a compare picture:
+    /// all its panes, with their labels).
     #[arg(long, value_name = "CAPTURE.png")]
     pub from: Option<PathBuf>,
     /// With --from a compare picture: only its scene, without the panes.
@@ -47,12 +47,16 @@ pub struct RenderArgs {
     /// Alpha 0 where no object is, instead of the background colour.
     #[arg(long)]
     pub transparent: bool,
-    /// Output image: .png, .jpg or .jpeg. Written whole or not at all.
+    /// Output image: .png, .jpg or .jpeg, or .exr (linear light after exposure, before tone
+    /// mapping). Written whole or not at all.
     #[arg(long, value_name = "FILE", default_value = "render.png")]
     pub out: PathBuf,
     /// JPEG quality, 1 to 100 (JPEG output only) [default: 90].
     #[arg(long, value_name = "Q")]
     pub jpeg_quality: Option<u8>,
+    /// The floats of an EXR: 16 (half) or 32 bits (EXR output only) [default: 16].
+    #[arg(long, value_name = "BITS", value_parser = parse_exr_float)]
+    pub exr_float: Option<ExrFloat>,
     /// The side of a tile in rendered pixels, at least 16: smaller uses less GPU memory
     /// [default: 2048, or the capture's with --from].
     #[arg(long, value_name = "PIXELS", value_parser = parse_tile)]
@@ -65,6 +69,15 @@ pub struct RenderArgs {
     /// Print the time of each stage.
     #[arg(long)]
     pub stats: bool,
+}
+
+/// "16" or "32": the floats of an EXR.
+fn parse_exr_float(text: &str) -> Result<ExrFloat, String> {
+    let bits = text
+        .trim()
+        .parse::<u32>()
+        .map_err(|_| format!("expected 16 or 32 (bits), got \"{text}\""))?;
+    ExrFloat::from_bits(bits)
 }
 
 /// The compare mode `--pane` and `--pane-object` ask for.
@@ -101,12 +114,26 @@ pub(super) fn panes_of(
 
 pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
     // Fail on a bad output name before any work is done.
-    let format = ImageFormat::from_path(&args.out, args.jpeg_quality.unwrap_or(90))?;
-    if format == ImageFormat::Png && args.jpeg_quality.is_some() {
+    let mut format = ImageFormat::from_path(&args.out, args.jpeg_quality.unwrap_or(90))?;
+    let kind = match format {
+        ImageFormat::Png => "a PNG",
+        ImageFormat::Jpeg { .. } => "a JPEG",
+        ImageFormat::Exr { .. } => "an EXR",
+    };
+    if args.jpeg_quality.is_some() && !matches!(format, ImageFormat::Jpeg { .. }) {
         return Err(CliError::Usage(format!(
-            "--jpeg-quality applies to JPEG output only, and {} is a PNG",
+            "--jpeg-quality applies to JPEG output only, and {} is {kind}",
             args.out.display()
         )));
+    }
+    if let Some(float) = args.exr_float {
+        let ImageFormat::Exr { .. } = format else {
+            return Err(CliError::Usage(format!(
+                "--exr-float applies to EXR output only, and {} is {kind}",
+                args.out.display()
+            )));
+        };
+        format = ImageFormat::Exr { float };
     }
     if args.single && args.from.is_none() {
         return Err(CliError::Usage(
@@ -131,6 +158,13 @@ pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
     };
     if !args.pane.is_empty() {
         compare = Some(panes_of(&args.pane, args.pane_object, &scene)?);
+    }
+    if compare.is_some() && matches!(format, ImageFormat::Exr { .. }) {
+        return Err(CliError::Usage(format!(
+            "{}: an EXR holds a single capture's light, not compare panes (PNG or JPEG do; \
+             with --from, --single renders the picture's scene alone)",
+            args.out.display()
+        )));
     }
     // Given flags win; then what the capture stored; then the defaults.
     let (width, height) = args

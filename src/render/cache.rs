@@ -215,7 +215,8 @@ impl GpuCache {
     /// Makes the pipelines for `msaa` samples and `scene`'s lights now, rather than at the
     /// first render.
     pub fn warm_up(&self, msaa: u32, scene: &Scene) {
-        self.pipelines.get(PipelineKey::of(scene, msaa));
+        self.pipelines
+            .get(PipelineKey::of(scene, msaa, super::Pixels::Display));
     }
 
     /// Whether the texture of `source` is on the device already.
@@ -348,6 +349,12 @@ impl GpuCache {
     /// The scene shader drawn with, where it is not the built-in one.
     pub fn custom_shader(&self) -> Option<shaders::CustomShader> {
         self.pipelines.custom_shader()
+    }
+
+    /// Whether the scene shader can draw [`super::Pixels::Radiance`] (EXR captures): the
+    /// built-in one can; one from the shader lab written before EXR captures cannot.
+    pub fn draws_radiance(&self) -> bool {
+        self.pipelines.draws_radiance()
     }
 
     /// Whether a scene shader other than the built-in one draws (no copy of its source).

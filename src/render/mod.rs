@@ -20,7 +20,10 @@ pub use pipelines::cache_dir;
 pub use renderer::{Renderer, unpremultiply};
 /// The scene shader, built into the binary.
 pub use shaders::SCENE_WGSL;
-pub use target::{COLOR_FORMAT, DEPTH_FORMAT, Target, padded_row_bytes, read_pixels};
+pub use target::{
+    COLOR_FORMAT, DEPTH_FORMAT, Pixels, RADIANCE_MAX, Target, padded_row_bytes, read_pixels,
+    read_radiance,
+};
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {

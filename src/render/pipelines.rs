@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex, RwLock};
 
 use super::shaders::{self, SCENE_WGSL};
-use super::{COLOR_FORMAT, DEPTH_FORMAT, guarded, uniforms};
+use super::{DEPTH_FORMAT, Pixels, guarded, uniforms};
 use crate::mesh;
 use crate::scene::Scene;
 
@@ -16,23 +16,29 @@ const VERTEX_ENTRY: &str = "vs_main";
 const PER_VERTEX_ENTRY: &str = "vs_gouraud";
 
 /// What a pair of scene pipelines is made for: the sample count, the number of lights that are
-/// on (the shader's `LIGHT_COUNT`) and whether the mode lights per vertex.
+/// on (the shader's `LIGHT_COUNT`), whether the mode lights per vertex, and what the target's
+/// pixels hold (the shader's `RADIANCE`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
     msaa: u32,
     lights: u32,
     per_vertex: bool,
+    pixels: Pixels,
 }
 
 impl PipelineKey {
-    pub fn of(scene: &Scene, msaa: u32) -> PipelineKey {
+    pub fn of(scene: &Scene, msaa: u32, pixels: Pixels) -> PipelineKey {
         PipelineKey {
             msaa,
             lights: uniforms::lights_on(scene),
             per_vertex: scene.shading.info().per_vertex,
+            pixels,
         }
     }
 }
+
+/// The scene shader's pipeline constant that makes it write [`Pixels::Radiance`].
+const RADIANCE_CONSTANT: &str = "RADIANCE";
 
 /// The two pipelines one scene is drawn with.
 pub struct Pipelines {
@@ -46,6 +52,8 @@ struct SceneShader {
     /// The vertex entry point of modes that light per vertex: `vs_gouraud`, or `vs_main` in a
     /// shader written before it (whose `vs_main` lights Gouraud's vertices itself).
     per_vertex_entry: &'static str,
+    /// Whether it has the `RADIANCE` constant (a shader written before EXR captures has not).
+    radiance: bool,
     custom: Option<shaders::CustomShader>,
     /// Counts the changes: a view whose image was drawn with an older one draws again.
     generation: u64,
@@ -125,6 +133,7 @@ impl ScenePipelines {
             shader: RwLock::new(SceneShader {
                 module,
                 per_vertex_entry: PER_VERTEX_ENTRY,
+                radiance: true,
                 custom: None,
                 generation: 0,
             }),
@@ -181,7 +190,12 @@ impl ScenePipelines {
             return p.clone();
         }
         let shader = self.shader();
-        let pipelines = Arc::new(self.make(&shader.module, shader.per_vertex_entry, key));
+        let pipelines = Arc::new(self.make(
+            &shader.module,
+            shader.per_vertex_entry,
+            shader.radiance,
+            key,
+        ));
         drop(shader);
         let mut made = self.made();
         // Two threads may have made them at once: the first kept wins, the count says so.
@@ -196,6 +210,11 @@ impl ScenePipelines {
     /// The scene shader drawn with, where it is not the built-in one.
     pub fn custom_shader(&self) -> Option<shaders::CustomShader> {
         self.shader().custom.clone()
+    }
+
+    /// Whether the scene shader can draw [`Pixels::Radiance`] (has the `RADIANCE` constant).
+    pub fn draws_radiance(&self) -> bool {
+        self.shader().radiance
     }
 
     /// Whether a scene shader other than the built-in one draws (no copy of its source).
@@ -232,6 +251,10 @@ impl ScenePipelines {
         } else {
             VERTEX_ENTRY
         };
+        let radiance = checked
+            .overrides
+            .iter()
+            .any(|(_, o)| o.name.as_deref() == Some(RADIANCE_CONSTANT));
         let keys: Vec<PipelineKey> = self.made().pipelines.keys().copied().collect();
         let made = guarded(&self.device, || {
             let module = self
@@ -242,7 +265,10 @@ impl ScenePipelines {
                 });
             let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
                 .iter()
-                .map(|&key| (key, Arc::new(self.make(&module, per_vertex_entry, key))))
+                .map(|&key| {
+                    let made = self.make(&module, per_vertex_entry, radiance, key);
+                    (key, Arc::new(made))
+                })
                 .collect();
             (module, pipelines)
         });
@@ -257,32 +283,43 @@ impl ScenePipelines {
         made.pipelines = pipelines;
         shader.module = module;
         shader.per_vertex_entry = per_vertex_entry;
+        shader.radiance = radiance;
         shader.custom = custom;
         shader.generation += 1;
         Ok(())
     }
 
     /// The opaque and transparent pipelines of `module` for `key`; `per_vertex_entry` is its
-    /// vertex entry point for modes that light per vertex.
+    /// vertex entry point for modes that light per vertex, `radiance` whether it has the
+    /// `RADIANCE` constant (without it, a radiance target gets what it writes for the screen:
+    /// [`ScenePipelines::draws_radiance`] lets callers refuse that first).
     fn make(
         &self,
         module: &wgpu::ShaderModule,
         per_vertex_entry: &'static str,
+        radiance: bool,
         key: PipelineKey,
     ) -> Pipelines {
         let PipelineKey {
             msaa,
             lights,
             per_vertex,
+            pixels,
         } = key;
         let vertex_entry = if per_vertex {
             per_vertex_entry
         } else {
             VERTEX_ENTRY
         };
-        let constants = [("LIGHT_COUNT", lights as f64)];
+        let radiance_value = f64::from(u8::from(pixels == Pixels::Radiance));
+        let constants = [
+            ("LIGHT_COUNT", lights as f64),
+            (RADIANCE_CONSTANT, radiance_value),
+        ];
+        // A shader written before the constant would be refused with it.
+        let constants = &constants[..if radiance { 2 } else { 1 }];
         let options = || wgpu::PipelineCompilationOptions {
-            constants: &constants,
+            constants,
             ..Default::default()
         };
         let make = |label, blend, depth_write_enabled| {
@@ -321,7 +358,7 @@ impl ScenePipelines {
                         entry_point: Some("fs_main"),
                         compilation_options: options(),
                         targets: &[Some(wgpu::ColorTargetState {
-                            format: COLOR_FORMAT,
+                            format: pixels.format(),
                             blend,
                             write_mask: wgpu::ColorWrites::ALL,
                         })],

@@ -9,7 +9,9 @@ use wgpu::util::DeviceExt;
 use super::cache::{GpuMesh, TextureUse};
 use super::pipelines::PipelineKey;
 use super::uniforms::{self, FrameUniform, ObjectUniform};
-use super::{GpuCache, RenderError, ResourceCounts, Target, error_chain, read_pixels};
+use super::{
+    GpuCache, Pixels, RenderError, ResourceCounts, Target, error_chain, read_pixels, read_radiance,
+};
 use crate::scene::{Material, Scene};
 
 /// One scene object as one view draws it: its mesh and its parts, kept by its index.
@@ -270,14 +272,25 @@ impl Renderer {
         encoder: &mut wgpu::CommandEncoder,
     ) {
         let frame = FrameUniform::new(scene, view);
-        let pipelines = self.cache.pipelines(PipelineKey::of(scene, target.msaa));
+        let pipelines = self
+            .cache
+            .pipelines(PipelineKey::of(scene, target.msaa, target.pixels));
         self.cache
             .queue
             .write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
 
         // Cleared premultiplied, so "over" blending keeps the whole image premultiplied;
-        // `read` turns it back into straight alpha.
-        let [r, g, b, a] = scene.background.to_unit().map(f64::from);
+        // `read` turns it back into straight alpha. Radiance holds working values: the
+        // background as the shader reads a colour (not exposed: it is not lit).
+        let [r, g, b, a] = match target.pixels {
+            Pixels::Display => scene.background.to_unit(),
+            Pixels::Radiance => {
+                let [r, g, b, a] = scene.background.to_unit();
+                let working = crate::shading::to_working(glam::vec3(r, g, b), scene.color_space);
+                [working.x, working.y, working.z, a]
+            }
+        }
+        .map(f64::from);
         let (r, g, b) = (r * a, g * a, b * a);
         let (color, depth) = target.attachments(wgpu::Color { r, g, b, a });
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -337,17 +350,23 @@ impl Renderer {
         msaa: u32,
     ) -> Result<image::RgbaImage, RenderError> {
         self.prepare(scene, base_dir)?;
-        let target = self.new_target(width, height, msaa)?;
+        let target = self.new_target(width, height, msaa, Pixels::Display)?;
         self.submit_render(scene, &target)?;
         self.read(&target)
     }
 
     /// A target on this renderer's device; GPU out-of-memory is an error, not a panic.
-    pub fn new_target(&self, width: u32, height: u32, msaa: u32) -> Result<Target, RenderError> {
+    pub fn new_target(
+        &self,
+        width: u32,
+        height: u32,
+        msaa: u32,
+        pixels: Pixels,
+    ) -> Result<Target, RenderError> {
         let device = &self.cache.device;
         Target::check_size(device, width, height)?;
         self.cache
-            .guarded(|| Target::new(device, width, height, msaa))
+            .guarded(|| Target::new(device, width, height, msaa, pixels))
             .map_err(|cause| RenderError::Allocation {
                 width,
                 height,
@@ -404,6 +423,15 @@ impl Renderer {
         let cache = &self.cache;
         cache
             .guarded(|| read_pixels(&cache.device, &cache.queue, &target.color))
+            .map_err(|e| RenderError::Gpu(format!("reading the image back: {e}")))?
+    }
+
+    /// A [`Pixels::Radiance`] target's values as rendered (premultiplied alpha, as EXR files
+    /// keep them): RGBA `f32`s, a row after another.
+    pub fn read_radiance(&self, target: &Target) -> Result<Vec<f32>, RenderError> {
+        let cache = &self.cache;
+        cache
+            .guarded(|| read_radiance(&cache.device, &cache.queue, &target.color))
             .map_err(|e| RenderError::Gpu(format!("reading the image back: {e}")))?
     }
 }

@@ -1,5 +1,5 @@
 //! What the renderer draws into: a colour texture (+ its multisampled twin) and a depth buffer,
-//! and the readback of the colour into an `RgbaImage`.
+//! and the readback of the colour: bytes into an `RgbaImage`, half floats into `f32`s.
 
 use super::RenderError;
 
@@ -8,12 +8,47 @@ use super::RenderError;
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// What a target's pixels hold.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Pixels {
+    /// What the screen and PNG files show: tone mapped, clamped and encoded, in bytes
+    /// ([`COLOR_FORMAT`]).
+    #[default]
+    Display,
+    /// The lit value after exposure and before tone mapping, unclamped, in the working colour
+    /// space, as half floats (EXR captures). Half floats, not 32-bit: every GPU (and browser)
+    /// can blend and multisample them.
+    Radiance,
+}
+
+impl Pixels {
+    pub fn format(self) -> wgpu::TextureFormat {
+        match self {
+            Pixels::Display => COLOR_FORMAT,
+            Pixels::Radiance => wgpu::TextureFormat::Rgba16Float,
+        }
+    }
+
+    /// Bytes of one pixel.
+    pub fn bytes(self) -> u32 {
+        match self {
+            Pixels::Display => 4,
+            Pixels::Radiance => 8,
+        }
+    }
+}
+
+/// The largest value a half float holds: a [`Pixels::Radiance`] target's ceiling (the shader
+/// keeps values at or below it, never infinite).
+pub const RADIANCE_MAX: f32 = 65504.0;
+
 /// A render target of a fixed size and sample count.
 pub struct Target {
     pub width: u32,
     pub height: u32,
     /// Samples a pixel: 1 or 4.
     pub msaa: u32,
+    pub pixels: Pixels,
     /// The single-sample result; the texture the image is read from.
     pub color: wgpu::Texture,
     pub color_view: wgpu::TextureView,
@@ -37,6 +72,7 @@ impl Target {
         width: u32,
         height: u32,
         msaa: u32,
+        pixels: Pixels,
     ) -> Result<Target, RenderError> {
         Target::check_size(device, width, height)?;
         if !matches!(msaa, 1 | 4) {
@@ -61,7 +97,7 @@ impl Target {
         };
         let color = texture(
             "target colour",
-            COLOR_FORMAT,
+            pixels.format(),
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
@@ -70,7 +106,7 @@ impl Target {
         let msaa_view = (msaa > 1).then(|| {
             texture(
                 "target colour (multisampled)",
-                COLOR_FORMAT,
+                pixels.format(),
                 msaa,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
             )
@@ -87,6 +123,7 @@ impl Target {
             width,
             height,
             msaa,
+            pixels,
             color_view: color.create_view(&Default::default()),
             color,
             msaa_view,
@@ -139,18 +176,49 @@ impl Target {
 
 /// Bytes of one row of `width` RGBA8 pixels, padded as texture-to-buffer copies need.
 pub fn padded_row_bytes(width: u32) -> u32 {
-    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    (width * 4).div_ceil(align) * align
+    padded_row(width * 4)
 }
 
-/// Copies the whole colour texture of `target` back to the CPU.
+/// `bytes` rounded up to the row alignment of texture-to-buffer copies.
+fn padded_row(bytes: u32) -> u32 {
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    bytes.div_ceil(align) * align
+}
+
+/// Copies the whole colour texture of `target` (bytes) back to the CPU.
 pub fn read_pixels(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<image::RgbaImage, RenderError> {
     let (width, height) = (texture.width(), texture.height());
-    let row_bytes = padded_row_bytes(width);
+    let pixels = read_texture(device, queue, texture, 4)?;
+    Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the buffer holds every row"))
+}
+
+/// Copies the whole colour texture of a [`Pixels::Radiance`] target back to the CPU: RGBA, a
+/// row after another, as `f32`s.
+pub fn read_radiance(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<f32>, RenderError> {
+    let halves = read_texture(device, queue, texture, 8)?;
+    Ok(halves
+        .chunks_exact(2)
+        .map(|h| half::f16::from_le_bytes([h[0], h[1]]).to_f32())
+        .collect())
+}
+
+/// The texture's bytes, `pixel_bytes` a pixel, rows without padding.
+fn read_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    pixel_bytes: u32,
+) -> Result<Vec<u8>, RenderError> {
+    let (width, height) = (texture.width(), texture.height());
+    let row_bytes = padded_row(width * pixel_bytes);
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: row_bytes as u64 * height as u64,
@@ -186,12 +254,12 @@ pub fn read_pixels(
     let mapped = slice
         .get_mapped_range()
         .map_err(|e| RenderError::Gpu(format!("reading the readback: {e}")))?;
-    let tight = (width * 4) as usize;
+    let tight = (width * pixel_bytes) as usize;
     let mut pixels = Vec::with_capacity(tight * height as usize);
     for row in mapped.chunks_exact(row_bytes as usize) {
         pixels.extend_from_slice(&row[..tight]);
     }
     drop(mapped);
     buffer.unmap();
-    Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the buffer holds every row"))
+    Ok(pixels)
 }

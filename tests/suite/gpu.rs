@@ -735,7 +735,7 @@ fn sizes_beyond_the_device_are_errors() {
     let max = gpu.device.limits().max_texture_dimension_2d;
     for (w, h) in [(0, 10), (10, 0), (max + 1, 10)] {
         let e = renderer
-            .new_target(w, h, 4)
+            .new_target(w, h, 4, lightbench::render::Pixels::Display)
             .err()
             .expect("an impossible size")
             .to_string();

@@ -10,6 +10,7 @@ mod capture;
 mod cli;
 mod compare;
 mod docs;
+mod exr;
 mod gpu;
 mod hardening;
 mod inspect;

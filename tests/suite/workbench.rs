@@ -927,6 +927,22 @@ fn without_the_desktop_s_dialog_lightbench_s_own_saves_opens_and_asks_before_rep
         &std::fs::read(sub.join("shot.jpg")).unwrap()[..2],
         [0xff, 0xd8]
     );
+    // An EXR is the capture rendered again, in the background: its light, with its metadata.
+    harness.get_by_label("Save…").click();
+    harness.run();
+    harness
+        .get_by_label("File name")
+        .set_text_value_accesskit("shot.exr");
+    harness.run();
+    harness.get_by_label("Save").click();
+    wait_for_picture(&mut harness);
+    let exr = sub.join("shot.exr");
+    assert_eq!(&std::fs::read(&exr).unwrap()[..4], [0x76, 0x2f, 0x31, 0x01]);
+    assert_eq!(
+        lightbench::picture::read_metadata(&exr).unwrap(),
+        lightbench::picture::read_metadata(&saved).unwrap()
+    );
+    assert!(harness.state().status().unwrap().text.contains("shot.exr"));
     // An ending of no type it saves is refused in the dialog, which stays open.
     harness.get_by_label("Save…").click();
     harness.run();
@@ -937,7 +953,7 @@ fn without_the_desktop_s_dialog_lightbench_s_own_saves_opens_and_asks_before_rep
     harness.get_by_label("Save").click();
     harness.run();
     harness.get_by_label(
-        "shot.bmp cannot be saved as that type: end the name with .png or .jpg or .jpeg",
+        "shot.bmp cannot be saved as that type: end the name with .png, .jpg, .jpeg or .exr",
     );
     harness.get_by_label("Cancel").click();
     harness.run();

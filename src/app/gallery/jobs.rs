@@ -171,29 +171,66 @@ fn run(
     Ok((preview, metadata))
 }
 
-/// Saving captures, on a thread of its own: the file names saved, or why not.
+/// Saving captures, on a thread of its own: the file names saved, or why not. An EXR is the
+/// capture rendered again (on the window's device), so a save follows and can stop.
 pub struct SaveTask {
+    cancel: Arc<AtomicBool>,
+    progress: Arc<Mutex<f32>>,
     result: mpsc::Receiver<Vec<(PathBuf, Result<PathBuf, String>)>>,
 }
 
 impl SaveTask {
-    /// Saves each (capture file, destination) pair, in order.
-    pub fn start(pairs: Vec<(PathBuf, PathBuf)>, jpeg_quality: u8, ctx: egui::Context) -> SaveTask {
+    /// Saves each (capture file, destination) pair, in order; `cache` renders EXRs.
+    pub fn start(
+        pairs: Vec<(PathBuf, PathBuf)>,
+        jpeg_quality: u8,
+        cache: Option<Arc<GpuCache>>,
+        ctx: egui::Context,
+    ) -> SaveTask {
         let (sender, result) = mpsc::channel();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let progress = Arc::new(Mutex::new(0.0));
+        let (thread_cancel, thread_progress) = (cancel.clone(), progress.clone());
         std::thread::spawn(move || {
+            let count = pairs.len().max(1) as f32;
             let outcomes = pairs
                 .into_iter()
-                .map(|(file, to)| {
-                    let outcome = picture::save_copy(&file, &to, jpeg_quality)
-                        .map(|()| to)
-                        .map_err(|e| e.to_string());
+                .enumerate()
+                .map(|(i, (file, to))| {
+                    let mut report = |share: f32| {
+                        *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) =
+                            (i as f32 + share) / count;
+                        ctx.request_repaint();
+                    };
+                    let mut control = Control {
+                        cancel: &thread_cancel,
+                        progress: &mut report,
+                        tap: &mut |_| {},
+                    };
+                    let outcome =
+                        picture::save_copy(&file, &to, jpeg_quality, cache.as_ref(), &mut control)
+                            .map(|()| to)
+                            .map_err(|e| e.to_string());
                     (file, outcome)
                 })
                 .collect();
             let _ = sender.send(outcomes);
             ctx.request_repaint();
         });
-        SaveTask { result }
+        SaveTask {
+            cancel,
+            progress,
+            result,
+        }
+    }
+
+    pub fn progress(&self) -> f32 {
+        *self.progress.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Stops an EXR being rendered (nothing of it is written).
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
     }
 
     pub fn poll(&self) -> Option<Vec<(PathBuf, Result<PathBuf, String>)>> {

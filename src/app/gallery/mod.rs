@@ -278,6 +278,7 @@ impl Gallery {
     pub fn save_shots(
         &mut self,
         ctx: &egui::Context,
+        gpu: Option<&Arc<GpuCache>>,
         destinations: Vec<(usize, PathBuf)>,
     ) -> Result<(), String> {
         if self.saving.is_some() {
@@ -290,6 +291,7 @@ impl Gallery {
         self.saving = Some(SaveTask::start(
             pairs,
             self.settings.jpeg_quality,
+            gpu.cloned(),
             ctx.clone(),
         ));
         Ok(())
@@ -297,7 +299,12 @@ impl Gallery {
 
     /// Saves every capture into `folder` as capture-001.png, capture-002.png..., unless a file
     /// of one of those names is there already (nothing is replaced unasked).
-    pub fn save_all(&mut self, ctx: &egui::Context, folder: &Path) -> Result<(), String> {
+    pub fn save_all(
+        &mut self,
+        ctx: &egui::Context,
+        gpu: Option<&Arc<GpuCache>>,
+        folder: &Path,
+    ) -> Result<(), String> {
         let destinations: Vec<(usize, PathBuf)> = (0..self.shots.len())
             .map(|i| (i, folder.join(capture_name(i + 1))))
             .collect();
@@ -317,7 +324,7 @@ impl Gallery {
                 folder.display()
             ));
         }
-        self.save_shots(ctx, destinations)
+        self.save_shots(ctx, gpu, destinations)
     }
 
     /// Why captures are not kept across sessions, if they are not.

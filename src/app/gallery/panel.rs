@@ -106,6 +106,24 @@ impl Gallery {
                 ui.weak("Take a picture is in the toolbar (Ctrl+P)");
             }
         }
+        // An EXR is rendered again: its save takes a while, and can stop.
+        if let Some(saving) = &self.saving {
+            let mut cancel = false;
+            ui.horizontal(|ui| {
+                ui.add(
+                    egui::ProgressBar::new(saving.progress())
+                        .text(format!("Saving… {:.0}%", saving.progress() * 100.0))
+                        .desired_width(180.0),
+                );
+                cancel = ui
+                    .button("Cancel")
+                    .on_hover_text("Stops an EXR being rendered: nothing of it is written")
+                    .clicked();
+            });
+            if cancel {
+                saving.cancel();
+            }
+        }
         request
     }
 
