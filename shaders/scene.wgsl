@@ -28,7 +28,8 @@ override LIGHT_COUNT: u32 = 1u;
 // True for a float target (EXR captures): the lit modes write their value after exposure and
 // before tone mapping, unclamped (at most a half float's largest), and the unlit ones theirs;
 // nothing is encoded. Colours made for the screen (normals, false colour) are written as the
-// working values their bytes stand for. `Pixels::Radiance` in src/render/target.rs.
+// working values their bytes stand for. `Pixels::Radiance` in src/render/target.rs; the CPU
+// reference is `shading::Output` with `radiance`, and RADIANCE_MAX is `shading::RADIANCE_MAX`.
 override RADIANCE: bool = false;
 const RADIANCE_MAX: f32 = 65504.0;
 

@@ -26,14 +26,22 @@ pub fn to_stored(working: Vec3, space: ColorSpace) -> Vec3 {
     }
 }
 
+/// The largest value a half float holds: what a radiance output (an EXR capture's float
+/// target) holds at most, never infinity.
+pub const RADIANCE_MAX: f32 = 65504.0;
+
 /// What a lit mode's value passes through to become the stored colour: the exposure, the tone
-/// mapper, then the colour space's clamp and encoding. The unlit modes skip the first two.
+/// mapper, then the colour space's clamp and encoding. The unlit modes skip the first two. A
+/// radiance output (EXR captures) stops after the exposure.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output {
     pub space: ColorSpace,
     /// 2^exposure_ev.
     pub exposure: f32,
     pub tone_mapping: ToneMapping,
+    /// The value after exposure, unclamped (at most [`RADIANCE_MAX`]) and not encoded: what a
+    /// float target holds.
+    pub radiance: bool,
 }
 
 impl Output {
@@ -42,6 +50,15 @@ impl Output {
             space: scene.color_space,
             exposure: exposure_scale(scene.exposure_ev),
             tone_mapping: scene.tone_mapping,
+            radiance: false,
+        }
+    }
+
+    /// What an EXR capture of `scene` holds.
+    pub fn radiance(scene: &Scene) -> Output {
+        Output {
+            radiance: true,
+            ..Output::of(scene)
         }
     }
 
@@ -51,7 +68,25 @@ impl Output {
             space,
             exposure: 1.0,
             tone_mapping: ToneMapping::None,
+            radiance: false,
         }
+    }
+
+    /// An unlit value (the surface colour) as the output holds it.
+    pub fn unlit(&self, working: Vec3) -> Vec3 {
+        if self.radiance {
+            return working.min(Vec3::splat(RADIANCE_MAX));
+        }
+        to_stored(working, self.space)
+    }
+
+    /// A colour made for the screen (stored values: normals, false colour) as the output holds
+    /// it: as it is, or the working value it stands for in a radiance output.
+    pub fn shown(&self, stored: Vec3) -> Vec3 {
+        if self.radiance {
+            return to_working(stored, self.space);
+        }
+        stored
     }
 
     /// A lit value after exposure, before tone mapping: what an HDR capture holds.
@@ -61,6 +96,9 @@ impl Output {
 
     /// A lit value as the picture stores it.
     pub fn lit(&self, working: Vec3) -> Vec3 {
+        if self.radiance {
+            return self.exposed(working).min(Vec3::splat(RADIANCE_MAX));
+        }
         to_stored(
             tone_map(self.tone_mapping, self.exposed(working)),
             self.space,
@@ -344,8 +382,8 @@ pub fn shade(
     };
     match mode.info().shows {
         // Written as is: not a colour, so no colour handling.
-        Shows::Normal => normal_colour(f.normal),
-        Shows::Surface => to_stored(f.surface, output.space),
+        Shows::Normal => output.shown(normal_colour(f.normal)),
+        Shows::Surface => output.unlit(f.surface),
         Shows::Lighting => output.lit(terms().colour(mode, f.surface)),
     }
 }

@@ -21,8 +21,7 @@ pub use renderer::{Renderer, unpremultiply};
 /// The scene shader, built into the binary.
 pub use shaders::SCENE_WGSL;
 pub use target::{
-    COLOR_FORMAT, DEPTH_FORMAT, Pixels, RADIANCE_MAX, Target, padded_row_bytes, read_pixels,
-    read_radiance,
+    COLOR_FORMAT, DEPTH_FORMAT, Pixels, Target, padded_row_bytes, read_pixels, read_radiance,
 };
 
 #[derive(Debug, thiserror::Error)]

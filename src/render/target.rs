@@ -38,10 +38,6 @@ impl Pixels {
     }
 }
 
-/// The largest value a half float holds: a [`Pixels::Radiance`] target's ceiling (the shader
-/// keeps values at or below it, never infinite).
-pub const RADIANCE_MAX: f32 = 65504.0;
-
 /// A render target of a fixed size and sample count.
 pub struct Target {
     pub width: u32,

@@ -264,7 +264,13 @@ fn interpolate<T: Copy + std::ops::Mul<f32, Output = T> + std::ops::Add<Output =
 /// A pixel's expected colour, its region (object, triangle for `flat`, checker cell) and (s, t).
 type Expected = Option<([f32; 4], (usize, usize, i64), [f32; 2])>;
 
-fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Expected {
+fn cpu_pixel(
+    scene: &Scene,
+    output: &shading::Output,
+    view: &CpuView,
+    texel: [u8; 3],
+    index: usize,
+) -> Expected {
     let (t, hit) = view.hits[index]?;
     let m = &view.meshes[hit.object];
     let object = &scene.objects[hit.object];
@@ -308,21 +314,14 @@ fn cpu_pixel(scene: &Scene, view: &CpuView, texel: [u8; 3], index: usize) -> Exp
             diffuse: interpolate(terms.map(|t| t.diffuse), w),
             specular: interpolate(terms.map(|t| t.specular), w),
         };
-        shading::gouraud_fragment(&shading::Output::of(scene), &interpolated, surface)
+        shading::gouraud_fragment(output, &interpolated, surface)
     } else {
         let fragment = Fragment {
             surface,
             normal,
             position,
         };
-        shading::shade(
-            scene.shading,
-            &shading::Output::of(scene),
-            &lighting,
-            &k,
-            eye,
-            &fragment,
-        )
+        shading::shade(scene.shading, output, &lighting, &k, eye, &fragment)
     };
     Some((
         stored.extend(object.opacity).to_array(),
@@ -362,23 +361,33 @@ fn straddles_a_checker_edge(scene: &Scene, expected: &[Expected], w: i64, x: i64
     share != 0.0 && share != 1.0
 }
 
-/// Compares a GPU image with the CPU reference, pixel by pixel; returns how many it compared.
-/// Render with MSAA 1: with MSAA, a pixel on a triangle's edge mixes samples shaded with
-/// attributes extrapolated from both triangles, which Gouraud's kinks make visible.
-fn compare(scene: &Scene, view: &CpuView, texel: [u8; 3], image: &RgbaImage) -> usize {
-    assert_eq!((image.width(), image.height()), (view.width, view.height));
+/// The CPU reference of every pixel of `view`, through `output`.
+fn expected_pixels(
+    scene: &Scene,
+    output: &shading::Output,
+    view: &CpuView,
+    texel: [u8; 3],
+) -> Vec<Expected> {
+    (0..view.hits.len())
+        .map(|i| cpu_pixel(scene, output, view, texel, i))
+        .collect()
+}
+
+/// The pixels whose reference can be compared, with it: inside one region (object, face,
+/// checker cell) at one depth, off checker edges and the image's border.
+fn comparable<'a>(
+    scene: &'a Scene,
+    view: &'a CpuView,
+    expected: &'a [Expected],
+) -> impl Iterator<Item = (i64, i64, [f32; 4])> + 'a {
     let (w, h) = (view.width as i64, view.height as i64);
-    let expected: Vec<_> = (0..view.hits.len())
-        .map(|i| cpu_pixel(scene, view, texel, i))
-        .collect();
-    let region = |x: i64, y: i64| expected[(y * w + x) as usize].map(|e| e.1);
-    let depth = |x: i64, y: i64| view.hits[(y * w + x) as usize].map_or(f64::INFINITY, |h| h.0);
-    let (mut compared, mut worst, mut worst_at) = (0, 0u8, (0, 0));
-    for y in 1..h - 1 {
-        for x in 1..w - 1 {
-            let Some((colour, id, _)) = expected[(y * w + x) as usize] else {
-                continue;
-            };
+    let region = move |x: i64, y: i64| expected[(y * w + x) as usize].map(|e| e.1);
+    let depth =
+        move |x: i64, y: i64| view.hits[(y * w + x) as usize].map_or(f64::INFINITY, |h| h.0);
+    (1..h - 1)
+        .flat_map(move |y| (1..w - 1).map(move |x| (x, y)))
+        .filter_map(move |(x, y)| {
+            let (colour, id, _) = expected[(y * w + x) as usize]?;
             // A change of region, or of depth within one (an object in front of itself).
             let t = depth(x, y);
             let edge = (-1..=1).any(|dy| {
@@ -387,22 +396,29 @@ fn compare(scene: &Scene, view: &CpuView, texel: [u8; 3], image: &RgbaImage) -> 
                     region(nx, ny) != Some(id) || (depth(nx, ny) - t).abs() > 0.02 * t
                 })
             });
-            if edge || straddles_a_checker_edge(scene, &expected, w, x, y) {
-                continue;
-            }
-            let actual = image.get_pixel(x as u32, y as u32).0;
-            let diff = (0..4)
-                .map(|c| {
-                    (actual[c] as i32 - (colour[c] * 255.0).round() as i32).unsigned_abs() as u8
-                })
-                .max()
-                .unwrap();
-            if diff > worst {
-                worst = diff;
-                worst_at = (x, y);
-            }
-            compared += 1;
+            (!edge && !straddles_a_checker_edge(scene, expected, w, x, y)).then_some((x, y, colour))
+        })
+}
+
+/// Compares a GPU image with the CPU reference, pixel by pixel; returns how many it compared.
+/// Render with MSAA 1: with MSAA, a pixel on a triangle's edge mixes samples shaded with
+/// attributes extrapolated from both triangles, which Gouraud's kinks make visible.
+fn compare(scene: &Scene, view: &CpuView, texel: [u8; 3], image: &RgbaImage) -> usize {
+    assert_eq!((image.width(), image.height()), (view.width, view.height));
+    let w = view.width as i64;
+    let expected = expected_pixels(scene, &shading::Output::of(scene), view, texel);
+    let (mut compared, mut worst, mut worst_at) = (0, 0u8, (0, 0));
+    for (x, y, colour) in comparable(scene, view, &expected) {
+        let actual = image.get_pixel(x as u32, y as u32).0;
+        let diff = (0..4)
+            .map(|c| (actual[c] as i32 - (colour[c] * 255.0).round() as i32).unsigned_abs() as u8)
+            .max()
+            .unwrap();
+        if diff > worst {
+            worst = diff;
+            worst_at = (x, y);
         }
+        compared += 1;
     }
     if worst > TOLERANCE {
         // Failure artefacts: what the GPU drew and what the formula gives, side by side.
@@ -1115,4 +1131,66 @@ fn every_tone_mapper_with_bright_lights_matches_the_cpu_formula() {
     }
     // The lights do pass 1: clamped, many pixels are saturated.
     assert!(past_one > 1000, "{past_one} saturated pixels");
+}
+
+/// An EXR's float target against the CPU reference's radiance output: the value after
+/// exposure, unclamped and not encoded (the tone mapper chosen does not reach it), in every
+/// shading mode and both colour spaces, with lights past white.
+#[test]
+fn the_radiance_target_holds_the_cpu_formulas_value_unclamped() {
+    use lightbench::render::Pixels;
+    use lightbench::scene::ToneMapping;
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let texel = [0x80, 0xc0, 0x40];
+    let mut scene = many_lights_scene(uniform_texture(dir.path(), texel));
+    for (light, intensity) in scene.lights.iter_mut().zip([3.0, 2.0, 1.5, 4.0, 1.0]) {
+        light.intensity = intensity;
+    }
+    scene.exposure_ev = 0.5;
+    scene.tone_mapping = ToneMapping::Agx;
+    let (width, height) = (160, 120);
+    let view = cpu_view(&scene, width, height);
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut past_one = 0;
+    for space in [ColorSpace::Linear, ColorSpace::Gamma] {
+        for &mode in Shading::ALL {
+            scene.shading = mode;
+            scene.color_space = space;
+            renderer.prepare(&scene, dir.path()).unwrap();
+            let target = renderer
+                .new_target(width, height, 1, Pixels::Radiance)
+                .unwrap();
+            renderer.submit_render(&scene, &target).unwrap();
+            let values = renderer.read_radiance(&target).unwrap();
+            let output = shading::Output::radiance(&scene);
+            let expected = expected_pixels(&scene, &output, &view, texel);
+            let (mut compared, mut worst) = (0, (0.0f32, 0, 0, 0.0, 0.0));
+            for (x, y, e) in comparable(&scene, &view, &expected) {
+                let at = ((y * width as i64 + x) * 4) as usize;
+                for c in 0..4 {
+                    // Half floats keep 11 significant bits, and the GPU's and the CPU's last
+                    // bits of cos differ: cosⁿ then differs by n times as much, relatively, and
+                    // is multiplied by the light. 1/255 and 1% of the value (the 8-bit
+                    // comparison's 1/255 of the sRGB encoding is 0.7% of a mid-grey).
+                    let share = (values[at + c] - e[c]).abs() / (1.0 / 255.0 + 0.01 * e[c].abs());
+                    if share > worst.0 {
+                        worst = (share, x, y, values[at + c], e[c]);
+                    }
+                }
+                past_one += usize::from(e[..3].iter().any(|&v| v > 1.0));
+                compared += 1;
+            }
+            assert!(
+                compared > 6000,
+                "{mode:?} {space:?}: only {compared} pixels compared"
+            );
+            let (share, x, y, actual, formula) = worst;
+            assert!(
+                share <= 1.0,
+                "{mode:?} {space:?}: pixel ({x}, {y}) holds {actual}, the formula gives {formula}"
+            );
+        }
+    }
+    assert!(past_one > 1000, "{past_one} pixels past 1");
 }
