@@ -114,8 +114,8 @@ pub fn tiles(width: u32, height: u32, side: u32, multiple: u32) -> Vec<Vec<Tile>
         .collect()
 }
 
-/// What a capture's bands hold: bytes as PNG files show them, or radiance (`f32`) as EXR
-/// files keep it.
+/// What a capture's bands hold: bytes as PNG files show them, or radiance (half floats, as the
+/// target holds it: a band of a 16384-pixel-wide capture is 256 MiB) as EXR files keep it.
 pub trait Sample: Copy + Default {
     /// The target's pixels rendered for this kind of sample.
     const PIXELS: Pixels;
@@ -148,19 +148,19 @@ impl Sample for u8 {
     }
 }
 
-impl Sample for f32 {
+impl Sample for half::f16 {
     const PIXELS: Pixels = Pixels::Radiance;
     type Sum = f32;
-    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<f32>, RenderError> {
+    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<half::f16>, RenderError> {
         renderer.read_radiance(target)
     }
     fn widen(self) -> f32 {
-        self
+        self.to_f32()
     }
-    fn mean(sum: f32, count: u32) -> f32 {
-        sum / count as f32
+    fn mean(sum: f32, count: u32) -> half::f16 {
+        half::f16::from_f32(sum / count as f32)
     }
-    fn finish(_: &mut [f32], _: &mut dyn FnMut(&[u8])) {}
+    fn finish(_: &mut [half::f16], _: &mut dyn FnMut(&[u8])) {}
 }
 
 /// The `width`×`height` rectangle at (`x`, `y`) of RGBA `pixels` `full_width` wide.

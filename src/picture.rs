@@ -328,7 +328,7 @@ fn write_exr(
         float,
         &json,
         |rows| {
-            capture::render_bands::<f32, PictureError>(
+            capture::render_bands::<half::f16, PictureError>(
                 renderer,
                 scene,
                 base_dir,

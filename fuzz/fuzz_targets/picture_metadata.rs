@@ -1,4 +1,4 @@
-//! The picture reader: any bytes as a PNG give metadata or an error, never a panic, and never
+//! The picture reader: any bytes as a PNG or an EXR give metadata or an error, never a panic, and never
 //! more memory than the metadata limit allows.
 #![no_main]
 

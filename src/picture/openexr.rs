@@ -14,6 +14,8 @@ use exr::meta::attribute::{SampleType, Text};
 use exr::meta::header::Header;
 use exr::meta::{BlockDescription, MetaData};
 
+use half::f16;
+
 use super::METADATA_KEYWORD;
 use crate::output::ExrFloat;
 
@@ -64,7 +66,7 @@ fn header(width: u32, height: u32, float: ExrFloat, json: &str) -> Header {
 }
 
 /// Writes an EXR of `width`×`height` to `out`: `produce` hands rows of premultiplied RGBA
-/// `f32`s, top to bottom, to the function it is given, until every row has come. An error of
+/// half floats, top to bottom, to the function it is given, until every row has come. An error of
 /// `produce`'s stops the writing and is returned as it is; the file is then incomplete (the
 /// caller throws it away).
 pub(super) fn write<W: Write + Seek, E>(
@@ -72,7 +74,7 @@ pub(super) fn write<W: Write + Seek, E>(
     [width, height]: [u32; 2],
     float: ExrFloat,
     json: &str,
-    produce: impl FnOnce(&mut dyn FnMut(&[f32]) -> Result<(), E>) -> Result<(), E>,
+    produce: impl FnOnce(&mut dyn FnMut(&[f16]) -> Result<(), E>) -> Result<(), E>,
     encode_error: impl Fn(String) -> E,
 ) -> Result<(), E> {
     let headers = std::iter::once(header(width, height, float, json)).collect();
@@ -104,31 +106,39 @@ pub(super) fn write<W: Write + Seek, E>(
     }
 }
 
-/// Rows waiting for a whole block, and where the next block starts.
+/// Rows waiting for a whole block (fewer than 16), and where the next block starts.
 struct Lines {
     width: usize,
     float: ExrFloat,
     y: usize,
-    pending: Vec<f32>,
+    pending: Vec<f16>,
 }
 
 impl Lines {
-    /// Takes rows, writing every whole block they complete.
+    /// Takes rows, writing every whole block they complete; only what is left of a block is
+    /// kept (a band is never copied whole).
     fn push<W: ChunksWriter>(
         &mut self,
-        rows: &[f32],
+        mut rows: &[f16],
         meta: &MetaData,
         chunks: &mut W,
     ) -> exr::error::UnitResult {
-        self.pending.extend_from_slice(rows);
         let block = self.width * 4 * BLOCK_LINES;
-        let whole = self.pending.len() / block * block;
-        let mut done = 0;
-        while done < whole {
-            self.write_block(done..done + block, meta, chunks)?;
-            done += block;
+        if !self.pending.is_empty() {
+            let take = (block - self.pending.len()).min(rows.len());
+            self.pending.extend_from_slice(&rows[..take]);
+            rows = &rows[take..];
+            if self.pending.len() < block {
+                return Ok(());
+            }
+            let full = std::mem::take(&mut self.pending);
+            self.write_block(&full, meta, chunks)?;
         }
-        self.pending.drain(..whole);
+        let mut blocks = rows.chunks_exact(block);
+        for whole in &mut blocks {
+            self.write_block(whole, meta, chunks)?;
+        }
+        self.pending.extend_from_slice(blocks.remainder());
         Ok(())
     }
 
@@ -138,21 +148,20 @@ impl Lines {
         meta: &MetaData,
         chunks: &mut W,
     ) -> exr::error::UnitResult {
-        if !self.pending.is_empty() {
-            self.write_block(0..self.pending.len(), meta, chunks)?;
-            self.pending.clear();
+        let rest = std::mem::take(&mut self.pending);
+        if !rest.is_empty() {
+            self.write_block(&rest, meta, chunks)?;
         }
         Ok(())
     }
 
-    /// Writes `pending[range]` (whole rows) as the block at line `y`.
+    /// Writes `rows` (whole rows) as the block at line `y`.
     fn write_block<W: ChunksWriter>(
         &mut self,
-        range: std::ops::Range<usize>,
+        rows: &[f16],
         meta: &MetaData,
         chunks: &mut W,
     ) -> exr::error::UnitResult {
-        let rows = &self.pending[range];
         let lines = rows.len() / (self.width * 4);
         let size = match self.float {
             ExrFloat::Half => 2,
@@ -165,10 +174,8 @@ impl Lines {
                 for pixel in line.chunks_exact(4) {
                     let value = pixel[channel];
                     match self.float {
-                        ExrFloat::Half => {
-                            data.extend_from_slice(&half::f16::from_f32(value).to_ne_bytes())
-                        }
-                        ExrFloat::Full => data.extend_from_slice(&value.to_ne_bytes()),
+                        ExrFloat::Half => data.extend_from_slice(&value.to_ne_bytes()),
+                        ExrFloat::Full => data.extend_from_slice(&value.to_f32().to_ne_bytes()),
                     }
                 }
             }
@@ -264,7 +271,7 @@ pub(super) fn metadata_text(
         let mut offset = [0; 8];
         reader.read_exact(&mut offset).map_err(truncated)?;
         let offset = u64::from_le_bytes(offset);
-        if offset < table_end || offset + 8 > file_end {
+        if offset < table_end || offset.saturating_add(8) > file_end {
             return Err(cut_short());
         }
         last = last.max(offset);

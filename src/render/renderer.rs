@@ -427,8 +427,8 @@ impl Renderer {
     }
 
     /// A [`Pixels::Radiance`] target's values as rendered (premultiplied alpha, as EXR files
-    /// keep them): RGBA `f32`s, a row after another.
-    pub fn read_radiance(&self, target: &Target) -> Result<Vec<f32>, RenderError> {
+    /// keep them): RGBA half floats, a row after another.
+    pub fn read_radiance(&self, target: &Target) -> Result<Vec<half::f16>, RenderError> {
         let cache = &self.cache;
         cache
             .guarded(|| read_radiance(&cache.device, &cache.queue, &target.color))

@@ -192,17 +192,17 @@ pub fn read_pixels(
     Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the buffer holds every row"))
 }
 
-/// Copies the whole colour texture of a [`Pixels::Radiance`] target back to the CPU: RGBA, a
-/// row after another, as `f32`s.
+/// Copies the whole colour texture of a [`Pixels::Radiance`] target back to the CPU: RGBA
+/// half floats, a row after another.
 pub fn read_radiance(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
-) -> Result<Vec<f32>, RenderError> {
+) -> Result<Vec<half::f16>, RenderError> {
     let halves = read_texture(device, queue, texture, 8)?;
     Ok(halves
         .chunks_exact(2)
-        .map(|h| half::f16::from_le_bytes([h[0], h[1]]).to_f32())
+        .map(|h| half::f16::from_le_bytes([h[0], h[1]]))
         .collect())
 }
 

@@ -1173,9 +1173,10 @@ fn the_radiance_target_holds_the_cpu_formulas_value_unclamped() {
                     // bits of cos differ: cosⁿ then differs by n times as much, relatively, and
                     // is multiplied by the light. 1/255 and 1% of the value (the 8-bit
                     // comparison's 1/255 of the sRGB encoding is 0.7% of a mid-grey).
-                    let share = (values[at + c] - e[c]).abs() / (1.0 / 255.0 + 0.01 * e[c].abs());
+                    let value = values[at + c].to_f32();
+                    let share = (value - e[c]).abs() / (1.0 / 255.0 + 0.01 * e[c].abs());
                     if share > worst.0 {
-                        worst = (share, x, y, values[at + c], e[c]);
+                        worst = (share, x, y, value, e[c]);
                     }
                 }
                 past_one += usize::from(e[..3].iter().any(|&v| v > 1.0));
