@@ -80,9 +80,8 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
             .collect();
         // The sliders take what the rows leave: every other part of a row has a fixed width
         // (the number's text at most 6 characters, the shading's cut short), so the table
-        // never pushes the panel wider, which would widen the sliders, and so on. 50 points
-        // for the slider's margins and the spaces between (measured 44).
-        let rest = KEY_WIDTH + NUMBER_WIDTH + SHADING_WIDTH + 50.0;
+        // never pushes the panel wider, which would widen the sliders, and so on.
+        let rest = KEY_WIDTH + NUMBER_WIDTH + SHADING_WIDTH + ROW_GAPS;
         let slider_width = (ui.available_width() - rest).clamp(30.0, 240.0);
         let details_hover = "Click a pane's letter for the rest of its values: its preset, its own \
                              Ka, Kd, Ks, light values, exposure and tone mapper, shown below the \
@@ -143,6 +142,10 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
 const KEY_WIDTH: f32 = 34.0;
 const NUMBER_WIDTH: f32 = 54.0;
 const SHADING_WIDTH: f32 = 88.0;
+/// What a row spends besides its parts: the grid's spacing between columns, the slider's
+/// margins and the space between it and its number (measured 44 with egui's default spacing,
+/// and a little to spare).
+const ROW_GAPS: f32 = 50.0;
 
 /// Pane `i`'s key colour, as its label in the view and its curve in the lobe plot.
 fn key(i: usize) -> egui::Color32 {
@@ -225,125 +228,57 @@ fn pane_details(
     if let Some(preset) = pane.preset {
         base.apply(preset);
     }
-    for (what, own, shared) in [
+    for (what, value, shared) in [
         ("Ka", &mut pane.ka, base.ambient),
         ("Kd", &mut pane.kd, base.diffuse),
         ("Ks", &mut pane.ks, base.specular),
     ] {
         ui.horizontal(|ui| {
-            let mut on = own.is_some();
-            if ui
-                .checkbox(&mut on, format!("{name} own {what}"))
-                .hint(
-                    ui,
-                    format!("This pane's own {what} for the compared object"),
-                )
-                .changed()
-            {
-                *own = on.then_some(shared);
-            }
-            if let Some(k) = own {
+            let hint = format!("This pane's own {what} for the compared object");
+            if let Some(k) = own(ui, format!("{name} own {what}"), hint, value, shared) {
                 reflectance_values(ui, what, k);
             }
         });
     }
     ui.horizontal_wrapped(|ui| {
-        for (what, own, shared) in [
+        for (what, value, shared) in [
             ("La", &mut pane.ambient, light.ambient),
             ("Ld", &mut pane.diffuse, light.diffuse),
             ("Ls", &mut pane.specular, light.specular),
         ] {
-            let mut on = own.is_some();
-            if ui
-                .checkbox(&mut on, format!("{name} own {what}"))
-                .hint(
-                    ui,
-                    format!("This pane's own {what} instead of the first light's"),
-                )
-                .changed()
-            {
-                *own = on.then_some(shared);
-            }
-            if let Some(c) = own {
+            let hint = format!("This pane's own {what} instead of the first light's");
+            if let Some(c) = own(ui, format!("{name} own {what}"), hint, value, shared) {
                 egui::color_picker::color_edit_button_srgb(ui, &mut c.0);
                 hex_field(ui, &format!("{name} {what}"), c);
             }
         }
     });
-    let mut on = pane.position.is_some();
-    if ui
-        .checkbox(&mut on, format!("{name} own light position"))
-        .hint(
-            ui,
-            "This pane's first light sits elsewhere (drag its marker in the pane)",
-        )
-        .changed()
-    {
-        pane.position = on.then_some(light.position);
+    let hint = "This pane's first light sits elsewhere (drag its marker in the pane)";
+    let label = format!("{name} own light position");
+    if let Some(p) = own(ui, label, hint, &mut pane.position, light.position) {
+        let label = format!("{name} light");
+        vec3(ui, &label, "This pane's light position", p, 0.05);
     }
-    if let Some(p) = &mut pane.position {
-        vec3(
-            ui,
-            &format!("{name} light"),
-            "This pane's light position",
-            p,
-            0.05,
-        );
-    }
-    let mut on = pane.attenuation.is_some();
-    if ui
-        .checkbox(&mut on, format!("{name} own attenuation"))
-        .hint(ui, "This pane's own kc, kl, kq")
-        .changed()
-    {
-        pane.attenuation = on.then_some(light.attenuation);
-    }
-    if let Some(k) = &mut pane.attenuation {
+    let label = format!("{name} own attenuation");
+    let hint = "This pane's own kc, kl, kq";
+    if let Some(k) = own(ui, label, hint, &mut pane.attenuation, light.attenuation) {
         attenuation_row(ui, &format!("{name} attenuation"), k);
     }
-    let mut on = pane.intensity.is_some();
-    if ui
-        .checkbox(&mut on, format!("{name} own intensity"))
-        .hint(
-            ui,
-            "This pane's first light's intensity (what La, Ld, Ls are multiplied by)",
-        )
-        .changed()
-    {
-        pane.intensity = on.then_some(light.intensity);
-    }
-    if let Some(i) = &mut pane.intensity {
+    let label = format!("{name} own intensity");
+    let hint = "This pane's first light's intensity (what La, Ld, Ls are multiplied by)";
+    if let Some(i) = own(ui, label, hint, &mut pane.intensity, light.intensity) {
         intensity_row(ui, &format!("{name} intensity"), i);
     }
-    let mut on = pane.exposure.is_some();
-    if ui
-        .checkbox(&mut on, format!("{name} own exposure"))
-        .hint(ui, "This pane's exposure, in stops, instead of the scene's")
-        .changed()
-    {
-        pane.exposure = on.then_some(scene.exposure_ev);
-    }
-    if let Some(ev) = &mut pane.exposure {
+    let label = format!("{name} own exposure");
+    let hint = "This pane's exposure, in stops, instead of the scene's";
+    if let Some(ev) = own(ui, label, hint, &mut pane.exposure, scene.exposure_ev) {
         exposure_row(ui, &format!("{name} exposure EV"), ev);
     }
-    let mut on = pane.tone_mapping.is_some();
-    if ui
-        .checkbox(&mut on, format!("{name} own tone mapping"))
-        .hint(
-            ui,
-            "This pane's tone mapper instead of the scene's: four panes can show one highlight under four",
-        )
-        .changed()
-    {
-        pane.tone_mapping = on.then_some(scene.tone_mapping);
-    }
-    if let Some(tone) = &mut pane.tone_mapping {
-        tone_mapping_row(
-            ui,
-            &format!("{name} tone mapping"),
-            &format!("pane tone {i}"),
-            tone,
-        );
+    let label = format!("{name} own tone mapping");
+    let hint = "This pane's tone mapper instead of the scene's: four panes can show one highlight under four";
+    if let Some(tone) = own(ui, label, hint, &mut pane.tone_mapping, scene.tone_mapping) {
+        let label = format!("{name} tone mapping");
+        tone_mapping_row(ui, &label, &format!("pane tone {i}"), tone);
     }
     ui.horizontal(|ui| {
         let label = ui
@@ -365,6 +300,22 @@ fn pane_details(
             .labelled_by(label.id)
             .hint(ui, FALSE_COLOUR_HOVER);
     });
+}
+
+/// A checkbox `label` that gives the pane a value of its own (starting from the scene's,
+/// `shared`) or takes it back; the pane's value while it has one, to edit.
+fn own<'a, T>(
+    ui: &mut Ui,
+    label: String,
+    hint: impl Into<egui::WidgetText>,
+    value: &'a mut Option<T>,
+    shared: T,
+) -> Option<&'a mut T> {
+    let mut on = value.is_some();
+    if ui.checkbox(&mut on, label).hint(ui, hint).changed() {
+        *value = on.then_some(shared);
+    }
+    value.as_mut()
 }
 
 /// What the panel shows of one pane: its fields' values, read from its edits (the scene's own

@@ -3,7 +3,7 @@
 use egui::{Slider, Ui};
 use glam::Vec3;
 
-use super::widgets::{Hint, attenuation_row, colour, labelled, number, vec3};
+use super::widgets::{Hint, attenuation_row, colour, labelled, slider_row, vec3};
 use crate::scene::{Light, LightKind, MAX_INTENSITY, Scene};
 
 /// Lights: the list (on/off, select, remove), buttons to add each kind or duplicate the
@@ -166,26 +166,23 @@ fn light_ui(ui: &mut Ui, light: &mut Light, index: usize) {
 pub(super) fn intensity_row(ui: &mut Ui, label: &str, intensity: &mut f32) {
     let hover = "What La, Ld and Ls are multiplied by: above 1 the light is brighter than white \
                  (see Exposure and Tone mapping in the Shading panel); 0 turns it dark";
-    ui.horizontal(|ui| {
-        let label = ui.label(label).hint(ui, hover);
-        // As wide as the row leaves beside the number: 0.01 to 1000 is five decades.
-        ui.spacing_mut().slider_width = (ui.available_width() - 76.0).max(120.0);
-        ui.add(
-            Slider::new(intensity, 0.0..=MAX_INTENSITY)
+    slider_row(
+        ui,
+        label,
+        hover,
+        intensity,
+        2,
+        |i| {
+            Slider::new(i, 0.0..=MAX_INTENSITY)
                 .logarithmic(true)
                 .smallest_positive(0.01)
-                .show_value(false),
-        )
-        .labelled_by(label.id)
-        .hint(ui, hover);
-        number(ui, intensity, 2, |i| {
+        },
+        |i| {
             egui::DragValue::new(i)
                 .speed(0.01)
                 .range(0.0..=MAX_INTENSITY)
-        })
-        .labelled_by(label.id)
-        .hint(ui, hover);
-    });
+        },
+    );
 }
 
 /// Where a directional or spot light travels: x, y, z, or its azimuth and elevation.

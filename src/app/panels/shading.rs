@@ -2,7 +2,7 @@
 
 use egui::Ui;
 
-use super::widgets::{Hint, number};
+use super::widgets::{Hint, slider_row};
 use crate::scene::{ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Scene, Shading, ToneMapping};
 
 /// Shading mode, colour space, normal source, MSAA. With `per_pane` (compare mode) the mode is
@@ -72,24 +72,19 @@ pub(super) const FALSE_COLOUR_HOVER: &str = "Show the lit value after exposure, 
 
 /// The exposure in stops: a slider from −10 to 10 and its number.
 pub(super) fn exposure_row(ui: &mut Ui, label: &str, ev: &mut f32) {
-    ui.horizontal(|ui| {
-        let name = ui.label(label).hint(ui, EXPOSURE_HOVER);
-        ui.spacing_mut().slider_width = (ui.available_width() - 76.0).max(120.0);
-        ui.add(
-            egui::Slider::new(ev, EXPOSURE_EV_RANGE)
-                .step_by(0.1)
-                .show_value(false),
-        )
-        .labelled_by(name.id)
-        .hint(ui, EXPOSURE_HOVER);
-        number(ui, ev, 1, |ev| {
+    slider_row(
+        ui,
+        label,
+        EXPOSURE_HOVER,
+        ev,
+        1,
+        |ev| egui::Slider::new(ev, EXPOSURE_EV_RANGE).step_by(0.1),
+        |ev| {
             egui::DragValue::new(ev)
                 .speed(0.05)
                 .range(EXPOSURE_EV_RANGE)
-        })
-        .labelled_by(name.id)
-        .hint(ui, EXPOSURE_HOVER);
-    });
+        },
+    );
 }
 
 /// The tone mapper: what takes the exposed value, which may pass 1, into the picture's 0..1.

@@ -143,6 +143,29 @@ pub(super) fn number(
     response
 }
 
+/// A labelled row of one value: its slider, as wide as the row leaves beside the number, and its
+/// number with `decimals`; both named by the label and hinting `hover`.
+pub(super) fn slider_row(
+    ui: &mut Ui,
+    label: &str,
+    hover: &str,
+    value: &mut f32,
+    decimals: usize,
+    slider: impl for<'b> FnOnce(&'b mut f32) -> Slider<'b>,
+    field: impl for<'b> FnOnce(&'b mut f32) -> DragValue<'b>,
+) {
+    ui.horizontal(|ui| {
+        let name = ui.label(label).hint(ui, hover);
+        ui.spacing_mut().slider_width = (ui.available_width() - 76.0).max(120.0);
+        ui.add(slider(value).show_value(false))
+            .labelled_by(name.id)
+            .hint(ui, hover);
+        number(ui, value, decimals, field)
+            .labelled_by(name.id)
+            .hint(ui, hover);
+    });
+}
+
 pub(super) fn vec3(ui: &mut Ui, label: &str, hover: &str, v: &mut Vec3, speed: f64) {
     ui.horizontal(|ui| {
         ui.label(label).hint(ui, hover);
