@@ -507,6 +507,14 @@ pub fn save_copy(
     }
 }
 
+/// Whether `path` is named as a picture lightbench writes with its scene in it (a PNG or an
+/// EXR, by its ending): opening one opens that scene.
+pub fn is_picture_name(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("exr"))
+}
+
 /// A picture file's pixels, whole (for the clipboard and JPEG copies).
 pub fn read_image(file: &Path) -> Result<RgbaImage, PictureError> {
     crate::assets::load(&crate::scene::TextureSource::File(file.to_path_buf())).map_err(|e| {

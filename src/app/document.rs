@@ -215,11 +215,9 @@ pub struct Opened {
 }
 
 impl Opened {
-    /// Reads a scene file, or the scene (and panes) a lightbench picture (.png) carries.
+    /// Reads a scene file, or the scene (and panes) a lightbench picture (.png, .exr) carries.
     pub fn read(path: &Path) -> Result<Opened, String> {
-        let is_picture = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        let is_picture = crate::picture::is_picture_name(path);
         let read = if is_picture {
             crate::picture::read_metadata(path)
                 .map(|m| (m.scene, m.compare))

@@ -44,7 +44,7 @@ pub struct DialogSpec {
 
 const SCENES: &[Filter] = &[Filter {
     name: "lightbench scene or capture",
-    extensions: &["json", "png"],
+    extensions: &["json", "png", "exr"],
 }];
 const SCENE_FILES: &[Filter] = &[Filter {
     name: "lightbench scene",

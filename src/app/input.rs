@@ -60,6 +60,11 @@ impl Workbench {
                 Some("png") if let Ok(metadata) = crate::picture::read_metadata(&path) => {
                     self.open(super::document::Opened::of_picture(&path, metadata))
                 }
+                // An EXR is never a texture: a capture's, or an error that says why not.
+                Some("exr") => match crate::picture::read_metadata(&path) {
+                    Ok(metadata) => self.open(super::document::Opened::of_picture(&path, metadata)),
+                    Err(e) => self.report(Err(format!("Cannot open the scene: {e}"))),
+                },
                 Some("png" | "jpg" | "jpeg") => match self.view.selected {
                     Some(i) => self.set_texture(i, &path),
                     None => self.report(Err(
@@ -67,7 +72,7 @@ impl Workbench {
                     )),
                 },
                 _ => self.report(Err(format!(
-                    "{}: drop a scene (.json), a mesh (.obj, .gltf, .glb) or an image (.png, .jpg)",
+                    "{}: drop a scene (.json), a capture (.png, .exr), a mesh (.obj, .gltf, .glb) or an image (.png, .jpg)",
                     path.display()
                 ))),
             }

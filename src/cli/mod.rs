@@ -130,10 +130,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
 /// The scene the window is to open: a scene file's, or a capture's (as Open scene… takes
 /// them). A file that is not there, named like a command, says which the commands are.
 fn window_scene(path: &std::path::Path) -> Result<Scene, CliError> {
-    let is_capture = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if is_capture {
+    if crate::picture::is_picture_name(path) {
         return Ok(crate::picture::read_metadata(path)?.scene);
     }
     if path.extension().is_none() && !path.exists() {

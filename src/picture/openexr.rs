@@ -219,6 +219,7 @@ pub(super) fn metadata_text(
     }
     let mut text = None;
     let mut lines = None;
+    let mut compression = None;
     loop {
         let name = read_name(&mut reader)?;
         if name.is_empty() {
@@ -237,6 +238,11 @@ pub(super) fn metadata_text(
                     MetadataError::Damaged("its lightbench metadata is not UTF-8 text".into())
                 })?);
             }
+            ("compression", "compression") if size == 1 => {
+                let mut byte = [0; 1];
+                reader.read_exact(&mut byte).map_err(truncated)?;
+                compression = Some(byte[0]);
+            }
             ("dataWindow", "box2i") if size == 16 => {
                 let mut window = [0i32; 4];
                 for v in &mut window {
@@ -254,10 +260,14 @@ pub(super) fn metadata_text(
         }
     }
     let text = text.ok_or(MetadataError::NotACapture)?;
-    // The offset table: one place for each block, each inside the file. A file whose writing
-    // stopped part way has zeros there.
+    // Tiles (another tool's): their table is not counted here.
+    if version & 0x200 != 0 {
+        return Ok(text);
+    }
+    // The offset table: one place for each block of lines, each inside the file. A file whose
+    // writing stopped part way has zeros there.
     let lines = lines.ok_or_else(|| MetadataError::Damaged("it has no data window".into()))?;
-    let blocks = lines.div_ceil(BLOCK_LINES as u64);
+    let blocks = lines.div_ceil(lines_per_block(compression.unwrap_or(0)));
     let table_end = reader.stream_position().map_err(truncated)? + 8 * blocks;
     let file_end = reader.seek(SeekFrom::End(0)).map_err(truncated)?;
     if table_end > file_end {
@@ -292,6 +302,21 @@ pub(super) enum MetadataError {
     NotACapture,
     TooLarge,
     Damaged(String),
+}
+
+/// The lines of a block of scan lines under OpenEXR's compression number `compression`
+/// (lightbench writes ZIP, 16; another tool may have saved the file again with another).
+fn lines_per_block(compression: u8) -> u64 {
+    match compression {
+        // None, RLE, ZIPS.
+        0..=2 => 1,
+        // ZIP, PXR24.
+        3 | 5 => 16,
+        // DWAB, HTJ2K256.
+        9 | 10 => 256,
+        // PIZ, B44, B44A, DWAA, HTJ2K32, and any later: 32.
+        _ => 32,
+    }
 }
 
 fn cut_short() -> MetadataError {

@@ -316,3 +316,27 @@ fn exrs_that_are_not_whole_captures_say_so() {
     }
     assert!(!dir.path().join("out.png").exists());
 }
+
+/// An EXR saved again by another tool with another compression (PIZ: 32 lines a block, where
+/// lightbench's ZIP has 16), keeping the `lightbench` attribute, still opens.
+#[test]
+fn an_exr_saved_again_with_another_compression_still_opens() {
+    use exr::prelude::WritableImage;
+    let dir = tempfile::tempdir().unwrap();
+    assert_ok(&render(
+        dir.path(),
+        &lit_plane(1.0),
+        &["--size", "16x70", "--out", "ours.exr"],
+    ));
+    let mut image = exr::prelude::read_all_data_from_file(dir.path().join("ours.exr")).unwrap();
+    for layer in image.layer_data.iter_mut() {
+        layer.encoding.compression = exr::prelude::Compression::PIZ;
+    }
+    image.write().to_file(dir.path().join("piz.exr")).unwrap();
+    assert_eq!(
+        read_exr(&dir.path().join("piz.exr")).pixels,
+        read_exr(&dir.path().join("ours.exr")).pixels
+    );
+    let metadata = lightbench::picture::read_metadata(&dir.path().join("piz.exr")).unwrap();
+    assert_eq!(metadata.capture.height, 70);
+}
