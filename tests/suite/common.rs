@@ -171,3 +171,26 @@ pub fn gltf_embedded(positions: &[[f32; 3]], indices: &[u32], scale: f32) -> Str
         Some(format!("data:application/octet-stream;base64,{data}")),
     )
 }
+
+/// A plane lit straight on by a white directional light of `intensity`, Kd 0.5, no ambient,
+/// no specular: its linear value is intensity × 0.5 in every channel.
+pub fn lit_plane(intensity: f32) -> lightbench::scene::Scene {
+    let mut scene = lightbench::scene::Scene::from_json(
+        r##"{
+            "camera": {"eye": [0, 4, 0.001], "target": [0, 0, 0], "fov_y_deg": 30},
+            "objects": [{"kind": "plane", "position": [0, 0, 0], "size": [20, 20],
+                         "material": {"color": "#ffffff", "ambient": [0, 0, 0],
+                                      "diffuse": [0.5, 0.5, 0.5], "specular": [0, 0, 0]}}]
+        }"##,
+    )
+    .unwrap();
+    scene.lights = vec![lightbench::scene::Light {
+        direction: glam::Vec3::new(0.0, -1.0, 0.0),
+        ambient: lightbench::scene::Srgb::BLACK,
+        diffuse: lightbench::scene::Srgb::WHITE,
+        specular: lightbench::scene::Srgb::BLACK,
+        intensity,
+        ..lightbench::scene::Light::new(lightbench::scene::LightKind::Directional)
+    }];
+    scene
+}

@@ -4,33 +4,9 @@
 use std::path::Path;
 
 use exr::meta::attribute::{AttributeValue, SampleType};
-use glam::Vec3;
-use lightbench::scene::{ColorSpace, Light, LightKind, Scene, Srgb, ToneMapping};
+use lightbench::scene::{ColorSpace, Scene, ToneMapping};
 
-use crate::common::{assert_error, lightbench};
-
-/// A plane filling the view, lit straight on by a white directional light of `intensity`, Kd
-/// 0.5, no ambient, no specular: its value is intensity × 0.5 in every channel.
-fn lit_plane(intensity: f32) -> Scene {
-    let mut scene: Scene = Scene::from_json(
-        r##"{
-            "camera": {"eye": [0, 4, 0.001], "target": [0, 0, 0], "fov_y_deg": 30},
-            "objects": [{"kind": "plane", "position": [0, 0, 0], "size": [20, 20],
-                         "material": {"color": "#ffffff", "ambient": [0, 0, 0],
-                                      "diffuse": [0.5, 0.5, 0.5], "specular": [0, 0, 0]}}]
-        }"##,
-    )
-    .unwrap();
-    scene.lights = vec![Light {
-        direction: Vec3::new(0.0, -1.0, 0.0),
-        ambient: Srgb::BLACK,
-        diffuse: Srgb::WHITE,
-        specular: Srgb::BLACK,
-        intensity,
-        ..Light::new(LightKind::Directional)
-    }];
-    scene
-}
+use crate::common::{assert_error, lightbench, lit_plane};
 
 /// An EXR's size, its channels' names and types, its `lightbench` text and its pixels (RGBA),
 /// as the `exr` crate reads them.

@@ -3,34 +3,11 @@
 
 use glam::Vec3;
 use lightbench::render::Renderer;
-use lightbench::scene::{ColorSpace, Light, LightKind, Scene, Shading, Srgb, ToneMapping};
+use lightbench::scene::{ColorSpace, Scene, Shading, ToneMapping};
 use lightbench::shading::Output;
 use lightbench::tone::{exposure_scale, tone_map};
 
-use crate::common::{self, gpu};
-
-/// A plane lit straight on by a white directional light of `intensity`, Kd 0.5, no ambient,
-/// no specular: its linear value is intensity × 0.5 in every channel.
-fn lit_plane(intensity: f32) -> Scene {
-    let mut scene: Scene = Scene::from_json(
-        r##"{
-            "camera": {"eye": [0, 4, 0.001], "target": [0, 0, 0], "fov_y_deg": 30},
-            "objects": [{"kind": "plane", "position": [0, 0, 0], "size": [20, 20],
-                         "material": {"color": "#ffffff", "ambient": [0, 0, 0],
-                                      "diffuse": [0.5, 0.5, 0.5], "specular": [0, 0, 0]}}]
-        }"##,
-    )
-    .unwrap();
-    scene.lights = vec![Light {
-        direction: Vec3::new(0.0, -1.0, 0.0),
-        ambient: Srgb::BLACK,
-        diffuse: Srgb::WHITE,
-        specular: Srgb::BLACK,
-        intensity,
-        ..Light::new(LightKind::Directional)
-    }];
-    scene
-}
+use crate::common::{self, gpu, lit_plane};
 
 fn srgb_byte(linear: f32) -> f32 {
     lightbench::color::linear_to_srgb(linear) * 255.0
