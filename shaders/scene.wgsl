@@ -76,6 +76,8 @@ struct Object {
     opacity: f32,
     // The texture's repeats along s and t.
     uv_scale: vec2<f32>,
+    // GGX's α: the roughness, or the one the shininess stands for.
+    alpha: f32,
 }
 
 // Keep in sync with `Shading::info` (src/scene/mod.rs): a test reads these constants and checks
@@ -89,6 +91,11 @@ const MODE_NORMALS: u32 = 5u;
 const MODE_AMBIENT: u32 = 6u;
 const MODE_DIFFUSE: u32 = 7u;
 const MODE_SPECULAR: u32 = 8u;
+const MODE_PHONG_NORMALIZED: u32 = 9u;
+const MODE_BLINN_PHONG_NORMALIZED: u32 = 10u;
+const MODE_GGX: u32 = 11u;
+
+const PI: f32 = 3.14159265358979;
 
 const SPACE_LINEAR: u32 = 0u;
 
@@ -288,14 +295,56 @@ fn incidence(i: u32, p: vec3<f32>) -> Incidence {
     return Incidence(select(towards, -direction, directional), select(att * spot, 1.0, directional));
 }
 
+// One light's specular term, before its value and att·spot multiply in: what colours it (Ks,
+// or GGX's Fresnel F) in rgb, its number in w, for N·L > 0. `mode` picks the model; modes of
+// no model of their own (Gouraud, flat, the single terms) take the course's Phong. Keep in
+// sync with `brdf::specular`.
+fn specular(mode: u32, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, n_dot_l: f32) -> vec4<f32> {
+    let ks = object.specular_shininess.rgb;
+    let shininess = object.specular_shininess.w;
+    switch mode {
+        case MODE_BLINN_PHONG: {
+            let c = dot(n, normalize(l + v));
+            return vec4(ks, select(0.0, pow(c, shininess), c > 0.0));
+        }
+        case MODE_PHONG_NORMALIZED: {
+            let c = dot(2.0 * n_dot_l * n - l, v);
+            return vec4(ks, (shininess + 2.0) * 0.5 * select(0.0, pow(c, shininess), c > 0.0) * n_dot_l);
+        }
+        case MODE_BLINN_PHONG_NORMALIZED: {
+            let c = dot(n, normalize(l + v));
+            return vec4(ks, (shininess + 8.0) * 0.125 * select(0.0, pow(c, shininess), c > 0.0) * n_dot_l);
+        }
+        case MODE_GGX: {
+            let h = normalize(l + v);
+            let n_dot_h = dot(n, h);
+            let n_dot_v = dot(n, v);
+            let a2 = object.alpha * object.alpha;
+            let spread = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+            let d = a2 / (PI * spread * spread);
+            let vis = 0.5 / (n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2)
+                + n_dot_v * sqrt(n_dot_l * n_dot_l * (1.0 - a2) + a2));
+            let m = 1.0 - max(dot(v, h), 0.0);
+            let m2 = m * m;
+            let f = ks + (vec3(1.0) - ks) * (m2 * m2 * m);
+            // Behind the eye's horizon nothing (and no NaN from a half vector of L = −V).
+            let seen = n_dot_v > 0.0;
+            return vec4(select(vec3(0.0), f, seen), select(0.0, PI * d * vis * n_dot_l, seen));
+        }
+        default: {
+            let r = 2.0 * n_dot_l * n - l;
+            let c = dot(r, v);
+            return vec4(ks, select(0.0, pow(c, shininess), c > 0.0));
+        }
+    }
+}
+
 // Every light's terms, summed; the surface colour multiplies in afterwards. Keep in sync with
 // `shading::light_terms`.
-fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
+fn light_terms(n: vec3<f32>, p: vec3<f32>, mode: u32) -> LightTerms {
     let v = normalize(frame.eye.xyz - p);
     let ka = object.ambient.rgb;
     let kd = object.diffuse.rgb;
-    let ks = object.specular_shininess.rgb;
-    let shininess = object.specular_shininess.w;
     var terms = LightTerms(vec3(0.0), vec3(0.0), vec3(0.0));
     for (var i = 0u; i < min(LIGHT_COUNT, MAX_LIGHTS); i++) {
         let inc = incidence(i, p);
@@ -304,16 +353,9 @@ fn light_terms(n: vec3<f32>, p: vec3<f32>, blinn: bool) -> LightTerms {
         terms.ambient += ka * frame.lights[i].ambient;
         terms.diffuse += inc.weight * frame.lights[i].diffuse.rgb * max(n_dot_l, 0.0) * kd;
         if n_dot_l > 0.0 {
-            var cosine: f32;
-            if blinn {
-                cosine = dot(n, normalize(l + v));
-            } else {
-                let r = 2.0 * n_dot_l * n - l;
-                cosine = dot(r, v);
-            }
-            if cosine > 0.0 {
-                terms.specular += inc.weight * frame.lights[i].specular.rgb * pow(cosine, shininess) * ks;
-            }
+            let s = specular(mode, n, l, v, n_dot_l);
+            // In this order the course's Phong is w·Ls·(R·V)^n·Ks, as it always was.
+            terms.specular += inc.weight * frame.lights[i].specular.rgb * s.w * s.rgb;
         }
     }
     return terms;
@@ -366,7 +408,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
 @vertex
 fn vs_gouraud(in: VertexIn) -> VertexOut {
     var out = placed(in);
-    let terms = light_terms(out.normal, out.world_position, false);
+    let terms = light_terms(out.normal, out.world_position, MODE_PHONG);
     out.vertex_diffuse = terms.diffuse;
     out.vertex_specular = terms.specular;
     return out;
@@ -452,13 +494,14 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             working = ambient_sum() * c;
         }
         case MODE_DIFFUSE: {
-            working = light_terms(n, in.world_position, false).diffuse * c;
+            working = light_terms(n, in.world_position, MODE_PHONG).diffuse * c;
         }
         case MODE_SPECULAR: {
-            working = light_terms(n, in.world_position, false).specular;
+            working = light_terms(n, in.world_position, MODE_PHONG).specular;
         }
-        case MODE_PHONG, MODE_BLINN_PHONG, MODE_FLAT: {
-            let t = light_terms(n, in.world_position, frame.mode == MODE_BLINN_PHONG);
+        case MODE_PHONG, MODE_BLINN_PHONG, MODE_FLAT, MODE_PHONG_NORMALIZED,
+            MODE_BLINN_PHONG_NORMALIZED, MODE_GGX: {
+            let t = light_terms(n, in.world_position, frame.mode);
             working = t.ambient * c + t.diffuse * c + t.specular;
         }
         default: {

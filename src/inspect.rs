@@ -10,11 +10,12 @@ use std::sync::Arc;
 use glam::{DVec3, Vec3};
 use serde::Serialize;
 
+use crate::brdf::Microfacet;
 use crate::mesh::{Caster, Hit, Model};
 use crate::render::uniforms;
 use crate::scene::{
-    ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Shows, SpecularTerm, Surface,
-    ToneMapping,
+    ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Shows, SpecularModel,
+    Surface, ToneMapping,
 };
 use crate::shading::{self, LightDetail, LightTerms, Lighting, Reflectance};
 use crate::tone;
@@ -50,6 +51,9 @@ pub struct LightPart {
     pub n_dot_l: f32,
     /// R·V or N·H.
     pub cosine: f32,
+    /// GGX's D, Vis and F at the pixel; None for the Phong models.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub microfacet: Option<Microfacet>,
     /// Ka⊙La⊙C, att·spot·Kd⊙Ld⊙C·max(N·L, 0), att·spot·Ks⊙Ls·max(R·V, 0)^n; working colour
     /// space. For Gouraud: each interpolated from the triangle's corners, as the GPU does.
     pub ambient: Vec3,
@@ -216,7 +220,7 @@ pub fn inspect(
     };
     let eye = scene.camera.eye;
     let view = (eye - position).normalize();
-    let blinn = mode.specular == SpecularTerm::NormalHalf;
+    let lit_by = scene.shading.lit_by();
     let k = Reflectance::of(&material);
     let lighting = Lighting::new(&scene.lights, space);
     let lit: Vec<usize> = (0..scene.lights.len())
@@ -228,12 +232,19 @@ pub fn inspect(
         .iter()
         .zip(&lit)
         .map(|(source, &index)| {
-            let at_pixel = shading::light_detail(source, &k, normal, position, view, blinn);
+            let at_pixel = shading::light_detail(source, &k, normal, position, view, lit_by);
             // Gouraud's terms are the corners', interpolated; the vectors are shown here.
             let terms = if mode.per_vertex {
                 let corner: [LightDetail; 3] = [0, 1, 2].map(|i| {
                     let v = (eye - positions[i]).normalize();
-                    shading::light_detail(source, &k, corner_normals[i], positions[i], v, false)
+                    shading::light_detail(
+                        source,
+                        &k,
+                        corner_normals[i],
+                        positions[i],
+                        v,
+                        SpecularModel::Phong,
+                    )
                 });
                 LightTerms {
                     ambient: at_pixel.terms.ambient,
@@ -248,13 +259,14 @@ pub fn inspect(
                 kind: source.kind,
                 color: source.diffuse,
                 l: at_pixel.l,
-                mirror_name: if blinn { "H" } else { "R" },
+                mirror_name: if lit_by.half_vector() { "H" } else { "R" },
                 mirror: at_pixel.mirror,
                 distance: at_pixel.distance,
                 attenuation: at_pixel.attenuation,
                 spot: at_pixel.spot,
                 n_dot_l: at_pixel.n_dot_l,
                 cosine: at_pixel.cosine,
+                microfacet: at_pixel.microfacet,
                 ambient: terms.ambient * surface,
                 diffuse: terms.diffuse * surface,
                 specular: terms.specular,

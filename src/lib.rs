@@ -25,6 +25,8 @@
 //! - [`mesh`]: parametric surfaces, the teapot, mesh files, their models, and the one ray
 //!   caster.
 //! - [`tone`]: exposure and the tone mappers (the CPU reference of the shader's).
+//! - [`brdf`]: the specular models (the course's Phong and Blinn-Phong, their normalized forms,
+//!   GGX), one light's term each and its directional albedo.
 //! - [`shading`]: the CPU reference of the shader's maths.
 //! - [`render`]: wgpu: the device's shared [`render::GpuCache`] and its pipelines, one view's
 //!   [`render::Renderer`], targets, readback.
@@ -38,6 +40,7 @@
 #[cfg(feature = "window")]
 pub mod app;
 pub mod assets;
+pub mod brdf;
 pub mod capture;
 pub mod cli;
 pub mod color;
@@ -57,6 +60,6 @@ pub mod tone;
 
 /// The library's modules, lowest first: each may use only those before it.
 pub const LAYERS: &[&str] = &[
-    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "tone", "shading",
-    "render", "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
+    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "tone", "brdf",
+    "shading", "render", "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
 ];

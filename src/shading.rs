@@ -3,9 +3,10 @@
 
 use glam::Vec3;
 
+use crate::brdf::{self, Lobe, Microfacet};
 use crate::color::{linear_to_srgb, srgb_to_linear};
 use crate::scene::{
-    ColorSpace, Light, LightKind, Material, Scene, Shading, Shows, SpecularTerm, Srgb, ToneMapping,
+    ColorSpace, Light, LightKind, Material, Scene, Shading, Shows, SpecularModel, Srgb, ToneMapping,
 };
 use crate::tone::{exposure_scale, tone_map};
 
@@ -160,14 +161,16 @@ impl Lighting {
     }
 }
 
-/// A material's reflectances Ka, Kd, Ks and shininess n: used as they are in both colour
-/// spaces.
+/// A material's reflectances Ka, Kd, Ks, shininess n and GGX's α: used as they are in both
+/// colour spaces.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reflectance {
     pub ambient: Vec3,
     pub diffuse: Vec3,
     pub specular: Vec3,
     pub shininess: f32,
+    /// The roughness, or the one n stands for.
+    pub alpha: f32,
 }
 
 impl Reflectance {
@@ -177,6 +180,16 @@ impl Reflectance {
             diffuse: material.diffuse,
             specular: material.specular,
             shininess: material.shininess,
+            alpha: material.alpha(),
+        }
+    }
+
+    /// Its highlight under `model`.
+    pub fn lobe(&self, model: SpecularModel) -> Lobe {
+        Lobe {
+            model,
+            shininess: self.shininess,
+            alpha: self.alpha,
         }
     }
 
@@ -187,6 +200,7 @@ impl Reflectance {
             diffuse: Vec3::ONE,
             specular: Vec3::ONE,
             shininess,
+            alpha: crate::scene::alpha_from_shininess(shininess),
         }
     }
 }
@@ -241,7 +255,7 @@ pub fn incidence(source: &Source, p: Vec3) -> (Vec3, f32) {
 pub struct LightDetail {
     /// Unit, from the point towards the light.
     pub l: Vec3,
-    /// Unit: R = 2(N·L)N − L for Phong, H = normalize(L + V) for Blinn-Phong.
+    /// Unit: R = 2(N·L)N − L for the R·V models, H = normalize(L + V) for the others.
     pub mirror: Vec3,
     /// To the light; None for a directional light.
     pub distance: Option<f32>,
@@ -250,20 +264,22 @@ pub struct LightDetail {
     /// The spot's cone factor; 1 for a point or directional light.
     pub spot: f32,
     pub n_dot_l: f32,
-    /// R·V (Phong) or N·H (Blinn-Phong): what is raised to the power n.
+    /// R·V or N·H: what is raised to the power n (and GGX's D takes).
     pub cosine: f32,
+    /// GGX's D, Vis and F; None for the Phong models.
+    pub microfacet: Option<Microfacet>,
     pub terms: LightTerms,
 }
 
 /// One light's part of [`light_terms`] at `p` with unit normal `n`, seen along unit `v` (from
-/// `p` towards the eye).
+/// `p` towards the eye), its highlight from `model`.
 pub fn light_detail(
     source: &Source,
     k: &Reflectance,
     n: Vec3,
     p: Vec3,
     v: Vec3,
-    blinn: bool,
+    model: SpecularModel,
 ) -> LightDetail {
     let (l, w) = incidence(source, p);
     let (distance, attenuation, spot) = match source.kind {
@@ -276,25 +292,22 @@ pub fn light_detail(
         }
     };
     let n_dot_l = n.dot(l);
-    let mirror = if blinn {
-        (l + v).normalize()
-    } else {
-        2.0 * n_dot_l * n - l
-    };
-    let cosine = mirror_cosine(n, l, v, blinn);
-    let specular = if n_dot_l > 0.0 && cosine > 0.0 {
-        w * source.specular * cosine.powf(k.shininess) * k.specular
+    let highlight = brdf::specular(&k.lobe(model), k.specular, n, l, v);
+    // In the shader's order (the course's Phong: w·Ls·(R·V)^n·Ks).
+    let specular = if n_dot_l > 0.0 {
+        w * source.specular * highlight.lobe * highlight.tint
     } else {
         Vec3::ZERO
     };
     LightDetail {
         l,
-        mirror,
+        mirror: highlight.mirror,
         distance,
         attenuation,
         spot,
         n_dot_l,
-        cosine,
+        cosine: highlight.cosine,
+        microfacet: highlight.microfacet,
         terms: LightTerms {
             ambient: k.ambient * source.ambient,
             diffuse: w * source.diffuse * n_dot_l.max(0.0) * k.diffuse,
@@ -322,9 +335,13 @@ impl LightTerms {
     /// `switch frame.mode`; not for `normals`, which shows no colour).
     pub fn colour(&self, mode: Shading, c: Vec3) -> Vec3 {
         match mode {
-            Shading::Phong | Shading::BlinnPhong | Shading::Flat | Shading::Gouraud => {
-                self.ambient * c + self.diffuse * c + self.specular
-            }
+            Shading::Phong
+            | Shading::BlinnPhong
+            | Shading::Flat
+            | Shading::Gouraud
+            | Shading::PhongNormalized
+            | Shading::BlinnPhongNormalized
+            | Shading::Ggx => self.ambient * c + self.diffuse * c + self.specular,
             Shading::Unlit | Shading::Normals => c,
             Shading::Ambient => self.ambient * c,
             Shading::Diffuse => self.diffuse * c,
@@ -333,20 +350,21 @@ impl LightTerms {
     }
 }
 
-/// The Phong (or Blinn-Phong) terms at world position `p` with unit normal `n`, over every light.
+/// The terms at world position `p` with unit normal `n`, over every light, the highlight from
+/// `model`.
 pub fn light_terms(
     lighting: &Lighting,
     k: &Reflectance,
     n: Vec3,
     p: Vec3,
     eye: Vec3,
-    blinn: bool,
+    model: SpecularModel,
 ) -> LightTerms {
     let v = (eye - p).normalize();
     lighting
         .sources
         .iter()
-        .map(|source| light_detail(source, k, n, p, v, blinn).terms)
+        .map(|source| light_detail(source, k, n, p, v, model).terms)
         .fold(LightTerms::ZERO, LightTerms::add)
 }
 
@@ -370,16 +388,7 @@ pub fn shade(
     eye: Vec3,
     f: &Fragment,
 ) -> Vec3 {
-    let terms = || {
-        light_terms(
-            lighting,
-            k,
-            f.normal,
-            f.position,
-            eye,
-            mode.specular() == SpecularTerm::NormalHalf,
-        )
-    };
+    let terms = || light_terms(lighting, k, f.normal, f.position, eye, mode.lit_by());
     match mode.info().shows {
         // Written as is: not a colour, so no colour handling.
         Shows::Normal => output.shown(normal_colour(f.normal)),
@@ -401,7 +410,7 @@ pub fn gouraud_vertex(
     normal: Vec3,
     position: Vec3,
 ) -> LightTerms {
-    light_terms(lighting, k, normal, position, eye, false)
+    light_terms(lighting, k, normal, position, eye, SpecularModel::Phong)
 }
 
 /// Gouraud, per fragment: interpolated terms and the surface colour sampled here.
@@ -443,20 +452,15 @@ pub fn checker_is_other(cells: [u32; 2], uv: [f32; 2]) -> bool {
     checker_other_share(cells, uv, [0.0; 2]) == 1.0
 }
 
-/// The specular lobe: the specular term [`light_terms`] gives (Ls = 1, no attenuation) when
-/// the eye is `angle_deg` away from the mirror direction R, in the plane of incidence: the one
-/// axis Phong and Blinn-Phong are both plotted on, so that what the eye sees compares. Phong's
-/// R·V is cos of that angle; Blinn-Phong's N·H is cos of half of it (H lies halfway between L
-/// and V). Computed through `light_terms` itself, on a surface at the origin facing +z with the
-/// light straight above (R = N), so the plot shows what the renderer does.
-pub fn specular_lobe(exponent: f32, blinn: bool, angle_deg: f32) -> f32 {
-    let theta = angle_deg.to_radians();
-    let to_eye = Vec3::new(theta.sin(), 0.0, theta.cos());
+/// A light of value 1 (Ks = 1, no attenuation) along `l`, on a surface at the origin facing
+/// +z, seen along `v`: the specular term `light_terms` gives, so the plots show what the
+/// renderer does.
+fn term_seen(lobe: &Lobe, ks: Vec3, l: Vec3, v: Vec3) -> Vec3 {
     let lighting = Lighting {
         sources: vec![Source {
-            kind: LightKind::Point,
-            position: Vec3::Z,
-            direction: Vec3::NEG_Z,
+            kind: LightKind::Directional,
+            position: l,
+            direction: -l,
             ambient: Vec3::ZERO,
             diffuse: Vec3::ZERO,
             specular: Vec3::ONE,
@@ -465,20 +469,46 @@ pub fn specular_lobe(exponent: f32, blinn: bool, angle_deg: f32) -> f32 {
             cos_outer: 0.0,
         }],
     };
-    let k = Reflectance::white(exponent);
-    light_terms(&lighting, &k, Vec3::Z, Vec3::ZERO, to_eye, blinn)
-        .specular
-        .x
+    let k = Reflectance {
+        specular: ks,
+        shininess: lobe.shininess,
+        alpha: lobe.alpha,
+        ..Reflectance::white(lobe.shininess)
+    };
+    light_terms(&lighting, &k, Vec3::Z, Vec3::ZERO, v, lobe.model).specular
+}
+
+/// The specular lobe as a share of its peak, with the light straight above (R = N) and the eye
+/// `angle_deg` away from R in the plane of incidence (Ks = 1): the one axis every model is
+/// plotted on, so that the highlights' widths compare. Phong's R·V is cos of that angle; the
+/// N·H models' N·H is cos of half of it (H lies halfway between L and V).
+pub fn specular_lobe(lobe: &Lobe, angle_deg: f32) -> f32 {
+    let theta = angle_deg.to_radians();
+    let seen = |theta: f32| {
+        let to_eye = Vec3::new(theta.sin(), 0.0, theta.cos());
+        term_seen(lobe, Vec3::ONE, Vec3::Z, to_eye).x
+    };
+    let peak = seen(0.0);
+    if peak > 0.0 { seen(theta) / peak } else { 0.0 }
+}
+
+/// The specular term (light of value 1) for light arriving `incidence_deg` from the normal and
+/// the eye `outgoing_deg` from it in the plane of incidence, positive on the mirror's side: the
+/// physical lobe plot's curve.
+pub fn lobe_at_incidence(lobe: &Lobe, ks: Vec3, incidence_deg: f32, outgoing_deg: f32) -> Vec3 {
+    let (si, ci) = incidence_deg.to_radians().sin_cos();
+    let (so, co) = outgoing_deg.to_radians().sin_cos();
+    term_seen(lobe, ks, Vec3::new(-si, 0.0, ci), Vec3::new(so, 0.0, co))
 }
 
 /// Where the lobe falls to half its peak, in degrees from the mirror direction (bisection on
-/// [`specular_lobe`]): the highlight's half width, on the common axis (for Blinn-Phong twice
+/// [`specular_lobe`]): the highlight's half width, on the common axis (for the N·H models twice
 /// the angle between N and H there; up to 180°).
-pub fn half_intensity_angle(exponent: f32, blinn: bool) -> f32 {
+pub fn half_intensity_angle(lobe: &Lobe) -> f32 {
     let (mut inside, mut outside) = (0.0f32, 180.0f32);
     for _ in 0..40 {
         let middle = 0.5 * (inside + outside);
-        if specular_lobe(exponent, blinn, middle) >= 0.5 {
+        if specular_lobe(lobe, middle) >= 0.5 {
             inside = middle;
         } else {
             outside = middle;

@@ -63,10 +63,18 @@ impl Workbench {
                             curve: h.pane,
                             from_mirror_deg: h.angle_deg,
                             half_vector_deg: h.half_vector_deg,
+                            incidence_deg: h.incidence_deg,
+                            outgoing_deg: h.outgoing_deg,
                             shininess: scene.objects.get(h.object)?.material.shininess,
                         })
                     });
-                    lobe::lobe_ui(ui, &curves, hover, &mut self.view.lobe_fit);
+                    lobe::lobe_ui(
+                        ui,
+                        &curves,
+                        hover,
+                        &mut self.view.lobe_fit,
+                        &mut self.view.lobe,
+                    );
                 });
                 let [w, h] = self.view.viewport_px.map(|s| s.max(1) as f32);
                 let count = doc.scene.objects.len();

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use glam::DVec3;
 
 use crate::mesh::{self, Caster, Hit, Meshes};
-use crate::scene::{Camera, Light, LightKind, Scene, SpecularTerm};
+use crate::scene::{Camera, Light, LightKind, Scene, SpecularModel};
 
 /// Radians of orbit per point of drag.
 const ORBIT_SPEED: f32 = 0.008;
@@ -118,8 +118,13 @@ pub fn pick(
 pub struct MirrorAngle {
     /// Between R and V, in degrees: the lobe plot's one axis.
     pub from_mirror_deg: f32,
-    /// Between N and H, in degrees, for Blinn-Phong (what its cosine is of).
+    /// Between N and H, in degrees, for the N·H models (what their cosine is of).
     pub half_vector_deg: Option<f32>,
+    /// Between N and L, in degrees: the incidence the lobe plot's physical view draws.
+    pub incidence_deg: f32,
+    /// Between N and V, in degrees, positive on the mirror's side of N (away from L), as the
+    /// physical view's outgoing axis has it.
+    pub outgoing_deg: f32,
     /// The object hit.
     pub object: usize,
 }
@@ -162,10 +167,23 @@ pub fn mirror_angle(
         let cosine = crate::shading::mirror_cosine(n, l, v, blinn);
         cosine.clamp(-1.0, 1.0).acos().to_degrees()
     };
-    let blinn = scene.shading.specular() == SpecularTerm::NormalHalf;
+    let half_vector = scene
+        .shading
+        .specular()
+        .is_some_and(SpecularModel::half_vector);
+    let degrees = |cosine: f32| cosine.clamp(-1.0, 1.0).acos().to_degrees();
+    // V's side of N: the mirror's where its part along the surface is against L's.
+    let along = |d: Vec3| d - d.dot(n) * n;
+    let side = if along(v).dot(along(l)) > 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
     Some(MirrorAngle {
         from_mirror_deg: angle(false),
-        half_vector_deg: blinn.then(|| angle(true)),
+        half_vector_deg: half_vector.then(|| angle(true)),
+        incidence_deg: degrees(n_dot_l),
+        outgoing_deg: side * degrees(n.dot(v)),
         object: index,
     })
 }

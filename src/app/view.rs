@@ -41,6 +41,10 @@ pub struct Hover {
     pub half_vector_deg: Option<f32>,
     /// Degrees from the mirror direction, R to V (the lobe plot's axis, for every mode).
     pub angle_deg: f32,
+    /// Degrees from N to L, and from N to V (positive on the mirror's side): the physical
+    /// view's incidence and outgoing angle.
+    pub incidence_deg: f32,
+    pub outgoing_deg: f32,
 }
 
 /// What the viewport draws with, from the window: whether there is a GPU, the meshes picking
@@ -74,6 +78,8 @@ pub struct View {
     frame_clock: Option<(f64, f64)>,
     /// Whether the lobe plot's angle axis is fitted to the highlights.
     pub lobe_fit: bool,
+    /// The lobe plot's view, its incidence (physical view) and log scale.
+    pub lobe: crate::app::lobe::LobeSettings,
     /// Where each pane was on screen last frame, in points (one rect unless comparing), and
     /// its image's full size in physical pixels.
     pub pane_rects: Vec<Rect>,
@@ -105,6 +111,7 @@ impl Default for View {
             show_frame_time: false,
             frame_clock: None,
             lobe_fit: false,
+            lobe: Default::default(),
             pane_rects: Vec::new(),
             pane_sizes: Vec::new(),
             inspector: Default::default(),
@@ -306,6 +313,8 @@ impl View {
                         object: m.object,
                         half_vector_deg: m.half_vector_deg,
                         angle_deg: m.from_mirror_deg,
+                        incidence_deg: m.incidence_deg,
+                        outgoing_deg: m.outgoing_deg,
                     })
                 })
             }

@@ -59,6 +59,7 @@ impl FileMaterial {
             shininess: self
                 .shininess
                 .map_or(base.shininess, |n| n.clamp(1.0, 10_000.0)),
+            roughness: base.roughness,
             uv_scale: base.uv_scale,
         }
     }

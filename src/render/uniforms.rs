@@ -67,7 +67,10 @@ pub struct ObjectUniform {
     /// The texture's repeats along s and t (not [1, 1]: the shader samples with a sampler that
     /// wraps t too; once, with the one that stops at the sphere's poles).
     pub uv_scale: [f32; 2],
-    pub _pad: [u32; 2],
+    /// GGX's α: the roughness, or the one the shininess stands for (a shader written before it
+    /// reads padding here).
+    pub alpha: f32,
+    pub _pad: u32,
 }
 
 const _: () = assert!(std::mem::size_of::<LightUniform>() == 96);
@@ -188,7 +191,8 @@ impl ObjectUniform {
             material,
             opacity: object.opacity,
             uv_scale: m.uv_scale,
-            _pad: [0; 2],
+            alpha: m.alpha(),
+            _pad: 0,
         }
     }
 }

@@ -400,6 +400,9 @@ struct MaterialFile {
     specular: Option<Vec3>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     shininess: Option<f32>,
+    /// Written only where it is set (files from before it are as they were).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    roughness: Option<f32>,
     /// Written only where it is not [1, 1], so that files are what they were without it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     uv_scale: Option<[f32; 2]>,
@@ -434,6 +437,7 @@ impl MaterialFile {
         material.diffuse = self.diffuse.unwrap_or(material.diffuse);
         material.specular = self.specular.unwrap_or(material.specular);
         material.shininess = self.shininess.unwrap_or(material.shininess);
+        material.roughness = self.roughness.or(material.roughness);
         material.uv_scale = self.uv_scale.unwrap_or(material.uv_scale);
         Ok((material, self.shininess.is_some() || self.preset.is_some()))
     }
@@ -446,6 +450,7 @@ impl From<Material> for MaterialFile {
             diffuse: Some(material.diffuse),
             specular: Some(material.specular),
             shininess: Some(material.shininess),
+            roughness: material.roughness,
             uv_scale: Some(material.uv_scale).filter(|&r| r != UV_ONCE),
             ..MaterialFile::default()
         };

@@ -57,6 +57,9 @@ pub struct Material {
     pub specular: Vec3,
     /// n, the specular exponent: higher gives a smaller, sharper highlight.
     pub shininess: f32,
+    /// α, the width of GGX's microfacet distribution (0.01 to 1, [`ROUGHNESS_RANGE`]); None:
+    /// from the shininess ([`alpha_from_shininess`]), so that one material drives every model.
+    pub roughness: Option<f32>,
     /// How many times a texture repeats across the surface along s and t (OpenGL's GL_REPEAT
     /// with the texture coordinates scaled). [1, 1]: once, as pictures made before it had.
     pub uv_scale: [f32; 2],
@@ -92,6 +95,16 @@ impl MaterialOver {
     }
 }
 
+/// The roughness α a material may set.
+pub const ROUGHNESS_RANGE: std::ops::RangeInclusive<f32> = 0.01..=1.0;
+
+/// The GGX width α a Blinn-Phong exponent n stands for, √(2/(n + 2)) (Walter et al. 2007,
+/// "Microfacet Models for Refraction through Rough Surfaces", eq. 33 inverted): n 20 is
+/// α 0.30, n 1000 is 0.045.
+pub fn alpha_from_shininess(n: f32) -> f32 {
+    (2.0 / (n + 2.0)).sqrt()
+}
+
 /// A texture shown once across the surface.
 pub const UV_ONCE: [f32; 2] = [1.0, 1.0];
 
@@ -122,6 +135,7 @@ impl Material {
             diffuse: Vec3::ONE,
             specular: Vec3::ONE,
             shininess: DEFAULT_SHININESS,
+            roughness: None,
             uv_scale: UV_ONCE,
         }
     }
@@ -135,11 +149,19 @@ impl Material {
             diffuse: Vec3::from(p.diffuse),
             specular: Vec3::from(p.specular),
             shininess: p.shininess * 128.0,
+            roughness: None,
             uv_scale: UV_ONCE,
         }
     }
 
-    /// Ka, Kd, Ks and n set from the preset; the surface (and its repeat) kept.
+    /// GGX's α: the roughness, or where none is set the one the shininess stands for.
+    pub fn alpha(&self) -> f32 {
+        self.roughness
+            .unwrap_or_else(|| alpha_from_shininess(self.shininess))
+    }
+
+    /// Ka, Kd, Ks and n set from the preset (the roughness from n); the surface (and its
+    /// repeat) kept.
     pub fn apply(&mut self, preset: Preset) {
         let surface = std::mem::take(&mut self.surface);
         *self = Material {

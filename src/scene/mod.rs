@@ -35,11 +35,11 @@ pub use camera::Camera;
 pub use light::{Light, LightKind, MAX_INTENSITY};
 pub use material::{
     Checker, DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, MaterialOver,
-    Preset, PresetValues, Surface, UV_ONCE,
+    Preset, PresetValues, ROUGHNESS_RANGE, Surface, UV_ONCE, alpha_from_shininess,
 };
 pub use mode::{
-    ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Shading, ShadingInfo, Shows, SpecularTerm,
-    ToneMapping,
+    ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Shading, ShadingGroup, ShadingInfo, Shows,
+    SpecularModel, ToneMapping,
 };
 pub use object::{
     DEFAULT_CREASE_DEG, MeshFile, MeshNormals, Object, Shape, ShapeKind, TEAPOT_HALF_EXTENTS,

@@ -24,17 +24,83 @@ pub enum Shading {
     Ambient,
     Diffuse,
     Specular,
+    /// Phong with its lobe scaled by (n + 2)/2 and multiplied by N·L: reflects Ks at normal
+    /// incidence, whatever n.
+    PhongNormalized,
+    /// Blinn-Phong scaled by (n + 8)/8 and multiplied by N·L.
+    BlinnPhongNormalized,
+    /// The microfacet model of today's engines: GGX distribution, height-correlated Smith
+    /// visibility, Schlick's Fresnel with F0 = Ks.
+    Ggx,
 }
 
-/// Which specular term a shading mode shows: the angle its highlight is measured by.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SpecularTerm {
-    /// max(R·V, 0)^n, R the light mirrored about N (Phong).
-    ReflectionView,
-    /// max(N·H, 0)^n, H the half vector between L and V (Blinn-Phong).
-    NormalHalf,
-    /// No highlight in this mode.
-    None,
+/// A specular model: the term one light adds for the highlight (`brdf::specular` has the
+/// maths, `specular()` in shaders/scene.wgsl the shader's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, strum::VariantArray)]
+#[serde(rename_all = "snake_case")]
+pub enum SpecularModel {
+    /// Ks⊙Ls·max(R·V, 0)^n, R the light mirrored about N: the course's.
+    Phong,
+    /// Ks⊙Ls·max(N·H, 0)^n, H the half vector between L and V.
+    BlinnPhong,
+    /// Ks⊙Ls·(n + 2)/2·max(R·V, 0)^n·max(N·L, 0).
+    PhongNormalized,
+    /// Ks⊙Ls·(n + 8)/8·max(N·H, 0)^n·max(N·L, 0).
+    BlinnPhongNormalized,
+    /// Ls⊙π·D·Vis·F·max(N·L, 0).
+    Ggx,
+}
+
+impl SpecularModel {
+    pub const ALL: &'static [SpecularModel] = <SpecularModel as strum::VariantArray>::VARIANTS;
+
+    /// Whether the highlight is measured with the half vector H (N·H), not R (R·V).
+    pub const fn half_vector(self) -> bool {
+        match self {
+            SpecularModel::Phong | SpecularModel::PhongNormalized => false,
+            SpecularModel::BlinnPhong
+            | SpecularModel::BlinnPhongNormalized
+            | SpecularModel::Ggx => true,
+        }
+    }
+
+    /// The shading mode that shows this model.
+    pub const fn shading(self) -> Shading {
+        match self {
+            SpecularModel::Phong => Shading::Phong,
+            SpecularModel::BlinnPhong => Shading::BlinnPhong,
+            SpecularModel::PhongNormalized => Shading::PhongNormalized,
+            SpecularModel::BlinnPhongNormalized => Shading::BlinnPhongNormalized,
+            SpecularModel::Ggx => Shading::Ggx,
+        }
+    }
+
+    pub const fn label(self) -> &'static str {
+        self.shading().label()
+    }
+}
+
+/// The Shading panel's groups of modes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::VariantArray)]
+pub enum ShadingGroup {
+    /// The course's modes and its views of one term.
+    Course,
+    /// Phong and Blinn-Phong scaled to conserve energy.
+    Normalized,
+    /// GGX.
+    PhysicallyBased,
+}
+
+impl ShadingGroup {
+    pub const ALL: &'static [ShadingGroup] = <ShadingGroup as strum::VariantArray>::VARIANTS;
+
+    pub const fn label(self) -> &'static str {
+        match self {
+            ShadingGroup::Course => "The course",
+            ShadingGroup::Normalized => "Normalized",
+            ShadingGroup::PhysicallyBased => "Physically based",
+        }
+    }
 }
 
 /// What a shading mode's pixels show.
@@ -57,7 +123,9 @@ pub struct ShadingInfo {
     pub hover: &'static str,
     /// The shader's number for the mode: `MODE_*` in shaders/scene.wgsl (a test checks them).
     pub gpu_index: u32,
-    pub specular: SpecularTerm,
+    /// The specular model its highlight comes from; None where it shows none.
+    pub specular: Option<SpecularModel>,
+    pub group: ShadingGroup,
     pub shows: Shows,
     /// Whether the lighting is worked out per vertex (the shader's `vs_gouraud`, with pipelines
     /// of its own), its terms interpolated across each triangle.
@@ -73,14 +141,15 @@ impl Shading {
     /// The mode's row of the table; a new mode does not compile until it has one.
     pub const fn info(self) -> ShadingInfo {
         use Shows::{Lighting, Normal, Surface};
-        use SpecularTerm::{NormalHalf, ReflectionView};
+        const NONE: Option<SpecularModel> = None;
+        const PHONG: Option<SpecularModel> = Some(SpecularModel::Phong);
         // (label, hover, gpu_index, specular, shows, per_vertex, face_normal)
         let (label, hover, gpu_index, specular, shows, per_vertex, face_normal) = match self {
             Shading::Phong => (
                 "Phong",
                 "Ambient + diffuse + specular per fragment, specular from R·V",
                 0,
-                ReflectionView,
+                PHONG,
                 Lighting,
                 false,
                 false,
@@ -89,7 +158,7 @@ impl Shading {
                 "Blinn-Phong",
                 "As Phong, specular from N·H, H the half vector between L and V",
                 1,
-                NormalHalf,
+                Some(SpecularModel::BlinnPhong),
                 Lighting,
                 false,
                 false,
@@ -98,7 +167,7 @@ impl Shading {
                 "Gouraud",
                 "The Phong terms per vertex, interpolated across each triangle",
                 2,
-                ReflectionView,
+                PHONG,
                 Lighting,
                 true,
                 false,
@@ -107,7 +176,7 @@ impl Shading {
                 "Flat",
                 "One normal per triangle: the facets show",
                 3,
-                ReflectionView,
+                PHONG,
                 Lighting,
                 false,
                 true,
@@ -116,7 +185,7 @@ impl Shading {
                 "Unlit",
                 "The surface colour C alone: the scene before lighting",
                 4,
-                SpecularTerm::None,
+                NONE,
                 Surface,
                 false,
                 false,
@@ -125,7 +194,7 @@ impl Shading {
                 "Normals",
                 "The world-space normal N as a colour, N·0.5 + 0.5",
                 5,
-                SpecularTerm::None,
+                NONE,
                 Normal,
                 false,
                 false,
@@ -134,7 +203,7 @@ impl Shading {
                 "Ambient only",
                 "Σ Ka·La·C alone, over the lights (per colour channel)",
                 6,
-                SpecularTerm::None,
+                NONE,
                 Lighting,
                 false,
                 false,
@@ -143,7 +212,7 @@ impl Shading {
                 "Diffuse only",
                 "Σ att·spot · Kd·Ld·C · max(N·L, 0) alone, over the lights",
                 7,
-                SpecularTerm::None,
+                NONE,
                 Lighting,
                 false,
                 false,
@@ -152,17 +221,58 @@ impl Shading {
                 "Specular only",
                 "Σ att·spot · Ks·Ls · max(R·V, 0)^n alone, over the lights",
                 8,
-                ReflectionView,
+                PHONG,
                 Lighting,
                 false,
                 false,
             ),
+            Shading::PhongNormalized => (
+                "Normalized Phong",
+                "Phong's lobe scaled by (n + 2)/2 and multiplied by N·L: it reflects Ks at normal incidence whatever n",
+                9,
+                Some(SpecularModel::PhongNormalized),
+                Lighting,
+                false,
+                false,
+            ),
+            Shading::BlinnPhongNormalized => (
+                "Normalized Blinn-Phong",
+                "Blinn-Phong's lobe scaled by (n + 8)/8 and multiplied by N·L (an approximation: it can reflect more than it receives)",
+                10,
+                Some(SpecularModel::BlinnPhongNormalized),
+                Lighting,
+                false,
+                false,
+            ),
+            Shading::Ggx => (
+                "GGX",
+                "Microfacets: the GGX distribution D, the height-correlated Smith visibility, Schlick's Fresnel with F0 = Ks; its width α is the roughness (from n until set)",
+                11,
+                Some(SpecularModel::Ggx),
+                Lighting,
+                false,
+                false,
+            ),
+        };
+        let group = match self {
+            Shading::PhongNormalized | Shading::BlinnPhongNormalized => ShadingGroup::Normalized,
+            Shading::Ggx => ShadingGroup::PhysicallyBased,
+            Shading::Phong
+            | Shading::BlinnPhong
+            | Shading::Gouraud
+            | Shading::Flat
+            | Shading::Unlit
+            | Shading::Normals
+            | Shading::Ambient
+            | Shading::Diffuse
+            | Shading::Specular => ShadingGroup::Course,
         };
         ShadingInfo {
             label,
             hover,
             gpu_index,
             specular,
+            group,
             shows,
             per_vertex,
             face_normal,
@@ -174,9 +284,18 @@ impl Shading {
         self.info().label
     }
 
-    /// The specular term the mode shows, if any.
-    pub const fn specular(self) -> SpecularTerm {
+    /// The specular model the mode shows, if any.
+    pub const fn specular(self) -> Option<SpecularModel> {
         self.info().specular
+    }
+
+    /// The specular model its lighting is worked out with: its own, or the course's Phong
+    /// (the modes that show no highlight still light with it).
+    pub const fn lit_by(self) -> SpecularModel {
+        match self.info().specular {
+            Some(model) => model,
+            None => SpecularModel::Phong,
+        }
     }
 }
 

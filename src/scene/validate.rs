@@ -4,7 +4,7 @@ use glam::Vec3;
 
 use super::{
     BuiltinTexture, EXPOSURE_EV_RANGE, Light, MAX_INTENSITY, MAX_QUADS, MAX_UV_SCALE, MIN_UV_SCALE,
-    Object, Scene, SceneError, Shape, Surface,
+    Object, ROUGHNESS_RANGE, Scene, SceneError, Shape, Surface,
 };
 
 impl Scene {
@@ -213,6 +213,18 @@ impl Object {
         }
         reflectances(&format!("{at}.material"), m.ambient, m.diffuse, m.specular)?;
         positive(&format!("{at}.material.shininess"), m.shininess)?;
+        if let Some(alpha) = m.roughness
+            && !ROUGHNESS_RANGE.contains(&alpha)
+        {
+            return Err(SceneError::invalid(
+                format!("{at}.material.roughness"),
+                format!(
+                    "must be between {} and {} (GGX's α; leave it out to take it from the shininess), got {alpha}",
+                    ROUGHNESS_RANGE.start(),
+                    ROUGHNESS_RANGE.end()
+                ),
+            ));
+        }
         if let Some(mesh) = self.shape.mesh_file() {
             let over = &mesh.over;
             let at = format!("{at}.material.over");

@@ -16,10 +16,14 @@ use crate::common;
 /// twice as wide.
 #[test]
 fn the_half_intensity_angle_is_acos_of_half_to_the_one_over_n() {
+    let course = |n: f32, blinn: bool| {
+        use lightbench::scene::SpecularModel::{BlinnPhong, Phong};
+        lightbench::brdf::Lobe::from_shininess(if blinn { BlinnPhong } else { Phong }, n)
+    };
     for n in [1.0f32, 2.0, 5.0, 20.0, 100.0, 400.0, 1024.0] {
         let expected = 0.5f32.powf(1.0 / n).acos().to_degrees();
         for (blinn, times) in [(false, 1.0), (true, 2.0)] {
-            let measured = shading::half_intensity_angle(n, blinn);
+            let measured = shading::half_intensity_angle(&course(n, blinn));
             assert!(
                 (measured - times * expected).abs() < 0.02 * times,
                 "n = {n}, blinn {blinn}: {measured}° against {}°",
@@ -27,12 +31,15 @@ fn the_half_intensity_angle_is_acos_of_half_to_the_one_over_n() {
             );
         }
         // Away from R, Blinn-Phong's lobe stands above Phong's.
-        assert!(shading::specular_lobe(n, true, 10.0) > shading::specular_lobe(n, false, 10.0));
-        assert!((shading::specular_lobe(n, false, 0.0) - 1.0).abs() < 1e-5);
-        assert!(shading::specular_lobe(n, false, 90.0) < 1e-3);
+        assert!(
+            shading::specular_lobe(&course(n, true), 10.0)
+                > shading::specular_lobe(&course(n, false), 10.0)
+        );
+        assert!((shading::specular_lobe(&course(n, false), 0.0) - 1.0).abs() < 1e-5);
+        assert!(shading::specular_lobe(&course(n, false), 90.0) < 1e-3);
         // Monotonic: the highlight only falls away from the mirror direction.
         let samples: Vec<f32> = (0..=90)
-            .map(|a| shading::specular_lobe(n, true, a as f32))
+            .map(|a| shading::specular_lobe(&course(n, true), a as f32))
             .collect();
         assert!(samples.windows(2).all(|w| w[1] <= w[0] + 1e-6), "n = {n}");
     }

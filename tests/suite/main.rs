@@ -6,6 +6,7 @@
 mod common;
 
 mod assets_and_shaders;
+mod brdf;
 mod capture;
 mod cli;
 mod compare;

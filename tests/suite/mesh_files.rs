@@ -321,6 +321,7 @@ fn a_meshs_mtl_material_matches_the_same_scene_material_pixel_for_pixel() {
         diffuse: Vec3::new(0.78, 0.57, 0.11),
         specular: Vec3::new(0.99, 0.94, 0.81),
         shininess: 27.9,
+        roughness: None,
         uv_scale: lightbench::scene::UV_ONCE,
     };
     scene.objects = vec![cube];

@@ -1203,7 +1203,10 @@ fn the_lobe_plot_prints_each_panes_half_intensity_angle_and_marks_the_pointer() 
         half(10.0)
     ));
     // Blinn-Phong on the same axis as Phong: twice its N·H angle from R.
-    let b = lightbench::shading::half_intensity_angle(100.0, true);
+    let b = lightbench::shading::half_intensity_angle(&lightbench::brdf::Lobe::from_shininess(
+        lightbench::scene::SpecularModel::BlinnPhong,
+        100.0,
+    ));
     assert!((b - 2.0 * half(100.0)).abs() < 0.05);
     harness.get_by_label(&format!(
         "B  Blinn-Phong  n 100: half intensity at {b:.1}° (N·H {:.1}°)",

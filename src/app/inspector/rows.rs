@@ -57,6 +57,11 @@ pub fn rows(i: &Inspection) -> Vec<(String, String)> {
         rows.push((format!("{name}: N·L"), format!("{:+.4}", light.n_dot_l)));
         let cosine = if m == "H" { "N·H" } else { "R·V" };
         rows.push((format!("{name}: {cosine}"), format!("{:+.4}", light.cosine)));
+        if let Some(g) = light.microfacet {
+            rows.push((format!("{name}: GGX D"), format!("{:.4}", g.d)));
+            rows.push((format!("{name}: GGX Vis"), format!("{:.4}", g.vis)));
+            rows.push((format!("{name}: GGX F"), rgb(g.f)));
+        }
         rows.push((format!("{name}: ambient"), rgb(light.ambient)));
         rows.push((format!("{name}: diffuse"), rgb(light.diffuse)));
         rows.push((format!("{name}: specular"), rgb(light.specular)));
