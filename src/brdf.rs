@@ -166,8 +166,8 @@ pub const fn falls_with_n_dot_l(model: SpecularModel) -> bool {
 /// The quadrature's steps: over the warped cosine, and over half a turn of φ (the integrand is
 /// symmetric about the plane of incidence). Within a Monte Carlo estimate's error bars for
 /// every model (tests/suite/brdf.rs), and a curve of 46 angles in about a millisecond.
-const STEPS_U: usize = 48;
-const STEPS_PHI: usize = 32;
+const STEPS_U: usize = 40;
+const STEPS_PHI: usize = 24;
 
 /// The incidence the albedo is taken at for 90°: the models that fall with N·L have their
 /// limit there (0/0 at 90° itself).
@@ -204,6 +204,8 @@ pub fn albedo(lobe: &Lobe, ks: Vec3, incidence_deg: f32) -> Option<Vec3> {
     // Ks = 0 (GGX's (1 − V·H)^5, 0 otherwise); the tint is linear in Ks, so per channel
     // ρ = Ks·(∫ red − ∫ green) + ∫ green.
     let probe = Vec3::X;
+    let turns: [(f32, f32); STEPS_PHI] =
+        std::array::from_fn(|j| ((j as f32 + 0.5) / STEPS_PHI as f32 * PI).sin_cos());
     let (mut scaled, mut fixed) = (0.0f64, 0.0f64);
     for i in 0..STEPS_U {
         let u = (i as f32 + 0.5) / STEPS_U as f32;
@@ -220,9 +222,7 @@ pub fn albedo(lobe: &Lobe, ks: Vec3, incidence_deg: f32) -> Option<Vec3> {
             }
         };
         let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
-        for j in 0..STEPS_PHI {
-            let phi = (j as f32 + 0.5) / STEPS_PHI as f32 * PI;
-            let (sin_p, cos_p) = phi.sin_cos();
+        for &(sin_p, cos_p) in &turns {
             let w = cos_a * axis + sin_a * (cos_p * side + sin_p * Vec3::Y);
             // The outgoing direction, and dω_o per dω of the warped direction.
             let (v, jacobian) = if about_r {
@@ -252,4 +252,42 @@ pub fn albedo(lobe: &Lobe, ks: Vec3, incidence_deg: f32) -> Option<Vec3> {
 /// The albedo at each of `angles` (degrees from the normal).
 pub fn albedo_curve(lobe: &Lobe, ks: Vec3, angles: &[f32]) -> Vec<Option<Vec3>> {
     angles.iter().map(|&a| albedo(lobe, ks, a)).collect()
+}
+
+/// The incidence angles the albedo plot and the energy audit sample: 0 to 90° every 2°.
+pub fn plot_angles() -> Vec<f32> {
+    (0..=45).map(|k| 2.0 * k as f32).collect()
+}
+
+/// Where a material reflects the most under a model: Kd·C + ρ_s at its worst angle and channel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Excess {
+    pub angle_deg: f32,
+    /// 0, 1, 2: red, green, blue.
+    pub channel: usize,
+    /// Kd·C + ρ_s there: more than 1 reflects more light than arrives.
+    pub total: f32,
+}
+
+/// The most `diffuse_albedo` (Kd·C, Lambert's share) plus the curve's ρ_s comes to over its
+/// angles, and where; None for an empty curve. A course model's unbounded 90° is left out: its
+/// last finite angle stands for it.
+pub fn most_reflected(
+    angles: &[f32],
+    curve: &[Option<Vec3>],
+    diffuse_albedo: Vec3,
+) -> Option<Excess> {
+    angles
+        .iter()
+        .zip(curve)
+        .filter_map(|(&angle, rho)| {
+            let total = diffuse_albedo + (*rho)?;
+            let channel = (0..3).max_by(|&a, &b| total[a].total_cmp(&total[b]))?;
+            Some(Excess {
+                angle_deg: angle,
+                channel,
+                total: total[channel],
+            })
+        })
+        .max_by(|a, b| a.total.total_cmp(&b.total))
 }

@@ -101,10 +101,26 @@ pub enum CompareError {
     },
 }
 
+/// The models the "Models" panes compare, one a pane: the course's, its normalized forms and
+/// GGX.
+pub const MODELS: [Shading; 4] = [
+    Shading::Phong,
+    Shading::PhongNormalized,
+    Shading::BlinnPhongNormalized,
+    Shading::Ggx,
+];
+
 /// Exponents new panes start with, each a step sharper.
 const NEW_PANE_EXPONENTS: [f32; 4] = [10.0, 100.0, 400.0, 1000.0];
 
 impl Compare {
+    /// Four panes, one a model of [`MODELS`], all at exponent `n` (so on one material), in the
+    /// 2 × 2 grid.
+    pub fn set_models(&mut self, n: f32) {
+        self.panes = MODELS.iter().map(|&m| Pane::new(n, m)).collect();
+        self.arrangement = Arrangement::Grid;
+    }
+
     /// 2 to 4 panes: new ones start from the last, with a sharper exponent. Going from two
     /// panes to more lays them out in the 2 × 2 grid (side by side, a third or fourth pane is
     /// too narrow to show the scene); the arrangement can be changed back.

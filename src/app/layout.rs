@@ -1,8 +1,9 @@
-//! The side panel (the document's panels, the lobe plot, the Capture panel) and the status
-//! line.
+//! The side panel (the document's panels, the energy audit, the lobe and albedo plots, the
+//! Capture panel) and the status line.
 
 use egui::Color32;
 
+use super::albedo::{self, audited};
 use super::file_request::FileRequest;
 use super::panels::{self, PanelAction};
 use super::{ERROR_SECONDS, Status, Workbench, lobe};
@@ -33,9 +34,44 @@ impl Workbench {
                 );
                 let selected = self.view.selected;
                 let compared = doc.compare.on.then_some(doc.compare.object);
+                let viewport_px = self.view.viewport_px;
+                let albedo_cache = &mut self.view.albedo;
                 let mut action = section("Material")
                     .show(ui, |ui| {
-                        panels::material_ui(ui, &mut doc.scene, selected, compared)
+                        let action = panels::material_ui(ui, &mut doc.scene, selected, compared);
+                        // The energy audit of what is shown: the pane (or scene) that reflects
+                        // the most. Three lines are kept for it, whatever it says, so that
+                        // nothing below moves when panes come and go.
+                        let space = doc.scene.color_space;
+                        let worst = audited(doc, selected, viewport_px)
+                            .into_iter()
+                            .filter_map(|shown| {
+                                let (over, total, line) = albedo::audit(
+                                    albedo_cache,
+                                    shown.model,
+                                    &shown.materials,
+                                    space,
+                                )?;
+                                Some((over, total, format!("{}{line}", shown.key)))
+                            })
+                            .max_by(|a, b| a.1.total_cmp(&b.1));
+                        let line = ui.text_style_height(&egui::TextStyle::Body)
+                            + ui.spacing().item_spacing.y;
+                        ui.allocate_ui(egui::vec2(ui.available_width(), 3.0 * line), |ui| {
+                            ui.set_min_height(3.0 * line);
+                            match worst {
+                                Some((true, _, text)) => {
+                                    ui.colored_label(ui.visuals().warn_fg_color, text);
+                                }
+                                Some((false, _, text)) => {
+                                    ui.weak(text);
+                                }
+                                None => {
+                                    ui.weak("No highlight in this mode: nothing to audit");
+                                }
+                            }
+                        });
+                        action
                     })
                     .body_returned
                     .flatten();
@@ -53,7 +89,6 @@ impl Workbench {
                     panels::compare_ui(ui, &mut doc.compare, &doc.scene, selected)
                 });
                 section("Specular lobe").show(ui, |ui| {
-                    let viewport_px = self.view.viewport_px;
                     let curves = lobe::curves(&doc.scene, &doc.compare, self.view.selected, |i| {
                         doc.pane_scene(i, viewport_px)
                     });
@@ -74,6 +109,32 @@ impl Workbench {
                         hover,
                         &mut self.view.lobe_fit,
                         &mut self.view.lobe,
+                    );
+                });
+                section("Albedo").show(ui, |ui| {
+                    let shown = audited(doc, selected, viewport_px);
+                    let in_use: Vec<_> = shown.iter().map(|s| s.model).collect();
+                    // The selected object's material (as the first pane has it), or the
+                    // first object's.
+                    let Some((of, material)) = shown
+                        .first()
+                        .and_then(|s| s.materials.first().cloned())
+                        .or_else(|| {
+                            let o = doc.scene.objects.first()?;
+                            Some((format!("{} 1", o.shape.kind().label()), o.material.clone()))
+                        })
+                    else {
+                        ui.weak("No object: add one in Objects");
+                        return;
+                    };
+                    albedo::albedo_ui(
+                        ui,
+                        &mut self.view.albedo,
+                        &material,
+                        &of,
+                        doc.scene.color_space,
+                        &in_use,
+                        &mut self.view.albedo_shows,
                     );
                 });
                 let [w, h] = self.view.viewport_px.map(|s| s.max(1) as f32);

@@ -368,7 +368,7 @@ fn at_incidence_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, s: &mu
         (0.0, top as f64 * 1.05)
     };
     let log = s.log;
-    let response = Plot::new("specular lobe at incidence")
+    let mut plot = Plot::new("specular lobe at incidence")
         .height(170.0)
         .legend(Legend::default())
         .allow_zoom(false)
@@ -376,14 +376,14 @@ fn at_incidence_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, s: &mu
         .allow_scroll(false)
         .allow_boxed_zoom(false)
         .allow_double_click_reset(false)
-        .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| [5.0, 15.0, 45.0]))
-        .y_axis_formatter(move |mark, _| {
-            if log {
-                format!("1e{:.0}", mark.value)
-            } else {
-                format!("{:.2}", mark.value)
-            }
-        })
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| [5.0, 15.0, 45.0]));
+    if log {
+        // The axis holds log10 of the term: its marks are powers of ten.
+        plot = plot
+            .y_grid_spacer(egui_plot::uniform_grid_spacer(|_| [1.0, 1.0, 1.0]))
+            .y_axis_formatter(|mark, _| format!("1e{:.0}", mark.value));
+    }
+    let response = plot
         .x_axis_label("outgoing angle from N (°; + the mirror's side)")
         .y_axis_label(if log {
             "specular / Ls (log)"

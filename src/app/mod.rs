@@ -6,6 +6,7 @@
 //! work making them, saving). Each frame the panels edit the document in place and the
 //! viewport draws it; the renderer then writes only what changed (uniforms for lighting).
 
+pub mod albedo;
 pub mod document;
 mod file_dialog;
 mod file_request;

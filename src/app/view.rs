@@ -80,6 +80,9 @@ pub struct View {
     pub lobe_fit: bool,
     /// The lobe plot's view, its incidence (physical view) and log scale.
     pub lobe: crate::app::lobe::LobeSettings,
+    /// The albedo plot's curves, integrated once per material and model, and what it shows.
+    pub albedo: crate::app::albedo::AlbedoCache,
+    pub albedo_shows: crate::app::albedo::AlbedoShows,
     /// Where each pane was on screen last frame, in points (one rect unless comparing), and
     /// its image's full size in physical pixels.
     pub pane_rects: Vec<Rect>,
@@ -112,6 +115,8 @@ impl Default for View {
             frame_clock: None,
             lobe_fit: false,
             lobe: Default::default(),
+            albedo: Default::default(),
+            albedo_shows: Default::default(),
             pane_rects: Vec::new(),
             pane_sizes: Vec::new(),
             inspector: Default::default(),

@@ -1,8 +1,9 @@
 //! The command line: `lightbench` opens the workbench window; `lightbench render`, `sweep` and
-//! `inspect` work with no window and no display, one file a command (`render.rs`,
-//! `sweep.rs`, `inspect.rs`) on what they share (`values.rs`: sizes, choices, files;
+//! `inspect` work with no window and no display, `albedo` with no GPU either, one file a
+//! command (`render.rs`, `sweep.rs`, `inspect.rs`, `albedo.rs`) on what they share (`values.rs`: sizes, choices, files;
 //! `report.rs`: stage times and progress; `error.rs`: the one line a failure prints).
 
+mod albedo;
 mod error;
 mod inspect;
 mod render;
@@ -14,6 +15,8 @@ use std::ffi::OsString;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
+
+use albedo::{AlbedoArgs, albedo};
 
 pub use error::CliError;
 use inspect::{InspectArgs, inspect};
@@ -64,6 +67,10 @@ pub enum Command {
     /// factors and the three terms, the colour the formula predicts and the one the GPU drew,
     /// printed as JSON.
     Inspect(InspectArgs),
+    /// Print a specular model's directional albedo ρ_s at incidence angles, per channel, as
+    /// JSON: the share of the arriving light its highlight sends back out (the albedo plot's
+    /// function).
+    Albedo(AlbedoArgs),
 }
 
 /// `--viewport-quality`, as the command line spells it.
@@ -97,6 +104,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
         Some(Command::Render(args)) => render(&args).map(|()| None),
         Some(Command::Sweep(args)) => sweep(&args).map(|()| None),
         Some(Command::Inspect(args)) => inspect(&args).map(Some),
+        Some(Command::Albedo(args)) => albedo(&args).map(Some),
         None => {
             // A bad scene file stops here, with one line, before any window opens. The
             // meshes read to know go on to the window, which reads them no more.
@@ -135,7 +143,7 @@ fn window_scene(path: &std::path::Path) -> Result<Scene, CliError> {
     }
     if path.extension().is_none() && !path.exists() {
         return Err(CliError::Usage(format!(
-            "{} is not a command (render, sweep, inspect) nor a file to open",
+            "{} is not a command (render, sweep, inspect, albedo) nor a file to open",
             path.display()
         )));
     }

@@ -104,6 +104,15 @@ impl SceneJson {
                 .or_insert(serde_json::json!(scene.tone_mapping));
             top.entry("false_colour")
                 .or_insert(serde_json::json!(scene.false_colour));
+            // A material's roughness left to its shininess is there too, as null ("from n"):
+            // a sweep or a pane may set it, and an edit of n moves it as before.
+            if let Some(Value::Array(objects)) = top.get_mut("objects") {
+                for object in objects {
+                    if let Some(Value::Object(material)) = object.get_mut("material") {
+                        material.entry("roughness").or_insert(Value::Null);
+                    }
+                }
+            }
             if let Some(Value::Array(lights)) = top.get_mut("lights") {
                 for (light, of) in lights.iter_mut().zip(&scene.lights) {
                     if let Value::Object(fields) = light {
@@ -328,9 +337,14 @@ pub enum TypedValueError {
 }
 
 /// `text` as a JSON value of the same kind as `current`: how a sweep's typed values become an
-/// edit's.
+/// edit's. A field with no value now (a preset, a roughness from n) takes a number where the
+/// text is one, else the text.
 pub fn value_like(current: &Value, text: &str) -> Result<Value, TypedValueError> {
     match current {
+        Value::Null => {
+            Ok(value_like(&Value::from(0), text)
+                .unwrap_or_else(|_| Value::String(text.to_string())))
+        }
         Value::Number(_) => {
             if let Ok(n) = text.parse::<i64>() {
                 return Ok(Value::from(n));

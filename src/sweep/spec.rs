@@ -2,7 +2,6 @@
 //! [`Edit`]s, their values typed as text and parsed against the field's current value.
 
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 use crate::capture::{self, CaptureError, CaptureSettings};
 use crate::limits::MAX_IN_MEMORY_PIXELS;
@@ -299,11 +298,9 @@ fn scene_with(json: &SceneJson, typed: &[(&str, &str)]) -> Result<Scene, SweepEr
         let current = json
             .current(field)
             .ok_or_else(|| error("no such field".into()))?;
-        // A preset's value is its name, whatever the material holds now.
-        let value = match current {
-            Value::Null => Value::String(text.to_string()),
-            current => value_like(current, text).map_err(|e| error(e.to_string()))?,
-        };
+        // A field with no value now (a preset: its name; a roughness from n: a number) takes
+        // the text as its kind says.
+        let value = value_like(current, text).map_err(|e| error(e.to_string()))?;
         edits.push(Edit {
             field: field.to_string(),
             value,

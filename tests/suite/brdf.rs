@@ -113,24 +113,29 @@ fn ggx_with_white_ks_never_exceeds_one() {
     }
 }
 
-/// Normalized Blinn-Phong's (n + 8)/8 is an approximation: for small n it reflects more than
-/// it receives, most at normal incidence (n 1: 1.024 there), falling below 1 toward grazing.
+/// Normalized Blinn-Phong's (n + 8)/8 is an approximation: it reflects more than it receives
+/// at and near normal incidence for every n (most near n 10: 1.075), and less toward grazing.
+/// At normal incidence its albedo has a closed form: with c = cos θ_h, θ_o = 2θ_h and
+/// dω_o = 4 cos θ_h dω_h, ρ_s(0) = (n + 8)·∫ from 1/√2 to 1 of c^(n+1)(2c² − 1) dc.
 #[test]
-fn normalized_blinn_phong_exceeds_one_somewhere_for_small_n() {
-    let lobe = lobe(SpecularModel::BlinnPhongNormalized, 1.0);
-    let curve: Vec<(u32, f32)> = (0..=90)
-        .map(|deg| (deg, brdf::albedo(&lobe, Vec3::ONE, deg as f32).unwrap().x))
-        .collect();
-    let (at, most) = curve
-        .iter()
-        .copied()
-        .fold((0, 0.0), |b, x| if x.1 > b.1 { x } else { b });
-    assert!(most > 1.0, "{curve:?}");
-    assert!(at <= 10, "the most at {at}°: {curve:?}");
-    assert!(curve[90].1 < 1.0, "{curve:?}");
-    // A sharp one stays under 1 (it is near its normalization's assumption).
-    let sharp = Lobe::from_shininess(SpecularModel::BlinnPhongNormalized, 200.0);
-    assert!((0..=80).all(|deg| brdf::albedo(&sharp, Vec3::ONE, deg as f32).unwrap().x < 1.01));
+fn normalized_blinn_phong_exceeds_one_near_normal_incidence() {
+    let closed = |n: f64| {
+        let (a, b) = (2f64.powf(-(n + 4.0) / 2.0), 2f64.powf(-(n + 2.0) / 2.0));
+        (n + 8.0) * (2.0 * (1.0 - a) / (n + 4.0) - (1.0 - b) / (n + 2.0))
+    };
+    for n in [0.5f32, 1.0, 5.0, 10.0, 20.0, 100.0, 1000.0] {
+        let lobe = lobe(SpecularModel::BlinnPhongNormalized, n);
+        let at = |deg: f32| brdf::albedo(&lobe, Vec3::ONE, deg).unwrap().x;
+        let expected = closed(n as f64) as f32;
+        assert!(
+            within(at(0.0), expected, 0.01),
+            "n {n}: {} against {expected}",
+            at(0.0)
+        );
+        assert!(at(0.0) > 1.0, "n {n}: {}", at(0.0));
+        assert!(at(85.0) < 1.0, "n {n}: {}", at(85.0));
+    }
+    assert!(closed(10.0) > 1.07 && closed(1.0) < 1.03 && closed(1000.0) < 1.01);
 }
 
 /// A small, seedable generator for the Monte Carlo estimate (SplitMix64).
@@ -268,4 +273,219 @@ fn each_models_term_is_the_issues_formula() {
     // L = −V cannot make a NaN (their half vector is none).
     let away = brdf::specular(&ggx, ks, n, l, -l).value();
     assert_eq!(away, Vec3::ZERO);
+}
+
+/// `lightbench albedo` prints the albedo plot's own function, per channel, as JSON; the
+/// course's models have no finite albedo at 90°, and say so.
+#[test]
+fn lightbench_albedo_prints_the_albedo_function_as_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let out = crate::common::lightbench(args, dir.path());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let json = run(&[
+        "albedo",
+        "--shading",
+        "ggx",
+        "--shininess",
+        "50",
+        "--roughness",
+        "0.2",
+        "--specular",
+        "0.04,0.5,1",
+        "--angles",
+        "0,30,60,85",
+    ]);
+    assert_eq!(json["roughness_from"], "given");
+    let lobe = Lobe {
+        model: SpecularModel::Ggx,
+        shininess: 50.0,
+        alpha: 0.2,
+    };
+    let rows = json["albedo"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for (row, deg) in rows.iter().zip([0.0, 30.0, 60.0, 85.0]) {
+        assert_eq!(row["angle_deg"], deg);
+        let expected = brdf::albedo(&lobe, Vec3::new(0.04, 0.5, 1.0), deg).unwrap();
+        let printed: Vec<f32> = serde_json::from_value(row["rho_s"].clone()).unwrap();
+        assert_eq!(printed, expected.to_array().to_vec());
+    }
+    // Ks white by default, α from n, and the course's Phong at 90°: unbounded.
+    let json = run(&[
+        "albedo",
+        "--shading",
+        "phong",
+        "--shininess",
+        "20",
+        "--angles",
+        "0,90",
+    ]);
+    assert_eq!(json["roughness_from"], "shininess");
+    assert_eq!(json["specular"], serde_json::json!([1.0, 1.0, 1.0]));
+    let rho0 = json["albedo"][0]["rho_s"][0].as_f64().unwrap();
+    assert!((rho0 - 2.0 / 22.0).abs() < 0.01 * 2.0 / 22.0, "{rho0}");
+    assert!(json["albedo"][1]["rho_s"].is_null());
+    assert!(
+        json["albedo"][1]["note"]
+            .as_str()
+            .unwrap()
+            .contains("unbounded")
+    );
+}
+
+/// Bad input to `albedo`: one line naming the option, exit 1.
+#[test]
+fn bad_albedo_input_is_one_line_naming_the_option() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &[&str]); 12] = [
+        (
+            &["--shading", "ggx", "--roughness", "0"],
+            &["--roughness 0", "between 0.01 and 1"],
+        ),
+        (
+            &["--shading", "ggx", "--roughness", "-0.5"],
+            &["--roughness -0.5"],
+        ),
+        (
+            &["--shading", "ggx", "--roughness", "1.5"],
+            &["--roughness 1.5"],
+        ),
+        (
+            &["--shading", "ggx", "--roughness", "NaN"],
+            &["--roughness NaN"],
+        ),
+        (
+            &["--shading", "glossy"],
+            &["--shading glossy", "no such mode", "ggx"],
+        ),
+        (
+            &["--shading", "unlit"],
+            &["--shading unlit", "no highlight"],
+        ),
+        (
+            &["--shading", "phong", "--angles", "0,95"],
+            &["--angles 0,95", "95 is outside 0 to 90"],
+        ),
+        (
+            &["--shading", "phong", "--angles", "-5"],
+            &["-5 is outside 0 to 90"],
+        ),
+        (
+            &["--shading", "phong", "--angles", "0,x"],
+            &["--angles 0,x", "\"x\" is not a number"],
+        ),
+        (
+            &["--shading", "phong", "--specular", "1,2"],
+            &["--specular 1,2", "three values"],
+        ),
+        (
+            &["--shading", "phong", "--specular", "1,2,0"],
+            &["between 0 and 1"],
+        ),
+        (
+            &["--shading", "phong", "--shininess", "0"],
+            &["--shininess 0", "> 0"],
+        ),
+    ];
+    for (args, words) in cases {
+        let mut all = vec!["albedo"];
+        all.extend_from_slice(args);
+        let out = crate::common::lightbench(&all, dir.path());
+        crate::common::assert_error(&out, words);
+    }
+}
+
+/// `roughness` in a scene file: kept as given, left out where it follows n (so files from
+/// before it are as they were), and refused out of 0.01..1 naming the field; an unknown mode is
+/// refused with the modes there are.
+#[test]
+fn a_scene_files_roughness_is_checked_kept_and_left_out_when_unset() {
+    use lightbench::scene::Scene;
+    let scene = Scene::from_json(
+        r#"{"shading": "ggx", "objects": [{"kind": "sphere", "material": {"shininess": 40, "roughness": 0.25}}]}"#,
+    )
+    .unwrap();
+    let m = &scene.objects[0].material;
+    assert_eq!((m.roughness, m.alpha()), (Some(0.25), 0.25));
+    let again = Scene::from_json(&scene.to_json()).unwrap();
+    assert_eq!(again, scene);
+    // Unset: α from n, and nothing written.
+    let plain = Scene::default();
+    assert!(!plain.to_json().contains("roughness"));
+    let n = plain.objects[1].material.shininess;
+    assert!((plain.objects[1].material.alpha() - (2.0 / (n + 2.0)).sqrt()).abs() < 1e-6);
+    for bad in ["0", "-0.2", "1.5", "0.001"] {
+        let text =
+            format!(r#"{{"objects": [{{"kind": "sphere", "material": {{"roughness": {bad}}}}}]}}"#);
+        let e = Scene::from_json(&text).unwrap_err().to_string();
+        assert!(
+            e.contains("objects[0].material.roughness") && e.contains("between 0.01 and 1"),
+            "{bad}: {e}"
+        );
+    }
+    let e = Scene::from_json(r#"{"shading": "ggxx"}"#)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("shading") && e.contains("phong_normalized") && e.contains("ggx"),
+        "{e}"
+    );
+}
+
+/// A sweep or a pane varies `shading` over the new modes and `objects.N.material.roughness`
+/// (null, "from n", until set); a NaN or 0 is refused naming the field.
+#[test]
+fn shading_and_roughness_are_fields_a_sweep_varies() {
+    use lightbench::scene::{Scene, Shading};
+    use lightbench::sweep::Vary;
+    let scene = Scene::default();
+    let vary = Vary::parse("objects.1.material.roughness=0.05,0.3,1", &scene).unwrap();
+    let shading = Vary::parse(
+        "shading=phong,phong_normalized,blinn_phong_normalized,ggx",
+        &scene,
+    )
+    .unwrap();
+    assert_eq!(vary.values.len(), 3);
+    assert_eq!(shading.values.len(), 4);
+    let spec = lightbench::sweep::SweepSpec {
+        across: vary,
+        down: Some(shading),
+        cell: [64, 48],
+        msaa: 1,
+        wrap: None,
+        title: Default::default(),
+    };
+    let cells = spec.cells(&scene).unwrap();
+    assert_eq!(cells.len(), 12);
+    let last = &cells[11];
+    assert_eq!(last.scene.shading, Shading::Ggx);
+    assert_eq!(last.scene.objects[1].material.roughness, Some(1.0));
+    // The others keep theirs, from n.
+    assert_eq!(last.scene.objects[0].material.roughness, None);
+    for bad in ["0", "NaN", "2"] {
+        let result =
+            Vary::parse(&format!("objects.1.material.roughness={bad}"), &scene).and_then(|v| {
+                lightbench::sweep::SweepSpec {
+                    across: v,
+                    down: None,
+                    cell: [64, 48],
+                    msaa: 1,
+                    wrap: None,
+                    title: Default::default(),
+                }
+                .cells(&scene)
+                .map(|_| ())
+            });
+        let message = result.unwrap_err().to_string();
+        assert!(
+            message.contains("objects.1.material.roughness"),
+            "{bad}: {message}"
+        );
+    }
 }

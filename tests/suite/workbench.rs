@@ -3351,3 +3351,75 @@ fn false_colour_shows_the_stops_with_their_legend() {
     assert!(!harness.state().scene().false_colour);
     assert!(max_difference(&viewport_image(&mut harness), &picture) <= 1);
 }
+
+/// The BRDF lab in the window: the modes in their groups, the energy audit's warning for brass
+/// under normalized Phong (Kd 0.78 + Ks 0.99 in red at normal incidence), the albedo plot's
+/// values, the roughness "from n" until set, the four model panes, the physical lobe view.
+#[test]
+fn the_brdf_lab_audits_brass_and_compares_the_models() {
+    use lightbench::scene::{Material, Preset};
+    let mut harness = workbench(Scripted::default());
+    harness.get_by_label("Normalized Phong").click();
+    harness.run();
+    assert_eq!(harness.state().scene().shading, Shading::PhongNormalized);
+    harness.state_mut().scene_mut().objects[1].material = Material::preset(Preset::Brass);
+    harness.state_mut().view_mut().selected = Some(1);
+    harness.run();
+    let brass = Material::preset(Preset::Brass);
+    let total = brass.diffuse.x + brass.specular.x;
+    harness.get_by_label_contains(&format!(
+        "⚠ Sphere 2, Normalized Phong: reflects {total:.2} of the light arriving at 0° (red), {:.0}% more",
+        (total - 1.0) * 100.0
+    ));
+    // The albedo plot's own values for the models, the one shown marked.
+    harness.get_by_label_contains(&format!("(shown) Normalized Phong: {total:.2} at 0°"));
+    harness.get_by_label_contains("GGX: ");
+    // Roughness follows n until set; "From n" gives it back.
+    harness.get_by_label("from n");
+    harness.state_mut().scene_mut().objects[1]
+        .material
+        .roughness = Some(0.2);
+    harness.run();
+    harness.get_by_label("From n").click();
+    harness.run();
+    assert_eq!(harness.state().scene().objects[1].material.roughness, None);
+    // GGX with white Ks and no diffuse reflects no more than arrives.
+    {
+        let m = &mut harness.state_mut().scene_mut().objects[1].material;
+        m.diffuse = glam::Vec3::ZERO;
+        m.specular = glam::Vec3::ONE;
+    }
+    scroll_and_click(&mut harness, "GGX");
+    harness.run();
+    harness.get_by_label_contains("Sphere 2, GGX: reflects at most 0.");
+    // The four models on one material, one a pane.
+    scroll_and_click(&mut harness, "Compare panes");
+    harness.run();
+    scroll_and_click(&mut harness, "The models");
+    harness.run();
+    let shadings: Vec<Option<Shading>> = harness
+        .state()
+        .compare()
+        .panes
+        .iter()
+        .map(|p| p.get(lightbench::compare::SHADING))
+        .collect();
+    assert_eq!(
+        shadings,
+        lightbench::compare::MODELS.map(Some).to_vec(),
+        "the panes' modes"
+    );
+    assert_eq!(harness.state().view().pane_rects.len(), 4);
+    // One line for the panes: the one that reflects the most (normalized Blinn-Phong, a little
+    // over 1 at normal incidence).
+    harness.get_by_label_contains("C: ⚠ Sphere 2, Normalized Blinn-Phong: reflects 1.0");
+    // The lobe plot at an incidence: each pane's peak.
+    scroll_and_click(&mut harness, "At incidence");
+    harness.run();
+    harness.get_by_label_contains("D  GGX  n 27.9: peak");
+    assert_eq!(
+        harness.get_all_by_label_contains("(mirror 45°)").count(),
+        4,
+        "a peak for each pane"
+    );
+}

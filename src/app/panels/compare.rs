@@ -9,7 +9,7 @@ use super::widgets::{
     Hint, attenuation_row, exponent_controls, hex_field, preset_swatch, reflectance_values, vec3,
 };
 use crate::compare::{self, Arrangement, Compare};
-use crate::scene::{Material, Preset, Scene, Shading, Srgb, ToneMapping};
+use crate::scene::{Material, Preset, Scene, Shading, ShadingGroup, Srgb, ToneMapping};
 
 /// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
 /// and any light value of its own, colour-keyed to the pane.
@@ -66,6 +66,19 @@ pub fn compare_ui(ui: &mut Ui, compare: &mut Compare, scene: &Scene, selected: O
             ui.add_enabled_ui(compare.panes.len() > 2, |ui| {
                 ui.radio_value(&mut compare.arrangement, Arrangement::Grid, "2 × 2 grid")
             });
+        });
+        ui.horizontal(|ui| {
+            ui.label("Start from");
+            let n = base_material.shininess;
+            if ui
+                .button("The models")
+                .hint(ui, format!(
+                    "Four panes on one material (n {n}): Phong, normalized Phong, normalized Blinn-Phong and GGX (α from n, or the roughness)"
+                ))
+                .clicked()
+            {
+                compare.set_models(n);
+            }
         });
         // One row a pane: its exponent and shading, and a toggle for the rest of its values,
         // which open below the whole table, so no row moves when details open or close.
@@ -165,9 +178,12 @@ fn shading_choice(ui: &mut Ui, i: usize, shading: &mut Shading) {
         .width(SHADING_WIDTH)
         .truncate()
         .show_ui(ui, |ui| {
-            for &mode in Shading::ALL {
-                ui.selectable_value(shading, mode, mode.label())
-                    .hint(ui, mode.info().hover);
+            for &group in ShadingGroup::ALL {
+                ui.weak(group.label());
+                for mode in Shading::ALL.iter().filter(|m| m.info().group == group) {
+                    ui.selectable_value(shading, *mode, mode.label())
+                        .hint(ui, mode.info().hover);
+                }
             }
         })
         .response;

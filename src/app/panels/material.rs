@@ -4,7 +4,9 @@ use egui::{DragValue, Ui};
 
 use super::PanelAction;
 use super::widgets::{Hint, colour, exponent_row, number, preset_swatch, reflectance_values};
-use crate::scene::{Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, Scene, Shape, Surface};
+use crate::scene::{
+    Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, ROUGHNESS_RANGE, Scene, Shape, Surface,
+};
 
 /// With no object selected: the shininess of every object at once (the course's one exponent).
 fn every_object_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
@@ -207,5 +209,42 @@ pub fn material_ui(
     .on_disabled_hover_text(
         "Compare mode: each pane has its own exponent for this object (Compare panel)",
     );
+    roughness_row(ui, m);
     action
+}
+
+/// GGX's α: a slider that shows the one n stands for ("from n") until it is moved, and a
+/// button that gives it back to n.
+fn roughness_row(ui: &mut Ui, m: &mut Material) {
+    ui.horizontal(|ui| {
+        let label = ui.label("Roughness α").hint(
+            ui,
+            "GGX's microfacet width α: 0.01 a near mirror, 1 matte. Until set it follows the shininess, α = √(2/(n + 2)), so one material drives every model",
+        );
+        let mut alpha = m.alpha();
+        // Shown to 3 decimals by a formatter: a slider with fixed decimals rounds the value
+        // itself, and would set a roughness nobody asked for.
+        let moved = ui
+            .add(
+                egui::Slider::new(&mut alpha, ROUGHNESS_RANGE)
+                    .logarithmic(true)
+                    .custom_formatter(|v, _| format!("{v:.3}")),
+            )
+            .labelled_by(label.id)
+            .changed();
+        if moved && alpha != m.alpha() {
+            m.roughness = Some(alpha);
+        }
+        if m.roughness.is_some() {
+            if ui
+                .small_button("From n")
+                .hint(ui, "Take α from the shininess again")
+                .clicked()
+            {
+                m.roughness = None;
+            }
+        } else {
+            ui.weak("from n");
+        }
+    });
 }

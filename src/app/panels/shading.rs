@@ -3,23 +3,29 @@
 use egui::Ui;
 
 use super::widgets::{Hint, slider_row};
-use crate::scene::{ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Scene, Shading, ToneMapping};
+use crate::scene::{
+    ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Scene, Shading, ShadingGroup, ToneMapping,
+};
 
 /// Shading mode, colour space, normal source, MSAA. With `per_pane` (compare mode) the mode is
 /// each pane's and these are shown disabled.
 pub fn shading_ui(ui: &mut Ui, scene: &mut Scene, msaa: &mut u32, per_pane: bool) {
     ui.add_enabled_ui(!per_pane, |ui| {
-        egui::Grid::new("shading modes")
-            .num_columns(3)
-            .show(ui, |ui| {
-                for (i, &mode) in Shading::ALL.iter().enumerate() {
-                    ui.radio_value(&mut scene.shading, mode, mode.label())
-                        .hint(ui, mode.info().hover);
-                    if i % 3 == 2 {
-                        ui.end_row();
+        for &group in ShadingGroup::ALL {
+            ui.weak(group.label());
+            egui::Grid::new(("shading modes", group.label()))
+                .num_columns(3)
+                .show(ui, |ui| {
+                    let modes = Shading::ALL.iter().filter(|m| m.info().group == group);
+                    for (i, &mode) in modes.enumerate() {
+                        ui.radio_value(&mut scene.shading, mode, mode.label())
+                            .hint(ui, mode.info().hover);
+                        if i % 3 == 2 {
+                            ui.end_row();
+                        }
                     }
-                }
-            });
+                });
+        }
     })
     .response
     .on_disabled_hover_text("Compare mode: each pane has its own shading mode (Compare panel)");
