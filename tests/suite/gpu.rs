@@ -1195,3 +1195,49 @@ fn the_radiance_target_holds_the_cpu_formulas_value_unclamped() {
     }
     assert!(past_one > 1000, "{past_one} pixels past 1");
 }
+
+/// GGX with a roughness of its own (from a near mirror to matte), and the normalized modes and
+/// GGX on presets whose Ks is coloured or dim, per pixel the CPU formula's, in both colour
+/// spaces (every mode with α from n is in the tests above).
+#[test]
+fn a_set_roughness_and_presets_under_the_new_models_match_the_cpu_formula() {
+    use lightbench::scene::Preset;
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let texel = [0x80, 0xc0, 0x40];
+    let mut scene = test_scene(uniform_texture(dir.path(), texel));
+    let (width, height) = (160, 120);
+    let view = cpu_view(&scene, width, height);
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut check = |scene: &Scene, what: String| {
+        let image = renderer
+            .render_image(scene, dir.path(), width, height, 1)
+            .unwrap();
+        let compared = compare(scene, &view, texel, &image);
+        assert!(compared > 6000, "{what}: only {compared} pixels compared");
+    };
+    scene.shading = Shading::Ggx;
+    for space in [ColorSpace::Linear, ColorSpace::Gamma] {
+        scene.color_space = space;
+        for roughness in [0.03, 0.15, 0.6, 1.0] {
+            for object in &mut scene.objects {
+                object.material.roughness = Some(roughness);
+            }
+            check(&scene, format!("GGX α {roughness} {space:?}"));
+        }
+    }
+    scene.color_space = ColorSpace::Linear;
+    for preset in [Preset::Brass, Preset::Obsidian, Preset::RedPlastic] {
+        for object in &mut scene.objects {
+            object.material.apply(preset);
+        }
+        for mode in [
+            Shading::PhongNormalized,
+            Shading::BlinnPhongNormalized,
+            Shading::Ggx,
+        ] {
+            scene.shading = mode;
+            check(&scene, format!("{preset:?} {mode:?}"));
+        }
+    }
+}
