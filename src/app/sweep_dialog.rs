@@ -7,9 +7,13 @@ use crate::scene::Scene;
 use crate::sweep::{SweepSpec, Vary};
 
 /// Fields people sweep most, with values to start from.
-const COMMON: [(&str, &str); 13] = [
+const COMMON: [(&str, &str); 14] = [
     ("exponent", "1,4,16,64,256"),
-    ("shading", "phong,blinn_phong,gouraud,flat"),
+    // The course's Phong beside its normalized forms and GGX.
+    (
+        "shading",
+        "phong,phong_normalized,blinn_phong_normalized,ggx",
+    ),
     ("color_space", "linear,gamma"),
     ("normals", "finite_difference,analytic"),
     ("light.ambient", "#202020,#646464,#a0a0a0"),
@@ -20,6 +24,7 @@ const COMMON: [(&str, &str); 13] = [
     ("camera.fov_y_deg", "30,45,60"),
     ("objects.1.material.preset", "brass,gold,chrome,ruby,jade"),
     ("objects.1.material.shininess", "5,20,80,320"),
+    ("objects.1.material.roughness", "0.05,0.15,0.4,1"),
     ("lights.0.on", "true,false"),
 ];
 

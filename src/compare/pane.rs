@@ -23,6 +23,8 @@ pub const SHININESS: &str = "material.shininess";
 pub const KA: &str = "material.ambient";
 pub const KD: &str = "material.diffuse";
 pub const KS: &str = "material.specular";
+/// GGX's α (None: the compared material's own, or from n).
+pub const ROUGHNESS: &str = "material.roughness";
 /// Ka, Kd, Ks and n from a preset of the classic table, C kept; applied before the pane's own
 /// Ka, Kd, Ks and n, which go over it.
 pub const PRESET: &str = "material.preset";
@@ -169,6 +171,9 @@ impl Pane {
         if let Some(preset) = self.get::<Preset>(PRESET) {
             label += &format!("  {}", preset.label());
         }
+        if let Some(alpha) = self.get::<f32>(ROUGHNESS) {
+            label += &format!("  α {}", trim_number(alpha));
+        }
         if let Some(tone) = self.get::<ToneMapping>(TONE_MAPPING) {
             label += &format!("  {}", tone.label());
         }
@@ -213,11 +218,12 @@ impl Pane {
             );
         }
         // Any other field, as the scene file writes it.
-        const SAID: [&str; 15] = [
+        const SAID: [&str; 16] = [
             FALSE_COLOUR,
             SHADING,
             SHININESS,
             PRESET,
+            ROUGHNESS,
             TONE_MAPPING,
             EXPOSURE,
             LIGHT_INTENSITY,

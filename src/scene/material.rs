@@ -78,6 +78,8 @@ pub struct MaterialOver {
     pub specular: Option<Vec3>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shininess: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness: Option<f32>,
 }
 
 impl MaterialOver {
@@ -91,6 +93,7 @@ impl MaterialOver {
         material.diffuse = self.diffuse.unwrap_or(material.diffuse);
         material.specular = self.specular.unwrap_or(material.specular);
         material.shininess = self.shininess.unwrap_or(material.shininess);
+        material.roughness = self.roughness.or(material.roughness);
         material
     }
 }

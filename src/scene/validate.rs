@@ -213,18 +213,7 @@ impl Object {
         }
         reflectances(&format!("{at}.material"), m.ambient, m.diffuse, m.specular)?;
         positive(&format!("{at}.material.shininess"), m.shininess)?;
-        if let Some(alpha) = m.roughness
-            && !ROUGHNESS_RANGE.contains(&alpha)
-        {
-            return Err(SceneError::invalid(
-                format!("{at}.material.roughness"),
-                format!(
-                    "must be between {} and {} (GGX's α; leave it out to take it from the shininess), got {alpha}",
-                    ROUGHNESS_RANGE.start(),
-                    ROUGHNESS_RANGE.end()
-                ),
-            ));
-        }
+        roughness(&format!("{at}.material.roughness"), m.roughness)?;
         if let Some(mesh) = self.shape.mesh_file() {
             let over = &mesh.over;
             let at = format!("{at}.material.over");
@@ -238,6 +227,7 @@ impl Object {
             if let Some(n) = over.shininess {
                 positive(&format!("{at}.shininess"), n)?;
             }
+            roughness(&format!("{at}.roughness"), over.roughness)?;
         }
         if !m
             .uv_scale
@@ -338,6 +328,21 @@ fn finite_vec(field: &str, v: Vec3) -> Result<(), SceneError> {
             field,
             format!("must be finite, got {:?}", v.to_array()),
         ))
+    }
+}
+
+/// GGX's α, where one is given: within [`ROUGHNESS_RANGE`].
+fn roughness(field: &str, alpha: Option<f32>) -> Result<(), SceneError> {
+    match alpha {
+        Some(alpha) if !ROUGHNESS_RANGE.contains(&alpha) => Err(SceneError::invalid(
+            field,
+            format!(
+                "must be between {} and {} (GGX's α; leave it out to take it from the shininess), got {alpha}",
+                ROUGHNESS_RANGE.start(),
+                ROUGHNESS_RANGE.end()
+            ),
+        )),
+        _ => Ok(()),
     }
 }
 

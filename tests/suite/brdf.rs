@@ -489,3 +489,67 @@ fn shading_and_roughness_are_fields_a_sweep_varies() {
         );
     }
 }
+
+/// The inspector takes a GGX pixel apart with D, Vis and F, and predicts what the GPU drew.
+#[test]
+fn the_inspector_shows_ggx_terms_and_predicts_the_gpu() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("ggx.json"),
+        r##"{"shading": "ggx", "objects": [{"kind": "sphere", "material": {"color": "#c06040", "specular": [0.5, 0.5, 0.5], "roughness": 0.4}}]}"##,
+    )
+    .unwrap();
+    let out = crate::common::lightbench(
+        &[
+            "inspect", "--scene", "ggx.json", "--size", "160x90", "--pixel", "88,40",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let light = &json["lights"][0];
+    assert_eq!(light["mirror_name"], "H");
+    let g = &light["microfacet"];
+    assert!(
+        g["d"].as_f64().unwrap() > 0.0 && g["vis"].as_f64().unwrap() > 0.0,
+        "{g}"
+    );
+    // F at least F0 = Ks.
+    assert!(g["f"][0].as_f64().unwrap() >= 0.5, "{g}");
+    let difference = json["difference"].as_u64().unwrap();
+    assert!(difference <= 1, "{json}");
+    assert!(json["specular"][0].as_f64().unwrap() > 0.01, "{json}");
+}
+
+/// A compare pane may set the compared object's roughness: the pane's scene has it, its label
+/// says it, and a mesh drawn with its file's materials takes it over them.
+#[test]
+fn a_pane_sets_the_compared_objects_roughness() {
+    use lightbench::compare::{Pane, ROUGHNESS};
+    use lightbench::scene::{Scene, Shading};
+    let scene = Scene::default();
+    let pane = Pane::new(20.0, Shading::Ggx).with(ROUGHNESS, 0.1);
+    let shown = pane.scene(&scene, Some(1)).unwrap();
+    assert_eq!(shown.objects[1].material.roughness, Some(0.1));
+    assert_eq!(shown.objects[0].material.roughness, None);
+    assert_eq!(pane.label(3), "D  GGX  n 20  α 0.1");
+    // Out of range: the scene's own check, naming the field.
+    let e = Pane::new(20.0, Shading::Ggx)
+        .with(ROUGHNESS, 0.0)
+        .scene(&scene, Some(1))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("roughness") && e.contains("between 0.01 and 1"),
+        "{e}"
+    );
+    // Over a mesh's own materials.
+    let over: lightbench::scene::MaterialOver =
+        serde_json::from_str(r#"{"roughness": 0.25}"#).unwrap();
+    let m = over.over(lightbench::scene::Material::default());
+    assert_eq!(m.roughness, Some(0.25));
+}

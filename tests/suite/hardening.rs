@@ -675,7 +675,10 @@ fn the_window_opens_a_file_given_alone_a_scene_or_a_capture() {
     assert_error(&out, &["objects[0].material.texture", "wood.png"]);
     // Neither a command nor a file.
     let out = lightbench(&["rendr"], dir.path());
-    assert_error(&out, &["rendr is not a command (render, sweep, inspect)"]);
+    assert_error(
+        &out,
+        &["rendr is not a command (render, sweep, inspect, albedo)"],
+    );
     let out = lightbench(&["s.json", "--scene", "t.json"], dir.path());
     assert_error(&out, &["--scene"]);
 }

@@ -3413,10 +3413,22 @@ fn the_brdf_lab_audits_brass_and_compares_the_models() {
     // One line for the panes: the one that reflects the most (normalized Blinn-Phong, a little
     // over 1 at normal incidence).
     harness.get_by_label_contains("C: ⚠ Sphere 2, Normalized Blinn-Phong: reflects 1.0");
+    // Pane D's own roughness: it starts from the one n stands for.
+    scroll_and_click(&mut harness, "D details");
+    harness.run();
+    scroll_and_click(&mut harness, "D own roughness α");
+    harness.run();
+    let alpha: Option<f32> = harness.state().compare().panes[3].get(lightbench::compare::ROUGHNESS);
+    let expected = lightbench::scene::alpha_from_shininess(brass.shininess);
+    assert!(
+        alpha.is_some_and(|a| (a - expected).abs() < 1e-6),
+        "{alpha:?}"
+    );
+    harness.get_by_label("D roughness α");
     // The lobe plot at an incidence: each pane's peak.
     scroll_and_click(&mut harness, "At incidence");
     harness.run();
-    harness.get_by_label_contains("D  GGX  n 27.9: peak");
+    harness.get_by_label_contains("D  GGX  n 27.9  α 0.26: peak");
     assert_eq!(
         harness.get_all_by_label_contains("(mirror 45°)").count(),
         4,

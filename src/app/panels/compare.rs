@@ -9,7 +9,9 @@ use super::widgets::{
     Hint, attenuation_row, exponent_controls, hex_field, preset_swatch, reflectance_values, vec3,
 };
 use crate::compare::{self, Arrangement, Compare};
-use crate::scene::{Material, Preset, Scene, Shading, ShadingGroup, Srgb, ToneMapping};
+use crate::scene::{
+    Material, Preset, ROUGHNESS_RANGE, Scene, Shading, ShadingGroup, Srgb, ToneMapping,
+};
 
 /// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
 /// and any light value of its own, colour-keyed to the pane.
@@ -256,6 +258,20 @@ fn pane_details(
             }
         });
     }
+    ui.horizontal(|ui| {
+        let hint = "This pane's own GGX roughness α for the compared object";
+        let label = format!("{name} own roughness α");
+        // The shared value: the material's own, or the one the pane's n stands for.
+        let shared = base
+            .roughness
+            .unwrap_or_else(|| crate::scene::alpha_from_shininess(pane.exponent));
+        if let Some(alpha) = own(ui, label, hint, &mut pane.roughness, shared) {
+            let slider = egui::Slider::new(alpha, ROUGHNESS_RANGE)
+                .logarithmic(true)
+                .custom_formatter(|v, _| format!("{v:.3}"));
+            named(&ui.add(slider), format!("{name} roughness α"));
+        }
+    });
     ui.horizontal_wrapped(|ui| {
         for (what, value, shared) in [
             ("La", &mut pane.ambient, light.ambient),
@@ -344,6 +360,7 @@ struct PaneFields {
     ka: Option<Vec3>,
     kd: Option<Vec3>,
     ks: Option<Vec3>,
+    roughness: Option<f32>,
     ambient: Option<Srgb>,
     diffuse: Option<Srgb>,
     specular: Option<Srgb>,
@@ -368,6 +385,7 @@ impl PaneFields {
             ka: pane.get(compare::KA),
             kd: pane.get(compare::KD),
             ks: pane.get(compare::KS),
+            roughness: pane.get(compare::ROUGHNESS),
             ambient: pane.get(compare::LA),
             diffuse: pane.get(compare::LD),
             specular: pane.get(compare::LS),
@@ -387,6 +405,7 @@ impl PaneFields {
             self.ka.is_some(),
             self.kd.is_some(),
             self.ks.is_some(),
+            self.roughness.is_some(),
             self.ambient.is_some(),
             self.diffuse.is_some(),
             self.specular.is_some(),
@@ -410,6 +429,7 @@ impl PaneFields {
         pane.set(compare::KA, self.ka);
         pane.set(compare::KD, self.kd);
         pane.set(compare::KS, self.ks);
+        pane.set(compare::ROUGHNESS, self.roughness);
         pane.set(compare::LA, self.ambient);
         pane.set(compare::LD, self.diffuse);
         pane.set(compare::LS, self.specular);
