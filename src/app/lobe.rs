@@ -177,6 +177,12 @@ impl Curve {
     }
 }
 
+/// An exponent as the legend shows it: at most two decimals (a preset's n 27.897436 is 27.9).
+fn short(n: f32) -> String {
+    let text = format!("{n:.2}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 /// A term's value as the plot's readout prints it: 0.123, 12.3, 1234.
 fn number(v: f32) -> String {
     match v {
@@ -231,8 +237,8 @@ pub fn curves(
             format!(" ({} {})", object.shape.kind().label(), index + 1)
         };
         vec![Curve::of(
-            format!("n {n}"),
-            format!("{}  n {n}{of}", scene.shading.label()),
+            format!("n {}", short(n)),
+            format!("{}  n {}{of}", scene.shading.label(), short(n)),
             Color32::from_rgb(255, 220, 80),
             &object.material,
             scene.shading,
