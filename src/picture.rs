@@ -1,13 +1,17 @@
 //! Pictures: what a picture file lightbench writes is, and making one. The metadata every PNG
-//! (and EXR) carries (the scene, the capture settings, and a compare picture's panes or a
-//! sheet's sweep as plain data), PNG with metadata in and out (EXR in `exr.rs`), previews, and
-//! "make this picture and write it to this path" for a capture, a compare picture and a sweep
-//! sheet. The command line and the gallery both call it; `capture`, `compare` and `sweep` make
+//! and EXR carries (`metadata.rs`), PNG with metadata in and out (`png.rs`), EXR
+//! (`openexr.rs`), previews (`preview.rs`), and here "make this picture and write it to this
+//! path" for a capture, a compare picture and a sweep sheet, and reading a picture's metadata
+//! whichever format it is. The command line and the gallery both call it; `capture`, `compare` and `sweep` make
 //! pixels and know nothing of files.
 
+mod metadata;
 mod openexr;
+mod png;
 mod preview;
 
+pub use self::png::{png_bytes, preview_from_file};
+pub use metadata::{METADATA_KEYWORD, Metadata, PictureError, PngError};
 pub use preview::{PREVIEW_SIDE, Preview, preview_of};
 
 use std::io::Write;
@@ -15,143 +19,16 @@ use std::path::Path;
 use std::sync::Arc;
 
 use image::RgbaImage;
-use serde::{Deserialize, Serialize};
 
-use crate::capture::{self, CaptureError, CaptureSettings, CaptureTimes, Control};
+use self::png::{png_metadata_text, png_writer};
+use crate::capture::{self, CaptureSettings, CaptureTimes, Control};
 use crate::compare::Compare;
 use crate::limits::{self, MAX_METADATA_BYTES};
 use crate::output::{ExrFloat, ImageFormat, OutputError};
 use crate::render::{GpuCache, Renderer};
-use crate::scene::{Scene, SceneError};
-use crate::sweep::{SweepError, SweepSpec, SweepTimes};
-
-/// The PNG text chunk (iTXt) keyword, and the EXR header's string attribute, that holds a
-/// picture's [`Metadata`].
-pub const METADATA_KEYWORD: &str = "lightbench";
-
-/// What a picture's PNG carries: enough to make it again.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Metadata {
-    pub lightbench_version: String,
-    pub capture: CaptureSettings,
-    pub scene: Scene,
-    /// A contact sheet's sweep; its cells render with `capture`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sweep: Option<SweepSpec>,
-    /// A picture of compare mode's panes.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub compare: Option<Compare>,
-    /// The scene shader, where it was not the built-in one (the shader lab): `--from` draws
-    /// with it again.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shader: Option<crate::render::shaders::CustomShader>,
-}
-
-impl Metadata {
-    /// A capture of `scene` with `settings`; texture paths made absolute, so `--from` finds
-    /// them from anywhere.
-    pub fn of_capture(scene: &Scene, base_dir: &Path, settings: &CaptureSettings) -> Metadata {
-        Metadata {
-            lightbench_version: env!("CARGO_PKG_VERSION").to_string(),
-            capture: settings.clone(),
-            scene: scene.with_file_paths(base_dir, None),
-            sweep: None,
-            compare: None,
-            shader: None,
-        }
-    }
-
-    /// A picture of compare mode's panes.
-    pub fn of_compare(
-        scene: &Scene,
-        base_dir: &Path,
-        compare: &Compare,
-        settings: &CaptureSettings,
-    ) -> Metadata {
-        Metadata {
-            compare: Some(compare.clone()),
-            ..Metadata::of_capture(scene, base_dir, settings)
-        }
-    }
-
-    /// A contact sheet: the base scene, the cells' settings and the spec.
-    pub fn of_sweep(scene: &Scene, base_dir: &Path, spec: &SweepSpec) -> Metadata {
-        Metadata {
-            sweep: Some(spec.clone()),
-            ..Metadata::of_capture(scene, base_dir, &spec.cell_settings())
-        }
-    }
-
-    /// What the picture shows, in a few words: "1280x720, no supersampling, opaque".
-    pub fn describe(&self) -> String {
-        let c = &self.capture;
-        if let Some(spec) = &self.sweep {
-            return format!(
-                "a sweep of {} cells of {}x{}",
-                spec.columns() * spec.rows(),
-                spec.cell[0],
-                spec.cell[1]
-            );
-        }
-        if let Some(compare) = &self.compare {
-            return format!("{} panes in {}x{}", compare.panes.len(), c.width, c.height);
-        }
-        let supersample = if c.supersample == 1 {
-            "no supersampling".to_string()
-        } else {
-            format!("supersample {0}×{0}", c.supersample)
-        };
-        format!(
-            "{}x{}, {supersample}, {}",
-            c.width,
-            c.height,
-            if c.transparent {
-                "transparent"
-            } else {
-                "opaque"
-            }
-        )
-    }
-}
-
-/// Why a picture was not made, read or written. A cancel is its own variant.
-#[derive(Debug, thiserror::Error)]
-pub enum PictureError {
-    #[error("cancelled")]
-    Cancelled,
-    #[error(transparent)]
-    Capture(CaptureError),
-    #[error(transparent)]
-    Sweep(SweepError),
-    #[error(transparent)]
-    Output(#[from] OutputError),
-    #[error(transparent)]
-    TooLarge(#[from] limits::TooLargeForMemory),
-    #[error(transparent)]
-    Metadata(#[from] PngError),
-    /// A picture file that cannot be used: the path, and why.
-    #[error("{path}: {message}")]
-    File { path: String, message: String },
-}
-
-impl From<CaptureError> for PictureError {
-    fn from(e: CaptureError) -> PictureError {
-        match e {
-            CaptureError::Cancelled => PictureError::Cancelled,
-            other => PictureError::Capture(other),
-        }
-    }
-}
-
-impl From<SweepError> for PictureError {
-    fn from(e: SweepError) -> PictureError {
-        match e {
-            SweepError::Capture(CaptureError::Cancelled) => PictureError::Cancelled,
-            other => PictureError::Sweep(other),
-        }
-    }
-}
+use crate::scene::Scene;
+use crate::sweep::{SweepSpec, SweepTimes};
+use metadata::{metadata_json, metadata_of};
 
 /// Renders a capture straight into a file: a PNG or an EXR streamed band by band with the
 /// metadata embedded (memory stays at one band of tiles), or a JPEG. Written whole or not at
@@ -477,77 +354,6 @@ pub fn check_jpeg_size(width: u32, height: u32) -> Result<(), limits::TooLargeFo
     )
 }
 
-/// A PNG writer for an RGBA image of `width`×`height` whose header carries `metadata`.
-fn png_writer<W: Write>(
-    out: W,
-    width: u32,
-    height: u32,
-    metadata: &Metadata,
-) -> Result<png::Writer<W>, PngError> {
-    let mut encoder = png::Encoder::new(out, width, height);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(png::Compression::Fast);
-    encoder.add_itxt_chunk(METADATA_KEYWORD.to_string(), metadata_json(metadata)?)?;
-    Ok(encoder.write_header()?)
-}
-
-/// `metadata` as the JSON a picture carries: what lightbench writes, it reads back, so the
-/// reader's limit is the writer's.
-fn metadata_json(metadata: &Metadata) -> Result<String, PngError> {
-    let json = serde_json::to_string(metadata).expect("metadata serialises");
-    if json.len() > MAX_METADATA_BYTES {
-        return Err(PngError::MetadataTooLarge { bytes: json.len() });
-    }
-    Ok(json)
-}
-
-/// Why a picture's PNG (or EXR) cannot be made.
-#[derive(Debug, thiserror::Error)]
-pub enum PngError {
-    #[error(
-        "the scene is too large to embed in the picture ({:.1} MiB of metadata, at most {} MiB)",
-        *.bytes as f64 / (1 << 20) as f64,
-        MAX_METADATA_BYTES >> 20
-    )]
-    MetadataTooLarge { bytes: usize },
-    #[error("{0}")]
-    Png(#[from] png::EncodingError),
-}
-
-/// A finished picture as PNG bytes, with its metadata.
-pub fn png_bytes(image: &RgbaImage, metadata: &Metadata) -> Result<Vec<u8>, PngError> {
-    let mut bytes = Vec::new();
-    let mut writer = png_writer(&mut bytes, image.width(), image.height(), metadata)?;
-    writer.write_image_data(image.as_raw())?;
-    writer.finish()?;
-    Ok(bytes)
-}
-
-/// A preview of a capture's PNG (RGBA, 8 bits), fitted in `max`×`max`, read a row at a time.
-pub fn preview_from_file(path: &Path, max: u32) -> Result<RgbaImage, PictureError> {
-    let error = |message: String| PictureError::File {
-        path: path.display().to_string(),
-        message,
-    };
-    let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
-    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
-        .read_info()
-        .map_err(|e| error(format!("not a readable PNG ({e})")))?;
-    let info = reader.info();
-    if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
-        return Err(error("not an RGBA capture".into()));
-    }
-    let mut preview = Preview::new(info.width, info.height, max);
-    while let Some(row) = reader
-        .next_row()
-        .map_err(|e| error(format!("the PNG is truncated or damaged ({e})")))?
-    {
-        preview.push(row.data());
-    }
-    Ok(preview.image)
-}
-
 /// Reads the metadata a capture carries. A PNG without it, a truncated file or an oversized
 /// chunk is an error that says so.
 pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
@@ -588,93 +394,4 @@ pub fn metadata_from(
         png_metadata_text(reader, name)?
     };
     metadata_of(&text, name)
-}
-
-/// The text of a PNG's metadata chunk, the whole file read through.
-fn png_metadata_text(
-    reader: impl std::io::BufRead + std::io::Seek,
-    name: &str,
-) -> Result<String, PictureError> {
-    let error = |message: String| PictureError::File {
-        path: name.to_string(),
-        message,
-    };
-    // The decoder holds a text chunk more than once while it reads it; the text's own size is
-    // checked against the limit below, with a message that states it.
-    let mut decoder = png::Decoder::new_with_limits(
-        reader,
-        png::Limits {
-            bytes: 3 * MAX_METADATA_BYTES + (1 << 20),
-        },
-    );
-    decoder.set_ignore_text_chunk(false);
-    let too_large = || {
-        error(format!(
-            "its metadata is larger than {} MiB",
-            MAX_METADATA_BYTES >> 20
-        ))
-    };
-    let mut reader = decoder.read_info().map_err(|e| match e {
-        png::DecodingError::LimitsExceeded => too_large(),
-        other => error(format!("not a readable PNG ({other})")),
-    })?;
-    let chunk = reader
-        .info()
-        .utf8_text
-        .iter()
-        .find(|c| c.keyword == METADATA_KEYWORD)
-        .cloned();
-    // The image data must be whole too: read it through, a row at a time.
-    loop {
-        match reader.next_row() {
-            Ok(Some(_)) => {}
-            Ok(None) => break,
-            Err(e) => return Err(error(format!("the PNG is truncated or damaged ({e})"))),
-        }
-    }
-    let mut chunk = chunk.ok_or_else(|| {
-        error("not a lightbench capture: it carries no lightbench metadata".into())
-    })?;
-    // A compressed chunk is inflated with a cap: a small file must not take gigabytes.
-    chunk
-        .decompress_text_with_limit(MAX_METADATA_BYTES)
-        .map_err(|e| match e {
-            // png names running out of its cap only in the message ("Out of decompression
-            // space"): its error kinds are private.
-            png::DecodingError::Format(_) if e.to_string().contains("space") => too_large(),
-            other => error(format!("unreadable metadata ({other})")),
-        })?;
-    let text = chunk
-        .get_text()
-        .map_err(|e| error(format!("unreadable metadata ({e})")))?;
-    if text.len() > MAX_METADATA_BYTES {
-        return Err(too_large());
-    }
-    Ok(text)
-}
-
-/// A picture's metadata from its JSON `text`, checked as what a person types is.
-fn metadata_of(text: &str, name: &str) -> Result<Metadata, PictureError> {
-    let error = |message: String| PictureError::File {
-        path: name.to_string(),
-        message,
-    };
-    let metadata: Metadata = serde_json::from_str(text)
-        .map_err(|e| error(format!("malformed lightbench metadata: {e}")))?;
-    metadata
-        .scene
-        .validate()
-        .map_err(|e: SceneError| error(format!("its scene is invalid: {e}")))?;
-    // What a picture says passes the same checks as what a person types.
-    metadata.capture.check().map_err(|e| error(e.to_string()))?;
-    if let Some(spec) = &metadata.sweep {
-        spec.check_against(&metadata.scene)
-            .map_err(|e| error(format!("its sweep is invalid: {e}")))?;
-    }
-    if let Some(compare) = &metadata.compare {
-        compare
-            .check(&metadata.scene)
-            .map_err(|e| error(format!("its compare panes are invalid: {e}")))?;
-    }
-    Ok(metadata)
 }
