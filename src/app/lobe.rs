@@ -183,6 +183,16 @@ fn short(n: f32) -> String {
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
+/// 1, 2 or 5 times a power of ten, at least `x`: a step for an axis's marks.
+fn nice_step(x: f64) -> f64 {
+    let power = 10f64.powf(x.max(1e-9).log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * power)
+        .find(|&s| s >= x)
+        .unwrap_or(10.0 * power)
+}
+
 /// A term's value as the plot's readout prints it: 0.123, 12.3, 1234.
 fn number(v: f32) -> String {
     match v {
@@ -377,6 +387,8 @@ fn at_incidence_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, s: &mu
     let mut plot = Plot::new("specular lobe at incidence")
         .height(170.0)
         .legend(Legend::default())
+        .default_x_bounds(-90.0, 90.0)
+        .default_y_bounds(y_min, y_max)
         .allow_zoom(false)
         .allow_drag(false)
         .allow_scroll(false)
@@ -388,6 +400,13 @@ fn at_incidence_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, s: &mu
         plot = plot
             .y_grid_spacer(egui_plot::uniform_grid_spacer(|_| [1.0, 1.0, 1.0]))
             .y_axis_formatter(|mark, _| format!("1e{:.0}", mark.value));
+    } else {
+        // Four or five labelled marks whatever the peak (the default's powers of ten label
+        // only 0 under a peak of 8).
+        let step = nice_step(y_max / 5.0);
+        plot = plot.y_grid_spacer(egui_plot::uniform_grid_spacer(move |_| {
+            [step / 5.0, step, step * 5.0]
+        }));
     }
     let response = plot
         .x_axis_label("outgoing angle from N (°; + the mirror's side)")
