@@ -304,16 +304,15 @@ fn specular(mode: u32, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, n_dot_l: f32) -
     let shininess = object.specular_shininess.w;
     switch mode {
         case MODE_BLINN_PHONG: {
-            let c = dot(n, normalize(l + v));
-            return vec4(ks, select(0.0, pow(c, shininess), c > 0.0));
+            return vec4(ks, power(dot(n, normalize(l + v)), shininess));
         }
         case MODE_PHONG_NORMALIZED: {
             let c = dot(2.0 * n_dot_l * n - l, v);
-            return vec4(ks, (shininess + 2.0) * 0.5 * select(0.0, pow(c, shininess), c > 0.0) * n_dot_l);
+            return vec4(ks, (shininess + 2.0) * 0.5 * power(c, shininess) * n_dot_l);
         }
         case MODE_BLINN_PHONG_NORMALIZED: {
             let c = dot(n, normalize(l + v));
-            return vec4(ks, (shininess + 8.0) * 0.125 * select(0.0, pow(c, shininess), c > 0.0) * n_dot_l);
+            return vec4(ks, (shininess + 8.0) * 0.125 * power(c, shininess) * n_dot_l);
         }
         case MODE_GGX: {
             let h = normalize(l + v);
@@ -332,11 +331,14 @@ fn specular(mode: u32, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, n_dot_l: f32) -
             return vec4(select(vec3(0.0), f, seen), select(0.0, PI * d * vis * n_dot_l, seen));
         }
         default: {
-            let r = 2.0 * n_dot_l * n - l;
-            let c = dot(r, v);
-            return vec4(ks, select(0.0, pow(c, shininess), c > 0.0));
+            return vec4(ks, power(dot(2.0 * n_dot_l * n - l, v), shininess));
         }
     }
+}
+
+// The Phong models' cosine raised to n, 0 where the cosine is not positive.
+fn power(cosine: f32, n: f32) -> f32 {
+    return select(0.0, pow(cosine, n), cosine > 0.0);
 }
 
 // Every light's terms, summed; the surface colour multiplies in afterwards. Keep in sync with

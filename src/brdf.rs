@@ -67,6 +67,17 @@ impl SpecularDetail {
     }
 }
 
+/// R = 2(N·L)N − L, the light mirrored about the normal: the one place the reflection is
+/// written in Rust.
+pub fn reflect(n: Vec3, l: Vec3) -> Vec3 {
+    2.0 * n.dot(l) * n - l
+}
+
+/// H = normalize(L + V), halfway between the light and the eye.
+pub fn half_vector(l: Vec3, v: Vec3) -> Vec3 {
+    (l + v).normalize()
+}
+
 /// GGX's distribution of microfacet normals at `n_dot_h` for width `alpha`:
 /// α²/(π((N·H)²(α² − 1) + 1)²). Over the hemisphere ∫ D (N·H) dω = 1.
 pub fn ggx_distribution(alpha: f32, n_dot_h: f32) -> f32 {
@@ -101,8 +112,8 @@ pub fn specular(lobe: &Lobe, ks: Vec3, n: Vec3, l: Vec3, v: Vec3) -> SpecularDet
         tint: ks,
         microfacet: None,
     };
-    let r = 2.0 * n_dot_l * n - l;
-    let h = (l + v).normalize();
+    let r = reflect(n, l);
+    let h = half_vector(l, v);
     let detail = match lobe.model {
         SpecularModel::Phong => {
             let c = r.dot(v);
@@ -152,17 +163,6 @@ pub fn specular(lobe: &Lobe, ks: Vec3, n: Vec3, l: Vec3, v: Vec3) -> SpecularDet
     }
 }
 
-/// Whether the model's term falls with N·L: the course's two do not, so their albedo grows
-/// without bound toward grazing incidence (it is infinite at 90°).
-pub const fn falls_with_n_dot_l(model: SpecularModel) -> bool {
-    match model {
-        SpecularModel::Phong | SpecularModel::BlinnPhong => false,
-        SpecularModel::PhongNormalized
-        | SpecularModel::BlinnPhongNormalized
-        | SpecularModel::Ggx => true,
-    }
-}
-
 /// The quadrature's steps: over the warped cosine, and over half a turn of φ (the integrand is
 /// symmetric about the plane of incidence). Within a Monte Carlo estimate's error bars for
 /// every model (tests/suite/brdf.rs), and a curve of 46 angles in about a millisecond.
@@ -182,7 +182,7 @@ const GRAZING_DEG: f32 = 89.99;
 /// a broad one: for the R·V models over cos^(n+1) of the angle from R, for the N·H models
 /// over cos^(n+1) of the angle from N to H, for GGX over D's own distribution of H.
 pub fn albedo(lobe: &Lobe, ks: Vec3, incidence_deg: f32) -> Option<Vec3> {
-    if incidence_deg >= 90.0 && !falls_with_n_dot_l(lobe.model) {
+    if incidence_deg >= 90.0 && !lobe.model.falls_with_n_dot_l() {
         return None;
     }
     let theta = incidence_deg.clamp(0.0, GRAZING_DEG).to_radians();
@@ -255,8 +255,8 @@ pub fn albedo_curve(lobe: &Lobe, ks: Vec3, angles: &[f32]) -> Vec<Option<Vec3>> 
 }
 
 /// The incidence angles the albedo plot and the energy audit sample: 0 to 90° every 2°.
-pub fn plot_angles() -> Vec<f32> {
-    (0..=45).map(|k| 2.0 * k as f32).collect()
+pub fn plot_angles() -> [f32; 46] {
+    std::array::from_fn(|k| 2.0 * k as f32)
 }
 
 /// Where a material reflects the most under a model: Kd·C + ρ_s at its worst angle and channel.

@@ -17,7 +17,7 @@ use crate::text::Font;
 pub use pane::{
     ATTENUATION, COLOURS, EXPOSURE, FALSE_COLOUR, KA, KD, KS, LA, LD, LIGHT_INTENSITY,
     LIGHT_POSITION, LS, MAX_PANES, NAMES, PRESET, Pane, ROUGHNESS, SHADING, SHININESS,
-    TONE_MAPPING,
+    TONE_MAPPING, trim_number,
 };
 
 /// The widest vertical field of view a narrow pane is given.

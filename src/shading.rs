@@ -215,14 +215,13 @@ pub struct LightTerms {
 }
 
 /// The cosine the specular term raises to the power n, for unit N, L and V: R·V with R the light
-/// mirrored about the normal, R = 2(N·L)N − L (Phong), or N·H with H = normalize(L + V)
-/// (Blinn-Phong). The one place the reflection is written in Rust.
+/// mirrored about the normal ([`brdf::reflect`]), or N·H with H halfway between L and V
+/// ([`brdf::half_vector`]).
 pub fn mirror_cosine(n: Vec3, l: Vec3, v: Vec3, blinn: bool) -> f32 {
     if blinn {
-        n.dot((l + v).normalize())
+        n.dot(brdf::half_vector(l, v))
     } else {
-        let r = 2.0 * n.dot(l) * n - l;
-        r.dot(v)
+        brdf::reflect(n, l).dot(v)
     }
 }
 
@@ -453,21 +452,19 @@ pub fn checker_is_other(cells: [u32; 2], uv: [f32; 2]) -> bool {
 }
 
 /// A light of value 1 (Ks = 1, no attenuation) along `l`, on a surface at the origin facing
-/// +z, seen along `v`: the specular term `light_terms` gives, so the plots show what the
+/// +z, seen along `v`: the specular term `light_detail` gives, so the plots show what the
 /// renderer does.
 fn term_seen(lobe: &Lobe, ks: Vec3, l: Vec3, v: Vec3) -> Vec3 {
-    let lighting = Lighting {
-        sources: vec![Source {
-            kind: LightKind::Directional,
-            position: l,
-            direction: -l,
-            ambient: Vec3::ZERO,
-            diffuse: Vec3::ZERO,
-            specular: Vec3::ONE,
-            attenuation: [1.0, 0.0, 0.0],
-            cos_inner: 0.0,
-            cos_outer: 0.0,
-        }],
+    let source = Source {
+        kind: LightKind::Directional,
+        position: l,
+        direction: -l,
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ONE,
+        attenuation: [1.0, 0.0, 0.0],
+        cos_inner: 0.0,
+        cos_outer: 0.0,
     };
     let k = Reflectance {
         specular: ks,
@@ -475,7 +472,25 @@ fn term_seen(lobe: &Lobe, ks: Vec3, l: Vec3, v: Vec3) -> Vec3 {
         alpha: lobe.alpha,
         ..Reflectance::white(lobe.shininess)
     };
-    light_terms(&lighting, &k, Vec3::Z, Vec3::ZERO, v, lobe.model).specular
+    light_detail(&source, &k, Vec3::Z, Vec3::ZERO, v, lobe.model)
+        .terms
+        .specular
+}
+
+/// The term (Ks = 1) with the light straight above and the eye `theta` radians from R = N in
+/// the plane of incidence.
+fn from_mirror(lobe: &Lobe, theta: f32) -> f32 {
+    let to_eye = Vec3::new(theta.sin(), 0.0, theta.cos());
+    term_seen(lobe, Vec3::ONE, Vec3::Z, to_eye).x
+}
+
+/// `from_mirror` as a share of `peak`, 0 where there is no peak.
+fn share(lobe: &Lobe, theta: f32, peak: f32) -> f32 {
+    if peak > 0.0 {
+        from_mirror(lobe, theta) / peak
+    } else {
+        0.0
+    }
 }
 
 /// The specular lobe as a share of its peak, with the light straight above (R = N) and the eye
@@ -483,13 +498,7 @@ fn term_seen(lobe: &Lobe, ks: Vec3, l: Vec3, v: Vec3) -> Vec3 {
 /// plotted on, so that the highlights' widths compare. Phong's R·V is cos of that angle; the
 /// N·H models' N·H is cos of half of it (H lies halfway between L and V).
 pub fn specular_lobe(lobe: &Lobe, angle_deg: f32) -> f32 {
-    let theta = angle_deg.to_radians();
-    let seen = |theta: f32| {
-        let to_eye = Vec3::new(theta.sin(), 0.0, theta.cos());
-        term_seen(lobe, Vec3::ONE, Vec3::Z, to_eye).x
-    };
-    let peak = seen(0.0);
-    if peak > 0.0 { seen(theta) / peak } else { 0.0 }
+    share(lobe, angle_deg.to_radians(), from_mirror(lobe, 0.0))
 }
 
 /// The specular term (light of value 1) for light arriving `incidence_deg` from the normal and
@@ -505,10 +514,11 @@ pub fn lobe_at_incidence(lobe: &Lobe, ks: Vec3, incidence_deg: f32, outgoing_deg
 /// [`specular_lobe`]): the highlight's half width, on the common axis (for the N·H models twice
 /// the angle between N and H there; up to 180°).
 pub fn half_intensity_angle(lobe: &Lobe) -> f32 {
+    let peak = from_mirror(lobe, 0.0);
     let (mut inside, mut outside) = (0.0f32, 180.0f32);
     for _ in 0..40 {
         let middle = 0.5 * (inside + outside);
-        if specular_lobe(lobe, middle) >= 0.5 {
+        if share(lobe, middle.to_radians(), peak) >= 0.5 {
             inside = middle;
         } else {
             outside = middle;

@@ -106,7 +106,7 @@ pub fn audit(
     } else {
         name.clone()
     };
-    let at = if !brdf::falls_with_n_dot_l(model) && angle_deg >= 88.0 {
+    let at = if !model.falls_with_n_dot_l() && angle_deg >= 88.0 {
         format!("{angle_deg:.0}°, and without bound toward 90°")
     } else {
         format!("{angle_deg:.0}°")
@@ -233,7 +233,7 @@ pub fn albedo_ui(
     // Up to the bounded models' highest (the course's grow without bound), at least 1.2.
     let top = lines
         .iter()
-        .filter(|(m, _)| brdf::falls_with_n_dot_l(*m))
+        .filter(|(m, _)| m.falls_with_n_dot_l())
         .flat_map(|(_, p)| p.iter().map(|p| p[1]))
         .fold(1.2f64, f64::max)
         * 1.05;
@@ -275,7 +275,7 @@ pub fn albedo_ui(
         ) else {
             continue;
         };
-        let grows = if brdf::falls_with_n_dot_l(*model) {
+        let grows = if model.falls_with_n_dot_l() {
             ""
         } else {
             ", without bound toward 90°"

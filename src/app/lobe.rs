@@ -76,20 +76,8 @@ impl Curve {
         exponent: f32,
         shading: Shading,
     ) -> Curve {
-        let mut curve = Curve {
-            key,
-            name,
-            colour,
-            exponent,
-            alpha: alpha_from_shininess(exponent),
-            ks: Vec3::ONE,
-            shading,
-            half_deg: 0.0,
-        };
-        curve.half_deg = curve
-            .lobe()
-            .map_or(0.0, |l| shading::half_intensity_angle(&l));
-        curve
+        let alpha = alpha_from_shininess(exponent);
+        Curve::made(key, name, colour, exponent, alpha, Vec3::ONE, shading)
     }
 
     /// The curve of `material` (its n, α and Ks) in `shading`.
@@ -100,9 +88,30 @@ impl Curve {
         material: &Material,
         shading: Shading,
     ) -> Curve {
-        let mut curve = Curve::new(key, name, colour, material.shininess, shading);
-        curve.alpha = material.alpha();
-        curve.ks = material.specular;
+        let (n, alpha, ks) = (material.shininess, material.alpha(), material.specular);
+        Curve::made(key, name, colour, n, alpha, ks, shading)
+    }
+
+    /// The curve, its half-intensity angle found once.
+    fn made(
+        key: String,
+        name: String,
+        colour: Color32,
+        exponent: f32,
+        alpha: f32,
+        ks: Vec3,
+        shading: Shading,
+    ) -> Curve {
+        let mut curve = Curve {
+            key,
+            name,
+            colour,
+            exponent,
+            alpha,
+            ks,
+            shading,
+            half_deg: 0.0,
+        };
         curve.half_deg = curve
             .lobe()
             .map_or(0.0, |l| shading::half_intensity_angle(&l));
@@ -158,16 +167,29 @@ impl Curve {
         }
     }
 
-    /// The physical view's line: where the term peaks at this incidence and how high.
-    pub fn peak_summary(&self, incidence_deg: f32) -> String {
+    /// The term at `incidence_deg` over the outgoing angle, −90 to 90° every half degree, as
+    /// (angle, term): the physical view's line, its peak and its axis, sampled once a frame.
+    pub fn sampled(&self, incidence_deg: f32) -> Vec<[f32; 2]> {
+        (0..=360)
+            .map(|k| {
+                let angle = -90.0 + k as f32 * 0.5;
+                [angle, self.at_incidence(incidence_deg, angle)]
+            })
+            .collect()
+    }
+
+    /// The physical view's line: where the term peaks at this incidence (on whole degrees of
+    /// `sampled`) and how high.
+    pub fn peak_summary(&self, incidence_deg: f32, sampled: &[[f32; 2]]) -> String {
         if !self.has_highlight() {
             return format!("{}: no highlight in this mode", self.name);
         }
-        let (at, peak) = (-90..=90)
-            .map(|k| (k as f32, self.at_incidence(incidence_deg, k as f32)))
-            .fold(
-                (0.0, f32::MIN),
-                |best, x| if x.1 > best.1 { x } else { best },
+        let [at, peak] =
+            whole_degrees(sampled).fold(
+                [0.0, f32::MIN],
+                |best, x| {
+                    if x[1] > best[1] { x } else { best }
+                },
             );
         format!(
             "{}: peak {} at {at:.0}° (mirror {incidence_deg:.0}°)",
@@ -177,10 +199,9 @@ impl Curve {
     }
 }
 
-/// An exponent as the legend shows it: at most two decimals (a preset's n 27.897436 is 27.9).
-fn short(n: f32) -> String {
-    let text = format!("{n:.2}");
-    text.trim_end_matches('0').trim_end_matches('.').to_string()
+/// The samples at whole degrees (every other one).
+fn whole_degrees(sampled: &[[f32; 2]]) -> impl Iterator<Item = [f32; 2]> + '_ {
+    sampled.iter().step_by(2).copied()
 }
 
 /// 1, 2 or 5 times a power of ten, at least `x`: a step for an axis's marks.
@@ -247,8 +268,12 @@ pub fn curves(
             format!(" ({} {})", object.shape.kind().label(), index + 1)
         };
         vec![Curve::of(
-            format!("n {}", short(n)),
-            format!("{}  n {}{of}", scene.shading.label(), short(n)),
+            format!("n {}", compare::trim_number(n)),
+            format!(
+                "{}  n {}{of}",
+                scene.shading.label(),
+                compare::trim_number(n)
+            ),
             Color32::from_rgb(255, 220, 80),
             &object.material,
             scene.shading,
@@ -365,16 +390,22 @@ fn at_incidence_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, s: &mu
             y as f64
         }
     };
-    let tops: Vec<f32> = curves
+    // Each curve sampled once: its line, its peak and the axis's top come from these.
+    let sampled: Vec<Vec<[f32; 2]>> = curves
         .iter()
-        .filter(|c| c.has_highlight())
         .map(|c| {
-            (-90..=90)
-                .map(|k| c.at_incidence(incidence, k as f32))
-                .fold(0.0, f32::max)
+            if c.has_highlight() {
+                c.sampled(incidence)
+            } else {
+                Vec::new()
+            }
         })
         .collect();
-    let top = tops.iter().copied().fold(0.0, f32::max).max(1e-3);
+    let top = sampled
+        .iter()
+        .flat_map(|points| whole_degrees(points).map(|p| p[1]))
+        .fold(0.0, f32::max)
+        .max(1e-3);
     let (y_min, y_max) = if s.log {
         (
             floor.log10(),
@@ -418,13 +449,12 @@ fn at_incidence_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, s: &mu
         .show(ui, |plot| {
             plot.set_plot_bounds_x(-90.0 * AXIS_MARGIN..=90.0 * AXIS_MARGIN);
             plot.set_plot_bounds_y(y_min..=y_max);
-            for curve in curves.iter().filter(|c| c.has_highlight()) {
-                let points: Vec<[f64; 2]> = (0..=360)
-                    .map(|k| {
-                        let angle = -90.0 + k as f32 * 0.5;
-                        [angle as f64, scale(curve.at_incidence(incidence, angle))]
-                    })
-                    .collect();
+            for (curve, points) in curves.iter().zip(&sampled) {
+                if !curve.has_highlight() {
+                    continue;
+                }
+                let points: Vec<[f64; 2]> =
+                    points.iter().map(|&[a, y]| [a as f64, scale(y)]).collect();
                 plot.line(Line::new(&curve.key, points).color(curve.colour).width(2.0));
             }
             // The light's side and the mirror direction.
@@ -457,8 +487,8 @@ fn at_incidence_ui(ui: &mut Ui, curves: &[Curve], hover: Option<Pointed>, s: &mu
         let angle = (-1.0 + 2.0 * x) * 90.0 * AXIS_MARGIN as f32;
         s.incidence_deg = angle.abs().clamp(0.0, MAX_INCIDENCE_DEG).round();
     }
-    for curve in curves {
-        ui.colored_label(curve.colour, curve.peak_summary(incidence));
+    for (curve, points) in curves.iter().zip(&sampled) {
+        ui.colored_label(curve.colour, curve.peak_summary(incidence, points));
     }
     let line = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
     ui.allocate_ui(egui::vec2(ui.available_width(), 2.0 * line), |ui| {

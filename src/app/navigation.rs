@@ -163,15 +163,12 @@ pub fn mirror_angle(
     if n_dot_l <= 0.0 {
         return None;
     }
-    let angle = |blinn| {
-        let cosine = crate::shading::mirror_cosine(n, l, v, blinn);
-        cosine.clamp(-1.0, 1.0).acos().to_degrees()
-    };
+    let degrees = |cosine: f32| cosine.clamp(-1.0, 1.0).acos().to_degrees();
+    let angle = |blinn| degrees(crate::shading::mirror_cosine(n, l, v, blinn));
     let half_vector = scene
         .shading
         .specular()
         .is_some_and(SpecularModel::half_vector);
-    let degrees = |cosine: f32| cosine.clamp(-1.0, 1.0).acos().to_degrees();
     // V's side of N: the mirror's where its part along the surface is against L's.
     let along = |d: Vec3| d - d.dot(n) * n;
     let side = if along(v).dot(along(l)) > 0.0 {

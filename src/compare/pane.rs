@@ -357,8 +357,9 @@ impl<'de> Deserialize<'de> for Pane {
     }
 }
 
-/// 20 → "20", 2.5 → "2.5".
-pub(super) fn trim_number(x: f32) -> String {
+/// A number as labels show it: at most two decimals, no trailing zeros (20 → "20", 2.5 →
+/// "2.5", a preset's n 27.897436 → "27.9").
+pub fn trim_number(x: f32) -> String {
     let text = format!("{x:.2}");
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }

@@ -64,6 +64,17 @@ impl SpecularModel {
         }
     }
 
+    /// Whether its term falls with N·L: the course's two do not, so their albedo grows without
+    /// bound toward grazing incidence (it is infinite at 90°).
+    pub const fn falls_with_n_dot_l(self) -> bool {
+        match self {
+            SpecularModel::Phong | SpecularModel::BlinnPhong => false,
+            SpecularModel::PhongNormalized
+            | SpecularModel::BlinnPhongNormalized
+            | SpecularModel::Ggx => true,
+        }
+    }
+
     /// The shading mode that shows this model.
     pub const fn shading(self) -> Shading {
         match self {

@@ -469,19 +469,8 @@ fn shading_and_roughness_are_fields_a_sweep_varies() {
     // The others keep theirs, from n.
     assert_eq!(last.scene.objects[0].material.roughness, None);
     for bad in ["0", "NaN", "2"] {
-        let result =
-            Vary::parse(&format!("objects.1.material.roughness={bad}"), &scene).and_then(|v| {
-                lightbench::sweep::SweepSpec {
-                    across: v,
-                    down: None,
-                    cell: [64, 48],
-                    msaa: 1,
-                    wrap: None,
-                    title: Default::default(),
-                }
-                .cells(&scene)
-                .map(|_| ())
-            });
+        // Each value is checked as it is parsed, exactly as a scene file's would be.
+        let result = Vary::parse(&format!("objects.1.material.roughness={bad}"), &scene);
         let message = result.unwrap_err().to_string();
         assert!(
             message.contains("objects.1.material.roughness"),

@@ -6,12 +6,11 @@ use glam::Vec3;
 use super::lights::intensity_row;
 use super::shading::{FALSE_COLOUR_HOVER, exposure_row, tone_mapping_row};
 use super::widgets::{
-    Hint, attenuation_row, exponent_controls, hex_field, preset_swatch, reflectance_values, vec3,
+    Hint, attenuation_row, exponent_controls, hex_field, preset_swatch, reflectance_values,
+    roughness_slider, vec3,
 };
 use crate::compare::{self, Arrangement, Compare};
-use crate::scene::{
-    Material, Preset, ROUGHNESS_RANGE, Scene, Shading, ShadingGroup, Srgb, ToneMapping,
-};
+use crate::scene::{Material, Preset, Scene, Shading, ShadingGroup, Srgb, ToneMapping};
 
 /// Compare mode: on or off, how many panes and how they sit, and each pane's exponent, mode
 /// and any light value of its own, colour-keyed to the pane.
@@ -266,10 +265,10 @@ fn pane_details(
             .roughness
             .unwrap_or_else(|| crate::scene::alpha_from_shininess(pane.exponent));
         if let Some(alpha) = own(ui, label, hint, &mut pane.roughness, shared) {
-            let slider = egui::Slider::new(alpha, ROUGHNESS_RANGE)
-                .logarithmic(true)
-                .custom_formatter(|v, _| format!("{v:.3}"));
-            named(&ui.add(slider), format!("{name} roughness α"));
+            named(
+                &ui.add(roughness_slider(alpha)),
+                format!("{name} roughness α"),
+            );
         }
     });
     ui.horizontal_wrapped(|ui| {

@@ -3,10 +3,10 @@
 use egui::{DragValue, Ui};
 
 use super::PanelAction;
-use super::widgets::{Hint, colour, exponent_row, number, preset_swatch, reflectance_values};
-use crate::scene::{
-    Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, ROUGHNESS_RANGE, Scene, Shape, Surface,
+use super::widgets::{
+    Hint, colour, exponent_row, number, preset_swatch, reflectance_values, roughness_slider,
 };
+use crate::scene::{Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, Scene, Shape, Surface};
 
 /// With no object selected: the shininess of every object at once (the course's one exponent).
 fn every_object_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
@@ -222,14 +222,8 @@ fn roughness_row(ui: &mut Ui, m: &mut Material) {
             "GGX's microfacet width α: 0.01 a near mirror, 1 matte. Until set it follows the shininess, α = √(2/(n + 2)), so one material drives every model",
         );
         let mut alpha = m.alpha();
-        // Shown to 3 decimals by a formatter: a slider with fixed decimals rounds the value
-        // itself, and would set a roughness nobody asked for.
         let moved = ui
-            .add(
-                egui::Slider::new(&mut alpha, ROUGHNESS_RANGE)
-                    .logarithmic(true)
-                    .custom_formatter(|v, _| format!("{v:.3}")),
-            )
+            .add(roughness_slider(&mut alpha))
             .labelled_by(label.id)
             .changed();
         if moved && alpha != m.alpha() {

@@ -300,3 +300,12 @@ pub(super) fn preset_swatch(ui: &mut Ui, preset: Preset) {
         painter.circle_filled(centre + offset, radius, colour_at(n));
     }
 }
+
+/// GGX's α on a logarithmic slider over [`crate::scene::ROUGHNESS_RANGE`], three decimals shown by a
+/// formatter (a slider with fixed decimals rounds the value it holds, and would set a roughness
+/// nobody asked for).
+pub fn roughness_slider(alpha: &mut f32) -> egui::Slider<'_> {
+    egui::Slider::new(alpha, crate::scene::ROUGHNESS_RANGE)
+        .logarithmic(true)
+        .custom_formatter(|v, _| format!("{v:.3}"))
+}
