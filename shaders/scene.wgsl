@@ -118,6 +118,55 @@ const MATERIAL_CHECKER: u32 = 2u;
 @group(1) @binding(0) var<uniform> object: Object;
 @group(1) @binding(1) var surface_texture: texture_2d<f32>;
 
+// Keep in sync with `ShadowLightUniform` in src/render/uniforms.rs: one light's shadow map and
+// how it is read (the CPU twin is src/shadow.rs).
+struct ShadowLight {
+    // Its first layer in `shadow_maps` (a point light's six follow); 0 with `on` 0: no map.
+    layer: u32,
+    shadow_filter: u32,
+    on: u32,
+    kind: u32,
+    bias: f32,
+    slope_bias: f32,
+    normal_bias: f32,
+    // Depths are divided by it.
+    range: f32,
+    // A texel's width in the world (directional), or at unit distance (point, spot).
+    texel: f32,
+    map_size: f32,
+    // The light's position, or a directional light's box's near-side centre.
+    origin: vec3<f32>,
+    direction: vec3<f32>,
+}
+
+// Keep in sync with `limits::MAX_LIGHTS` × 6 (a point light's cube).
+const MAX_SHADOW_LAYERS: u32 = 48u;
+
+// Keep in sync with `ShadowUniform` in src/render/uniforms.rs.
+struct Shadows {
+    lights: array<ShadowLight, MAX_LIGHTS>,
+    clip_from_world: array<mat4x4<f32>, MAX_SHADOW_LAYERS>,
+    // The side of every layer of `shadow_maps`; a light's map fills `map_size` of it.
+    array_side: f32,
+    // 1: the diagnostic view (acne red, the lit gap at a contact orange).
+    diagnosis: u32,
+}
+
+// Keep in sync with `ShadowFilter::gpu_index` (src/scene/light.rs).
+const FILTER_HARD: u32 = 0u;
+const FILTER_PCF3: u32 = 1u;
+const FILTER_PCF5: u32 = 2u;
+const FILTER_POISSON16: u32 = 3u;
+// `shadow::MAX_SLOPE` and `shadow::NEAR`, `shadow::OWN_DEPTH`.
+const MAX_SLOPE: f32 = 10.0;
+const SHADOW_NEAR: f32 = 0.01;
+const OWN_DEPTH: f32 = 1e-5;
+
+@group(0) @binding(3) var<uniform> shadows: Shadows;
+@group(0) @binding(4) var shadow_maps: texture_depth_2d_array;
+// Nearest, LessEqual: 1 where the reference is at most the stored depth (lit).
+@group(0) @binding(5) var shadow_sampler: sampler_comparison;
+
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -341,6 +390,171 @@ fn power(cosine: f32, n: f32) -> f32 {
     return select(0.0, pow(cosine, n), cosine > 0.0);
 }
 
+// The depth a light's map stores for world point p: along a directional light's direction from
+// its box's near side, else the distance from the light; over the map's range. Keep in sync
+// with `LightView::depth`.
+fn light_depth(kind: u32, origin: vec3<f32>, direction: vec3<f32>, range: f32, p: vec3<f32>) -> f32 {
+    if kind == LIGHT_DIRECTIONAL {
+        return dot(p - origin, direction) / range;
+    }
+    return distance(p, origin) / range;
+}
+
+// The cube face along the largest component of d: 0 +X, 1 −X, 2 +Y, 3 −Y, 4 +Z, 5 −Z.
+fn cube_face(d: vec3<f32>) -> u32 {
+    let a = abs(d);
+    if a.x >= a.y && a.x >= a.z {
+        return select(1u, 0u, d.x >= 0.0);
+    }
+    if a.y >= a.z {
+        return select(3u, 2u, d.y >= 0.0);
+    }
+    return select(5u, 4u, d.z >= 0.0);
+}
+
+// One light's shadow map read at p: the share of the filter's taps that let the light through,
+// and for the diagnostic view the depths at the point's own texel. Keep in sync with
+// `shadow::look_up`.
+struct ShadowLookup {
+    visibility: f32,
+    depth: f32,
+    map_depth: f32,
+    bias: f32,
+    own_slope: f32,
+    reached: bool,
+}
+
+// 16 points on the unit disc: `scene::POISSON16` (a test checks them).
+const POISSON16 = array<vec2<f32>, 16>(
+    vec2(0.7591, 0.2183), vec2(-0.2881, -0.1227), vec2(-0.4584, 0.2985), vec2(-0.4764, -0.8410),
+    vec2(-0.3594, 0.9067), vec2(0.2898, -0.1534), vec2(0.8156, -0.2596), vec2(-0.1472, -0.5924),
+    vec2(0.1503, 0.5096), vec2(0.4654, -0.7808), vec2(-0.7457, -0.3509), vec2(0.5402, 0.6402),
+    vec2(0.0947, -0.9727), vec2(-0.8627, 0.2106), vec2(-0.7062, 0.6540), vec2(0.2309, 0.9145),
+);
+
+fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLookup {
+    var found = ShadowLookup(1.0, 0.0, 1.0, 0.0, 0.0, false);
+    if shadows.lights[i].on == 0u {
+        return found;
+    }
+    let kind = shadows.lights[i].kind;
+    let origin = shadows.lights[i].origin;
+    let direction = shadows.lights[i].direction;
+    let range = shadows.lights[i].range;
+    let l = select(normalize(origin - p), -direction, kind == LIGHT_DIRECTIONAL);
+    let moved = p + n * shadows.lights[i].normal_bias;
+    var layer = shadows.lights[i].layer;
+    if kind == LIGHT_POINT {
+        layer += cube_face(moved - origin);
+    }
+    let clip = shadows.clip_from_world[layer] * vec4(moved, 1.0);
+    if clip.w <= 0.0 {
+        return found;
+    }
+    let ndc = clip.xy / clip.w;
+    let size = shadows.lights[i].map_size;
+    let at = vec2((ndc.x * 0.5 + 0.5) * size, (0.5 - ndc.y * 0.5) * size);
+    let depth = light_depth(kind, origin, direction, range, moved);
+    if any(at < vec2(0.0)) || any(at > vec2(size)) || depth < 0.0 || depth > 1.0 {
+        return found;
+    }
+    let c = max(abs(dot(n, l)), 1e-3);
+    let tan_theta = min(sqrt(max(1.0 - c * c, 0.0)) / c, MAX_SLOPE);
+    let d = moved - origin;
+    var texel = shadows.lights[i].texel;
+    if kind == LIGHT_SPOT {
+        texel *= max(dot(d, direction), SHADOW_NEAR);
+    } else if kind == LIGHT_POINT {
+        texel *= max(max(abs(d.x), max(abs(d.y), abs(d.z))), SHADOW_NEAR);
+    }
+    let own_slope = texel * tan_theta / range;
+    let bias = shadows.lights[i].bias;
+    let slope = shadows.lights[i].slope_bias * own_slope;
+    var lit = 0.0;
+    var taps = 1.0;
+    switch shadows.lights[i].shadow_filter {
+        case FILTER_PCF3: {
+            for (var y = -1; y <= 1; y++) {
+                for (var x = -1; x <= 1; x++) {
+                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, depth - bias, slope);
+                }
+            }
+            taps = 9.0;
+        }
+        case FILTER_PCF5: {
+            for (var y = -2; y <= 2; y++) {
+                for (var x = -2; x <= 2; x++) {
+                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, depth - bias, slope);
+                }
+            }
+            taps = 25.0;
+        }
+        case FILTER_POISSON16: {
+            for (var k = 0u; k < 16u; k++) {
+                lit += shadow_tap(at, POISSON16[k] * 2.5, size, layer, depth - bias, slope);
+            }
+            taps = 16.0;
+        }
+        default: {
+            lit = shadow_tap(at, vec2(0.0), size, layer, depth - bias, slope);
+        }
+    }
+    found.visibility = lit / taps;
+    found.reached = true;
+    if diagnose {
+        let texel_at = vec2<i32>(floor(clamp(at, vec2(0.5), vec2(size - 0.5))));
+        found.depth = depth;
+        found.map_depth = textureLoad(shadow_maps, texel_at, layer, 0);
+        found.bias = bias + slope;
+        found.own_slope = own_slope;
+    }
+    return found;
+}
+
+// One tap `offset` texels from `at`: 1 where the reference depth, less the slope bias grown
+// with the tap's distance, is at most the map's.
+fn shadow_tap(at: vec2<f32>, offset: vec2<f32>, size: f32, layer: u32, reference: f32, slope: f32) -> f32 {
+    let texel = floor(clamp(at + offset, vec2(0.5), vec2(size - 0.5)));
+    let uv = (texel + 0.5) / shadows.array_side;
+    let r = length(offset);
+    return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, reference - slope * (1.0 + r));
+}
+
+// The diagnostic view at p: acne (red) where a light's map shadows a surface with itself, the lit
+// gap at a contact (orange) where something stands in front but the biases let the light
+// through, else from dark blue (every shadowed light kept off) to light grey (all reach).
+// Keep in sync with `shadow::Lookup::diagnosis`.
+fn shadow_diagnosis(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    var acne = false;
+    var gap = false;
+    var reached = 0.0;
+    var shadowed = 0.0;
+    for (var i = 0u; i < min(LIGHT_COUNT, MAX_LIGHTS); i++) {
+        if shadows.lights[i].on == 0u {
+            continue;
+        }
+        shadowed += 1.0;
+        let found = shadow_lookup(i, p, n, true);
+        if !found.reached {
+            reached += 1.0;
+            continue;
+        }
+        let centre_lit = found.depth - found.bias <= found.map_depth;
+        let in_front = found.depth - found.map_depth > found.own_slope + OWN_DEPTH;
+        acne = acne || (!centre_lit && !in_front);
+        gap = gap || (centre_lit && in_front);
+        reached += found.visibility;
+    }
+    if acne {
+        return vec3(0.9, 0.08, 0.08);
+    }
+    if gap {
+        return vec3(1.0, 0.6, 0.0);
+    }
+    let share = select(1.0, reached / shadowed, shadowed > 0.0);
+    return mix(vec3(0.08, 0.12, 0.35), vec3(0.85), share);
+}
+
 // Every light's terms, summed; the surface colour multiplies in afterwards. Keep in sync with
 // `shading::light_terms`.
 fn light_terms(n: vec3<f32>, p: vec3<f32>, mode: u32) -> LightTerms {
@@ -353,11 +567,13 @@ fn light_terms(n: vec3<f32>, p: vec3<f32>, mode: u32) -> LightTerms {
         let l = inc.l;
         let n_dot_l = dot(n, l);
         terms.ambient += ka * frame.lights[i].ambient;
-        terms.diffuse += inc.weight * frame.lights[i].diffuse.rgb * max(n_dot_l, 0.0) * kd;
+        // In shadow only the ambient term is left; without a map the visibility is exactly 1.
+        let w = inc.weight * shadow_lookup(i, p, n, false).visibility;
+        terms.diffuse += w * frame.lights[i].diffuse.rgb * max(n_dot_l, 0.0) * kd;
         if n_dot_l > 0.0 {
             let s = specular(mode, n, l, v, n_dot_l);
             // In this order the course's Phong is w·Ls·(R·V)^n·Ks, as it always was.
-            terms.specular += inc.weight * frame.lights[i].specular.rgb * s.w * s.rgb;
+            terms.specular += w * frame.lights[i].specular.rgb * s.w * s.rgb;
         }
     }
     return terms;
@@ -483,6 +699,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         // The triangle's own normal, turned to the side the vertex normals face.
         n = select(-face, face, dot(face, n) >= 0.0);
     }
+    if shadows.diagnosis != 0u && frame.mode != MODE_UNLIT {
+        return vec4(shown(shadow_diagnosis(in.world_position, n)), object.opacity);
+    }
     let c = surface_colour(in.uv, footprint, texel);
     var working: vec3<f32>;
     switch frame.mode {
@@ -537,4 +756,35 @@ fn shown(stored: vec3<f32>) -> vec3<f32> {
         return to_working(stored);
     }
     return stored;
+}
+
+// The shadow pass: each layer of a light's map, drawn from the light with the built-in shader
+// (whatever the scene shader). Keep in sync with `ShadowPassUniform` in src/render/uniforms.rs.
+struct ShadowPass {
+    clip_from_world: mat4x4<f32>,
+    origin: vec3<f32>,
+    range: f32,
+    direction: vec3<f32>,
+    kind: u32,
+}
+
+@group(2) @binding(0) var<uniform> shadow_pass: ShadowPass;
+
+struct ShadowVertex {
+    @builtin(position) clip_position: vec4<f32>,
+    @location(0) world_position: vec3<f32>,
+}
+
+@vertex
+fn vs_shadow(in: VertexIn) -> ShadowVertex {
+    let world = object.world_from_object * vec4(in.position, 1.0);
+    return ShadowVertex(shadow_pass.clip_from_world * world, world.xyz);
+}
+
+// The map stores `light_depth`, the same measure the lookup takes (a perspective's own depth
+// is not linear; this is).
+@fragment
+fn fs_shadow(in: ShadowVertex) -> @builtin(frag_depth) f32 {
+    let p = shadow_pass;
+    return clamp(light_depth(p.kind, p.origin, p.direction, p.range, in.world_position), 0.0, 1.0);
 }

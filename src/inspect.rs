@@ -54,11 +54,27 @@ pub struct LightPart {
     /// GGX's D, Vis and F at the pixel; None for the Phong models.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub microfacet: Option<Microfacet>,
-    /// Ka⊙La⊙C, att·spot·Kd⊙Ld⊙C·max(N·L, 0), att·spot·Ks⊙Ls·max(R·V, 0)^n; working colour
-    /// space. For Gouraud: each interpolated from the triangle's corners, as the GPU does.
+    /// Where the light casts shadows: how much of it reaches the point, exactly and by its
+    /// shadow map; the terms below are the exact visibility's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shadow: Option<ShadowPart>,
+    /// Ka⊙La⊙C, att·spot·v·Kd⊙Ld⊙C·max(N·L, 0), att·spot·v·Ks⊙Ls·max(R·V, 0)^n (v the
+    /// visibility, 1 without shadows); working colour space. For Gouraud: each interpolated
+    /// from the triangle's corners, as the GPU does.
     pub ambient: Vec3,
     pub diffuse: Vec3,
     pub specular: Vec3,
+}
+
+/// How much of a light reaches a point where it casts shadows, 0 (in shadow) to 1: the exact
+/// answer, by a ray from the point to the light through every object's BVH, and the shadow
+/// map's (its filter's share of lit taps), where they differ, what the map's bias and
+/// resolution do.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ShadowPart {
+    pub exact: f32,
+    /// None until read from the GPU's map (`lightbench inspect`, the window's inspector).
+    pub map: Option<f32>,
 }
 
 /// Everything one pixel's colour depends on.
@@ -227,18 +243,40 @@ pub fn inspect(
         .filter(|&i| scene.lights[i].on)
         .take(crate::limits::MAX_LIGHTS)
         .collect();
+    let [a, b, c] = positions;
+    let face = (b - a).cross(c - a).normalize_or_zero();
     let lights: Vec<LightPart> = lighting
         .sources
         .iter()
         .zip(&lit)
         .map(|(source, &index)| {
-            let at_pixel = shading::light_detail(source, &k, normal, position, view, lit_by);
+            let light = &scene.lights[index];
+            // The exact shadow at a point: the source with its share that gets there.
+            let reaching = |p: Vec3| {
+                let v = if light.shadows {
+                    crate::shadow::exact_visibility(&caster, light, p, face)
+                } else {
+                    1.0
+                };
+                (
+                    v,
+                    shading::Source {
+                        diffuse: source.diffuse * v,
+                        specular: source.specular * v,
+                        ..*source
+                    },
+                )
+            };
+            let (exact, source_here) = reaching(position);
+            let shadow = light.shadows.then_some(ShadowPart { exact, map: None });
+            let at_pixel = shading::light_detail(&source_here, &k, normal, position, view, lit_by);
             // Gouraud's terms are the corners', interpolated; the vectors are shown here.
             let terms = if mode.per_vertex {
+                // Gouraud's visibility is the corners' too: the GPU looks it up per vertex.
                 let corner: [LightDetail; 3] = [0, 1, 2].map(|i| {
                     let v = (eye - positions[i]).normalize();
                     shading::light_detail(
-                        source,
+                        &reaching(positions[i]).1,
                         &k,
                         corner_normals[i],
                         positions[i],
@@ -267,6 +305,7 @@ pub fn inspect(
                 n_dot_l: at_pixel.n_dot_l,
                 cosine: at_pixel.cosine,
                 microfacet: at_pixel.microfacet,
+                shadow,
                 ambient: terms.ambient * surface,
                 diffuse: terms.diffuse * surface,
                 specular: terms.specular,
@@ -463,7 +502,52 @@ pub fn inspect_on_gpu(
     let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel)?;
     let models = renderer.cache().meshes().of_scene(scene, base_dir, true);
     let custom = renderer.cache().has_custom_shader();
-    let inspection = inspect(scene, &models, size, pixel, Some(surface))
-        .map(|i| i.with_gpu(drawn).drawn_by_custom_shader(custom));
+    let inspection = match inspect(scene, &models, size, pixel, Some(surface)) {
+        Some(i) => Some(
+            i.with_gpu(drawn)
+                .drawn_by_custom_shader(custom)
+                .with_shadow_maps(renderer, scene)?,
+        ),
+        None => None,
+    };
     Ok((inspection, drawn))
+}
+
+impl Inspection {
+    /// Reads the shadow maps `renderer` last drew for `scene` (render it first) and adds each
+    /// shadowed light's answer at this pixel beside the exact one.
+    pub fn with_shadow_maps(
+        mut self,
+        renderer: &crate::render::Renderer,
+        scene: &Scene,
+    ) -> Result<Inspection, crate::render::RenderError> {
+        // Each part's light by its place among the lights that are on (the maps' order).
+        let on: Vec<usize> = (0..scene.lights.len())
+            .filter(|&i| scene.lights[i].on)
+            .collect();
+        for part in &mut self.lights {
+            let Some(shadow) = part.shadow.as_mut() else {
+                continue;
+            };
+            let Some(place) = on.iter().position(|&i| i == part.light) else {
+                continue;
+            };
+            let Some(Some(view)) = renderer.shadow_views().get(place) else {
+                continue;
+            };
+            let Some(depths) = renderer.read_shadow_map(place)? else {
+                continue;
+            };
+            let light = &scene.lights[part.light];
+            let found = crate::shadow::look_up(
+                view,
+                &light.shadow,
+                self.position,
+                self.normal,
+                |l, x, y| depths.at(l, x, y),
+            );
+            shadow.map = Some(found.map_or(1.0, |f| f.visibility));
+        }
+        Ok(self)
+    }
 }

@@ -24,6 +24,8 @@
 //! - [`assets`]: textures decoded, built-in and from files.
 //! - [`mesh`]: parametric surfaces, the teapot, mesh files, their models, and the one ray
 //!   caster.
+//! - [`shadow`]: where each shadowed light's map looks from, a point looked up in it (the CPU
+//!   twin of the shader's), and the exact shadow by a ray to the light.
 //! - [`tone`]: exposure and the tone mappers (the CPU reference of the shader's).
 //! - [`brdf`]: the specular models (the course's Phong and Blinn-Phong, their normalized forms,
 //!   GGX), one light's term each and its directional albedo.
@@ -54,12 +56,13 @@ pub mod picture;
 pub mod render;
 pub mod scene;
 pub mod shading;
+pub mod shadow;
 pub mod sweep;
 pub mod text;
 pub mod tone;
 
 /// The library's modules, lowest first: each may use only those before it.
 pub const LAYERS: &[&str] = &[
-    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "tone", "brdf",
-    "shading", "render", "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
+    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "shadow", "tone",
+    "brdf", "shading", "render", "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
 ];

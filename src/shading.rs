@@ -161,6 +161,25 @@ impl Lighting {
     }
 }
 
+impl Lighting {
+    /// The lighting of one point that `visibility` of each light reaches (0 in its shadow, 1
+    /// lit; by light, as `sources`): in shadow only a light's ambient term is left.
+    pub fn with_visibility(&self, visibility: &[f32]) -> Lighting {
+        Lighting {
+            sources: self
+                .sources
+                .iter()
+                .zip(visibility.iter().chain(std::iter::repeat(&1.0)))
+                .map(|(s, &v)| Source {
+                    diffuse: s.diffuse * v,
+                    specular: s.specular * v,
+                    ..*s
+                })
+                .collect(),
+        }
+    }
+}
+
 /// A material's reflectances Ka, Kd, Ks, shininess n and GGX's α: used as they are in both
 /// colour spaces.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -34,6 +34,7 @@ pub(super) fn same_edit(a: &Scene, b: &Scene) -> bool {
         exposure_ev,
         tone_mapping,
         false_colour,
+        shadow_diagnostic,
         normals,
         background,
         objects,
@@ -55,6 +56,7 @@ pub(super) fn same_edit(a: &Scene, b: &Scene) -> bool {
         && *exposure_ev == b.exposure_ev
         && *tone_mapping == b.tone_mapping
         && *false_colour == b.false_colour
+        && *shadow_diagnostic == b.shadow_diagnostic
         && *normals == b.normals
         && *background == b.background
         && *objects == b.objects

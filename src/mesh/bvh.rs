@@ -97,14 +97,21 @@ impl Bvh {
         self.nodes[index].count = 0;
     }
 
-    /// Where a ray (world space) meets a front face of `mesh` placed by `world_from_object`:
-    /// the nearest, as t along `dir` (as given), the triangle and its corners' weights.
+    /// The bounds of the mesh's triangles, in object space; None for no triangles.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        self.nodes.first().map(|n| (n.min, n.max))
+    }
+
+    /// Where a ray (world space) meets a face of `mesh` placed by `world_from_object` (a front
+    /// face, or either side with `faces`): the nearest, as t along `dir` (as given), the
+    /// triangle and its corners' weights.
     pub fn cast(
         &self,
         mesh: &Mesh,
         world_from_object: DMat4,
         origin: DVec3,
         dir: DVec3,
+        faces: Faces,
     ) -> Option<(f64, usize, [f64; 3])> {
         if self.nodes.is_empty() {
             return None;
@@ -132,7 +139,15 @@ impl Bvh {
                     let v = mesh.indices[t as usize * 3 + k] as usize;
                     Vec3::from(mesh.vertices[v].position).as_dvec3()
                 };
-                if let Some((distance, weights)) = triangle(o, d, corner(0), corner(1), corner(2))
+                let (a, b, c) = (corner(0), corner(1), corner(2));
+                let met = triangle(o, d, a, b, c).or_else(|| match faces {
+                    Faces::Front => None,
+                    // Seen from behind: the same triangle wound the other way.
+                    Faces::Both => {
+                        triangle(o, d, a, c, b).map(|(t, [wa, wc, wb])| (t, [wa, wb, wc]))
+                    }
+                });
+                if let Some((distance, weights)) = met
                     && nearest.is_none_or(|n| distance < n.0)
                 {
                     nearest = Some((distance, t as usize, weights));
@@ -141,6 +156,14 @@ impl Bvh {
         }
         nearest
     }
+}
+
+/// Which faces a ray meets: the front ones (what the eye sees: the renderer culls the
+/// others), or both (what blocks light: a shadow map holds both).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Faces {
+    Front,
+    Both,
 }
 
 /// Whether the ray meets the box before `limit`.

@@ -22,6 +22,7 @@ use glam::DVec3;
 
 use crate::scene::{NormalSource, Object, Shape};
 
+pub use bvh::Faces;
 pub use cache::{MeshKey, Meshes};
 pub use file::MeshFileError;
 pub use model::{FileImage, FileMaterial, Model, Part};

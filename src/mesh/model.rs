@@ -118,22 +118,32 @@ impl Model {
             .unwrap_or(0)
     }
 
-    /// Where a ray meets a front face of this model placed by `world_from_object`: t along
-    /// `dir`, the triangle and its corners' weights (a BVH, made the first time).
+    /// Where a ray meets a face (of `faces`) of this model placed by `world_from_object`: t
+    /// along `dir`, the triangle and its corners' weights (a BVH, made the first time).
     pub fn ray_hit(
         &self,
         world_from_object: glam::DMat4,
         origin: glam::DVec3,
         dir: glam::DVec3,
+        faces: super::Faces,
     ) -> Option<(f64, usize, [f64; 3])> {
-        self.bvh
-            .get_or_init(|| super::bvh::Bvh::new(&self.mesh))
-            .cast(&self.mesh, world_from_object, origin, dir)
+        self.bvh()
+            .cast(&self.mesh, world_from_object, origin, dir, faces)
+    }
+
+    fn bvh(&self) -> &super::bvh::Bvh {
+        self.bvh.get_or_init(|| super::bvh::Bvh::new(&self.mesh))
+    }
+
+    /// The bounds of its triangles in object space (the BVH's, made the first time); None
+    /// for none.
+    pub fn bounds(&self) -> Option<(glam::Vec3, glam::Vec3)> {
+        self.bvh().bounds()
     }
 
     /// Makes the ray casts' BVH now (on a thread that reads meshes, not at the first cast).
     pub fn prepare_ray_casts(&self) {
-        self.bvh.get_or_init(|| super::bvh::Bvh::new(&self.mesh));
+        self.bvh();
     }
 
     pub fn triangles(&self) -> u64 {

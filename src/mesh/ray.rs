@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use glam::{DVec3, Vec3};
 
-use super::{Mesh, Model};
+use super::{Faces, Mesh, Model};
 use crate::scene::Scene;
 
 /// Where a ray meets the scene: the nearest front face of a visible object.
@@ -43,12 +43,24 @@ impl<'a> Caster<'a> {
 
     /// The nearest front-facing (counter-clockwise) triangle on the ray (unit `dir`), in f64.
     pub fn cast(&self, origin: DVec3, dir: DVec3) -> Option<Hit> {
+        self.cast_faces(origin, dir, Faces::Front)
+    }
+
+    /// Whether a face of either side lies on the ray (unit `dir`) nearer than `distance`: what
+    /// keeps a light from a point (the exact shadow).
+    pub fn blocked(&self, origin: DVec3, dir: DVec3, distance: f64) -> bool {
+        self.cast_faces(origin, dir, Faces::Both)
+            .is_some_and(|hit| hit.distance < distance)
+    }
+
+    fn cast_faces(&self, origin: DVec3, dir: DVec3, faces: Faces) -> Option<Hit> {
         self.objects
             .iter()
             .zip(self.models)
             .enumerate()
             .filter_map(|(object, (world, model))| {
-                let (t, triangle, weights) = model.as_ref()?.ray_hit((*world)?, origin, dir)?;
+                let (t, triangle, weights) =
+                    model.as_ref()?.ray_hit((*world)?, origin, dir, faces)?;
                 Some(Hit {
                     object,
                     triangle,

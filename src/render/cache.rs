@@ -10,7 +10,7 @@ use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt;
 
 use super::pipelines::{PipelineKey, Pipelines, ScenePipelines};
-use super::uniforms::{FrameUniform, ObjectUniform};
+use super::uniforms::{FrameUniform, ObjectUniform, ShadowPassUniform, ShadowUniform};
 use super::{RenderError, ResourceCounts, guarded, sampler_entry, shaders, texture_entry};
 use crate::assets::TextureError;
 use crate::mesh::{self, MeshKey, Model};
@@ -78,6 +78,11 @@ pub struct GpuCache {
     pub(super) repeat_sampler: wgpu::Sampler,
     pub(super) moving_repeat_sampler: wgpu::Sampler,
     pub(super) white: Arc<wgpu::TextureView>,
+    /// Shadow maps: the comparison sampler that reads them, the layout of one layer's pass
+    /// uniform, and the pipeline that draws them (made the first time a light casts shadows).
+    pub(super) shadow_sampler: wgpu::Sampler,
+    pub(super) shadow_pass_layout: wgpu::BindGroupLayout,
+    shadow_pipeline: std::sync::OnceLock<wgpu::RenderPipeline>,
     /// The CPU meshes, shared with picking.
     pub(super) cpu_meshes: mesh::Meshes,
     shared: Mutex<Shared>,
@@ -110,8 +115,42 @@ impl GpuCache {
                 uniform_entry(0, size_of::<FrameUniform>()),
                 sampler_entry(1),
                 sampler_entry(2),
+                // The shadow maps: how each light's is read, the maps, the comparison.
+                uniform_entry(3, size_of::<ShadowUniform>()),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 4,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 5,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
             ],
         });
+        let shadow_pass_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("shadow pass"),
+                entries: &[wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: true,
+                        min_binding_size: wgpu::BufferSize::new(
+                            size_of::<ShadowPassUniform>() as u64
+                        ),
+                    },
+                    count: None,
+                }],
+            });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
             entries: &[
@@ -151,6 +190,11 @@ impl GpuCache {
             address_mode_v: wgpu::AddressMode::Repeat,
             ..moving
         });
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow maps"),
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
         let white = upload_texture(
             device,
             queue,
@@ -167,6 +211,9 @@ impl GpuCache {
             repeat_sampler,
             moving_repeat_sampler,
             white: Arc::new(white),
+            shadow_sampler,
+            shadow_pass_layout,
+            shadow_pipeline: std::sync::OnceLock::new(),
             cpu_meshes: meshes,
             shared: Mutex::new(Shared::default()),
         })
@@ -377,6 +424,56 @@ impl GpuCache {
     }
 
     /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
+    /// The pipeline that draws a layer of a shadow map: depth only, both faces, with the
+    /// built-in shader's `vs_shadow` and `fs_shadow` (a scene shader of the shader lab draws
+    /// the scene, not the maps).
+    pub(super) fn shadow_pipeline(&self) -> &wgpu::RenderPipeline {
+        self.shadow_pipeline.get_or_init(|| {
+            let device = &self.device;
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("scene.wgsl (shadow maps)"),
+                source: wgpu::ShaderSource::Wgsl(shaders::SCENE_WGSL.into()),
+            });
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow pass"),
+                bind_group_layouts: &[
+                    None,
+                    Some(&self.object_layout),
+                    Some(&self.shadow_pass_layout),
+                ],
+                immediate_size: 0,
+            });
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("shadow map"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_shadow"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(super::vertex_layout())],
+                },
+                // Both faces: an open mesh (the teapot's lid, a plane) casts from either side.
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: super::SHADOW_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_shadow"),
+                    compilation_options: Default::default(),
+                    targets: &[],
+                }),
+                multiview_mask: None,
+                cache: self.pipeline_cache(),
+            })
+        })
+    }
+
     pub(super) fn guarded<T>(&self, work: impl FnOnce() -> T) -> Result<T, String> {
         guarded(&self.device, work)
     }

@@ -8,6 +8,7 @@ mod gpu;
 mod pipelines;
 mod renderer;
 pub mod shaders;
+mod shadows;
 mod target;
 pub mod uniforms;
 
@@ -17,7 +18,7 @@ use crate::mesh;
 pub use cache::{GpuCache, decode_texture};
 pub use gpu::Gpu;
 pub use pipelines::cache_dir;
-pub use renderer::{Renderer, unpremultiply};
+pub use renderer::{Renderer, ShadowMapDepths, unpremultiply};
 /// The scene shader, built into the binary.
 pub use shaders::SCENE_WGSL;
 pub use target::{
@@ -64,6 +65,10 @@ pub enum RenderError {
         "the scene's objects have {triangles} triangles in all, more than the {max} allowed; remove or simplify some"
     )]
     TooManyTriangles { triangles: u64, max: u64 },
+    #[error(
+        "a light's shadow map_size is {size}, larger than this device's {max}: lower the light's shadow.map_size"
+    )]
+    ShadowMapTooLarge { size: u32, max: u32 },
     #[error("the GPU failed: {0}")]
     Gpu(String),
 }
@@ -77,6 +82,20 @@ pub struct ResourceCounts {
     pub meshes: u32,
     pub textures: u32,
     pub bind_groups: u32,
+}
+
+/// The format of the shadow maps: depth as a float, read with a comparison.
+pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// A mesh's vertices as the scene shader and the shadow pass read them (`mesh::Vertex`).
+fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<mesh::Vertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &ATTRIBUTES,
+    }
 }
 
 /// A filterable 2D texture read by the fragment stage.

@@ -8,7 +8,6 @@ use std::sync::{Arc, Mutex, RwLock};
 
 use super::shaders::{self, SCENE_WGSL};
 use super::{DEPTH_FORMAT, Pixels, guarded, uniforms};
-use crate::mesh;
 use crate::scene::Scene;
 
 /// The scene shader's vertex entry point, and the one of the modes that light per vertex.
@@ -331,11 +330,7 @@ impl ScenePipelines {
                         module,
                         entry_point: Some(vertex_entry),
                         compilation_options: options(),
-                        buffers: &[Some(wgpu::VertexBufferLayout {
-                            array_stride: size_of::<mesh::Vertex>() as u64,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
-                        })],
+                        buffers: &[Some(super::vertex_layout())],
                     },
                     primitive: wgpu::PrimitiveState {
                         front_face: wgpu::FrontFace::Ccw,

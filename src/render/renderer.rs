@@ -8,6 +8,7 @@ use wgpu::util::DeviceExt;
 
 use super::cache::{GpuMesh, TextureUse};
 use super::pipelines::PipelineKey;
+use super::shadows::{self, ShadowMaps};
 use super::uniforms::{self, FrameUniform, ObjectUniform};
 use super::{
     GpuCache, Pixels, RenderError, ResourceCounts, Target, error_chain, read_pixels, read_radiance,
@@ -43,6 +44,76 @@ pub struct Renderer {
     moving: bool,
     objects: Vec<GpuObject>,
     bind_groups: u32,
+    shadows: ShadowMaps,
+    /// The prepared scene's bounds (what a directional light's map is fitted to) and a hash of
+    /// its geometry (what every map sees): a map is drawn again only when they or its light
+    /// change.
+    bounds: Option<crate::shadow::Bounds>,
+    geometry: u64,
+}
+
+/// A light's shadow map read back: each layer's depths, rows of `side` (the light's map is its
+/// `map_size` of them, from the top left).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShadowMapDepths {
+    pub side: u32,
+    pub layers: Vec<Vec<f32>>,
+}
+
+impl ShadowMapDepths {
+    /// The depth in texel (x, y) of layer `layer`.
+    pub fn at(&self, layer: usize, x: u32, y: u32) -> f32 {
+        self.layers
+            .get(layer)
+            .and_then(|l| l.get((y * self.side + x) as usize))
+            .copied()
+            .unwrap_or(1.0)
+    }
+}
+
+/// The frame bind group (its uniform, the samplers, the shadow maps) with the anisotropic
+/// sampler, and with the plain one for frames drawn while moving.
+fn frame_bind_groups(
+    cache: &GpuCache,
+    frame_uniform: &wgpu::Buffer,
+    shadows: &ShadowMaps,
+) -> [wgpu::BindGroup; 2] {
+    let frame = |sampler, repeat_sampler| {
+        cache.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &cache.frame_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame_uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(repeat_sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: shadows.uniform().as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::TextureView(shadows.array_view()),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::Sampler(&cache.shadow_sampler),
+                },
+            ],
+        })
+    };
+    [
+        frame(&cache.sampler, &cache.repeat_sampler),
+        frame(&cache.moving_sampler, &cache.moving_repeat_sampler),
+    ]
 }
 
 impl Renderer {
@@ -60,28 +131,9 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let frame = |sampler, repeat_sampler| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("frame"),
-                layout: &cache.frame_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: frame_uniform.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::Sampler(sampler),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::Sampler(repeat_sampler),
-                    },
-                ],
-            })
-        };
-        let frame_bind_group = frame(&cache.sampler, &cache.repeat_sampler);
-        let moving_bind_group = frame(&cache.moving_sampler, &cache.moving_repeat_sampler);
+        let shadows = ShadowMaps::new(cache);
+        let [frame_bind_group, moving_bind_group] =
+            frame_bind_groups(cache, &frame_uniform, &shadows);
         Renderer {
             cache: cache.clone(),
             frame_uniform,
@@ -90,6 +142,9 @@ impl Renderer {
             moving: false,
             objects: Vec::new(),
             bind_groups: 0,
+            shadows,
+            bounds: None,
+            geometry: 0,
         }
     }
 
@@ -139,6 +194,20 @@ impl Renderer {
         if triangles > max {
             return Err(RenderError::TooManyTriangles { triangles, max });
         }
+        let models: Vec<Option<Arc<crate::mesh::Model>>> =
+            meshes.iter().map(|(_, m)| Some(m.clone())).collect();
+        let bounds = crate::shadow::scene_bounds(scene, &models);
+        let geometry = {
+            use std::hash::{Hash, Hasher};
+            let mut hasher = std::collections::hash_map::DefaultHasher::new();
+            for (object, (gpu, _)) in scene.objects.iter().zip(&meshes) {
+                (object.visible, Arc::as_ptr(gpu) as usize).hash(&mut hasher);
+                for x in object.world_from_object().to_cols_array() {
+                    x.to_bits().hash(&mut hasher);
+                }
+            }
+            hasher.finish()
+        };
         // Each part's material: the file's over the object's where the object asks for it.
         let materials: Vec<Vec<Material>> = scene
             .objects
@@ -211,6 +280,8 @@ impl Renderer {
                 self.objects.push(gpu);
             }
         }
+        self.bounds = bounds;
+        self.geometry = geometry;
         self.cache.forget_unused();
         Ok(())
     }
@@ -271,6 +342,7 @@ impl Renderer {
         view: &uniforms::View,
         encoder: &mut wgpu::CommandEncoder,
     ) {
+        self.draw_shadow_maps(scene, encoder);
         let frame = FrameUniform::new(scene, view);
         let pipelines = self
             .cache
@@ -324,6 +396,84 @@ impl Renderer {
         for (_, i) in transparent {
             self.draw(&mut pass, i);
         }
+    }
+
+    /// Draws the layers of the shadow maps whose light or geometry changed since they were
+    /// last drawn (none, mostly). A failure (the maps cannot be allocated) is logged and the
+    /// scene drawn without new maps.
+    fn draw_shadow_maps(&mut self, scene: &Scene, encoder: &mut wgpu::CommandEncoder) {
+        let casters: Vec<shadows::Caster<'_>> = scene
+            .objects
+            .iter()
+            .zip(&self.objects)
+            .filter(|(o, _)| o.visible)
+            .map(|(_, gpu)| shadows::Caster {
+                vertices: &gpu.mesh.vertices,
+                indices: &gpu.mesh.indices,
+                parts: gpu
+                    .parts
+                    .iter()
+                    .map(|p| (&p.bind_group, p.indices.clone()))
+                    .collect(),
+            })
+            .collect();
+        let updated = self.shadows.update(
+            &self.cache,
+            scene,
+            self.bounds,
+            self.geometry,
+            &casters,
+            encoder,
+        );
+        drop(casters);
+        match updated {
+            Ok(true) => {
+                [self.frame_bind_group, self.moving_bind_group] =
+                    frame_bind_groups(&self.cache, &self.frame_uniform, &self.shadows);
+            }
+            Ok(false) => {}
+            Err(e) => log::warn!("{e}"),
+        }
+    }
+
+    /// The depths in the shadow map of light `light` (by its place among the lights that are
+    /// on) as last drawn: each of its layers (a point light's six), a row of the array's
+    /// side after another; None where it casts no shadows.
+    pub fn read_shadow_map(&self, light: usize) -> Result<Option<ShadowMapDepths>, RenderError> {
+        let Some(first) = self.shadows.first_layer(light) else {
+            return Ok(None);
+        };
+        let Some(Some(view)) = self.shadows.views().get(light) else {
+            return Ok(None);
+        };
+        let (texture, side) = self.shadows.texture();
+        let cache = &self.cache;
+        let layers = (0..view.clip_from_world.len() as u32)
+            .map(|k| {
+                cache
+                    .guarded(|| {
+                        super::target::read_depth_layer(
+                            &cache.device,
+                            &cache.queue,
+                            texture,
+                            first + k,
+                        )
+                    })
+                    .map_err(|e| RenderError::Gpu(format!("reading a shadow map back: {e}")))?
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Some(ShadowMapDepths { side, layers }))
+    }
+
+    /// How many layer passes of shadow maps this view has drawn.
+    pub fn shadow_passes(&self) -> u64 {
+        self.shadows.passes()
+    }
+
+    /// Each light that is on (by its place among them): where its shadow map looks from, as
+    /// last drawn; None where it casts no shadows.
+    pub fn shadow_views(&self) -> &[Option<crate::shadow::LightView>] {
+        self.shadows.views()
     }
 
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, index: usize) {

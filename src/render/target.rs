@@ -188,7 +188,7 @@ pub fn read_pixels(
     texture: &wgpu::Texture,
 ) -> Result<image::RgbaImage, RenderError> {
     let (width, height) = (texture.width(), texture.height());
-    let pixels = read_texture(device, queue, texture, 4)?;
+    let pixels = read_texture(device, queue, texture, 4, 0)?;
     Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the buffer holds every row"))
 }
 
@@ -199,19 +199,31 @@ pub fn read_radiance(
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<Vec<half::f16>, RenderError> {
-    let halves = read_texture(device, queue, texture, 8)?;
+    let halves = read_texture(device, queue, texture, 8, 0)?;
     Ok(halves
         .chunks_exact(2)
         .map(|h| half::f16::from_le_bytes([h[0], h[1]]))
         .collect())
 }
 
-/// The texture's bytes, `pixel_bytes` a pixel, rows without padding.
+/// Layer `layer` of a depth texture of floats (a shadow map), a row after another.
+pub fn read_depth_layer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    layer: u32,
+) -> Result<Vec<f32>, RenderError> {
+    let bytes = read_texture(device, queue, texture, 4, layer)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
+
+/// Layer `layer` of the texture's bytes, `pixel_bytes` a pixel, rows without padding.
 fn read_texture(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
     pixel_bytes: u32,
+    layer: u32,
 ) -> Result<Vec<u8>, RenderError> {
     let (width, height) = (texture.width(), texture.height());
     let row_bytes = padded_row(width * pixel_bytes);
@@ -223,7 +235,14 @@ fn read_texture(
     });
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
+        wgpu::TexelCopyTextureInfo {
+            origin: wgpu::Origin3d {
+                x: 0,
+                y: 0,
+                z: layer,
+            },
+            ..texture.as_image_copy()
+        },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
             layout: wgpu::TexelCopyBufferLayout {
@@ -232,7 +251,10 @@ fn read_texture(
                 rows_per_image: Some(height),
             },
         },
-        texture.size(),
+        wgpu::Extent3d {
+            depth_or_array_layers: 1,
+            ..texture.size()
+        },
     );
     queue.submit([encoder.finish()]);
     let slice = buffer.slice(..);

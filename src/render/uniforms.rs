@@ -196,3 +196,54 @@ impl ObjectUniform {
         }
     }
 }
+
+/// The most layers the shadow maps have: a cube (six) for each light.
+pub const MAX_SHADOW_LAYERS: usize = 6 * MAX_LIGHTS;
+
+/// Keep in sync with `ShadowLight` in shaders/scene.wgsl: one light's map and how it is read.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ShadowLightUniform {
+    /// Its first layer; `on` 0: no map, visibility 1.
+    pub layer: u32,
+    pub filter: u32,
+    pub on: u32,
+    pub kind: u32,
+    pub bias: f32,
+    pub slope_bias: f32,
+    pub normal_bias: f32,
+    pub range: f32,
+    pub texel: f32,
+    pub map_size: f32,
+    pub _pad: [f32; 2],
+    pub origin: Vec4,
+    pub direction: Vec4,
+}
+
+/// Keep in sync with `Shadows` in shaders/scene.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ShadowUniform {
+    pub lights: [ShadowLightUniform; MAX_LIGHTS],
+    pub clip_from_world: [Mat4; MAX_SHADOW_LAYERS],
+    pub array_side: f32,
+    /// 1: the diagnostic view.
+    pub diagnostic: u32,
+    pub _pad: [u32; 2],
+}
+
+/// Keep in sync with `ShadowPass` in shaders/scene.wgsl: one layer of a map being drawn.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ShadowPassUniform {
+    pub clip_from_world: Mat4,
+    pub origin: [f32; 3],
+    pub range: f32,
+    pub direction: [f32; 3],
+    pub kind: u32,
+}
+
+const _: () = assert!(std::mem::size_of::<ShadowLightUniform>() == 80);
+const _: () =
+    assert!(std::mem::size_of::<ShadowUniform>() == 80 * MAX_LIGHTS + 64 * MAX_SHADOW_LAYERS + 16);
+const _: () = assert!(std::mem::size_of::<ShadowPassUniform>() == 96);

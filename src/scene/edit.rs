@@ -119,6 +119,12 @@ impl SceneJson {
                         fields
                             .entry("intensity")
                             .or_insert(serde_json::json!(of.intensity));
+                        fields
+                            .entry("shadows")
+                            .or_insert(serde_json::json!(of.shadows));
+                        fields
+                            .entry("shadow")
+                            .or_insert(serde_json::json!(of.shadow));
                     }
                 }
             }

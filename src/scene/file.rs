@@ -477,6 +477,8 @@ struct SceneFile {
     exposure_ev: f32,
     tone_mapping: ToneMapping,
     false_colour: bool,
+    #[serde(default)]
+    shadow_diagnostic: bool,
     normals: NormalSource,
     background: Srgba,
     #[serde(deserialize_with = "present")]
@@ -502,6 +504,7 @@ impl Default for SceneFile {
             exposure_ev: scene.exposure_ev,
             tone_mapping: scene.tone_mapping,
             false_colour: scene.false_colour,
+            shadow_diagnostic: scene.shadow_diagnostic,
             normals: scene.normals,
             background: scene.background,
             objects: None,
@@ -559,6 +562,7 @@ impl SceneFile {
             exposure_ev: self.exposure_ev,
             tone_mapping: self.tone_mapping,
             false_colour: self.false_colour,
+            shadow_diagnostic: self.shadow_diagnostic,
             normals: self.normals,
             background: self.background,
             objects,

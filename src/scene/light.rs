@@ -106,7 +106,141 @@ pub struct Light {
     pub on: bool,
     /// What the panel calls it; empty for none.
     pub name: String,
+    /// Whether objects between a point and the light keep its diffuse and specular light from
+    /// the point (a shadow map); off, the light reaches everything, as it always did.
+    pub shadows: bool,
+    /// How the shadow map is made and read; kept while `shadows` is off.
+    pub shadow: Shadow,
 }
+
+/// How a light's shadow map is made and read. The biases trade shadow acne (a surface
+/// shadowing itself) for peter-panning (a lit gap where an object meets what it stands on).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Shadow {
+    /// The side of the map in texels (each of a point light's six): a power of two from
+    /// [`MIN_MAP_SIZE`] to [`MAX_MAP_SIZE`].
+    pub map_size: u32,
+    pub filter: ShadowFilter,
+    /// A constant depth offset, as a share of the map's depth range (near to far).
+    pub bias: f32,
+    /// A depth offset that grows with the surface's slope to the light: this many map texels'
+    /// width times tan θ (θ between N and L), so a tilted surface does not shadow itself.
+    pub slope_bias: f32,
+    /// The point looked up moves this far along its normal, in scene units.
+    pub normal_bias: f32,
+}
+
+/// The smallest and largest shadow map sides.
+pub const MIN_MAP_SIZE: u32 = 16;
+pub const MAX_MAP_SIZE: u32 = 8192;
+
+impl Default for Shadow {
+    /// Chosen on the course's scene, its floor and a box standing on it: no acne, and the lit
+    /// gap at the box's foot within 2 texels (docs/lighting.md, "Shadows", says how).
+    fn default() -> Self {
+        Shadow {
+            map_size: 2048,
+            filter: ShadowFilter::Pcf3,
+            bias: 0.0005,
+            slope_bias: 1.5,
+            normal_bias: 0.02,
+        }
+    }
+}
+
+/// How a shadow map is read: one texel, or the share of lit texels around the point.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    Default,
+    Serialize,
+    Deserialize,
+    strum::VariantArray,
+    strum::IntoStaticStr,
+)]
+#[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
+pub enum ShadowFilter {
+    /// The nearest texel: lit or not, edges in steps of a texel.
+    Hard,
+    /// 3 × 3 texels around the point, averaged.
+    #[default]
+    Pcf3,
+    /// 5 × 5 texels.
+    Pcf5,
+    /// 16 taps on a Poisson disc 2.5 texels wide.
+    Poisson16,
+}
+
+impl ShadowFilter {
+    pub const ALL: &'static [ShadowFilter] = <ShadowFilter as strum::VariantArray>::VARIANTS;
+
+    /// As the file writes it: "pcf3".
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            ShadowFilter::Hard => "Hard (1 texel)",
+            ShadowFilter::Pcf3 => "PCF 3×3",
+            ShadowFilter::Pcf5 => "PCF 5×5",
+            ShadowFilter::Poisson16 => "Poisson disc (16)",
+        }
+    }
+
+    /// The taps read, in texels from the point: the shader's `SHADOW_TAPS` are these (a test
+    /// checks them).
+    pub fn taps(self) -> Vec<[f32; 2]> {
+        let grid = |r: i32| {
+            (-r..=r)
+                .flat_map(|y| (-r..=r).map(move |x| [x as f32, y as f32]))
+                .collect()
+        };
+        match self {
+            ShadowFilter::Hard => vec![[0.0, 0.0]],
+            ShadowFilter::Pcf3 => grid(1),
+            ShadowFilter::Pcf5 => grid(2),
+            ShadowFilter::Poisson16 => POISSON16.iter().map(|p| p.map(|c| c * 2.5)).collect(),
+        }
+    }
+
+    /// The shader's number for the filter: `FILTER_*` in shaders/scene.wgsl.
+    pub fn gpu_index(self) -> u32 {
+        match self {
+            ShadowFilter::Hard => 0,
+            ShadowFilter::Pcf3 => 1,
+            ShadowFilter::Pcf5 => 2,
+            ShadowFilter::Poisson16 => 3,
+        }
+    }
+}
+
+/// 16 points on the unit disc, each at least 0.41 from the others: the best of 200 seeded
+/// dart throws (Python's `random.Random(127)`); the shader holds the same numbers.
+pub const POISSON16: [[f32; 2]; 16] = [
+    [0.7591, 0.2183],
+    [-0.2881, -0.1227],
+    [-0.4584, 0.2985],
+    [-0.4764, -0.8410],
+    [-0.3594, 0.9067],
+    [0.2898, -0.1534],
+    [0.8156, -0.2596],
+    [-0.1472, -0.5924],
+    [0.1503, 0.5096],
+    [0.4654, -0.7808],
+    [-0.7457, -0.3509],
+    [0.5402, 0.6402],
+    [0.0947, -0.9727],
+    [-0.8627, 0.2106],
+    [-0.7062, 0.6540],
+    [0.2309, 0.9145],
+];
 
 pub const DEFAULT_POSITION: Vec3 = Vec3::new(10.0, 0.0, 10.0);
 pub const DEFAULT_DIRECTION: Vec3 = Vec3::new(0.0, -1.0, 0.0);
@@ -132,6 +266,8 @@ impl Default for Light {
             intensity: 1.0,
             on: true,
             name: String::new(),
+            shadows: false,
+            shadow: Shadow::default(),
         }
     }
 }
@@ -207,6 +343,16 @@ pub(super) struct LightFile {
     on: bool,
     #[serde(default, skip_serializing_if = "String::is_empty")]
     name: String,
+    /// Written only when on, `shadow` only when on or not the default: files without them
+    /// are what they were.
+    #[serde(default, skip_serializing_if = "is_false")]
+    shadows: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    shadow: Option<Shadow>,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn default_ambient() -> Srgb {
@@ -268,6 +414,8 @@ impl TryFrom<LightFile> for Light {
             intensity: file.intensity,
             on: file.on,
             name: file.name,
+            shadows: file.shadows,
+            shadow: file.shadow.unwrap_or_default(),
         })
     }
 }
@@ -288,6 +436,8 @@ impl From<Light> for LightFile {
             intensity: light.intensity,
             on: light.on,
             name: light.name,
+            shadows: light.shadows,
+            shadow: (light.shadows || light.shadow != Shadow::default()).then_some(light.shadow),
         }
     }
 }

@@ -32,7 +32,9 @@ use serde::Serialize;
 pub use crate::color::{Srgb, Srgba};
 pub use crate::limits::MAX_QUADS;
 pub use camera::Camera;
-pub use light::{Light, LightKind, MAX_INTENSITY};
+pub use light::{
+    Light, LightKind, MAX_INTENSITY, MAX_MAP_SIZE, MIN_MAP_SIZE, POISSON16, Shadow, ShadowFilter,
+};
 pub use material::{
     Checker, DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, MaterialOver,
     Preset, PresetValues, ROUGHNESS_RANGE, Surface, UV_ONCE, alpha_from_shininess,
@@ -66,6 +68,10 @@ pub struct Scene {
     /// the picture (written only when on).
     #[serde(skip_serializing_if = "is_false")]
     pub false_colour: bool,
+    /// The lit modes show the shadow maps' diagnosis instead of the picture: acne red, the lit
+    /// gap at a contact orange, shadow blue (written only when on).
+    #[serde(skip_serializing_if = "is_false")]
+    pub shadow_diagnostic: bool,
     pub normals: NormalSource,
     /// Clear colour where no object is, written to the image as given.
     pub background: Srgba,
@@ -95,6 +101,7 @@ impl Default for Scene {
             exposure_ev: 0.0,
             tone_mapping: ToneMapping::None,
             false_colour: false,
+            shadow_diagnostic: false,
             normals: NormalSource::default(),
             background: Srgba([0, 0, 0, 255]),
             objects: vec![

@@ -3,8 +3,8 @@
 use glam::Vec3;
 
 use super::{
-    BuiltinTexture, EXPOSURE_EV_RANGE, Light, MAX_INTENSITY, MAX_QUADS, MAX_UV_SCALE, MIN_UV_SCALE,
-    Object, ROUGHNESS_RANGE, Scene, SceneError, Shape, Surface,
+    BuiltinTexture, EXPOSURE_EV_RANGE, Light, MAX_INTENSITY, MAX_MAP_SIZE, MAX_QUADS, MAX_UV_SCALE,
+    MIN_MAP_SIZE, MIN_UV_SCALE, Object, ROUGHNESS_RANGE, Scene, SceneError, Shadow, Shape, Surface,
 };
 
 impl Scene {
@@ -280,6 +280,7 @@ pub(super) fn validate_light(at: &str, light: &Light) -> Result<(), SceneError> 
             ));
         }
     }
+    validate_shadow(&format!("{at}.shadow"), &light.shadow)?;
     if kind.has_cone() {
         let (inner, outer) = (light.inner_deg, light.outer_deg);
         if !(inner > 0.0 && inner < 90.0) {
@@ -355,4 +356,49 @@ pub(super) fn positive(field: &str, value: f32) -> Result<(), SceneError> {
             format!("must be a finite number > 0, got {value}"),
         ))
     }
+}
+
+/// The largest biases a shadow takes: past them every shadow has left its object.
+pub const MAX_SHADOW_BIAS: f32 = 1.0;
+pub const MAX_SLOPE_BIAS: f32 = 100.0;
+pub const MAX_NORMAL_BIAS: f32 = 10.0;
+
+fn validate_shadow(at: &str, shadow: &Shadow) -> Result<(), SceneError> {
+    let size = shadow.map_size;
+    if !size.is_power_of_two() || !(MIN_MAP_SIZE..=MAX_MAP_SIZE).contains(&size) {
+        return Err(SceneError::invalid(
+            format!("{at}.map_size"),
+            format!(
+                "must be a power of two from {MIN_MAP_SIZE} to {MAX_MAP_SIZE} (texels a side), got {size}"
+            ),
+        ));
+    }
+    for (field, value, max, unit) in [
+        (
+            "bias",
+            shadow.bias,
+            MAX_SHADOW_BIAS,
+            "a share of the map's depth range",
+        ),
+        (
+            "slope_bias",
+            shadow.slope_bias,
+            MAX_SLOPE_BIAS,
+            "texels times tan θ",
+        ),
+        (
+            "normal_bias",
+            shadow.normal_bias,
+            MAX_NORMAL_BIAS,
+            "scene units",
+        ),
+    ] {
+        if !(0.0..=max).contains(&value) {
+            return Err(SceneError::invalid(
+                format!("{at}.{field}"),
+                format!("must be a number from 0 to {max} ({unit}), got {value}"),
+            ));
+        }
+    }
+    Ok(())
 }
