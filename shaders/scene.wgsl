@@ -468,15 +468,21 @@ fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLo
         texel *= max(max(abs(d.x), max(abs(d.y), abs(d.z))), SHADOW_NEAR);
     }
     let own_slope = texel * tan_theta / range;
-    let bias = shadows.lights[i].bias;
-    let slope = shadows.lights[i].slope_bias * own_slope;
+    // The receiver's plane: how its stored depth changes a texel right and a texel down.
+    let m = shadows.clip_from_world[layer];
+    let right = normalize(vec3(m[0].x, m[1].x, m[2].x));
+    let up = normalize(vec3(m[0].y, m[1].y, m[2].y));
+    let limit = MAX_SLOPE * texel / range;
+    let per_texel = texel / range / max(dot(n, l), 1e-3);
+    let gradient = clamp(vec2(dot(n, right), -dot(n, up)) * per_texel, vec2(-limit), vec2(limit));
+    let reference = depth - shadows.lights[i].bias - shadows.lights[i].slope_bias * own_slope;
     var lit = 0.0;
     var taps = 1.0;
     switch shadows.lights[i].shadow_filter {
         case FILTER_PCF3: {
             for (var y = -1; y <= 1; y++) {
                 for (var x = -1; x <= 1; x++) {
-                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, depth - bias, slope);
+                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, reference, gradient);
                 }
             }
             taps = 9.0;
@@ -484,40 +490,42 @@ fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLo
         case FILTER_PCF5: {
             for (var y = -2; y <= 2; y++) {
                 for (var x = -2; x <= 2; x++) {
-                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, depth - bias, slope);
+                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, reference, gradient);
                 }
             }
             taps = 25.0;
         }
         case FILTER_POISSON16: {
             for (var k = 0u; k < 16u; k++) {
-                lit += shadow_tap(at, POISSON16[k] * 2.5, size, layer, depth - bias, slope);
+                lit += shadow_tap(at, POISSON16[k] * 2.5, size, layer, reference, gradient);
             }
             taps = 16.0;
         }
         default: {
-            lit = shadow_tap(at, vec2(0.0), size, layer, depth - bias, slope);
+            lit = shadow_tap(at, vec2(0.0), size, layer, reference, gradient);
         }
     }
     found.visibility = lit / taps;
     found.reached = true;
     if diagnose {
-        let texel_at = vec2<i32>(floor(clamp(at, vec2(0.5), vec2(size - 0.5))));
-        found.depth = depth;
-        found.map_depth = textureLoad(shadow_maps, texel_at, layer, 0);
-        found.bias = bias + slope;
+        // The centre tap's texel, and the depths compared there.
+        let centre = floor(clamp(at, vec2(0.5), vec2(size - 0.5)));
+        let plane = dot(centre + 0.5 - at, gradient);
+        found.depth = depth + plane;
+        found.map_depth = textureLoad(shadow_maps, vec2<i32>(centre), layer, 0);
+        found.bias = depth - reference;
         found.own_slope = own_slope;
     }
     return found;
 }
 
-// One tap `offset` texels from `at`: 1 where the reference depth, less the slope bias grown
-// with the tap's distance, is at most the map's.
-fn shadow_tap(at: vec2<f32>, offset: vec2<f32>, size: f32, layer: u32, reference: f32, slope: f32) -> f32 {
+// One tap `offset` texels from `at`: 1 where the reference depth (the biases taken off), moved
+// along the receiver's plane to the tap's texel centre, is at most the map's depth there.
+fn shadow_tap(at: vec2<f32>, offset: vec2<f32>, size: f32, layer: u32, reference: f32, gradient: vec2<f32>) -> f32 {
     let texel = floor(clamp(at + offset, vec2(0.5), vec2(size - 0.5)));
     let uv = (texel + 0.5) / shadows.array_side;
-    let r = length(offset);
-    return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, reference - slope * (1.0 + r));
+    let plane = dot(texel + 0.5 - at, gradient);
+    return textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, reference + plane);
 }
 
 // The diagnostic view at p: acne (red) where a light's map shadows a surface with itself, the lit

@@ -59,6 +59,10 @@ pub const LOAD_IN_BACKGROUND_BYTES: u64 = 1 << 20;
 /// Lights a scene may have: what the shader's uniform holds (OpenGL's classic minimum).
 pub const MAX_LIGHTS: usize = 8;
 
+/// The most memory a view's shadow maps take: every shadowed light's layers (a point light's
+/// six) at the largest `map_size` among them, 4 bytes a texel. One 8192 map is 256 MiB.
+pub const MAX_SHADOW_MAP_BYTES: u64 = 1 << 30;
+
 /// A picture of `width`×`height` made whole in memory: the GiB it would need when that is
 /// over [`MAX_IN_MEMORY_PIXELS`].
 fn over_in_memory(width: u32, height: u32) -> Option<f64> {

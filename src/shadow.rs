@@ -217,6 +217,23 @@ impl LightView {
         at.iter().all(|c| (0.0..=size).contains(c)).then_some(at)
     }
 
+    /// How the stored depth of a plane through the point (unit normal `n`, unit `l` towards the
+    /// light) changes a texel to the right and a texel down in layer `layer`, `texel` wide
+    /// there: the receiver plane, for comparing each tap with the surface's own depth at it.
+    /// Each at most [`MAX_SLOPE`] texels' worth.
+    pub fn depth_gradient(&self, layer: usize, n: Vec3, l: Vec3, texel: f32) -> [f32; 2] {
+        let m = self.clip_from_world[layer];
+        let right = m.row(0).xyz().normalize_or_zero();
+        let up = m.row(1).xyz().normalize_or_zero();
+        let n_dot_l = n.dot(l).max(1e-3);
+        let limit = MAX_SLOPE * texel / self.range;
+        let per_texel = texel / self.range / n_dot_l;
+        [
+            (n.dot(right) * per_texel).clamp(-limit, limit),
+            (-n.dot(up) * per_texel).clamp(-limit, limit),
+        ]
+    }
+
     /// A texel's width in the world at `p`.
     pub fn texel_at(&self, p: Vec3) -> f32 {
         match self.kind {
@@ -252,7 +269,8 @@ pub fn cube_face(d: Vec3) -> usize {
 pub struct Lookup {
     /// 0 (in shadow) to 1 (lit).
     pub visibility: f32,
-    /// The point's depth, biases not taken off, and the map's at the point's own texel.
+    /// The point's depth at its own texel's centre (along its plane), biases not taken off,
+    /// and the map's there.
     pub depth: f32,
     pub map_depth: f32,
     /// The depth the biases take off at the centre tap, and whether that tap let the light
@@ -288,28 +306,29 @@ pub fn look_up(
     }
     let cos = n.dot(l).abs().max(1e-3);
     let tan = ((1.0 - cos * cos).max(0.0).sqrt() / cos).min(MAX_SLOPE);
-    let own_slope = view.texel_at(moved) * tan / view.range;
+    let texel = view.texel_at(moved);
+    let own_slope = texel * tan / view.range;
+    let gradient = view.depth_gradient(layer, n, l, texel);
     let size = view.map_size as f32;
+    let reference = depth - shadow.bias - shadow.slope_bias * own_slope;
+    // Each tap compares with the receiver's own plane where the tap's texel centre is (the
+    // receiver-plane depth bias): a wide filter needs no wider bias.
+    let tap = |dx: f32, dy: f32| {
+        let x = (at[0] + dx).clamp(0.5, size - 0.5).floor();
+        let y = (at[1] + dy).clamp(0.5, size - 0.5).floor();
+        let plane = (x + 0.5 - at[0]) * gradient[0] + (y + 0.5 - at[1]) * gradient[1];
+        let stored = map(layer, x as u32, y as u32);
+        (reference + plane <= stored, stored, plane)
+    };
     let taps = shadow.filter.taps();
-    let mut lit = 0.0;
-    for &[dx, dy] in &taps {
-        let x = (at[0] + dx).clamp(0.5, size - 0.5).floor() as u32;
-        let y = (at[1] + dy).clamp(0.5, size - 0.5).floor() as u32;
-        let r = (dx * dx + dy * dy).sqrt();
-        let reference = depth - shadow.bias - shadow.slope_bias * own_slope * (1.0 + r);
-        if reference <= map(layer, x, y) {
-            lit += 1.0;
-        }
-    }
-    let centre = |c: f32| c.clamp(0.5, size - 0.5).floor() as u32;
-    let map_depth = map(layer, centre(at[0]), centre(at[1]));
-    let bias = shadow.bias + shadow.slope_bias * own_slope;
+    let lit = taps.iter().filter(|&&[dx, dy]| tap(dx, dy).0).count();
+    let (centre_lit, map_depth, plane) = tap(0.0, 0.0);
     Some(Lookup {
-        visibility: lit / taps.len() as f32,
-        depth,
+        visibility: lit as f32 / taps.len() as f32,
+        depth: depth + plane,
         map_depth,
-        bias,
-        centre_lit: depth - bias <= map_depth,
+        bias: depth - reference,
+        centre_lit,
         own_slope,
     })
 }

@@ -10,7 +10,7 @@ use super::uniforms::{
     MAX_SHADOW_LAYERS, ShadowLightUniform, ShadowPassUniform, ShadowUniform, lights_on,
 };
 use super::{GpuCache, RenderError, SHADOW_FORMAT, guarded};
-use crate::scene::{LightKind, Scene};
+use crate::scene::Scene;
 use crate::shadow::{Bounds, LightView};
 
 /// The dynamic offset between layers' pass uniforms (wgpu's least alignment for them).
@@ -53,13 +53,6 @@ pub fn light_views(scene: &Scene, bounds: Option<Bounds>) -> Vec<Option<LightVie
             light.shadows.then(|| LightView::new(light, bounds))
         })
         .collect()
-}
-
-fn layers_of(kind: LightKind) -> u32 {
-    match kind {
-        LightKind::Point => 6,
-        LightKind::Directional | LightKind::Spot => 1,
-    }
 }
 
 impl ShadowMaps {
@@ -131,7 +124,7 @@ impl ShadowMaps {
             if i == light {
                 return Some(layer);
             }
-            layer += layers_of(view.kind);
+            layer += view.kind.shadow_layers();
         }
         None
     }
@@ -159,7 +152,7 @@ impl ShadowMaps {
             .enumerate()
             .filter_map(|(i, v)| v.as_ref().map(|v| (i, v)))
             .collect();
-        let layers: u32 = shadowed.iter().map(|(_, v)| layers_of(v.kind)).sum();
+        let layers: u32 = shadowed.iter().map(|(_, v)| v.kind.shadow_layers()).sum();
         let side = shadowed.iter().map(|(_, v)| v.map_size).max().unwrap_or(1);
         let max = cache.max_texture_side();
         if side > max {

@@ -75,6 +75,14 @@ impl LightKind {
         }
     }
 
+    /// The maps its shadow takes: a point light's cube has six faces, the others one map.
+    pub fn shadow_layers(self) -> u32 {
+        match self {
+            LightKind::Point => 6,
+            LightKind::Directional | LightKind::Spot => 1,
+        }
+    }
+
     /// Whether the light has a cone (spot).
     pub fn has_cone(self) -> bool {
         match self {

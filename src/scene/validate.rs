@@ -81,6 +81,30 @@ impl Scene {
         for (i, light) in self.lights.iter().enumerate() {
             validate_light(&format!("lights[{i}]"), light)?;
         }
+        let shadowed = || {
+            self.lights
+                .iter()
+                .filter(|l| l.on)
+                .take(crate::limits::MAX_LIGHTS)
+                .filter(|l| l.shadows)
+        };
+        let side = shadowed()
+            .map(|l| l.shadow.map_size as u64)
+            .max()
+            .unwrap_or(0);
+        let layers: u64 = shadowed().map(|l| l.kind.shadow_layers() as u64).sum();
+        let bytes = side * side * 4 * layers;
+        let max = crate::limits::MAX_SHADOW_MAP_BYTES;
+        if bytes > max {
+            return Err(SceneError::invalid(
+                "lights",
+                format!(
+                    "the shadow maps would take {} MiB ({layers} maps of {side}×{side}), more than the {} MiB allowed: lower a light's shadow.map_size, or shadow fewer point lights (each takes six maps)",
+                    bytes >> 20,
+                    max >> 20
+                ),
+            ));
+        }
 
         if self.objects.len() > crate::limits::MAX_OBJECTS {
             return Err(SceneError::invalid(

@@ -24,6 +24,7 @@ mod pixels_unchanged;
 mod properties;
 mod quality;
 mod scene_file;
+mod shadows;
 mod sweep;
 mod tone;
 mod workbench;

@@ -398,7 +398,12 @@ fn the_bvh_finds_what_trying_every_triangle_finds() {
             let aim = Vec3::new((a * 1.3).sin(), (a * 0.9).cos(), (a * 2.1).sin()) * 1.3;
             let dir = (aim - eye).normalize();
             let brute = mesh::ray_hit_detail(&model.mesh, world, eye, dir);
-            let bvh = model.ray_hit(world.as_dmat4(), eye.as_dvec3(), dir.as_dvec3());
+            let bvh = model.ray_hit(
+                world.as_dmat4(),
+                eye.as_dvec3(),
+                dir.as_dvec3(),
+                mesh::Faces::Front,
+            );
             match (brute, bvh) {
                 (None, None) => {}
                 (Some(b), Some((t, triangle, _))) => {

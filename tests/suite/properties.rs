@@ -7,7 +7,7 @@ use glam::Vec3;
 use lightbench::render::Renderer;
 use lightbench::scene::{
     Camera, Checker, ColorSpace, Light, LightKind, Material, NormalSource, Object, Preset, Scene,
-    Shading, ShapeKind, Srgb, Srgba, Surface, ToneMapping,
+    Shading, Shadow, ShadowFilter, ShapeKind, Srgb, Srgba, Surface, ToneMapping,
 };
 use proptest::prelude::*;
 
@@ -100,6 +100,12 @@ fn light(wild: u32) -> impl Strategy<Value = Light> {
         (number(wild), number(wild), number(wild)),
         any::<bool>(),
         "[a-z ]{0,8}",
+        (
+            any::<bool>(),
+            4u32..=8,
+            0..ShadowFilter::ALL.len(),
+            number(wild),
+        ),
     )
         .prop_map(
             |(
@@ -111,6 +117,7 @@ fn light(wild: u32) -> impl Strategy<Value = Light> {
                 (inner, outer, intensity),
                 on,
                 name,
+                (shadows, size, filter, bias),
             )| {
                 let kind = LightKind::ALL[kind];
                 let mut light = Light {
@@ -125,6 +132,15 @@ fn light(wild: u32) -> impl Strategy<Value = Light> {
                         1.0
                     } else {
                         intensity.abs() * 2.0
+                    },
+                    // Small maps: the renders stay quick. Biases often out of range.
+                    shadows,
+                    shadow: Shadow {
+                        map_size: 1 << size,
+                        filter: ShadowFilter::ALL[filter],
+                        bias: bias * 0.01,
+                        slope_bias: bias.abs(),
+                        normal_bias: bias * 0.1,
                     },
                     ..Light::default()
                 };
@@ -230,6 +246,7 @@ fn scene(wild: u32) -> impl Strategy<Value = Scene> {
                 exposure_ev: if ev > 10.0 { 0.0 } else { ev },
                 tone_mapping: ToneMapping::ALL[tone],
                 false_colour,
+                shadow_diagnostic: false_colour && gamma,
                 normals: if analytic {
                     NormalSource::Analytic
                 } else {
