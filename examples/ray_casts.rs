@@ -40,7 +40,11 @@ fn main() {
     let started = Instant::now();
     let mut hits = 0;
     for dir in &rays {
-        hits += usize::from(model.ray_hit(DMat4::IDENTITY, eye, *dir).is_some());
+        hits += usize::from(
+            model
+                .ray_hit(DMat4::IDENTITY, eye, *dir, lightbench::mesh::Faces::Front)
+                .is_some(),
+        );
     }
     let bvh = started.elapsed().as_secs_f64() / rays.len() as f64;
     println!(

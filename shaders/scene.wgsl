@@ -530,8 +530,8 @@ fn shadow_tap(at: vec2<f32>, offset: vec2<f32>, size: f32, layer: u32, reference
 
 // The diagnostic view at p: acne (red) where a light's map shadows a surface with itself, the lit
 // gap at a contact (orange) where something stands in front but the biases let the light
-// through, else from dark blue (every shadowed light kept off) to light grey (all reach).
-// Keep in sync with `shadow::Lookup::diagnosis`.
+// through, else from dark blue (every shadowed light kept off) to light grey (all reach),
+// shaded by N·V so that the shapes show. Keep in sync with `shadow::Lookup::diagnosis`.
 fn shadow_diagnosis(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     var acne = false;
     var gap = false;
@@ -560,7 +560,8 @@ fn shadow_diagnosis(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
         return vec3(1.0, 0.6, 0.0);
     }
     let share = select(1.0, reached / shadowed, shadowed > 0.0);
-    return mix(vec3(0.08, 0.12, 0.35), vec3(0.85), share);
+    let facing = abs(dot(n, normalize(frame.eye.xyz - p)));
+    return mix(vec3(0.08, 0.12, 0.35), vec3(0.85), share) * (0.55 + 0.45 * facing);
 }
 
 // Every light's terms, summed; the surface colour multiplies in afterwards. Keep in sync with

@@ -16,8 +16,8 @@ use crate::scene::{Scene, Shading};
 use crate::text::Font;
 pub use pane::{
     ATTENUATION, COLOURS, EXPOSURE, FALSE_COLOUR, KA, KD, KS, LA, LD, LIGHT_INTENSITY,
-    LIGHT_POSITION, LS, MAX_PANES, NAMES, PRESET, Pane, ROUGHNESS, SHADING, SHININESS,
-    TONE_MAPPING, trim_number,
+    LIGHT_POSITION, LS, MAX_PANES, NAMES, PRESET, Pane, ROUGHNESS, SHADING, SHADOW_BIAS,
+    SHADOW_FILTER, SHADOW_NORMAL_BIAS, SHADOW_SLOPE_BIAS, SHININESS, TONE_MAPPING, trim_number,
 };
 
 /// The widest vertical field of view a narrow pane is given.

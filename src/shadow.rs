@@ -187,6 +187,39 @@ impl LightView {
         }
     }
 
+    /// The edges of what the map sees, in the world: a directional light's box, a spot's
+    /// frustum, a point light's six faces' edges (the rays along the cube's diagonals) out to
+    /// its range.
+    pub fn frustum_edges(&self) -> Vec<[Vec3; 2]> {
+        match self.kind {
+            LightKind::Point => [-1.0f32, 1.0]
+                .iter()
+                .flat_map(|&x| {
+                    [-1.0f32, 1.0]
+                        .iter()
+                        .flat_map(move |&y| [-1.0f32, 1.0].map(|z| Vec3::new(x, y, z)))
+                })
+                .map(|d| [self.origin, self.origin + d.normalize() * self.range])
+                .collect(),
+            LightKind::Directional | LightKind::Spot => {
+                let world_from_clip = self.clip_from_world[0].inverse();
+                let corner =
+                    |x: f32, y: f32, z: f32| world_from_clip.project_point3(Vec3::new(x, y, z));
+                let near = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                    .map(|(x, y)| corner(x, y, 0.0));
+                let far = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                    .map(|(x, y)| corner(x, y, 1.0));
+                let mut edges = Vec::with_capacity(12);
+                for k in 0..4 {
+                    edges.push([near[k], near[(k + 1) % 4]]);
+                    edges.push([far[k], far[(k + 1) % 4]]);
+                    edges.push([near[k], far[k]]);
+                }
+                edges
+            }
+        }
+    }
+
     /// The depth the map stores for world point `p`, 0 to 1 within the map's range.
     pub fn depth(&self, p: Vec3) -> f32 {
         match self.kind {

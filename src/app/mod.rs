@@ -24,6 +24,7 @@ mod panels;
 mod pictures;
 pub mod quality;
 pub mod shader_lab;
+mod shadow_map;
 pub mod sweep_dialog;
 mod toolbar;
 pub mod view;
@@ -146,6 +147,8 @@ pub struct Workbench {
     times: frame_stats::ViewportTimes,
     /// The shaders drawn with: built in, or a watched folder's.
     shader_lab: shader_lab::ShaderLab,
+    /// The Shadows panel's picture of a light's depth map.
+    shadow_map: shadow_map::ShadowMapView,
 }
 
 impl Workbench {
@@ -224,6 +227,7 @@ impl Workbench {
                 .then(|| frame_stats::FrameStats::new(options.launched)),
             times,
             shader_lab: Default::default(),
+            shadow_map: Default::default(),
         };
         if let (Some(folder), Some(gpu)) = (&options.shaders, &app.gpu) {
             app.shader_lab

@@ -519,6 +519,32 @@ impl View {
                 }
             }
         }
+        // The selected light's shadow map: what it sees, as lines.
+        if let Some(light) = scene
+            .lights
+            .get(self.selected_light)
+            .filter(|l| l.on && l.shadows)
+        {
+            let models = meshes.of_scene(scene, base_dir, false);
+            if let Some(bounds) = crate::shadow::scene_bounds(scene, &models) {
+                let view = crate::shadow::LightView::new(light, bounds);
+                let stroke = Stroke::new(1.0, Color32::from_rgba_unmultiplied(200, 150, 255, 180));
+                for [a, b] in view.frustum_edges() {
+                    // In pieces, each drawn where both ends are in front of the eye.
+                    const STEPS: usize = 8;
+                    let points: Vec<Option<egui::Pos2>> = (0..=STEPS)
+                        .map(|k| {
+                            navigation::project(scene, rect, a.lerp(b, k as f32 / STEPS as f32))
+                        })
+                        .collect();
+                    for pair in points.windows(2) {
+                        if let [Some(p), Some(q)] = pair {
+                            painter.line_segment([*p, *q], stroke);
+                        }
+                    }
+                }
+            }
+        }
         let marks: Vec<_> = (scene.lights.iter().enumerate())
             .filter_map(|(i, light)| self.light_overlay(&painter, scene, rect, i, light))
             .collect();

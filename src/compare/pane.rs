@@ -41,6 +41,11 @@ pub const LIGHT_INTENSITY: &str = "light.intensity";
 pub const EXPOSURE: &str = "exposure_ev";
 pub const TONE_MAPPING: &str = "tone_mapping";
 pub const FALSE_COLOUR: &str = "false_colour";
+/// How the pane reads the first light's shadow map (the map is the scene's).
+pub const SHADOW_FILTER: &str = "light.shadow.filter";
+pub const SHADOW_BIAS: &str = "light.shadow.bias";
+pub const SHADOW_SLOPE_BIAS: &str = "light.shadow.slope_bias";
+pub const SHADOW_NORMAL_BIAS: &str = "light.shadow.normal_bias";
 
 /// One pane: the fields it sets over the scene's, as [`Edit`]s. `material.*` fields are the
 /// compared objects' ([`SHININESS`], [`KA`], [`KD`], [`KS`], [`PRESET`]); any other field is

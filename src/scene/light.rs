@@ -139,6 +139,11 @@ pub struct Shadow {
     pub normal_bias: f32,
 }
 
+/// The largest biases a shadow takes: past them every shadow has left its object.
+pub const MAX_SHADOW_BIAS: f32 = 1.0;
+pub const MAX_SLOPE_BIAS: f32 = 100.0;
+pub const MAX_NORMAL_BIAS: f32 = 10.0;
+
 /// The smallest and largest shadow map sides.
 pub const MIN_MAP_SIZE: u32 = 16;
 pub const MAX_MAP_SIZE: u32 = 8192;

@@ -33,7 +33,8 @@ pub use crate::color::{Srgb, Srgba};
 pub use crate::limits::MAX_QUADS;
 pub use camera::Camera;
 pub use light::{
-    Light, LightKind, MAX_INTENSITY, MAX_MAP_SIZE, MIN_MAP_SIZE, POISSON16, Shadow, ShadowFilter,
+    Light, LightKind, MAX_INTENSITY, MAX_MAP_SIZE, MAX_NORMAL_BIAS, MAX_SHADOW_BIAS,
+    MAX_SLOPE_BIAS, MIN_MAP_SIZE, POISSON16, Shadow, ShadowFilter,
 };
 pub use material::{
     Checker, DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, MaterialOver,

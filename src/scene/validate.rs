@@ -3,8 +3,9 @@
 use glam::Vec3;
 
 use super::{
-    BuiltinTexture, EXPOSURE_EV_RANGE, Light, MAX_INTENSITY, MAX_MAP_SIZE, MAX_QUADS, MAX_UV_SCALE,
-    MIN_MAP_SIZE, MIN_UV_SCALE, Object, ROUGHNESS_RANGE, Scene, SceneError, Shadow, Shape, Surface,
+    BuiltinTexture, EXPOSURE_EV_RANGE, Light, MAX_INTENSITY, MAX_MAP_SIZE, MAX_NORMAL_BIAS,
+    MAX_QUADS, MAX_SHADOW_BIAS, MAX_SLOPE_BIAS, MAX_UV_SCALE, MIN_MAP_SIZE, MIN_UV_SCALE, Object,
+    ROUGHNESS_RANGE, Scene, SceneError, Shadow, Shape, Surface,
 };
 
 impl Scene {
@@ -381,11 +382,6 @@ pub(super) fn positive(field: &str, value: f32) -> Result<(), SceneError> {
         ))
     }
 }
-
-/// The largest biases a shadow takes: past them every shadow has left its object.
-pub const MAX_SHADOW_BIAS: f32 = 1.0;
-pub const MAX_SLOPE_BIAS: f32 = 100.0;
-pub const MAX_NORMAL_BIAS: f32 = 10.0;
 
 fn validate_shadow(at: &str, shadow: &Shadow) -> Result<(), SceneError> {
     let size = shadow.map_size;

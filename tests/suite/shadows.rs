@@ -519,11 +519,13 @@ fn tiles_draw_the_same_shadows_as_the_whole_image() {
 fn a_map_is_drawn_again_only_when_what_it_sees_changes() {
     let gpu = gpu();
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    let mut scene = Scene::default();
-    scene.lights = vec![Light {
-        shadows: true,
-        ..Light::new(LightKind::Directional)
-    }];
+    let mut scene = Scene {
+        lights: vec![Light {
+            shadows: true,
+            ..Light::new(LightKind::Directional)
+        }],
+        ..Scene::default()
+    };
     let base = Path::new(".");
     let draw = |renderer: &mut Renderer, scene: &Scene| {
         renderer.render_image(scene, base, 64, 48, 1).unwrap();
@@ -594,7 +596,7 @@ fn bad_shadow_fields_are_one_clear_line() {
     }
     // Eight point lights at 8192 would take 12 GiB: refused with the sum.
     let light = r#"{"shadows": true, "shadow": {"map_size": 8192}}"#;
-    let scene = format!(r#"{{"lights": [{}]}}"#, vec![light; 8].join(","));
+    let scene = format!(r#"{{"lights": [{}]}}"#, [light; 8].join(","));
     std::fs::write(dir.path().join("big.json"), scene).unwrap();
     let out = lightbench(
         &["render", "--scene", "big.json", "--out", "x.png"],

@@ -300,6 +300,12 @@ fn pane_details(
     if let Some(i) = own(ui, label, hint, &mut pane.intensity, light.intensity) {
         intensity_row(ui, &format!("{name} intensity"), i);
     }
+    let label = format!("{name} own shadow filter and biases");
+    let hint = "This pane reads the first light's shadow map its own way: its filter and biases \
+                (Shadows panel: the light must cast shadows; the map itself is the same)";
+    if let Some(shadow) = own(ui, label, hint, &mut pane.shadow, light.shadow) {
+        super::shadows::reading_ui(ui, &format!("{name} shadow "), shadow);
+    }
     let label = format!("{name} own exposure");
     let hint = "This pane's exposure, in stops, instead of the scene's";
     if let Some(ev) = own(ui, label, hint, &mut pane.exposure, scene.exposure_ev) {
@@ -369,6 +375,9 @@ struct PaneFields {
     exposure: Option<f32>,
     tone_mapping: Option<ToneMapping>,
     false_colour: Option<bool>,
+    /// How the pane reads the first light's shadow map: its filter and biases (the map size is
+    /// the light's).
+    shadow: Option<crate::scene::Shadow>,
 }
 
 impl PaneFields {
@@ -394,6 +403,24 @@ impl PaneFields {
             exposure: pane.get(compare::EXPOSURE),
             tone_mapping: pane.get(compare::TONE_MAPPING),
             false_colour: pane.get(compare::FALSE_COLOUR),
+            shadow: {
+                let light = scene.lights.first().map(|l| l.shadow).unwrap_or_default();
+                let filter = pane.get(compare::SHADOW_FILTER);
+                let bias = pane.get(compare::SHADOW_BIAS);
+                let slope_bias = pane.get(compare::SHADOW_SLOPE_BIAS);
+                let normal_bias = pane.get(compare::SHADOW_NORMAL_BIAS);
+                let own = filter.is_some()
+                    || bias.is_some()
+                    || slope_bias.is_some()
+                    || normal_bias.is_some();
+                own.then(|| crate::scene::Shadow {
+                    filter: filter.unwrap_or(light.filter),
+                    bias: bias.unwrap_or(light.bias),
+                    slope_bias: slope_bias.unwrap_or(light.slope_bias),
+                    normal_bias: normal_bias.unwrap_or(light.normal_bias),
+                    ..light
+                })
+            },
         }
     }
 
@@ -414,6 +441,7 @@ impl PaneFields {
             self.exposure.is_some(),
             self.tone_mapping.is_some(),
             self.false_colour.is_some(),
+            self.shadow.is_some(),
         ]
         .into_iter()
         .filter(|&own| own)
@@ -438,5 +466,10 @@ impl PaneFields {
         pane.set(compare::EXPOSURE, self.exposure);
         pane.set(compare::TONE_MAPPING, self.tone_mapping);
         pane.set(compare::FALSE_COLOUR, self.false_colour);
+        let shadow = self.shadow;
+        pane.set(compare::SHADOW_FILTER, shadow.map(|s| s.filter));
+        pane.set(compare::SHADOW_BIAS, shadow.map(|s| s.bias));
+        pane.set(compare::SHADOW_SLOPE_BIAS, shadow.map(|s| s.slope_bias));
+        pane.set(compare::SHADOW_NORMAL_BIAS, shadow.map(|s| s.normal_bias));
     }
 }

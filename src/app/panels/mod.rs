@@ -8,6 +8,7 @@ mod lights;
 mod material;
 mod objects;
 mod shading;
+mod shadows;
 mod widgets;
 
 pub use camera::camera_ui;
@@ -16,6 +17,7 @@ pub use lights::lights_ui;
 pub use material::material_ui;
 pub use objects::objects_ui;
 pub use shading::{shading_ui, viewport_quality_ui};
+pub use shadows::shadows_ui;
 
 /// What a panel asks the app to do beyond editing the scene.
 #[derive(Clone, Debug, PartialEq, Eq)]
