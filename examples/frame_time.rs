@@ -6,7 +6,11 @@
 //! levels: `--size 795x638 --msaa 1` is 3/4 of the viewport, `--size 530x425 --msaa 1` half),
 //! `--moving` samples textures as frames drawn while moving do (no anisotropic filtering);
 //! `--orbit` turns the eye once round the target, 3° a frame, as an orbit drag does.
-//! `cargo run --release --example frame_time [-- [--lights N] [--size WxH] [--msaa N] [FILE.json]]`.
+//! `--shadows N`: the first N lights cast shadows (their maps drawn once, then only read);
+//! `--drag-light` moves the first light a little each frame, so its map is drawn every frame,
+//! as dragging its marker does.
+//! `cargo run --release --example frame_time [-- [--lights N] [--shadows N] [--drag-light]
+//! [--size WxH] [--msaa N] [FILE.json]]`.
 
 use lightbench::render::{Gpu, Renderer, uniforms};
 use lightbench::scene::Scene;
@@ -18,6 +22,8 @@ fn main() {
     let (mut width, mut height, mut msaa) = (1060, 850, 4);
     let mut moving = false;
     let mut orbit = false;
+    let mut shadows = 0;
+    let mut drag_light = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -36,6 +42,11 @@ fn main() {
             }
             "--moving" => moving = true,
             "--orbit" => orbit = true,
+            "--drag-light" => drag_light = true,
+            "--shadows" => {
+                shadows = args.get(i + 1).and_then(|n| n.parse().ok()).unwrap_or(1);
+                i += 1;
+            }
             "--msaa" => {
                 msaa = args.get(i + 1).and_then(|n| n.parse().ok()).unwrap_or(4);
                 i += 1;
@@ -58,6 +69,9 @@ fn main() {
             })
             .collect();
     }
+    for light in scene.lights.iter_mut().take(shadows) {
+        light.shadows = true;
+    }
     let gpu = Gpu::new().unwrap_or_else(|e| panic!("{e}"));
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
     renderer
@@ -78,6 +92,10 @@ fn main() {
             let c = &mut scene.camera;
             c.eye = c.target + turn * (c.eye - c.target);
         }
+        if drag_light && let Some(light) = scene.lights.first_mut() {
+            light.position.y += 0.01 * k as f32;
+            light.direction.x += 0.001 * k as f32;
+        }
         let view = uniforms::View::whole(&scene, width, height);
         renderer
             .submit_render_view(&scene, &target, &view)
@@ -88,12 +106,18 @@ fn main() {
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "{} light(s), {width}x{height} MSAA {msaa}{}, on {}: median {:.1} ms a frame (fastest {:.1}, slowest {:.1})",
+        "{} light(s), {shadows} casting shadows{}, {width}x{height} MSAA {msaa}{}, on {}: median {:.1} ms a frame (fastest {:.1}, slowest {:.1}); {} shadow map passes",
         scene.lights.len(),
+        if drag_light {
+            " (the first dragged)"
+        } else {
+            ""
+        },
         if moving { " (moving)" } else { "" },
         gpu.describe(),
         times[times.len() / 2],
         times[0],
-        times[times.len() - 1]
+        times[times.len() - 1],
+        renderer.shadow_passes()
     );
 }

@@ -33,6 +33,14 @@ override LIGHT_COUNT: u32 = 1u;
 override RADIANCE: bool = false;
 const RADIANCE_MAX: f32 = 65504.0;
 
+// The most taps a shadowed light's filter reads (1, 9, 16 or 25); 0 where no light that is on
+// casts shadows: then the shader has no shadow lookup at all (on a CPU rasteriser the code
+// alone, never run, costs most of a frame). A constant, so the taps' loop has a fixed length.
+// `SHADOW_TAPS` in src/render/pipelines.rs.
+override SHADOW_TAPS: u32 = 0u;
+// True for the diagnostic view (`shadow_diagnostic`): the lit modes show what the maps do.
+override SHADOW_DIAGNOSIS: bool = false;
+
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;
 const LIGHT_SPOT: u32 = 2u;
@@ -123,7 +131,8 @@ const MATERIAL_CHECKER: u32 = 2u;
 struct ShadowLight {
     // Its first layer in `shadow_maps` (a point light's six follow); 0 with `on` 0: no map.
     layer: u32,
-    shadow_filter: u32,
+    // Its filter's taps: `tap_count` of `shadows.taps` from `first_tap`.
+    first_tap: u32,
     on: u32,
     kind: u32,
     bias: f32,
@@ -134,6 +143,7 @@ struct ShadowLight {
     // A texel's width in the world (directional), or at unit distance (point, spot).
     texel: f32,
     map_size: f32,
+    tap_count: u32,
     // The light's position, or a directional light's box's near-side centre.
     origin: vec3<f32>,
     direction: vec3<f32>,
@@ -141,22 +151,19 @@ struct ShadowLight {
 
 // Keep in sync with `limits::MAX_LIGHTS` × 6 (a point light's cube).
 const MAX_SHADOW_LAYERS: u32 = 48u;
+// Every filter's taps, one after another: `uniforms::SHADOW_TAPS`.
+const SHADOW_TAP_TABLE: u32 = 51u;
 
 // Keep in sync with `ShadowUniform` in src/render/uniforms.rs.
 struct Shadows {
     lights: array<ShadowLight, MAX_LIGHTS>,
     clip_from_world: array<mat4x4<f32>, MAX_SHADOW_LAYERS>,
+    // Each filter's taps in texels from the point (xy): `ShadowFilter::taps`.
+    taps: array<vec4<f32>, SHADOW_TAP_TABLE>,
     // The side of every layer of `shadow_maps`; a light's map fills `map_size` of it.
     array_side: f32,
-    // 1: the diagnostic view (acne red, the lit gap at a contact orange).
-    diagnosis: u32,
 }
 
-// Keep in sync with `ShadowFilter::gpu_index` (src/scene/light.rs).
-const FILTER_HARD: u32 = 0u;
-const FILTER_PCF3: u32 = 1u;
-const FILTER_PCF5: u32 = 2u;
-const FILTER_POISSON16: u32 = 3u;
 // `shadow::MAX_SLOPE` and `shadow::NEAR`, `shadow::OWN_DEPTH`.
 const MAX_SLOPE: f32 = 10.0;
 const SHADOW_NEAR: f32 = 0.01;
@@ -424,14 +431,6 @@ struct ShadowLookup {
     reached: bool,
 }
 
-// 16 points on the unit disc: `scene::POISSON16` (a test checks them).
-const POISSON16 = array<vec2<f32>, 16>(
-    vec2(0.7591, 0.2183), vec2(-0.2881, -0.1227), vec2(-0.4584, 0.2985), vec2(-0.4764, -0.8410),
-    vec2(-0.3594, 0.9067), vec2(0.2898, -0.1534), vec2(0.8156, -0.2596), vec2(-0.1472, -0.5924),
-    vec2(0.1503, 0.5096), vec2(0.4654, -0.7808), vec2(-0.7457, -0.3509), vec2(0.5402, 0.6402),
-    vec2(0.0947, -0.9727), vec2(-0.8627, 0.2106), vec2(-0.7062, 0.6540), vec2(0.2309, 0.9145),
-);
-
 fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLookup {
     var found = ShadowLookup(1.0, 0.0, 1.0, 0.0, 0.0, false);
     if shadows.lights[i].on == 0u {
@@ -476,36 +475,16 @@ fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLo
     let per_texel = texel / range / max(dot(n, l), 1e-3);
     let gradient = clamp(vec2(dot(n, right), -dot(n, up)) * per_texel, vec2(-limit), vec2(limit));
     let reference = depth - shadows.lights[i].bias - shadows.lights[i].slope_bias * own_slope;
+    // The filter's taps, in a loop of the pipeline's fixed length.
+    let first = shadows.lights[i].first_tap;
+    let count = shadows.lights[i].tap_count;
     var lit = 0.0;
-    var taps = 1.0;
-    switch shadows.lights[i].shadow_filter {
-        case FILTER_PCF3: {
-            for (var y = -1; y <= 1; y++) {
-                for (var x = -1; x <= 1; x++) {
-                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, reference, gradient);
-                }
-            }
-            taps = 9.0;
-        }
-        case FILTER_PCF5: {
-            for (var y = -2; y <= 2; y++) {
-                for (var x = -2; x <= 2; x++) {
-                    lit += shadow_tap(at, vec2(f32(x), f32(y)), size, layer, reference, gradient);
-                }
-            }
-            taps = 25.0;
-        }
-        case FILTER_POISSON16: {
-            for (var k = 0u; k < 16u; k++) {
-                lit += shadow_tap(at, POISSON16[k] * 2.5, size, layer, reference, gradient);
-            }
-            taps = 16.0;
-        }
-        default: {
-            lit = shadow_tap(at, vec2(0.0), size, layer, reference, gradient);
+    for (var k = 0u; k < SHADOW_TAPS; k++) {
+        if k < count {
+            lit += shadow_tap(at, shadows.taps[first + k].xy, size, layer, reference, gradient);
         }
     }
-    found.visibility = lit / taps;
+    found.visibility = lit / f32(max(count, 1u));
     found.reached = true;
     if diagnose {
         // The centre tap's texel, and the depths compared there.
@@ -577,7 +556,11 @@ fn light_terms(n: vec3<f32>, p: vec3<f32>, mode: u32) -> LightTerms {
         let n_dot_l = dot(n, l);
         terms.ambient += ka * frame.lights[i].ambient;
         // In shadow only the ambient term is left; without a map the visibility is exactly 1.
-        let w = inc.weight * shadow_lookup(i, p, n, false).visibility;
+        var visibility = 1.0;
+        if SHADOW_TAPS > 0u {
+            visibility = shadow_lookup(i, p, n, false).visibility;
+        }
+        let w = inc.weight * visibility;
         terms.diffuse += w * frame.lights[i].diffuse.rgb * max(n_dot_l, 0.0) * kd;
         if n_dot_l > 0.0 {
             let s = specular(mode, n, l, v, n_dot_l);
@@ -708,7 +691,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         // The triangle's own normal, turned to the side the vertex normals face.
         n = select(-face, face, dot(face, n) >= 0.0);
     }
-    if shadows.diagnosis != 0u && frame.mode != MODE_UNLIT {
+    if SHADOW_DIAGNOSIS && frame.mode != MODE_UNLIT {
         return vec4(shown(shadow_diagnosis(in.world_position, n)), object.opacity);
     }
     let c = surface_colour(in.uv, footprint, texel);

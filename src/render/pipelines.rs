@@ -15,29 +15,51 @@ const VERTEX_ENTRY: &str = "vs_main";
 const PER_VERTEX_ENTRY: &str = "vs_gouraud";
 
 /// What a pair of scene pipelines is made for: the sample count, the number of lights that are
-/// on (the shader's `LIGHT_COUNT`), whether the mode lights per vertex, and what the target's
-/// pixels hold (the shader's `RADIANCE`).
+/// on (the shader's `LIGHT_COUNT`), whether the mode lights per vertex, what the target's
+/// pixels hold (the shader's `RADIANCE`), the most taps a shadowed light's filter reads (0 for
+/// no shadows: `SHADOW_TAPS`) and the diagnostic view (`SHADOW_DIAGNOSIS`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
     msaa: u32,
     lights: u32,
     per_vertex: bool,
     pixels: Pixels,
+    shadow_taps: u32,
+    diagnosis: bool,
 }
 
 impl PipelineKey {
     pub fn of(scene: &Scene, msaa: u32, pixels: Pixels) -> PipelineKey {
+        let on = uniforms::lights_on(scene);
         PipelineKey {
             msaa,
-            lights: uniforms::lights_on(scene),
+            lights: on,
             per_vertex: scene.shading.info().per_vertex,
             pixels,
+            shadow_taps: scene
+                .lights
+                .iter()
+                .filter(|l| l.on)
+                .take(on as usize)
+                .filter(|l| l.shadows)
+                .map(|l| l.shadow.filter.taps().len() as u32)
+                .max()
+                .unwrap_or(0),
+            diagnosis: scene.shadow_diagnostic,
         }
     }
 }
 
-/// The scene shader's pipeline constant that makes it write [`Pixels::Radiance`].
+/// The scene shader's pipeline constants: its light loop's length, and the ones a shader
+/// written before them may lack (then it is not given them): writing [`Pixels::Radiance`],
+/// reading shadow maps (without a shadowed light the shader carries no lookup at all: on a CPU
+/// rasteriser the code alone, never run, took a frame from 150 to 440 ms; with one, the taps'
+/// loop has the fixed length of the widest filter in use), the diagnostic view.
+const LIGHT_COUNT_CONSTANT: &str = "LIGHT_COUNT";
 const RADIANCE_CONSTANT: &str = "RADIANCE";
+const SHADOWS_CONSTANT: &str = "SHADOW_TAPS";
+const DIAGNOSIS_CONSTANT: &str = "SHADOW_DIAGNOSIS";
+const OPTIONAL_CONSTANTS: [&str; 3] = [RADIANCE_CONSTANT, SHADOWS_CONSTANT, DIAGNOSIS_CONSTANT];
 
 /// The two pipelines one scene is drawn with.
 pub struct Pipelines {
@@ -51,8 +73,9 @@ struct SceneShader {
     /// The vertex entry point of modes that light per vertex: `vs_gouraud`, or `vs_main` in a
     /// shader written before it (whose `vs_main` lights Gouraud's vertices itself).
     per_vertex_entry: &'static str,
-    /// Whether it has the `RADIANCE` constant (a shader written before EXR captures has not).
-    radiance: bool,
+    /// Which of [`OPTIONAL_CONSTANTS`] it has (a shader written before EXR captures has no
+    /// `RADIANCE`, one before shadows no `SHADOWS`).
+    constants: Vec<&'static str>,
     custom: Option<shaders::CustomShader>,
     /// Counts the changes: a view whose image was drawn with an older one draws again.
     generation: u64,
@@ -132,7 +155,7 @@ impl ScenePipelines {
             shader: RwLock::new(SceneShader {
                 module,
                 per_vertex_entry: PER_VERTEX_ENTRY,
-                radiance: true,
+                constants: OPTIONAL_CONSTANTS.to_vec(),
                 custom: None,
                 generation: 0,
             }),
@@ -192,7 +215,7 @@ impl ScenePipelines {
         let pipelines = Arc::new(self.make(
             &shader.module,
             shader.per_vertex_entry,
-            shader.radiance,
+            &shader.constants,
             key,
         ));
         drop(shader);
@@ -213,7 +236,7 @@ impl ScenePipelines {
 
     /// Whether the scene shader can draw [`Pixels::Radiance`] (has the `RADIANCE` constant).
     pub fn draws_radiance(&self) -> bool {
-        self.shader().radiance
+        self.shader().constants.contains(&RADIANCE_CONSTANT)
     }
 
     /// Whether a scene shader other than the built-in one draws (no copy of its source).
@@ -250,10 +273,15 @@ impl ScenePipelines {
         } else {
             VERTEX_ENTRY
         };
-        let radiance = checked
-            .overrides
-            .iter()
-            .any(|(_, o)| o.name.as_deref() == Some(RADIANCE_CONSTANT));
+        let constants: Vec<&'static str> = OPTIONAL_CONSTANTS
+            .into_iter()
+            .filter(|name| {
+                checked
+                    .overrides
+                    .iter()
+                    .any(|(_, o)| o.name.as_deref() == Some(*name))
+            })
+            .collect();
         let keys: Vec<PipelineKey> = self.made().pipelines.keys().copied().collect();
         let made = guarded(&self.device, || {
             let module = self
@@ -265,7 +293,7 @@ impl ScenePipelines {
             let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
                 .iter()
                 .map(|&key| {
-                    let made = self.make(&module, per_vertex_entry, radiance, key);
+                    let made = self.make(&module, per_vertex_entry, &constants, key);
                     (key, Arc::new(made))
                 })
                 .collect();
@@ -282,21 +310,22 @@ impl ScenePipelines {
         made.pipelines = pipelines;
         shader.module = module;
         shader.per_vertex_entry = per_vertex_entry;
-        shader.radiance = radiance;
+        shader.constants = constants;
         shader.custom = custom;
         shader.generation += 1;
         Ok(())
     }
 
     /// The opaque and transparent pipelines of `module` for `key`; `per_vertex_entry` is its
-    /// vertex entry point for modes that light per vertex, `radiance` whether it has the
-    /// `RADIANCE` constant (without it, a radiance target gets what it writes for the screen:
-    /// [`ScenePipelines::draws_radiance`] lets callers refuse that first).
+    /// vertex entry point for modes that light per vertex, `declared` the optional constants it
+    /// has (without `RADIANCE`, a radiance target gets what it writes for the screen:
+    /// [`ScenePipelines::draws_radiance`] lets callers refuse that first; without `SHADOWS`,
+    /// no shadows).
     fn make(
         &self,
         module: &wgpu::ShaderModule,
         per_vertex_entry: &'static str,
-        radiance: bool,
+        declared: &[&'static str],
         key: PipelineKey,
     ) -> Pipelines {
         let PipelineKey {
@@ -304,19 +333,29 @@ impl ScenePipelines {
             lights,
             per_vertex,
             pixels,
+            shadow_taps,
+            diagnosis,
         } = key;
         let vertex_entry = if per_vertex {
             per_vertex_entry
         } else {
             VERTEX_ENTRY
         };
-        let radiance_value = f64::from(u8::from(pixels == Pixels::Radiance));
-        let constants = [
-            ("LIGHT_COUNT", lights as f64),
-            (RADIANCE_CONSTANT, radiance_value),
+        let flag = |on: bool| f64::from(u8::from(on));
+        let values = [
+            (RADIANCE_CONSTANT, flag(pixels == Pixels::Radiance)),
+            (SHADOWS_CONSTANT, f64::from(shadow_taps)),
+            (DIAGNOSIS_CONSTANT, flag(diagnosis)),
         ];
-        // A shader written before the constant would be refused with it.
-        let constants = &constants[..if radiance { 2 } else { 1 }];
+        // A shader written before a constant would be refused with it.
+        let constants: Vec<(&str, f64)> = std::iter::once((LIGHT_COUNT_CONSTANT, lights as f64))
+            .chain(
+                values
+                    .into_iter()
+                    .filter(|(name, _)| declared.contains(name)),
+            )
+            .collect();
+        let constants = constants.as_slice();
         let options = || wgpu::PipelineCompilationOptions {
             constants,
             ..Default::default()

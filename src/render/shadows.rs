@@ -181,18 +181,19 @@ impl ShadowMaps {
         let mut uniform = ShadowUniform {
             lights: [bytemuck::Zeroable::zeroed(); crate::limits::MAX_LIGHTS],
             clip_from_world: [glam::Mat4::IDENTITY; MAX_SHADOW_LAYERS],
+            taps: super::uniforms::tap_table(),
             array_side: side as f32,
-            diagnostic: u32::from(scene.shadow_diagnostic),
-            _pad: [0; 2],
+            _pad: [0; 3],
         };
         let mut layer = 0usize;
         let mut to_draw = Vec::new();
         for ((i, view), light) in views.iter().enumerate().zip(on) {
             let Some(view) = view else { continue };
             let shadow = &light.shadow;
+            let (first_tap, tap_count) = super::uniforms::taps_of(shadow.filter);
             uniform.lights[i] = ShadowLightUniform {
                 layer: layer as u32,
-                filter: shadow.filter.gpu_index(),
+                first_tap,
                 on: 1,
                 kind: view.kind.gpu_index(),
                 bias: shadow.bias,
@@ -201,7 +202,8 @@ impl ShadowMaps {
                 range: view.range,
                 texel: view.texel,
                 map_size: view.map_size as f32,
-                _pad: [0.0; 2],
+                tap_count,
+                _pad: 0.0,
                 origin: view.origin.extend(0.0),
                 direction: view.direction.extend(0.0),
             };

@@ -4,7 +4,7 @@ use bytemuck::Zeroable;
 use glam::{Mat4, Vec3, Vec4};
 
 use crate::limits::MAX_LIGHTS;
-use crate::scene::{ColorSpace, Material, Object, Scene, Surface};
+use crate::scene::{ColorSpace, Material, Object, Scene, ShadowFilter, Surface};
 use crate::shading::{Lighting, Source, color_to_working};
 
 /// Keep in sync with `Frame` in shaders/scene.wgsl.
@@ -200,13 +200,40 @@ impl ObjectUniform {
 /// The most layers the shadow maps have: a cube (six) for each light.
 pub const MAX_SHADOW_LAYERS: usize = 6 * MAX_LIGHTS;
 
+/// Every filter's taps, one after another (`SHADOW_TAP_TABLE` in shaders/scene.wgsl).
+pub const SHADOW_TAPS: usize = 51;
+
+/// Where filter `filter`'s taps start in [`ShadowUniform::taps`], and how many it has.
+pub fn taps_of(filter: ShadowFilter) -> (u32, u32) {
+    let mut first = 0;
+    for &f in ShadowFilter::ALL {
+        let count = f.taps().len() as u32;
+        if f == filter {
+            return (first, count);
+        }
+        first += count;
+    }
+    (0, 1)
+}
+
+/// The table of every filter's taps.
+pub fn tap_table() -> [Vec4; SHADOW_TAPS] {
+    let mut table = [Vec4::ZERO; SHADOW_TAPS];
+    let taps = ShadowFilter::ALL.iter().flat_map(|f| f.taps());
+    for (slot, [x, y]) in table.iter_mut().zip(taps) {
+        *slot = Vec4::new(x, y, 0.0, 0.0);
+    }
+    table
+}
+
 /// Keep in sync with `ShadowLight` in shaders/scene.wgsl: one light's map and how it is read.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct ShadowLightUniform {
     /// Its first layer; `on` 0: no map, visibility 1.
     pub layer: u32,
-    pub filter: u32,
+    /// Its filter's taps: `tap_count` of [`ShadowUniform::taps`] from `first_tap`.
+    pub first_tap: u32,
     pub on: u32,
     pub kind: u32,
     pub bias: f32,
@@ -215,7 +242,8 @@ pub struct ShadowLightUniform {
     pub range: f32,
     pub texel: f32,
     pub map_size: f32,
-    pub _pad: [f32; 2],
+    pub tap_count: u32,
+    pub _pad: f32,
     pub origin: Vec4,
     pub direction: Vec4,
 }
@@ -226,10 +254,10 @@ pub struct ShadowLightUniform {
 pub struct ShadowUniform {
     pub lights: [ShadowLightUniform; MAX_LIGHTS],
     pub clip_from_world: [Mat4; MAX_SHADOW_LAYERS],
+    /// Every filter's taps (xy, in texels), in [`ShadowFilter::ALL`]'s order.
+    pub taps: [Vec4; SHADOW_TAPS],
     pub array_side: f32,
-    /// 1: the diagnostic view.
-    pub diagnostic: u32,
-    pub _pad: [u32; 2],
+    pub _pad: [u32; 3],
 }
 
 /// Keep in sync with `ShadowPass` in shaders/scene.wgsl: one layer of a map being drawn.
@@ -244,6 +272,12 @@ pub struct ShadowPassUniform {
 }
 
 const _: () = assert!(std::mem::size_of::<ShadowLightUniform>() == 80);
-const _: () =
-    assert!(std::mem::size_of::<ShadowUniform>() == 80 * MAX_LIGHTS + 64 * MAX_SHADOW_LAYERS + 16);
+const _: () = assert!(
+    std::mem::size_of::<ShadowUniform>()
+        == 80 * MAX_LIGHTS + 64 * MAX_SHADOW_LAYERS + 16 * SHADOW_TAPS + 16
+);
+const _: () = assert!(
+    SHADOW_TAPS == 1 + 9 + 25 + crate::scene::POISSON16.len(),
+    "every filter's taps"
+);
 const _: () = assert!(std::mem::size_of::<ShadowPassUniform>() == 96);

@@ -52,14 +52,17 @@ pub enum EditError {
     },
 }
 
-/// The first light's fields under the old single light's names (`light.diffuse`).
-const OLD_LIGHT_FIELDS: [&str; 6] = [
+/// The first light's fields under the old single light's names (`light.diffuse`), and its
+/// shadow's (`light.shadow.bias`).
+const OLD_LIGHT_FIELDS: [&str; 8] = [
     "ambient",
     "diffuse",
     "specular",
     "position",
     "attenuation",
     "intensity",
+    "shadows",
+    "shadow",
 ];
 
 /// What a field sets: a path of the scene's JSON, or one of the scene's own fields.
@@ -76,7 +79,7 @@ fn target(field: &str) -> Target {
         return Target::EveryShininess;
     }
     if let Some(name) = field.strip_prefix("light.")
-        && OLD_LIGHT_FIELDS.contains(&name)
+        && OLD_LIGHT_FIELDS.contains(&name.split('.').next().unwrap_or(name))
     {
         return Target::Path(format!("lights.0.{name}"));
     }

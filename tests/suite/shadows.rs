@@ -622,3 +622,184 @@ fn shadows_round_trip_and_old_scenes_have_none() {
     assert!(json.contains("poisson16"), "{json}");
     assert_eq!(Scene::from_json(&json).unwrap(), scene);
 }
+
+#[test]
+fn the_diagnostic_view_shows_acne_without_biases_and_none_with_the_defaults() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut red = |shadow: Shadow| {
+        let mut scene = box_scene(shadow);
+        scene.shadow_diagnostic = true;
+        let image = render(&mut renderer, &scene);
+        image
+            .pixels()
+            .filter(|p| p[0] > 120 && p[1] < 40 && p[2] < 40)
+            .count()
+    };
+    let zero = Shadow {
+        bias: 0.0,
+        slope_bias: 0.0,
+        normal_bias: 0.0,
+        ..Shadow::default()
+    };
+    let (acne, none) = (red(zero), red(Shadow::default()));
+    eprintln!("diagnostic view: {acne} red pixels without biases, {none} with the defaults");
+    assert!(acne > 5000, "{acne}");
+    // The card's own edge may show a few (its faces are a texel thin).
+    assert!(none < 50, "{none}");
+}
+
+#[test]
+fn the_teapots_handle_shadows_its_body_as_the_exact_shadow_says() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let teapot = Object {
+        material: white(),
+        ..Object::new(
+            ShapeKind::Teapot,
+            Vec3::new(0.0, 0.0, 0.0),
+            Surface::default(),
+        )
+    };
+    // From the handle's side (−x), a little from above and in front.
+    let light = shadowing(
+        Light {
+            direction: Vec3::new(1.0, -0.35, -0.25),
+            ..Light::new(LightKind::Directional)
+        },
+        Shadow::default(),
+    );
+    let mut scene = scene_of(
+        vec![teapot],
+        light,
+        Vec3::new(-3.5, 1.5, 3.0),
+        Vec3::new(0.0, 0.3, 0.0),
+    );
+    scene.shading = Shading::Phong;
+    let base = Path::new(".");
+    let image = render(&mut renderer, &scene);
+    let models = renderer.cache().meshes().of_scene(&scene, base, true);
+    let (mut compared, mut agree, mut shadowed) = (0usize, 0usize, 0usize);
+    for y in (0..SIZE[1]).step_by(2) {
+        for x in (0..SIZE[0]).step_by(2) {
+            let Some(i) = inspect::inspect(&scene, &models, SIZE, [x, y], None) else {
+                continue;
+            };
+            if i.at_edge {
+                continue;
+            }
+            let exact = i.lights[0].shadow.expect("it casts shadows").exact;
+            // The body is convex: a point facing the light in shadow is shadowed by the
+            // handle, the spout or the lid's knob.
+            shadowed += usize::from(exact == 0.0 && i.lights[0].n_dot_l > 0.1);
+            let i = i.with_gpu(image.get_pixel(x, y).0);
+            compared += 1;
+            agree += usize::from(i.difference.unwrap() <= 2);
+        }
+    }
+    let share = agree as f64 / compared as f64;
+    eprintln!(
+        "teapot: {:.2}% of {compared} pixels agree; {shadowed} facing the light in shadow",
+        share * 100.0
+    );
+    assert!(shadowed > 100, "{shadowed}");
+    assert!(share >= 0.99, "{share}");
+}
+
+#[test]
+fn every_shadow_field_sweeps_and_a_picture_renders_again_with_its_shadows() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = r#"{"lights": [{"kind": "spot", "position": [0, 4, 1], "direction": [0, -1, -0.2],
+        "inner_deg": 30, "outer_deg": 40, "attenuation": [1, 0, 0], "shadows": true}]}"#;
+    std::fs::write(dir.path().join("s.json"), scene).unwrap();
+    for vary in [
+        "light.shadows=false,true",
+        "light.shadow.map_size=64,2048",
+        "light.shadow.filter=hard,pcf3,pcf5,poisson16",
+        "light.shadow.bias=0,0.05",
+        "light.shadow.slope_bias=0,20",
+        "light.shadow.normal_bias=0,1",
+    ] {
+        let run = lightbench(
+            &[
+                "sweep",
+                "--scene",
+                "s.json",
+                "--vary",
+                vary,
+                "--cell",
+                "96x64",
+                "--msaa",
+                "1",
+                "--out",
+                "sheet.png",
+            ],
+            dir.path(),
+        );
+        assert!(
+            run.status.success(),
+            "{vary}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let sheet = image::open(dir.path().join("sheet.png"))
+            .unwrap()
+            .to_rgba8();
+        // The first two cells differ: the field changed the picture.
+        let cell = |k: u32| {
+            let mut pixels = Vec::new();
+            for y in 20..60 {
+                for x in 0..96 {
+                    if let Some(p) = sheet.get_pixel_checked(k * 96 + x, y) {
+                        pixels.push(p.0);
+                    }
+                }
+            }
+            pixels
+        };
+        assert_ne!(cell(0), cell(1), "{vary}");
+    }
+    // A picture carries its shadows: `render --from` draws the same pixels.
+    let first = lightbench(
+        &[
+            "render", "--scene", "s.json", "--size", "160x120", "--out", "a.png",
+        ],
+        dir.path(),
+    );
+    assert!(first.status.success());
+    let again = lightbench(&["render", "--from", "a.png", "--out", "b.png"], dir.path());
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let a = image::open(dir.path().join("a.png")).unwrap().to_rgba8();
+    let b = image::open(dir.path().join("b.png")).unwrap().to_rgba8();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn a_compare_pane_reads_the_map_with_its_own_filter_and_biases() {
+    use lightbench::compare::{self, Pane};
+    let mut scene = course_with_shadows();
+    scene.lights[0].shadow.filter = ShadowFilter::Pcf3;
+    let mut pane = Pane::default();
+    pane.set(compare::SHADOW_FILTER, Some(ShadowFilter::Hard));
+    pane.set(compare::SHADOW_BIAS, Some(0.002f32));
+    pane.set(compare::SHADOW_SLOPE_BIAS, Some(3.0f32));
+    pane.set(compare::SHADOW_NORMAL_BIAS, Some(0.1f32));
+    let shown = pane.scene(&scene, None).unwrap();
+    let s = shown.lights[0].shadow;
+    assert_eq!(
+        (s.filter, s.bias, s.slope_bias, s.normal_bias, s.map_size),
+        (
+            ShadowFilter::Hard,
+            0.002,
+            3.0,
+            0.1,
+            scene.lights[0].shadow.map_size
+        )
+    );
+    assert!(pane.label(1).contains("hard"), "{}", pane.label(1));
+    // The scene's own stays as it was.
+    assert_eq!(scene.lights[0].shadow.filter, ShadowFilter::Pcf3);
+}
