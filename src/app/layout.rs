@@ -35,27 +35,32 @@ impl Workbench {
                 let shadow_map = &mut self.shadow_map;
                 let gpu = self.gpu.as_ref();
                 let selected_light = self.view.selected_light;
-                section("Shadows").show(ui, |ui| {
-                    let shown = panels::shadows_ui(ui, &mut doc.scene, selected_light);
-                    if let Some(light) = shown.show_map_of {
-                        let ctx = ui.ctx().clone();
-                        let base_dir = doc.base_dir();
-                        match shadow_map.texture(&ctx, gpu, &doc.scene, &base_dir, light) {
-                            Some(texture) => {
-                                let size = texture.size_vec2();
-                                let width = ui.available_width().min(size.x.max(256.0));
-                                ui.add(
-                                    egui::Image::new((texture.id(), size * (width / size.x)))
-                                        .alt_text("The light's shadow map: near dark, far light"),
-                                );
-                            }
-                            None => {
-                                let why = shadow_map.message.as_deref().unwrap_or("Drawing…");
-                                ui.weak(why);
+                // Folded at first: one line under Lights until a light is to cast shadows.
+                egui::CollapsingHeader::new("Shadows")
+                    .default_open(false)
+                    .show(ui, |ui| {
+                        let shown = panels::shadows_ui(ui, &mut doc.scene, selected_light);
+                        if let Some(light) = shown.show_map_of {
+                            let ctx = ui.ctx().clone();
+                            let base_dir = doc.base_dir();
+                            match shadow_map.texture(&ctx, gpu, &doc.scene, &base_dir, light) {
+                                Some(texture) => {
+                                    let size = texture.size_vec2();
+                                    let width = ui.available_width().min(size.x.max(256.0));
+                                    ui.add(
+                                        egui::Image::new((texture.id(), size * (width / size.x)))
+                                            .alt_text(
+                                                "The light's shadow map: near dark, far light",
+                                            ),
+                                    );
+                                }
+                                None => {
+                                    let why = shadow_map.message.as_deref().unwrap_or("Drawing…");
+                                    ui.weak(why);
+                                }
                             }
                         }
-                    }
-                });
+                    });
                 let selected = self.view.selected;
                 let compared = doc.compare.on.then_some(doc.compare.object);
                 let viewport_px = self.view.viewport_px;

@@ -3435,3 +3435,74 @@ fn the_brdf_lab_audits_brass_and_compares_the_models() {
         "a peak for each pane"
     );
 }
+
+/// Shadows in the window: the Shadows panel turns the light's map on (the view darkens where
+/// the sphere stands between the floor and the light), the diagnostic view paints acne red
+/// with no bias and none with the defaults, the depth map is shown, and undo takes it back.
+#[test]
+fn the_shadows_panel_casts_shows_the_map_and_diagnoses_the_biases() {
+    let mut harness = workbench(Scripted::default());
+    // A spot straight above the sphere, so that its shadow falls in view.
+    harness.state_mut().scene_mut().lights = vec![lightbench::scene::Light {
+        position: glam::Vec3::new(-1.5, 4.0, 0.5),
+        direction: glam::Vec3::new(0.0, -1.0, -0.1),
+        inner_deg: 35.0,
+        outer_deg: 45.0,
+        ..lightbench::scene::Light::new(lightbench::scene::LightKind::Spot)
+    }];
+    harness.run();
+    let lit = viewport_image(&mut harness);
+    scroll_and_click(&mut harness, "Shadows");
+    harness.run();
+    scroll_and_click(&mut harness, "Casts shadows");
+    harness.run();
+    assert!(harness.state().scene().lights[0].shadows);
+    let shadowed = viewport_image(&mut harness);
+    let darker = lit
+        .pixels()
+        .zip(shadowed.pixels())
+        .filter(|(a, b)| a.0[0] as i32 - b.0[0] as i32 > 30)
+        .count();
+    assert!(
+        darker > 2000,
+        "{darker} pixels darkened by the sphere's shadow"
+    );
+    // The map's picture.
+    scroll_and_click(&mut harness, "Depth map");
+    harness.run();
+    harness.run();
+    harness.get_by_label("The light's shadow map: near dark, far light");
+    // No bias: acne, red in the diagnostic view; the defaults: none.
+    scroll_and_click(&mut harness, "Show acne and gaps");
+    harness.run();
+    assert!(harness.state().scene().shadow_diagnostic);
+    let red = |harness: &mut Harness<'static, Workbench>| {
+        viewport_image(harness)
+            .pixels()
+            .filter(|p| p.0[0] > 150 && p.0[1] < 40 && p.0[2] < 40)
+            .count()
+    };
+    let with_defaults = red(&mut harness);
+    scroll_and_click(&mut harness, "No bias");
+    harness.run();
+    assert_eq!(harness.state().scene().lights[0].shadow.bias, 0.0);
+    let without = red(&mut harness);
+    assert!(
+        without > 5000 && with_defaults < 100,
+        "red pixels: {without} without biases, {with_defaults} with the defaults"
+    );
+    scroll_and_click(&mut harness, "Default biases");
+    harness.run();
+    assert_eq!(
+        harness.state().scene().lights[0].shadow,
+        lightbench::scene::Shadow::default()
+    );
+    // Undo takes the edits back, to the light casting none.
+    for _ in 0..4 {
+        harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+        harness.run();
+    }
+    assert!(!harness.state().scene().lights[0].shadows);
+    assert!(!harness.state().scene().shadow_diagnostic);
+    assert!(max_difference(&viewport_image(&mut harness), &lit) <= 1);
+}

@@ -55,6 +55,9 @@ pub fn rows(i: &Inspection) -> Vec<(String, String)> {
         rows.push((format!("{name}: att"), format!("{:.4}", light.attenuation)));
         rows.push((format!("{name}: spot"), format!("{:.4}", light.spot)));
         rows.push((format!("{name}: N·L"), format!("{:+.4}", light.n_dot_l)));
+        if let Some(shadow) = light.shadow {
+            rows.push((format!("{name}: shadow"), shadow_words(shadow)));
+        }
         let cosine = if m == "H" { "N·H" } else { "R·V" };
         rows.push((format!("{name}: {cosine}"), format!("{:+.4}", light.cosine)));
         if let Some(g) = light.microfacet {
@@ -116,4 +119,22 @@ pub fn rows(i: &Inspection) -> Vec<(String, String)> {
         ));
     }
     rows
+}
+
+/// "in shadow: visibility 0 (a ray to the light), 0.33 by the map": the exact answer, and the
+/// shadow map's beside it once the GPU's is read.
+fn shadow_words(shadow: crate::inspect::ShadowPart) -> String {
+    let state = if shadow.exact < 0.5 {
+        "in shadow"
+    } else {
+        "lit"
+    };
+    let map = match shadow.map {
+        Some(v) => format!("{v:.2} by the map"),
+        None => "the map's once the view is still".into(),
+    };
+    format!(
+        "{state}: visibility {} (a ray to the light), {map}",
+        shadow.exact
+    )
 }
