@@ -429,10 +429,13 @@ struct ShadowLookup {
     bias: f32,
     own_slope: f32,
     reached: bool,
+    // Lit at more than the slope bias's largest angle: the surface's own depth across a texel
+    // passes what the biases allow, and the diagnosis says nothing of it.
+    grazing: bool,
 }
 
 fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLookup {
-    var found = ShadowLookup(1.0, 0.0, 1.0, 0.0, 0.0, false);
+    var found = ShadowLookup(1.0, 0.0, 1.0, 0.0, 0.0, false, false);
     if shadows.lights[i].on == 0u {
         return found;
     }
@@ -472,8 +475,11 @@ fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLo
     let right = normalize(vec3(m[0].x, m[1].x, m[2].x));
     let up = normalize(vec3(m[0].y, m[1].y, m[2].y));
     let limit = MAX_SLOPE * texel / range;
-    let per_texel = texel / range / max(dot(n, l), 1e-3);
-    let gradient = clamp(vec2(dot(n, right), -dot(n, up)) * per_texel, vec2(-limit), vec2(limit));
+    // A plane's depth across a texel: its tilt, (n·R)/(n·L), and for a perspective the ray's
+    // own turn off the axis, −L·R (0 for a directional light).
+    let n_dot_l = max(dot(n, l), 1e-3);
+    let across = vec2(dot(n, right) / n_dot_l - dot(l, right), dot(l, up) - dot(n, up) / n_dot_l);
+    let gradient = clamp(across * (texel / range), vec2(-limit), vec2(limit));
     let reference = depth - shadows.lights[i].bias - shadows.lights[i].slope_bias * own_slope;
     // The filter's taps, in a loop of the pipeline's fixed length.
     let first = shadows.lights[i].first_tap;
@@ -494,6 +500,7 @@ fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLo
         found.map_depth = textureLoad(shadow_maps, vec2<i32>(centre), layer, 0);
         found.bias = depth - reference;
         found.own_slope = own_slope;
+        found.grazing = tan_theta >= MAX_SLOPE;
     }
     return found;
 }
@@ -527,7 +534,8 @@ fn shadow_diagnosis(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
             continue;
         }
         let centre_lit = found.depth - found.bias <= found.map_depth;
-        let in_front = found.depth - found.map_depth > found.own_slope + OWN_DEPTH;
+        let in_front = found.depth - found.map_depth > found.own_slope + OWN_DEPTH
+            && !found.grazing;
         acne = acne || (!centre_lit && !in_front);
         gap = gap || (centre_lit && in_front);
         reached += found.visibility;

@@ -258,12 +258,14 @@ impl LightView {
         let m = self.clip_from_world[layer];
         let right = m.row(0).xyz().normalize_or_zero();
         let up = m.row(1).xyz().normalize_or_zero();
+        // The plane's tilt, (n·R)/(n·L), and for a perspective the ray's own turn off the
+        // axis, −L·R (0 for a directional light, whose L is along the axis).
         let n_dot_l = n.dot(l).max(1e-3);
         let limit = MAX_SLOPE * texel / self.range;
-        let per_texel = texel / self.range / n_dot_l;
+        let per_texel = texel / self.range;
         [
-            (n.dot(right) * per_texel).clamp(-limit, limit),
-            (-n.dot(up) * per_texel).clamp(-limit, limit),
+            ((n.dot(right) / n_dot_l - l.dot(right)) * per_texel).clamp(-limit, limit),
+            ((l.dot(up) - n.dot(up) / n_dot_l) * per_texel).clamp(-limit, limit),
         ]
     }
 
@@ -310,6 +312,9 @@ pub struct Lookup {
     /// through.
     pub bias: f32,
     pub centre_lit: bool,
+    /// Lit at more than the slope bias's largest angle ([`MAX_SLOPE`]): the surface's own depth
+    /// across a texel passes what the biases allow, and the diagnosis says nothing of it.
+    pub grazing: bool,
     /// The depth a texel's width of the surface spans toward the light (its own slope): nearer
     /// than this in front, it is the surface itself.
     pub own_slope: f32,
@@ -363,6 +368,7 @@ pub fn look_up(
         bias: depth - reference,
         centre_lit,
         own_slope,
+        grazing: tan >= MAX_SLOPE,
     })
 }
 
@@ -416,7 +422,7 @@ impl Lookup {
         // Nearer than a texel's width of its own slope, what stands in front is the surface.
         let in_front = self.depth - self.map_depth;
         let own = self.own_slope + OWN_DEPTH;
-        match (!self.centre_lit, in_front > own) {
+        match (!self.centre_lit, in_front > own && !self.grazing) {
             (true, false) => Diagnosis::Acne,
             (true, true) => Diagnosis::InShadow,
             (false, true) => Diagnosis::PeterPanning,

@@ -107,6 +107,8 @@ impl SceneJson {
                 .or_insert(serde_json::json!(scene.tone_mapping));
             top.entry("false_colour")
                 .or_insert(serde_json::json!(scene.false_colour));
+            top.entry("shadow_diagnostic")
+                .or_insert(serde_json::json!(scene.shadow_diagnostic));
             // A material's roughness left to its shininess is there too, as null ("from n"):
             // a sweep or a pane may set it, and an edit of n moves it as before.
             if let Some(Value::Array(objects)) = top.get_mut("objects") {
