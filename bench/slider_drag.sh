@@ -22,7 +22,7 @@ trap 'rm -rf "$work"' EXIT
 run() {
   local name=$1 disp=$2 path=$3; shift 3
   case $path in
-    slider) drag_rates "$work" "$name" "$disp" 309 1160 1230 4 8 -- "$@" | median ;;
+    slider) drag_rates "$work" "$name" "$disp" 355 1160 1230 4 8 -- "$@" | median ;;
     orbit) drag_rates "$work" "$name" "$disp" 450 300 700 8 8 -- "$@" | median ;;
   esac
 }

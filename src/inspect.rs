@@ -535,10 +535,12 @@ impl Inspection {
             let Some(Some(view)) = renderer.shadow_views().get(place) else {
                 continue;
             };
-            let Some(depths) = renderer.read_shadow_map(place)? else {
+            let light = &scene.lights[part.light];
+            // Only the layer the point falls in (a point light's cube face).
+            let moved = self.position + self.normal * light.shadow.normal_bias;
+            let Some(depths) = renderer.read_shadow_map(place, Some(view.layer_of(moved)))? else {
                 continue;
             };
-            let light = &scene.lights[part.light];
             let found = crate::shadow::look_up(
                 view,
                 &light.shadow,

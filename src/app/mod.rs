@@ -325,6 +325,11 @@ impl Workbench {
         self.with_viewport(|v| (v.renderer().counts(), v.target_allocations()))
     }
 
+    /// How many layer passes of shadow maps the viewport's (first) view has drawn.
+    pub fn viewport_shadow_passes(&self) -> Option<u64> {
+        self.with_viewport(|v| v.renderer().shadow_passes())
+    }
+
     /// How many scenes the viewport has rendered: frames that change nothing render none.
     pub fn viewport_renders(&self) -> Option<u64> {
         self.with_viewport(viewport::ViewportResources::renders)

@@ -66,7 +66,7 @@ impl ShadowMapView {
         }
         let key = (light, on.shadow.map_size, renderer.shadow_passes());
         if self.key != Some(key) || self.texture.is_none() {
-            match renderer.read_shadow_map(place) {
+            match renderer.read_shadow_map(place, None) {
                 Ok(Some(depths)) => {
                     let size = on.shadow.map_size;
                     let image = picture(&depths, size, on.kind);

@@ -437,9 +437,14 @@ impl Renderer {
     }
 
     /// The depths in the shadow map of light `light` (by its place among the lights that are
-    /// on) as last drawn: each of its layers (a point light's six), a row of the array's
-    /// side after another; None where it casts no shadows.
-    pub fn read_shadow_map(&self, light: usize) -> Result<Option<ShadowMapDepths>, RenderError> {
+    /// on) as last drawn: each of its layers (a point light's six; with `only`, that one
+    /// alone, the others left empty), a row of the array's side after another; None where it
+    /// casts no shadows.
+    pub fn read_shadow_map(
+        &self,
+        light: usize,
+        only: Option<usize>,
+    ) -> Result<Option<ShadowMapDepths>, RenderError> {
         let Some(first) = self.shadows.first_layer(light) else {
             return Ok(None);
         };
@@ -448,15 +453,18 @@ impl Renderer {
         };
         let (texture, side) = self.shadows.texture();
         let cache = &self.cache;
-        let layers = (0..view.clip_from_world.len() as u32)
+        let layers = (0..view.clip_from_world.len())
             .map(|k| {
+                if only.is_some_and(|only| only != k) {
+                    return Ok(Vec::new());
+                }
                 cache
                     .guarded(|| {
                         super::target::read_depth_layer(
                             &cache.device,
                             &cache.queue,
                             texture,
-                            first + k,
+                            first + k as u32,
                         )
                     })
                     .map_err(|e| RenderError::Gpu(format!("reading a shadow map back: {e}")))?

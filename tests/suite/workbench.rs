@@ -3506,3 +3506,30 @@ fn the_shadows_panel_casts_shows_the_map_and_diagnoses_the_biases() {
     assert!(!harness.state().scene().shadow_diagnostic);
     assert!(max_difference(&viewport_image(&mut harness), &lit) <= 1);
 }
+
+/// With the course's light casting shadows, a material slider and an orbit draw no shadow map
+/// again (the map sees neither); moving the light does, once a frame.
+#[test]
+fn a_material_slider_and_an_orbit_draw_no_shadow_map() {
+    let mut harness = workbench(Scripted::default());
+    harness.state_mut().scene_mut().lights[0].shadows = true;
+    harness.run();
+    viewport_image(&mut harness);
+    let drawn = harness.state().viewport_shadow_passes().unwrap();
+    assert_eq!(drawn, 6, "the point light's six faces, once");
+    for n in [30.0, 60.0, 120.0, 240.0] {
+        harness.get_by_label("Shininess n").set_value_accesskit(n);
+        harness.run();
+    }
+    let rect = harness.state().view().viewport_rect.unwrap();
+    harness.drag_at(rect.center());
+    harness.hover_at(rect.center() + egui::vec2(80.0, 10.0));
+    harness.drop_at(rect.center() + egui::vec2(80.0, 10.0));
+    harness.run();
+    viewport_image(&mut harness);
+    assert_eq!(harness.state().viewport_shadow_passes(), Some(drawn));
+    harness.state_mut().scene_mut().lights[0].position.y += 1.0;
+    harness.run();
+    viewport_image(&mut harness);
+    assert_eq!(harness.state().viewport_shadow_passes(), Some(drawn + 6));
+}
