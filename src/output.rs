@@ -118,6 +118,19 @@ impl AtomicFile {
     /// the old one by name, so other hard links to the old one keep the old contents.
     pub fn create(path: &Path) -> Result<AtomicFile, OutputError> {
         let target = follow_links(path);
+        // A device, a pipe or a folder is never replaced by a picture (as root, a link to
+        // /dev/null would have replaced /dev/null).
+        if let Ok(meta) = std::fs::metadata(&target)
+            && !meta.is_file()
+        {
+            return Err(OutputError::Write {
+                path: path.display().to_string(),
+                message: format!(
+                    "{} is not a regular file (a device, a pipe or a folder): give a file's name",
+                    target.display()
+                ),
+            });
+        }
         let dir = match target.parent() {
             Some(dir) if !dir.as_os_str().is_empty() => dir,
             _ => Path::new("."),
@@ -128,8 +141,12 @@ impl AtomicFile {
                 message: format!("the folder {} does not exist", dir.display()),
             });
         }
+        remove_stale_parts(dir);
         let mut builder = tempfile::Builder::new();
-        builder.prefix(".lightbench-").suffix(".part");
+        // Named for this process, so that a later run can tell one left by a process that is
+        // gone (stopped by a signal that cannot be caught, or by SIGQUIT) and remove it.
+        let prefix = format!("{PART_PREFIX}{}-", std::process::id());
+        builder.prefix(&prefix).suffix(PART_SUFFIX);
         // An image is not a secret: the usual permissions (0666 less the umask), not 0600;
         // or those of the file it replaces.
         #[cfg(unix)]
@@ -198,6 +215,51 @@ fn follow_links(path: &Path) -> std::path::PathBuf {
         }
     }
     at
+}
+
+/// What lightbench's temporary files are called: `.lightbench-PID-XXXXXX.part`.
+const PART_PREFIX: &str = ".lightbench-";
+const PART_SUFFIX: &str = ".part";
+
+/// How old a temporary file of a process that is gone must be before it is removed (a process
+/// just started could have taken the number of one that stopped).
+const STALE_PART_SECONDS: u64 = 60;
+
+/// Removes from `dir` the temporary files lightbench processes that are no longer running left
+/// there, older than [`STALE_PART_SECONDS`]. Where it cannot tell whether a process runs (no
+/// `/proc`), it removes nothing.
+fn remove_stale_parts(dir: &Path) {
+    let proc = Path::new("/proc/self");
+    if !proc.exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let own = std::process::id();
+    for entry in entries.flatten().take(crate::limits::MAX_FOLDER_ENTRIES) {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let Some(pid) = name
+            .strip_prefix(PART_PREFIX)
+            .filter(|n| n.ends_with(PART_SUFFIX))
+            .and_then(|rest| rest.split_once('-'))
+            .and_then(|(pid, _)| pid.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        let gone = pid != own && !Path::new(&format!("/proc/{pid}")).exists();
+        let old = entry
+            .metadata()
+            .and_then(|m| m.modified())
+            .ok()
+            .and_then(|t| t.elapsed().ok())
+            .is_some_and(|age| age.as_secs() >= STALE_PART_SECONDS);
+        let is_file = entry.file_type().is_ok_and(|t| t.is_file());
+        if gone && old && is_file {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
 
 /// Temporary files being written, removed if the process is stopped by a signal.

@@ -51,6 +51,8 @@ pub(super) fn inspect(args: &InspectArgs) -> Result<String, CliError> {
         .size
         .or(stored.as_ref().map(|s| (s.width, s.height)))
         .unwrap_or((1280, 720));
+    // A picture's size too: the one rule of --size.
+    super::values::check_size(width.into(), height.into()).map_err(CliError::Usage)?;
     let (x, y) = args.pixel;
     if x >= width || y >= height {
         return Err(CliError::Usage(format!(

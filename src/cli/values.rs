@@ -6,15 +6,30 @@ use std::path::{Path, PathBuf};
 use super::CliError;
 use crate::render::GpuCache;
 
-/// "1280x720" → (1280, 720).
+/// "1280x720" → (1280, 720): each side 1 to [`MAX_PICTURE_SIDE`], the one rule for an
+/// image's size in every command.
+///
+/// [`MAX_PICTURE_SIDE`]: crate::limits::MAX_PICTURE_SIDE
 pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let parsed = text
         .split_once(['x', 'X'])
-        .and_then(|(w, h)| Some((w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?)));
+        .and_then(|(w, h)| Some((w.trim().parse::<u64>().ok()?, h.trim().parse::<u64>().ok()?)));
     match parsed {
-        Some((0, _) | (_, 0)) => Err(format!("each side must be at least 1 pixel, got {text}")),
-        Some(size) => Ok(size),
+        Some((w, h)) => check_size(w, h),
         None => Err(format!("expected WxH such as 1280x720, got \"{text}\"")),
+    }
+}
+
+/// An image's size, each side 1 to [`MAX_PICTURE_SIDE`](crate::limits::MAX_PICTURE_SIDE).
+pub fn check_size(width: u64, height: u64) -> Result<(u32, u32), String> {
+    let max = crate::limits::MAX_PICTURE_SIDE;
+    let fits = |side: u64| (1..=u64::from(max)).contains(&side);
+    if fits(width) && fits(height) {
+        Ok((width as u32, height as u32))
+    } else {
+        Err(format!(
+            "impossible size {width}x{height}: each side must be 1 to {max} pixels"
+        ))
     }
 }
 

@@ -186,7 +186,7 @@ pub enum ShadowFilter {
     Pcf3,
     /// 5 × 5 texels.
     Pcf5,
-    /// 16 taps on a Poisson disc 2.5 texels wide.
+    /// 16 taps on a Poisson disc of radius 2.5 texels.
     Poisson16,
 }
 
@@ -207,8 +207,8 @@ impl ShadowFilter {
         }
     }
 
-    /// The taps read, in texels from the point: the shader's `SHADOW_TAPS` are these (a test
-    /// checks them).
+    /// The taps read, in texels from the point (the shader reads them from a table in its
+    /// uniform, made of these).
     pub fn taps(self) -> Vec<[f32; 2]> {
         let grid = |r: i32| {
             (-r..=r)
@@ -222,20 +222,10 @@ impl ShadowFilter {
             ShadowFilter::Poisson16 => POISSON16.iter().map(|p| p.map(|c| c * 2.5)).collect(),
         }
     }
-
-    /// The shader's number for the filter: `FILTER_*` in shaders/scene.wgsl.
-    pub fn gpu_index(self) -> u32 {
-        match self {
-            ShadowFilter::Hard => 0,
-            ShadowFilter::Pcf3 => 1,
-            ShadowFilter::Pcf5 => 2,
-            ShadowFilter::Poisson16 => 3,
-        }
-    }
 }
 
 /// 16 points on the unit disc, each at least 0.41 from the others: the best of 200 seeded
-/// dart throws (Python's `random.Random(127)`); the shader holds the same numbers.
+/// dart throws (Python's `random.Random(127)`).
 pub const POISSON16: [[f32; 2]; 16] = [
     [0.7591, 0.2183],
     [-0.2881, -0.1227],

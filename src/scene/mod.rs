@@ -49,6 +49,7 @@ pub use object::{
     TEAPOT_PATCHES,
 };
 pub use source::{BuiltinTexture, MeshFormat, NotAMesh, TextureSource};
+pub use validate::MAX_FAR_OVER_NEAR;
 pub use words::{Misfit, from_json_in_words};
 
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -8,6 +8,10 @@ use super::{
     ROUGHNESS_RANGE, Scene, SceneError, Shadow, Shape, Surface,
 };
 
+/// The most far may be over near: the depth buffer's precision (32-bit floats, not reversed)
+/// then still parts surfaces a thousandth of their distance apart across the view.
+pub const MAX_FAR_OVER_NEAR: f32 = 1e6;
+
 impl Scene {
     /// Checks every value against its range; the error names the field and the value.
     pub fn validate(&self) -> Result<(), SceneError> {
@@ -37,6 +41,17 @@ impl Scene {
             return Err(SceneError::invalid(
                 "camera.far",
                 format!("must be greater than near ({}), got {}", c.near, c.far),
+            ));
+        }
+        // Past this the depth buffer cannot tell the floor from what stands on it: the image
+        // was garbled, and the inspector's ray and the GPU disagreed on what a pixel shows.
+        if c.far > c.near * MAX_FAR_OVER_NEAR {
+            return Err(SceneError::invalid(
+                "camera.far",
+                format!(
+                    "must be at most {MAX_FAR_OVER_NEAR} times near ({}) for the depth buffer to tell surfaces apart, got {}; raise near or lower far",
+                    c.near, c.far
+                ),
             ));
         }
         let forward = c.target - c.eye;

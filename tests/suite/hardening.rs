@@ -682,3 +682,237 @@ fn the_window_opens_a_file_given_alone_a_scene_or_a_capture() {
     let out = lightbench(&["s.json", "--scene", "t.json"], dir.path());
     assert_error(&out, &["--scene"]);
 }
+
+/// The second round (inputs tried after the new features): sizes by one rule in every command,
+/// MTL values that are not numbers, outputs that are no regular file, depth ranges the depth
+/// buffer cannot hold.
+#[test]
+fn every_command_takes_sizes_by_one_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        &[
+            "inspect",
+            "--size",
+            "4294967295x4294967295",
+            "--pixel",
+            "0,0",
+        ][..],
+        &["inspect", "--size", "65537x10", "--pixel", "0,0"],
+        &["inspect", "--size", "99999999999x1", "--pixel", "0,0"],
+        &["render", "--size", "65537x10", "--out", "o.png"],
+        &["render", "--size", "0x10", "--out", "o.png"],
+    ] {
+        let out = lightbench(args, dir.path());
+        assert_error(&out, &["65536"]);
+        assert!(!dir.path().join("o.png").exists());
+    }
+    // A picture claiming a size past it is refused by inspect as by render.
+    let mut metadata = Metadata::of_capture(&Scene::default(), dir.path(), &settings());
+    metadata.capture.width = 70_000;
+    write_picture(&dir.path().join("big.png"), &metadata);
+    let out = lightbench(
+        &["inspect", "--from", "big.png", "--pixel", "0,0"],
+        dir.path(),
+    );
+    assert_error(&out, &["70000", "65536"]);
+}
+
+#[test]
+fn an_mtl_value_that_is_not_a_number_is_the_objects_own_and_said() {
+    let dir = tempfile::tempdir().unwrap();
+    let (positions, indices) = common::cube();
+    let mut obj = String::from("mtllib m.mtl\nusemtl odd\n");
+    for [x, y, z] in &positions {
+        obj += &format!("v {x} {y} {z}\n");
+    }
+    for t in indices.chunks(3) {
+        obj += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    std::fs::write(dir.path().join("cube.obj"), obj).unwrap();
+    std::fs::write(
+        dir.path().join("m.mtl"),
+        "newmtl odd\nKa 0.2 0.2 0.2\nKd nan 0.5 0.5\nKs 0.5 0.5 0.5\nNs nan\n",
+    )
+    .unwrap();
+    let scene = r#"{"objects": [{"kind": "mesh", "path": "cube.obj", "material": "file"}]}"#;
+    std::fs::write(dir.path().join("s.json"), scene).unwrap();
+    let out = lightbench(
+        &[
+            "render", "--scene", "s.json", "--size", "64x64", "--out", "o.png",
+        ],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    // Drawn with the object's own Kd and n (the window's status line says which), not black.
+    let image = image::open(dir.path().join("o.png")).unwrap().to_rgba8();
+    let centre = image.get_pixel(32, 32).0;
+    assert!(centre[..3].iter().any(|&c| c > 40), "{centre:?}");
+}
+
+#[test]
+fn an_output_that_is_no_regular_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.png");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&fifo, dir.path().join("link.png")).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink("/dev/null", dir.path().join("null.png")).unwrap();
+    for out_name in ["pipe.png", "link.png", "null.png"] {
+        let out = lightbench(
+            &["render", "--size", "16x16", "--out", out_name],
+            dir.path(),
+        );
+        assert_error(&out, &["not a regular file"]);
+    }
+    // The pipe is still a pipe, /dev/null still a device; nothing left behind.
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+    let parts = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".part")
+        })
+        .count();
+    assert_eq!(parts, 0);
+}
+
+#[test]
+fn a_depth_range_the_depth_buffer_cannot_hold_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    for camera in [
+        r#"{"near": 1e-7}"#,
+        r#"{"far": 1e20}"#,
+        r#"{"near": 0.001, "far": 10000}"#,
+    ] {
+        std::fs::write(
+            dir.path().join("s.json"),
+            format!(r#"{{"camera": {camera}}}"#),
+        )
+        .unwrap();
+        let out = lightbench(
+            &["render", "--scene", "s.json", "--out", "o.png"],
+            dir.path(),
+        );
+        assert_error(&out, &["camera.far", "1000000 times near"]);
+        let out = lightbench(
+            &["inspect", "--scene", "s.json", "--pixel", "1,1"],
+            dir.path(),
+        );
+        assert_error(&out, &["camera.far"]);
+    }
+    // At the bound it renders.
+    std::fs::write(
+        dir.path().join("s.json"),
+        r#"{"camera": {"near": 0.001, "far": 1000}}"#,
+    )
+    .unwrap();
+    let out = lightbench(
+        &[
+            "render", "--scene", "s.json", "--size", "16x16", "--out", "o.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A render stopped by a signal lightbench does not catch (SIGUSR1, SIGUSR2, SIGQUIT) leaves its
+/// `.lightbench-PID-*.part`; the next write in that folder removes it once it is a minute old
+/// and its process gone, and never another process's or a fresh one.
+#[test]
+fn a_later_run_removes_the_parts_a_stopped_one_left() {
+    let dir = tempfile::tempdir().unwrap();
+    let parts = || -> Vec<String> {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".part"))
+            .collect()
+    };
+    // SIGQUIT is the same case (it stops the process as these do), with a core file besides.
+    for signal in ["USR1", "USR2"] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
+            .args([
+                "render",
+                "--size",
+                "8192x8192",
+                "--tile",
+                "512",
+                "--out",
+                "big.png",
+            ])
+            .current_dir(dir.path())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let pid = child.id();
+        let own = format!(".lightbench-{pid}-");
+        let started = std::time::Instant::now();
+        while !parts().iter().any(|p| p.starts_with(&own)) && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        assert!(
+            std::process::Command::new("kill")
+                .args([&format!("-{signal}"), &pid.to_string()])
+                .status()
+                .unwrap()
+                .success()
+        );
+        child.wait().unwrap();
+        let left: Vec<String> = parts()
+            .into_iter()
+            .filter(|p| p.starts_with(&own))
+            .collect();
+        assert_eq!(left.len(), 1, "SIG{signal}: {left:?}");
+        // A minute and more ago.
+        let aged = std::time::SystemTime::now() - std::time::Duration::from_secs(120);
+        std::fs::File::options()
+            .write(true)
+            .open(dir.path().join(&left[0]))
+            .unwrap()
+            .set_modified(aged)
+            .unwrap();
+    }
+    // Another live process's (this test's own pid), and a fresh one of a gone process: kept.
+    let live = format!(".lightbench-{}-live.part", std::process::id());
+    std::fs::write(dir.path().join(&live), b"x").unwrap();
+    std::fs::File::options()
+        .write(true)
+        .open(dir.path().join(&live))
+        .unwrap()
+        .set_modified(std::time::SystemTime::now() - std::time::Duration::from_secs(120))
+        .unwrap();
+    let fresh = ".lightbench-4000000-fresh.part";
+    std::fs::write(dir.path().join(fresh), b"x").unwrap();
+    let out = lightbench(&["render", "--size", "16x16", "--out", "o.png"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut left = parts();
+    left.sort();
+    let mut expected = vec![fresh.to_string(), live];
+    expected.sort();
+    assert_eq!(left, expected);
+}

@@ -44,11 +44,14 @@ pub fn camera_ui(ui: &mut Ui, scene: &mut Scene) {
                 .range(0.001..=1000.0)
                 .prefix("near ")
         });
+        // Far stays within what the depth buffer can tell apart: near moved down takes it along.
         let near = camera.near;
+        let farthest = (near * crate::scene::MAX_FAR_OVER_NEAR).min(1.0e6);
+        camera.far = camera.far.min(farthest);
         number(ui, &mut camera.far, 1, |far| {
             DragValue::new(far)
                 .speed(0.5)
-                .range(near * 1.01..=1.0e6)
+                .range(near * 1.01..=farthest)
                 .prefix("far ")
         });
     });

@@ -146,12 +146,28 @@ fn mtl_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> F
             None
         }
     });
+    // A value that is not a number (`Ns nan`) is the object's own instead, and said.
+    let mut finite = |key: &str, v: Option<Vec3>| {
+        let v = v?;
+        if v.is_finite() {
+            return Some(v);
+        }
+        warnings.push(format!(
+            "material {}: {key} {v} is not a number; the object's own is used",
+            m.name
+        ));
+        None
+    };
+    let ambient = finite("Ka", m.ambient.map(Vec3::from));
+    let diffuse = finite("Kd", m.diffuse.map(Vec3::from));
+    let specular = finite("Ks", m.specular.map(Vec3::from));
+    let shininess = finite("Ns", m.shininess.map(Vec3::splat)).map(|n| n.x);
     FileMaterial {
         name: m.name.clone(),
         surface: Some(texture.unwrap_or(Surface::Color(Srgb::WHITE))),
-        ambient: m.ambient.map(Vec3::from),
-        diffuse: m.diffuse.map(Vec3::from),
-        specular: m.specular.map(Vec3::from),
-        shininess: m.shininess,
+        ambient,
+        diffuse,
+        specular,
+        shininess,
     }
 }
