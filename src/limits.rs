@@ -53,6 +53,10 @@ pub const MAX_MESH_TRIANGLES: u64 = 5_000_000;
 /// The largest mesh file read (an OBJ of the most triangles is about 300 MiB).
 pub const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
 
+/// Materials an OBJ's MTL files may define in all (each MTL is read once however often the OBJ
+/// names it).
+pub const MAX_MTL_MATERIALS: usize = 10_000;
+
 /// Opening a mesh file larger than this reads it on a thread of its own, with progress.
 pub const LOAD_IN_BACKGROUND_BYTES: u64 = 1 << 20;
 

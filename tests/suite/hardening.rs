@@ -916,3 +916,82 @@ fn a_later_run_removes_the_parts_a_stopped_one_left() {
     expected.sort();
     assert_eq!(left, expected);
 }
+
+/// The OBJ's triangle count is taken as the parser reads faces: a face line that starts with
+/// spaces, a tab or a no-break space counts too, so a file past the limit is refused before
+/// anything is built.
+#[test]
+fn an_objs_faces_are_counted_as_the_parser_reads_them() {
+    let dir = tempfile::tempdir().unwrap();
+    // 5,001 faces of 1,002 corners (1,000 triangles each): past the 5 million allowed.
+    let corners: Vec<String> = (1..=1002).map(|i| i.to_string()).collect();
+    let face = corners.join(" ");
+    for lead in [" ", "\t", "\u{a0}"] {
+        let mut obj = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+        for _ in 0..5001 {
+            obj += lead;
+            obj += "f ";
+            obj += &face;
+            obj += "\n";
+        }
+        std::fs::write(dir.path().join("m.obj"), &obj).unwrap();
+        let scene = r#"{"objects": [{"kind": "mesh", "path": "m.obj"}]}"#;
+        std::fs::write(dir.path().join("s.json"), scene).unwrap();
+        let out = lightbench(
+            &["render", "--scene", "s.json", "--out", "o.png"],
+            dir.path(),
+        );
+        assert_error(&out, &["m.obj", "5001000", "5000000"]);
+    }
+}
+
+/// An MTL named again and again is read once; more than 10,000 materials in all are refused.
+#[test]
+fn an_mtl_is_read_once_and_its_materials_are_limited() {
+    let dir = tempfile::tempdir().unwrap();
+    let (positions, indices) = common::cube();
+    let mut obj = String::new();
+    for _ in 0..2000 {
+        obj += "mtllib m.mtl\n";
+    }
+    obj += "usemtl m2999\n";
+    for [x, y, z] in &positions {
+        obj += &format!("v {x} {y} {z}\n");
+    }
+    for t in indices.chunks(3) {
+        obj += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    std::fs::write(dir.path().join("cube.obj"), &obj).unwrap();
+    let mut mtl = String::new();
+    for i in 0..3000 {
+        mtl += &format!("newmtl m{i}\nKd 0.8 0.3 0.2\nNs 30\n");
+    }
+    std::fs::write(dir.path().join("m.mtl"), &mtl).unwrap();
+    let scene = r#"{"objects": [{"kind": "mesh", "path": "cube.obj", "material": "file"}]}"#;
+    std::fs::write(dir.path().join("s.json"), scene).unwrap();
+    // 3,000 materials once, not 6 million (it took gigabytes read 2,000 times).
+    let out = lightbench(
+        &[
+            "render", "--scene", "s.json", "--size", "32x32", "--out", "o.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A second MTL takes the count past 10,000: refused, naming the limit.
+    let mut more = String::new();
+    for i in 0..8000 {
+        more += &format!("newmtl n{i}\n");
+    }
+    std::fs::write(dir.path().join("n.mtl"), &more).unwrap();
+    std::fs::write(dir.path().join("cube.obj"), format!("mtllib n.mtl\n{obj}")).unwrap();
+    let out = lightbench(
+        &["render", "--scene", "s.json", "--out", "p.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["MTL", "10000"]);
+    assert!(!dir.path().join("p.png").exists());
+}

@@ -6,7 +6,7 @@ use std::path::Path;
 use glam::{Vec2, Vec3};
 
 use super::soup::{Corner, Soup, absolute, too_many};
-use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MESH_TRIANGLES};
+use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MESH_TRIANGLES, MAX_MTL_MATERIALS};
 use crate::mesh::FileMaterial;
 use crate::scene::{Srgb, Surface};
 
@@ -15,15 +15,24 @@ use crate::scene::{Srgb, Surface};
 fn obj_triangles(bytes: &[u8]) -> u64 {
     bytes
         .split(|&b| b == b'\n')
-        .filter(|line| line.starts_with(b"f ") || line.starts_with(b"f\t"))
         .map(|line| {
-            let corners = line[1..]
-                .split(|b| b.is_ascii_whitespace())
-                .filter(|t| !t.is_empty())
-                .count() as u64;
-            corners.saturating_sub(2)
+            // As the parser reads a line: words split at any whitespace (a leading space or
+            // tab, Unicode's too), a face where the first is `f`.
+            let line = String::from_utf8_lossy(line);
+            let mut words = line.split_whitespace();
+            match words.next() {
+                Some("f") => (words.count() as u64).saturating_sub(2),
+                _ => 0,
+            }
         })
         .sum()
+}
+
+/// How many materials an MTL defines: its `newmtl` lines, as the parser reads them.
+fn mtl_materials(text: &[u8]) -> usize {
+    text.split(|&b| b == b'\n')
+        .filter(|line| String::from_utf8_lossy(line).split_whitespace().next() == Some("newmtl"))
+        .count()
 }
 
 /// A reader that reports how far through its bytes it is.
@@ -70,13 +79,34 @@ pub(super) fn read_obj(bytes: &[u8], dir: &Path, progress: &dyn Fn(f32)) -> Resu
         reported: 0,
         progress,
     });
+    // Each MTL once, however often the OBJ names it, and no more materials than the limit
+    // (counted before they are parsed). The parser's loader is a `Fn`: the counts are cells.
+    let read: std::cell::RefCell<std::collections::HashSet<std::path::PathBuf>> =
+        Default::default();
+    let defined = std::cell::Cell::new(0usize);
+    let too_many_materials: std::cell::RefCell<Option<String>> = Default::default();
     let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| {
         let file = dir.join(mtl);
+        if !read.borrow_mut().insert(file.clone()) || too_many_materials.borrow().is_some() {
+            return Ok((Vec::new(), Default::default()));
+        }
         let text = crate::limits::read_file(&file, MAX_MESH_FILE_BYTES)
             .map_err(|_| tobj::LoadError::OpenFileFailed)?;
+        defined.set(defined.get() + mtl_materials(&text));
+        if defined.get() > MAX_MTL_MATERIALS {
+            *too_many_materials.borrow_mut() = Some(format!(
+                "its materials (MTL files, the last {}) define at least {} materials, more than the {MAX_MTL_MATERIALS} allowed",
+                file.display(),
+                defined.get()
+            ));
+            return Ok((Vec::new(), Default::default()));
+        }
         tobj::load_mtl_buf(&mut std::io::Cursor::new(text))
     })
     .map_err(|e| format!("it is not a valid OBJ file ({e})"))?;
+    if let Some(message) = too_many_materials.into_inner() {
+        return Err(message);
+    }
 
     let mut soup = Soup::default();
     let materials = match materials {
