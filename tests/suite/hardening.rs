@@ -995,3 +995,80 @@ fn an_mtl_is_read_once_and_its_materials_are_limited() {
     assert_error(&out, &["MTL", "10000"]);
     assert!(!dir.path().join("p.png").exists());
 }
+
+/// A glTF's node graph: a node its own child, two nodes each other's, a "diamond" (each node
+/// listing the next twice: 2^n copies) and one child listed a million times are refused at
+/// once, naming the node; a valid chain 100,000 deep loads (no recursion to overflow).
+#[test]
+fn gltf_node_graphs_that_are_no_tree_are_refused_and_deep_chains_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let (positions, indices) = common::cube();
+    let base: serde_json::Value =
+        serde_json::from_str(&common::gltf_embedded(&positions, &indices, 1.0)).unwrap();
+    let write = |nodes: serde_json::Value, roots: serde_json::Value| {
+        let mut doc = base.clone();
+        doc["nodes"] = nodes;
+        doc["scenes"] = serde_json::json!([{ "nodes": roots }]);
+        std::fs::write(dir.path().join("g.gltf"), doc.to_string()).unwrap();
+        let scene = r#"{"objects": [{"kind": "mesh", "path": "g.gltf"}]}"#;
+        std::fs::write(dir.path().join("s.json"), scene).unwrap();
+        lightbench(
+            &[
+                "render", "--scene", "s.json", "--size", "32x32", "--out", "o.png",
+            ],
+            dir.path(),
+        )
+    };
+    // Its own child; each other's; listed twice as a root.
+    for (nodes, roots) in [
+        (
+            serde_json::json!([{"mesh": 0, "children": [0]}]),
+            serde_json::json!([0]),
+        ),
+        (
+            serde_json::json!([{"children": [1]}, {"mesh": 0, "children": [0]}]),
+            serde_json::json!([0]),
+        ),
+        (serde_json::json!([{"mesh": 0}]), serde_json::json!([0, 0])),
+    ] {
+        let out = write(nodes, roots);
+        assert_error(&out, &["g.gltf", "node 0", "reached twice", "tree"]);
+    }
+    // A diamond 40 levels deep: 2^40 copies, refused at the second level.
+    let diamond: Vec<serde_json::Value> = (0..40)
+        .map(|i| {
+            if i == 39 {
+                serde_json::json!({"mesh": 0})
+            } else {
+                serde_json::json!({"children": [i + 1, i + 1]})
+            }
+        })
+        .collect();
+    assert_error(
+        &write(serde_json::json!(diamond), serde_json::json!([0])),
+        &["node 1", "reached twice"],
+    );
+    // One child listed a million times.
+    let many = serde_json::json!([{"children": vec![1; 1_000_000]}, {"mesh": 0}]);
+    assert_error(
+        &write(many, serde_json::json!([0])),
+        &["node 1", "reached twice"],
+    );
+    // A valid chain 100,000 deep, the mesh at its end: drawn.
+    let chain: Vec<serde_json::Value> = (0..100_000)
+        .map(|i| {
+            if i == 99_999 {
+                serde_json::json!({"mesh": 0})
+            } else {
+                serde_json::json!({"children": [i + 1]})
+            }
+        })
+        .collect();
+    let out = write(serde_json::json!(chain), serde_json::json!([0]));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.path().join("o.png").exists());
+}

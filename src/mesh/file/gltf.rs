@@ -79,30 +79,51 @@ fn gltf_buffers(gltf: &gltf::Gltf, dir: &Path) -> Result<Vec<Vec<u8>>, String> {
 }
 
 /// Every mesh the default scene (else the first, else none: every mesh) places, with its
-/// node's transform.
-fn gltf_instances(document: &gltf::Document) -> Vec<(gltf::Mesh<'_>, Mat4)> {
-    fn walk<'a>(node: gltf::Node<'a>, parent: Mat4, out: &mut Vec<(gltf::Mesh<'a>, Mat4)>) {
+/// node's transform. The nodes are walked without recursion (a valid chain may be 100,000
+/// deep), and each may be reached once: glTF's nodes form a tree, and a node that is its own
+/// child, two nodes each other's, or one listed twice (a "diamond" that doubles at each level)
+/// is refused before any copy is made.
+fn gltf_instances(document: &gltf::Document) -> Result<Vec<(gltf::Mesh<'_>, Mat4)>, String> {
+    let Some(scene) = document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+    else {
+        return Ok(document.meshes().map(|m| (m, Mat4::IDENTITY)).collect());
+    };
+    let mut reached = vec![false; document.nodes().len()];
+    let mut reach = |node: &gltf::Node<'_>| -> Result<(), String> {
+        match reached.get_mut(node.index()) {
+            Some(seen) if !*seen => {
+                *seen = true;
+                Ok(())
+            }
+            _ => Err(format!(
+                "it is not a valid glTF file (node {} is reached twice: a child of two nodes, listed twice, or its own ancestor; glTF's nodes form a tree)",
+                node.index()
+            )),
+        }
+    };
+    let mut out = Vec::new();
+    let mut stack: Vec<(gltf::Node<'_>, Mat4)> = Vec::new();
+    for node in scene.nodes() {
+        reach(&node)?;
+        stack.push((node, Mat4::IDENTITY));
+    }
+    // Depth first, in the file's order (the children pushed last first).
+    stack.reverse();
+    while let Some((node, parent)) = stack.pop() {
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if let Some(mesh) = node.mesh() {
             out.push((mesh, world));
         }
+        let first = stack.len();
         for child in node.children() {
-            walk(child, world, out);
+            reach(&child)?;
+            stack.push((child, world));
         }
+        stack[first..].reverse();
     }
-    let mut out = Vec::new();
-    match document
-        .default_scene()
-        .or_else(|| document.scenes().next())
-    {
-        Some(scene) => {
-            for node in scene.nodes() {
-                walk(node, Mat4::IDENTITY, &mut out);
-            }
-        }
-        None => out.extend(document.meshes().map(|m| (m, Mat4::IDENTITY))),
-    }
-    out
+    Ok(out)
 }
 
 pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, String> {
@@ -113,7 +134,7 @@ pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, S
         }
         other => format!("it is not a valid glTF file ({other})"),
     })?;
-    let instances = gltf_instances(&gltf.document);
+    let instances = gltf_instances(&gltf.document)?;
     let mut triangles = 0u64;
     for (mesh, _) in &instances {
         for primitive in mesh.primitives() {
