@@ -1072,3 +1072,91 @@ fn gltf_node_graphs_that_are_no_tree_are_refused_and_deep_chains_load() {
     );
     assert!(dir.path().join("o.png").exists());
 }
+
+/// glTF accessors that hold what lightbench cannot read, or reach past their buffer, and a GLB
+/// whose header lies about its length: each refused naming the accessor (they drew with exit
+/// 0: an index accessor past its buffer fell back to no indices).
+#[test]
+fn gltf_accessors_are_checked_before_they_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let (positions, indices) = common::cube();
+    let base: serde_json::Value =
+        serde_json::from_str(&common::gltf_embedded(&positions, &indices, 1.0)).unwrap();
+    let scene = r#"{"objects": [{"kind": "mesh", "path": "g.gltf"}]}"#;
+    std::fs::write(dir.path().join("s.json"), scene).unwrap();
+    let render = |doc: &serde_json::Value| {
+        std::fs::write(dir.path().join("g.gltf"), doc.to_string()).unwrap();
+        lightbench(
+            &[
+                "render", "--scene", "s.json", "--size", "32x32", "--out", "o.png",
+            ],
+            dir.path(),
+        )
+    };
+    assert!(render(&base).status.success(), "the cube itself is fine");
+    let cases: Vec<(Box<dyn Fn(&mut serde_json::Value)>, Vec<&str>)> = vec![
+        (
+            Box::new(|d| d["accessors"][1]["count"] = 1000.into()),
+            vec!["accessor 1 (indices)", "past its buffer"],
+        ),
+        (
+            Box::new(|d| d["accessors"][0]["type"] = "SCALAR".into()),
+            vec!["accessor 0 (POSITION)", "SCALAR", "VEC3"],
+        ),
+        (
+            Box::new(|d| d["accessors"][0]["type"] = "MAT4".into()),
+            vec!["accessor 0 (POSITION)", "MAT4"],
+        ),
+        (
+            Box::new(|d| d["accessors"][0]["componentType"] = 5121.into()),
+            vec!["accessor 0 (POSITION)", "UNSIGNED_BYTE", "FLOAT"],
+        ),
+        (
+            Box::new(|d| d["accessors"][1]["type"] = "VEC3".into()),
+            vec!["accessor 1 (indices)", "VEC3", "SCALAR"],
+        ),
+        (
+            Box::new(|d| {
+                let normals = serde_json::json!({"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC2"});
+                d["accessors"].as_array_mut().unwrap().push(normals);
+                d["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 2.into();
+            }),
+            vec!["accessor 2 (NORMAL)", "VEC2"],
+        ),
+        (
+            Box::new(|d| {
+                d["accessors"][0]["sparse"] = serde_json::json!({"count": 0,
+                    "indices": {"bufferView": 1, "componentType": 5125},
+                    "values": {"bufferView": 0}});
+            }),
+            vec!["accessor 0 (POSITION)", "sparse", "not supported"],
+        ),
+    ];
+    for (change, words) in cases {
+        let mut doc = base.clone();
+        change(&mut doc);
+        let out = render(&doc);
+        let mut words = words;
+        words.push("g.gltf");
+        assert_error(&out, &words);
+        assert!(
+            !dir.path().join("o.png").exists()
+                || std::fs::remove_file(dir.path().join("o.png")).is_ok()
+        );
+    }
+    // A GLB whose header says it is shorter than the file.
+    let mut glb = common::glb(&positions, &indices, 1.0);
+    let short = (glb.len() as u32 - 4).to_le_bytes();
+    glb[8..12].copy_from_slice(&short);
+    std::fs::write(dir.path().join("g.glb"), &glb).unwrap();
+    std::fs::write(
+        dir.path().join("b.json"),
+        r#"{"objects": [{"kind": "mesh", "path": "g.glb"}]}"#,
+    )
+    .unwrap();
+    let out = lightbench(
+        &["render", "--scene", "b.json", "--out", "b.png"],
+        dir.path(),
+    );
+    assert_error(&out, &["g.glb", "GLB header says"]);
+}

@@ -126,7 +126,135 @@ fn gltf_instances(document: &gltf::Document) -> Result<Vec<(gltf::Mesh<'_>, Mat4
     Ok(out)
 }
 
+/// A GLB's header says the whole file's length: one that says less (or more) is damaged.
+fn check_glb_length(bytes: &[u8]) -> Result<(), String> {
+    if bytes.len() < 12 || !bytes.starts_with(b"glTF") {
+        return Ok(());
+    }
+    let said = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize;
+    if said != bytes.len() {
+        return Err(format!(
+            "it is not a valid glTF file (its GLB header says {said} bytes, the file has {}: cut short or damaged)",
+            bytes.len()
+        ));
+    }
+    Ok(())
+}
+
+/// glTF's names for an accessor's element and component types.
+fn dimensions_name(d: gltf::accessor::Dimensions) -> &'static str {
+    use gltf::accessor::Dimensions::*;
+    match d {
+        Scalar => "SCALAR",
+        Vec2 => "VEC2",
+        Vec3 => "VEC3",
+        Vec4 => "VEC4",
+        Mat2 => "MAT2",
+        Mat3 => "MAT3",
+        Mat4 => "MAT4",
+    }
+}
+
+fn data_type_name(t: gltf::accessor::DataType) -> &'static str {
+    use gltf::accessor::DataType::*;
+    match t {
+        I8 => "BYTE",
+        U8 => "UNSIGNED_BYTE",
+        I16 => "SHORT",
+        U16 => "UNSIGNED_SHORT",
+        U32 => "UNSIGNED_INT",
+        F32 => "FLOAT",
+    }
+}
+
+/// Whether `accessor`, read as `role`, holds what lightbench reads (`dimensions` of one of
+/// `types`) within its buffer: an error naming the accessor where not. Sparse accessors and
+/// quantized attributes (KHR_mesh_quantization) are not read, and said so.
+fn check_accessor(
+    accessor: &gltf::Accessor<'_>,
+    role: &str,
+    buffers: &[Vec<u8>],
+    dimensions: gltf::accessor::Dimensions,
+    types: &[gltf::accessor::DataType],
+) -> Result<(), String> {
+    let name = format!("accessor {} ({role})", accessor.index());
+    if accessor.sparse().is_some() {
+        return Err(format!(
+            "{name} is sparse, which lightbench does not read (not supported)"
+        ));
+    }
+    let (d, t) = (accessor.dimensions(), accessor.data_type());
+    if d != dimensions || !types.contains(&t) {
+        let wanted: Vec<&str> = types.iter().map(|&t| data_type_name(t)).collect();
+        return Err(format!(
+            "it is not a valid glTF file for lightbench ({name} holds {} of {}; {role} must be {} of {})",
+            dimensions_name(d),
+            data_type_name(t),
+            dimensions_name(dimensions),
+            wanted.join(" or ")
+        ));
+    }
+    let Some(view) = accessor.view() else {
+        return Err(format!("it is damaged ({name} has no buffer view)"));
+    };
+    let buffer = buffers.get(view.buffer().index()).map_or(0, Vec::len) as u64;
+    let size = accessor.size() as u64;
+    let stride = view.stride().map_or(size, |s| s as u64);
+    let count = accessor.count() as u64;
+    let needed = match count {
+        0 => 0,
+        n => accessor.offset() as u64 + (n - 1).saturating_mul(stride).saturating_add(size),
+    };
+    let view_end = view.offset() as u64 + view.length() as u64;
+    if needed > view.length() as u64 || view_end > buffer {
+        return Err(format!(
+            "it is damaged ({name} reaches past its buffer: {needed} bytes from {} in a view of {} ending at {view_end}, in a buffer of {buffer})",
+            view.offset(),
+            view.length()
+        ));
+    }
+    Ok(())
+}
+
+/// Every accessor a triangle primitive is read through, checked.
+fn check_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>]) -> Result<(), String> {
+    use gltf::accessor::{DataType, Dimensions};
+    if let Some(indices) = primitive.indices() {
+        let types = [DataType::U8, DataType::U16, DataType::U32];
+        check_accessor(&indices, "indices", buffers, Dimensions::Scalar, &types)?;
+    }
+    for (semantic, accessor) in primitive.attributes() {
+        match semantic {
+            gltf::Semantic::Positions => {
+                check_accessor(
+                    &accessor,
+                    "POSITION",
+                    buffers,
+                    Dimensions::Vec3,
+                    &[DataType::F32],
+                )?;
+            }
+            gltf::Semantic::Normals => {
+                check_accessor(
+                    &accessor,
+                    "NORMAL",
+                    buffers,
+                    Dimensions::Vec3,
+                    &[DataType::F32],
+                )?;
+            }
+            gltf::Semantic::TexCoords(0) => {
+                let types = [DataType::F32, DataType::U8, DataType::U16];
+                check_accessor(&accessor, "TEXCOORD_0", buffers, Dimensions::Vec2, &types)?;
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, String> {
+    check_glb_length(bytes)?;
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| match e {
         gltf::Error::Validation(errors) => {
             let (at, what) = &errors[0];
@@ -180,6 +308,7 @@ pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, S
                 skipped_modes += 1;
                 continue;
             }
+            check_primitive(&primitive, &buffers)?;
             let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
             let Some(positions) = reader.read_positions() else {
                 continue;
