@@ -1094,7 +1094,8 @@ fn gltf_accessors_are_checked_before_they_are_read() {
         )
     };
     assert!(render(&base).status.success(), "the cube itself is fine");
-    let cases: Vec<(Box<dyn Fn(&mut serde_json::Value)>, Vec<&str>)> = vec![
+    type Change = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(Change, Vec<&str>)> = vec![
         (
             Box::new(|d| d["accessors"][1]["count"] = 1000.into()),
             vec!["accessor 1 (indices)", "past its buffer"],
