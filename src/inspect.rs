@@ -239,10 +239,7 @@ pub fn inspect(
     let lit_by = scene.shading.lit_by();
     let k = Reflectance::of(&material);
     let lighting = Lighting::new(&scene.lights, space);
-    let lit: Vec<usize> = (0..scene.lights.len())
-        .filter(|&i| scene.lights[i].on)
-        .take(crate::limits::MAX_LIGHTS)
-        .collect();
+    let lit: Vec<usize> = scene.lights_drawn().map(|(i, _)| i).collect();
     let [a, b, c] = positions;
     let face = (b - a).cross(c - a).normalize_or_zero();
     let lights: Vec<LightPart> = lighting
@@ -258,14 +255,7 @@ pub fn inspect(
                 } else {
                     1.0
                 };
-                (
-                    v,
-                    shading::Source {
-                        diffuse: source.diffuse * v,
-                        specular: source.specular * v,
-                        ..*source
-                    },
-                )
+                (v, source.reaching(v))
             };
             let (exact, source_here) = reaching(position);
             let shadow = light.shadows.then_some(ShadowPart { exact, map: None });
@@ -521,15 +511,12 @@ impl Inspection {
         renderer: &crate::render::Renderer,
         scene: &Scene,
     ) -> Result<Inspection, crate::render::RenderError> {
-        // Each part's light by its place among the lights that are on (the maps' order).
-        let on: Vec<usize> = (0..scene.lights.len())
-            .filter(|&i| scene.lights[i].on)
-            .collect();
         for part in &mut self.lights {
             let Some(shadow) = part.shadow.as_mut() else {
                 continue;
             };
-            let Some(place) = on.iter().position(|&i| i == part.light) else {
+            // Its place among the lights drawn: the maps' order.
+            let Some(place) = scene.drawn_place(part.light) else {
                 continue;
             };
             let Some(Some(view)) = renderer.shadow_views().get(place) else {

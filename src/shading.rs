@@ -128,6 +128,16 @@ pub struct Source {
 }
 
 impl Source {
+    /// This light at a point that `visibility` of it reaches (0 in its shadow, 1 lit): in
+    /// shadow only its ambient term is left.
+    pub fn reaching(&self, visibility: f32) -> Source {
+        Source {
+            diffuse: self.diffuse * visibility,
+            specular: self.specular * visibility,
+            ..*self
+        }
+    }
+
     pub fn new(light: &Light, space: ColorSpace) -> Source {
         Source {
             kind: light.kind,
@@ -156,25 +166,6 @@ impl Lighting {
                 .iter()
                 .filter(|l| l.on)
                 .map(|l| Source::new(l, space))
-                .collect(),
-        }
-    }
-}
-
-impl Lighting {
-    /// The lighting of one point that `visibility` of each light reaches (0 in its shadow, 1
-    /// lit; by light, as `sources`): in shadow only a light's ambient term is left.
-    pub fn with_visibility(&self, visibility: &[f32]) -> Lighting {
-        Lighting {
-            sources: self
-                .sources
-                .iter()
-                .zip(visibility.iter().chain(std::iter::repeat(&1.0)))
-                .map(|(s, &v)| Source {
-                    diffuse: s.diffuse * v,
-                    specular: s.specular * v,
-                    ..*s
-                })
                 .collect(),
         }
     }

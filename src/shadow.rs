@@ -31,13 +31,8 @@ pub fn scene_bounds(scene: &Scene, models: &[Option<std::sync::Arc<Model>>]) -> 
             continue;
         };
         let world = object.world_from_object();
-        for corner in 0..8 {
-            let pick = |bit: usize, lo: f32, hi: f32| if corner & bit == 0 { lo } else { hi };
-            let p = world.transform_point3(Vec3::new(
-                pick(1, min.x, max.x),
-                pick(2, min.y, max.y),
-                pick(4, min.z, max.z),
-            ));
+        for corner in (Bounds { min, max }).corners() {
+            let p = world.transform_point3(corner);
             bounds = Some(match bounds {
                 None => Bounds { min: p, max: p },
                 Some(b) => Bounds {
@@ -67,18 +62,23 @@ impl Bounds {
         ((self.max - self.min).length() * 0.5).max(1e-3)
     }
 
+    /// Its eight corners.
+    pub fn corners(&self) -> [Vec3; 8] {
+        let (lo, hi) = (self.min, self.max);
+        std::array::from_fn(|k| {
+            Vec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+    }
+
     /// The farthest any corner lies from `p`.
     pub fn farthest_from(&self, p: Vec3) -> f32 {
-        (0..8)
-            .map(|corner| {
-                let pick = |bit: usize, lo: f32, hi: f32| if corner & bit == 0 { lo } else { hi };
-                let c = Vec3::new(
-                    pick(1, self.min.x, self.max.x),
-                    pick(2, self.min.y, self.max.y),
-                    pick(4, self.min.z, self.max.z),
-                );
-                c.distance(p)
-            })
+        self.corners()
+            .iter()
+            .map(|c| c.distance(p))
             .fold(0.0, f32::max)
     }
 }

@@ -41,11 +41,10 @@ impl ShadowMapView {
             return None;
         };
         let on = scene.lights.get(light).filter(|l| l.on && l.shadows)?;
-        let place = scene.lights[..light].iter().filter(|l| l.on).count();
-        if place >= crate::limits::MAX_LIGHTS {
+        let Some(place) = scene.drawn_place(light) else {
             self.message = Some("Only the first 8 lights that are on are drawn".into());
             return None;
-        }
+        };
         // Nothing changed since the last frame: the picture stands.
         if self.scene.as_ref() == Some(scene) && self.key.is_some_and(|k| k.0 == light) {
             return self.texture.as_ref();

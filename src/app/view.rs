@@ -483,10 +483,12 @@ impl View {
         rect: Rect,
     ) -> Vec<(String, Rect)> {
         let painter = ui.painter_at(rect);
+        // The models, found once a frame if the outline or a light's frustum needs them.
+        let kept = std::cell::OnceCell::new();
+        let models = || kept.get_or_init(|| meshes.of_scene(scene, base_dir, false));
         if let Some(i) = self.selected.filter(|&i| i < scene.objects.len()) {
             let corners = scene.objects[i].world_corners();
-            let models = meshes.of_scene(scene, base_dir, false);
-            let caster = crate::mesh::Caster::new(scene, &models);
+            let caster = crate::mesh::Caster::new(scene, models());
             let stroke = Stroke::new(1.5, Color32::from_rgb(80, 200, 255));
             const STEPS: usize = 16;
             for (a, b) in [
@@ -512,11 +514,7 @@ impl View {
                             .flatten()
                     })
                     .collect();
-                for pair in points.windows(2) {
-                    if let [Some(p), Some(q)] = pair {
-                        painter.line_segment([*p, *q], stroke);
-                    }
-                }
+                pieces(&painter, &points, stroke);
             }
         }
         // The selected light's shadow map: what it sees, as lines.
@@ -524,25 +522,17 @@ impl View {
             .lights
             .get(self.selected_light)
             .filter(|l| l.on && l.shadows)
+            && let Some(bounds) = crate::shadow::scene_bounds(scene, models())
         {
-            let models = meshes.of_scene(scene, base_dir, false);
-            if let Some(bounds) = crate::shadow::scene_bounds(scene, &models) {
-                let view = crate::shadow::LightView::new(light, bounds);
-                let stroke = Stroke::new(1.0, Color32::from_rgba_unmultiplied(200, 150, 255, 180));
-                for [a, b] in view.frustum_edges() {
-                    // In pieces, each drawn where both ends are in front of the eye.
-                    const STEPS: usize = 8;
-                    let points: Vec<Option<egui::Pos2>> = (0..=STEPS)
-                        .map(|k| {
-                            navigation::project(scene, rect, a.lerp(b, k as f32 / STEPS as f32))
-                        })
-                        .collect();
-                    for pair in points.windows(2) {
-                        if let [Some(p), Some(q)] = pair {
-                            painter.line_segment([*p, *q], stroke);
-                        }
-                    }
-                }
+            let view = crate::shadow::LightView::new(light, bounds);
+            let stroke = Stroke::new(1.0, Color32::from_rgba_unmultiplied(200, 150, 255, 180));
+            for [a, b] in view.frustum_edges() {
+                // In pieces, each drawn where both ends are in front of the eye.
+                const STEPS: usize = 8;
+                let points: Vec<Option<egui::Pos2>> = (0..=STEPS)
+                    .map(|k| navigation::project(scene, rect, a.lerp(b, k as f32 / STEPS as f32)))
+                    .collect();
+                pieces(&painter, &points, stroke);
             }
         }
         let marks: Vec<_> = (scene.lights.iter().enumerate())
@@ -562,5 +552,15 @@ impl View {
             .filter(|r| r.area() < rect.area() * 0.5)
             .collect();
         markers::place_labels(&painter, rect, marks, &objects)
+    }
+}
+
+/// A line through `points` on screen, drawn between each two that are both shown (None: hidden
+/// or behind the eye).
+fn pieces(painter: &egui::Painter, points: &[Option<egui::Pos2>], stroke: Stroke) {
+    for pair in points.windows(2) {
+        if let [Some(p), Some(q)] = pair {
+            painter.line_segment([*p, *q], stroke);
+        }
     }
 }

@@ -18,9 +18,10 @@ use crate::mesh;
 pub use cache::{GpuCache, decode_texture};
 pub use gpu::Gpu;
 pub use pipelines::cache_dir;
-pub use renderer::{Renderer, ShadowMapDepths, unpremultiply};
+pub use renderer::{Renderer, unpremultiply};
 /// The scene shader, built into the binary.
 pub use shaders::SCENE_WGSL;
+pub use shadows::ShadowMapDepths;
 pub use target::{
     COLOR_FORMAT, DEPTH_FORMAT, Pixels, Target, padded_row_bytes, read_pixels, read_radiance,
 };

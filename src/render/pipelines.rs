@@ -30,19 +30,15 @@ pub struct PipelineKey {
 
 impl PipelineKey {
     pub fn of(scene: &Scene, msaa: u32, pixels: Pixels) -> PipelineKey {
-        let on = uniforms::lights_on(scene);
         PipelineKey {
             msaa,
-            lights: on,
+            lights: uniforms::lights_on(scene),
             per_vertex: scene.shading.info().per_vertex,
             pixels,
             shadow_taps: scene
-                .lights
-                .iter()
-                .filter(|l| l.on)
-                .take(on as usize)
-                .filter(|l| l.shadows)
-                .map(|l| l.shadow.filter.taps().len() as u32)
+                .lights_drawn()
+                .filter(|(_, l)| l.shadows)
+                .map(|(_, l)| l.shadow.filter.taps().len() as u32)
                 .max()
                 .unwrap_or(0),
             diagnosis: scene.shadow_diagnostic,

@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 
 use super::cache::{GpuMesh, TextureUse};
 use super::pipelines::PipelineKey;
-use super::shadows::{self, ShadowMaps};
+use super::shadows::{self, ShadowMapDepths, ShadowMaps};
 use super::uniforms::{self, FrameUniform, ObjectUniform};
 use super::{
     GpuCache, Pixels, RenderError, ResourceCounts, Target, error_chain, read_pixels, read_radiance,
@@ -50,25 +50,6 @@ pub struct Renderer {
     /// change.
     bounds: Option<crate::shadow::Bounds>,
     geometry: u64,
-}
-
-/// A light's shadow map read back: each layer's depths, rows of `side` (the light's map is its
-/// `map_size` of them, from the top left).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ShadowMapDepths {
-    pub side: u32,
-    pub layers: Vec<Vec<f32>>,
-}
-
-impl ShadowMapDepths {
-    /// The depth in texel (x, y) of layer `layer`.
-    pub fn at(&self, layer: usize, x: u32, y: u32) -> f32 {
-        self.layers
-            .get(layer)
-            .and_then(|l| l.get((y * self.side + x) as usize))
-            .copied()
-            .unwrap_or(1.0)
-    }
 }
 
 /// The frame bind group (its uniform, the samplers, the shadow maps) with the anisotropic
@@ -402,30 +383,33 @@ impl Renderer {
     /// last drawn (none, mostly). A failure (the maps cannot be allocated) is logged and the
     /// scene drawn without new maps.
     fn draw_shadow_maps(&mut self, scene: &Scene, encoder: &mut wgpu::CommandEncoder) {
-        let casters: Vec<shadows::Caster<'_>> = scene
-            .objects
-            .iter()
-            .zip(&self.objects)
-            .filter(|(o, _)| o.visible)
-            .map(|(_, gpu)| shadows::Caster {
-                vertices: &gpu.mesh.vertices,
-                indices: &gpu.mesh.indices,
-                parts: gpu
-                    .parts
-                    .iter()
-                    .map(|p| (&p.bind_group, p.indices.clone()))
-                    .collect(),
-            })
-            .collect();
+        let objects = &self.objects;
+        // The visible objects' buffers and parts: gathered only when a layer is drawn.
+        let casters = || {
+            scene
+                .objects
+                .iter()
+                .zip(objects)
+                .filter(|(o, _)| o.visible)
+                .map(|(_, gpu)| shadows::Occluder {
+                    vertices: &gpu.mesh.vertices,
+                    indices: &gpu.mesh.indices,
+                    parts: gpu
+                        .parts
+                        .iter()
+                        .map(|p| (&p.bind_group, p.indices.clone()))
+                        .collect(),
+                })
+                .collect()
+        };
         let updated = self.shadows.update(
             &self.cache,
             scene,
             self.bounds,
             self.geometry,
-            &casters,
+            casters,
             encoder,
         );
-        drop(casters);
         match updated {
             Ok(true) => {
                 [self.frame_bind_group, self.moving_bind_group] =
@@ -445,32 +429,7 @@ impl Renderer {
         light: usize,
         only: Option<usize>,
     ) -> Result<Option<ShadowMapDepths>, RenderError> {
-        let Some(first) = self.shadows.first_layer(light) else {
-            return Ok(None);
-        };
-        let Some(Some(view)) = self.shadows.views().get(light) else {
-            return Ok(None);
-        };
-        let (texture, side) = self.shadows.texture();
-        let cache = &self.cache;
-        let layers = (0..view.clip_from_world.len())
-            .map(|k| {
-                if only.is_some_and(|only| only != k) {
-                    return Ok(Vec::new());
-                }
-                cache
-                    .guarded(|| {
-                        super::target::read_depth_layer(
-                            &cache.device,
-                            &cache.queue,
-                            texture,
-                            first + k as u32,
-                        )
-                    })
-                    .map_err(|e| RenderError::Gpu(format!("reading a shadow map back: {e}")))?
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(Some(ShadowMapDepths { side, layers }))
+        self.shadows.read(&self.cache, light, only)
     }
 
     /// How many layer passes of shadow maps this view has drawn.

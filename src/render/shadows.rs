@@ -6,9 +6,7 @@
 
 use std::hash::{Hash, Hasher};
 
-use super::uniforms::{
-    MAX_SHADOW_LAYERS, ShadowLightUniform, ShadowPassUniform, ShadowUniform, lights_on,
-};
+use super::uniforms::{MAX_SHADOW_LAYERS, ShadowLightUniform, ShadowPassUniform, ShadowUniform};
 use super::{GpuCache, RenderError, SHADOW_FORMAT, guarded};
 use crate::scene::Scene;
 use crate::shadow::{Bounds, LightView};
@@ -16,11 +14,31 @@ use crate::shadow::{Bounds, LightView};
 /// The dynamic offset between layers' pass uniforms (wgpu's least alignment for them).
 const PASS_STRIDE: u64 = 256;
 
-/// What a view draws into each layer: the mesh buffers and object bind groups of its objects.
-pub(super) struct Caster<'a> {
+/// One visible object as the shadow pass draws it into each layer: its mesh buffers and its
+/// parts' bind groups.
+pub(super) struct Occluder<'a> {
     pub(super) vertices: &'a wgpu::Buffer,
     pub(super) indices: &'a wgpu::Buffer,
     pub(super) parts: Vec<(&'a wgpu::BindGroup, std::ops::Range<u32>)>,
+}
+
+/// A light's shadow map read back: each layer's depths, rows of `side` (the light's map is its
+/// `map_size` of them, from the top left).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShadowMapDepths {
+    pub side: u32,
+    pub layers: Vec<Vec<f32>>,
+}
+
+impl ShadowMapDepths {
+    /// The depth in texel (x, y) of layer `layer`.
+    pub fn at(&self, layer: usize, x: u32, y: u32) -> f32 {
+        self.layers
+            .get(layer)
+            .and_then(|l| l.get((y * self.side + x) as usize))
+            .copied()
+            .unwrap_or(1.0)
+    }
 }
 
 /// One view's shadow maps.
@@ -42,13 +60,9 @@ pub(super) struct ShadowMaps {
 
 /// The shadowed lights' views: by the index of each light among those that are on.
 pub fn light_views(scene: &Scene, bounds: Option<Bounds>) -> Vec<Option<LightView>> {
-    let on = lights_on(scene) as usize;
     scene
-        .lights
-        .iter()
-        .filter(|l| l.on)
-        .take(on)
-        .map(|light| {
+        .lights_drawn()
+        .map(|(_, light)| {
             let bounds = bounds?;
             light.shadows.then(|| LightView::new(light, bounds))
         })
@@ -129,21 +143,52 @@ impl ShadowMaps {
         None
     }
 
-    /// The texture the maps are in, and the side of each layer.
-    pub(super) fn texture(&self) -> (&wgpu::Texture, u32) {
-        (&self.texture, self.side)
+    /// Light `light`'s layers as last drawn (by its place among the lights drawn; with `only`,
+    /// that layer alone, the others left empty); None where it casts no shadows.
+    pub(super) fn read(
+        &self,
+        cache: &GpuCache,
+        light: usize,
+        only: Option<usize>,
+    ) -> Result<Option<ShadowMapDepths>, RenderError> {
+        let (Some(first), Some(Some(view))) = (self.first_layer(light), self.views.get(light))
+        else {
+            return Ok(None);
+        };
+        let layers = (0..view.clip_from_world.len())
+            .map(|k| {
+                if only.is_some_and(|only| only != k) {
+                    return Ok(Vec::new());
+                }
+                cache
+                    .guarded(|| {
+                        super::target::read_depth_layer(
+                            &cache.device,
+                            &cache.queue,
+                            &self.texture,
+                            first + k as u32,
+                        )
+                    })
+                    .map_err(|e| RenderError::Gpu(format!("reading a shadow map back: {e}")))?
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Some(ShadowMapDepths {
+            side: self.side,
+            layers,
+        }))
     }
 
     /// Brings the maps in line with `scene` (objects within `bounds`, whose geometry hashes to
     /// `geometry`): writes the uniform, and records a pass for each layer whose light or
-    /// geometry changed. True when the maps were made anew (the frame bind group must be too).
-    pub(super) fn update(
+    /// geometry changed, drawing what `casters` gives (asked only then). True when the maps
+    /// were made anew (the frame bind group must be too).
+    pub(super) fn update<'c>(
         &mut self,
         cache: &GpuCache,
         scene: &Scene,
         bounds: Option<Bounds>,
         geometry: u64,
-        casters: &[Caster<'_>],
+        casters: impl FnOnce() -> Vec<Occluder<'c>>,
         encoder: &mut wgpu::CommandEncoder,
     ) -> Result<bool, RenderError> {
         let views = light_views(scene, bounds);
@@ -177,7 +222,7 @@ impl ShadowMaps {
             self.drawn = vec![None; layers.max(1) as usize];
         }
 
-        let on = scene.lights.iter().filter(|l| l.on);
+        let on = scene.lights_drawn().map(|(_, l)| l);
         let mut uniform = ShadowUniform {
             lights: [bytemuck::Zeroable::zeroed(); crate::limits::MAX_LIGHTS],
             clip_from_world: [glam::Mat4::IDENTITY; MAX_SHADOW_LAYERS],
@@ -231,6 +276,11 @@ impl ShadowMaps {
         cache
             .queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&uniform));
+        let casters = if to_draw.is_empty() {
+            Vec::new()
+        } else {
+            casters()
+        };
         for (layer, clip, view) in to_draw {
             let pass_values = ShadowPassUniform {
                 clip_from_world: clip,
@@ -263,7 +313,7 @@ impl ShadowMaps {
             pass.set_scissor_rect(0, 0, view.map_size, view.map_size);
             pass.set_pipeline(cache.shadow_pipeline());
             pass.set_bind_group(2, &self.pass_bind_group, &[offset as u32]);
-            for caster in casters {
+            for caster in &casters {
                 pass.set_vertex_buffer(0, caster.vertices.slice(..));
                 pass.set_index_buffer(caster.indices.slice(..), wgpu::IndexFormat::Uint32);
                 for (bind_group, indices) in &caster.parts {

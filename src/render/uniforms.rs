@@ -112,7 +112,7 @@ impl View {
 
 /// The lights of `scene` that are on, as many as the shader takes: its `LIGHT_COUNT`.
 pub fn lights_on(scene: &Scene) -> u32 {
-    scene.lights.iter().filter(|l| l.on).count().min(MAX_LIGHTS) as u32
+    scene.lights_drawn().count() as u32
 }
 
 impl FrameUniform {

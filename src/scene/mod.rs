@@ -179,6 +179,22 @@ impl SceneError {
 }
 
 impl Scene {
+    /// The lights that are on, as many as the shader takes ([`crate::limits::MAX_LIGHTS`]),
+    /// each with its index in `lights`: what a frame is lit by, in the shader's order.
+    pub fn lights_drawn(&self) -> impl Iterator<Item = (usize, &Light)> {
+        self.lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.on)
+            .take(crate::limits::MAX_LIGHTS)
+    }
+
+    /// Where light `index` is among [`Scene::lights_drawn`] (the shader's and the shadow maps'
+    /// order); None when it is off or past the lights the shader takes.
+    pub fn drawn_place(&self, index: usize) -> Option<usize> {
+        self.lights_drawn().position(|(i, _)| i == index)
+    }
+
     /// The scene with its texture and mesh files (relative ones resolved against `base_dir`) named
     /// relative to `folder` when they lie inside it, else by absolute path; with no folder,
     /// all absolute (what a picture embeds, so it renders again from anywhere).

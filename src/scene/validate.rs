@@ -97,13 +97,7 @@ impl Scene {
         for (i, light) in self.lights.iter().enumerate() {
             validate_light(&format!("lights[{i}]"), light)?;
         }
-        let shadowed = || {
-            self.lights
-                .iter()
-                .filter(|l| l.on)
-                .take(crate::limits::MAX_LIGHTS)
-                .filter(|l| l.shadows)
-        };
+        let shadowed = || self.lights_drawn().map(|(_, l)| l).filter(|l| l.shadows);
         let side = shadowed()
             .map(|l| l.shadow.map_size as u64)
             .max()

@@ -513,24 +513,30 @@ fn a_bad_session_file_never_stops_the_window_from_opening() {
 
 /// Item 12: a render stopped by SIGINT, SIGTERM or SIGHUP leaves no temporary file behind
 /// (nor an output).
+/// `lightbench render` of an 8192² image in 512-pixel tiles in `dir`: seconds of work, its
+/// temporary file there from the first tile.
+fn start_big_render(dir: &Path) -> std::process::Child {
+    std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
+        .args([
+            "render",
+            "--size",
+            "8192x8192",
+            "--tile",
+            "512",
+            "--out",
+            "big.png",
+        ])
+        .current_dir(dir)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
 #[test]
 fn a_render_stopped_by_a_signal_leaves_nothing_behind() {
     let dir = tempfile::tempdir().unwrap();
     for signal in ["INT", "TERM", "HUP"] {
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
-            .args([
-                "render",
-                "--size",
-                "8192x8192",
-                "--tile",
-                "512",
-                "--out",
-                "big.png",
-            ])
-            .current_dir(dir.path())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
+        let mut child = start_big_render(dir.path());
         let part = || {
             std::fs::read_dir(dir.path())
                 .unwrap()
@@ -851,20 +857,7 @@ fn a_later_run_removes_the_parts_a_stopped_one_left() {
     };
     // SIGQUIT is the same case (it stops the process as these do), with a core file besides.
     for signal in ["USR1", "USR2"] {
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
-            .args([
-                "render",
-                "--size",
-                "8192x8192",
-                "--tile",
-                "512",
-                "--out",
-                "big.png",
-            ])
-            .current_dir(dir.path())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
+        let mut child = start_big_render(dir.path());
         let pid = child.id();
         let own = format!(".lightbench-{pid}-");
         let started = std::time::Instant::now();

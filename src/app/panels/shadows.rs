@@ -73,7 +73,7 @@ pub fn shadows_ui(ui: &mut Ui, scene: &mut Scene, selected: usize) -> ShadowsSho
             shadow.normal_bias = defaults.normal_bias;
         }
         if ui
-            .add_enabled(at_defaults || shadow.bias > 0.0 || shadow.slope_bias > 0.0 || shadow.normal_bias > 0.0, egui::Button::new("No bias"))
+            .add_enabled(shadow.bias > 0.0 || shadow.slope_bias > 0.0 || shadow.normal_bias > 0.0, egui::Button::new("No bias"))
             .hint(ui, "Every bias 0: see the acne they are there for")
             .clicked()
         {
