@@ -25,3 +25,18 @@ pub fn without_panic<T>(work: impl FnOnce() -> T) -> Option<T> {
     QUIET.with(|q| q.set(false));
     outcome.ok()
 }
+
+/// The stack of the window's work threads: the main thread's 8 MiB, not a spawned thread's
+/// 2 MiB, so a parser that recurses on deep input (naga on a long expression: the shader
+/// checks bound it for 8 MiB) fails no sooner there than on the command line.
+const WORKER_STACK_BYTES: usize = 8 << 20;
+
+/// Runs `work` on a thread of its own with [`WORKER_STACK_BYTES`] of stack.
+pub fn spawn<T: Send + 'static>(
+    work: impl FnOnce() -> T + Send + 'static,
+) -> std::thread::JoinHandle<T> {
+    std::thread::Builder::new()
+        .stack_size(WORKER_STACK_BYTES)
+        .spawn(work)
+        .expect("the system cannot start a thread")
+}

@@ -63,6 +63,17 @@ pub const LOAD_IN_BACKGROUND_BYTES: u64 = 1 << 20;
 /// Lights a scene may have: what the shader's uniform holds (OpenGL's classic minimum).
 pub const MAX_LIGHTS: usize = 8;
 
+/// How long one draw (a frame, a tile) may take on the GPU before it is abandoned with an
+/// error: 60 s, or `LIGHTBENCH_DRAW_SECONDS` (a slow machine's large tiles). A 2048 × 2048
+/// tile of the course's scene takes about a second on a CPU rasteriser.
+pub fn draw_seconds() -> u64 {
+    std::env::var("LIGHTBENCH_DRAW_SECONDS")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .filter(|&s| s > 0)
+        .unwrap_or(60)
+}
+
 /// The most memory a view's shadow maps take: every shadowed light's layers (a point light's
 /// six) at the largest `map_size` among them, 4 bytes a texel. One 8192 map is 256 MiB.
 pub const MAX_SHADOW_MAP_BYTES: u64 = 1 << 30;
@@ -112,7 +123,7 @@ pub enum ReadError {
     Folder,
     #[error("it is not a regular file (a pipe or a device cannot be read)")]
     NotRegular,
-    #[error("it is {} MiB, larger than the {} MiB allowed", .size.div_ceil(1 << 20), .max >> 20)]
+    #[error("it is {:.1} MiB, larger than the {} MiB allowed", *.size as f64 / f64::from(1 << 20), .max >> 20)]
     TooLarge { size: u64, max: u64 },
     #[error("{0}")]
     Io(#[from] std::io::Error),

@@ -9,7 +9,8 @@ fn main() -> ExitCode {
     }
     let log = env_logger::Builder::from_env(
         env_logger::Env::default()
-            .default_filter_or("lightbench=warn,wgpu_core=error,wgpu_hal=off,naga=error"),
+            // naga's errors are a shader's, said once in lightbench's words.
+            .default_filter_or("lightbench=warn,wgpu_core=error,wgpu_hal=off,naga=off"),
     )
     .build();
     // rfd's errors are how the window knows the desktop's file dialog could not be shown,

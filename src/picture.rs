@@ -9,10 +9,12 @@ mod metadata;
 mod openexr;
 mod png;
 mod preview;
+mod trust;
 
 pub use self::png::{png_bytes, preview_from_file};
 pub use metadata::{METADATA_KEYWORD, Metadata, PictureError, PngError};
 pub use preview::{PREVIEW_SIDE, Preview, preview_of};
+pub use trust::{Asks, MAX_UNASKED_DRAWN_PIXELS, asks};
 
 use std::io::Write;
 use std::path::Path;

@@ -26,7 +26,9 @@ use crate::text;
 
 pub use sheet::Layout;
 use sheet::blank_sheet;
-pub use spec::{Cell, MAX_CELL, MAX_VALUES, MIN_CELL, SweepError, SweepSpec, TitleLayout, Vary};
+pub use spec::{
+    Cell, MAX_CELL, MAX_CELLS, MAX_VALUES, MIN_CELL, SweepError, SweepSpec, TitleLayout, Vary,
+};
 
 /// Cells rendered at once unless asked otherwise: the CPU count, at most 4 (each worker is a
 /// view of its own on the shared cache).

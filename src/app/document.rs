@@ -212,37 +212,45 @@ pub struct Opened {
     scene: Scene,
     panes: Option<Compare>,
     is_picture: bool,
+    /// What a picture asks for beyond its scene (the window asks the user first); nothing for
+    /// a scene file, which the user opened as their own.
+    pub asks: crate::picture::Asks,
 }
 
 impl Opened {
     /// Reads a scene file, or the scene (and panes) a lightbench picture (.png, .exr) carries.
     pub fn read(path: &Path) -> Result<Opened, String> {
-        let is_picture = crate::picture::is_picture_name(path);
-        let read = if is_picture {
+        let opened = if crate::picture::is_picture_name(path) {
             crate::picture::read_metadata(path)
-                .map(|m| (m.scene, m.compare))
+                .map(|m| Opened::of_picture(path, m))
                 .map_err(|e| e.to_string())
         } else {
             Scene::load(path)
-                .map(|scene| (scene, None))
+                .map(|scene| Opened {
+                    path: path.to_path_buf(),
+                    scene,
+                    panes: None,
+                    is_picture: false,
+                    asks: Default::default(),
+                })
                 .map_err(|e| e.to_string())
         };
-        let (scene, panes) = read.map_err(|e| format!("Cannot open the scene: {e}"))?;
-        Ok(Opened {
-            path: path.to_path_buf(),
-            scene,
-            panes,
-            is_picture,
-        })
+        opened.map_err(|e| format!("Cannot open the scene: {e}"))
     }
 
     /// The scene of a picture whose metadata was read already.
     pub fn of_picture(path: &Path, metadata: Metadata) -> Opened {
+        let asks = crate::picture::Asks {
+            // The window draws at its own size, not the capture's.
+            drawn_pixels: None,
+            ..crate::picture::asks(&metadata, path)
+        };
         Opened {
             path: path.to_path_buf(),
             scene: metadata.scene,
             panes: metadata.compare,
             is_picture: true,
+            asks,
         }
     }
 
@@ -316,7 +324,7 @@ impl Opening {
     ) -> Opening {
         let (sender, result) = std::sync::mpsc::channel();
         let path = opened.path.clone();
-        std::thread::spawn(move || {
+        crate::guard::spawn(move || {
             let outcome = opened.load_assets(gpu.as_ref(), &meshes).map(|()| opened);
             let _ = sender.send(outcome);
             ctx.request_repaint();

@@ -52,7 +52,7 @@ impl MeshLoad {
             ctx.clone(),
         );
         let shared = progress.clone();
-        std::thread::spawn(move || {
+        crate::guard::spawn(move || {
             let tell = |share: f32| {
                 shared.store((share.clamp(0.0, 1.0) * 1e6) as u32, Ordering::Relaxed);
                 ctx.request_repaint();
@@ -216,6 +216,10 @@ impl Workbench {
     /// Loads an opened scene's meshes and textures, on a thread of its own when it has meshes or large textures (the
     /// window keeps drawing the current scene meanwhile), then makes it the current scene.
     pub(super) fn open(&mut self, opened: super::document::Opened) {
+        if !opened.asks.is_empty() {
+            self.asking = Some(opened);
+            return;
+        }
         let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS;
         if large || opened.has_meshes() {
             let what = match (opened.has_meshes(), large) {

@@ -7,6 +7,7 @@
 //! viewport draws it; the renderer then writes only what changed (uniforms for lighting).
 
 pub mod albedo;
+mod asking;
 pub mod document;
 mod file_dialog;
 mod file_request;
@@ -129,6 +130,8 @@ pub struct Workbench {
     meshes: Meshes,
     /// A scene whose large textures or meshes are being read in the background.
     opening: Option<document::Opening>,
+    /// A picture that asks for more than its scene, waiting for the user's answer.
+    asking: Option<document::Opened>,
     /// A mesh file being read in the background.
     mesh_load: Option<loading::MeshLoad>,
     /// The scene being opened at start-up: once it is, undo starts there.
@@ -219,6 +222,7 @@ impl Workbench {
             opening: None,
             mesh_load: None,
             forget_history_when_open: false,
+            asking: None,
             warm_up: None,
             keep_buttons_at: [None; 2],
             ctx: cc.egui_ctx.clone(),
@@ -252,7 +256,7 @@ impl Workbench {
         if let Some(gpu) = &app.gpu {
             let (gpu, scene) = (gpu.clone(), app.document.scene.clone());
             let msaa = app.view.msaa;
-            app.warm_up = Some(std::thread::spawn(move || {
+            app.warm_up = Some(crate::guard::spawn(move || {
                 gpu.warm_up(msaa, &scene);
                 gpu.warm_up(1, &scene);
             }));
@@ -304,6 +308,10 @@ impl Workbench {
     }
     pub fn shader_lab(&self) -> &shader_lab::ShaderLab {
         &self.shader_lab
+    }
+    /// The window device's GPU cache (None without wgpu).
+    pub fn gpu_cache(&self) -> Option<&Arc<GpuCache>> {
+        self.gpu.as_ref()
     }
 
     pub fn status(&self) -> Option<&Status> {
@@ -463,6 +471,7 @@ impl eframe::App for Workbench {
             self.gallery_request(request);
         }
         self.sweep_window(&ctx);
+        self.asking_ui(&ctx);
         self.shader_lab_ui(&ctx);
         self.inspector_window(&ctx);
         if let Some(ended) = self.files.show(&ctx) {

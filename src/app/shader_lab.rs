@@ -25,8 +25,10 @@ struct Reloaded {
 pub struct ShaderLab {
     /// The lab's window is shown.
     pub open: bool,
-    /// The folder drawn from; None: the built-in shaders.
+    /// The folder drawn from; None: the built-in shaders, or a picture's.
     pub folder: Option<PathBuf>,
+    /// The picture whose own shader draws, where the user opened one trusting it.
+    pub picture: Option<PathBuf>,
     /// The last save's problem (the shader before it keeps drawing).
     pub error: Option<ShaderError>,
     /// The last reload, said in the window ("reloaded in 40 ms").
@@ -64,11 +66,16 @@ impl ShaderLab {
         }
         let (send, saves) = channel();
         let wake = ctx.clone();
+        let folder = &std::path::absolute(folder).unwrap_or_else(|_| folder.to_path_buf());
+        let itself = folder.clone();
         let watched = notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
             let Ok(event) = event else { return };
+            // The shaders, or the folder itself (made again after it was deleted: its watch
+            // went with it, and `poll` watches it again).
             let ours = event.paths.iter().any(|p| {
-                p.file_name()
-                    .is_some_and(|n| n == SCENE_FILE || n == COMPOSITE_FILE)
+                *p == itself
+                    || p.file_name()
+                        .is_some_and(|n| n == SCENE_FILE || n == COMPOSITE_FILE)
             });
             // Reads do not change a file; everything else (a save, an editor's rename) may.
             if ours && !matches!(event.kind, notify::EventKind::Access(_)) {
@@ -77,8 +84,12 @@ impl ShaderLab {
             }
         })
         .and_then(|mut w| {
-            w.watch(folder, notify::RecursiveMode::NonRecursive)
-                .map(|()| w)
+            w.watch(folder, notify::RecursiveMode::NonRecursive)?;
+            // Its parent too, to see the folder come back after it is deleted.
+            if let Some(parent) = folder.parent().filter(|p| p.is_dir()) {
+                let _ = w.watch(parent, notify::RecursiveMode::NonRecursive);
+            }
+            Ok(w)
         });
         match watched {
             Ok(watcher) => self.watcher = Some(watcher),
@@ -101,6 +112,34 @@ impl ShaderLab {
         self.again = None;
     }
 
+    /// Draws with the scene shader `picture` carries (the user trusts it), made on a thread as
+    /// a reload is; the folder, if any, is watched no more.
+    pub fn use_picture_shader(
+        &mut self,
+        picture: &Path,
+        shader: shaders::CustomShader,
+        cache: &Arc<GpuCache>,
+        ctx: &egui::Context,
+    ) {
+        self.stop_watching();
+        self.folder = None;
+        self.picture = Some(picture.to_path_buf());
+        self.reloading = true;
+        let (send, _) = self.results.get_or_insert_with(channel);
+        let send = send.clone();
+        let (cache, ctx) = (cache.clone(), ctx.clone());
+        let saved = Instant::now();
+        crate::guard::spawn(move || {
+            let scene = cache.set_scene_shader(Some(shader));
+            let _ = send.send(Reloaded {
+                scene,
+                composite: None,
+                saved,
+            });
+            ctx.request_repaint();
+        });
+    }
+
     /// The built-in shaders again; the folder is left as it is.
     pub fn back_to_builtin(
         &mut self,
@@ -109,6 +148,7 @@ impl ShaderLab {
     ) {
         self.stop_watching();
         self.folder = None;
+        self.picture = None;
         self.error = None;
         self.said = Some("the built-in shaders".into());
         if let Err(e) = cache.set_scene_shader(None) {
@@ -131,7 +171,7 @@ impl ShaderLab {
         let (send, _) = self.results.get_or_insert_with(channel);
         let send = send.clone();
         let (cache, ctx) = (cache.clone(), ctx.clone());
-        std::thread::spawn(move || {
+        crate::guard::spawn(move || {
             let scene = shaders::custom_from(&folder).and_then(|c| cache.set_scene_shader(Some(c)));
             let composite = folder
                 .join(COMPOSITE_FILE)
@@ -158,6 +198,14 @@ impl ShaderLab {
     ) -> Option<Duration> {
         let latest = self.saves.as_ref().and_then(|r| r.try_iter().last());
         if let Some(saved) = latest {
+            // A folder deleted and made again lost its watch: watching it again costs nothing
+            // where it has one.
+            if let (Some(watcher), Some(folder)) = (&mut self.watcher, &self.folder)
+                && folder.is_dir()
+            {
+                use notify::Watcher;
+                let _ = watcher.watch(folder, notify::RecursiveMode::NonRecursive);
+            }
             self.reload(cache, ctx, saved);
         }
         let done = self.results.as_ref().and_then(|(_, r)| r.try_iter().last());
@@ -196,12 +244,18 @@ impl ShaderLab {
             .default_width(460.0)
             .default_pos([16.0, 48.0])
             .show(ctx, |ui| {
-                match &self.folder {
-                    Some(folder) => {
+                match (&self.folder, &self.picture) {
+                    (Some(folder), _) => {
                         ui.label(format!("Drawing with the shaders in {}", folder.display()));
                         ui.weak("Each save is checked and reloaded; the built-in formula's predictions (the inspector) no longer describe what is drawn.");
                     }
-                    None => {
+                    (None, Some(picture)) => {
+                        ui.label(format!(
+                            "Drawing with the scene shader {} carries",
+                            picture.display()
+                        ));
+                    }
+                    (None, None) => {
                         ui.label("Drawing with the built-in shaders.");
                     }
                 }
@@ -216,7 +270,10 @@ impl ShaderLab {
                         action = Some(LabAction::EditInFolder);
                     }
                     if ui
-                        .add_enabled(self.folder.is_some(), egui::Button::new("Back to built-in"))
+                        .add_enabled(
+                            self.folder.is_some() || self.picture.is_some(),
+                            egui::Button::new("Back to built-in"),
+                        )
                         .clicked()
                     {
                         action = Some(LabAction::BackToBuiltIn);
@@ -267,6 +324,17 @@ impl super::Workbench {
                 None => Ok(()),
             }
         };
+        // A shader the checks passed that the GPU refused for a pipeline made later (the
+        // built-in one draws since): said, and the lab shows why.
+        if let Some(failure) = gpu.take_shader_failure() {
+            self.shader_lab.error = Some(failure.clone());
+            self.shader_lab.said = Some("the built-in shader draws".into());
+            self.shader_lab.picture = None;
+            self.shader_lab.open = true;
+            self.report(Err(format!(
+                "The scene shader failed, and the built-in one draws: {failure}"
+            )));
+        }
         if self.shader_lab.folder.is_some() || self.shader_lab.reloading {
             let reloaded = self.shader_lab.poll(&gpu, ctx, &mut set_composite);
             // `--stats`: this frame draws the new shader's image.

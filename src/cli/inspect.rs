@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use super::CliError;
-use super::values::{folder_of, parse_msaa, parse_pixel, parse_size, use_shader};
+use super::values::{folder_of, open_picture, parse_msaa, parse_pixel, parse_size, use_shader};
 use crate::render::{Gpu, Renderer};
 use crate::scene::Scene;
 
@@ -15,6 +15,11 @@ pub struct InspectArgs {
     /// The scene and size a lightbench PNG carries.
     #[arg(long, value_name = "CAPTURE.png")]
     pub from: Option<PathBuf>,
+    /// With --from: draw with the shader the picture carries, read the files its scene names
+    /// outside its folder, and draw a capture of any cost (a picture may come from anyone:
+    /// without this, the built-in shader draws, and the others are refused with what to do).
+    #[arg(long, requires = "from")]
+    pub trust_picture: bool,
     /// The image the pixel is of [default: 1280x720, or the capture's with --from].
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
@@ -36,7 +41,7 @@ pub(super) fn inspect(args: &InspectArgs) -> Result<String, CliError> {
     let (scene, base_dir, stored, stored_shader) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None, None),
         (None, Some(capture)) => {
-            let metadata = crate::picture::read_metadata(capture)?;
+            let metadata = open_picture(capture, args.trust_picture, args.size.is_some())?;
             let capture_dir = folder_of(capture);
             (
                 metadata.scene,
@@ -64,7 +69,13 @@ pub(super) fn inspect(args: &InspectArgs) -> Result<String, CliError> {
     let msaa = args.msaa.or(stored.as_ref().map(|s| s.msaa)).unwrap_or(4);
     let gpu = Gpu::new()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    use_shader(renderer.cache(), args.shaders.as_deref(), stored_shader)?;
+    use_shader(
+        renderer.cache(),
+        args.shaders.as_deref(),
+        stored_shader,
+        msaa,
+        &scene,
+    )?;
     let (inspection, drawn) = crate::inspect::inspect_on_gpu(
         &mut renderer,
         &scene,

@@ -111,10 +111,15 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
             let meshes = crate::mesh::Meshes::default();
             let file = cli.file.or(cli.scene);
             if let Some(path) = &file {
-                let scene = window_scene(path)?;
+                let (scene, asks) = window_scene(path)?;
                 // Its meshes and textures too: a scene the window cannot show is no reason
-                // to open it.
-                for (object, o) in scene.objects.iter().enumerate() {
+                // to open it. Not a picture's files outside its folder: the window asks first.
+                let objects = if asks.outside.is_empty() {
+                    scene.objects.as_slice()
+                } else {
+                    &[]
+                };
+                for (object, o) in objects.iter().enumerate() {
                     if o.shape.mesh_file().is_some() {
                         meshes
                             .get(o, scene.normals, &folder_of(path))
@@ -136,10 +141,13 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
 }
 
 /// The scene the window is to open: a scene file's, or a capture's (as Open scene… takes
-/// them). A file that is not there, named like a command, says which the commands are.
-fn window_scene(path: &std::path::Path) -> Result<Scene, CliError> {
+/// them), and what a capture asks for beyond it. A file that is not there, named like a
+/// command, says which the commands are.
+fn window_scene(path: &std::path::Path) -> Result<(Scene, crate::picture::Asks), CliError> {
     if crate::picture::is_picture_name(path) {
-        return Ok(crate::picture::read_metadata(path)?.scene);
+        let metadata = crate::picture::read_metadata(path)?;
+        let asks = crate::picture::asks(&metadata, path);
+        return Ok((metadata.scene, asks));
     }
     if path.extension().is_none() && !path.exists() {
         return Err(CliError::Usage(format!(
@@ -147,7 +155,7 @@ fn window_scene(path: &std::path::Path) -> Result<Scene, CliError> {
             path.display()
         )));
     }
-    Ok(Scene::load(path)?)
+    Ok((Scene::load(path)?, Default::default()))
 }
 
 #[cfg(feature = "window")]

@@ -6,7 +6,9 @@ use std::time::Duration;
 
 use super::CliError;
 use super::report::{Progress, Stages};
-use super::values::{folder_of, parse_msaa, parse_size, parse_supersample, parse_tile, use_shader};
+use super::values::{
+    folder_of, open_picture, parse_msaa, parse_size, parse_supersample, parse_tile, use_shader,
+};
 use crate::capture::CaptureSettings;
 use crate::output::{ExrFloat, ImageFormat};
 use crate::render::{Gpu, Renderer};
@@ -21,6 +23,11 @@ pub struct RenderArgs {
     /// all its panes, with their labels).
     #[arg(long, value_name = "CAPTURE.png")]
     pub from: Option<PathBuf>,
+    /// With --from: draw with the shader the picture carries, read the files its scene names
+    /// outside its folder, and draw a capture of any cost (a picture may come from anyone:
+    /// without this, the built-in shader draws, and the others are refused with what to do).
+    #[arg(long, requires = "from")]
+    pub trust_picture: bool,
     /// With --from a compare picture: only its scene, without the panes.
     #[arg(long)]
     pub single: bool,
@@ -144,7 +151,7 @@ pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
     let (scene, base_dir, stored, mut compare) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None, None),
         (None, Some(capture)) => {
-            let metadata = crate::picture::read_metadata(capture)?;
+            let metadata = open_picture(capture, args.trust_picture, args.size.is_some())?;
             let compare = metadata.compare.filter(|_| !args.single);
             stored_shader = metadata.shader;
             (
@@ -190,15 +197,19 @@ pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
 
     let gpu = Gpu::new()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
-    use_shader(renderer.cache(), args.shaders.as_deref(), stored_shader)?;
-    renderer.cache().warm_up(settings.msaa, &scene);
+    use_shader(
+        renderer.cache(),
+        args.shaders.as_deref(),
+        stored_shader,
+        settings.msaa,
+        &scene,
+    )?;
     stages.done("device");
 
     renderer.prepare(&scene, &base_dir)?;
     stages.done("scene");
 
-    let side = settings.width.max(settings.height) * settings.supersample;
-    let mut progress = Progress::on_terminal(side > settings.tile);
+    let mut progress = Progress::on_terminal();
     let cancel = AtomicBool::new(false);
     let mut show = |share| progress.show(share);
     let mut control = crate::capture::Control {

@@ -28,24 +28,30 @@ impl Stages {
     }
 }
 
-/// A progress bar on a terminal for long work; silent when stderr is not one.
+/// A progress bar on a terminal for work that has taken longer than [`PROGRESS_AFTER`];
+/// silent when stderr is not a terminal.
 pub(super) struct Progress {
+    started: std::time::Instant,
     shown: bool,
     enabled: bool,
 }
 
+/// How long work runs before its progress is shown.
+const PROGRESS_AFTER: Duration = Duration::from_secs(1);
+
 impl Progress {
-    /// Shown when `wanted` (the work is long enough) and stderr is a terminal.
-    pub(super) fn on_terminal(wanted: bool) -> Progress {
+    /// From now, on stderr where it is a terminal.
+    pub(super) fn on_terminal() -> Progress {
         use std::io::IsTerminal;
         Progress {
+            started: std::time::Instant::now(),
             shown: false,
-            enabled: wanted && std::io::stderr().is_terminal(),
+            enabled: std::io::stderr().is_terminal(),
         }
     }
 
     pub(super) fn show(&mut self, share: f32) {
-        if self.enabled {
+        if self.enabled && (self.shown || self.started.elapsed() >= PROGRESS_AFTER) {
             let filled = (share * 30.0).round() as usize;
             eprint!(
                 "\rrendering [{}{}] {:3.0}%",

@@ -5,8 +5,9 @@ use std::sync::atomic::AtomicBool;
 
 use super::CliError;
 use super::report::{Progress, Stages};
-use super::values::{folder_of, parse_msaa, parse_size, use_shader};
+use super::values::{folder_of, open_picture, parse_msaa, parse_size, use_shader};
 use crate::output::ImageFormat;
+use crate::render::shaders::CustomShader;
 use crate::render::{Gpu, GpuCache};
 use crate::scene::Scene;
 
@@ -19,6 +20,11 @@ pub struct SweepArgs {
     /// given as well replace the stored ones).
     #[arg(long, value_name = "SHEET.png")]
     pub from: Option<PathBuf>,
+    /// With --from: draw with the shader the picture carries, read the files its scene names
+    /// outside its folder, and draw a capture of any cost (a picture may come from anyone:
+    /// without this, the built-in shader draws, and the others are refused with what to do).
+    #[arg(long, requires = "from")]
+    pub trust_picture: bool,
     /// FIELD=V1,V2,...: a field of the scene file and its values. The first --vary changes
     /// across each row, a second one down the rows. List fields take `;` between values:
     /// light.position=0,5,5;5,5,0. Fields of light and camera may drop the prefix (exponent).
@@ -44,11 +50,20 @@ pub struct SweepArgs {
     pub stats: bool,
 }
 
-/// The sweep a command asks for, with its base scene and folder: flags first, then what a
-/// sheet given with --from stored, then the defaults.
+/// The sweep a command asks for, with its base scene and folder, and the shader a sheet given
+/// with --from carries where the user trusts it: flags first, then what the sheet stored,
+/// then the defaults.
 pub(super) fn sweep_spec(
     args: &SweepArgs,
-) -> Result<(Scene, PathBuf, crate::sweep::SweepSpec), CliError> {
+) -> Result<
+    (
+        Scene,
+        PathBuf,
+        crate::sweep::SweepSpec,
+        Option<CustomShader>,
+    ),
+    CliError,
+> {
     use crate::sweep::{SweepSpec, Vary};
     if args.vary.len() > 2 {
         return Err(CliError::Usage(format!(
@@ -56,16 +71,19 @@ pub(super) fn sweep_spec(
             args.vary.len()
         )));
     }
+    let mut shader = None;
     let (scene, base_dir, stored) = match (&args.scene, &args.from) {
         (Some(path), _) => (Scene::load(path)?, folder_of(path), None),
         (None, Some(sheet)) => {
-            let metadata = crate::picture::read_metadata(sheet)?;
+            // A sheet's cost is its cells', checked with the spec.
+            let metadata = open_picture(sheet, args.trust_picture, true)?;
             let Some(spec) = metadata.sweep else {
                 return Err(CliError::Usage(format!(
                     "{}: a capture, not a sweep sheet; render it with `lightbench render --from`",
                     sheet.display()
                 )));
             };
+            shader = metadata.shader;
             (metadata.scene, folder_of(sheet), Some(spec))
         }
         (None, None) => (Scene::default(), PathBuf::from("."), None),
@@ -101,7 +119,7 @@ pub(super) fn sweep_spec(
         title: stored.as_ref().map_or(Default::default(), |s| s.title),
     };
     spec.check()?;
-    Ok((scene, base_dir, spec))
+    Ok((scene, base_dir, spec, shader))
 }
 
 pub(super) fn sweep(args: &SweepArgs) -> Result<(), CliError> {
@@ -112,11 +130,7 @@ pub(super) fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             args.out.display()
         )));
     }
-    let (scene, base_dir, spec) = sweep_spec(args)?;
-    let stored_shader = match &args.from {
-        Some(sheet) => crate::picture::read_metadata(sheet)?.shader,
-        None => None,
-    };
+    let (scene, base_dir, spec, stored_shader) = sweep_spec(args)?;
     let mut stages = Stages::new();
     let gpu = Gpu::new()?;
     stages.done("device");
@@ -124,9 +138,9 @@ pub(super) fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let jobs = args
         .jobs
         .map_or_else(crate::sweep::default_jobs, |j| j as usize);
-    let mut progress = Progress::on_terminal(true);
+    let mut progress = Progress::on_terminal();
     let cache = GpuCache::new(&gpu.device, &gpu.queue);
-    use_shader(&cache, None, stored_shader)?;
+    use_shader(&cache, None, stored_shader, spec.msaa, &scene)?;
     let sheet = crate::picture::write_sweep(
         &cache,
         &scene,

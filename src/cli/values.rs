@@ -1,7 +1,7 @@
 //! The command line's values (sizes, pixels, choices, tiles) and what the commands share of
 //! their files: a scene's folder, the shader to draw with.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::CliError;
 use crate::render::GpuCache;
@@ -77,11 +77,14 @@ pub(super) fn parse_msaa(text: &str) -> Result<u32, String> {
 }
 
 /// Draws with the scene shader of `folder`, else the one a picture was drawn with, else the
-/// built-in one.
+/// built-in one; the pipelines `scene` needs with `msaa` are made now, so a shader the GPU
+/// refuses for them is an error here, not a picture drawn with the built-in one instead.
 pub(super) fn use_shader(
     cache: &GpuCache,
     folder: Option<&Path>,
     stored: Option<crate::render::shaders::CustomShader>,
+    msaa: u32,
+    scene: &crate::scene::Scene,
 ) -> Result<(), CliError> {
     let custom = match folder {
         Some(folder) => Some(crate::render::shaders::custom_from(folder)?),
@@ -90,9 +93,62 @@ pub(super) fn use_shader(
     if custom.is_some() {
         cache.set_scene_shader(custom)?;
     }
-    Ok(())
+    cache.warm_up(msaa, scene);
+    match cache.take_shader_failure() {
+        Some(failure) => Err(failure.into()),
+        None => Ok(()),
+    }
 }
 
-pub(super) fn folder_of(path: &Path) -> PathBuf {
-    path.parent().unwrap_or(Path::new(".")).to_path_buf()
+pub(super) use crate::scene::folder_of;
+
+/// The metadata of a picture given with `--from`, as far as the user trusts it (`trust`:
+/// `--trust-picture`): files its scene names outside its folder and a capture that costs more
+/// than a picture may ask are refused with what to do, and its own shader is dropped with a
+/// note (the built-in one draws). With `size_given` the user chose the size, so the
+/// picture's is not drawn.
+pub(super) fn open_picture(
+    path: &Path,
+    trust: bool,
+    size_given: bool,
+) -> Result<crate::picture::Metadata, CliError> {
+    let mut metadata = crate::picture::read_metadata(path)?;
+    if trust {
+        return Ok(metadata);
+    }
+    let asks = crate::picture::asks(&metadata, path);
+    let refuse = |what: String| {
+        CliError::Usage(format!(
+            "{}: {what}; a picture may come from anyone: give --trust-picture if you trust \
+             where it came from",
+            path.display()
+        ))
+    };
+    if let Some(file) = asks.outside.first() {
+        return Err(refuse(format!(
+            "its scene names {file}, outside the picture's folder, and a picture reads files \
+             only from its own folder"
+        )));
+    }
+    if let (Some(pixels), false) = (asks.drawn_pixels, size_given) {
+        let c = &metadata.capture;
+        return Err(refuse(format!(
+            "it asks for a {}x{} capture supersampled {}x: {} megapixels drawn, more than the \
+             {} a picture may ask unasked (--size draws another size)",
+            c.width,
+            c.height,
+            c.supersample,
+            pixels / 1_000_000,
+            crate::picture::MAX_UNASKED_DRAWN_PIXELS / 1_000_000
+        )));
+    }
+    if let Some(shader) = metadata.shader.take() {
+        eprintln!(
+            "note: {} was drawn with a shader of its own (from {}); drawing with the built-in \
+             one (--trust-picture draws with the picture's)",
+            path.display(),
+            shader.folder.display()
+        );
+    }
+    Ok(metadata)
 }

@@ -10,8 +10,8 @@ use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt;
 
 use super::pipelines::{PipelineKey, Pipelines, ScenePipelines};
-use super::uniforms::{FrameUniform, ObjectUniform, ShadowPassUniform, ShadowUniform};
-use super::{RenderError, ResourceCounts, guarded, sampler_entry, shaders, texture_entry};
+use super::uniforms::ShadowPassUniform;
+use super::{RenderError, ResourceCounts, guarded, interface, shaders};
 use crate::assets::TextureError;
 use crate::mesh::{self, MeshKey, Model};
 use crate::scene::{NormalSource, Object, Scene, TextureSource};
@@ -99,41 +99,9 @@ impl GpuCache {
         queue: &wgpu::Queue,
         meshes: mesh::Meshes,
     ) -> Arc<GpuCache> {
-        let uniform_entry = |binding, size: usize| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: wgpu::BufferSize::new(size as u64),
-            },
-            count: None,
-        };
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
-            entries: &[
-                uniform_entry(0, size_of::<FrameUniform>()),
-                sampler_entry(1),
-                sampler_entry(2),
-                // The shadow maps: how each light's is read, the maps, the comparison.
-                uniform_entry(3, size_of::<ShadowUniform>()),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2Array,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 5,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-            ],
+            entries: &interface::layout_entries(&interface::FRAME),
         });
         let shadow_pass_layout =
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -153,10 +121,7 @@ impl GpuCache {
             });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
-            entries: &[
-                uniform_entry(0, size_of::<ObjectUniform>()),
-                texture_entry(1),
-            ],
+            entries: &interface::layout_entries(&interface::OBJECT),
         });
         let pipelines = ScenePipelines::new(device, [&frame_layout, &object_layout]);
         let surface = wgpu::SamplerDescriptor {
@@ -421,6 +386,12 @@ impl GpuCache {
         custom: Option<shaders::CustomShader>,
     ) -> Result<(), shaders::ShaderError> {
         self.pipelines.set_scene_shader(custom)
+    }
+
+    /// Why the GPU refused the scene shader in use for a pipeline made after it was set (the
+    /// built-in one draws since), once.
+    pub fn take_shader_failure(&self) -> Option<shaders::ShaderError> {
+        self.pipelines.take_failure()
     }
 
     /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.

@@ -5,6 +5,7 @@
 
 mod cache;
 mod gpu;
+pub mod interface;
 mod pipelines;
 mod renderer;
 pub mod shaders;
@@ -72,6 +73,23 @@ pub enum RenderError {
     ShadowMapTooLarge { size: u32, max: u32 },
     #[error("the GPU failed: {0}")]
     Gpu(String),
+    #[error(
+        "a draw took longer than {seconds} s and was abandoned (a shader that loops? a smaller --size or --tile draws less at once; LIGHTBENCH_DRAW_SECONDS allows more)"
+    )]
+    TooSlow { seconds: u64 },
+}
+
+/// Waits for the GPU's work so far, at most [`crate::limits::draw_seconds`].
+fn wait(device: &wgpu::Device) -> Result<(), RenderError> {
+    let seconds = crate::limits::draw_seconds();
+    match device.poll(wgpu::PollType::Wait {
+        submission_index: None,
+        timeout: Some(std::time::Duration::from_secs(seconds)),
+    }) {
+        Ok(_) => Ok(()),
+        Err(wgpu::PollError::Timeout) => Err(RenderError::TooSlow { seconds }),
+        Err(e) => Err(RenderError::Gpu(e.to_string())),
+    }
 }
 
 /// How many GPU resources have been made: by the device's shared cache (pipelines, meshes,

@@ -6,56 +6,44 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, RwLock};
 
+use super::interface::{self, FRAGMENT_ENTRY, OPTIONAL_CONSTANTS, PER_VERTEX_ENTRY, VERTEX_ENTRY};
 use super::shaders::{self, SCENE_WGSL};
 use super::{DEPTH_FORMAT, Pixels, guarded, uniforms};
 use crate::scene::Scene;
 
-/// The scene shader's vertex entry point, and the one of the modes that light per vertex.
-const VERTEX_ENTRY: &str = "vs_main";
-const PER_VERTEX_ENTRY: &str = "vs_gouraud";
-
-/// What a pair of scene pipelines is made for: the sample count, the number of lights that are
-/// on (the shader's `LIGHT_COUNT`), whether the mode lights per vertex, what the target's
-/// pixels hold (the shader's `RADIANCE`), the most taps a shadowed light's filter reads (0 for
-/// no shadows: `SHADOW_TAPS`) and the diagnostic view (`SHADOW_DIAGNOSIS`).
+/// What a pair of scene pipelines is made for: the sample count, what the target's pixels
+/// hold, and what the shader is given (the number of lights on, the vertex stage, the shadow
+/// lookup's taps and the diagnostic view: [`interface::Variant`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
     msaa: u32,
-    lights: u32,
-    per_vertex: bool,
     pixels: Pixels,
-    shadow_taps: u32,
-    diagnosis: bool,
+    variant: interface::Variant,
 }
 
 impl PipelineKey {
     pub fn of(scene: &Scene, msaa: u32, pixels: Pixels) -> PipelineKey {
         PipelineKey {
             msaa,
-            lights: uniforms::lights_on(scene),
-            per_vertex: scene.shading.info().per_vertex,
             pixels,
-            shadow_taps: scene
-                .lights_drawn()
-                .filter(|(_, l)| l.shadows)
-                .map(|(_, l)| l.shadow.filter.taps().len() as u32)
-                .max()
-                .unwrap_or(0),
-            diagnosis: scene.shadow_diagnostic,
+            variant: interface::Variant {
+                lights: uniforms::lights_on(scene),
+                per_vertex: scene.shading.info().per_vertex,
+                radiance: pixels == Pixels::Radiance,
+                // Without a shadowed light the shader carries no shadow lookup at all: on a
+                // CPU rasteriser the code alone, never run, took a frame from 150 to 440 ms;
+                // with one, the taps' loop has the fixed length of the widest filter in use.
+                shadow_taps: scene
+                    .lights_drawn()
+                    .filter(|(_, l)| l.shadows)
+                    .map(|(_, l)| l.shadow.filter.taps().len() as u32)
+                    .max()
+                    .unwrap_or(0),
+                diagnosis: scene.shadow_diagnostic,
+            },
         }
     }
 }
-
-/// The scene shader's pipeline constants: its light loop's length, and the ones a shader
-/// written before them may lack (then it is not given them): writing [`Pixels::Radiance`],
-/// reading shadow maps (without a shadowed light the shader carries no lookup at all: on a CPU
-/// rasteriser the code alone, never run, took a frame from 150 to 440 ms; with one, the taps'
-/// loop has the fixed length of the widest filter in use), the diagnostic view.
-const LIGHT_COUNT_CONSTANT: &str = "LIGHT_COUNT";
-const RADIANCE_CONSTANT: &str = "RADIANCE";
-const SHADOWS_CONSTANT: &str = "SHADOW_TAPS";
-const DIAGNOSIS_CONSTANT: &str = "SHADOW_DIAGNOSIS";
-const OPTIONAL_CONSTANTS: [&str; 3] = [RADIANCE_CONSTANT, SHADOWS_CONSTANT, DIAGNOSIS_CONSTANT];
 
 /// The two pipelines one scene is drawn with.
 pub struct Pipelines {
@@ -66,12 +54,9 @@ pub struct Pipelines {
 /// The scene shader in use and where it came from.
 struct SceneShader {
     module: wgpu::ShaderModule,
-    /// The vertex entry point of modes that light per vertex: `vs_gouraud`, or `vs_main` in a
-    /// shader written before it (whose `vs_main` lights Gouraud's vertices itself).
-    per_vertex_entry: &'static str,
-    /// Which of [`OPTIONAL_CONSTANTS`] it has (a shader written before EXR captures has no
-    /// `RADIANCE`, one before shadows no `SHADOWS`).
-    constants: Vec<&'static str>,
+    /// Its optional entry point and constants (a shader written before EXR captures has no
+    /// `RADIANCE`, one before shadows no `SHADOW_TAPS`).
+    fitted: interface::Fitted,
     custom: Option<shaders::CustomShader>,
     /// Counts the changes: a view whose image was drawn with an older one draws again.
     generation: u64,
@@ -82,7 +67,12 @@ pub struct ScenePipelines {
     device: wgpu::Device,
     layout: wgpu::PipelineLayout,
     shader: RwLock<SceneShader>,
+    /// The built-in shader's module, kept to go back to.
+    builtin: wgpu::ShaderModule,
     made: Mutex<Made>,
+    /// Why a shader the checks passed was refused later by the GPU for a pipeline it had not
+    /// made yet (the built-in one draws since): for the shader lab to show.
+    failure: Mutex<Option<shaders::ShaderError>>,
     /// The driver's compiled pipelines, kept between runs where the device can (Vulkan): a
     /// second start makes its pipelines faster than the first.
     cache: Option<(wgpu::PipelineCache, PathBuf)>,
@@ -93,6 +83,14 @@ pub struct ScenePipelines {
 struct Made {
     pipelines: HashMap<PipelineKey, Arc<Pipelines>>,
     count: u32,
+}
+
+/// What the built-in shader has: every optional part.
+fn builtin_fitted() -> interface::Fitted {
+    interface::Fitted {
+        per_vertex_entry: PER_VERTEX_ENTRY,
+        constants: OPTIONAL_CONSTANTS.to_vec(),
+    }
 }
 
 /// The folder lightbench keeps what it can make again in: `LIGHTBENCH_CACHE_DIR`, else
@@ -149,13 +147,14 @@ impl ScenePipelines {
             device: device.clone(),
             layout,
             shader: RwLock::new(SceneShader {
-                module,
-                per_vertex_entry: PER_VERTEX_ENTRY,
-                constants: OPTIONAL_CONSTANTS.to_vec(),
+                module: module.clone(),
+                fitted: builtin_fitted(),
                 custom: None,
                 generation: 0,
             }),
+            builtin: module,
             made: Mutex::default(),
+            failure: Mutex::default(),
             cache: open_pipeline_cache(device),
         }
     }
@@ -202,18 +201,43 @@ impl ScenePipelines {
 
     /// The pipelines for `key`, made the first time they are asked for. The light count is a
     /// pipeline constant: the shader's light loop then has a fixed length, which a CPU
-    /// rasteriser runs far faster than a loop of unknown length.
+    /// rasteriser runs far faster than a loop of unknown length. Where the GPU refuses a
+    /// shader from a folder or a picture for this key, the built-in one draws from now on and
+    /// [`ScenePipelines::take_failure`] says why.
     pub fn get(&self, key: PipelineKey) -> Arc<Pipelines> {
         if let Some(p) = self.made().pipelines.get(&key) {
             return p.clone();
         }
         let shader = self.shader();
-        let pipelines = Arc::new(self.make(
-            &shader.module,
-            shader.per_vertex_entry,
-            &shader.constants,
-            key,
-        ));
+        let made = guarded(&self.device, || {
+            self.make(&shader.module, &shader.fitted, key)
+        });
+        let pipelines = match (made, &shader.custom) {
+            (Ok(pipelines), _) => Arc::new(pipelines),
+            (Err(message), Some(custom)) => {
+                let failure = shaders::ShaderError {
+                    file: custom
+                        .folder
+                        .join(shaders::SCENE_FILE)
+                        .display()
+                        .to_string(),
+                    at: None,
+                    message: format!(
+                        "the GPU refuses it for {}: {message}",
+                        key.variant.describe()
+                    ),
+                };
+                drop(shader);
+                self.fall_back(failure);
+                return self.get(key);
+            }
+            // The built-in shader is tested with every variant: this is a bug, said once.
+            (Err(message), None) => {
+                log::error!("the built-in shader fails for {key:?}: {message}");
+                drop(shader);
+                return Arc::new(self.make(&self.builtin, &builtin_fitted(), key));
+            }
+        };
         drop(shader);
         let mut made = self.made();
         // Two threads may have made them at once: the first kept wins, the count says so.
@@ -225,6 +249,26 @@ impl ScenePipelines {
         pipelines
     }
 
+    /// The built-in shader from now on, for `failure`.
+    fn fall_back(&self, failure: shaders::ShaderError) {
+        log::info!("{failure}; the built-in shader draws");
+        let mut shader = self.shader.write().unwrap_or_else(|p| p.into_inner());
+        shader.module = self.builtin.clone();
+        shader.fitted = builtin_fitted();
+        shader.custom = None;
+        shader.generation += 1;
+        self.made().pipelines.clear();
+        *self.failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(failure);
+    }
+
+    /// Why the GPU refused the shader in use after it was set, once.
+    pub fn take_failure(&self) -> Option<shaders::ShaderError> {
+        self.failure
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take()
+    }
+
     /// The scene shader drawn with, where it is not the built-in one.
     pub fn custom_shader(&self) -> Option<shaders::CustomShader> {
         self.shader().custom.clone()
@@ -232,7 +276,10 @@ impl ScenePipelines {
 
     /// Whether the scene shader can draw [`Pixels::Radiance`] (has the `RADIANCE` constant).
     pub fn draws_radiance(&self) -> bool {
-        self.shader().constants.contains(&RADIANCE_CONSTANT)
+        self.shader()
+            .fitted
+            .constants
+            .contains(&interface::RADIANCE)
     }
 
     /// Whether a scene shader other than the built-in one draws (no copy of its source).
@@ -259,25 +306,8 @@ impl ScenePipelines {
             ),
             None => (shaders::SCENE_FILE.to_string(), SCENE_WGSL),
         };
-        let checked = shaders::check(&file, source)?;
-        let per_vertex_entry = if checked
-            .entry_points
-            .iter()
-            .any(|e| e.name == PER_VERTEX_ENTRY)
-        {
-            PER_VERTEX_ENTRY
-        } else {
-            VERTEX_ENTRY
-        };
-        let constants: Vec<&'static str> = OPTIONAL_CONSTANTS
-            .into_iter()
-            .filter(|name| {
-                checked
-                    .overrides
-                    .iter()
-                    .any(|(_, o)| o.name.as_deref() == Some(*name))
-            })
-            .collect();
+        let (module, info) = shaders::check(&file, source)?;
+        let fitted = interface::check(&file, source, &module, &info)?;
         let keys: Vec<PipelineKey> = self.made().pipelines.keys().copied().collect();
         let made = guarded(&self.device, || {
             let module = self
@@ -289,7 +319,7 @@ impl ScenePipelines {
             let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
                 .iter()
                 .map(|&key| {
-                    let made = self.make(&module, per_vertex_entry, &constants, key);
+                    let made = self.make(&module, &fitted, key);
                     (key, Arc::new(made))
                 })
                 .collect();
@@ -305,52 +335,34 @@ impl ScenePipelines {
         made.count += 2 * pipelines.len() as u32;
         made.pipelines = pipelines;
         shader.module = module;
-        shader.per_vertex_entry = per_vertex_entry;
-        shader.constants = constants;
+        shader.fitted = fitted;
         shader.custom = custom;
         shader.generation += 1;
+        *self.failure.lock().unwrap_or_else(|p| p.into_inner()) = None;
         Ok(())
     }
 
-    /// The opaque and transparent pipelines of `module` for `key`; `per_vertex_entry` is its
-    /// vertex entry point for modes that light per vertex, `declared` the optional constants it
-    /// has (without `RADIANCE`, a radiance target gets what it writes for the screen:
-    /// [`ScenePipelines::draws_radiance`] lets callers refuse that first; without `SHADOWS`,
-    /// no shadows).
+    /// The opaque and transparent pipelines of `module` for `key`; `fitted` is what it has of
+    /// the optional entry point and constants (without `RADIANCE`, a radiance target gets what
+    /// it writes for the screen: [`ScenePipelines::draws_radiance`] lets callers refuse that
+    /// first; without `SHADOW_TAPS`, no shadows).
     fn make(
         &self,
         module: &wgpu::ShaderModule,
-        per_vertex_entry: &'static str,
-        declared: &[&'static str],
+        fitted: &interface::Fitted,
         key: PipelineKey,
     ) -> Pipelines {
         let PipelineKey {
             msaa,
-            lights,
-            per_vertex,
             pixels,
-            shadow_taps,
-            diagnosis,
+            variant,
         } = key;
-        let vertex_entry = if per_vertex {
-            per_vertex_entry
+        let vertex_entry = if variant.per_vertex {
+            fitted.per_vertex_entry
         } else {
             VERTEX_ENTRY
         };
-        let flag = |on: bool| f64::from(u8::from(on));
-        let values = [
-            (RADIANCE_CONSTANT, flag(pixels == Pixels::Radiance)),
-            (SHADOWS_CONSTANT, f64::from(shadow_taps)),
-            (DIAGNOSIS_CONSTANT, flag(diagnosis)),
-        ];
-        // A shader written before a constant would be refused with it.
-        let constants: Vec<(&str, f64)> = std::iter::once((LIGHT_COUNT_CONSTANT, lights as f64))
-            .chain(
-                values
-                    .into_iter()
-                    .filter(|(name, _)| declared.contains(name)),
-            )
-            .collect();
+        let constants = variant.constants(&fitted.constants);
         let constants = constants.as_slice();
         let options = || wgpu::PipelineCompilationOptions {
             constants,
@@ -385,7 +397,7 @@ impl ScenePipelines {
                     },
                     fragment: Some(wgpu::FragmentState {
                         module,
-                        entry_point: Some("fs_main"),
+                        entry_point: Some(FRAGMENT_ENTRY),
                         compilation_options: options(),
                         targets: &[Some(wgpu::ColorTargetState {
                             format: pixels.format(),

@@ -522,10 +522,7 @@ impl Renderer {
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Gpu(error_chain(&error)));
         }
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Gpu(e.to_string()))?;
-        Ok(())
+        super::wait(&device)
     }
 
     /// The target's image with straight alpha, as files want it.

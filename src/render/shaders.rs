@@ -15,8 +15,14 @@ pub const COMPOSITE_WGSL: &str = include_str!("../../shaders/composite.wgsl");
 pub const SCENE_FILE: &str = "scene.wgsl";
 pub const COMPOSITE_FILE: &str = "composite.wgsl";
 
-/// The largest shader file read (the built-in ones are 15 KiB).
-const MAX_SHADER_BYTES: u64 = 4 << 20;
+/// The largest shader read (the built-in scene shader is 40 KiB).
+pub const MAX_SHADER_BYTES: u64 = 1 << 20;
+/// The deepest nesting of brackets (`(`, `[`, `{`) in a shader: the built-in one needs 7.
+pub const MAX_SHADER_NESTING: usize = 64;
+/// The most names, numbers and operators in one statement: the built-in shader's longest has
+/// about 60. naga and the driver's compiler walk an expression's tree recursively, and a
+/// 5,000-term sum overflowed a thread's stack.
+pub const MAX_STATEMENT_TOKENS: usize = 2000;
 
 /// A scene shader other than the built-in one: what a picture drawn with it records, so that
 /// `--from` draws it again.
@@ -60,7 +66,7 @@ impl ShaderError {
     }
 }
 
-fn error_chain(error: &dyn std::error::Error) -> String {
+pub(super) fn error_chain(error: &dyn std::error::Error) -> String {
     let mut text = error.to_string();
     let mut source = error.source();
     while let Some(cause) = source {
@@ -75,8 +81,11 @@ fn error_chain(error: &dyn std::error::Error) -> String {
 
 /// Parses and validates `source` as WGSL (naga, the same version wgpu uses); `file` names it
 /// in the error. A panic inside naga on some odd text is an error too, not the end of the
-/// window. The module, for what it declares.
-pub fn check(file: &str, source: &str) -> Result<naga::Module, ShaderError> {
+/// window. The module, for what it declares, and naga's account of it.
+pub fn check(
+    file: &str,
+    source: &str,
+) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
     crate::guard::without_panic(|| check_unguarded(file, source)).unwrap_or_else(|| {
         Err(ShaderError {
             file: file.to_string(),
@@ -87,7 +96,11 @@ pub fn check(file: &str, source: &str) -> Result<naga::Module, ShaderError> {
     })
 }
 
-fn check_unguarded(file: &str, source: &str) -> Result<naga::Module, ShaderError> {
+fn check_unguarded(
+    file: &str,
+    source: &str,
+) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
+    bound(file, source)?;
     let at = |location: Option<naga::SourceLocation>| {
         location.map(|l| {
             let text = source
@@ -103,7 +116,7 @@ fn check_unguarded(file: &str, source: &str) -> Result<naga::Module, ShaderError
         at: at(e.location(source)),
         message: e.message().to_string(),
     })?;
-    naga::valid::Validator::new(
+    let info = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         naga::valid::Capabilities::all(),
     )
@@ -113,10 +126,111 @@ fn check_unguarded(file: &str, source: &str) -> Result<naga::Module, ShaderError
         at: at(e.location(source)),
         message: error_chain(e.as_inner()),
     })?;
-    Ok(module)
+    Ok((module, info))
 }
 
-/// `file` of `folder`, read (at most a few MiB) and checked.
+/// Refuses a source too big or too deeply built for naga and a driver's compiler, which
+/// recurse on it (a stack overflow ends the process: no error can be caught), before they see
+/// it: its size, its brackets' nesting, its statements' length. Comments do not count.
+fn bound(file: &str, source: &str) -> Result<(), ShaderError> {
+    let refuse = |line: Option<(u32, u32)>, message: String| {
+        Err(ShaderError {
+            file: file.to_string(),
+            at: line.map(|(line, column)| {
+                let text = source.lines().nth(line as usize - 1).unwrap_or("");
+                (line, column, text.to_string())
+            }),
+            message,
+        })
+    };
+    if source.len() as u64 > MAX_SHADER_BYTES {
+        return refuse(
+            None,
+            format!(
+                "it is {} KiB, more than the {} KiB a shader may be",
+                source.len() >> 10,
+                MAX_SHADER_BYTES >> 10
+            ),
+        );
+    }
+    let (mut depth, mut tokens) = (0usize, 0usize);
+    let (mut line, mut column) = (1u32, 0u32);
+    let mut chars = source.chars().peekable();
+    // Inside a run of name or number characters: one token.
+    let mut in_word = false;
+    while let Some(c) = chars.next() {
+        column += 1;
+        if c == '\n' {
+            (line, column) = (line + 1, 0);
+        }
+        let word = c.is_alphanumeric() || c == '_' || c == '.';
+        if word && !in_word {
+            tokens += 1;
+        }
+        in_word = word;
+        match c {
+            '/' if chars.peek() == Some(&'/') => {
+                for c in chars.by_ref() {
+                    if c == '\n' {
+                        (line, column) = (line + 1, 0);
+                        break;
+                    }
+                }
+            }
+            '/' if chars.peek() == Some(&'*') => {
+                // Block comments nest in WGSL.
+                chars.next();
+                let mut open = 1;
+                let mut last = ' ';
+                for c in chars.by_ref() {
+                    column += 1;
+                    match (last, c) {
+                        (_, '\n') => (line, column) = (line + 1, 0),
+                        ('/', '*') => open += 1,
+                        ('*', '/') => open -= 1,
+                        _ => {}
+                    }
+                    if open == 0 {
+                        break;
+                    }
+                    last = if (last, c) == ('*', '/') || (last, c) == ('/', '*') {
+                        ' '
+                    } else {
+                        c
+                    };
+                }
+            }
+            '(' | '[' | '{' => {
+                depth += 1;
+                if depth > MAX_SHADER_NESTING {
+                    return refuse(
+                        Some((line, column)),
+                        format!("brackets nest deeper than the {MAX_SHADER_NESTING} allowed"),
+                    );
+                }
+            }
+            ')' | ']' | '}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        if matches!(c, ';' | '{' | '}') {
+            tokens = 0;
+        } else if !word && !c.is_whitespace() {
+            tokens += 1;
+        }
+        if tokens > MAX_STATEMENT_TOKENS {
+            return refuse(
+                Some((line, column)),
+                format!(
+                    "a statement longer than the {MAX_STATEMENT_TOKENS} names, numbers and \
+                     operators allowed (split it into several lets)"
+                ),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `file` of `folder`, read (at most [`MAX_SHADER_BYTES`]) and checked.
 pub fn read(folder: &Path, file: &str) -> Result<String, ShaderError> {
     let path = folder.join(file);
     let name = path.display().to_string();

@@ -262,9 +262,7 @@ fn read_texture(
     slice.map_async(wgpu::MapMode::Read, move |result| {
         let _ = sender.send(result);
     });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Gpu(format!("waiting for the readback: {e}")))?;
+    super::wait(device)?;
     receiver
         .recv()
         .map_err(|_| RenderError::Gpu("the readback was dropped".into()))?

@@ -18,6 +18,15 @@ use super::{
     Shape, ShapeKind, Srgb, Srgba, Surface, ToneMapping, UV_ONCE,
 };
 
+/// The folder a file's relative paths resolve against: the one it is in (`.` for a bare
+/// name).
+pub fn folder_of(file: &Path) -> std::path::PathBuf {
+    match file.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    }
+}
+
 impl Scene {
     /// Parses and validates a scene from JSON text: one JSON object and nothing after it (a
     /// byte-order mark before it is allowed).

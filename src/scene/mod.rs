@@ -32,6 +32,7 @@ use serde::Serialize;
 pub use crate::color::{Srgb, Srgba};
 pub use crate::limits::MAX_QUADS;
 pub use camera::Camera;
+pub use file::folder_of;
 pub use light::{
     Light, LightKind, MAX_INTENSITY, MAX_MAP_SIZE, MAX_NORMAL_BIAS, MAX_SHADOW_BIAS,
     MAX_SLOPE_BIAS, MIN_MAP_SIZE, POISSON16, Shadow, ShadowFilter,

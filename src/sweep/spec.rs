@@ -10,6 +10,9 @@ use crate::scene::edit::{Edit, EditError, SceneJson, value_like};
 
 /// The most values one field may take in a sweep.
 pub const MAX_VALUES: usize = 64;
+/// The most cells a sheet may have: each costs a draw and a readback, about 25 ms on a CPU
+/// rasteriser however small it is (1,024 cells: half a minute).
+pub const MAX_CELLS: u64 = 1024;
 /// Cell sides, in pixels.
 pub const MIN_CELL: u32 = 16;
 pub const MAX_CELL: u32 = 4096;
@@ -179,6 +182,13 @@ impl SweepSpec {
             )));
         }
         let cells = self.columns() as u64 * self.rows() as u64;
+        if cells > MAX_CELLS {
+            return Err(SweepError::Spec(format!(
+                "{} x {} values make {cells} cells, more than the {MAX_CELLS} a sheet may have: use fewer values",
+                self.across.values.len(),
+                self.down.as_ref().map_or(1, |d| d.values.len()),
+            )));
+        }
         if cells * w as u64 * h as u64 > MAX_IN_MEMORY_PIXELS {
             return Err(SweepError::Spec(format!(
                 "{cells} cells of {w}x{h} make a sheet over {} megapixels: use fewer values or smaller cells",

@@ -194,3 +194,59 @@ pub fn lit_plane(intensity: f32) -> lightbench::scene::Scene {
     }];
     scene
 }
+
+/// A lightbench PNG of 4 x 4 pixels carrying `metadata` (the pixels do not matter to it).
+pub fn write_picture(path: &Path, metadata: &lightbench::picture::Metadata) {
+    let image = image::RgbaImage::from_pixel(4, 4, image::Rgba([1, 2, 3, 255]));
+    std::fs::write(
+        path,
+        lightbench::picture::png_bytes(&image, metadata).unwrap(),
+    )
+    .unwrap();
+}
+
+/// The built-in scene shader without its specular term: a shader whose image is known.
+pub fn without_specular() -> String {
+    let source = lightbench::render::SCENE_WGSL.replace(
+        "working = t.ambient * c + t.diffuse * c + t.specular;",
+        "working = t.ambient * c + t.diffuse * c + t.specular * 0.0;",
+    );
+    assert_ne!(source, lightbench::render::SCENE_WGSL);
+    source
+}
+
+/// The built-in scene shader with a fragment stage that loops about 10^9 times a pixel.
+pub fn looping() -> String {
+    let entry = "fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {";
+    let source = lightbench::render::SCENE_WGSL.replacen(
+        entry,
+        &format!(
+            "{entry}\n    var spin = 0.0;\n    for (var i = 0u; i < 1000000000u; i++) {{ spin += sin(f32(i) * in.uv.x); }}\n    if spin > 1e30 {{ return vec4<f32>(spin); }}"
+        ),
+        1,
+    );
+    assert_ne!(source, lightbench::render::SCENE_WGSL);
+    source
+}
+
+/// The built-in scene shader whose `vs_gouraud` writes 35 more values than the fragment stage
+/// reads: every check passes, and the GPU refuses its pipeline (more inter-stage values than
+/// any device takes), which only a per-vertex mode makes.
+pub fn wide_gouraud() -> String {
+    let extra: String = (5..40)
+        .map(|i| format!("    @location({i}) extra{i}: vec4<f32>,\n"))
+        .collect();
+    let old = "@vertex\nfn vs_gouraud(in: VertexIn) -> VertexOut {\n    var out = placed(in);";
+    let new = format!(
+        "struct WideOut {{\n    @builtin(position) clip_position: vec4<f32>,\n    \
+         @location(0) world_position: vec3<f32>,\n    @location(1) normal: vec3<f32>,\n    \
+         @location(2) uv: vec2<f32>,\n    @location(3) vertex_diffuse: vec3<f32>,\n    \
+         @location(4) vertex_specular: vec3<f32>,\n{extra}}}\n\
+         @vertex\nfn vs_gouraud(in: VertexIn) -> WideOut {{\n    var wide: WideOut;\n    \
+         wide.clip_position = placed(in).clip_position;\n    return wide;\n}}\n\
+         fn gouraud_unused(in: VertexIn) -> VertexOut {{\n    var out = placed(in);"
+    );
+    let source = lightbench::render::SCENE_WGSL.replacen(old, &new, 1);
+    assert_ne!(source, lightbench::render::SCENE_WGSL);
+    source
+}

@@ -10,12 +10,7 @@ use lightbench::scene::Scene;
 use lightbench::sweep::{SweepSpec, Vary};
 
 use crate::common;
-use common::{assert_error, lightbench};
-
-fn write_picture(path: &Path, metadata: &Metadata) {
-    let image = image::RgbaImage::from_pixel(4, 4, image::Rgba([1, 2, 3, 255]));
-    std::fs::write(path, picture::png_bytes(&image, metadata).unwrap()).unwrap();
-}
+use common::{assert_error, lightbench, write_picture};
 
 fn settings() -> CaptureSettings {
     CaptureSettings {
@@ -1153,4 +1148,371 @@ fn gltf_accessors_are_checked_before_they_are_read() {
         dir.path(),
     );
     assert_error(&out, &["g.glb", "GLB header says"]);
+}
+
+/// A scene shader with each mistake the GPU would refuse (wgpu panics on them), and each
+/// source too big or too deep for naga and the driver's compiler (a stack overflow ends the
+/// process): one line in the file's terms, before the GPU sees it, exit 1, nothing written.
+#[test]
+fn shaders_lightbench_cannot_draw_with_are_refused_in_the_files_terms() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = lightbench::render::SCENE_WGSL;
+    let fragment = "fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {";
+    let at_fragment = |body: &str| base.replacen(fragment, &format!("{fragment}\n{body}"), 1);
+    let long_sum = vec!["in.uv.x"; 5000].join(" + ");
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        ("empty", String::new(), &["there is no @vertex fn vs_main"]),
+        (
+            "fs_main renamed",
+            base.replace("fn fs_main(", "fn fs_other("),
+            &["there is no @fragment fn fs_main"],
+        ),
+        (
+            "vs_main renamed",
+            base.replace("fn vs_main(", "fn vs_other("),
+            &["there is no @vertex fn vs_main"],
+        ),
+        (
+            "binding moved",
+            base.replace(
+                "@group(1) @binding(1) var surface_texture",
+                "@group(1) @binding(7) var surface_texture",
+            ),
+            &["surface_texture is at @group(1) @binding(7), where lightbench binds nothing"],
+        ),
+        (
+            "binding retyped",
+            base.replace(
+                "var<uniform> frame: Frame;",
+                "var<storage> frame: Frame;",
+            ),
+            &["frame at @group(0) @binding(0) must be a var<uniform>"],
+        ),
+        (
+            "LIGHT_COUNT a const",
+            base.replace(
+                "override LIGHT_COUNT: u32 = 1u;",
+                "const LIGHT_COUNT: u32 = 1u;",
+            ),
+            &["LIGHT_COUNT must be an override"],
+        ),
+        (
+            "an unsigned colour",
+            base.replacen(
+                fragment,
+                "fn fs_main(in: VertexOut) -> @location(0) vec4<u32> {\n    return vec4<u32>(1u);\n}\nfn fs_unused(in: VertexOut) -> vec4<f32> {",
+                1,
+            ),
+            &["fs_main must return a vec4<f32> at @location(0)"],
+        ),
+        (
+            "an extra binding",
+            at_fragment("    if extra.x > 2.0 { return extra; }")
+                + "\n@group(3) @binding(0) var<uniform> extra: vec4<f32>;\n",
+            &["extra is at @group(3) @binding(0), where lightbench binds nothing"],
+        ),
+        (
+            "a private array of 64 MiB",
+            at_fragment("    huge[u32(in.uv.x)] = vec4<f32>(1.0);\n    if huge[3].x > 2.0 { return huge[4]; }")
+                + "\nvar<private> huge: array<vec4<f32>, 4194304>;\n",
+            &["more than the 64 KiB allowed per pixel"],
+        ),
+        (
+            "a constant dividing by zero lights",
+            at_fragment("    if PER_LIGHT > 100u { return vec4<f32>(1.0); }")
+                + "\noverride PER_LIGHT: u32 = 8u / LIGHT_COUNT;\n",
+            &["with LIGHT_COUNT = 0", "Division by zero"],
+        ),
+        (
+            "a sum of 5,000 terms",
+            at_fragment(&format!(
+                "    let big = {long_sum};\n    if big > 1e9 {{ return vec4<f32>(big); }}"
+            )),
+            &["a statement longer than the 2000"],
+        ),
+        (
+            "100 nested brackets",
+            format!(
+                "{base}\nfn deep() -> f32 {{ return {}1.0{}; }}\n",
+                "(".repeat(100),
+                ")".repeat(100)
+            ),
+            &["brackets nest deeper than the 64 allowed"],
+        ),
+        (
+            "2 MiB",
+            format!("{base}\n// {}\n", "x".repeat(2 << 20)),
+            &["larger than the 1 MiB allowed"],
+        ),
+    ];
+    for (i, (what, source, words)) in cases.iter().enumerate() {
+        let folder = dir.path().join(format!("lab{i}"));
+        std::fs::create_dir(&folder).unwrap();
+        std::fs::write(folder.join("scene.wgsl"), source).unwrap();
+        let folder = folder.display().to_string();
+        let out = lightbench(
+            &[
+                "render",
+                "--shaders",
+                &folder,
+                "--size",
+                "32x24",
+                "--out",
+                "out.png",
+            ],
+            dir.path(),
+        );
+        assert_error(&out, words);
+        assert!(!dir.path().join("out.png").exists(), "{what}");
+    }
+    // inspect says the same.
+    let folder = dir.path().join("lab0").display().to_string();
+    let out = lightbench(
+        &["inspect", "--shaders", &folder, "--pixel", "1,1"],
+        dir.path(),
+    );
+    assert_error(&out, &["there is no @vertex fn vs_main"]);
+}
+
+/// A shader every check passes whose Gouraud pipeline the GPU still refuses (more inter-stage
+/// values than it takes): an error before anything is drawn when the scene needs that
+/// pipeline; the scenes that need only the others draw.
+#[test]
+fn a_pipeline_the_gpu_refuses_later_is_an_error_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("lab")).unwrap();
+    std::fs::write(dir.path().join("lab/scene.wgsl"), common::wide_gouraud()).unwrap();
+    std::fs::write(dir.path().join("gouraud.json"), r#"{"shading": "gouraud"}"#).unwrap();
+    let args = ["render", "--shaders", "lab", "--size", "32x24", "--out"];
+    let out = lightbench(&[&args[..], &["phong.png"]].concat(), dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = lightbench(
+        &[&args[..], &["gouraud.png", "--scene", "gouraud.json"]].concat(),
+        dir.path(),
+    );
+    assert_error(
+        &out,
+        &[
+            "the GPU refuses it for",
+            "vs_gouraud",
+            "max_inter_stage_shader_variables",
+        ],
+    );
+    assert!(!dir.path().join("gouraud.png").exists());
+}
+
+/// A picture's own shader is code from whoever made the picture: without --trust-picture the
+/// built-in shader draws it, in the usual time, and one line says so; with it, a shader that
+/// loops is abandoned after the stated time, exit 1, nothing written.
+#[test]
+fn a_pictures_shader_runs_only_with_the_users_say_so_and_within_a_time() {
+    use lightbench::render::shaders::CustomShader;
+    let dir = tempfile::tempdir().unwrap();
+    let metadata = Metadata {
+        shader: Some(CustomShader {
+            folder: "/somewhere/else".into(),
+            source: common::looping(),
+        }),
+        ..Metadata::of_capture(&Scene::default(), dir.path(), &settings())
+    };
+    write_picture(&dir.path().join("loop.png"), &metadata);
+    let started = std::time::Instant::now();
+    let out = lightbench(
+        &["render", "--from", "loop.png", "--out", "a.png"],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let note = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        note.contains("loop.png was drawn with a shader of its own (from /somewhere/else); drawing with the built-in one")
+            && note.lines().count() == 1,
+        "{note}"
+    );
+    assert!(started.elapsed().as_secs() < 30);
+    let builtin = lightbench(&["render", "--size", "32x24", "--out", "b.png"], dir.path());
+    assert!(builtin.status.success());
+    assert_eq!(
+        image::open(dir.path().join("a.png")).unwrap().to_rgba8(),
+        image::open(dir.path().join("b.png")).unwrap().to_rgba8()
+    );
+    // inspect too.
+    let out = lightbench(
+        &["inspect", "--from", "loop.png", "--pixel", "16,12"],
+        dir.path(),
+    );
+    assert!(out.status.success());
+
+    // Trusted, it loops: abandoned after the time allowed (2 s here), and the process ends.
+    let started = std::time::Instant::now();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
+        .args([
+            "render",
+            "--from",
+            "loop.png",
+            "--trust-picture",
+            "--out",
+            "c.png",
+        ])
+        .current_dir(dir.path())
+        .env("LIGHTBENCH_DRAW_SECONDS", "2")
+        .output()
+        .unwrap();
+    assert_error(&out, &["a draw took longer than 2 s and was abandoned"]);
+    assert!(!dir.path().join("c.png").exists());
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+}
+
+/// A picture's scene reads files only inside the picture's folder: a path leading out (by
+/// name, `..`, or a link) is refused with the path named, the same whether the file exists or
+/// not, unless the user trusts the picture.
+#[test]
+fn a_picture_reads_files_only_from_its_own_folder() {
+    use lightbench::scene::{Material, Surface};
+    let dir = tempfile::tempdir().unwrap();
+    let private = dir.path().join("private.png");
+    image::RgbaImage::from_pixel(4, 4, image::Rgba([200, 10, 10, 255]))
+        .save(&private)
+        .unwrap();
+    let sent = dir.path().join("sent");
+    std::fs::create_dir(&sent).unwrap();
+    std::fs::copy(&private, sent.join("inside.png")).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&private, sent.join("link.png")).unwrap();
+    let picture_naming = |name: &str, texture: &str| {
+        let mut scene = Scene::default();
+        scene.objects[0].material = Material::of(Surface::Texture(texture.into()));
+        let metadata = Metadata {
+            scene,
+            ..Metadata::of_capture(&Scene::default(), dir.path(), &settings())
+        };
+        write_picture(&sent.join(name), &metadata);
+    };
+    let private_name = private.display().to_string();
+    let missing_name = dir.path().join("missing.png").display().to_string();
+    let cases = [
+        ("absolute.png", private_name.as_str()),
+        ("missing.png", missing_name.as_str()),
+        ("up.png", "../private.png"),
+        ("through-link.png", "link.png"),
+    ];
+    for (name, said) in &cases {
+        let texture = said;
+        picture_naming(name, texture);
+        for command in [
+            &["render", "--from", name, "--out", "out.png"][..],
+            &["inspect", "--from", name, "--pixel", "1,1"][..],
+        ] {
+            let out = lightbench(command, &sent);
+            assert_error(
+                &out,
+                &[
+                    &format!("its scene names {said}, outside the picture's folder"),
+                    "--trust-picture",
+                ],
+            );
+        }
+        assert!(!sent.join("out.png").exists());
+    }
+    // Inside its folder: drawn. Trusted: the file outside too.
+    picture_naming("inside-ok.png", "inside.png");
+    let out = lightbench(
+        &["render", "--from", "inside-ok.png", "--out", "in.png"],
+        &sent,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = lightbench(
+        &[
+            "render",
+            "--from",
+            "absolute.png",
+            "--trust-picture",
+            "--out",
+            "out.png",
+        ],
+        &sent,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        image::open(sent.join("in.png")).unwrap().to_rgba8(),
+        image::open(sent.join("out.png")).unwrap().to_rgba8()
+    );
+}
+
+/// A picture whose capture would draw more than a picture may ask (65536 x 65536 supersampled
+/// 4x) is refused at once with the cost; --size draws another size, --trust-picture its own.
+#[test]
+fn a_pictures_capture_size_is_checked_against_its_cost() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge = CaptureSettings {
+        width: 65536,
+        height: 65536,
+        supersample: 4,
+        ..settings()
+    };
+    let metadata = Metadata::of_capture(&Scene::default(), dir.path(), &huge);
+    write_picture(&dir.path().join("huge.png"), &metadata);
+    let started = std::time::Instant::now();
+    let out = lightbench(
+        &["render", "--from", "huge.png", "--out", "out.png"],
+        dir.path(),
+    );
+    assert_error(
+        &out,
+        &[
+            "it asks for a 65536x65536 capture supersampled 4x: 68719 megapixels drawn, more than the 67",
+            "--size",
+            "--trust-picture",
+        ],
+    );
+    assert!(started.elapsed().as_secs() < 10);
+    let out = lightbench(
+        &[
+            "render", "--from", "huge.png", "--size", "32x24", "--out", "out.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A sheet's cells are limited (each costs a draw, however small): 64 x 64 values are refused
+/// at once, naming the limit.
+#[test]
+fn a_sweep_has_at_most_1024_cells() {
+    let dir = tempfile::tempdir().unwrap();
+    let values: Vec<String> = (1..=64).map(|n| n.to_string()).collect();
+    let across = format!("exponent={}", values.join(","));
+    let down = format!("fov_y_deg={}", values.join(","));
+    let started = std::time::Instant::now();
+    let out = lightbench(
+        &[
+            "sweep", "--vary", &across, "--vary", &down, "--cell", "16x16", "--out", "s.png",
+        ],
+        dir.path(),
+    );
+    assert_error(
+        &out,
+        &["64 x 64 values make 4096 cells, more than the 1024 a sheet may have"],
+    );
+    assert!(started.elapsed().as_secs() < 10);
+    assert!(!dir.path().join("s.png").exists());
 }

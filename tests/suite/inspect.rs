@@ -213,18 +213,9 @@ fn inspect_prints_the_inspection_as_json() {
     common::assert_error(&out, &["X,Y"]);
 }
 
-/// The built-in shader with the specular term dropped.
-fn without_specular() -> String {
-    let source = lightbench::render::SCENE_WGSL.replace(
-        "working = t.ambient * c + t.diffuse * c + t.specular;",
-        "working = t.ambient * c + t.diffuse * c + t.specular * 0.0;",
-    );
-    assert_ne!(source, lightbench::render::SCENE_WGSL);
-    source
-}
-
 #[test]
 fn a_shader_without_the_specular_term_draws_ambient_plus_diffuse() {
+    use common::without_specular;
     use lightbench::render::shaders::CustomShader;
     let gpu = gpu();
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
@@ -267,6 +258,7 @@ fn a_shader_without_the_specular_term_draws_ambient_plus_diffuse() {
 
 #[test]
 fn render_and_inspect_draw_with_a_folders_shader_and_say_where_it_is_wrong() {
+    use common::without_specular;
     let dir = tempfile::tempdir().unwrap();
     let lab = dir.path().join("lab");
     std::fs::create_dir(&lab).unwrap();
@@ -293,19 +285,42 @@ fn render_and_inspect_draw_with_a_folders_shader_and_say_where_it_is_wrong() {
         .to_rgba8();
     let drawn = image::open(dir.path().join("lab.png")).unwrap().to_rgba8();
     assert_ne!(builtin, drawn);
-    // The picture carries its shader: --from draws it again, and inspect says so.
+    // The picture carries its shader: --from with --trust-picture draws it again, and inspect
+    // says so; without it, the built-in shader draws and a note says why.
     let metadata = lightbench::picture::read_metadata(&dir.path().join("lab.png")).unwrap();
     assert_eq!(metadata.shader.unwrap().source, without_specular());
-    assert!(
-        run(&["render", "--from", "lab.png", "--out", "again.png"])
-            .status
-            .success()
-    );
+    let trusted = &[
+        "render",
+        "--from",
+        "lab.png",
+        "--trust-picture",
+        "--out",
+        "again.png",
+    ];
+    assert!(run(trusted).status.success());
     let again = image::open(dir.path().join("again.png"))
         .unwrap()
         .to_rgba8();
     assert_eq!(again, drawn);
-    let out = run(&["inspect", "--from", "lab.png", "--pixel", "80,100"]);
+    let out = run(&["render", "--from", "lab.png", "--out", "untrusted.png"]);
+    assert!(out.status.success());
+    let note = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        note.contains("drawing with the built-in one") && note.lines().count() == 1,
+        "{note}"
+    );
+    let untrusted = image::open(dir.path().join("untrusted.png"))
+        .unwrap()
+        .to_rgba8();
+    assert_eq!(untrusted, builtin);
+    let out = run(&[
+        "inspect",
+        "--from",
+        "lab.png",
+        "--trust-picture",
+        "--pixel",
+        "80,100",
+    ]);
     let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(printed["formula"], inspect::BUILT_IN_FORMULA_CUSTOM_SHADER);
     // A mistake at a known place: its file, line and column, exit 1, no picture.

@@ -3533,3 +3533,168 @@ fn a_material_slider_and_an_orbit_draw_no_shadow_map() {
     viewport_image(&mut harness);
     assert_eq!(harness.state().viewport_shadow_passes(), Some(drawn + 6));
 }
+
+#[test]
+fn the_shader_lab_follows_its_folder_made_again_and_survives_a_pipeline_the_gpu_refuses() {
+    let dialogs = Scripted::default();
+    let parent = tempfile::tempdir().unwrap();
+    let dir = parent.path().join("lab");
+    std::fs::create_dir(&dir).unwrap();
+    dialogs.answer(Some(dir.clone()));
+    let mut harness = workbench(dialogs);
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    harness.get_by_label("Edit in folder…").click();
+    harness.run();
+    step_until(&mut harness, |w| !w.shader_lab().reloading);
+    assert_eq!(harness.state().shader_lab().error, None);
+    let builtin = viewport_under_lab(&mut harness);
+    assert!(highlight_pixels(&builtin) > 50);
+
+    // The folder deleted and made again (as some editors and `git checkout` do): its watch
+    // went with it, and the saves after are followed all the same.
+    std::fs::remove_dir_all(&dir).unwrap();
+    for _ in 0..20 {
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::fs::create_dir(&dir).unwrap();
+    step_until(&mut harness, |w| w.shader_lab().error.is_some());
+    let renders = harness.state().viewport_renders().unwrap();
+    std::fs::write(dir.join("scene.wgsl"), common::without_specular()).unwrap();
+    step_until(&mut harness, |w| {
+        w.shader_lab().error.is_none() && w.viewport_renders().unwrap() > renders
+    });
+    assert_eq!(highlight_pixels(&viewport_under_lab(&mut harness)), 0);
+
+    // A shader every check passes whose Gouraud pipeline the GPU refuses: it draws Phong;
+    // Gouraud says why in the lab and the status line, the built-in shader draws, and the
+    // window and the session go on.
+    std::fs::write(dir.join("scene.wgsl"), common::wide_gouraud()).unwrap();
+    step_until(&mut harness, |w| {
+        !w.shader_lab().reloading
+            && w.shader_lab().error.is_none()
+            && w.shader_lab().last_reload.is_some()
+    });
+    harness.state_mut().scene_mut().shading = Shading::Gouraud;
+    step_until(&mut harness, |w| w.shader_lab().error.is_some());
+    let error = harness
+        .state()
+        .shader_lab()
+        .error
+        .clone()
+        .unwrap()
+        .to_string();
+    assert!(
+        error.contains("the GPU refuses it for")
+            && error.contains("max_inter_stage_shader_variables"),
+        "{error}"
+    );
+    assert!(!harness.state().gpu_cache().unwrap().has_custom_shader());
+    let status = harness.state().status().unwrap();
+    assert!(
+        status.text.contains("the built-in one draws"),
+        "{:?}",
+        status.text
+    );
+    let image = viewport_under_lab(&mut harness);
+    assert_viewport_is_render(&harness, &image, "Gouraud, built in");
+}
+
+#[test]
+fn a_picture_asking_for_its_shader_or_outside_files_opens_only_as_the_user_answers() {
+    use lightbench::picture::Metadata;
+    use lightbench::render::shaders::CustomShader;
+    let dir = tempfile::tempdir().unwrap();
+    let settings = lightbench::capture::CaptureSettings {
+        width: 64,
+        height: 48,
+        supersample: 1,
+        msaa: 4,
+        transparent: false,
+        tile: 2048,
+    };
+    let mut scene = Scene::default();
+    scene.objects.truncate(2);
+    let picture = dir.path().join("shader.png");
+    common::write_picture(
+        &picture,
+        &Metadata {
+            shader: Some(CustomShader {
+                folder: "/their/lab".into(),
+                source: common::without_specular(),
+            }),
+            ..Metadata::of_capture(&scene, dir.path(), &settings)
+        },
+    );
+    let mut harness = workbench(Scripted::default());
+
+    // Asked; with the shader in use, its scene is opened and the built-in shader draws it.
+    harness.state_mut().open_scene(&picture);
+    harness.run();
+    harness.get_by_label("This picture asks for more than its scene");
+    harness.get_by_label_contains("drawn with a shader of its own (from /their/lab)");
+    harness.get_by_label("Open with the shader in use").click();
+    harness.run();
+    assert_eq!(harness.state().scene().objects.len(), 2);
+    assert!(!harness.state().gpu_cache().unwrap().has_custom_shader());
+    assert!(highlight_pixels(&viewport_image(&mut harness)) > 50);
+
+    // With its shader: the lab says whose shader draws, and the highlight is gone.
+    harness.state_mut().open_scene(&picture);
+    harness.run();
+    harness.get_by_label("Open with its shader").click();
+    harness.run();
+    step_until(&mut harness, |w| !w.shader_lab().reloading);
+    assert_eq!(
+        harness.state().shader_lab().picture.as_deref(),
+        Some(picture.as_path())
+    );
+    assert_eq!(harness.state().shader_lab().error, None);
+    assert!(harness.state().gpu_cache().unwrap().has_custom_shader());
+    assert_eq!(highlight_pixels(&viewport_under_lab(&mut harness)), 0);
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    harness.get_by_label_contains("Drawing with the scene shader");
+    harness.get_by_label("Back to built-in").click();
+    harness.run();
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    assert!(!harness.state().gpu_cache().unwrap().has_custom_shader());
+
+    // A picture naming a file outside its folder: Cancel keeps the scene as it was; trusted,
+    // the file is read.
+    let texture = dir.path().join("wood.png");
+    image::RgbaImage::from_pixel(4, 4, image::Rgba([180, 120, 60, 255]))
+        .save(&texture)
+        .unwrap();
+    let sent = dir.path().join("sent");
+    std::fs::create_dir(&sent).unwrap();
+    let mut textured = scene.clone();
+    textured.objects[0].material.surface =
+        lightbench::scene::Surface::Texture(texture.display().to_string());
+    let outside = sent.join("outside.png");
+    common::write_picture(
+        &outside,
+        &Metadata::of_capture(&textured, dir.path(), &settings),
+    );
+    harness.state_mut().open_scene(&outside);
+    harness.run();
+    harness.get_by_label_contains(&format!(
+        "it names {}, outside its folder",
+        texture.display()
+    ));
+    assert!(
+        harness
+            .query_by_label("Open with the shader in use")
+            .is_none()
+    );
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    assert_eq!(harness.state().scene(), &scene);
+    harness.state_mut().open_scene(&outside);
+    harness.run();
+    harness.get_by_label("Open, reading those files").click();
+    harness.run();
+    assert_eq!(harness.state().scene().objects[0], textured.objects[0]);
+}

@@ -60,7 +60,7 @@ impl Job {
         let is_sweep = matches!(work, Work::Sweep { .. });
         let (thread_cancel, thread_progress, thread_file) =
             (cancel.clone(), progress.clone(), file.clone());
-        std::thread::spawn(move || {
+        crate::guard::spawn(move || {
             let mut report = |share: f32| {
                 *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) = share;
                 ctx.request_repaint();
@@ -191,7 +191,7 @@ impl SaveTask {
         let cancel = Arc::new(AtomicBool::new(false));
         let progress = Arc::new(Mutex::new(0.0));
         let (thread_cancel, thread_progress) = (cancel.clone(), progress.clone());
-        std::thread::spawn(move || {
+        crate::guard::spawn(move || {
             let count = pairs.len().max(1) as f32;
             let outcomes = pairs
                 .into_iter()
