@@ -224,6 +224,7 @@ impl Workbench {
         {
             self.status = None;
         }
+        let mut stop = false;
         ui.horizontal(|ui| {
             if let Some(load) = &self.mesh_load {
                 ui.add(
@@ -231,6 +232,16 @@ impl Workbench {
                         .desired_width(160.0)
                         .text(format!("Reading {}", load.name())),
                 );
+            }
+            // Reading meshes can take a while: the user may change their mind. The reading
+            // thread ends on its own (each mesh's cost is bounded); what it reads is dropped.
+            if (self.mesh_load.is_some() || self.opening.is_some())
+                && ui
+                    .button("Cancel")
+                    .on_hover_text("Stop opening it: the current scene stays")
+                    .clicked()
+            {
+                stop = true;
             }
             match &self.status {
                 Some(Status { text, is_error: true }) => ui.colored_label(Color32::from_rgb(255, 110, 100), format!("Error: {text}")),
@@ -243,6 +254,15 @@ impl Workbench {
                 ui.weak(name);
             });
         });
+        if stop {
+            let what = match (self.opening.take(), self.mesh_load.take()) {
+                (Some(opening), _) => opening.path.display().to_string(),
+                (None, Some(load)) => load.name().to_string(),
+                (None, None) => return,
+            };
+            self.forget_history_when_open = false;
+            self.report(Ok(format!("Stopped opening {what}; the scene is as it was")));
+        }
     }
 }
 

@@ -47,6 +47,13 @@ pub struct Mesh {
     pub indices: Vec<u32>,
 }
 
+impl Mesh {
+    /// The bytes its vertices and indices take on the GPU.
+    pub fn gpu_bytes(&self) -> u64 {
+        (size_of_val(self.vertices.as_slice()) + size_of_val(self.indices.as_slice())) as u64
+    }
+}
+
 /// A surface `pos(s, t)`. `position` must also be defined a little beyond the unit square (the
 /// natural continuation of the formula), so central differences can step over the edges.
 pub trait Surface {

@@ -7,7 +7,6 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
-use wgpu::util::DeviceExt;
 
 use super::pipelines::{PipelineKey, Pipelines, ScenePipelines};
 use super::uniforms::ShadowPassUniform;
@@ -247,18 +246,31 @@ impl GpuCache {
     ) -> Result<(), RenderError> {
         self.check_texture_size(object, source, image)?;
         // Replaces what was there: the file may have changed since; views bind the new one.
-        self.keep_texture(source.clone(), image);
-        Ok(())
+        self.keep_texture(object, source.clone(), image)
     }
 
-    /// Uploads `image` and keeps it as the texture of `source`.
-    fn keep_texture(&self, source: TextureSource, image: &image::RgbaImage) {
-        let view = Arc::new(upload_texture(&self.device, &self.queue, image));
+    /// Uploads `image` and keeps it as the texture of `source` (object `object`'s): where the
+    /// GPU has no memory for it, an error that says how much it needed.
+    fn keep_texture(
+        &self,
+        object: usize,
+        source: TextureSource,
+        image: &image::RgbaImage,
+    ) -> Result<(), RenderError> {
+        let view = self
+            .guarded(|| upload_texture(&self.device, &self.queue, image))
+            .map_err(|cause| RenderError::GpuMemory {
+                what: format!("objects[{object}].material.texture ({source})"),
+                bytes: image.as_raw().len() as u64 * 4 / 3,
+                cause,
+            })?;
+        let view = Arc::new(view);
         let mut shared = self.shared();
         shared.counts.textures += 1;
         shared
             .textures
             .insert(source, CachedTexture { view, used: false });
+        Ok(())
     }
 
     fn check_texture_size(
@@ -286,7 +298,7 @@ impl GpuCache {
         &self,
         sources: &[TextureUse],
     ) -> Result<Vec<Option<Arc<wgpu::TextureView>>>, RenderError> {
-        let mut loaded: Vec<(TextureSource, image::RgbaImage)> = Vec::new();
+        let mut loaded: Vec<(usize, TextureSource, image::RgbaImage)> = Vec::new();
         for TextureUse {
             object,
             source,
@@ -296,17 +308,17 @@ impl GpuCache {
             let (object, Some(source)) = (*object, source) else {
                 continue;
             };
-            if self.has_texture(source) || loaded.iter().any(|(s, _)| s == source) {
+            if self.has_texture(source) || loaded.iter().any(|(_, s, _)| s == source) {
                 continue;
             }
             // Decoded outside the lock: other views keep drawing meanwhile.
             let image = decode_texture(source, file.as_deref())
                 .map_err(|source| RenderError::Texture { object, source })?;
             self.check_texture_size(object, source, &image)?;
-            loaded.push((source.clone(), image));
+            loaded.push((object, source.clone(), image));
         }
-        for (source, image) in loaded {
-            self.keep_texture(source, &image);
+        for (object, source, image) in loaded {
+            self.keep_texture(object, source, &image)?;
         }
         let mut shared = self.shared();
         Ok(sources
@@ -338,7 +350,14 @@ impl GpuCache {
         if let Some(mesh) = self.shared().meshes.get(&key) {
             return Ok((mesh.clone(), model));
         }
-        let mesh = Arc::new(upload_mesh(&self.device, &model.mesh));
+        let mesh = upload_mesh(&self.device, &self.queue, &model.mesh).map_err(|cause| {
+            RenderError::GpuMemory {
+                what: format!("objects[{index}]'s mesh"),
+                bytes: model.mesh.gpu_bytes(),
+                cause,
+            }
+        })?;
+        let mesh = Arc::new(mesh);
         let mut shared = self.shared();
         shared.counts.meshes += 1;
         Ok((shared.meshes.entry(key).or_insert(mesh).clone(), model))
@@ -450,19 +469,37 @@ impl GpuCache {
     }
 }
 
-fn upload_mesh(device: &wgpu::Device, mesh: &mesh::Mesh) -> GpuMesh {
-    GpuMesh {
-        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("mesh vertices"),
-            contents: bytemuck::cast_slice(&mesh.vertices),
-            usage: wgpu::BufferUsages::VERTEX,
-        }),
-        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("mesh indices"),
-            contents: bytemuck::cast_slice(&mesh.indices),
-            usage: wgpu::BufferUsages::INDEX,
-        }),
-    }
+/// Puts `mesh` on the device; where the GPU has no memory for it, wgpu's message (made and
+/// filled apart: `create_buffer_init` panics on a buffer the device could not make).
+fn upload_mesh(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    mesh: &mesh::Mesh,
+) -> Result<GpuMesh, String> {
+    let buffer = |label, contents: &[u8], usage| {
+        let buffer = guarded(device, || {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: (contents.len() as u64).max(wgpu::COPY_BUFFER_ALIGNMENT),
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        })?;
+        guarded(device, || queue.write_buffer(&buffer, 0, contents))?;
+        Ok::<_, String>(buffer)
+    };
+    Ok(GpuMesh {
+        vertices: buffer(
+            "mesh vertices",
+            bytemuck::cast_slice(&mesh.vertices),
+            wgpu::BufferUsages::VERTEX,
+        )?,
+        indices: buffer(
+            "mesh indices",
+            bytemuck::cast_slice(&mesh.indices),
+            wgpu::BufferUsages::INDEX,
+        )?,
+    })
 }
 
 /// Uploads an RGBA8 image with its full mip chain (filtered on the CPU) as stored bytes; the

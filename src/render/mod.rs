@@ -74,6 +74,15 @@ pub enum RenderError {
     #[error("the GPU failed: {0}")]
     Gpu(String),
     #[error(
+        "the GPU has no memory for {what} ({} MiB): lower its segments, use a smaller file or remove objects ({cause})",
+        .bytes.div_ceil(1 << 20)
+    )]
+    GpuMemory {
+        what: String,
+        bytes: u64,
+        cause: String,
+    },
+    #[error(
         "a draw took longer than {seconds} s and was abandoned (a shader that loops? a smaller --size or --tile draws less at once; LIGHTBENCH_DRAW_SECONDS allows more)"
     )]
     TooSlow { seconds: u64 },

@@ -274,8 +274,9 @@ fn bad_fields_and_values_are_clear_errors() {
             .to_string()
             .contains("varied twice")
     );
-    // Too large a sheet is refused before anything renders.
-    let values: Vec<String> = (1..=64).map(|n| n.to_string()).collect();
+    // Too large a sheet is refused before anything renders (more cells than allowed is the
+    // hardening tests').
+    let values: Vec<String> = (1..=32).map(|n| n.to_string()).collect();
     let mut big = spec.clone();
     big.across = Vary::parse(&format!("exponent={}", values.join(",")), &scene).unwrap();
     big.down =
@@ -283,7 +284,7 @@ fn bad_fields_and_values_are_clear_errors() {
     big.cell = [1024, 1024];
     let e = big.check().unwrap_err().to_string();
     assert!(
-        e.contains("4096 cells of 1024x1024") && e.contains("megapixels"),
+        e.contains("1024 cells of 1024x1024") && e.contains("megapixels"),
         "{e}"
     );
 }

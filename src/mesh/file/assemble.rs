@@ -181,21 +181,30 @@ fn smooth(soup: &Soup, faces: &[Vec3], crease_deg: f32, out: &mut [Option<Vec3>]
         })
         .collect();
     for run in by_position.chunk_by(|a, b| a.0 == b.0) {
-        // A vertex shared by very many faces (a fan's centre) is averaged whole: comparing
-        // every pair would take too long.
+        // A vertex shared by very many faces (a fan's centre) is averaged whole, its sum made
+        // once: comparing every pair (or summing again for every corner) is quadratic in the
+        // faces that meet there, and a disc of a million triangles took an hour.
         let crease = run.len() <= 256;
+        let whole: Vec3 = if crease {
+            Vec3::ZERO
+        } else {
+            run.iter().map(|&(_, j)| weighted[j as usize]).sum()
+        };
         for &(_, i) in run {
             let i = i as usize;
             if out[i].is_some() {
                 continue;
             }
             let own = faces[i / 3];
-            let sum: Vec3 = run
-                .iter()
-                .map(|&(_, j)| j as usize)
-                .filter(|&j| !crease || faces[j / 3].dot(own) >= cos_crease)
-                .map(|j| weighted[j])
-                .sum();
+            let sum: Vec3 = if crease {
+                run.iter()
+                    .map(|&(_, j)| j as usize)
+                    .filter(|&j| faces[j / 3].dot(own) >= cos_crease)
+                    .map(|j| weighted[j])
+                    .sum()
+            } else {
+                whole
+            };
             out[i] = Some(if sum.length_squared() > 1e-20 {
                 sum.normalize()
             } else {
