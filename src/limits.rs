@@ -50,6 +50,32 @@ pub const MAX_OBJECTS: usize = 1000;
 /// The most triangles one mesh file may have.
 pub const MAX_MESH_TRIANGLES: u64 = 5_000_000;
 
+/// The memory reading a mesh file takes at its peak, per triangle (the file's text, the
+/// reader's tables, the corners and their normals, the mesh, its ray-cast tree, its copy for
+/// the GPU): measured 594 MB for an OBJ grid of a million triangles with smooth normals, 730 MB
+/// with flat ones (a vertex for every corner). The largest mesh takes about 3.8 GB; a file is
+/// refused before it is parsed where that would not fit in [`memory_left`].
+pub const MESH_BYTES_PER_TRIANGLE: u64 = 768;
+
+/// How many more bytes this process may take: the least of what its address-space limit
+/// leaves (`ulimit -v`) and what the system has available; None where neither is known.
+pub fn memory_left() -> Option<u64> {
+    let field = |text: &str, name: &str| {
+        text.lines()
+            .find_map(|l| l.strip_prefix(name))
+            .and_then(|rest| rest.split_whitespace().next()?.parse::<u64>().ok())
+    };
+    let read = |file| std::fs::read_to_string(file).unwrap_or_default();
+    let available = field(&read("/proc/meminfo"), "MemAvailable:").map(|kb| kb << 10);
+    let limit = field(&read("/proc/self/limits"), "Max address space");
+    let used = field(&read("/proc/self/status"), "VmSize:").map(|kb| kb << 10);
+    let under_limit = limit.zip(used).map(|(l, u)| l.saturating_sub(u));
+    match (available, under_limit) {
+        (Some(a), Some(l)) => Some(a.min(l)),
+        (a, l) => a.or(l),
+    }
+}
+
 /// The largest mesh file read (an OBJ of the most triangles is about 300 MiB).
 pub const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
 

@@ -261,7 +261,9 @@ impl Workbench {
                 (None, None) => return,
             };
             self.forget_history_when_open = false;
-            self.report(Ok(format!("Stopped opening {what}; the scene is as it was")));
+            self.report(Ok(format!(
+                "Stopped opening {what}; the scene is as it was"
+            )));
         }
     }
 }

@@ -7,7 +7,6 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
-
 use super::pipelines::{PipelineKey, Pipelines, ScenePipelines};
 use super::uniforms::ShadowPassUniform;
 use super::{RenderError, ResourceCounts, guarded, interface, shaders};

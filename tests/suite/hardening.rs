@@ -1516,3 +1516,114 @@ fn a_sweep_has_at_most_1024_cells() {
     assert!(started.elapsed().as_secs() < 10);
     assert!(!dir.path().join("s.png").exists());
 }
+
+/// `lightbench ARGS` in `dir` under an address-space cap of `kib` KiB (`ulimit -v`): memory a
+/// person's machine may not have.
+fn lightbench_capped(kib: u64, args: &[&str], dir: &Path) -> std::process::Output {
+    let quoted: Vec<String> = args.iter().map(|a| format!("'{a}'")).collect();
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v {kib} && exec '{}' {}",
+            env!("CARGO_BIN_EXE_lightbench"),
+            quoted.join(" ")
+        ))
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+/// Smooth normals cost what the mesh has, not the square of the faces meeting at a point: a
+/// fan of 300,000 triangles round one vertex (which took minutes) reads at once.
+#[test]
+fn smooth_normals_are_linear_in_the_faces_that_meet_at_a_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let n = 300_000;
+    let mut obj = String::from("v 0 0 0\n");
+    for i in 0..n {
+        let a = std::f64::consts::TAU * i as f64 / n as f64;
+        obj += &format!("v {:.7} 0 {:.7}\n", a.cos(), a.sin());
+    }
+    for i in 0..n {
+        obj += &format!("f 1 {} {}\n", (i + 1) % n + 2, i + 2);
+    }
+    std::fs::write(dir.path().join("fan.obj"), obj).unwrap();
+    std::fs::write(
+        dir.path().join("fan.json"),
+        r#"{"objects": [{"kind": "mesh", "path": "fan.obj", "normals": "smooth"}]}"#,
+    )
+    .unwrap();
+    let started = std::time::Instant::now();
+    let out = lightbench(
+        &[
+            "render", "--scene", "fan.json", "--size", "32x24", "--out", "fan.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A bound against the quadratic cost (minutes), not a measure.
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+}
+
+/// A mesh whose reading would not fit in the memory the process may take is refused before it
+/// is parsed, with both numbers; GPU memory running out is an error naming the object and its
+/// size: never an abort.
+#[test]
+fn meshes_too_big_for_the_memory_left_are_refused_with_the_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let faces = "f 1 2 3\n".repeat(2_000_000);
+    std::fs::write(
+        dir.path().join("many.obj"),
+        format!("v 0 0 0\nv 1 0 0\nv 0 1 0\n{faces}"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("many.json"),
+        r#"{"objects": [{"kind": "mesh", "path": "many.obj"}]}"#,
+    )
+    .unwrap();
+    let out = lightbench_capped(
+        1_200_000,
+        &[
+            "render",
+            "--scene",
+            "many.json",
+            "--size",
+            "32x24",
+            "--out",
+            "m.png",
+        ],
+        dir.path(),
+    );
+    assert_error(
+        &out,
+        &[
+            "objects[0].path",
+            "it has 2000000 triangles, which take about 1.5 GB to read, and this process may take",
+        ],
+    );
+    // Two objects at the largest tessellation under a 2 GiB cap: the GPU's memory (on a CPU
+    // rasteriser, the process's) runs out for the second.
+    std::fs::write(
+        dir.path().join("two.json"),
+        r#"{"objects": [{"kind": "sphere", "segments": [2048, 2048]},
+                        {"kind": "torus", "segments": [2048, 2048]}]}"#,
+    )
+    .unwrap();
+    let out = lightbench_capped(
+        2 << 20,
+        &[
+            "render", "--scene", "two.json", "--size", "32x24", "--out", "t.png",
+        ],
+        dir.path(),
+    );
+    assert_error(
+        &out,
+        &["the GPU has no memory for objects[1]'s mesh (225 MiB)"],
+    );
+    assert!(!dir.path().join("t.png").exists());
+}

@@ -3698,3 +3698,34 @@ fn a_picture_asking_for_its_shader_or_outside_files_opens_only_as_the_user_answe
     harness.run();
     assert_eq!(harness.state().scene().objects[0], textured.objects[0]);
 }
+
+#[test]
+fn opening_a_scene_whose_meshes_are_being_read_can_be_cancelled() {
+    let dir = tempfile::tempdir().unwrap();
+    // Large enough that its reading (about a second) outlasts the frames below.
+    std::fs::write(dir.path().join("ball.obj"), common::sphere_obj(512, 256)).unwrap();
+    let scene_file = dir.path().join("mesh.json");
+    std::fs::write(
+        &scene_file,
+        r#"{"objects": [{"kind": "mesh", "path": "ball.obj"}]}"#,
+    )
+    .unwrap();
+    let mut harness = workbench(Scripted::default());
+    let before = harness.state().scene().clone();
+    harness.state_mut().open_scene(&scene_file);
+    assert!(harness.state().opening());
+    harness.run();
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    assert!(!harness.state().opening());
+    let status = harness.state().status().unwrap();
+    assert!(
+        status.text.starts_with("Stopped opening"),
+        "{:?}",
+        status.text
+    );
+    // What the reading thread brings after is dropped: the scene is as it was.
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    harness.run();
+    assert_eq!(harness.state().scene(), &before);
+}

@@ -4,8 +4,8 @@ use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::soup::{Corner, Soup, absolute, too_many};
-use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MESH_TRIANGLES};
+use super::soup::{Corner, Soup, absolute, check_triangles};
+use crate::limits::MAX_MESH_FILE_BYTES;
 use crate::mesh::FileMaterial;
 use crate::scene::{Srgb, Surface, TextureSource};
 
@@ -277,9 +277,7 @@ pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, S
             triangles += count as u64 / 3;
         }
     }
-    if triangles > MAX_MESH_TRIANGLES {
-        return Err(too_many(triangles));
-    }
+    check_triangles(triangles)?;
     let buffers = gltf_buffers(&gltf, dir)?;
 
     let mut soup = Soup::default();

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
-use super::soup::{Corner, Soup, absolute, too_many};
-use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MESH_TRIANGLES, MAX_MTL_MATERIALS};
+use super::soup::{Corner, Soup, absolute, check_triangles};
+use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MTL_MATERIALS};
 use crate::mesh::FileMaterial;
 use crate::scene::{Srgb, Surface};
 
@@ -64,9 +64,7 @@ pub(super) fn read_obj(bytes: &[u8], dir: &Path, progress: &dyn Fn(f32)) -> Resu
         return Err("it is not an OBJ file (an OBJ is text)".into());
     }
     let triangles = obj_triangles(bytes);
-    if triangles > MAX_MESH_TRIANGLES {
-        return Err(too_many(triangles));
-    }
+    check_triangles(triangles)?;
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
 
-use crate::limits::MAX_MESH_TRIANGLES;
+use crate::limits::{MAX_MESH_TRIANGLES, MESH_BYTES_PER_TRIANGLE};
 use crate::mesh::{FileImage, FileMaterial};
 
 /// Triangles as read, before they are cleaned up and shared: three corners each.
@@ -34,8 +34,25 @@ impl Soup {
     }
 }
 
-pub(super) fn too_many(triangles: u64) -> String {
-    format!("it has {triangles} triangles, more than the {MAX_MESH_TRIANGLES} a mesh may have")
+/// A mesh of `triangles` is refused before it is parsed where it has more than a mesh may, or
+/// would take more memory than the process has left.
+pub(super) fn check_triangles(triangles: u64) -> Result<(), String> {
+    if triangles > MAX_MESH_TRIANGLES {
+        return Err(format!(
+            "it has {triangles} triangles, more than the {MAX_MESH_TRIANGLES} a mesh may have"
+        ));
+    }
+    let needed = triangles * MESH_BYTES_PER_TRIANGLE;
+    match crate::limits::memory_left() {
+        Some(left) if needed > left => Err(format!(
+            "it has {triangles} triangles, which take about {:.1} GB to read, and this process \
+             may take {:.1} GB more (its memory limit, or what the system has free): simplify \
+             the mesh or free some memory",
+            needed as f64 / 1e9,
+            left as f64 / 1e9
+        )),
+        _ => Ok(()),
+    }
 }
 
 pub(super) fn absolute(path: &Path) -> PathBuf {
