@@ -355,6 +355,7 @@ pub fn capture_image_with(
     crate::limits::check_in_memory(
         settings.width,
         settings.height,
+        crate::limits::RGBA_BYTES_PER_PIXEL,
         "capture held whole",
         "write a PNG (streamed in tiles) instead",
     )?;

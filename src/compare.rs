@@ -255,6 +255,7 @@ pub fn render_picture(
     crate::limits::check_in_memory(
         settings.width,
         settings.height,
+        crate::limits::COMPOSED_BYTES_PER_PIXEL,
         "picture of the panes",
         "choose a smaller size",
     )?;

@@ -104,42 +104,57 @@ pub fn draw_seconds() -> u64 {
 /// six) at the largest `map_size` among them, 4 bytes a texel. One 8192 map is 256 MiB.
 pub const MAX_SHADOW_MAP_BYTES: u64 = 1 << 30;
 
-/// A picture of `width`×`height` made whole in memory: the GiB it would need when that is
-/// over [`MAX_IN_MEMORY_PIXELS`].
-fn over_in_memory(width: u32, height: u32) -> Option<f64> {
-    let pixels = width as u64 * height as u64;
-    (pixels > MAX_IN_MEMORY_PIXELS).then(|| pixels as f64 * 4.0 / (1u64 << 30) as f64)
-}
+/// What a picture made whole in memory takes at its peak, per pixel (measured at 8192 × 8192
+/// over the process's own): a JPEG, its RGBA pixels, their RGB copy and the encoder's, 12
+/// bytes; a compare picture or a sheet, the panes' and the whole's, 8; a capture held whole, 4.
+pub const JPEG_BYTES_PER_PIXEL: u64 = 12;
+pub const COMPOSED_BYTES_PER_PIXEL: u64 = 8;
+pub const RGBA_BYTES_PER_PIXEL: u64 = 4;
 
-/// A picture too large to make whole in memory: the error that names the rule.
+/// A picture too large to make whole in memory: the error that names the rule it breaks.
 #[derive(Debug, thiserror::Error)]
-#[error("a {width}x{height} {what} would need {gib:.1} GiB at once (at most 1): {advice}")]
+#[error(
+    "a {width}x{height} {what} is made whole in memory, about {:.1} GB, {}: {advice}",
+    *.bytes as f64 / 1e9,
+    match .left {
+        Some(left) => format!("and this process may take {:.1} GB more", *left as f64 / 1e9),
+        None => format!("more than its {} megapixels allowed", MAX_IN_MEMORY_PIXELS >> 20),
+    }
+)]
 pub struct TooLargeForMemory {
     pub width: u32,
     pub height: u32,
-    pub gib: f64,
+    pub bytes: u64,
+    /// What the process may take, where that is what it breaks (else the pixels' limit).
+    pub left: Option<u64>,
     pub what: &'static str,
     pub advice: &'static str,
 }
 
-/// Checks a picture of `width`×`height` made whole in memory against
-/// [`MAX_IN_MEMORY_PIXELS`]; `what` and `advice` go into the error.
+/// Checks a picture of `width`×`height` made whole in memory, `bytes_per_pixel` at its peak,
+/// against [`MAX_IN_MEMORY_PIXELS`] and against what the process may take
+/// ([`memory_left`]); `what` and `advice` go into the error.
 pub fn check_in_memory(
     width: u32,
     height: u32,
+    bytes_per_pixel: u64,
     what: &'static str,
     advice: &'static str,
 ) -> Result<(), TooLargeForMemory> {
-    match over_in_memory(width, height) {
-        Some(gib) => Err(TooLargeForMemory {
-            width,
-            height,
-            gib,
-            what,
-            advice,
-        }),
-        None => Ok(()),
+    let pixels = u64::from(width) * u64::from(height);
+    let bytes = pixels * bytes_per_pixel;
+    let left = memory_left().filter(|&left| bytes > left);
+    if pixels <= MAX_IN_MEMORY_PIXELS && left.is_none() {
+        return Ok(());
     }
+    Err(TooLargeForMemory {
+        width,
+        height,
+        bytes,
+        left,
+        what,
+        advice,
+    })
 }
 
 /// Why a file could not be read whole, in words the file's name goes before.

@@ -351,6 +351,7 @@ pub fn check_jpeg_size(width: u32, height: u32) -> Result<(), limits::TooLargeFo
     limits::check_in_memory(
         width,
         height,
+        limits::JPEG_BYTES_PER_PIXEL,
         "JPEG",
         "write a PNG (streamed in tiles) instead",
     )

@@ -1627,3 +1627,44 @@ fn meshes_too_big_for_the_memory_left_are_refused_with_the_numbers() {
     );
     assert!(!dir.path().join("t.png").exists());
 }
+
+/// A JPEG and a compare picture are made whole in memory: at 16384 x 16384 (3.2 and 2.1 GB) under
+/// a 2 GiB cap they are refused at once with what they need and what is left, not aborted.
+#[test]
+fn pictures_made_whole_are_refused_when_they_would_not_fit_in_memory() {
+    let dir = tempfile::tempdir().unwrap();
+    let started = std::time::Instant::now();
+    let out = lightbench_capped(
+        2 << 20,
+        &["render", "--size", "16384x16384", "--out", "big.jpg"],
+        dir.path(),
+    );
+    assert_error(
+        &out,
+        &[
+            "a 16384x16384 JPEG is made whole in memory, about 3.2 GB, and this process may take",
+            "write a PNG",
+        ],
+    );
+    let out = lightbench_capped(
+        2 << 20,
+        &[
+            "render",
+            "--size",
+            "16384x16384",
+            "--pane",
+            r#"{"exponent": 5}"#,
+            "--pane",
+            r#"{"exponent": 50}"#,
+            "--out",
+            "panes.png",
+        ],
+        dir.path(),
+    );
+    assert_error(
+        &out,
+        &["a 16384x16384 picture of the panes is made whole in memory, about 2.1 GB"],
+    );
+    assert!(started.elapsed().as_secs() < 30);
+    assert!(!dir.path().join("big.jpg").exists() && !dir.path().join("panes.png").exists());
+}
