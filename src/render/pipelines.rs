@@ -306,8 +306,7 @@ impl ScenePipelines {
             ),
             None => (shaders::SCENE_FILE.to_string(), SCENE_WGSL),
         };
-        let (module, info) = shaders::check(&file, source)?;
-        let fitted = interface::check(&file, source, &module, &info)?;
+        let fitted = shaders::check_scene(&file, source)?;
         let keys: Vec<PipelineKey> = self.made().pipelines.keys().copied().collect();
         let made = guarded(&self.device, || {
             let module = self
