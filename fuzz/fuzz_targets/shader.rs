@@ -5,13 +5,13 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use lightbench::render::interface::{FRAGMENT_ENTRY, VERTEX_ENTRY};
+use lightbench::render::interface::{FRAGMENT_ENTRY, VERTEX_ENTRY, check_scene};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(source) = std::str::from_utf8(data) else {
         return;
     };
-    if let Ok(fitted) = lightbench::render::shaders::check_scene("scene.wgsl", source) {
+    if let Ok(fitted) = check_scene("scene.wgsl", source) {
         assert!(source.contains(VERTEX_ENTRY) && source.contains(FRAGMENT_ENTRY));
         assert!(source.contains(fitted.per_vertex_entry));
     }

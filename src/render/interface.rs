@@ -295,6 +295,20 @@ pub struct Fitted {
     pub constants: Vec<&'static str>,
 }
 
+/// Checks `source` as a scene shader, as [`super::shaders::check`] does (its bounds, naga's
+/// parse and validation) and then against what lightbench binds, calls and sets ([`check`]),
+/// with no GPU: what it has of the optional parts where it can be drawn with.
+pub fn check_scene(file: &str, source: &str) -> Result<Fitted, ShaderError> {
+    let (module, info) = super::shaders::check(file, source)?;
+    crate::guard::without_panic(|| check(file, source, &module, &info)).unwrap_or_else(|| {
+        Err(ShaderError {
+            file: file.to_string(),
+            at: None,
+            message: "its constants could not be checked; look for an unusual construct".into(),
+        })
+    })
+}
+
 /// Checks a module naga has validated against what lightbench binds, calls and sets: one
 /// error naming the declaration, in WGSL's words.
 pub fn check(

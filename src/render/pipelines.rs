@@ -306,7 +306,7 @@ impl ScenePipelines {
             ),
             None => (shaders::SCENE_FILE.to_string(), SCENE_WGSL),
         };
-        let fitted = shaders::check_scene(&file, source)?;
+        let fitted = interface::check_scene(&file, source)?;
         let keys: Vec<PipelineKey> = self.made().pipelines.keys().copied().collect();
         let made = guarded(&self.device, || {
             let module = self

@@ -230,25 +230,6 @@ fn bound(file: &str, source: &str) -> Result<(), ShaderError> {
     Ok(())
 }
 
-/// Checks `source` as a scene shader, as [`check`] does and then against what lightbench
-/// binds, calls and sets ([`super::interface::check`]), with no GPU: what it has of the
-/// optional parts where it can be drawn with.
-pub fn check_scene(
-    file: &str,
-    source: &str,
-) -> Result<super::interface::Fitted, ShaderError> {
-    let (module, info) = check(file, source)?;
-    crate::guard::without_panic(|| super::interface::check(file, source, &module, &info))
-        .unwrap_or_else(|| {
-            Err(ShaderError {
-                file: file.to_string(),
-                at: None,
-                message: "its constants could not be checked; look for an unusual construct"
-                    .into(),
-            })
-        })
-}
-
 /// `file` of `folder`, read (at most [`MAX_SHADER_BYTES`]) and checked.
 pub fn read(folder: &Path, file: &str) -> Result<String, ShaderError> {
     let path = folder.join(file);

@@ -1668,3 +1668,45 @@ fn pictures_made_whole_are_refused_when_they_would_not_fit_in_memory() {
     assert!(started.elapsed().as_secs() < 30);
     assert!(!dir.path().join("big.jpg").exists() && !dir.path().join("panes.png").exists());
 }
+
+/// On a terminal, a sweep that runs past a second shows its progress (through `script`, which
+/// gives the command a terminal); a pipe gets none.
+#[test]
+fn long_work_shows_its_progress_on_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let values: Vec<String> = (1..=40).map(|n| n.to_string()).collect();
+    let command = format!(
+        "'{}' sweep --vary exponent={} --vary fov_y_deg=30,40,50,60 --cell 160x120 --jobs 1 --out sheet.png",
+        env!("CARGO_BIN_EXE_lightbench"),
+        values.join(",")
+    );
+    let out = std::process::Command::new("script")
+        .args(["-qec", &command, "/dev/null"])
+        .current_dir(dir.path())
+        .output()
+        .expect("script (util-linux) gives the command a terminal");
+    let shown = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{shown}");
+    assert!(
+        shown.contains("rendering [") && shown.contains("100%"),
+        "{shown}"
+    );
+    let piped = lightbench(
+        &[
+            "sweep",
+            "--vary",
+            "exponent=1,2",
+            "--cell",
+            "16x16",
+            "--out",
+            "small.png",
+        ],
+        dir.path(),
+    );
+    assert!(piped.status.success());
+    assert!(
+        piped.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&piped.stderr)
+    );
+}
