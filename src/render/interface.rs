@@ -319,14 +319,9 @@ pub fn check(
 ) -> Result<Fitted, ShaderError> {
     let error = |span: naga::Span, message: String| {
         let at = span.location(source);
-        let at = span.is_defined().then(|| {
-            let text = source
-                .lines()
-                .nth(at.line_number.saturating_sub(1) as usize)
-                .unwrap_or("")
-                .to_string();
-            (at.line_number, at.line_position, text)
-        });
+        let at = span
+            .is_defined()
+            .then(|| super::shaders::place(source, at.line_number, at.line_position));
         ShaderError {
             file: file.to_string(),
             at,

@@ -79,6 +79,13 @@ pub(super) fn error_chain(error: &dyn std::error::Error) -> String {
     text
 }
 
+/// A place in `source` as [`ShaderError::at`] holds it: 1-based line and column, and the
+/// line's text.
+pub(super) fn place(source: &str, line: u32, column: u32) -> (u32, u32, String) {
+    let text = source.lines().nth(line.saturating_sub(1) as usize);
+    (line, column, text.unwrap_or("").to_string())
+}
+
 /// Parses and validates `source` as WGSL (naga, the same version wgpu uses); `file` names it
 /// in the error. A panic inside naga on some odd text is an error too, not the end of the
 /// window. The module, for what it declares, and naga's account of it.
@@ -102,14 +109,7 @@ fn check_unguarded(
 ) -> Result<(naga::Module, naga::valid::ModuleInfo), ShaderError> {
     bound(file, source)?;
     let at = |location: Option<naga::SourceLocation>| {
-        location.map(|l| {
-            let text = source
-                .lines()
-                .nth(l.line_number.saturating_sub(1) as usize)
-                .unwrap_or("")
-                .to_string();
-            (l.line_number, l.line_position, text)
-        })
+        location.map(|l| place(source, l.line_number, l.line_position))
     };
     let module = naga::front::wgsl::parse_str(source).map_err(|e| ShaderError {
         file: file.to_string(),
@@ -136,10 +136,7 @@ fn bound(file: &str, source: &str) -> Result<(), ShaderError> {
     let refuse = |line: Option<(u32, u32)>, message: String| {
         Err(ShaderError {
             file: file.to_string(),
-            at: line.map(|(line, column)| {
-                let text = source.lines().nth(line as usize - 1).unwrap_or("");
-                (line, column, text.to_string())
-            }),
+            at: line.map(|(line, column)| place(source, line, column)),
             message,
         })
     };

@@ -6,6 +6,8 @@ use glam::Vec3;
 use lightbench::brdf::{self, Lobe};
 use lightbench::scene::SpecularModel;
 
+use crate::common;
+
 fn lobe(model: SpecularModel, n: f32) -> Lobe {
     Lobe::from_shininess(model, n)
 }
@@ -282,11 +284,7 @@ fn lightbench_albedo_prints_the_albedo_function_as_json() {
     let dir = tempfile::tempdir().unwrap();
     let run = |args: &[&str]| {
         let out = crate::common::lightbench(args, dir.path());
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_success(&out);
         serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
     };
     let json = run(&[
@@ -494,11 +492,7 @@ fn the_inspector_shows_ggx_terms_and_predicts_the_gpu() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let light = &json["lights"][0];
     assert_eq!(light["mirror_name"], "H");

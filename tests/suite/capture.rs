@@ -259,11 +259,7 @@ fn render_from_a_capture_reproduces_its_pixels() {
         ],
         dir.path(),
     );
-    assert!(
-        first.status.success(),
-        "{}",
-        String::from_utf8_lossy(&first.stderr)
-    );
+    common::assert_success(&first);
     assert!(
         first.stderr.is_empty(),
         "no progress bar when stderr is not a terminal"
@@ -272,11 +268,7 @@ fn render_from_a_capture_reproduces_its_pixels() {
         &["render", "--from", "first.png", "--out", "again.png"],
         dir.path(),
     );
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
-    );
+    common::assert_success(&again);
     let a = image::open(dir.path().join("first.png"))
         .unwrap()
         .to_rgba8();

@@ -22,11 +22,7 @@ fn renders_the_course_scene_to_png_and_jpeg() {
         &["render", "--size", "160x90", "--out", "a.png"],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let image = image::open(dir.path().join("a.png")).unwrap();
     assert_eq!((image.width(), image.height()), (160, 90));
 
@@ -44,11 +40,7 @@ fn renders_the_course_scene_to_png_and_jpeg() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let bytes = std::fs::read(dir.path().join("b.JPG")).unwrap();
     assert_eq!(&bytes[..2], &[0xff, 0xd8], "a JPEG file");
     assert_eq!(image::load_from_memory(&bytes).unwrap().width(), 97);
@@ -63,11 +55,7 @@ fn renders_the_course_scene_to_png_and_jpeg() {
 fn the_default_output_is_render_png_at_1280x720() {
     let dir = tempfile::tempdir().unwrap();
     let out = lightbench(&["render"], dir.path());
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let image = image::open(dir.path().join("render.png")).unwrap();
     assert_eq!((image.width(), image.height()), (1280, 720));
 }
@@ -94,11 +82,7 @@ fn a_scene_file_with_a_relative_texture() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let image = image::open(dir.path().join("red.png")).unwrap().to_rgba8();
     assert_eq!(image.get_pixel(20, 15).0, [255, 0, 0, 255]);
 }

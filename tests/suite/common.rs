@@ -22,6 +22,15 @@ pub fn gpu() -> Gpu {
 }
 
 /// Asserts a failure: exit code 1, one line on stderr starting `error: ` and containing `words`.
+/// `output` is a success; else its stderr says why.
+pub fn assert_success(output: &Output) {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
 pub fn assert_error(output: &Output, words: &[&str]) {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");

@@ -246,11 +246,7 @@ fn render_with_panes_on_the_command_line_makes_a_compare_picture() {
         "panes.png",
     ];
     let output = common::lightbench(&args, d);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    common::assert_success(&output);
     let metadata = lightbench::picture::read_metadata(&d.join("panes.png")).unwrap();
     let compare = metadata.compare.expect("a compare picture");
     assert_eq!(compare.panes.len(), 2);
@@ -264,11 +260,7 @@ fn render_with_panes_on_the_command_line_makes_a_compare_picture() {
     assert_eq!(b.objects[0].material.shininess, 12.8);
     assert_eq!(b.objects[1].material, metadata.scene.objects[1].material);
     let again = common::lightbench(&["render", "--from", "panes.png", "--out", "again.png"], d);
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
-    );
+    common::assert_success(&again);
     let (first, second) = (
         image::open(d.join("panes.png")).unwrap().to_rgba8(),
         image::open(d.join("again.png")).unwrap().to_rgba8(),
@@ -460,11 +452,7 @@ fn render_with_a_pane_of_edits_on_the_command_line() {
         ],
         d,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let metadata = lightbench::picture::read_metadata(&d.join("panes.png")).unwrap();
     let compare = metadata.compare.expect("a compare picture");
     let b = compare.pane_scene(1, &metadata.scene);

@@ -6,7 +6,7 @@ use std::path::Path;
 use exr::meta::attribute::{AttributeValue, SampleType};
 use lightbench::scene::{ColorSpace, Scene, ToneMapping};
 
-use crate::common::{assert_error, lightbench, lit_plane};
+use crate::common::{self, assert_error, lightbench, lit_plane};
 
 /// An EXR's size, its channels' names and types, its `lightbench` text and its pixels (RGBA),
 /// as the `exr` crate reads them.
@@ -61,11 +61,7 @@ fn render(dir: &Path, scene: &Scene, args: &[&str]) -> std::process::Output {
 }
 
 fn assert_ok(output: &std::process::Output) {
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    common::assert_success(output);
 }
 
 /// The check: intensity 10 on Kd 0.5 is 5.0 in the EXR, 10.0 at EV 1; the tone mapper

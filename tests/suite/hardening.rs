@@ -198,11 +198,7 @@ fn content_after_the_scene_and_a_root_that_is_no_object_are_errors() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
 }
 
 /// Item 10: A JPEG texture cut short is an error, not half a texture.
@@ -228,11 +224,7 @@ fn a_truncated_jpeg_texture_is_an_error() {
             dir.path(),
         );
         if ok {
-            assert!(
-                out.status.success(),
-                "{}",
-                String::from_utf8_lossy(&out.stderr)
-            );
+            common::assert_success(&out);
         } else {
             assert_error(&out, &["cut.jpg", "truncated"]);
         }
@@ -573,11 +565,7 @@ fn overwriting_follows_links_and_keeps_permissions() {
         &["render", "--size", "8x8", "--out", "link.png"],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     assert!(
         std::fs::symlink_metadata(dir.path().join("link.png"))
             .unwrap()
@@ -595,11 +583,7 @@ fn overwriting_follows_links_and_keeps_permissions() {
         &["render", "--size", "8x8", "--out", "private.png"],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let mode = std::fs::metadata(&private).unwrap().permissions().mode() & 0o777;
     assert_eq!(mode, 0o600);
     assert!(image::open(&private).is_ok());
@@ -664,11 +648,7 @@ fn the_window_opens_a_file_given_alone_a_scene_or_a_capture() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     std::fs::remove_file(dir.path().join("wood.png")).unwrap();
     let out = lightbench(&["shot.png"], dir.path());
     assert_error(&out, &["objects[0].material.texture", "wood.png"]);
@@ -829,11 +809,7 @@ fn a_depth_range_the_depth_buffer_cannot_hold_is_refused() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
 }
 
 /// A render stopped by a signal lightbench does not catch (SIGUSR1, SIGUSR2, SIGQUIT) leaves its
@@ -893,11 +869,7 @@ fn a_later_run_removes_the_parts_a_stopped_one_left() {
     let fresh = ".lightbench-4000000-fresh.part";
     std::fs::write(dir.path().join(fresh), b"x").unwrap();
     let out = lightbench(&["render", "--size", "16x16", "--out", "o.png"], dir.path());
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let mut left = parts();
     left.sort();
     let mut expected = vec![fresh.to_string(), live];
@@ -964,11 +936,7 @@ fn an_mtl_is_read_once_and_its_materials_are_limited() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     // A second MTL takes the count past 10,000: refused, naming the limit.
     let mut more = String::new();
     for i in 0..8000 {
@@ -1053,11 +1021,7 @@ fn gltf_node_graphs_that_are_no_tree_are_refused_and_deep_chains_load() {
         })
         .collect();
     let out = write(serde_json::json!(chain), serde_json::json!([0]));
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     assert!(dir.path().join("o.png").exists());
 }
 
@@ -1285,11 +1249,7 @@ fn a_pipeline_the_gpu_refuses_later_is_an_error_not_a_panic() {
     std::fs::write(dir.path().join("gouraud.json"), r#"{"shading": "gouraud"}"#).unwrap();
     let args = ["render", "--shaders", "lab", "--size", "32x24", "--out"];
     let out = lightbench(&[&args[..], &["phong.png"]].concat(), dir.path());
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let out = lightbench(
         &[&args[..], &["gouraud.png", "--scene", "gouraud.json"]].concat(),
         dir.path(),
@@ -1325,11 +1285,7 @@ fn a_pictures_shader_runs_only_with_the_users_say_so_and_within_a_time() {
         &["render", "--from", "loop.png", "--out", "a.png"],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let note = String::from_utf8_lossy(&out.stderr);
     assert!(
         note.contains("loop.png was drawn with a shader of its own (from /somewhere/else); drawing with the built-in one")
@@ -1427,11 +1383,7 @@ fn a_picture_reads_files_only_from_its_own_folder() {
         &["render", "--from", "inside-ok.png", "--out", "in.png"],
         &sent,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let out = lightbench(
         &[
             "render",
@@ -1443,11 +1395,7 @@ fn a_picture_reads_files_only_from_its_own_folder() {
         ],
         &sent,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     assert_eq!(
         image::open(sent.join("in.png")).unwrap().to_rgba8(),
         image::open(sent.join("out.png")).unwrap().to_rgba8()
@@ -1487,11 +1435,7 @@ fn a_pictures_capture_size_is_checked_against_its_cost() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
 }
 
 /// A sheet's cells are limited (each costs a draw, however small): 64 x 64 values are refused
@@ -1560,11 +1504,7 @@ fn smooth_normals_are_linear_in_the_faces_that_meet_at_a_point() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     // A bound against the quadratic cost (minutes), not a measure.
     assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
 }

@@ -184,11 +184,7 @@ fn inspect_prints_the_inspection_as_json() {
             ],
             dir.path(),
         );
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_success(&out);
         let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         // Through text both ways: the f32s as JSON writes them.
         let text = serde_json::to_string(&expected).unwrap();
@@ -275,11 +271,7 @@ fn render_and_inspect_draw_with_a_folders_shader_and_say_where_it_is_wrong() {
         &size[..],
     ]
     .concat());
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let builtin = image::open(dir.path().join("builtin.png"))
         .unwrap()
         .to_rgba8();
@@ -378,11 +370,7 @@ fn a_shader_folder_from_before_the_gouraud_entry_point_still_draws_the_same() {
             .concat(),
             dir.path(),
         );
-        assert!(
-            output.status.success(),
-            "{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
+        common::assert_success(&output);
     }
     let pixels = |name: &str| image::open(dir.path().join(name)).unwrap().to_rgba8();
     assert_eq!(pixels("old.png"), pixels("builtin.png"));

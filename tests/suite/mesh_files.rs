@@ -465,11 +465,7 @@ fn a_capture_of_a_mesh_renders_again_and_says_when_the_file_is_gone() {
     .unwrap();
     let run = |args: &[&str]| {
         let output = common::lightbench(args, d);
-        assert!(
-            output.status.success(),
-            "{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
+        common::assert_success(&output);
     };
     run(&[
         "render",
@@ -485,11 +481,7 @@ fn a_capture_of_a_mesh_renders_again_and_says_when_the_file_is_gone() {
         &["render", "--from", "../a.png", "--out", "b.png"],
         &d.join("elsewhere"),
     );
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
-    );
+    common::assert_success(&again);
     let (a, b) = (
         image::open(d.join("a.png")).unwrap().to_rgba8(),
         image::open(d.join("elsewhere/b.png")).unwrap().to_rgba8(),
@@ -532,11 +524,7 @@ fn the_teapot_sweeps_like_any_object() {
         ],
         d,
     );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    common::assert_success(&output);
     let sheet = image::open(d.join("sheet.png")).unwrap().to_rgba8();
     assert!(sheet.width() >= 3 * 48);
     // A teapot's size is one number, a plane's two.

@@ -461,11 +461,7 @@ fn the_inspector_reports_the_exact_shadow_and_the_maps_beside_it() {
             ],
             dir.path(),
         );
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_success(&out);
         let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let shadow = &json["lights"][0]["shadow"];
         assert_eq!(shadow["exact"], exact, "{pixel}: {json}");
@@ -490,11 +486,7 @@ fn tiles_draw_the_same_shadows_as_the_whole_image() {
             ],
             dir.path(),
         );
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
+        common::assert_success(&run);
     }
     let whole = image::open(dir.path().join("whole.png"))
         .unwrap()
@@ -767,11 +759,7 @@ fn every_shadow_field_sweeps_and_a_picture_renders_again_with_its_shadows() {
     );
     assert!(first.status.success());
     let again = lightbench(&["render", "--from", "a.png", "--out", "b.png"], dir.path());
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
-    );
+    common::assert_success(&again);
     let a = image::open(dir.path().join("a.png")).unwrap().to_rgba8();
     let b = image::open(dir.path().join("b.png")).unwrap().to_rgba8();
     assert_eq!(a, b);

@@ -72,11 +72,7 @@ fn a_cell_equals_a_single_render_of_its_scene() {
             ],
             dir.path(),
         );
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_success(&out);
         let single = image::open(dir.path().join("cell.png")).unwrap().to_rgba8();
         let origin = layout.cell_origin(cell.column, cell.row);
         assert!(
@@ -154,11 +150,7 @@ fn the_sheet_is_laid_out_in_rows_and_columns_and_carries_its_spec() {
         ],
         dir.path(),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_success(&out);
     let file = dir.path().join("sheet.png");
     let written = image::open(&file).unwrap().to_rgba8();
     assert!(
@@ -347,11 +339,7 @@ fn sweep_from_a_sheet_reproduces_it() {
     let dir = tempfile::tempdir().unwrap();
     let run = |args: &[&str]| {
         let out = lightbench(args, dir.path());
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_success(&out);
     };
     run(&[
         "sweep",
