@@ -58,6 +58,16 @@ pub fn render_sheet(
     let font = text::Font::default();
     let layout = Layout::new(&font, spec, scene, &cells);
     layout.check()?;
+    // Made whole in memory: checked against what the process may take here, when it is made
+    // (not in the spec's check, which the sweep dialog runs every frame).
+    crate::limits::check_in_memory(
+        layout.width,
+        layout.height,
+        crate::limits::COMPOSED_BYTES_PER_PIXEL,
+        "sheet",
+        "use fewer values or smaller cells",
+    )
+    .map_err(|e| SweepError::Spec(e.to_string()))?;
     let settings = spec.cell_settings();
     settings.check()?;
     let mut sheet = blank_sheet(&font, &layout, &cells);

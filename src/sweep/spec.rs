@@ -195,15 +195,6 @@ impl SweepSpec {
                 MAX_IN_MEMORY_PIXELS >> 20
             )));
         }
-        // The sheet is made whole in memory.
-        let bytes = cells * w as u64 * h as u64 * crate::limits::COMPOSED_BYTES_PER_PIXEL;
-        if let Some(left) = crate::limits::memory_left().filter(|&left| bytes > left) {
-            return Err(SweepError::Spec(format!(
-                "{cells} cells of {w}x{h} make a sheet of about {:.1} GB, and this process may take {:.1} GB more: use fewer values or smaller cells",
-                bytes as f64 / 1e9,
-                left as f64 / 1e9
-            )));
-        }
         if let Some(wrap) = self.wrap {
             if self.down.is_some() {
                 return Err(SweepError::Spec(
