@@ -8,6 +8,9 @@ fn main() -> std::io::Result<()> {
         ("wood", generate::wood(512)),
         ("planks", generate::planks(512)),
         ("sphere", generate::sphere(1024)),
+        ("bricks_normal", generate::bricks_normal(256)),
+        ("bumps_normal", generate::bumps_normal(256)),
+        ("bumps_height", generate::bumps_height(256)),
     ] {
         let path = dir.join(format!("{name}.png"));
         std::fs::write(&path, generate::png_bytes(&image))?;

@@ -86,6 +86,9 @@ struct Object {
     uv_scale: vec2<f32>,
     // GGX's α: the roughness, or the one the shininess stands for.
     alpha: f32,
+    // The relief map: (1 where there is one, its strength, its green's sign, −1 where the
+    // transform mirrors). A shader written before it reads only what comes before.
+    relief: vec4<f32>,
 }
 
 // Keep in sync with `Shading::info` (src/scene/mod.rs): a test reads these constants and checks
@@ -102,6 +105,7 @@ const MODE_SPECULAR: u32 = 8u;
 const MODE_PHONG_NORMALIZED: u32 = 9u;
 const MODE_BLINN_PHONG_NORMALIZED: u32 = 10u;
 const MODE_GGX: u32 = 11u;
+const MODE_TANGENTS: u32 = 12u;
 
 const PI: f32 = 3.14159265358979;
 
@@ -125,6 +129,9 @@ const MATERIAL_CHECKER: u32 = 2u;
 @group(0) @binding(2) var repeat_sampler: sampler;
 @group(1) @binding(0) var<uniform> object: Object;
 @group(1) @binding(1) var surface_texture: texture_2d<f32>;
+// Tangent-space normals (x along T, y along B, z along N), read texel by texel: keep
+// `relief_sample` in sync with `ReliefMap::sample` (src/relief.rs).
+@group(1) @binding(2) var relief_map: texture_2d<f32>;
 
 // Keep in sync with `ShadowLightUniform` in src/render/uniforms.rs: one light's shadow map and
 // how it is read (the CPU twin is src/shadow.rs).
@@ -178,6 +185,8 @@ struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
+    // T along s, and in w the handedness: B = w·(N × T) points up the texture.
+    @location(3) tangent: vec4<f32>,
 }
 
 struct VertexOut {
@@ -188,6 +197,8 @@ struct VertexOut {
     // Gouraud only: the light terms evaluated at the vertex.
     @location(3) vertex_diffuse: vec3<f32>,
     @location(4) vertex_specular: vec3<f32>,
+    // In the world, not normalised; w with the transform's mirroring in it.
+    @location(5) tangent: vec4<f32>,
 }
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
@@ -553,7 +564,9 @@ fn shadow_diagnosis(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 
 // Every light's terms, summed; the surface colour multiplies in afterwards. Keep in sync with
 // `shading::light_terms`.
-fn light_terms(n: vec3<f32>, p: vec3<f32>, mode: u32) -> LightTerms {
+// `g` is the surface's own normal, which places the shadow lookup (a relief map bends `n`
+// for the lighting; the surface stays where it is).
+fn light_terms(n: vec3<f32>, g: vec3<f32>, p: vec3<f32>, mode: u32) -> LightTerms {
     let v = normalize(frame.eye.xyz - p);
     let ka = object.ambient.rgb;
     let kd = object.diffuse.rgb;
@@ -566,7 +579,7 @@ fn light_terms(n: vec3<f32>, p: vec3<f32>, mode: u32) -> LightTerms {
         // In shadow only the ambient term is left; without a map the visibility is exactly 1.
         var visibility = 1.0;
         if SHADOW_TAPS > 0u {
-            visibility = shadow_lookup(i, p, n, false).visibility;
+            visibility = shadow_lookup(i, p, g, false).visibility;
         }
         let w = inc.weight * visibility;
         terms.diffuse += w * frame.lights[i].diffuse.rgb * max(n_dot_l, 0.0) * kd;
@@ -609,6 +622,8 @@ fn placed(in: VertexIn) -> VertexOut {
     out.world_position = world.xyz;
     out.normal = normalize((object.world_from_object_normal * vec4(in.normal, 0.0)).xyz);
     out.uv = in.uv;
+    // A tangent turns with the surface (not by the inverse-transpose, as a normal does).
+    out.tangent = vec4((object.world_from_object * vec4(in.tangent.xyz, 0.0)).xyz, in.tangent.w * object.relief.w);
     out.vertex_diffuse = vec3(0.0);
     out.vertex_specular = vec3(0.0);
     return out;
@@ -626,7 +641,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
 @vertex
 fn vs_gouraud(in: VertexIn) -> VertexOut {
     var out = placed(in);
-    let terms = light_terms(out.normal, out.world_position, MODE_PHONG);
+    let terms = light_terms(out.normal, out.normal, out.world_position, MODE_PHONG);
     out.vertex_diffuse = terms.diffuse;
     out.vertex_specular = terms.specular;
     return out;
@@ -668,6 +683,62 @@ fn surface_colour(uv: vec2<f32>, footprint: vec2<f32>, texel: vec3<f32>) -> vec3
     }
 }
 
+// One texel of the relief map, as a vector.
+fn relief_texel(x: i32, y: i32) -> vec3<f32> {
+    return textureLoad(relief_map, vec2(x, y), 0).xyz;
+}
+
+// The relief map's bilinear sample at `uv`, texel centres at half texels: s wraps; t wraps
+// when the texture repeats, else stops at the first and last rows. Not normalised. Keep in
+// sync with `ReliefMap::sample`.
+fn relief_sample(uv: vec2<f32>, repeat_t: bool) -> vec3<f32> {
+    let size = vec2<i32>(textureDimensions(relief_map));
+    let at = uv * vec2<f32>(size) - 0.5;
+    let base = floor(at);
+    let f = at - base;
+    let x0 = ((i32(base.x) % size.x) + size.x) % size.x;
+    let x1 = (x0 + 1) % size.x;
+    var y0 = i32(base.y);
+    var y1 = y0 + 1;
+    if repeat_t {
+        y0 = ((y0 % size.y) + size.y) % size.y;
+        y1 = ((y1 % size.y) + size.y) % size.y;
+    } else {
+        y0 = clamp(y0, 0, size.y - 1);
+        y1 = clamp(y1, 0, size.y - 1);
+    }
+    let top = mix(relief_texel(x0, y0), relief_texel(x1, y0), f.x);
+    let bottom = mix(relief_texel(x0, y1), relief_texel(x1, y1), f.x);
+    return mix(top, bottom, f.y);
+}
+
+// The tangent T made perpendicular to n, unit; zero where it has no direction (a mesh
+// without texture coordinates). Keep in sync with `relief::frame`.
+fn tangent_of(n: vec3<f32>, tangent: vec4<f32>) -> vec3<f32> {
+    let t = tangent.xyz - n * dot(n, tangent.xyz);
+    if dot(t, t) < 1e-12 {
+        return vec3(0.0);
+    }
+    return normalize(t);
+}
+
+// n bent by the relief map at `uv`: the sample's x and y scaled by the strength (y by the
+// green's sign too), through (T, B, N). Keep in sync with `relief::bent_normal`.
+fn relief_normal(n: vec3<f32>, tangent: vec4<f32>, uv: vec2<f32>) -> vec3<f32> {
+    let t = tangent_of(n, tangent);
+    if all(t == vec3(0.0)) {
+        return n;
+    }
+    let b = cross(n, t) * tangent.w;
+    let m = relief_sample(uv * object.uv_scale, any(object.uv_scale != vec2(1.0)));
+    let strength = object.relief.y;
+    let local = vec3(m.x * strength, m.y * strength * object.relief.z, m.z);
+    if dot(local, local) < 1e-12 {
+        return n;
+    }
+    return normalize(t * local.x + b * local.y + n * local.z);
+}
+
 // Σ Ka⊙La over the lights: the same at every point.
 fn ambient_sum() -> vec3<f32> {
     var sum = vec3(0.0);
@@ -691,16 +762,25 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     }
     let footprint = fwidth(in.uv);
 
-    var n = normalize(in.normal);
+    var g = normalize(in.normal);
+    if frame.mode == MODE_FLAT {
+        // The triangle's own normal, turned to the side the vertex normals face.
+        g = select(-face, face, dot(face, g) >= 0.0);
+    }
+    if frame.mode == MODE_TANGENTS {
+        return vec4(shown(clamp(tangent_of(g, in.tangent) * 0.5 + 0.5, vec3(0.0), vec3(1.0))), object.opacity);
+    }
+    // The normal the lighting uses: the surface's, bent by the relief map where there is one
+    // (Gouraud lights per vertex, where no map is read).
+    var n = g;
+    if object.relief.x != 0.0 && frame.mode != MODE_GOURAUD {
+        n = relief_normal(g, in.tangent, in.uv);
+    }
     if frame.mode == MODE_NORMALS {
         return vec4(shown(clamp(n * 0.5 + 0.5, vec3(0.0), vec3(1.0))), object.opacity);
     }
-    if frame.mode == MODE_FLAT {
-        // The triangle's own normal, turned to the side the vertex normals face.
-        n = select(-face, face, dot(face, n) >= 0.0);
-    }
     if SHADOW_DIAGNOSIS && frame.mode != MODE_UNLIT {
-        return vec4(shown(shadow_diagnosis(in.world_position, n)), object.opacity);
+        return vec4(shown(shadow_diagnosis(in.world_position, g)), object.opacity);
     }
     let c = surface_colour(in.uv, footprint, texel);
     var working: vec3<f32>;
@@ -715,14 +795,14 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             working = ambient_sum() * c;
         }
         case MODE_DIFFUSE: {
-            working = light_terms(n, in.world_position, MODE_PHONG).diffuse * c;
+            working = light_terms(n, g, in.world_position, MODE_PHONG).diffuse * c;
         }
         case MODE_SPECULAR: {
-            working = light_terms(n, in.world_position, MODE_PHONG).specular;
+            working = light_terms(n, g, in.world_position, MODE_PHONG).specular;
         }
         case MODE_PHONG, MODE_BLINN_PHONG, MODE_FLAT, MODE_PHONG_NORMALIZED,
             MODE_BLINN_PHONG_NORMALIZED, MODE_GGX: {
-            let t = light_terms(n, in.world_position, frame.mode);
+            let t = light_terms(n, g, in.world_position, frame.mode);
             working = t.ambient * c + t.diffuse * c + t.specular;
         }
         default: {

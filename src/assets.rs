@@ -18,6 +18,9 @@ pub fn builtin_bytes(texture: BuiltinTexture) -> &'static [u8] {
         BuiltinTexture::Wood => include_bytes!("../assets/wood.png"),
         BuiltinTexture::Planks => include_bytes!("../assets/planks.png"),
         BuiltinTexture::Sphere => include_bytes!("../assets/sphere.png"),
+        BuiltinTexture::BricksNormal => include_bytes!("../assets/bricks_normal.png"),
+        BuiltinTexture::BumpsNormal => include_bytes!("../assets/bumps_normal.png"),
+        BuiltinTexture::BumpsHeight => include_bytes!("../assets/bumps_height.png"),
     }
 }
 
@@ -55,6 +58,11 @@ pub fn dimensions(source: &TextureSource) -> Option<(u32, u32)> {
 /// channel. An image inside a mesh file is read with its mesh: give its bytes to
 /// [`decode_named`].
 pub fn load(source: &TextureSource) -> Result<RgbaImage, TextureError> {
+    Ok(load_image(source)?.to_rgba8())
+}
+
+/// As [`load`], the image as it was stored (a 16-bit PNG keeps its 16 bits: a normal map's).
+pub fn load_image(source: &TextureSource) -> Result<image::DynamicImage, TextureError> {
     let path = source.to_string();
     let read_error = |message: String| TextureError::Read {
         path: path.clone(),
@@ -81,12 +89,20 @@ pub fn load(source: &TextureSource) -> Result<RgbaImage, TextureError> {
             ));
         }
     };
-    decode_named(source, &bytes)
+    decode_image_named(source, &bytes)
 }
 
 /// Decodes the encoded bytes of the texture `source` names, the error naming it.
 pub fn decode_named(source: &TextureSource, bytes: &[u8]) -> Result<RgbaImage, TextureError> {
-    decode(bytes).map_err(|e| TextureError::Decode {
+    Ok(decode_image_named(source, bytes)?.to_rgba8())
+}
+
+/// As [`decode_named`], the image as it was stored.
+pub fn decode_image_named(
+    source: &TextureSource,
+    bytes: &[u8],
+) -> Result<image::DynamicImage, TextureError> {
+    decode_image(bytes).map_err(|e| TextureError::Decode {
         path: source.to_string(),
         message: e.to_string(),
     })
@@ -121,6 +137,11 @@ pub enum DecodeError {
 
 /// Decodes PNG or JPEG bytes under limits that keep a hostile file from exhausting memory.
 pub fn decode(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
+    Ok(decode_image(bytes)?.to_rgba8())
+}
+
+/// As [`decode`], the image as it was stored (8 or 16 bits a channel, grey or colour).
+pub fn decode_image(bytes: &[u8]) -> Result<image::DynamicImage, DecodeError> {
     let mut reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format()?;
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_TEXTURE_SIDE);
@@ -137,8 +158,7 @@ pub fn decode(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
     if reader.format() == Some(image::ImageFormat::Jpeg) && !ends_with_jpeg_end(bytes) {
         return Err(DecodeError::TruncatedJpeg);
     }
-    let image = crate::guard::without_panic(|| reader.decode()).ok_or(DecodeError::Damaged)??;
-    Ok(image.to_rgba8())
+    Ok(crate::guard::without_panic(|| reader.decode()).ok_or(DecodeError::Damaged)??)
 }
 
 /// The generator of the built-in textures. Deterministic: integer hashing and IEEE-exact
@@ -265,6 +285,100 @@ pub mod generate {
                 colour = mix(colour, [1.0, 1.0, 1.0], 0.35);
             }
             pixel(colour)
+        })
+    }
+
+    /// A height field's normal map, as 8-bit RGB with 128 standing for 0 (`relief`'s
+    /// convention): `slope(x, y)` is the height's gradient in texels (x right, y down the
+    /// picture), heights in texels too.
+    fn normal_map(width: u32, height: u32, slope: impl Fn(f32, f32) -> [f32; 2]) -> RgbaImage {
+        RgbaImage::from_fn(width, height, |x, y| {
+            let [dx, dy] = slope(x as f32 + 0.5, y as f32 + 0.5);
+            // y up the picture: the slope down it, negated twice.
+            let n = [-dx, dy, 1.0];
+            let length = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            let [r, g, b] = n.map(|c| (128.0 + 127.0 * c / length + 0.5).floor() as u8);
+            Rgba([r, g, b, 255])
+        })
+    }
+
+    /// The bumps' height at a point of a cell, 0..1: (1 − r²)², r the distance from the
+    /// cell's centre over its half width; and its gradient per cell half width.
+    fn bump(cx: f32, cy: f32) -> (f32, [f32; 2]) {
+        let r2 = cx * cx + cy * cy;
+        if r2 >= 1.0 {
+            return (0.0, [0.0, 0.0]);
+        }
+        let fall = 1.0 - r2;
+        (fall * fall, [-4.0 * cx * fall, -4.0 * cy * fall])
+    }
+
+    /// Where a texel is in its bump's cell, −1..1 each way, for `cells` × `cells` bumps.
+    fn bump_cell(x: f32, y: f32, size: u32, cells: u32) -> (f32, f32) {
+        let cell = size as f32 / cells as f32;
+        let at = |v: f32| (v / cell).fract() * 2.0 - 1.0;
+        (at(x), at(y))
+    }
+
+    /// The bumps' cells across the map, and how high a bump stands, in texels.
+    const BUMP_CELLS: u32 = 8;
+    const BUMP_DEPTH: f32 = 8.0;
+
+    /// `builtin:bumps_normal`: 8 × 8 round bumps, each (1 − r²)² high, tiling.
+    pub fn bumps_normal(size: u32) -> RgbaImage {
+        let per_texel = 2.0 * BUMP_CELLS as f32 / size as f32;
+        normal_map(size, size, |x, y| {
+            let (cx, cy) = bump_cell(x, y, size, BUMP_CELLS);
+            let (_, [gx, gy]) = bump(cx, cy);
+            [BUMP_DEPTH * gx * per_texel, BUMP_DEPTH * gy * per_texel]
+        })
+    }
+
+    /// `builtin:bumps_height`: the same bumps as heights (black low, white high), for a
+    /// `bump_map`.
+    pub fn bumps_height(size: u32) -> RgbaImage {
+        RgbaImage::from_fn(size, size, |x, y| {
+            let (cx, cy) = bump_cell(x as f32 + 0.5, y as f32 + 0.5, size, BUMP_CELLS);
+            let (h, _) = bump(cx, cy);
+            pixel([h, h, h])
+        })
+    }
+
+    /// `builtin:bricks_normal`: bricks in running bond, 4 across and 8 high, their edges
+    /// bevelled down into recessed mortar; tiling.
+    pub fn bricks_normal(size: u32) -> RgbaImage {
+        let (brick_w, brick_h) = (size as f32 / 4.0, size as f32 / 8.0);
+        let mortar = size as f32 / 128.0;
+        let bevel = size as f32 / 64.0;
+        let depth = size as f32 / 64.0;
+        normal_map(size, size, |x, y| {
+            let row = (y / brick_h).floor();
+            let shift = if row as i32 % 2 == 1 {
+                brick_w * 0.5
+            } else {
+                0.0
+            };
+            let u = (x + shift).rem_euclid(brick_w);
+            let v = y - row * brick_h;
+            // The nearest edge of the brick, and which way is up the bevel from it.
+            let edges = [
+                (u, [1.0, 0.0]),
+                (brick_w - u, [-1.0, 0.0]),
+                (v, [0.0, 1.0]),
+                (brick_h - v, [0.0, -1.0]),
+            ];
+            let (distance, inward) =
+                edges.into_iter().fold(
+                    (f32::MAX, [0.0, 0.0]),
+                    |best, e| if e.0 < best.0 { e } else { best },
+                );
+            // Height rises from 0 at the mortar's edge to 1 over the bevel: 3t² − 2t³.
+            let t = (distance - 0.5 * mortar) / bevel;
+            if !(0.0..1.0).contains(&t) {
+                return [0.0, 0.0];
+            }
+            let rise = depth * 6.0 * t * (1.0 - t) / bevel;
+            [rise * inward[0], rise * inward[1]]
         })
     }
 

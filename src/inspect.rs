@@ -7,15 +7,16 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec3, Vec4};
 use serde::Serialize;
 
 use crate::brdf::Microfacet;
 use crate::mesh::{Caster, Hit, Model};
+use crate::relief;
 use crate::render::uniforms;
 use crate::scene::{
-    ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Shows, SpecularModel,
-    Surface, ToneMapping,
+    ColorSpace, LightKind, MeshNormals, NormalSource, NormalY, ReliefKind, Scene, Shading, Shows,
+    SpecularModel, Surface, ToneMapping,
 };
 use crate::shading::{self, LightDetail, LightTerms, Lighting, Reflectance};
 use crate::tone;
@@ -94,8 +95,17 @@ pub struct Inspection {
     /// normals' source), "the triangle's face normal" (flat), "…, per corner" (Gouraud).
     pub normal_source: String,
     pub position: Vec3,
-    /// Unit.
+    /// Unit: the normal the lighting uses (bent by the relief map where there is one).
     pub normal: Vec3,
+    /// Unit: the surface's own normal, before any relief map (where it is `normal`).
+    pub surface_normal: Vec3,
+    /// The unit tangent frame: T along s, B up the texture (B = w·(N × T)); None where the
+    /// surface has no texture coordinates there.
+    pub tangent: Option<Vec3>,
+    pub bitangent: Option<Vec3>,
+    /// The relief map that bends N, in words ("normal map builtin:bumps_normal, strength
+    /// 1"); None without one, or where the mode reads none (Gouraud, the unlit modes).
+    pub relief: Option<String>,
     /// Unit, from the surface towards the eye.
     pub view: Vec3,
     /// C in the working colour space.
@@ -181,6 +191,7 @@ fn interpolate(values: [Vec3; 3], w: [f64; 3]) -> Vec3 {
 pub fn inspect(
     scene: &Scene,
     models: &[Option<Arc<Model>>],
+    base_dir: &Path,
     size: [u32; 2],
     pixel: [u32; 2],
     gpu_surface: Option<[u8; 4]>,
@@ -209,12 +220,53 @@ pub fn inspect(
     let position = (origin + hit.distance * dir).as_vec3();
     let uv = interpolate(vertices.map(|v| Vec3::new(v.uv[0], v.uv[1], 0.0)), w);
     let mode = scene.shading.info();
-    let mut normal = interpolate(corner_normals, w).normalize();
+    let mut surface_normal = interpolate(corner_normals, w).normalize();
     if mode.face_normal {
         let [a, b, c] = positions;
         let face = (b - a).cross(c - a).normalize();
-        normal = if face.dot(normal) >= 0.0 { face } else { -face };
+        surface_normal = if face.dot(surface_normal) >= 0.0 {
+            face
+        } else {
+            -face
+        };
     }
+    // The tangent as the vertex stage turns it (with the object, its handedness flipped by a
+    // mirroring transform), interpolated.
+    let mirror = world.determinant().signum();
+    let corner_tangents = vertices.map(|v| {
+        let t = Vec4::from(v.tangent);
+        world.transform_vector3(t.truncate()).extend(t.w * mirror)
+    });
+    let tangent = corner_tangents[0] * w[0] as f32
+        + corner_tangents[1] * w[1] as f32
+        + corner_tangents[2] * w[2] as f32;
+    let frame = relief::frame(surface_normal, tangent);
+    let bent = material
+        .relief
+        .as_ref()
+        .filter(|_| matches!(mode.shows, Shows::Lighting | Shows::Normal) && !mode.per_vertex)
+        .and_then(|r| {
+            let file = model
+                .uses_file_material(part, object)
+                .then_some(model.as_ref());
+            let map = crate::render::relief_map(&r.source(base_dir), r.kind, file).ok()?;
+            let repeat_t = material.uv_scale != crate::scene::UV_ONCE;
+            let uv = glam::Vec2::new(uv.x, uv.y) * glam::Vec2::from(material.uv_scale);
+            let m = map.sample(uv, repeat_t);
+            let kind = match r.kind {
+                ReliefKind::Normal(NormalY::Up) => "normal map",
+                ReliefKind::Normal(NormalY::Down) => "normal map (Y down)",
+                ReliefKind::Bump => "bump map",
+            };
+            Some((
+                relief::bent_normal(surface_normal, tangent, m, r.strength, r.y_sign()),
+                format!("{kind} {}, strength {}", r.map, r.strength),
+            ))
+        });
+    let (normal, relief) = match bent {
+        Some((n, words)) => (n, Some(words)),
+        None => (surface_normal, None),
+    };
     let (surface, surface_source) = match (gpu_surface, &material.surface) {
         (_, Surface::Color(c)) => (
             shading::color_to_working(*c, space),
@@ -315,6 +367,10 @@ pub fn inspect(
             let shown = shading::normal_colour(normal);
             (shown, None, shown)
         }
+        Shows::Tangent => {
+            let shown = shading::normal_colour(frame.map_or(Vec3::ZERO, |(t, _)| t));
+            (shown, None, shown)
+        }
         Shows::Surface => (surface, None, shading::to_stored(surface, space)),
         Shows::Lighting => {
             let sum = terms.colour(scene.shading, Vec3::ONE);
@@ -347,6 +403,10 @@ pub fn inspect(
         normal_source: normal_source(scene, object),
         position,
         normal,
+        surface_normal,
+        tangent: frame.map(|(t, _)| t),
+        bitangent: frame.map(|(_, b)| b),
+        relief,
         view,
         surface,
         surface_source,
@@ -492,7 +552,7 @@ pub fn inspect_on_gpu(
     let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel)?;
     let models = renderer.cache().meshes().of_scene(scene, base_dir, true);
     let custom = renderer.cache().has_custom_shader();
-    let inspection = match inspect(scene, &models, size, pixel, Some(surface)) {
+    let inspection = match inspect(scene, &models, base_dir, size, pixel, Some(surface)) {
         Some(i) => Some(
             i.with_gpu(drawn)
                 .drawn_by_custom_shader(custom)
@@ -524,7 +584,8 @@ impl Inspection {
             };
             let light = &scene.lights[part.light];
             // Only the layer the point falls in (a point light's cube face).
-            let moved = self.position + self.normal * light.shadow.normal_bias;
+            // The surface's own normal places the lookup, as in the shader.
+            let moved = self.position + self.surface_normal * light.shadow.normal_bias;
             let Some(depths) = renderer.read_shadow_map(place, Some(view.layer_of(moved)))? else {
                 continue;
             };
@@ -532,7 +593,7 @@ impl Inspection {
                 view,
                 &light.shadow,
                 self.position,
-                self.normal,
+                self.surface_normal,
                 |l, x, y| depths.at(l, x, y),
             );
             shadow.map = Some(found.map_or(1.0, |f| f.visibility));

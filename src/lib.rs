@@ -22,6 +22,8 @@
 //!   modes, objects, what it names outside itself, validation, the file format, errors in its
 //!   words, edits of one field).
 //! - [`assets`]: textures decoded, built-in and from files.
+//! - [`relief`]: normal and bump maps made into what the shader reads, and the CPU reference
+//!   of how it samples them and bends N.
 //! - [`mesh`]: parametric surfaces, the teapot, mesh files, their models, and the one ray
 //!   caster.
 //! - [`shadow`]: where each shadowed light's map looks from, a point looked up in it (the CPU
@@ -53,6 +55,7 @@ pub mod limits;
 pub mod mesh;
 pub mod output;
 pub mod picture;
+pub mod relief;
 pub mod render;
 pub mod scene;
 pub mod shading;
@@ -63,6 +66,7 @@ pub mod tone;
 
 /// The library's modules, lowest first: each may use only those before it.
 pub const LAYERS: &[&str] = &[
-    "limits", "color", "guard", "output", "text", "scene", "assets", "mesh", "shadow", "tone",
-    "brdf", "shading", "render", "inspect", "capture", "compare", "sweep", "picture", "app", "cli",
+    "limits", "color", "guard", "output", "text", "scene", "assets", "relief", "mesh", "shadow",
+    "tone", "brdf", "shading", "render", "inspect", "capture", "compare", "sweep", "picture",
+    "app", "cli",
 ];

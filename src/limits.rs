@@ -30,6 +30,10 @@ pub const MAX_TEXTURE_SIDE: u32 = 16384;
 /// The most memory decoding one texture may take.
 pub const MAX_TEXTURE_BYTES: u64 = 1 << 30;
 
+/// The largest side of a normal or bump map: held as half floats, 8 bytes a texel, on the GPU
+/// and for the CPU's reference (512 MiB each at the most).
+pub const MAX_RELIEF_SIDE: u32 = 8192;
+
 /// Opening a scene whose textures have more pixels than this decodes them on a thread of its
 /// own, so the window keeps drawing (2048 × 2048: about 50 ms of decoding here).
 pub const DECODE_IN_BACKGROUND_PIXELS: u64 = 2048 * 2048;

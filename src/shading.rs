@@ -351,7 +351,7 @@ impl LightTerms {
             | Shading::PhongNormalized
             | Shading::BlinnPhongNormalized
             | Shading::Ggx => self.ambient * c + self.diffuse * c + self.specular,
-            Shading::Unlit | Shading::Normals => c,
+            Shading::Unlit | Shading::Normals | Shading::Tangents => c,
             Shading::Ambient => self.ambient * c,
             Shading::Diffuse => self.diffuse * c,
             Shading::Specular => self.specular,
@@ -382,9 +382,11 @@ pub fn light_terms(
 pub struct Fragment {
     /// The surface colour C, in the working space.
     pub surface: Vec3,
-    /// Unit normal (the face normal for `flat`).
+    /// Unit normal (the face normal for `flat`), bent by the relief map where there is one.
     pub normal: Vec3,
     pub position: Vec3,
+    /// The unit tangent T (what `tangents` shows); zero where it has no direction.
+    pub tangent: Vec3,
 }
 
 /// The stored colour (0..1, what the image holds) of a fragment shaded per fragment.
@@ -401,12 +403,14 @@ pub fn shade(
     match mode.info().shows {
         // Written as is: not a colour, so no colour handling.
         Shows::Normal => output.shown(normal_colour(f.normal)),
+        Shows::Tangent => output.shown(normal_colour(f.tangent)),
         Shows::Surface => output.unlit(f.surface),
         Shows::Lighting => output.lit(terms().colour(mode, f.surface)),
     }
 }
 
-/// A unit normal as the normals mode shows it: N·0.5 + 0.5, clamped.
+/// A unit normal as the normals mode shows it (and a tangent as the tangents mode does):
+/// N·0.5 + 0.5, clamped.
 pub fn normal_colour(n: Vec3) -> Vec3 {
     (n * 0.5 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE)
 }

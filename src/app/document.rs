@@ -9,7 +9,7 @@ use super::history::History;
 use crate::compare::Compare;
 use crate::mesh::Meshes;
 use crate::picture::Metadata;
-use crate::render::{GpuCache, RenderError};
+use crate::render::{GpuCache, RenderError, Role};
 use crate::scene::TextureSource;
 use crate::scene::{Camera, Scene, Surface};
 
@@ -112,11 +112,12 @@ impl Document {
         }
         let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
         let source = TextureSource::File(absolute.clone());
-        let (width, height) = load_texture(index, &source, gpu).map_err(|e| match e {
-            // The object is the selected one: the file and why are what to say.
-            RenderError::Texture { source, .. } => source.to_string(),
-            other => other.to_string(),
-        })?;
+        let (width, height) =
+            load_texture(index, &source, Role::Colour, gpu).map_err(|e| match e {
+                // The object is the selected one: the file and why are what to say.
+                RenderError::Texture { source, .. } => source.to_string(),
+                other => other.to_string(),
+            })?;
         self.scene.objects[index].material.surface =
             Surface::Texture(absolute.display().to_string());
         Ok(format!("Texture {} ({width}x{height})", path.display()))
@@ -258,19 +259,27 @@ impl Opened {
         &self.path
     }
 
-    fn textures(&self) -> impl Iterator<Item = (usize, TextureSource)> + '_ {
+    fn textures(&self) -> impl Iterator<Item = (usize, TextureSource, Role)> + '_ {
         let dir = self.path.parent().unwrap_or(Path::new(".")).to_path_buf();
         self.scene
             .objects
             .iter()
             .enumerate()
-            .filter_map(move |(i, object)| Some((i, object.texture(&dir)?)))
+            .flat_map(move |(i, object)| {
+                let colour = object.texture(&dir).map(|t| (i, t, Role::Colour));
+                let relief = object
+                    .material
+                    .relief
+                    .as_ref()
+                    .map(|r| (i, r.source(&dir), Role::of(r.kind)));
+                colour.into_iter().chain(relief)
+            })
     }
 
     /// How many pixels its textures have, from their headers (nothing decoded).
     pub fn texture_pixels(&self) -> u64 {
         self.textures()
-            .filter_map(|(_, source)| crate::assets::dimensions(&source))
+            .filter_map(|(_, source, _)| crate::assets::dimensions(&source))
             .map(|(w, h)| w as u64 * h as u64)
             .sum()
     }
@@ -300,8 +309,8 @@ impl Opened {
                 })?;
             }
         }
-        for (i, source) in self.textures() {
-            load_texture(i, &source, gpu)
+        for (i, source, role) in self.textures() {
+            load_texture(i, &source, role, gpu)
                 .map_err(|e| format!("Cannot open the scene: {}: {e}", self.path.display()))?;
         }
         Ok(())
@@ -343,12 +352,17 @@ impl Opening {
 fn load_texture(
     object: usize,
     source: &TextureSource,
+    role: Role,
     gpu: Option<&Arc<GpuCache>>,
 ) -> Result<(u32, u32), RenderError> {
-    let image =
-        crate::assets::load(source).map_err(|source| RenderError::Texture { object, source })?;
+    let decoded =
+        crate::render::decode(source, role, None).map_err(|source| RenderError::Texture {
+            object,
+            field: role.field(),
+            source,
+        })?;
     if let Some(gpu) = gpu {
-        gpu.add_texture(object, source, &image)?;
+        gpu.add_texture(object, source, role, &decoded)?;
     }
-    Ok(image.dimensions())
+    Ok(decoded.dimensions())
 }

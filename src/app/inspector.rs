@@ -196,7 +196,7 @@ impl Inspector {
                 if key != view.key {
                     changed = true;
                     view.inspection = view.pixel.and_then(|pixel| {
-                        inspect::inspect(scene, &models[pane], *size, pixel, None)
+                        inspect::inspect(scene, &models[pane], base_dir, *size, pixel, None)
                             .map(|i| i.drawn_by_custom_shader(custom))
                     });
                     view.key = key;
@@ -234,7 +234,8 @@ impl Inspector {
             Some((pane, scene, pixel, size)) => {
                 let key = Some((scene.clone(), size, pixel));
                 if key != self.hover_key {
-                    self.hover = inspect::inspect(scene, &models[pane], size, pixel, None);
+                    self.hover =
+                        inspect::inspect(scene, &models[pane], base_dir, size, pixel, None);
                     self.hover_key = key;
                 }
             }

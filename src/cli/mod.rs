@@ -126,8 +126,20 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                             .map_err(|source| RenderError::Mesh { object, source })?;
                     }
                     if let Some(texture) = o.texture(&folder_of(path)) {
-                        crate::assets::load(&texture)
-                            .map_err(|source| RenderError::Texture { object, source })?;
+                        crate::assets::load(&texture).map_err(|source| RenderError::Texture {
+                            object,
+                            field: "texture",
+                            source,
+                        })?;
+                    }
+                    if let Some(relief) = &o.material.relief {
+                        let role = crate::render::Role::of(relief.kind);
+                        crate::render::decode(&relief.source(&folder_of(path)), role, None)
+                            .map_err(|source| RenderError::Texture {
+                                object,
+                                field: role.field(),
+                                source,
+                            })?;
                     }
                 }
             }

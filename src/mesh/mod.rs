@@ -36,9 +36,13 @@ pub struct Vertex {
     pub normal: [f32; 3],
     /// (s, t): s along the first parameter, t along the second, both 0..1.
     pub uv: [f32; 2],
+    /// The tangent T (unit, along increasing s, perpendicular to the normal) and in w the
+    /// handedness: the bitangent B = w·(N × T) points up the texture (decreasing t), as
+    /// glTF's and MikkTSpace's do. Zero where there is no direction (no texture coordinates).
+    pub tangent: [f32; 4],
 }
 
-const _: () = assert!(std::mem::size_of::<Vertex>() == 32);
+const _: () = assert!(std::mem::size_of::<Vertex>() == 48);
 
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
@@ -60,6 +64,8 @@ pub trait Surface {
     fn position(&self, s: f64, t: f64) -> DVec3;
     /// The exact unit outward normal.
     fn analytic_normal(&self, s: f64, t: f64) -> DVec3;
+    /// ∂pos/∂s and ∂pos/∂t, exactly (the tangent frame of analytic normals).
+    fn analytic_derivatives(&self, s: f64, t: f64) -> (DVec3, DVec3);
 }
 
 use std::f64::consts::{PI, TAU};
@@ -87,6 +93,9 @@ impl Surface for PlaneSurface {
     fn analytic_normal(&self, _s: f64, _t: f64) -> DVec3 {
         DVec3::Y
     }
+    fn analytic_derivatives(&self, _s: f64, _t: f64) -> (DVec3, DVec3) {
+        (self.size[0] * DVec3::X, self.size[1] * DVec3::Z)
+    }
 }
 
 impl Surface for SphereSurface {
@@ -98,6 +107,15 @@ impl Surface for SphereSurface {
         let (sin_s, cos_s) = (TAU * s).sin_cos();
         // −sin for z keeps −(∂s × ∂t) pointing outward.
         DVec3::new(sin_t * cos_s, cos_t, -sin_t * sin_s)
+    }
+    fn analytic_derivatives(&self, s: f64, t: f64) -> (DVec3, DVec3) {
+        let (sin_t, cos_t) = (PI * t).sin_cos();
+        let (sin_s, cos_s) = (TAU * s).sin_cos();
+        let r = self.radius;
+        (
+            r * TAU * sin_t * DVec3::new(-sin_s, 0.0, -cos_s),
+            r * PI * DVec3::new(cos_t * cos_s, -sin_t, -cos_t * sin_s),
+        )
     }
 }
 
@@ -113,6 +131,16 @@ impl Surface for TorusSurface {
         let (sin_t, cos_t) = (TAU * t).sin_cos();
         DVec3::new(cos_t * cos_s, -sin_t, -cos_t * sin_s)
     }
+    fn analytic_derivatives(&self, s: f64, t: f64) -> (DVec3, DVec3) {
+        let (sin_s, cos_s) = (TAU * s).sin_cos();
+        let (sin_t, cos_t) = (TAU * t).sin_cos();
+        let ring = self.major_radius + self.minor_radius * cos_t;
+        let r = self.minor_radius;
+        (
+            TAU * ring * DVec3::new(-sin_s, 0.0, -cos_s),
+            TAU * r * DVec3::new(-sin_t * cos_s, -cos_t, sin_t * sin_s),
+        )
+    }
 }
 
 /// Step of the central differences, in parameter units.
@@ -120,25 +148,30 @@ const DIFFERENCE_STEP: f64 = 1e-5;
 /// How far inside the surface a vanished tangent's direction is read.
 const LIMIT_STEP: f64 = 1e-3;
 
+/// ∂pos/∂s and ∂pos/∂t of `surface` by central differences: the course's way.
+fn differences(surface: &dyn Surface) -> (impl Fn(f64, f64) -> DVec3, impl Fn(f64, f64) -> DVec3) {
+    let h = DIFFERENCE_STEP;
+    (
+        move |s: f64, t: f64| (surface.position(s + h, t) - surface.position(s - h, t)) / (2.0 * h),
+        move |s: f64, t: f64| (surface.position(s, t + h) - surface.position(s, t - h)) / (2.0 * h),
+    )
+}
+
 /// The course's normal, −(∂pos/∂s × ∂pos/∂t), from central differences.
 pub fn finite_difference_normal(surface: &dyn Surface, s: f64, t: f64) -> DVec3 {
-    let h = DIFFERENCE_STEP;
-    let d_ds =
-        |s: f64, t: f64| (surface.position(s + h, t) - surface.position(s - h, t)) / (2.0 * h);
-    let d_dt =
-        |s: f64, t: f64| (surface.position(s, t + h) - surface.position(s, t - h)) / (2.0 * h);
+    let (d_ds, d_dt) = differences(surface);
     normal_from_tangents(d_ds, d_dt, s, t)
 }
 
-/// −(∂pos/∂s × ∂pos/∂t), normalised, from the two tangents at (s, t). A tangent that vanishes
-/// (a pole, a collapsed patch edge) has no direction there, but its direction has a limit:
-/// it is read one small step towards the middle of the other parameter's range.
-pub fn normal_from_tangents(
+/// The two tangents at (s, t), each with a direction: one that vanishes there (a pole, a
+/// collapsed patch edge) has none, but its direction has a limit: it is read one small step
+/// towards the middle of the other parameter's range.
+fn limit_tangents(
     d_ds: impl Fn(f64, f64) -> DVec3,
     d_dt: impl Fn(f64, f64) -> DVec3,
     s: f64,
     t: f64,
-) -> DVec3 {
+) -> (DVec3, DVec3) {
     let (mut ds, mut dt) = (d_ds(s, t), d_dt(s, t));
     let scale = ds.length().max(dt.length());
     let inward = |x: f64| if x < 0.5 { LIMIT_STEP } else { -LIMIT_STEP };
@@ -148,7 +181,39 @@ pub fn normal_from_tangents(
     if dt.length() < 1e-6 * scale {
         dt = d_dt(s + inward(s), t);
     }
+    (ds, dt)
+}
+
+/// −(∂pos/∂s × ∂pos/∂t), normalised, from the two tangents at (s, t) (their limits where
+/// they vanish).
+pub fn normal_from_tangents(
+    d_ds: impl Fn(f64, f64) -> DVec3,
+    d_dt: impl Fn(f64, f64) -> DVec3,
+    s: f64,
+    t: f64,
+) -> DVec3 {
+    let (ds, dt) = limit_tangents(d_ds, d_dt, s, t);
     (-ds.cross(dt)).normalize()
+}
+
+/// The tangent of `Vertex::tangent` at (s, t) with unit normal `n`: ∂pos/∂s made
+/// perpendicular to n, and the handedness that makes w·(n × T) point along −∂pos/∂t (up the
+/// texture).
+pub fn tangent_from_derivatives(
+    d_ds: impl Fn(f64, f64) -> DVec3,
+    d_dt: impl Fn(f64, f64) -> DVec3,
+    s: f64,
+    t: f64,
+    n: DVec3,
+) -> [f32; 4] {
+    let (ds, dt) = limit_tangents(d_ds, d_dt, s, t);
+    let along = (ds - n * n.dot(ds)).normalize_or_zero();
+    let w = if n.cross(along).dot(-dt) < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    along.as_vec3().extend(w).to_array()
 }
 
 /// Samples `surface` on a `segments[0]` × `segments[1]` grid of quads. The seam is duplicated:
@@ -163,14 +228,31 @@ pub fn grid(surface: &dyn Surface, segments: [u32; 2], normals: NormalSource) ->
         let t = j as f64 / nt as f64;
         for i in 0..=ns {
             let s = i as f64 / ns as f64;
-            let normal = match normals {
-                NormalSource::Analytic => surface.analytic_normal(s, t),
-                NormalSource::FiniteDifference => finite_difference_normal(surface, s, t),
+            // The tangent frame from the same derivatives as the normal.
+            let (normal, tangent) = match normals {
+                NormalSource::Analytic => {
+                    let n = surface.analytic_normal(s, t);
+                    let exact = |s, t| surface.analytic_derivatives(s, t);
+                    let tangent = tangent_from_derivatives(
+                        |s, t| exact(s, t).0,
+                        |s, t| exact(s, t).1,
+                        s,
+                        t,
+                        n,
+                    );
+                    (n, tangent)
+                }
+                NormalSource::FiniteDifference => {
+                    let n = finite_difference_normal(surface, s, t);
+                    let (d_ds, d_dt) = differences(surface);
+                    (n, tangent_from_derivatives(d_ds, d_dt, s, t, n))
+                }
             };
             mesh.vertices.push(Vertex {
                 position: surface.position(s, t).as_vec3().to_array(),
                 normal: normal.as_vec3().normalize().to_array(),
                 uv: [s as f32, t as f32],
+                tangent,
             });
         }
     }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use super::Mesh;
-use crate::scene::{Material, Object, Surface};
+use crate::scene::{Material, Object, Relief, Surface};
 
 /// An image inside a mesh file, by its number there: its encoded bytes, or why they cannot be
 /// had.
@@ -45,6 +45,8 @@ pub struct FileMaterial {
     pub diffuse: Option<Vec3>,
     pub specular: Option<Vec3>,
     pub shininess: Option<f32>,
+    /// Its normal or bump map (MTL `norm`, `bump`; glTF `normalTexture` with its scale).
+    pub relief: Option<Relief>,
 }
 
 impl FileMaterial {
@@ -61,6 +63,7 @@ impl FileMaterial {
                 .map_or(base.shininess, |n| n.clamp(1.0, 10_000.0)),
             roughness: base.roughness,
             uv_scale: base.uv_scale,
+            relief: self.relief.clone().or_else(|| base.relief.clone()),
         }
     }
 }

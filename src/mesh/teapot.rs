@@ -70,6 +70,10 @@ impl Surface for BezierPatch {
             t,
         )
     }
+
+    fn analytic_derivatives(&self, s: f64, t: f64) -> (DVec3, DVec3) {
+        self.tangents(s, t)
+    }
 }
 
 /// The 32 patches, scaled so that `size` 1 gives a body of radius 1 (Newell's is 2 across the

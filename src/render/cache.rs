@@ -12,7 +12,8 @@ use super::uniforms::ShadowPassUniform;
 use super::{RenderError, ResourceCounts, guarded, interface, shaders};
 use crate::assets::TextureError;
 use crate::mesh::{self, MeshKey, Model};
-use crate::scene::{NormalSource, Object, Scene, TextureSource};
+use crate::relief::ReliefMap;
+use crate::scene::{NormalSource, Object, ReliefKind, Scene, TextureSource};
 
 pub(super) struct GpuMesh {
     pub(super) vertices: wgpu::Buffer,
@@ -24,23 +25,154 @@ pub(super) struct GpuMesh {
 struct CachedTexture {
     view: Arc<wgpu::TextureView>,
     used: bool,
+    /// A relief map's CPU copy, held while its texture is (the inspector reads the same one).
+    _relief: Option<Arc<ReliefMap>>,
 }
 
 /// What the cache holds that grows and shrinks with the scenes drawn.
 #[derive(Default)]
 struct Shared {
     meshes: HashMap<MeshKey, Arc<GpuMesh>>,
-    textures: HashMap<TextureSource, CachedTexture>,
+    textures: HashMap<(TextureSource, Role), CachedTexture>,
     counts: ResourceCounts,
 }
 
-/// A texture a view draws: the object it is for, where it lives, and the model of the mesh file
-/// whose material names it (an image inside that file is decoded from the bytes the file was
-/// read with).
+/// What a picture is read as: the surface colour C, or a relief map's normals or heights (the
+/// same file read two ways is two textures).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    Colour,
+    Normals,
+    Heights,
+}
+
+impl Role {
+    pub fn of(kind: ReliefKind) -> Role {
+        match kind {
+            ReliefKind::Normal(_) => Role::Normals,
+            ReliefKind::Bump => Role::Heights,
+        }
+    }
+
+    /// The material's field that names it.
+    pub fn field(self) -> &'static str {
+        match self {
+            Role::Colour => "texture",
+            Role::Normals => "normal_map",
+            Role::Heights => "bump_map",
+        }
+    }
+}
+
+/// A texture a view draws: the object it is for, where it lives, what it is read as, and the
+/// model of the mesh file whose material names it (an image inside that file is decoded from
+/// the bytes the file was read with).
 pub(super) struct TextureUse {
     pub(super) object: usize,
     pub(super) source: Option<TextureSource>,
+    pub(super) role: Role,
     pub(super) file: Option<Arc<Model>>,
+}
+
+/// A texture decoded, ready to upload.
+pub enum Decoded {
+    Colour(image::RgbaImage),
+    Relief(Arc<ReliefMap>),
+}
+
+impl Decoded {
+    pub fn dimensions(&self) -> (u32, u32) {
+        match self {
+            Decoded::Colour(image) => image.dimensions(),
+            Decoded::Relief(map) => (map.width, map.height),
+        }
+    }
+
+    /// The bytes it takes on the GPU (a colour's mip chain a third more).
+    fn gpu_bytes(&self) -> u64 {
+        match self {
+            Decoded::Colour(image) => image.as_raw().len() as u64 * 4 / 3,
+            Decoded::Relief(map) => map.gpu_bytes(),
+        }
+    }
+}
+
+/// Decodes the picture of `source` as `role` says (see [`decode_texture`], [`relief_map`]).
+pub fn decode(
+    source: &TextureSource,
+    role: Role,
+    file: Option<&Model>,
+) -> Result<Decoded, TextureError> {
+    Ok(match role {
+        Role::Colour => Decoded::Colour(decode_texture(source, file)?),
+        Role::Normals => Decoded::Relief(relief_map(
+            source,
+            ReliefKind::Normal(Default::default()),
+            file,
+        )?),
+        Role::Heights => Decoded::Relief(relief_map(source, ReliefKind::Bump, file)?),
+    })
+}
+
+/// The relief maps decoded and still held (by a GPU texture's cache entry, an inspector): the
+/// window's inspector asks for the map under the pointer every frame, and gets this one.
+type ReliefMemo =
+    HashMap<(TextureSource, Role), (Option<std::time::SystemTime>, std::sync::Weak<ReliefMap>)>;
+static RELIEF_MAPS: Mutex<Option<ReliefMemo>> = Mutex::new(None);
+
+/// The relief map of `source` read as `kind` says (CPU side, shared with the GPU's upload): a
+/// built-in one, a file (decoded again when it has changed), or an image inside `file`'s mesh
+/// file. Larger than [`crate::limits::MAX_RELIEF_SIDE`]: an error.
+pub fn relief_map(
+    source: &TextureSource,
+    kind: ReliefKind,
+    file: Option<&Model>,
+) -> Result<Arc<ReliefMap>, TextureError> {
+    let key = (source.clone(), Role::of(kind));
+    let modified = match source {
+        TextureSource::File(path) | TextureSource::Embedded { file: path, .. } => {
+            std::fs::metadata(path).and_then(|m| m.modified()).ok()
+        }
+        TextureSource::Builtin(_) => None,
+    };
+    let memo = |memo: &mut Option<ReliefMemo>| -> Option<Arc<ReliefMap>> {
+        let (when, map) = memo.as_ref()?.get(&key)?;
+        (*when == modified).then(|| map.upgrade()).flatten()
+    };
+    if let Some(map) = memo(&mut RELIEF_MAPS.lock().unwrap_or_else(|e| e.into_inner())) {
+        return Ok(map);
+    }
+    let image = match (source, file) {
+        (TextureSource::Embedded { image, .. }, Some(model)) => {
+            match model.embedded_image(*image) {
+                Ok(bytes) => crate::assets::decode_image_named(source, &bytes)?,
+                Err(message) => {
+                    return Err(TextureError::Read {
+                        path: source.to_string(),
+                        message,
+                    });
+                }
+            }
+        }
+        _ => crate::assets::load_image(source)?,
+    };
+    let max = crate::limits::MAX_RELIEF_SIDE;
+    if image.width() > max || image.height() > max {
+        return Err(TextureError::Decode {
+            path: source.to_string(),
+            message: format!(
+                "it is {}x{}; a relief map may be at most {max}x{max}",
+                image.width(),
+                image.height()
+            ),
+        });
+    }
+    let map = Arc::new(ReliefMap::new(&image, kind));
+    let mut memo = RELIEF_MAPS.lock().unwrap_or_else(|e| e.into_inner());
+    let memo = memo.get_or_insert_with(HashMap::new);
+    memo.retain(|_, (_, map)| map.strong_count() > 0);
+    memo.insert(key, (modified, Arc::downgrade(&map)));
+    Ok(map)
 }
 
 /// Decodes the texture of `source`: a built-in one, a file, or an image inside the mesh file
@@ -76,6 +208,8 @@ pub struct GpuCache {
     pub(super) repeat_sampler: wgpu::Sampler,
     pub(super) moving_repeat_sampler: wgpu::Sampler,
     pub(super) white: Arc<wgpu::TextureView>,
+    /// The relief map of an object without one: it bends nothing.
+    pub(super) flat: Arc<wgpu::TextureView>,
     /// Shadow maps: the comparison sampler that reads them, the layout of one layer's pass
     /// uniform, and the pipeline that draws them (made the first time a light casts shadows).
     pub(super) shadow_sampler: wgpu::Sampler,
@@ -163,6 +297,7 @@ impl GpuCache {
             queue,
             &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
         );
+        let flat = upload_relief(device, queue, &ReliefMap::flat());
         Arc::new(GpuCache {
             device: device.clone(),
             queue: queue.clone(),
@@ -174,6 +309,7 @@ impl GpuCache {
             repeat_sampler,
             moving_repeat_sampler,
             white: Arc::new(white),
+            flat: Arc::new(flat),
             shadow_sampler,
             shadow_pass_layout,
             shadow_pipeline: std::sync::OnceLock::new(),
@@ -229,46 +365,59 @@ impl GpuCache {
             .get(PipelineKey::of(scene, msaa, super::Pixels::Display));
     }
 
-    /// Whether the texture of `source` is on the device already.
-    fn has_texture(&self, source: &TextureSource) -> bool {
-        self.shared().textures.contains_key(source)
+    /// Whether the texture of `source` read as `role` is on the device already.
+    fn has_texture(&self, source: &TextureSource, role: Role) -> bool {
+        self.shared().textures.contains_key(&(source.clone(), role))
     }
 
     /// Puts a texture decoded elsewhere (a scene being opened checks its textures) on the
-    /// device, replacing any it had for `source`, so drawing it decodes nothing again. Too
-    /// large for the device: an error naming object `object`.
+    /// device, replacing any it had for `source` read as `role`, so drawing it decodes nothing
+    /// again. Too large for the device: an error naming object `object`.
     pub fn add_texture(
         &self,
         object: usize,
         source: &TextureSource,
-        image: &image::RgbaImage,
+        role: Role,
+        decoded: &Decoded,
     ) -> Result<(), RenderError> {
-        self.check_texture_size(object, source, image)?;
+        self.check_texture_size(object, source, role, decoded)?;
         // Replaces what was there: the file may have changed since; views bind the new one.
-        self.keep_texture(object, source.clone(), image)
+        self.keep_texture(object, source.clone(), role, decoded)
     }
 
-    /// Uploads `image` and keeps it as the texture of `source` (object `object`'s): where the
-    /// GPU has no memory for it, an error that says how much it needed.
+    /// Uploads `decoded` and keeps it as the texture of `source` (object `object`'s): where
+    /// the GPU has no memory for it, an error that says how much it needed.
     fn keep_texture(
         &self,
         object: usize,
         source: TextureSource,
-        image: &image::RgbaImage,
+        role: Role,
+        decoded: &Decoded,
     ) -> Result<(), RenderError> {
         let view = self
-            .guarded(|| upload_texture(&self.device, &self.queue, image))
+            .guarded(|| match decoded {
+                Decoded::Colour(image) => upload_texture(&self.device, &self.queue, image),
+                Decoded::Relief(map) => upload_relief(&self.device, &self.queue, map),
+            })
             .map_err(|cause| RenderError::GpuMemory {
-                what: format!("objects[{object}].material.texture ({source})"),
-                bytes: image.as_raw().len() as u64 * 4 / 3,
+                what: format!("objects[{object}].material.{} ({source})", role.field()),
+                bytes: decoded.gpu_bytes(),
                 cause,
             })?;
         let view = Arc::new(view);
         let mut shared = self.shared();
         shared.counts.textures += 1;
-        shared
-            .textures
-            .insert(source, CachedTexture { view, used: false });
+        shared.textures.insert(
+            (source, role),
+            CachedTexture {
+                view,
+                used: false,
+                _relief: match decoded {
+                    Decoded::Relief(map) => Some(map.clone()),
+                    Decoded::Colour(_) => None,
+                },
+            },
+        );
         Ok(())
     }
 
@@ -276,15 +425,18 @@ impl GpuCache {
         &self,
         object: usize,
         source: &TextureSource,
-        image: &image::RgbaImage,
+        role: Role,
+        decoded: &Decoded,
     ) -> Result<(), RenderError> {
         let max = self.max_texture_side();
-        if image.width() > max || image.height() > max {
+        let (width, height) = decoded.dimensions();
+        if width > max || height > max {
             return Err(RenderError::TextureTooLarge {
                 object,
+                field: role.field(),
                 path: source.to_string(),
-                width: image.width(),
-                height: image.height(),
+                width,
+                height,
                 max,
             });
         }
@@ -297,33 +449,40 @@ impl GpuCache {
         &self,
         sources: &[TextureUse],
     ) -> Result<Vec<Option<Arc<wgpu::TextureView>>>, RenderError> {
-        let mut loaded: Vec<(usize, TextureSource, image::RgbaImage)> = Vec::new();
+        let mut loaded: Vec<(usize, TextureSource, Role, Decoded)> = Vec::new();
         for TextureUse {
             object,
             source,
+            role,
             file,
         } in sources
         {
-            let (object, Some(source)) = (*object, source) else {
+            let (object, role, Some(source)) = (*object, *role, source) else {
                 continue;
             };
-            if self.has_texture(source) || loaded.iter().any(|(_, s, _)| s == source) {
+            if self.has_texture(source, role)
+                || loaded.iter().any(|(_, s, r, _)| s == source && *r == role)
+            {
                 continue;
             }
             // Decoded outside the lock: other views keep drawing meanwhile.
-            let image = decode_texture(source, file.as_deref())
-                .map_err(|source| RenderError::Texture { object, source })?;
-            self.check_texture_size(object, source, &image)?;
-            loaded.push((object, source.clone(), image));
+            let decoded =
+                decode(source, role, file.as_deref()).map_err(|source| RenderError::Texture {
+                    object,
+                    field: role.field(),
+                    source,
+                })?;
+            self.check_texture_size(object, source, role, &decoded)?;
+            loaded.push((object, source.clone(), role, decoded));
         }
-        for (object, source, image) in loaded {
-            self.keep_texture(object, source, &image)?;
+        for (object, source, role, decoded) in loaded {
+            self.keep_texture(object, source, role, &decoded)?;
         }
         let mut shared = self.shared();
         Ok(sources
             .iter()
-            .map(|TextureUse { source, .. }| {
-                let texture = shared.textures.get_mut(source.as_ref()?)?;
+            .map(|TextureUse { source, role, .. }| {
+                let texture = shared.textures.get_mut(&(source.clone()?, *role))?;
                 texture.used = true;
                 Some(texture.view.clone())
             })
@@ -499,6 +658,41 @@ fn upload_mesh(
             wgpu::BufferUsages::INDEX,
         )?,
     })
+}
+
+/// Uploads a relief map: one level of half floats, read texel by texel by the shader.
+fn upload_relief(device: &wgpu::Device, queue: &wgpu::Queue, map: &ReliefMap) -> wgpu::TextureView {
+    let size = wgpu::Extent3d {
+        width: map.width,
+        height: map.height,
+        depth_or_array_layers: 1,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("relief map"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba16Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        map.bytes(),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(8 * map.width),
+            rows_per_image: Some(map.height),
+        },
+        size,
+    );
+    texture.create_view(&Default::default())
 }
 
 /// Uploads an RGBA8 image with its full mip chain (filtered on the CPU) as stored bytes; the

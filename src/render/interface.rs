@@ -79,8 +79,9 @@ pub const FRAME: [Slot; 6] = [
     },
 ];
 
-/// Group 1, an object's: its material and its texture.
-pub const OBJECT: [Slot; 2] = [
+/// Group 1, an object's: its material, its texture and its relief map (half floats, read
+/// with `textureLoad`).
+pub const OBJECT: [Slot; 3] = [
     Slot {
         binding: 0,
         resource: Resource::Uniform(size_of::<ObjectUniform>()),
@@ -89,16 +90,21 @@ pub const OBJECT: [Slot; 2] = [
         binding: 1,
         resource: Resource::Texture,
     },
+    Slot {
+        binding: 2,
+        resource: Resource::Texture,
+    },
 ];
 
 /// The groups of a scene pipeline's layout, in order.
 const GROUPS: [&[Slot]; 2] = [&FRAME, &OBJECT];
 
-/// The vertex attributes given, by location: position, normal, uv (`mesh::Vertex`).
-pub const VERTEX_ATTRIBUTES: [(&str, naga::VectorSize); 3] = [
+/// The vertex attributes given, by location: position, normal, uv, tangent (`mesh::Vertex`).
+pub const VERTEX_ATTRIBUTES: [(&str, naga::VectorSize); 4] = [
     ("position", naga::VectorSize::Tri),
     ("normal", naga::VectorSize::Tri),
     ("uv", naga::VectorSize::Bi),
+    ("tangent", naga::VectorSize::Quad),
 ];
 
 impl Resource {

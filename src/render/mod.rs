@@ -16,7 +16,7 @@ pub mod uniforms;
 use crate::assets::TextureError;
 use crate::mesh;
 
-pub use cache::{GpuCache, decode_texture};
+pub use cache::{Decoded, GpuCache, Role, decode, decode_texture, relief_map};
 pub use gpu::Gpu;
 pub use pipelines::cache_dir;
 pub use renderer::{Renderer, unpremultiply};
@@ -46,13 +46,19 @@ pub enum RenderError {
     },
     #[error("MSAA must be 1 or 4, got {0}")]
     Msaa(u32),
-    #[error("objects[{object}].material.texture: {source}")]
-    Texture { object: usize, source: TextureError },
+    /// `field`: the material's field that names it (`texture`, `normal_map`, `bump_map`).
+    #[error("objects[{object}].material.{field}: {source}")]
+    Texture {
+        object: usize,
+        field: &'static str,
+        source: TextureError,
+    },
     #[error(
-        "objects[{object}].material.texture: {path} is {width}x{height}, larger than this device's {max}x{max}"
+        "objects[{object}].material.{field}: {path} is {width}x{height}, larger than this device's {max}x{max}"
     )]
     TextureTooLarge {
         object: usize,
+        field: &'static str,
         path: String,
         width: u32,
         height: u32,
@@ -117,8 +123,9 @@ pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float
 
 /// A mesh's vertices as the scene shader and the shadow pass read them (`mesh::Vertex`).
 fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
-    const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+    const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+        0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4
+    ];
     wgpu::VertexBufferLayout {
         array_stride: size_of::<mesh::Vertex>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use wgpu::util::DeviceExt;
 
-use super::cache::{GpuMesh, TextureUse};
+use super::cache::{GpuMesh, Role, TextureUse};
 use super::pipelines::PipelineKey;
 use super::shadows::{self, ShadowMapDepths, ShadowMaps};
 use super::uniforms::{self, FrameUniform, ObjectUniform};
@@ -26,9 +26,10 @@ struct GpuPart {
     indices: std::ops::Range<u32>,
     uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    /// The texture bound in `bind_group` (the white placeholder for none), held so the cache
-    /// keeps it while this view draws it.
+    /// The texture and relief map bound in `bind_group` (the white and flat placeholders for
+    /// none), held so the cache keeps them while this view draws them.
     texture: Arc<wgpu::TextureView>,
+    relief: Arc<wgpu::TextureView>,
 }
 
 /// One view of a scene: its frame uniform (camera and light) and its objects' uniforms, drawn
@@ -209,12 +210,22 @@ impl Renderer {
             .enumerate()
         {
             for (part, material) in parts.iter().enumerate() {
+                let file = model
+                    .uses_file_material(part, object)
+                    .then(|| model.clone());
+                // Two a part: its colour texture and its relief map.
                 sources.push(TextureUse {
                     object: i,
                     source: material.texture(base_dir),
-                    file: model
-                        .uses_file_material(part, object)
-                        .then(|| model.clone()),
+                    role: Role::Colour,
+                    file: file.clone(),
+                });
+                let relief = material.relief.as_ref();
+                sources.push(TextureUse {
+                    object: i,
+                    source: relief.map(|r| r.source(base_dir)),
+                    role: relief.map_or(Role::Colour, |r| Role::of(r.kind)),
+                    file,
                 });
             }
         }
@@ -237,9 +248,16 @@ impl Renderer {
                     .next()
                     .flatten()
                     .unwrap_or_else(|| self.cache.white.clone());
+                let relief = textures
+                    .next()
+                    .flatten()
+                    .unwrap_or_else(|| self.cache.flat.clone());
                 // A texture replaced in the cache (opened again) is bound anew.
                 match old.next() {
-                    Some(mut kept) if Arc::ptr_eq(&kept.texture, &view) => {
+                    Some(mut kept)
+                        if Arc::ptr_eq(&kept.texture, &view)
+                            && Arc::ptr_eq(&kept.relief, &relief) =>
+                    {
                         self.cache.queue.write_buffer(
                             &kept.uniform,
                             0,
@@ -248,7 +266,9 @@ impl Renderer {
                         kept.indices = part.indices.clone();
                         gpu_parts.push(kept);
                     }
-                    _ => gpu_parts.push(self.new_part(&uniform, view, part.indices.clone())),
+                    _ => {
+                        gpu_parts.push(self.new_part(&uniform, view, relief, part.indices.clone()))
+                    }
                 }
             }
             let gpu = GpuObject {
@@ -271,6 +291,7 @@ impl Renderer {
         &mut self,
         uniform: &ObjectUniform,
         view: Arc<wgpu::TextureView>,
+        relief: Arc<wgpu::TextureView>,
         indices: std::ops::Range<u32>,
     ) -> GpuPart {
         let cache = &self.cache;
@@ -293,6 +314,10 @@ impl Renderer {
                     binding: 1,
                     resource: wgpu::BindingResource::TextureView(&view),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&relief),
+                },
             ],
         });
         self.bind_groups += 1;
@@ -301,6 +326,7 @@ impl Renderer {
             uniform: buffer,
             bind_group,
             texture: view,
+            relief,
         }
     }
 

@@ -71,11 +71,14 @@ pub struct ObjectUniform {
     /// reads padding here).
     pub alpha: f32,
     pub _pad: u32,
+    /// The relief map: (1 where there is one, its strength, its green's sign, −1 where the
+    /// object's transform mirrors: the bitangent turns over with it).
+    pub relief: Vec4,
 }
 
 const _: () = assert!(std::mem::size_of::<LightUniform>() == 96);
 const _: () = assert!(std::mem::size_of::<FrameUniform>() == 192 + 96 * MAX_LIGHTS);
-const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 240);
+const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 256);
 
 /// What part of the camera's view a render fills: all of it, or one tile of a larger image.
 ///
@@ -193,6 +196,15 @@ impl ObjectUniform {
             uv_scale: m.uv_scale,
             alpha: m.alpha(),
             _pad: 0,
+            relief: match &m.relief {
+                Some(relief) => Vec4::new(
+                    1.0,
+                    relief.strength,
+                    relief.y_sign(),
+                    world_from_object.determinant().signum(),
+                ),
+                None => Vec4::new(0.0, 0.0, 1.0, 1.0),
+            },
         }
     }
 }

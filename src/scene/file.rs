@@ -13,9 +13,10 @@ use super::object::{
 use super::validate::{positive, validate_light};
 use super::words::{describe_json, deserialize_in_words, without_location};
 use super::{
-    Camera, Checker, ColorSpace, DEFAULT_CREASE_DEG, DEFAULT_SHININESS, FROM_FILE, Light, Material,
-    MaterialOver, MeshFile, MeshNormals, NormalSource, Object, Preset, Scene, SceneError, Shading,
-    Shape, ShapeKind, Srgb, Srgba, Surface, ToneMapping, UV_ONCE,
+    Camera, Checker, ColorSpace, DEFAULT_BUMP_STRENGTH, DEFAULT_CREASE_DEG,
+    DEFAULT_NORMAL_STRENGTH, DEFAULT_SHININESS, FROM_FILE, Light, Material, MaterialOver, MeshFile,
+    MeshNormals, NormalSource, NormalY, Object, Preset, Relief, ReliefKind, Scene, SceneError,
+    Shading, Shape, ShapeKind, Srgb, Srgba, Surface, ToneMapping, UV_ONCE,
 };
 
 /// The folder a file's relative paths resolve against: the one it is in (`.` for a bare
@@ -415,6 +416,18 @@ struct MaterialFile {
     /// Written only where it is not [1, 1], so that files are what they were without it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     uv_scale: Option<[f32; 2]>,
+    /// A relief map: `normal_map` (with `normal_strength` and `normal_y`) or `bump_map` (with
+    /// `bump_strength`), written only where there is one, with its strength.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    normal_map: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    normal_strength: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    normal_y: Option<NormalY>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    bump_map: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    bump_strength: Option<f32>,
 }
 
 impl MaterialFile {
@@ -448,6 +461,47 @@ impl MaterialFile {
         material.shininess = self.shininess.unwrap_or(material.shininess);
         material.roughness = self.roughness.or(material.roughness);
         material.uv_scale = self.uv_scale.unwrap_or(material.uv_scale);
+        material.relief = match (self.normal_map, self.bump_map) {
+            (Some(_), Some(_)) => {
+                return Err(
+                    "a material has one relief map, `normal_map` or `bump_map`; this one has both"
+                        .into(),
+                );
+            }
+            (Some(map), None) => {
+                if self.bump_strength.is_some() {
+                    return Err("`bump_strength` goes with a `bump_map`; this material has a `normal_map` (its strength is `normal_strength`)".into());
+                }
+                Some(Relief {
+                    map,
+                    kind: ReliefKind::Normal(self.normal_y.unwrap_or_default()),
+                    strength: self.normal_strength.unwrap_or(DEFAULT_NORMAL_STRENGTH),
+                })
+            }
+            (None, Some(map)) => {
+                if self.normal_strength.is_some() || self.normal_y.is_some() {
+                    return Err("`normal_strength` and `normal_y` go with a `normal_map`; this material has a `bump_map` (its strength is `bump_strength`)".into());
+                }
+                Some(Relief {
+                    map,
+                    kind: ReliefKind::Bump,
+                    strength: self.bump_strength.unwrap_or(DEFAULT_BUMP_STRENGTH),
+                })
+            }
+            (None, None) => {
+                let stray = [
+                    ("normal_strength", self.normal_strength.is_some()),
+                    ("normal_y", self.normal_y.is_some()),
+                    ("bump_strength", self.bump_strength.is_some()),
+                ];
+                if let Some((name, _)) = stray.iter().find(|(_, set)| *set) {
+                    return Err(format!(
+                        "`{name}` needs a relief map: give the material a `normal_map` or a `bump_map` (a file or builtin:NAME)"
+                    ));
+                }
+                None
+            }
+        };
         Ok((material, self.shininess.is_some() || self.preset.is_some()))
     }
 }
@@ -463,6 +517,27 @@ impl From<Material> for MaterialFile {
             uv_scale: Some(material.uv_scale).filter(|&r| r != UV_ONCE),
             ..MaterialFile::default()
         };
+        // The strength is written with its map, so a sweep or a pane finds it to vary.
+        match material.relief {
+            Some(Relief {
+                map,
+                kind: ReliefKind::Normal(y),
+                strength,
+            }) => {
+                file.normal_map = Some(map);
+                file.normal_strength = Some(strength);
+                file.normal_y = Some(y);
+            }
+            Some(Relief {
+                map,
+                kind: ReliefKind::Bump,
+                strength,
+            }) => {
+                file.bump_map = Some(map);
+                file.bump_strength = Some(strength);
+            }
+            None => {}
+        }
         match material.surface {
             Surface::Color(c) => file.color = Some(c),
             Surface::Texture(t) => file.texture = Some(t),

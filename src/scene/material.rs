@@ -62,7 +62,122 @@ pub struct Material {
     pub roughness: Option<f32>,
     /// How many times a texture repeats across the surface along s and t (OpenGL's GL_REPEAT
     /// with the texture coordinates scaled). [1, 1]: once, as pictures made before it had.
+    /// The relief map repeats with it.
     pub uv_scale: [f32; 2],
+    /// A normal map or a bump map that bends the shading normal per pixel; None: the surface's
+    /// own normal, as every scene made before maps had.
+    pub relief: Option<Relief>,
+}
+
+/// A map that bends the shading normal N per pixel through the surface's tangent frame (T
+/// along s, B up the picture, N): normal mapping, the chapter after lighting.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Relief {
+    /// A PNG or JPEG path, relative to the scene file's folder, or `builtin:NAME`.
+    pub map: String,
+    pub kind: ReliefKind,
+    /// How far the map tilts N: `normal_strength` scales a normal map's tilt (0 flat, 1 as
+    /// drawn, [`NORMAL_STRENGTH_RANGE`]); `bump_strength` is how far white stands above black,
+    /// in texels of the map ([`BUMP_STRENGTH_RANGE`]).
+    pub strength: f32,
+}
+
+/// What a relief map's pixels hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ReliefKind {
+    /// RGB is the tangent-space normal (x along T, y along B, z along N), each channel 0..1
+    /// standing for −1..1; green points the way `NormalY` says.
+    Normal(NormalY),
+    /// Grey is a height (black low, white high); its slopes bend N.
+    Bump,
+}
+
+/// Which way a normal map's green channel points.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, strum::VariantArray,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalY {
+    /// Up the picture: OpenGL's and glTF's convention (Blender, three.js).
+    #[default]
+    Up,
+    /// Down the picture: DirectX's (Unreal, 3ds Max), its green flipped.
+    Down,
+}
+
+impl NormalY {
+    pub const ALL: &'static [NormalY] = <NormalY as strum::VariantArray>::VARIANTS;
+
+    pub const fn label(self) -> &'static str {
+        match self {
+            NormalY::Up => "Y up (OpenGL, glTF)",
+            NormalY::Down => "Y down (DirectX)",
+        }
+    }
+
+    /// +1 or −1: what the map's y is multiplied by.
+    pub const fn sign(self) -> f32 {
+        match self {
+            NormalY::Up => 1.0,
+            NormalY::Down => -1.0,
+        }
+    }
+}
+
+/// The range of `normal_strength` and its default.
+pub const NORMAL_STRENGTH_RANGE: std::ops::RangeInclusive<f32> = 0.0..=2.0;
+pub const DEFAULT_NORMAL_STRENGTH: f32 = 1.0;
+/// The range of `bump_strength` (texels white stands above black) and its default.
+pub const BUMP_STRENGTH_RANGE: std::ops::RangeInclusive<f32> = 0.0..=64.0;
+pub const DEFAULT_BUMP_STRENGTH: f32 = 4.0;
+
+impl Relief {
+    /// A normal map drawn as it is, green up.
+    pub fn normal(map: impl Into<String>) -> Relief {
+        Relief {
+            map: map.into(),
+            kind: ReliefKind::Normal(NormalY::Up),
+            strength: DEFAULT_NORMAL_STRENGTH,
+        }
+    }
+
+    /// A bump map at the default strength.
+    pub fn bump(map: impl Into<String>) -> Relief {
+        Relief {
+            map: map.into(),
+            kind: ReliefKind::Bump,
+            strength: DEFAULT_BUMP_STRENGTH,
+        }
+    }
+
+    /// Where its map is, relative paths resolved against `base_dir`.
+    pub fn source(&self, base_dir: &std::path::Path) -> super::TextureSource {
+        super::TextureSource::resolve(&self.map, base_dir)
+    }
+
+    /// The scene file's name of its map and of its strength.
+    pub const fn fields(&self) -> (&'static str, &'static str) {
+        match self.kind {
+            ReliefKind::Normal(_) => ("normal_map", "normal_strength"),
+            ReliefKind::Bump => ("bump_map", "bump_strength"),
+        }
+    }
+
+    /// The strength's range.
+    pub const fn strength_range(&self) -> std::ops::RangeInclusive<f32> {
+        match self.kind {
+            ReliefKind::Normal(_) => NORMAL_STRENGTH_RANGE,
+            ReliefKind::Bump => BUMP_STRENGTH_RANGE,
+        }
+    }
+
+    /// The green channel's sign (a bump map's slopes are made green up).
+    pub const fn y_sign(&self) -> f32 {
+        match self.kind {
+            ReliefKind::Normal(y) => y.sign(),
+            ReliefKind::Bump => 1.0,
+        }
+    }
 }
 
 /// Reflectances and a shininess set in place of others' (a mesh file's materials'): None keeps
@@ -140,6 +255,7 @@ impl Material {
             shininess: DEFAULT_SHININESS,
             roughness: None,
             uv_scale: UV_ONCE,
+            relief: None,
         }
     }
 
@@ -154,6 +270,7 @@ impl Material {
             shininess: p.shininess * 128.0,
             roughness: None,
             uv_scale: UV_ONCE,
+            relief: None,
         }
     }
 
@@ -163,13 +280,14 @@ impl Material {
             .unwrap_or_else(|| alpha_from_shininess(self.shininess))
     }
 
-    /// Ka, Kd, Ks and n set from the preset (the roughness from n); the surface (and its
-    /// repeat) kept.
+    /// Ka, Kd, Ks and n set from the preset (the roughness from n); the surface (its repeat
+    /// and its relief map) kept.
     pub fn apply(&mut self, preset: Preset) {
         let surface = std::mem::take(&mut self.surface);
         *self = Material {
             surface,
             uv_scale: self.uv_scale,
+            relief: self.relief.take(),
             ..Material::preset(preset)
         };
     }

@@ -38,8 +38,10 @@ pub use light::{
     MAX_SLOPE_BIAS, MIN_MAP_SIZE, POISSON16, Shadow, ShadowFilter,
 };
 pub use material::{
-    Checker, DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, MaterialOver,
-    Preset, PresetValues, ROUGHNESS_RANGE, Surface, UV_ONCE, alpha_from_shininess,
+    BUMP_STRENGTH_RANGE, Checker, DEFAULT_BUMP_STRENGTH, DEFAULT_NORMAL_STRENGTH,
+    DEFAULT_SHININESS, FROM_FILE, MAX_UV_SCALE, MIN_UV_SCALE, Material, MaterialOver,
+    NORMAL_STRENGTH_RANGE, NormalY, Preset, PresetValues, ROUGHNESS_RANGE, Relief, ReliefKind,
+    Surface, UV_ONCE, alpha_from_shininess,
 };
 pub use mode::{
     ColorSpace, EXPOSURE_EV_RANGE, NormalSource, Shading, ShadingGroup, ShadingInfo, Shows,

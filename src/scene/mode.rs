@@ -19,8 +19,11 @@ pub enum Shading {
     Flat,
     /// The surface colour alone.
     Unlit,
-    /// The world-space normal as a colour, N·0.5 + 0.5.
+    /// The world-space normal as a colour, N·0.5 + 0.5 (bent by a relief map where there is
+    /// one).
     Normals,
+    /// The world-space tangent T (along s) as a colour, T·0.5 + 0.5.
+    Tangents,
     Ambient,
     Diffuse,
     Specular,
@@ -123,6 +126,8 @@ pub enum Shows {
     Surface,
     /// The world-space normal as a colour, N·0.5 + 0.5 (not a colour: no colour handling).
     Normal,
+    /// The world-space tangent as a colour, T·0.5 + 0.5 (no colour handling either).
+    Tangent,
 }
 
 /// Everything the program says and does per shading mode, in one table.
@@ -151,7 +156,7 @@ impl Shading {
 
     /// The mode's row of the table; a new mode does not compile until it has one.
     pub const fn info(self) -> ShadingInfo {
-        use Shows::{Lighting, Normal, Surface};
+        use Shows::{Lighting, Normal, Surface, Tangent};
         const NONE: Option<SpecularModel> = None;
         const PHONG: Option<SpecularModel> = Some(SpecularModel::Phong);
         // (label, hover, gpu_index, specular, shows, per_vertex, face_normal)
@@ -203,10 +208,19 @@ impl Shading {
             ),
             Shading::Normals => (
                 "Normals",
-                "The world-space normal N as a colour, N·0.5 + 0.5",
+                "The world-space normal N as a colour, N·0.5 + 0.5 (bent by the relief map where there is one)",
                 5,
                 NONE,
                 Normal,
+                false,
+                false,
+            ),
+            Shading::Tangents => (
+                "Tangents",
+                "The world-space tangent T (along s, where a relief map's x points) as a colour, T·0.5 + 0.5",
+                12,
+                NONE,
+                Tangent,
                 false,
                 false,
             ),
@@ -274,6 +288,7 @@ impl Shading {
             | Shading::Flat
             | Shading::Unlit
             | Shading::Normals
+            | Shading::Tangents
             | Shading::Ambient
             | Shading::Diffuse
             | Shading::Specular => ShadingGroup::Course,

@@ -24,6 +24,12 @@ pub enum BuiltinTexture {
     Planks,
     /// A planet in equirectangular projection, for the sphere.
     Sphere,
+    /// A normal map of bricks in running bond, for a `normal_map`.
+    BricksNormal,
+    /// A normal map of 8 × 8 round bumps, for a `normal_map`.
+    BumpsNormal,
+    /// The same bumps as heights, for a `bump_map`.
+    BumpsHeight,
 }
 
 impl BuiltinTexture {

@@ -217,25 +217,7 @@ impl Object {
         let m = &self.material;
         match &m.surface {
             Surface::Color(_) => {}
-            Surface::Texture(path) => {
-                if path.trim().is_empty() {
-                    return Err(SceneError::invalid(
-                        format!("{at}.material.texture"),
-                        "must name a file or builtin:NAME, got \"\"",
-                    ));
-                }
-                if let Some(name) = path.strip_prefix("builtin:")
-                    && BuiltinTexture::named(name).is_none()
-                {
-                    return Err(SceneError::invalid(
-                        format!("{at}.material.texture"),
-                        format!(
-                            "no built-in texture \"{path}\" (there are {})",
-                            BuiltinTexture::names()
-                        ),
-                    ));
-                }
-            }
+            Surface::Texture(path) => texture_name(&format!("{at}.material.texture"), path)?,
             Surface::Checker(checker) => {
                 if checker.cells.contains(&0) {
                     return Err(SceneError::invalid(
@@ -243,6 +225,22 @@ impl Object {
                         format!("each count must be at least 1, got {:?}", checker.cells),
                     ));
                 }
+            }
+        }
+        if let Some(relief) = &m.relief {
+            let (map, strength) = relief.fields();
+            texture_name(&format!("{at}.material.{map}"), &relief.map)?;
+            let range = relief.strength_range();
+            if !range.contains(&relief.strength) {
+                return Err(SceneError::invalid(
+                    format!("{at}.material.{strength}"),
+                    format!(
+                        "must be between {} and {}, got {}",
+                        range.start(),
+                        range.end(),
+                        relief.strength
+                    ),
+                ));
             }
         }
         reflectances(&format!("{at}.material"), m.ambient, m.diffuse, m.specular)?;
@@ -278,6 +276,28 @@ impl Object {
         }
         Ok(())
     }
+}
+
+/// A texture's name at `at`: a path, or one of the built-in textures.
+fn texture_name(at: &str, path: &str) -> Result<(), SceneError> {
+    if path.trim().is_empty() {
+        return Err(SceneError::invalid(
+            at,
+            "must name a file or builtin:NAME, got \"\"",
+        ));
+    }
+    if let Some(name) = path.strip_prefix("builtin:")
+        && BuiltinTexture::named(name).is_none()
+    {
+        return Err(SceneError::invalid(
+            at,
+            format!(
+                "no built-in texture \"{path}\" (there are {})",
+                BuiltinTexture::names()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// A light's values, named under `at` ("lights[2]", or "light" for the old single light).

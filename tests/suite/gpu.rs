@@ -113,6 +113,8 @@ struct WorldMesh {
     positions: Vec<DVec3>,
     /// As the vertex shader makes them: inverse-transpose, then normalised.
     normals: Vec<Vec3>,
+    /// As the vertex shader turns them: with the object's transform, not normalised.
+    tangents: Vec<Vec3>,
     uvs: Vec<[f32; 2]>,
     indices: Vec<u32>,
     centre: DVec3,
@@ -150,6 +152,11 @@ fn world_meshes(scene: &Scene) -> Vec<WorldMesh> {
                             .transform_vector3(Vec3::from(v.normal))
                             .normalize()
                     })
+                    .collect(),
+                tangents: m
+                    .vertices
+                    .iter()
+                    .map(|v| world.transform_vector3(Vec3::from_slice(&v.tangent[..3])))
                     .collect(),
                 uvs: m.vertices.iter().map(|v| v.uv).collect(),
                 positions,
@@ -316,10 +323,18 @@ fn cpu_pixel(
         };
         shading::gouraud_fragment(output, &interpolated, surface)
     } else {
+        // The tangents mode's T: the interpolated tangent made perpendicular to N.
+        let t = interpolate(corners.map(|c| m.tangents[c]), w);
+        let t = t - normal * normal.dot(t);
         let fragment = Fragment {
             surface,
             normal,
             position,
+            tangent: if t.length_squared() < 1e-12 {
+                Vec3::ZERO
+            } else {
+                t.normalize()
+            },
         };
         shading::shade(scene.shading, output, &lighting, &k, eye, &fragment)
     };

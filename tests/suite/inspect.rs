@@ -56,7 +56,14 @@ fn compare(renderer: &mut Renderer, scene: &Scene) -> (usize, usize, u8) {
     for y in (1..SIZE[1] - 1).step_by(3) {
         for x in (1..SIZE[0] - 1).step_by(3) {
             let surface = surfaces.get_pixel(x, y).0;
-            let Some(i) = inspect::inspect(scene, &models, SIZE, [x, y], Some(surface)) else {
+            let Some(i) = inspect::inspect(
+                scene,
+                &models,
+                std::path::Path::new("."),
+                SIZE,
+                [x, y],
+                Some(surface),
+            ) else {
                 continue;
             };
             for v in [i.normal, i.view]
@@ -70,7 +77,7 @@ fn compare(renderer: &mut Renderer, scene: &Scene) -> (usize, usize, u8) {
                 Shading::Ambient => Some(i.ambient),
                 Shading::Diffuse => Some(i.diffuse),
                 Shading::Specular => Some(i.specular),
-                Shading::Unlit | Shading::Normals => None,
+                Shading::Unlit | Shading::Normals | Shading::Tangents => None,
                 _ => Some(i.ambient + i.diffuse + i.specular),
             };
             if let Some(shown) = shown {
@@ -228,7 +235,14 @@ fn a_shader_without_the_specular_term_draws_ambient_plus_diffuse() {
     for y in (1..SIZE[1] - 1).step_by(3) {
         for x in (1..SIZE[0] - 1).step_by(3) {
             let surface = Some(surfaces.get_pixel(x, y).0);
-            let Some(i) = inspect::inspect(&scene, &models, SIZE, [x, y], surface) else {
+            let Some(i) = inspect::inspect(
+                &scene,
+                &models,
+                std::path::Path::new("."),
+                SIZE,
+                [x, y],
+                surface,
+            ) else {
                 continue;
             };
             if i.at_edge {

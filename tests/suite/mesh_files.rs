@@ -323,6 +323,7 @@ fn a_meshs_mtl_material_matches_the_same_scene_material_pixel_for_pixel() {
         shininess: 27.9,
         roughness: None,
         uv_scale: lightbench::scene::UV_ONCE,
+        relief: None,
     };
     scene.objects = vec![cube];
     let from_scene = renderer

@@ -417,7 +417,14 @@ fn the_gpu_agrees_with_the_exact_shadow_on_the_course_scene() {
         for y in (0..size[1]).step_by(2) {
             for x in (0..size[0]).step_by(2) {
                 let surface = surfaces.get_pixel(x, y).0;
-                let Some(i) = inspect::inspect(&scene, &models, size, [x, y], Some(surface)) else {
+                let Some(i) = inspect::inspect(
+                    &scene,
+                    &models,
+                    std::path::Path::new("."),
+                    size,
+                    [x, y],
+                    Some(surface),
+                ) else {
                     continue;
                 };
                 if i.at_edge {
@@ -674,7 +681,14 @@ fn the_teapots_handle_shadows_its_body_as_the_exact_shadow_says() {
     let (mut compared, mut agree, mut shadowed) = (0usize, 0usize, 0usize);
     for y in (0..SIZE[1]).step_by(2) {
         for x in (0..SIZE[0]).step_by(2) {
-            let Some(i) = inspect::inspect(&scene, &models, SIZE, [x, y], None) else {
+            let Some(i) = inspect::inspect(
+                &scene,
+                &models,
+                std::path::Path::new("."),
+                SIZE,
+                [x, y],
+                None,
+            ) else {
                 continue;
             };
             if i.at_edge {

@@ -1728,6 +1728,7 @@ fn a_preset_from_the_menu_renders_as_the_cpu_formula_says() {
                 surface: glam::Vec3::ONE,
                 normal,
                 position: near + dir * hit.t,
+                tangent: glam::Vec3::ZERO,
             };
             let expected = lightbench::shading::shade(
                 scene.shading,

@@ -1,9 +1,10 @@
 //! A soup of triangles made into a model: degenerate triangles skipped, fitted if asked,
-//! normals the file's or computed (smooth with a crease angle, or flat), equal corners shared.
+//! normals the file's or computed (smooth with a crease angle, or flat), tangents the file's or
+//! MikkTSpace's, equal corners shared.
 
 use std::collections::HashMap;
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::soup::{Corner, Soup};
 use crate::mesh::{FileMaterial, Mesh, Model, Part, Vertex};
@@ -59,6 +60,7 @@ pub(super) fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, Stri
     }
 
     let normals = normals(&soup, options);
+    let tangents = super::tangents::corner_tangents(&soup.corners, &normals);
     let textured_without_uvs = soup
         .corners
         .chunks_exact(3)
@@ -87,7 +89,7 @@ pub(super) fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, Stri
         vertices: Vec::new(),
         indices: Vec::with_capacity(soup.corners.len()),
     };
-    let mut shared: HashMap<[u32; 8], u32> = HashMap::with_capacity(soup.corners.len() / 2);
+    let mut shared: HashMap<[u32; 12], u32> = HashMap::with_capacity(soup.corners.len() / 2);
     let mut parts: Vec<Part> = Vec::new();
     for &t in &order {
         let part = soup.parts[t as usize];
@@ -99,8 +101,9 @@ pub(super) fn assemble(mut soup: Soup, options: &MeshFile) -> Result<Model, Stri
                 position: corner.position.to_array(),
                 normal: (normals[i] + Vec3::ZERO).to_array(),
                 uv: corner.uv.unwrap_or(Vec2::ZERO).to_array(),
+                tangent: (tangents[i] + Vec4::ZERO).to_array(),
             };
-            let key: [u32; 8] = bytemuck::cast(vertex);
+            let key: [u32; 12] = bytemuck::cast(vertex);
             let index = *shared.entry(key).or_insert_with(|| {
                 mesh.vertices.push(vertex);
                 mesh.vertices.len() as u32 - 1

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::soup::{Corner, Soup, absolute, check_triangles};
 use crate::limits::MAX_MESH_FILE_BYTES;
@@ -318,6 +318,16 @@ pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, S
                 n.map(|n| normal_matrix.transform_vector3(Vec3::from(n)))
                     .collect()
             });
+            // A tangent turns with the position; a mirror turns its handedness over.
+            let handedness = if mirrored { -1.0 } else { 1.0 };
+            let tangents: Option<Vec<Vec4>> = reader.read_tangents().map(|t| {
+                t.map(|[x, y, z, w]| {
+                    world
+                        .transform_vector3(Vec3::new(x, y, z))
+                        .extend(w * handedness)
+                })
+                .collect()
+            });
             let uvs: Option<Vec<Vec2>> = reader
                 .read_tex_coords(0)
                 .map(|uv| uv.into_f32().map(Vec2::from).collect());
@@ -336,6 +346,7 @@ pub(super) fn read_gltf(bytes: &[u8], path: &Path, dir: &Path) -> Result<Soup, S
                             .and_then(|n| n.get(i).copied())
                             .unwrap_or(Vec3::ZERO),
                         uv: uvs.as_ref().and_then(|uv| uv.get(i).copied()),
+                        tangent: tangents.as_ref().and_then(|t| t.get(i).copied()),
                     })
                 });
                 if mirrored {

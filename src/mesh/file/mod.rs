@@ -14,6 +14,7 @@ mod assemble;
 mod gltf;
 mod obj;
 mod soup;
+mod tangents;
 
 use std::path::Path;
 

@@ -8,7 +8,10 @@ use glam::{Vec2, Vec3};
 use super::soup::{Corner, Soup, absolute, check_triangles};
 use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MTL_MATERIALS};
 use crate::mesh::FileMaterial;
-use crate::scene::{Srgb, Surface};
+use crate::scene::{
+    BUMP_STRENGTH_RANGE, DEFAULT_BUMP_STRENGTH, NORMAL_STRENGTH_RANGE, Relief, ReliefKind, Srgb,
+    Surface, TextureSource,
+};
 
 /// Counts the triangles of an OBJ's faces (a face of n corners makes n − 2) without parsing
 /// it, so a file over the limit is refused before its meshes are built.
@@ -142,6 +145,7 @@ pub(super) fn read_obj(bytes: &[u8], dir: &Path, progress: &dyn Fn(f32)) -> Resu
                 // OBJ's v runs up the image; the texture's rows run down.
                 uv: has_uvs
                     .then(|| Vec2::new(mesh.texcoords[2 * i], 1.0 - mesh.texcoords[2 * i + 1])),
+                tangent: None,
             })
         };
         for triangle in mesh.indices.chunks_exact(3) {
@@ -197,5 +201,63 @@ fn mtl_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> F
         diffuse,
         specular,
         shininess,
+        relief: mtl_relief(m, dir, warnings),
     }
+}
+
+/// An MTL material's relief map: `norm` is a normal map; `bump` (`map_Bump`) is a height map
+/// by the standard, but Blender and others write their normal maps there: a picture that
+/// looks like one (bluish, red and green about half) is taken as one. `-bm` is the strength.
+fn mtl_relief(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> Option<Relief> {
+    let (line, said_normal) = match m.unknown_param.get("norm") {
+        Some(norm) => (norm.as_str(), true),
+        None => (m.normal_texture.as_deref()?, false),
+    };
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let name = words.last()?;
+    let file = absolute(&dir.join(name.replace('\\', "/")));
+    if !file.is_file() {
+        warnings.push(format!(
+            "material {}: its relief map {} is not there; it is drawn without",
+            m.name,
+            file.display()
+        ));
+        return None;
+    }
+    let multiplier = words
+        .windows(2)
+        .find(|w| w[0] == "-bm")
+        .and_then(|w| w[1].parse::<f32>().ok())
+        .filter(|v| v.is_finite());
+    let normal = said_normal
+        || crate::assets::load_image(&TextureSource::File(file.clone()))
+            .is_ok_and(|image| looks_like_normal_map(&image));
+    let map = file.display().to_string();
+    Some(if normal {
+        Relief {
+            strength: multiplier
+                .unwrap_or(1.0)
+                .clamp(*NORMAL_STRENGTH_RANGE.start(), *NORMAL_STRENGTH_RANGE.end()),
+            ..Relief::normal(map)
+        }
+    } else {
+        Relief {
+            kind: ReliefKind::Bump,
+            strength: (multiplier.unwrap_or(1.0) * DEFAULT_BUMP_STRENGTH)
+                .clamp(*BUMP_STRENGTH_RANGE.start(), *BUMP_STRENGTH_RANGE.end()),
+            map,
+        }
+    })
+}
+
+/// Whether a picture holds normals: on average blue above 0.7, red and green within 0.1 of
+/// half (a height map is grey, or any colour but that).
+fn looks_like_normal_map(image: &image::DynamicImage) -> bool {
+    let small = image.thumbnail(64, 64).to_rgb8();
+    let count = small.pixels().len().max(1) as f32;
+    let mean = small.pixels().fold([0.0f32; 3], |sum, p| {
+        [0, 1, 2].map(|c| sum[c] + p.0[c] as f32 / 255.0)
+    });
+    let [r, g, b] = mean.map(|c| c / count);
+    b > 0.7 && (r - 0.5).abs() < 0.1 && (g - 0.5).abs() < 0.1
 }

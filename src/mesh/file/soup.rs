@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use crate::limits::{MAX_MESH_TRIANGLES, MESH_BYTES_PER_TRIANGLE};
 use crate::mesh::{FileImage, FileMaterial};
@@ -26,6 +26,8 @@ pub(super) struct Corner {
     /// Zero where the file gives none.
     pub(super) normal: Vec3,
     pub(super) uv: Option<Vec2>,
+    /// The file's tangent with its handedness (glTF's TANGENT), transformed as the position.
+    pub(super) tangent: Option<Vec4>,
 }
 
 impl Soup {
