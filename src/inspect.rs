@@ -95,6 +95,8 @@ pub struct Inspection {
     /// normals' source), "the triangle's face normal" (flat), "…, per corner" (Gouraud).
     pub normal_source: String,
     pub position: Vec3,
+    /// The texture coordinates (s, t) there, before the material's repeat.
+    pub uv: [f32; 2],
     /// Unit: the normal the lighting uses (bent by the relief map where there is one).
     pub normal: Vec3,
     /// Unit: the surface's own normal, before any relief map (where it is `normal`).
@@ -402,6 +404,7 @@ pub fn inspect(
         color_space: space,
         normal_source: normal_source(scene, object),
         position,
+        uv: [uv.x, uv.y],
         normal,
         surface_normal,
         tangent: frame.map(|(t, _)| t),

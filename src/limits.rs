@@ -55,11 +55,12 @@ pub const MAX_OBJECTS: usize = 1000;
 pub const MAX_MESH_TRIANGLES: u64 = 5_000_000;
 
 /// The memory reading a mesh file takes at its peak, per triangle (the file's text, the
-/// reader's tables, the corners and their normals, the mesh, its ray-cast tree, its copy for
-/// the GPU): measured 594 MB for an OBJ grid of a million triangles with smooth normals, 730 MB
-/// with flat ones (a vertex for every corner). The largest mesh takes about 3.8 GB; a file is
-/// refused before it is parsed where that would not fit in [`memory_left`].
-pub const MESH_BYTES_PER_TRIANGLE: u64 = 768;
+/// reader's tables, the corners with their normals and tangents, MikkTSpace's tables, the mesh,
+/// its ray-cast tree, its copy for the GPU): measured 820 MB for an OBJ grid of a million
+/// triangles with texture coordinates (614 MB without, where no tangents are made). The
+/// largest mesh takes about 4.5 GB; a file is refused before it is parsed where that would not
+/// fit in [`memory_left`].
+pub const MESH_BYTES_PER_TRIANGLE: u64 = 896;
 
 /// How many more bytes this process may take: the least of what its address-space limit
 /// leaves (`ulimit -v`) and what the system has available; None where neither is known.

@@ -11,7 +11,7 @@ use crate::mesh::Meshes;
 use crate::picture::Metadata;
 use crate::render::{GpuCache, RenderError, Role};
 use crate::scene::TextureSource;
-use crate::scene::{Camera, Scene, Surface};
+use crate::scene::{Camera, Relief, Scene, Surface};
 
 /// What an action did, for the status line: a message, or why it failed.
 pub type Outcome = Result<String, String>;
@@ -121,6 +121,49 @@ impl Document {
         self.scene.objects[index].material.surface =
             Surface::Texture(absolute.display().to_string());
         Ok(format!("Texture {} ({width}x{height})", path.display()))
+    }
+
+    /// Gives object `index` the normal map (`bump` false) or bump map at `path`, if it loads;
+    /// the strength and green's convention it had are kept where the kind is the same. A map
+    /// that does not load changes nothing.
+    pub fn set_relief(
+        &mut self,
+        index: usize,
+        path: &Path,
+        bump: bool,
+        gpu: Option<&Arc<GpuCache>>,
+    ) -> Outcome {
+        if index >= self.scene.objects.len() {
+            return Err(format!("There is no object {}", index + 1));
+        }
+        let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
+        let map = absolute.display().to_string();
+        let new = if bump {
+            Relief::bump(map)
+        } else {
+            Relief::normal(map)
+        };
+        let relief = match &self.scene.objects[index].material.relief {
+            Some(old) if Role::of(old.kind) == Role::of(new.kind) => Relief {
+                map: new.map,
+                ..old.clone()
+            },
+            _ => new,
+        };
+        let role = Role::of(relief.kind);
+        let loaded = load_texture(index, &TextureSource::File(absolute), role, gpu);
+        let (width, height) = match loaded {
+            Ok(size) => size,
+            Err(e) => {
+                return Err(match e {
+                    RenderError::Texture { source, .. } => source.to_string(),
+                    other => other.to_string(),
+                });
+            }
+        };
+        let what = if bump { "Bump map" } else { "Normal map" };
+        self.scene.objects[index].material.relief = Some(relief);
+        Ok(format!("{what} {} ({width}x{height})", path.display()))
     }
 
     /// Takes back the last edit; what it changed, if there was one.

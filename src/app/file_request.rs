@@ -6,10 +6,22 @@
 #[derive(Clone, Debug, PartialEq)]
 pub enum FileRequest {
     OpenScene,
-    SaveScene { suggested: String },
-    LoadTexture { object: usize },
+    SaveScene {
+        suggested: String,
+    },
+    LoadTexture {
+        object: usize,
+    },
+    /// A normal map (`bump` false) or a bump map for the object.
+    LoadRelief {
+        object: usize,
+        bump: bool,
+    },
     AddMesh,
-    SaveCapture { shot: usize, suggested: String },
+    SaveCapture {
+        shot: usize,
+        suggested: String,
+    },
     SaveAllCaptures,
     ShaderFolder,
 }
@@ -88,7 +100,7 @@ impl FileRequest {
     pub fn kind(&self) -> FileKind {
         match self {
             FileRequest::OpenScene | FileRequest::SaveScene { .. } => FileKind::Scene,
-            FileRequest::LoadTexture { .. } => FileKind::Texture,
+            FileRequest::LoadTexture { .. } | FileRequest::LoadRelief { .. } => FileKind::Texture,
             FileRequest::AddMesh => FileKind::Mesh,
             FileRequest::SaveCapture { .. } | FileRequest::SaveAllCaptures => FileKind::Picture,
             FileRequest::ShaderFolder => FileKind::ShaderFolder,
@@ -102,6 +114,12 @@ impl FileRequest {
                 ("Save scene", Pick::Save, SCENE_FILES, Some(suggested))
             }
             FileRequest::LoadTexture { .. } => ("Load texture", Pick::Open, IMAGES, None),
+            FileRequest::LoadRelief { bump: false, .. } => {
+                ("Load normal map", Pick::Open, IMAGES, None)
+            }
+            FileRequest::LoadRelief { bump: true, .. } => {
+                ("Load bump map", Pick::Open, IMAGES, None)
+            }
             FileRequest::AddMesh => ("Add mesh", Pick::Open, MESHES, None),
             FileRequest::SaveCapture { suggested, .. } => {
                 ("Save capture", Pick::Save, CAPTURES, Some(suggested))

@@ -219,6 +219,7 @@ impl Workbench {
             FileRequest::OpenScene => self.open_scene(&path),
             FileRequest::SaveScene { .. } => self.save_scene(&path),
             FileRequest::LoadTexture { object } => self.set_texture(object, &path),
+            FileRequest::LoadRelief { object, bump } => self.set_relief(object, &path, bump),
             FileRequest::AddMesh => self.add_mesh(&path),
             FileRequest::SaveCapture { shot, .. } => {
                 let ctx = self.ctx.clone();

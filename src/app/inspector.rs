@@ -311,6 +311,14 @@ impl Inspector {
                 });
             };
             add(format!("N{n}"), Color32::WHITE, i.normal);
+            // The relief map's frame: the surface's own N beside the bent one, T and B.
+            if i.relief.is_some() {
+                add(format!("Ns{n}"), Color32::GRAY, i.surface_normal);
+            }
+            if let (Some(t), Some(b), Some(_)) = (i.tangent, i.bitangent, &i.relief) {
+                add(format!("T{n}"), Color32::from_rgb(240, 110, 110), t);
+                add(format!("B{n}"), Color32::from_rgb(110, 150, 250), b);
+            }
             add(format!("V{n}"), Color32::from_rgb(120, 220, 120), i.view);
             for light in &i.lights {
                 // Shown as the image shows colours: stored (sRGB-encoded in linear).

@@ -192,6 +192,9 @@ impl Workbench {
                     Some(PanelAction::Select(i)) => {
                         self.view.selected = (i < self.document.scene.objects.len()).then_some(i)
                     }
+                    Some(PanelAction::LoadRelief { object, bump }) => {
+                        self.ask_for_file(FileRequest::LoadRelief { object, bump })
+                    }
                     Some(PanelAction::LoadTexture(i)) => {
                         self.ask_for_file(FileRequest::LoadTexture { object: i })
                     }

@@ -387,6 +387,14 @@ impl Workbench {
         self.report(outcome);
     }
 
+    /// Gives object `index` the normal map (or bump map) at `path`, if it loads.
+    pub fn set_relief(&mut self, index: usize, path: &std::path::Path, bump: bool) {
+        let outcome = self
+            .document
+            .set_relief(index, path, bump, self.gpu.as_ref());
+        self.report(outcome);
+    }
+
     /// Takes back the last edit, and says what it was.
     pub fn undo(&mut self) {
         if let Some(what) = self.document.undo() {

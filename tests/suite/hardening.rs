@@ -1543,11 +1543,11 @@ fn meshes_too_big_for_the_memory_left_are_refused_with_the_numbers() {
         &out,
         &[
             "objects[0].path",
-            "it has 2000000 triangles, which take about 1.5 GB to read, and this process may take",
+            "it has 2000000 triangles, which take about 1.8 GB to read, and this process may take",
         ],
     );
-    // Two objects at the largest tessellation under a 2 GiB cap: the GPU's memory (on a CPU
-    // rasteriser, the process's) runs out for the second.
+    // Two objects at the largest tessellation under a 2.4 GiB cap: the GPU's memory (on a CPU
+    // rasteriser, the process's) runs out for the second (48-byte vertices, with tangents).
     std::fs::write(
         dir.path().join("two.json"),
         r#"{"objects": [{"kind": "sphere", "segments": [2048, 2048]},
@@ -1555,7 +1555,7 @@ fn meshes_too_big_for_the_memory_left_are_refused_with_the_numbers() {
     )
     .unwrap();
     let out = lightbench_capped(
-        2 << 20,
+        2_490_368,
         &[
             "render", "--scene", "two.json", "--size", "32x24", "--out", "t.png",
         ],
@@ -1563,7 +1563,7 @@ fn meshes_too_big_for_the_memory_left_are_refused_with_the_numbers() {
     );
     assert_error(
         &out,
-        &["the GPU has no memory for objects[1]'s mesh (225 MiB)"],
+        &["the GPU has no memory for objects[1]'s mesh (289 MiB)"],
     );
     assert!(!dir.path().join("t.png").exists());
 }

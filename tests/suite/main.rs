@@ -23,6 +23,7 @@ mod meshes;
 mod pixels_unchanged;
 mod properties;
 mod quality;
+mod relief;
 mod scene_file;
 mod shadows;
 mod sweep;

@@ -483,6 +483,49 @@ fn a_broken_texture_is_refused_with_a_message() {
     );
 }
 
+/// The Material panel's relief map: a built-in one at a click, drawn as `lightbench render`
+/// draws it; a broken file refused with a message, the map there kept; undo takes it away.
+#[test]
+fn a_normal_map_from_the_panel_is_drawn_and_a_broken_one_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let corrupt = dir.path().join("corrupt.png");
+    std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\nnope").unwrap();
+    let dialogs = Scripted::default();
+    let mut harness = workbench(dialogs.clone());
+    scroll_and_click(&mut harness, "Sphere 2");
+    harness.run();
+    scroll_and_click(&mut harness, "normal map");
+    harness.run();
+    let relief = harness.state().scene().objects[1].material.relief.clone();
+    assert_eq!(
+        relief,
+        Some(lightbench::scene::Relief::normal("builtin:bumps_normal"))
+    );
+    let image = viewport_image(&mut harness);
+    assert_viewport_is_render(&harness, &image, "the bumped sphere");
+    let without = reference_render(&Scene::default(), image.width(), image.height());
+    assert!(max_difference(&image, &without) > 20, "the bumps show");
+
+    dialogs.answer(Some(corrupt));
+    scroll_and_click(&mut harness, "Load map…");
+    harness.run();
+    assert_eq!(*dialogs.asked.lock().unwrap(), ["Load normal map"]);
+    let status = harness.state().status().cloned().unwrap();
+    assert!(
+        status.is_error && status.text.contains("corrupt.png"),
+        "{status:?}"
+    );
+    assert_eq!(
+        harness.state().scene().objects[1].material.relief,
+        relief,
+        "the map there is kept"
+    );
+
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().scene().objects[1].material.relief, None);
+}
+
 #[test]
 fn a_resize_reallocates_the_target_once() {
     let mut harness = workbench(Scripted::default());

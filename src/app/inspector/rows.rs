@@ -25,8 +25,22 @@ pub fn rows(i: &Inspection) -> Vec<(String, String)> {
         ("Material".into(), i.material.clone()),
         ("Pixel".into(), format!("{}, {}", i.pixel[0], i.pixel[1])),
         ("Position".into(), vector(i.position)),
+        ("s, t".into(), format!("{:.4}, {:.4}", i.uv[0], i.uv[1])),
         ("N".into(), vector(i.normal)),
         ("N is".into(), i.normal_source.clone()),
+    ];
+    // With a relief map: the surface's own N, the map, and the frame it bends N through.
+    if let Some(relief) = &i.relief {
+        rows.push(("N bent by".into(), relief.clone()));
+        rows.push(("Surface N".into(), vector(i.surface_normal)));
+    }
+    if let (Some(t), Some(b)) = (i.tangent, i.bitangent)
+        && (i.relief.is_some() || i.shading == crate::scene::Shading::Tangents)
+    {
+        rows.push(("T".into(), vector(t)));
+        rows.push(("B".into(), vector(b)));
+    }
+    rows.extend([
         ("V".into(), vector(i.view)),
         (
             "C".into(),
@@ -40,7 +54,7 @@ pub fn rows(i: &Inspection) -> Vec<(String, String)> {
                 }
             ),
         ),
-    ];
+    ]);
     for light in &i.lights {
         let name = format!("Light {}", light.light + 1);
         let m = light.mirror_name;

@@ -6,7 +6,11 @@ use super::PanelAction;
 use super::widgets::{
     Hint, colour, exponent_row, number, preset_swatch, reflectance_values, roughness_slider,
 };
-use crate::scene::{Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, Preset, Scene, Shape, Surface};
+use crate::render::Role;
+use crate::scene::{
+    BuiltinTexture, Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, NormalY, Preset, Relief,
+    ReliefKind, Scene, Shape, Surface,
+};
 
 /// With no object selected: the shininess of every object at once (the course's one exponent).
 fn every_object_ui(ui: &mut Ui, scene: &mut Scene, per_pane: bool) {
@@ -99,23 +103,7 @@ pub fn material_ui(
                     action = Some(PanelAction::LoadTexture(index));
                 }
             });
-            ui.horizontal(|ui| {
-                let hover =
-                    "How many times the texture repeats across the surface along s and t (1: once)";
-                ui.label("Repeat").hint(ui, hover);
-                for (axis, repeat) in ["s", "t"]
-                    .into_iter()
-                    .zip(object.material.uv_scale.iter_mut())
-                {
-                    number(ui, repeat, 2, |r| {
-                        DragValue::new(r)
-                            .speed(0.05)
-                            .range(MIN_UV_SCALE..=MAX_UV_SCALE)
-                            .prefix(format!("{axis} "))
-                    })
-                    .hint(ui, format!("{hover} ({axis})"));
-                }
-            });
+            repeat_row(ui, &mut object.material.uv_scale);
         }
         Surface::Checker(checker) => {
             colour(
@@ -140,6 +128,9 @@ pub fn material_ui(
                 );
             });
         }
+    }
+    if let Some(relief) = relief_ui(ui, index, &mut object.material) {
+        action = Some(relief);
     }
     let m = &mut object.material;
     ui.horizontal(|ui| {
@@ -210,6 +201,139 @@ pub fn material_ui(
         "Compare mode: each pane has its own exponent for this object (Compare panel)",
     );
     roughness_row(ui, m);
+    action
+}
+
+/// How many times the texture (and the relief map) repeats along s and t.
+fn repeat_row(ui: &mut Ui, uv_scale: &mut [f32; 2]) {
+    ui.horizontal(|ui| {
+        let hover = "How many times the texture and the relief map repeat across the surface along s and t (1: once)";
+        ui.label("Repeat").hint(ui, hover);
+        for (axis, repeat) in ["s", "t"].into_iter().zip(uv_scale.iter_mut()) {
+            number(ui, repeat, 2, |r| {
+                DragValue::new(r)
+                    .speed(0.05)
+                    .range(MIN_UV_SCALE..=MAX_UV_SCALE)
+                    .prefix(format!("{axis} "))
+            })
+            .hint(ui, format!("{hover} ({axis})"));
+        }
+    });
+}
+
+/// The relief map: none, a normal map or a bump map (a built-in one or a file), its strength
+/// and, for a normal map, which way its green points.
+fn relief_ui(ui: &mut Ui, index: usize, m: &mut Material) -> Option<PanelAction> {
+    let mut action = None;
+    ui.horizontal(|ui| {
+        ui.label("Relief").hint(
+            ui,
+            "A map that bends the normal N per pixel through the surface's tangent frame (T along s, B up the texture): a normal map, or a bump map of heights",
+        );
+        let current = m.relief.as_ref().map(|r| Role::of(r.kind));
+        if ui.selectable_label(current.is_none(), "none").clicked() {
+            m.relief = None;
+        }
+        for (role, label, builtin, hover) in [
+            (
+                Role::Normals,
+                "normal map",
+                "builtin:bumps_normal",
+                "RGB holds the tangent-space normal",
+            ),
+            (
+                Role::Heights,
+                "bump map",
+                "builtin:bumps_height",
+                "Grey holds a height; its slopes bend N",
+            ),
+        ] {
+            if ui
+                .selectable_label(current == Some(role), label)
+                .hint(ui, hover)
+                .clicked()
+                && current != Some(role)
+            {
+                m.relief = Some(match role {
+                    Role::Heights => Relief::bump(builtin),
+                    Role::Normals | Role::Colour => Relief::normal(builtin),
+                });
+            }
+        }
+    });
+    let Some(relief) = &mut m.relief else {
+        return None;
+    };
+    let bump = relief.kind == ReliefKind::Bump;
+    ui.horizontal(|ui| {
+        let label = ui.label(if bump { "Bump map" } else { "Normal map" });
+        egui::ComboBox::from_id_salt("relief map")
+            .selected_text(relief.map.as_str())
+            .show_ui(ui, |ui| {
+                for texture in BuiltinTexture::ALL {
+                    let name = format!("builtin:{}", texture.name());
+                    if ui
+                        .selectable_label(relief.map == name, name.as_str())
+                        .clicked()
+                    {
+                        relief.map = name;
+                    }
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if ui
+            .button("Load map…")
+            .hint(ui, "A PNG or JPEG (16-bit PNGs keep their precision)")
+            .clicked()
+        {
+            action = Some(PanelAction::LoadRelief {
+                object: index,
+                bump,
+            });
+        }
+    });
+    ui.horizontal(|ui| {
+        let (label, hover) = if bump {
+            (
+                "Bump strength",
+                "How high white stands above black, in texels of the map",
+            )
+        } else {
+            (
+                "Normal strength",
+                "How far the map tilts N: 0 flat, 1 as the map has it, 2 twice",
+            )
+        };
+        let label = ui.label(label).hint(ui, hover);
+        let range = relief.strength_range();
+        ui.add(egui::Slider::new(&mut relief.strength, range))
+            .labelled_by(label.id);
+    });
+    // With a texture, its Repeat row is above.
+    if !matches!(m.surface, Surface::Texture(_)) {
+        repeat_row(ui, &mut m.uv_scale);
+    }
+    let Some(relief) = &mut m.relief else {
+        return action;
+    };
+    if let ReliefKind::Normal(y) = &mut relief.kind {
+        ui.horizontal(|ui| {
+            let label = ui.label("Green").hint(
+                ui,
+                "Which way the map's green channel points: up (OpenGL, glTF, Blender) or down (DirectX, Unreal)",
+            );
+            egui::ComboBox::from_id_salt("normal y")
+                .selected_text(y.label())
+                .show_ui(ui, |ui| {
+                    for &choice in NormalY::ALL {
+                        ui.selectable_value(y, choice, choice.label());
+                    }
+                })
+                .response
+                .labelled_by(label.id);
+        });
+    }
     action
 }
 

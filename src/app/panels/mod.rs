@@ -24,6 +24,11 @@ pub use shadows::shadows_ui;
 pub enum PanelAction {
     /// Pick a texture file for this object.
     LoadTexture(usize),
+    /// A normal map (or a bump map) from a file for the object.
+    LoadRelief {
+        object: usize,
+        bump: bool,
+    },
     /// Pick a mesh file (OBJ, glTF) to add.
     AddMesh,
     Select(usize),

@@ -7,7 +7,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use super::soup::{Corner, Soup, absolute, check_triangles};
 use crate::limits::MAX_MESH_FILE_BYTES;
 use crate::mesh::FileMaterial;
-use crate::scene::{Srgb, Surface, TextureSource};
+use crate::scene::{NORMAL_STRENGTH_RANGE, Relief, Srgb, Surface, TextureSource};
 
 /// The bytes of a data: URI (base64 only), or None if `uri` is not one.
 fn data_uri(uri: &str) -> Option<Result<Vec<u8>, String>> {
@@ -247,6 +247,15 @@ fn check_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>]) -> Resu
                 let types = [DataType::F32, DataType::U8, DataType::U16];
                 check_accessor(&accessor, "TEXCOORD_0", buffers, Dimensions::Vec2, &types)?;
             }
+            gltf::Semantic::Tangents => {
+                check_accessor(
+                    &accessor,
+                    "TANGENT",
+                    buffers,
+                    Dimensions::Vec4,
+                    &[DataType::F32],
+                )?;
+            }
             _ => {}
         }
     }
@@ -376,35 +385,47 @@ fn gltf_material(material: &gltf::Material<'_>, path: &Path, dir: &Path) -> File
     let pbr = material.pbr_metallic_roughness();
     let [r, g, b, _] = pbr.base_color_factor();
     let factor = Vec3::new(r, g, b);
-    let texture = pbr.base_color_texture().map(|info| {
-        let image = info.texture().source();
-        let spec = match image.source() {
-            gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
-                absolute(&uri_file(dir, uri)).display().to_string()
-            }
-            _ => TextureSource::Embedded {
-                file: absolute(path),
-                image: image.index(),
-            }
-            .to_string(),
-        };
-        Surface::Texture(spec)
+    // An image's name as a texture: its file, or the image inside this one.
+    let image_spec = |image: gltf::Image<'_>| match image.source() {
+        gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+            absolute(&uri_file(dir, uri)).display().to_string()
+        }
+        _ => TextureSource::Embedded {
+            file: absolute(path),
+            image: image.index(),
+        }
+        .to_string(),
+    };
+    let texture = pbr
+        .base_color_texture()
+        .map(|info| Surface::Texture(image_spec(info.texture().source())));
+    // glTF's normal maps are green up (OpenGL's); its scale is the strength.
+    let relief = material.normal_texture().map(|normal| Relief {
+        strength: Some(normal.scale())
+            .filter(|s| s.is_finite())
+            .map_or(1.0, |s| {
+                s.clamp(*NORMAL_STRENGTH_RANGE.start(), *NORMAL_STRENGTH_RANGE.end())
+            }),
+        ..Relief::normal(image_spec(normal.texture().source()))
     });
+    let name = material.name().unwrap_or_default().to_string();
     match texture {
         // The factor scales the texture: as Ka and Kd, since the texture is the colour C.
         Some(surface) => FileMaterial {
-            name: material.name().unwrap_or_default().to_string(),
+            name,
             surface: Some(surface),
             ambient: Some(factor),
             diffuse: Some(factor),
+            relief,
             ..FileMaterial::default()
         },
         // The factor is linear; a colour is stored as sRGB.
         None => FileMaterial {
-            name: material.name().unwrap_or_default().to_string(),
+            name,
             surface: Some(Surface::Color(Srgb::from_linear(factor.to_array()))),
             ambient: Some(Vec3::ONE),
             diffuse: Some(Vec3::ONE),
+            relief,
             ..FileMaterial::default()
         },
     }
