@@ -126,6 +126,19 @@ fn main() {
             4,
             false,
         ),
+        variant(
+            "a normal map on every object (builtin:bumps_normal)",
+            {
+                let mut mapped = scene.clone();
+                for object in &mut mapped.objects {
+                    object.material.relief =
+                        Some(lightbench::scene::Relief::normal("builtin:bumps_normal"));
+                }
+                mapped
+            },
+            4,
+            false,
+        ),
         variant("no light on", lights(0), 4, false),
         variant("8 lights", lights(8), 4, false),
         variant(

@@ -40,6 +40,9 @@ const RADIANCE_MAX: f32 = 65504.0;
 override SHADOW_TAPS: u32 = 0u;
 // True for the diagnostic view (`shadow_diagnostic`): the lit modes show what the maps do.
 override SHADOW_DIAGNOSIS: bool = false;
+// True where some part drawn has a relief map: without one the shader reads none at all (on
+// a CPU rasteriser the code alone, never run, cost a fifth of the course's frame).
+override RELIEF: bool = false;
 
 const LIGHT_POINT: u32 = 0u;
 const LIGHT_DIRECTIONAL: u32 = 1u;
@@ -773,7 +776,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // The normal the lighting uses: the surface's, bent by the relief map where there is one
     // (Gouraud lights per vertex, where no map is read).
     var n = g;
-    if object.relief.x != 0.0 && frame.mode != MODE_GOURAUD {
+    if RELIEF && object.relief.x != 0.0 && frame.mode != MODE_GOURAUD {
         n = relief_normal(g, in.tangent, in.uv);
     }
     if frame.mode == MODE_NORMALS {

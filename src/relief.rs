@@ -46,6 +46,9 @@ impl ReliefMap {
     /// `image` read as `kind` says: a normal map's channels as signed values (16-bit images
     /// keep their precision), or a bump map's heights made into normals.
     pub fn new(image: &DynamicImage, kind: ReliefKind) -> ReliefMap {
+        if image.width() == 0 || image.height() == 0 {
+            return ReliefMap::flat();
+        }
         match kind {
             ReliefKind::Normal(_) => ReliefMap::from_normals(image),
             ReliefKind::Bump => ReliefMap::from_heights(image),

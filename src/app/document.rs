@@ -9,9 +9,9 @@ use super::history::History;
 use crate::compare::Compare;
 use crate::mesh::Meshes;
 use crate::picture::Metadata;
-use crate::render::{GpuCache, RenderError, Role};
+use crate::render::{GpuCache, RenderError};
 use crate::scene::TextureSource;
-use crate::scene::{Camera, Relief, Scene, Surface};
+use crate::scene::{Camera, Relief, Role, Scene, Surface};
 
 /// What an action did, for the status line: a message, or why it failed.
 pub type Outcome = Result<String, String>;
@@ -144,13 +144,13 @@ impl Document {
             Relief::normal(map)
         };
         let relief = match &self.scene.objects[index].material.relief {
-            Some(old) if Role::of(old.kind) == Role::of(new.kind) => Relief {
+            Some(old) if old.kind.role() == new.kind.role() => Relief {
                 map: new.map,
                 ..old.clone()
             },
             _ => new,
         };
-        let role = Role::of(relief.kind);
+        let role = relief.kind.role();
         let loaded = load_texture(index, &TextureSource::File(absolute), role, gpu);
         let (width, height) = match loaded {
             Ok(size) => size,
@@ -314,7 +314,7 @@ impl Opened {
                     .material
                     .relief
                     .as_ref()
-                    .map(|r| (i, r.source(&dir), Role::of(r.kind)));
+                    .map(|r| (i, r.source(&dir), r.kind.role()));
                 colour.into_iter().chain(relief)
             })
     }

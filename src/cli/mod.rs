@@ -133,7 +133,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                         })?;
                     }
                     if let Some(relief) = &o.material.relief {
-                        let role = crate::render::Role::of(relief.kind);
+                        let role = relief.kind.role();
                         crate::render::decode(&relief.source(&folder_of(path)), role, None)
                             .map_err(|source| RenderError::Texture {
                                 object,

@@ -73,11 +73,21 @@ pub fn asks(metadata: &Metadata, picture: &Path) -> Asks {
             ) => Some((named.clone(), file)),
             _ => None,
         };
+        let relief = object
+            .material
+            .relief
+            .as_ref()
+            .and_then(|r| match r.source(&dir) {
+                TextureSource::File(file) | TextureSource::Embedded { file, .. } => {
+                    Some((r.map.clone(), file))
+                }
+                TextureSource::Builtin(_) => None,
+            });
         let mesh = match &object.shape {
             Shape::Mesh(mesh) => Some((mesh.path.clone(), dir.join(&mesh.path))),
             _ => None,
         };
-        for (named, file) in texture.into_iter().chain(mesh) {
+        for (named, file) in texture.into_iter().chain(relief).chain(mesh) {
             if !inside(&dir, &file) && !outside.contains(&named) {
                 outside.push(named);
             }

@@ -13,7 +13,7 @@ use super::{RenderError, ResourceCounts, guarded, interface, shaders};
 use crate::assets::TextureError;
 use crate::mesh::{self, MeshKey, Model};
 use crate::relief::ReliefMap;
-use crate::scene::{NormalSource, Object, ReliefKind, Scene, TextureSource};
+use crate::scene::{NormalSource, Object, ReliefKind, Role, Scene, TextureSource};
 
 pub(super) struct GpuMesh {
     pub(super) vertices: wgpu::Buffer,
@@ -35,33 +35,6 @@ struct Shared {
     meshes: HashMap<MeshKey, Arc<GpuMesh>>,
     textures: HashMap<(TextureSource, Role), CachedTexture>,
     counts: ResourceCounts,
-}
-
-/// What a picture is read as: the surface colour C, or a relief map's normals or heights (the
-/// same file read two ways is two textures).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Role {
-    Colour,
-    Normals,
-    Heights,
-}
-
-impl Role {
-    pub fn of(kind: ReliefKind) -> Role {
-        match kind {
-            ReliefKind::Normal(_) => Role::Normals,
-            ReliefKind::Bump => Role::Heights,
-        }
-    }
-
-    /// The material's field that names it.
-    pub fn field(self) -> &'static str {
-        match self {
-            Role::Colour => "texture",
-            Role::Normals => "normal_map",
-            Role::Heights => "bump_map",
-        }
-    }
 }
 
 /// A texture a view draws: the object it is for, where it lives, what it is read as, and the
@@ -128,7 +101,7 @@ pub fn relief_map(
     kind: ReliefKind,
     file: Option<&Model>,
 ) -> Result<Arc<ReliefMap>, TextureError> {
-    let key = (source.clone(), Role::of(kind));
+    let key = (source.clone(), kind.role());
     let modified = match source {
         TextureSource::File(path) | TextureSource::Embedded { file: path, .. } => {
             std::fs::metadata(path).and_then(|m| m.modified()).ok()
@@ -361,8 +334,9 @@ impl GpuCache {
     /// Makes the pipelines for `msaa` samples and `scene`'s lights now, rather than at the
     /// first render.
     pub fn warm_up(&self, msaa: u32, scene: &Scene) {
+        let relief = scene.objects.iter().any(|o| o.material.relief.is_some());
         self.pipelines
-            .get(PipelineKey::of(scene, msaa, super::Pixels::Display));
+            .get(PipelineKey::of(scene, msaa, super::Pixels::Display, relief));
     }
 
     /// Whether the texture of `source` read as `role` is on the device already.

@@ -23,7 +23,8 @@ pub const LIGHT_COUNT: &str = "LIGHT_COUNT";
 pub const RADIANCE: &str = "RADIANCE";
 pub const SHADOW_TAPS: &str = "SHADOW_TAPS";
 pub const SHADOW_DIAGNOSIS: &str = "SHADOW_DIAGNOSIS";
-pub const OPTIONAL_CONSTANTS: [&str; 3] = [RADIANCE, SHADOW_TAPS, SHADOW_DIAGNOSIS];
+pub const RELIEF: &str = "RELIEF";
+pub const OPTIONAL_CONSTANTS: [&str; 4] = [RADIANCE, SHADOW_TAPS, SHADOW_DIAGNOSIS, RELIEF];
 
 /// The most bytes of private and function variables a shader may hold per invocation: a CPU
 /// rasteriser keeps them for every pixel it shades at once (a 64 MiB private array crashed
@@ -220,6 +221,8 @@ pub struct Variant {
     pub radiance: bool,
     pub shadow_taps: u32,
     pub diagnosis: bool,
+    /// Whether some part drawn has a relief map.
+    pub relief: bool,
 }
 
 impl Variant {
@@ -231,6 +234,7 @@ impl Variant {
             (RADIANCE, flag(self.radiance)),
             (SHADOW_TAPS, f64::from(self.shadow_taps)),
             (SHADOW_DIAGNOSIS, flag(self.diagnosis)),
+            (RELIEF, flag(self.relief)),
         ];
         std::iter::once((LIGHT_COUNT, f64::from(self.lights)))
             .chain(
@@ -256,7 +260,8 @@ impl Variant {
 
     /// Every value each constant may take, one at a time from the simplest pipeline (the
     /// constants act apart in any shader that is not built to fail for one pair only): every
-    /// light count, both vertex stages, both targets, each filter's taps, the diagnostic view.
+    /// light count, both vertex stages, both targets, each filter's taps, the diagnostic view,
+    /// relief maps.
     fn each_value() -> Vec<Variant> {
         let base = Variant {
             lights: 1,
@@ -264,6 +269,7 @@ impl Variant {
             radiance: false,
             shadow_taps: 0,
             diagnosis: false,
+            relief: false,
         };
         let lights =
             (0..=crate::limits::MAX_LIGHTS as u32).map(|lights| Variant { lights, ..base });
@@ -284,6 +290,10 @@ impl Variant {
                 },
                 Variant {
                     diagnosis: true,
+                    ..base
+                },
+                Variant {
+                    relief: true,
                     ..base
                 },
             ])

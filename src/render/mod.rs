@@ -16,7 +16,7 @@ pub mod uniforms;
 use crate::assets::TextureError;
 use crate::mesh;
 
-pub use cache::{Decoded, GpuCache, Role, decode, decode_texture, relief_map};
+pub use cache::{Decoded, GpuCache, decode, decode_texture, relief_map};
 pub use gpu::Gpu;
 pub use pipelines::cache_dir;
 pub use renderer::{Renderer, unpremultiply};

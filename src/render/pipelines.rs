@@ -22,7 +22,8 @@ pub struct PipelineKey {
 }
 
 impl PipelineKey {
-    pub fn of(scene: &Scene, msaa: u32, pixels: Pixels) -> PipelineKey {
+    /// `relief`: whether some part drawn has a relief map (a mesh file's own materials may).
+    pub fn of(scene: &Scene, msaa: u32, pixels: Pixels, relief: bool) -> PipelineKey {
         PipelineKey {
             msaa,
             pixels,
@@ -40,6 +41,7 @@ impl PipelineKey {
                     .max()
                     .unwrap_or(0),
                 diagnosis: scene.shadow_diagnostic,
+                relief,
             },
         }
     }

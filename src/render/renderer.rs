@@ -6,13 +6,14 @@ use std::sync::Arc;
 
 use wgpu::util::DeviceExt;
 
-use super::cache::{GpuMesh, Role, TextureUse};
+use super::cache::{GpuMesh, TextureUse};
 use super::pipelines::PipelineKey;
 use super::shadows::{self, ShadowMapDepths, ShadowMaps};
 use super::uniforms::{self, FrameUniform, ObjectUniform};
 use super::{
     GpuCache, Pixels, RenderError, ResourceCounts, Target, error_chain, read_pixels, read_radiance,
 };
+use crate::scene::Role;
 use crate::scene::{Material, Scene};
 
 /// One scene object as one view draws it: its mesh and its parts, kept by its index.
@@ -51,6 +52,8 @@ pub struct Renderer {
     /// change.
     bounds: Option<crate::shadow::Bounds>,
     geometry: u64,
+    /// Whether some part drawn has a relief map: its pipelines read maps.
+    relief: bool,
 }
 
 /// The frame bind group (its uniform, the samplers, the shadow maps) with the anisotropic
@@ -127,6 +130,7 @@ impl Renderer {
             shadows,
             bounds: None,
             geometry: 0,
+            relief: false,
         }
     }
 
@@ -201,6 +205,10 @@ impl Renderer {
                     .collect()
             })
             .collect();
+        let relief_parts: Vec<bool> = materials
+            .iter()
+            .map(|parts| parts.iter().any(|m| m.relief.is_some()))
+            .collect();
         let mut sources: Vec<TextureUse> = Vec::new();
         for (i, ((object, (_, model)), parts)) in scene
             .objects
@@ -224,7 +232,7 @@ impl Renderer {
                 sources.push(TextureUse {
                     object: i,
                     source: relief.map(|r| r.source(base_dir)),
-                    role: relief.map_or(Role::Colour, |r| Role::of(r.kind)),
+                    role: relief.map_or(Role::Colour, |r| r.kind.role()),
                     file,
                 });
             }
@@ -283,6 +291,11 @@ impl Renderer {
         }
         self.bounds = bounds;
         self.geometry = geometry;
+        self.relief = scene
+            .objects
+            .iter()
+            .zip(&relief_parts)
+            .any(|(o, &mapped)| o.visible && mapped);
         self.cache.forget_unused();
         Ok(())
     }
@@ -351,9 +364,12 @@ impl Renderer {
     ) {
         self.draw_shadow_maps(scene, encoder);
         let frame = FrameUniform::new(scene, view);
-        let pipelines = self
-            .cache
-            .pipelines(PipelineKey::of(scene, target.msaa, target.pixels));
+        let pipelines = self.cache.pipelines(PipelineKey::of(
+            scene,
+            target.msaa,
+            target.pixels,
+            self.relief,
+        ));
         self.cache
             .queue
             .write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));

@@ -92,6 +92,16 @@ pub enum ReliefKind {
     Bump,
 }
 
+impl ReliefKind {
+    /// What its picture is read as.
+    pub const fn role(self) -> super::Role {
+        match self {
+            ReliefKind::Normal(_) => super::Role::Normals,
+            ReliefKind::Bump => super::Role::Heights,
+        }
+    }
+}
+
 /// Which way a normal map's green channel points.
 #[derive(
     Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, strum::VariantArray,

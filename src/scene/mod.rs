@@ -51,7 +51,7 @@ pub use object::{
     DEFAULT_CREASE_DEG, MeshFile, MeshNormals, Object, Shape, ShapeKind, TEAPOT_HALF_EXTENTS,
     TEAPOT_PATCHES,
 };
-pub use source::{BuiltinTexture, MeshFormat, NotAMesh, TextureSource};
+pub use source::{BuiltinTexture, MeshFormat, NotAMesh, Role, TextureSource};
 pub use validate::MAX_FAR_OVER_NEAR;
 pub use words::{Misfit, from_json_in_words};
 

@@ -32,7 +32,36 @@ pub enum BuiltinTexture {
     BumpsHeight,
 }
 
+/// What a picture is read as: the surface colour C, or a relief map's normals or heights (the
+/// same file read two ways is two textures on the GPU).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    Colour,
+    Normals,
+    Heights,
+}
+
+impl Role {
+    /// The material's field that names it.
+    pub fn field(self) -> &'static str {
+        match self {
+            Role::Colour => "texture",
+            Role::Normals => "normal_map",
+            Role::Heights => "bump_map",
+        }
+    }
+}
+
 impl BuiltinTexture {
+    /// What it is made to be read as (the Material panel offers it there).
+    pub const fn role(self) -> Role {
+        match self {
+            BuiltinTexture::Wood | BuiltinTexture::Planks | BuiltinTexture::Sphere => Role::Colour,
+            BuiltinTexture::BricksNormal | BuiltinTexture::BumpsNormal => Role::Normals,
+            BuiltinTexture::BumpsHeight => Role::Heights,
+        }
+    }
+
     pub const ALL: &'static [BuiltinTexture] = <BuiltinTexture as strum::VariantArray>::VARIANTS;
 
     /// Its name in `builtin:NAME`.

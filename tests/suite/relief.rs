@@ -668,3 +668,160 @@ fn relief_maps_are_kept_by_the_scene_file_and_varied_by_sweeps() {
     common::assert_success(&out);
     assert!(dir.path().join("sheet.png").exists());
 }
+
+/// A mesh file's own relief maps, with `material: file`: an MTL's `norm` (a normal map) and
+/// `bump` (a height map, unless its picture is a normal map, as Blender writes them), `-bm` the
+/// strength; a glTF's `normalTexture` with its scale, and its TANGENTs as given.
+#[test]
+fn mesh_files_bring_their_own_normal_maps() {
+    let dir = tempfile::tempdir().unwrap();
+    let normal = dir.path().join("n.png");
+    RgbaImage::from_pixel(4, 4, image::Rgba([150, 128, 250, 255]))
+        .save(&normal)
+        .unwrap();
+    let height = dir.path().join("h.png");
+    RgbaImage::from_fn(4, 4, |x, _| {
+        image::Rgba([x as u8 * 60, x as u8 * 60, x as u8 * 60, 255])
+    })
+    .save(&height)
+    .unwrap();
+    std::fs::write(
+        dir.path().join("m.mtl"),
+        "newmtl a\nKd 1 1 1\nnorm n.png\n\
+         newmtl b\nKd 1 1 1\nmap_Bump -bm 2 h.png\n\
+         newmtl c\nKd 1 1 1\nmap_Bump n.png\n",
+    )
+    .unwrap();
+    let mut obj = String::from("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n");
+    for m in ["a", "b", "c"] {
+        obj += &format!("usemtl {m}\nf 1/1 2/2 3/3\n");
+    }
+    std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+    let scene =
+        Scene::from_json(r#"{"objects": [{"kind": "mesh", "path": "m.obj", "material": "file"}]}"#)
+            .unwrap();
+    let model = lightbench::mesh::Meshes::default()
+        .get(&scene.objects[0], scene.normals, dir.path())
+        .unwrap();
+    let reliefs: Vec<Option<Relief>> = model
+        .parts
+        .iter()
+        .map(|p| p.material.as_ref().and_then(|m| m.relief.clone()))
+        .collect();
+    let path = |p: &Path| std::path::absolute(p).unwrap().display().to_string();
+    assert_eq!(
+        reliefs,
+        [
+            Some(Relief::normal(path(&normal))),
+            Some(Relief {
+                strength: 8.0,
+                ..Relief::bump(path(&height))
+            }),
+            Some(Relief::normal(path(&normal))),
+        ]
+        .to_vec()
+    );
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    renderer
+        .render_image(&scene, dir.path(), 32, 24, 1)
+        .unwrap();
+
+    // glTF: a square with its own tangents (handedness −1) and a normal map at scale 0.5.
+    use base64::Engine;
+    let mut bin: Vec<u8> = Vec::new();
+    let floats = |values: &[f32], bin: &mut Vec<u8>| {
+        bin.extend(values.iter().flat_map(|v| v.to_le_bytes()));
+    };
+    floats(&[0., 0., 0., 1., 0., 0., 0., 1., 0.], &mut bin);
+    floats(&[0., 0., 1., 0., 0., 1., 0., 0., 1.], &mut bin);
+    floats(&[0., 1., 1., 1., 0., 0.], &mut bin);
+    floats(
+        &[0., 1., 0., -1., 0., 1., 0., -1., 0., 1., 0., -1.],
+        &mut bin,
+    );
+    let data = base64::engine::general_purpose::STANDARD.encode(&bin);
+    let gltf = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}],
+            "nodes": [{{"mesh": 0}}],
+            "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2, "TANGENT": 3}}, "material": 0}}]}}],
+            "materials": [{{"normalTexture": {{"index": 0, "scale": 0.5}}}}],
+            "textures": [{{"source": 0}}], "images": [{{"uri": "n.png"}}],
+            "buffers": [{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{data}"}}],
+            "bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 36}},
+                            {{"buffer": 0, "byteOffset": 72, "byteLength": 24}}, {{"buffer": 0, "byteOffset": 96, "byteLength": 48}}],
+            "accessors": [
+                {{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
+                {{"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}},
+                {{"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"}},
+                {{"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC4"}}]}}"#,
+        bin.len()
+    );
+    std::fs::write(dir.path().join("q.gltf"), gltf).unwrap();
+    let scene = Scene::from_json(
+        r#"{"objects": [{"kind": "mesh", "path": "q.gltf", "fit": false, "material": "file"}]}"#,
+    )
+    .unwrap();
+    let model = lightbench::mesh::Meshes::default()
+        .get(&scene.objects[0], scene.normals, dir.path())
+        .unwrap();
+    let relief = model.parts[0].material.as_ref().unwrap().relief.clone();
+    assert_eq!(
+        relief,
+        Some(Relief {
+            strength: 0.5,
+            ..Relief::normal(path(&normal))
+        })
+    );
+    for v in &model.mesh.vertices {
+        assert_eq!(v.tangent, [0.0, 1.0, 0.0, -1.0], "the file's own tangent");
+    }
+    renderer
+        .render_image(&scene, dir.path(), 32, 24, 1)
+        .unwrap();
+}
+
+/// A picture carries its relief maps: `render --from` draws the same pixels; a picture whose
+/// scene names a map outside its folder is refused unless trusted, as a texture is.
+#[test]
+fn pictures_carry_their_relief_maps_and_reach_no_file_outside_their_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let sent = dir.path().join("sent");
+    std::fs::create_dir(&sent).unwrap();
+    sine_map(&sent.join("sine.png"));
+    sine_map(&dir.path().join("private.png"));
+    for (name, map) in [("in", "sine.png"), ("out", "../private.png")] {
+        let mut scene = Scene::default();
+        scene.objects[1].material.relief = Some(Relief::normal(map));
+        std::fs::write(sent.join(format!("{name}.json")), scene.to_json()).unwrap();
+    }
+    let render = |args: &[&str]| lightbench(args, &sent);
+    common::assert_success(&render(&[
+        "render", "--scene", "in.json", "--size", "96x72", "--out", "a.png",
+    ]));
+    common::assert_success(&render(&["render", "--from", "a.png", "--out", "b.png"]));
+    let image = |name: &str| image::open(sent.join(name)).unwrap().to_rgba8();
+    assert_eq!(worst(&image("a.png"), &image("b.png")), 0);
+
+    common::assert_success(&render(&[
+        "render", "--scene", "out.json", "--size", "96x72", "--out", "c.png",
+    ]));
+    let out = render(&["render", "--from", "c.png", "--out", "d.png"]);
+    assert_error(
+        &out,
+        &[
+            "its scene names ../private.png, outside the picture's folder",
+            "--trust-picture",
+        ],
+    );
+    assert!(!sent.join("d.png").exists());
+    common::assert_success(&render(&[
+        "render",
+        "--from",
+        "c.png",
+        "--trust-picture",
+        "--out",
+        "d.png",
+    ]));
+    assert_eq!(worst(&image("c.png"), &image("d.png")), 0);
+}

@@ -6,10 +6,9 @@ use super::PanelAction;
 use super::widgets::{
     Hint, colour, exponent_row, number, preset_swatch, reflectance_values, roughness_slider,
 };
-use crate::render::Role;
 use crate::scene::{
     BuiltinTexture, Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, NormalY, Preset, Relief,
-    ReliefKind, Scene, Shape, Surface,
+    ReliefKind, Role, Scene, Shape, Surface,
 };
 
 /// With no object selected: the shininess of every object at once (the course's one exponent).
@@ -230,7 +229,7 @@ fn relief_ui(ui: &mut Ui, index: usize, m: &mut Material) -> Option<PanelAction>
             ui,
             "A map that bends the normal N per pixel through the surface's tangent frame (T along s, B up the texture): a normal map, or a bump map of heights",
         );
-        let current = m.relief.as_ref().map(|r| Role::of(r.kind));
+        let current = m.relief.as_ref().map(|r| r.kind.role());
         if ui.selectable_label(current.is_none(), "none").clicked() {
             m.relief = None;
         }
@@ -270,7 +269,8 @@ fn relief_ui(ui: &mut Ui, index: usize, m: &mut Material) -> Option<PanelAction>
         egui::ComboBox::from_id_salt("relief map")
             .selected_text(relief.map.as_str())
             .show_ui(ui, |ui| {
-                for texture in BuiltinTexture::ALL {
+                let role = relief.kind.role();
+                for texture in BuiltinTexture::ALL.iter().filter(|t| t.role() == role) {
                     let name = format!("builtin:{}", texture.name());
                     if ui
                         .selectable_label(relief.map == name, name.as_str())
