@@ -825,3 +825,61 @@ fn pictures_carry_their_relief_maps_and_reach_no_file_outside_their_folder() {
     ]));
     assert_eq!(worst(&image("c.png"), &image("d.png")), 0);
 }
+
+/// A strength or the green's convention changed (a slider drag) writes uniforms only: no
+/// texture, mesh, pipeline or bind group is made. Compare panes each with their strength.
+#[test]
+fn a_strength_change_writes_uniforms_only_and_panes_set_it() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue);
+    let mut scene = Scene::default();
+    scene.objects[1].material.relief = Some(Relief::normal("builtin:bumps_normal"));
+    let base = Path::new(".");
+    let first = renderer.render_image(&scene, base, 64, 36, 4).unwrap();
+    let before = renderer.counts();
+    for (strength, y) in [
+        (0.5, lightbench::scene::NormalY::Down),
+        (2.0, lightbench::scene::NormalY::Up),
+    ] {
+        let relief = scene.objects[1].material.relief.as_mut().unwrap();
+        relief.strength = strength;
+        relief.kind = lightbench::scene::ReliefKind::Normal(y);
+        renderer.render_image(&scene, base, 64, 36, 4).unwrap();
+    }
+    assert_eq!(renderer.counts(), before, "a strength made GPU resources");
+    let stronger = renderer.render_image(&scene, base, 64, 36, 4).unwrap();
+    assert!(worst(&first, &stronger) > 10, "the strength shows");
+
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.json"), scene.to_json()).unwrap();
+    let pane = |strength: f32| {
+        format!(
+            r#"{{"set": [{{"field": "objects.1.material.normal_strength", "value": {strength}}}]}}"#
+        )
+    };
+    let (zero, two) = (pane(0.0), pane(2.0));
+    let out = lightbench(
+        &[
+            "render",
+            "--scene",
+            "s.json",
+            "--pane",
+            &zero,
+            "--pane",
+            &two,
+            "--size",
+            "320x120",
+            "--out",
+            "panes.png",
+        ],
+        dir.path(),
+    );
+    common::assert_success(&out);
+    let panes = image::open(dir.path().join("panes.png"))
+        .unwrap()
+        .to_rgba8();
+    let half = panes.width() / 2;
+    let left = image::imageops::crop_imm(&panes, 0, 0, half, panes.height()).to_image();
+    let right = image::imageops::crop_imm(&panes, half, 0, half, panes.height()).to_image();
+    assert!(worst(&left, &right) > 10, "each pane its own strength");
+}
