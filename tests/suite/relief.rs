@@ -149,6 +149,7 @@ fn a_normal_map_lights_as_the_height_it_was_baked_from() {
         }
     }
     assert!(compared > 15_000, "{compared} pixels compared");
+    eprintln!("the sine map against its height: {compared} pixels, worst {worst_seen}/255");
     // The waves show: the map tilts N by up to 5°.
     assert!(brightest - darkest > 15, "{darkest}..{brightest}");
 
@@ -179,7 +180,7 @@ fn a_normal_map_lights_as_the_height_it_was_baked_from() {
     let mesh = renderer
         .render_image(&displaced, dir.path(), w, h, 1)
         .unwrap();
-    let mut compared = 0;
+    let (mut compared, mut worst_mesh) = (0, 0);
     for (i, p) in hits.iter().enumerate() {
         if !inside(*p) {
             continue;
@@ -190,9 +191,11 @@ fn a_normal_map_lights_as_the_height_it_was_baked_from() {
             a.abs_diff(b) <= 3,
             "({x}, {y}): the map drew {a}, the mesh {b}"
         );
+        worst_mesh = worst_mesh.max(a.abs_diff(b));
         compared += 1;
     }
     assert!(compared > 15_000);
+    eprintln!("the sine map against the displaced mesh: {compared} pixels, worst {worst_mesh}/255");
 }
 
 /// The built-in bumps' height at (s, t) and its gradient along s and t: 8 × 8 cells, each
@@ -292,6 +295,10 @@ fn bumps_lit_from_the_light_side(renderer: &mut Renderer, scene: &Scene, dir: &P
         wrong.len(),
         scene.objects[0].shape.kind(),
         &wrong[..wrong.len().min(5)]
+    );
+    eprintln!(
+        "{:?}: {judged} pixels judged",
+        scene.objects[0].shape.kind()
     );
     judged
 }
@@ -446,6 +453,7 @@ fn mikktspace_tangents_are_the_known_ones() {
     }
     assert!(compared > 20_000, "{compared}");
     assert!(worst < 1e-3, "worst {worst}");
+    eprintln!("MikkTSpace on a sphere's grid: {compared} vertices, worst {worst:.2e}");
 }
 
 /// The inspector's formula (the CPU reference) with relief maps on every object of the
