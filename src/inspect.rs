@@ -15,8 +15,8 @@ use crate::mesh::{Caster, Hit, Model};
 use crate::relief;
 use crate::render::uniforms;
 use crate::scene::{
-    ColorSpace, LightKind, MeshNormals, NormalSource, NormalY, ReliefKind, Scene, Shading, Shows,
-    SpecularModel, Surface, ToneMapping,
+    ColorSpace, LightKind, MeshNormals, NormalSource, Scene, Shading, Shows, SpecularModel,
+    Surface, ToneMapping,
 };
 use crate::shading::{self, LightDetail, LightTerms, Lighting, Reflectance};
 use crate::tone;
@@ -255,14 +255,9 @@ pub fn inspect(
             let repeat_t = material.uv_scale != crate::scene::UV_ONCE;
             let uv = glam::Vec2::new(uv.x, uv.y) * glam::Vec2::from(material.uv_scale);
             let m = map.sample(uv, repeat_t);
-            let kind = match r.kind {
-                ReliefKind::Normal(NormalY::Up) => "normal map",
-                ReliefKind::Normal(NormalY::Down) => "normal map (Y down)",
-                ReliefKind::Bump => "bump map",
-            };
             Some((
                 relief::bent_normal(surface_normal, tangent, m, r.strength, r.y_sign()),
-                format!("{kind} {}, strength {}", r.map, r.strength),
+                r.describe(),
             ))
         });
     let (normal, relief) = match bent {

@@ -113,11 +113,7 @@ impl Document {
         let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
         let source = TextureSource::File(absolute.clone());
         let (width, height) =
-            load_texture(index, &source, Role::Colour, gpu).map_err(|e| match e {
-                // The object is the selected one: the file and why are what to say.
-                RenderError::Texture { source, .. } => source.to_string(),
-                other => other.to_string(),
-            })?;
+            load_texture(index, &source, Role::Colour, gpu).map_err(of_the_selected)?;
         self.scene.objects[index].material.surface =
             Surface::Texture(absolute.display().to_string());
         Ok(format!("Texture {} ({width}x{height})", path.display()))
@@ -151,16 +147,8 @@ impl Document {
             _ => new,
         };
         let role = relief.kind.role();
-        let loaded = load_texture(index, &TextureSource::File(absolute), role, gpu);
-        let (width, height) = match loaded {
-            Ok(size) => size,
-            Err(e) => {
-                return Err(match e {
-                    RenderError::Texture { source, .. } => source.to_string(),
-                    other => other.to_string(),
-                });
-            }
-        };
+        let (width, height) = load_texture(index, &TextureSource::File(absolute), role, gpu)
+            .map_err(of_the_selected)?;
         let what = if bump { "Bump map" } else { "Normal map" };
         self.scene.objects[index].material.relief = Some(relief);
         Ok(format!("{what} {} ({width}x{height})", path.display()))
@@ -309,13 +297,10 @@ impl Opened {
             .iter()
             .enumerate()
             .flat_map(move |(i, object)| {
-                let colour = object.texture(&dir).map(|t| (i, t, Role::Colour));
-                let relief = object
-                    .material
-                    .relief
-                    .as_ref()
-                    .map(|r| (i, r.source(&dir), r.kind.role()));
-                colour.into_iter().chain(relief)
+                let pictures: Vec<_> = object.material.pictures(&dir).collect();
+                pictures
+                    .into_iter()
+                    .map(move |(_, source, role)| (i, source, role))
             })
     }
 
@@ -387,6 +372,15 @@ impl Opening {
     /// The opened scene, once its textures have loaded.
     pub fn poll(&self) -> Option<Result<Opened, String>> {
         self.result.try_recv().ok()
+    }
+}
+
+/// A picture's error for the status line, where the object is the selected one: the file and
+/// why are what to say.
+fn of_the_selected(e: RenderError) -> String {
+    match e {
+        RenderError::Texture { source, .. } => source.to_string(),
+        other => other.to_string(),
     }
 }
 

@@ -125,21 +125,14 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Option<String>, C
                             .get(o, scene.normals, &folder_of(path))
                             .map_err(|source| RenderError::Mesh { object, source })?;
                     }
-                    if let Some(texture) = o.texture(&folder_of(path)) {
-                        crate::assets::load(&texture).map_err(|source| RenderError::Texture {
-                            object,
-                            field: "texture",
-                            source,
-                        })?;
-                    }
-                    if let Some(relief) = &o.material.relief {
-                        let role = relief.kind.role();
-                        crate::render::decode(&relief.source(&folder_of(path)), role, None)
-                            .map_err(|source| RenderError::Texture {
+                    for (_, source, role) in o.material.pictures(&folder_of(path)) {
+                        crate::render::decode(&source, role, None).map_err(|source| {
+                            RenderError::Texture {
                                 object,
                                 field: role.field(),
                                 source,
-                            })?;
+                            }
+                        })?;
                     }
                 }
             }

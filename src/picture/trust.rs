@@ -8,7 +8,7 @@ use std::path::{Component, Path, PathBuf};
 
 use super::Metadata;
 use crate::render::shaders::CustomShader;
-use crate::scene::{Shape, Surface, TextureSource, folder_of as folder};
+use crate::scene::{Shape, TextureSource, folder_of as folder};
 
 /// The most pixels a picture's capture may have drawn (its size times the supersampling's
 /// square) before the user is asked: about 16 s on a CPU rasteriser. 8192 × 8192, or 4096 ×
@@ -66,28 +66,21 @@ pub fn asks(metadata: &Metadata, picture: &Path) -> Asks {
     let mut outside = Vec::new();
     for object in &metadata.scene.objects {
         // Each file as the scene names it, and where that leads.
-        let texture = match (&object.material.surface, object.texture(&dir)) {
-            (
-                Surface::Texture(named),
-                Some(TextureSource::File(file) | TextureSource::Embedded { file, .. }),
-            ) => Some((named.clone(), file)),
-            _ => None,
-        };
-        let relief = object
-            .material
-            .relief
-            .as_ref()
-            .and_then(|r| match r.source(&dir) {
-                TextureSource::File(file) | TextureSource::Embedded { file, .. } => {
-                    Some((r.map.clone(), file))
-                }
-                TextureSource::Builtin(_) => None,
-            });
+        let pictures =
+            object
+                .material
+                .pictures(&dir)
+                .filter_map(|(named, source, _)| match source {
+                    TextureSource::File(file) | TextureSource::Embedded { file, .. } => {
+                        Some((named.to_string(), file))
+                    }
+                    TextureSource::Builtin(_) => None,
+                });
         let mesh = match &object.shape {
             Shape::Mesh(mesh) => Some((mesh.path.clone(), dir.join(&mesh.path))),
             _ => None,
         };
-        for (named, file) in texture.into_iter().chain(relief).chain(mesh) {
+        for (named, file) in pictures.chain(mesh) {
             if !inside(&dir, &file) && !outside.contains(&named) {
                 outside.push(named);
             }

@@ -7,13 +7,13 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
+use super::decode::{Decoded, decode};
 use super::pipelines::{PipelineKey, Pipelines, ScenePipelines};
 use super::uniforms::ShadowPassUniform;
 use super::{RenderError, ResourceCounts, guarded, interface, shaders};
-use crate::assets::TextureError;
 use crate::mesh::{self, MeshKey, Model};
 use crate::relief::ReliefMap;
-use crate::scene::{NormalSource, Object, ReliefKind, Role, Scene, TextureSource};
+use crate::scene::{NormalSource, Object, Role, Scene, TextureSource};
 
 pub(super) struct GpuMesh {
     pub(super) vertices: wgpu::Buffer,
@@ -45,127 +45,6 @@ pub(super) struct TextureUse {
     pub(super) source: Option<TextureSource>,
     pub(super) role: Role,
     pub(super) file: Option<Arc<Model>>,
-}
-
-/// A texture decoded, ready to upload.
-pub enum Decoded {
-    Colour(image::RgbaImage),
-    Relief(Arc<ReliefMap>),
-}
-
-impl Decoded {
-    pub fn dimensions(&self) -> (u32, u32) {
-        match self {
-            Decoded::Colour(image) => image.dimensions(),
-            Decoded::Relief(map) => (map.width, map.height),
-        }
-    }
-
-    /// The bytes it takes on the GPU (a colour's mip chain a third more).
-    fn gpu_bytes(&self) -> u64 {
-        match self {
-            Decoded::Colour(image) => image.as_raw().len() as u64 * 4 / 3,
-            Decoded::Relief(map) => map.gpu_bytes(),
-        }
-    }
-}
-
-/// Decodes the picture of `source` as `role` says (see [`decode_texture`], [`relief_map`]).
-pub fn decode(
-    source: &TextureSource,
-    role: Role,
-    file: Option<&Model>,
-) -> Result<Decoded, TextureError> {
-    Ok(match role {
-        Role::Colour => Decoded::Colour(decode_texture(source, file)?),
-        Role::Normals => Decoded::Relief(relief_map(
-            source,
-            ReliefKind::Normal(Default::default()),
-            file,
-        )?),
-        Role::Heights => Decoded::Relief(relief_map(source, ReliefKind::Bump, file)?),
-    })
-}
-
-/// The relief maps decoded and still held (by a GPU texture's cache entry, an inspector): the
-/// window's inspector asks for the map under the pointer every frame, and gets this one.
-type ReliefMemo =
-    HashMap<(TextureSource, Role), (Option<std::time::SystemTime>, std::sync::Weak<ReliefMap>)>;
-static RELIEF_MAPS: Mutex<Option<ReliefMemo>> = Mutex::new(None);
-
-/// The relief map of `source` read as `kind` says (CPU side, shared with the GPU's upload): a
-/// built-in one, a file (decoded again when it has changed), or an image inside `file`'s mesh
-/// file. Larger than [`crate::limits::MAX_RELIEF_SIDE`]: an error.
-pub fn relief_map(
-    source: &TextureSource,
-    kind: ReliefKind,
-    file: Option<&Model>,
-) -> Result<Arc<ReliefMap>, TextureError> {
-    let key = (source.clone(), kind.role());
-    let modified = match source {
-        TextureSource::File(path) | TextureSource::Embedded { file: path, .. } => {
-            std::fs::metadata(path).and_then(|m| m.modified()).ok()
-        }
-        TextureSource::Builtin(_) => None,
-    };
-    let memo = |memo: &mut Option<ReliefMemo>| -> Option<Arc<ReliefMap>> {
-        let (when, map) = memo.as_ref()?.get(&key)?;
-        (*when == modified).then(|| map.upgrade()).flatten()
-    };
-    if let Some(map) = memo(&mut RELIEF_MAPS.lock().unwrap_or_else(|e| e.into_inner())) {
-        return Ok(map);
-    }
-    let image = match (source, file) {
-        (TextureSource::Embedded { image, .. }, Some(model)) => {
-            match model.embedded_image(*image) {
-                Ok(bytes) => crate::assets::decode_image_named(source, &bytes)?,
-                Err(message) => {
-                    return Err(TextureError::Read {
-                        path: source.to_string(),
-                        message,
-                    });
-                }
-            }
-        }
-        _ => crate::assets::load_image(source)?,
-    };
-    let max = crate::limits::MAX_RELIEF_SIDE;
-    if image.width() > max || image.height() > max {
-        return Err(TextureError::Decode {
-            path: source.to_string(),
-            message: format!(
-                "it is {}x{}; a relief map may be at most {max}x{max}",
-                image.width(),
-                image.height()
-            ),
-        });
-    }
-    let map = Arc::new(ReliefMap::new(&image, kind));
-    let mut memo = RELIEF_MAPS.lock().unwrap_or_else(|e| e.into_inner());
-    let memo = memo.get_or_insert_with(HashMap::new);
-    memo.retain(|_, (_, map)| map.strong_count() > 0);
-    memo.insert(key, (modified, Arc::downgrade(&map)));
-    Ok(map)
-}
-
-/// Decodes the texture of `source`: a built-in one, a file, or an image inside the mesh file
-/// `file` was read from.
-pub fn decode_texture(
-    source: &TextureSource,
-    file: Option<&Model>,
-) -> Result<image::RgbaImage, TextureError> {
-    match (source, file) {
-        (TextureSource::Embedded { image, .. }, Some(model)) => {
-            match model.embedded_image(*image) {
-                Ok(bytes) => crate::assets::decode_named(source, &bytes),
-                Err(message) => Err(TextureError::Read {
-                    path: source.to_string(),
-                    message,
-                }),
-            }
-        }
-        _ => crate::assets::load(source),
-    }
 }
 
 /// What every view on one device shares, made once: the shader's pipelines, meshes, textures

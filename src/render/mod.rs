@@ -4,6 +4,7 @@
 //! a [`Renderer`], in `renderer.rs`) is small. A change of lighting only rewrites uniforms.
 
 mod cache;
+mod decode;
 mod gpu;
 pub mod interface;
 mod pipelines;
@@ -16,7 +17,8 @@ pub mod uniforms;
 use crate::assets::TextureError;
 use crate::mesh;
 
-pub use cache::{Decoded, GpuCache, decode, decode_texture, relief_map};
+pub use cache::GpuCache;
+pub use decode::{Decoded, decode, decode_texture, relief_map};
 pub use gpu::Gpu;
 pub use pipelines::cache_dir;
 pub use renderer::{Renderer, unpremultiply};

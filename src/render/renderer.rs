@@ -205,10 +205,12 @@ impl Renderer {
                     .collect()
             })
             .collect();
-        let relief_parts: Vec<bool> = materials
+        // Whether a part drawn has a relief map: then the pipelines read maps.
+        let reads_relief = scene
+            .objects
             .iter()
-            .map(|parts| parts.iter().any(|m| m.relief.is_some()))
-            .collect();
+            .zip(&materials)
+            .any(|(o, parts)| o.visible && parts.iter().any(|m| m.relief.is_some()));
         let mut sources: Vec<TextureUse> = Vec::new();
         for (i, ((object, (_, model)), parts)) in scene
             .objects
@@ -291,11 +293,7 @@ impl Renderer {
         }
         self.bounds = bounds;
         self.geometry = geometry;
-        self.relief = scene
-            .objects
-            .iter()
-            .zip(&relief_parts)
-            .any(|(o, &mapped)| o.visible && mapped);
+        self.relief = reads_relief;
         self.cache.forget_unused();
         Ok(())
     }

@@ -5,6 +5,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
+use super::Role;
 use crate::color::Srgb;
 
 /// The surface colour C.
@@ -94,10 +95,10 @@ pub enum ReliefKind {
 
 impl ReliefKind {
     /// What its picture is read as.
-    pub const fn role(self) -> super::Role {
+    pub const fn role(self) -> Role {
         match self {
-            ReliefKind::Normal(_) => super::Role::Normals,
-            ReliefKind::Bump => super::Role::Heights,
+            ReliefKind::Normal(_) => Role::Normals,
+            ReliefKind::Bump => Role::Heights,
         }
     }
 }
@@ -163,6 +164,31 @@ impl Relief {
     /// Where its map is, relative paths resolved against `base_dir`.
     pub fn source(&self, base_dir: &std::path::Path) -> super::TextureSource {
         super::TextureSource::resolve(&self.map, base_dir)
+    }
+
+    /// With `strength`, kept to its kind's range (one that is not finite: the default), for
+    /// strengths a mesh file gives.
+    pub fn with_strength(self, strength: f32) -> Relief {
+        let range = self.strength_range();
+        let strength = if !strength.is_finite() {
+            match self.kind {
+                ReliefKind::Normal(_) => DEFAULT_NORMAL_STRENGTH,
+                ReliefKind::Bump => DEFAULT_BUMP_STRENGTH,
+            }
+        } else {
+            strength.clamp(*range.start(), *range.end())
+        };
+        Relief { strength, ..self }
+    }
+
+    /// In words: "normal map builtin:bumps_normal, strength 1".
+    pub fn describe(&self) -> String {
+        let kind = match self.kind {
+            ReliefKind::Normal(NormalY::Up) => "normal map",
+            ReliefKind::Normal(NormalY::Down) => "normal map (Y down)",
+            ReliefKind::Bump => "bump map",
+        };
+        format!("{kind} {}, strength {}", self.map, self.strength)
     }
 
     /// The scene file's name of its map and of its strength.
@@ -253,6 +279,26 @@ impl Material {
             Surface::Texture(spec) => Some(super::TextureSource::resolve(spec, base_dir)),
             Surface::Color(_) | Surface::Checker(_) => None,
         }
+    }
+
+    /// Every picture it names, as the scene says it, where it is (relative paths resolved
+    /// against `base_dir`) and what it is read as: its texture, then its relief map.
+    pub fn pictures(
+        &self,
+        base_dir: &std::path::Path,
+    ) -> impl Iterator<Item = (&str, super::TextureSource, Role)> {
+        let texture = match &self.surface {
+            Surface::Texture(spec) => Some((spec.as_str(), Role::Colour)),
+            Surface::Color(_) | Surface::Checker(_) => None,
+        };
+        let relief = self
+            .relief
+            .as_ref()
+            .map(|r| (r.map.as_str(), r.kind.role()));
+        texture
+            .into_iter()
+            .chain(relief)
+            .map(move |(spec, role)| (spec, super::TextureSource::resolve(spec, base_dir), role))
     }
 
     /// A surface with Ka = Kd = Ks = 1 and the default shininess: the course's material.

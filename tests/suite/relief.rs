@@ -90,13 +90,15 @@ fn sine_map(path: &Path) {
     .unwrap();
 }
 
-/// A plane of `PLANE` × `PLANE` seen from above, lit by one white directional light, in the
-/// diffuse-only mode, with colours as they are (gamma: Kd·Ld·max(N·L, 0) is the stored value).
-fn sine_scene(objects: &str) -> Scene {
+/// `objects` seen from `camera` (its JSON), lit by one white directional light along
+/// `direction`, in the diffuse-only mode, with colours as they are (gamma:
+/// Kd·Ld·max(N·L, 0) is the stored value).
+fn diffuse_scene(camera: &str, direction: [f32; 3], objects: &str) -> Scene {
+    let [x, y, z] = direction;
     Scene::from_json(&format!(
         r##"{{
-            "camera": {{"eye": [0.3, 3.2, 2.2], "target": [0, 0, 0], "fov_y_deg": 50}},
-            "lights": [{{"kind": "directional", "direction": [-0.6, -1, 0.1],
+            "camera": {camera},
+            "lights": [{{"kind": "directional", "direction": [{x}, {y}, {z}],
                          "ambient": "#000000", "diffuse": "#ffffff", "specular": "#000000"}}],
             "shading": "diffuse",
             "color_space": "gamma",
@@ -104,6 +106,16 @@ fn sine_scene(objects: &str) -> Scene {
         }}"##
     ))
     .unwrap()
+}
+
+/// A plane of `PLANE` × `PLANE` seen from above, lit along `SINE_LIGHT`.
+const SINE_LIGHT: [f32; 3] = [-0.6, -1.0, 0.1];
+fn sine_scene(objects: &str) -> Scene {
+    diffuse_scene(
+        r#"{"eye": [0.3, 3.2, 2.2], "target": [0, 0, 0], "fov_y_deg": 50}"#,
+        SINE_LIGHT,
+        objects,
+    )
 }
 
 #[test]
@@ -119,7 +131,7 @@ fn a_normal_map_lights_as_the_height_it_was_baked_from() {
     let (w, h) = (200, 150);
     let image = renderer.render_image(&mapped, dir.path(), w, h, 1).unwrap();
     // Independently: where each pixel's ray meets y = 0, n ∝ (−h′(x), 1, 0).
-    let l = -Vec3::new(-0.6, -1.0, 0.1).normalize().as_dvec3();
+    let l = -Vec3::from(SINE_LIGHT).normalize().as_dvec3();
     let inside = |p: DVec3| p.x.abs() < 0.45 * PLANE && p.z.abs() < 0.45 * PLANE;
     let mut hits = Vec::new();
     let (mut compared, mut worst_seen, mut brightest, mut darkest) = (0, 0, 0u8, 255u8);
@@ -304,17 +316,11 @@ fn bumps_lit_from_the_light_side(renderer: &mut Renderer, scene: &Scene, dir: &P
 }
 
 fn bump_scene(objects: &str) -> Scene {
-    Scene::from_json(&format!(
-        r##"{{
-            "camera": {{"eye": [0, 1.5, 4.5], "target": [0, 0, 0]}},
-            "lights": [{{"kind": "directional", "direction": [-1, -0.6, -0.8],
-                         "ambient": "#000000", "diffuse": "#ffffff", "specular": "#000000"}}],
-            "shading": "diffuse",
-            "color_space": "gamma",
-            "objects": [{objects}]
-        }}"##
-    ))
-    .unwrap()
+    diffuse_scene(
+        r#"{"eye": [0, 1.5, 4.5], "target": [0, 0, 0]}"#,
+        [-1.0, -0.6, -0.8],
+        objects,
+    )
 }
 
 #[test]

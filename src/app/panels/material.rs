@@ -8,7 +8,7 @@ use super::widgets::{
 };
 use crate::scene::{
     BuiltinTexture, Checker, MAX_UV_SCALE, MIN_UV_SCALE, Material, NormalY, Preset, Relief,
-    ReliefKind, Role, Scene, Shape, Surface,
+    ReliefKind, Scene, Shape, Surface,
 };
 
 /// With no object selected: the shininess of every object at once (the course's one exponent).
@@ -233,30 +233,26 @@ fn relief_ui(ui: &mut Ui, index: usize, m: &mut Material) -> Option<PanelAction>
         if ui.selectable_label(current.is_none(), "none").clicked() {
             m.relief = None;
         }
-        for (role, label, builtin, hover) in [
+        for (chosen, label, hover) in [
             (
-                Role::Normals,
+                Relief::normal("builtin:bumps_normal"),
                 "normal map",
-                "builtin:bumps_normal",
                 "RGB holds the tangent-space normal",
             ),
             (
-                Role::Heights,
+                Relief::bump("builtin:bumps_height"),
                 "bump map",
-                "builtin:bumps_height",
                 "Grey holds a height; its slopes bend N",
             ),
         ] {
+            let role = Some(chosen.kind.role());
             if ui
-                .selectable_label(current == Some(role), label)
+                .selectable_label(current == role, label)
                 .hint(ui, hover)
                 .clicked()
-                && current != Some(role)
+                && current != role
             {
-                m.relief = Some(match role {
-                    Role::Heights => Relief::bump(builtin),
-                    Role::Normals | Role::Colour => Relief::normal(builtin),
-                });
+                m.relief = Some(chosen);
             }
         }
     });

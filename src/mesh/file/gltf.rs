@@ -7,7 +7,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use super::soup::{Corner, Soup, absolute, check_triangles};
 use crate::limits::MAX_MESH_FILE_BYTES;
 use crate::mesh::FileMaterial;
-use crate::scene::{NORMAL_STRENGTH_RANGE, Relief, Srgb, Surface, TextureSource};
+use crate::scene::{Relief, Srgb, Surface, TextureSource};
 
 /// The bytes of a data: URI (base64 only), or None if `uri` is not one.
 fn data_uri(uri: &str) -> Option<Result<Vec<u8>, String>> {
@@ -400,13 +400,8 @@ fn gltf_material(material: &gltf::Material<'_>, path: &Path, dir: &Path) -> File
         .base_color_texture()
         .map(|info| Surface::Texture(image_spec(info.texture().source())));
     // glTF's normal maps are green up (OpenGL's); its scale is the strength.
-    let relief = material.normal_texture().map(|normal| Relief {
-        strength: Some(normal.scale())
-            .filter(|s| s.is_finite())
-            .map_or(1.0, |s| {
-                s.clamp(*NORMAL_STRENGTH_RANGE.start(), *NORMAL_STRENGTH_RANGE.end())
-            }),
-        ..Relief::normal(image_spec(normal.texture().source()))
+    let relief = material.normal_texture().map(|normal| {
+        Relief::normal(image_spec(normal.texture().source())).with_strength(normal.scale())
     });
     let name = material.name().unwrap_or_default().to_string();
     match texture {

@@ -8,10 +8,7 @@ use glam::{Vec2, Vec3};
 use super::soup::{Corner, Soup, absolute, check_triangles};
 use crate::limits::{MAX_MESH_FILE_BYTES, MAX_MTL_MATERIALS};
 use crate::mesh::FileMaterial;
-use crate::scene::{
-    BUMP_STRENGTH_RANGE, DEFAULT_BUMP_STRENGTH, NORMAL_STRENGTH_RANGE, Relief, ReliefKind, Srgb,
-    Surface, TextureSource,
-};
+use crate::scene::{DEFAULT_BUMP_STRENGTH, Relief, Srgb, Surface, TextureSource};
 
 /// Counts the triangles of an OBJ's faces (a face of n corners makes n − 2) without parsing
 /// it, so a file over the limit is refused before its meshes are built.
@@ -163,10 +160,8 @@ pub(super) fn read_obj(bytes: &[u8], dir: &Path, progress: &dyn Fn(f32)) -> Resu
 /// An MTL material: Ka, Kd, Ks and Ns as OpenGL's, a diffuse map as the surface (its colour
 /// then scaled by Kd, as MTL means it).
 fn mtl_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> FileMaterial {
-    let texture = m.diffuse_texture.as_deref().and_then(|name| {
-        // Options (-s 1 1 1 ...) come before the name.
-        let name = name.split_whitespace().last()?;
-        let file = dir.join(name.replace('\\', "/"));
+    let texture = m.diffuse_texture.as_deref().and_then(|line| {
+        let file = map_file(line, dir)?;
         if file.is_file() {
             Some(Surface::Texture(absolute(&file).display().to_string()))
         } else {
@@ -213,9 +208,7 @@ fn mtl_relief(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> Opt
         Some(norm) => (norm.as_str(), true),
         None => (m.normal_texture.as_deref()?, false),
     };
-    let words: Vec<&str> = line.split_whitespace().collect();
-    let name = words.last()?;
-    let file = absolute(&dir.join(name.replace('\\', "/")));
+    let file = absolute(&map_file(line, dir)?);
     if !file.is_file() {
         warnings.push(format!(
             "material {}: its relief map {} is not there; it is drawn without",
@@ -224,30 +217,28 @@ fn mtl_relief(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> Opt
         ));
         return None;
     }
+    let words: Vec<&str> = line.split_whitespace().collect();
     let multiplier = words
         .windows(2)
         .find(|w| w[0] == "-bm")
         .and_then(|w| w[1].parse::<f32>().ok())
-        .filter(|v| v.is_finite());
+        .unwrap_or(1.0);
     let normal = said_normal
         || crate::assets::load_image(&TextureSource::File(file.clone()))
             .is_ok_and(|image| looks_like_normal_map(&image));
     let map = file.display().to_string();
     Some(if normal {
-        Relief {
-            strength: multiplier
-                .unwrap_or(1.0)
-                .clamp(*NORMAL_STRENGTH_RANGE.start(), *NORMAL_STRENGTH_RANGE.end()),
-            ..Relief::normal(map)
-        }
+        Relief::normal(map).with_strength(multiplier)
     } else {
-        Relief {
-            kind: ReliefKind::Bump,
-            strength: (multiplier.unwrap_or(1.0) * DEFAULT_BUMP_STRENGTH)
-                .clamp(*BUMP_STRENGTH_RANGE.start(), *BUMP_STRENGTH_RANGE.end()),
-            map,
-        }
+        Relief::bump(map).with_strength(multiplier * DEFAULT_BUMP_STRENGTH)
     })
+}
+
+/// The file an MTL map statement names: its last word (options such as `-s 1 1 1` or `-bm 2`
+/// come before it), Windows' separators made `/`, in `dir`.
+fn map_file(line: &str, dir: &Path) -> Option<std::path::PathBuf> {
+    let name = line.split_whitespace().last()?;
+    Some(dir.join(name.replace('\\', "/")))
 }
 
 /// Whether a picture holds normals: on average blue above 0.7, red and green within 0.1 of
