@@ -2,7 +2,7 @@
 //! slider and no scene. `cargo run --release --example empty_window` prints frames per second
 //! while something moves.
 
-use std::time::Instant;
+use web_time::Instant;
 
 struct Empty {
     value: f32,

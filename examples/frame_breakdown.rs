@@ -50,19 +50,19 @@ fn main() {
     let base = std::path::Path::new(".");
 
     // The first frame of a process, and a second one like it.
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     renderer.prepare(&scene, base).expect("the scene prepares");
     let prepare = ms(started);
     let target = renderer
         .new_target(width, height, 4, Pixels::Display)
         .expect("a target");
     let view = uniforms::View::whole(&scene, width, height);
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     renderer
         .submit_render_view(&scene, &target, &view)
         .expect("renders");
     let first = ms(started);
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     renderer
         .submit_render_view(&scene, &target, &view)
         .expect("renders");
@@ -167,7 +167,7 @@ fn main() {
             });
             let view = uniforms::View::whole(&v.scene, width, height);
             for frame in 0..5 {
-                let started = std::time::Instant::now();
+                let started = web_time::Instant::now();
                 renderer
                     .submit_render_view(&v.scene, target, &view)
                     .expect("renders");
@@ -191,6 +191,6 @@ fn main() {
     }
 }
 
-fn ms(since: std::time::Instant) -> f64 {
+fn ms(since: web_time::Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
 }

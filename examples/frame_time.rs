@@ -84,7 +84,7 @@ fn main() {
     let mut times = Vec::new();
     let frames = if orbit { 125 } else { 35 };
     for k in 0..frames {
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         let mut scene = scene.clone();
         if orbit {
             // Once round the target, 3° a frame, as an orbit drag moves the eye.

@@ -2,7 +2,7 @@
 //! building the app to its first drawn frame, and the time and memory (RSS) to turn on compare
 //! mode with four panes. `cargo run --release --example measure_workbench`.
 
-use std::time::Instant;
+use web_time::Instant;
 
 use egui_kittest::Harness;
 use lightbench::app::{NativeDialogs, Options, Workbench};
@@ -29,7 +29,7 @@ fn main() {
                     dialogs: Box::new(NativeDialogs),
                     stats: false,
                     quality: None,
-                    launched: std::time::Instant::now(),
+                    launched: web_time::Instant::now(),
                     meshes: Default::default(),
                     captures_dir: None,
                     shaders: None,

@@ -3,7 +3,7 @@
 //!
 //!   cargo run --release --example ray_casts -- [TRIANGLES]
 
-use std::time::Instant;
+use web_time::Instant;
 
 use glam::{DMat4, DVec3};
 use lightbench::mesh::{Model, SphereSurface, grid, ray_hit_detail};

@@ -135,6 +135,9 @@ const MATERIAL_CHECKER: u32 = 2u;
 // Tangent-space normals (x along T, y along B, z along N), read texel by texel: keep
 // `relief_sample` in sync with `ReliefMap::sample` (src/relief.rs).
 @group(1) @binding(2) var relief_map: texture_2d<f32>;
+// `surface_texture` again, for the repeat sampler: OpenGL (WebGL 2) pairs each texture with one
+// sampler.
+@group(1) @binding(3) var surface_texture_repeated: texture_2d<f32>;
 
 // Keep in sync with `ShadowLightUniform` in src/render/uniforms.rs: one light's shadow map and
 // how it is read (the CPU twin is src/shadow.rs).
@@ -434,22 +437,21 @@ fn cube_face(d: vec3<f32>) -> u32 {
 }
 
 // One light's shadow map read at p: the share of the filter's taps that let the light through,
-// and for the diagnostic view the depths at the point's own texel. Keep in sync with
-// `shadow::look_up`.
+// and for the diagnostic view what the point's own texel says. Keep in sync with
+// `shadow::look_up` and `Lookup::diagnosis`.
 struct ShadowLookup {
     visibility: f32,
-    depth: f32,
-    map_depth: f32,
-    bias: f32,
-    own_slope: f32,
     reached: bool,
-    // Lit at more than the slope bias's largest angle: the surface's own depth across a texel
-    // passes what the biases allow, and the diagnosis says nothing of it.
-    grazing: bool,
+    // The centre tap let the light through (the biases taken off).
+    centre_lit: bool,
+    // The map holds something nearer than the surface's own slope across a texel allows; never
+    // where the surface is lit at more than the slope bias's largest angle (its own depth across
+    // a texel passes what the biases allow, and the diagnosis says nothing of it).
+    in_front: bool,
 }
 
 fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLookup {
-    var found = ShadowLookup(1.0, 0.0, 1.0, 0.0, 0.0, false, false);
+    var found = ShadowLookup(1.0, false, true, false);
     if shadows.lights[i].on == 0u {
         return found;
     }
@@ -507,14 +509,15 @@ fn shadow_lookup(i: u32, p: vec3<f32>, n: vec3<f32>, diagnose: bool) -> ShadowLo
     found.visibility = lit / f32(max(count, 1u));
     found.reached = true;
     if diagnose {
-        // The centre tap's texel, and the depths compared there.
+        // The centre tap's texel, its depth compared, not loaded: GLSL (WebGL 2) cannot load a
+        // depth texel.
         let centre = floor(clamp(at, vec2(0.5), vec2(size - 0.5)));
+        let uv = (centre + 0.5) / shadows.array_side;
         let plane = dot(centre + 0.5 - at, gradient);
-        found.depth = depth + plane;
-        found.map_depth = textureLoad(shadow_maps, vec2<i32>(centre), layer, 0);
-        found.bias = depth - reference;
-        found.own_slope = own_slope;
-        found.grazing = tan_theta >= MAX_SLOPE;
+        found.centre_lit = textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, reference + plane) > 0.5;
+        let own = depth + plane - (own_slope + OWN_DEPTH);
+        found.in_front = textureSampleCompareLevel(shadow_maps, shadow_sampler, uv, layer, own) < 0.5
+            && tan_theta < MAX_SLOPE;
     }
     return found;
 }
@@ -547,11 +550,8 @@ fn shadow_diagnosis(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
             reached += 1.0;
             continue;
         }
-        let centre_lit = found.depth - found.bias <= found.map_depth;
-        let in_front = found.depth - found.map_depth > found.own_slope + OWN_DEPTH
-            && !found.grazing;
-        acne = acne || (!centre_lit && !in_front);
-        gap = gap || (centre_lit && in_front);
+        acne = acne || (!found.centre_lit && !found.in_front);
+        gap = gap || (found.centre_lit && found.in_front);
         reached += found.visibility;
     }
     if acne {
@@ -759,7 +759,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Repeated, t wraps too; once, t stops at the sphere's poles (the sampler of pictures made
     // before repeats existed).
     if any(object.uv_scale != vec2(1.0)) {
-        texel = textureSample(surface_texture, repeat_sampler, in.uv * object.uv_scale).rgb;
+        texel = textureSample(surface_texture_repeated, repeat_sampler, in.uv * object.uv_scale).rgb;
     } else {
         texel = textureSample(surface_texture, surface_sampler, in.uv).rgb;
     }

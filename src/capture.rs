@@ -283,7 +283,7 @@ pub fn render_bands<T: Sample, E: From<CaptureError>>(
             if control.cancel.load(Ordering::Relaxed) {
                 return Err(CaptureError::Cancelled.into());
             }
-            let started = std::time::Instant::now();
+            let started = web_time::Instant::now();
             let (target_w, target_h) = (tile.width + 2 * m, tile.height + 2 * m);
             // One target for every tile of its size (all but the last column and row): memory
             // stays that of one tile, however many there are.
@@ -310,7 +310,7 @@ pub fn render_bands<T: Sample, E: From<CaptureError>>(
                 .submit_render_view(&scene, target, &view)
                 .map_err(CaptureError::from)?;
             times.render += started.elapsed().as_secs_f64();
-            let started = std::time::Instant::now();
+            let started = web_time::Instant::now();
             let pixels = T::read(renderer, target).map_err(CaptureError::from)?;
             let pixels = if m == 0 {
                 pixels

@@ -15,6 +15,7 @@
 //! every file's paths and fails on one that uses a later module, or on files that use one
 //! another).
 //!
+//! - `page_files` (the web page's only): the files a page has, in memory.
 //! - [`limits`]: every limit on time and memory, stated once; [`color`]: sRGB bytes and the
 //!   sRGB curve, once; [`guard`]: decoders that panic on damaged input, answered as damaged;
 //!   [`output`]: writing files whole or not at all; [`text`]: the labels lightbench draws.
@@ -54,6 +55,8 @@ pub mod inspect;
 pub mod limits;
 pub mod mesh;
 pub mod output;
+#[cfg(target_arch = "wasm32")]
+pub mod page_files;
 pub mod picture;
 pub mod relief;
 pub mod render;
@@ -66,7 +69,26 @@ pub mod tone;
 
 /// The library's modules, lowest first: each may use only those before it.
 pub const LAYERS: &[&str] = &[
-    "limits", "color", "guard", "output", "text", "scene", "assets", "relief", "mesh", "shadow",
-    "tone", "brdf", "shading", "render", "inspect", "capture", "compare", "sweep", "picture",
-    "app", "cli",
+    "page_files",
+    "limits",
+    "color",
+    "guard",
+    "output",
+    "text",
+    "scene",
+    "assets",
+    "relief",
+    "mesh",
+    "shadow",
+    "tone",
+    "brdf",
+    "shading",
+    "render",
+    "inspect",
+    "capture",
+    "compare",
+    "sweep",
+    "picture",
+    "app",
+    "cli",
 ];

@@ -175,9 +175,51 @@ pub enum ReadError {
     Io(#[from] std::io::Error),
 }
 
+/// A file opened to be read: the system's, or in the web page one it was given.
+#[cfg(not(target_arch = "wasm32"))]
+pub type OpenFile = std::fs::File;
+#[cfg(target_arch = "wasm32")]
+pub type OpenFile = std::io::Cursor<std::sync::Arc<[u8]>>;
+
+/// Opens `path` to be read (where a stream is read, not the whole file at once).
+pub fn open_file(path: &std::path::Path) -> std::io::Result<OpenFile> {
+    #[cfg(not(target_arch = "wasm32"))]
+    return std::fs::File::open(path);
+    #[cfg(target_arch = "wasm32")]
+    return crate::page_files::get(path)
+        .map(std::io::Cursor::new)
+        .ok_or_else(not_given);
+}
+
+/// Why the web page cannot read a file: it has only those it was given.
+#[cfg(target_arch = "wasm32")]
+fn not_given() -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::NotFound,
+        "the page was not given it (pick or drop it together with the files that name it)",
+    )
+}
+
+/// Reads a whole file of at most `max` bytes, in the web page from the files it was given.
+#[cfg(target_arch = "wasm32")]
+pub fn read_file(path: &std::path::Path, max: u64) -> Result<Vec<u8>, ReadError> {
+    if crate::page_files::is_folder(path) {
+        return Err(ReadError::Folder);
+    }
+    let bytes = crate::page_files::get(path).ok_or_else(not_given)?;
+    if bytes.len() as u64 > max {
+        return Err(ReadError::TooLarge {
+            size: bytes.len() as u64,
+            max,
+        });
+    }
+    Ok(bytes.to_vec())
+}
+
 /// Reads a whole file of at most `max` bytes. Only regular files are read (a FIFO or a device
 /// would block or never end), and the size is checked before reading, then enforced while
 /// reading (a file that grows).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn read_file(path: &std::path::Path, max: u64) -> Result<Vec<u8>, ReadError> {
     use std::io::Read;
     let meta = std::fs::metadata(path)?;

@@ -1,5 +1,8 @@
+#[cfg(not(target_arch = "wasm32"))]
 use std::process::ExitCode;
 
+/// The command line and the window.
+#[cfg(not(target_arch = "wasm32"))]
 fn main() -> ExitCode {
     // Mesa's Vulkan device-select layer probes for a Wayland display and complains on stderr
     // when there is none; wgpu chooses the adapter itself, so the layer is not needed.
@@ -41,4 +44,10 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The web page (web/build): the workbench on the page's canvas.
+#[cfg(all(target_arch = "wasm32", feature = "window"))]
+fn main() {
+    lightbench::app::web::start();
 }

@@ -92,6 +92,7 @@ pub fn encode_jpeg(image: &RgbaImage, quality: u8) -> Result<Vec<u8>, image::Ima
 
 /// A file being written: a temporary file in the target's folder, renamed over the target by
 /// [`AtomicFile::commit`]. Dropped without a commit, it vanishes and the target is untouched.
+#[cfg(not(target_arch = "wasm32"))]
 pub struct AtomicFile {
     path: std::path::PathBuf,
     file: tempfile::NamedTempFile,
@@ -112,6 +113,7 @@ fn write_error(path: &Path, e: std::io::Error) -> OutputError {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl AtomicFile {
     /// A file that will replace `path`. A symbolic link is followed: its target is written
     /// (the link stays a link); an existing file's permissions are kept. The new file replaces
@@ -184,8 +186,10 @@ impl AtomicFile {
 
 /// A temporary file's place in [`TEMPORARIES`], given up when dropped: committed or not, the
 /// file is then no longer this process's to clean up.
+#[cfg(not(target_arch = "wasm32"))]
 struct Registration(std::path::PathBuf);
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Registration {
     fn new(path: &Path) -> Registration {
         temporaries().push(path.to_path_buf());
@@ -193,6 +197,7 @@ impl Registration {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Drop for Registration {
     fn drop(&mut self) {
         temporaries().retain(|f| *f != self.0);
@@ -201,6 +206,7 @@ impl Drop for Registration {
 
 /// Where `path` leads: the file a chain of symbolic links ends at (even if it does not exist
 /// yet), or `path` itself.
+#[cfg(not(target_arch = "wasm32"))]
 fn follow_links(path: &Path) -> std::path::PathBuf {
     let mut at = path.to_path_buf();
     for _ in 0..40 {
@@ -218,16 +224,20 @@ fn follow_links(path: &Path) -> std::path::PathBuf {
 }
 
 /// What lightbench's temporary files are called: `.lightbench-PID-XXXXXX.part`.
+#[cfg(not(target_arch = "wasm32"))]
 const PART_PREFIX: &str = ".lightbench-";
+#[cfg(not(target_arch = "wasm32"))]
 const PART_SUFFIX: &str = ".part";
 
 /// How old a temporary file of a process that is gone must be before it is removed (a process
 /// just started could have taken the number of one that stopped).
+#[cfg(not(target_arch = "wasm32"))]
 const STALE_PART_SECONDS: u64 = 60;
 
 /// Removes from `dir` the temporary files lightbench processes that are no longer running left
 /// there, older than [`STALE_PART_SECONDS`]. Where it cannot tell whether a process runs (no
 /// `/proc`), it removes nothing.
+#[cfg(not(target_arch = "wasm32"))]
 fn remove_stale_parts(dir: &Path) {
     let proc = Path::new("/proc/self");
     if !proc.exists() {
@@ -275,6 +285,37 @@ pub fn remove_temporaries() {
     let files = std::mem::take(&mut *temporaries());
     for file in files {
         let _ = std::fs::remove_file(file);
+    }
+}
+
+/// The web page's file being written: kept in memory, it becomes the page's file (a download,
+/// where it is one) when committed, whole; dropped, nothing was written.
+#[cfg(target_arch = "wasm32")]
+pub struct AtomicFile {
+    path: std::path::PathBuf,
+    bytes: std::io::Cursor<Vec<u8>>,
+}
+
+#[cfg(target_arch = "wasm32")]
+impl AtomicFile {
+    pub fn create(path: &Path) -> Result<AtomicFile, OutputError> {
+        Ok(AtomicFile {
+            path: path.to_path_buf(),
+            bytes: std::io::Cursor::new(Vec::new()),
+        })
+    }
+
+    pub fn as_file_mut(&mut self) -> &mut std::io::Cursor<Vec<u8>> {
+        &mut self.bytes
+    }
+
+    pub fn commit(self) -> Result<(), OutputError> {
+        crate::page_files::put(&self.path, self.bytes.into_inner().into()).map_err(|message| {
+            OutputError::Write {
+                path: self.path.display().to_string(),
+                message,
+            }
+        })
     }
 }
 

@@ -89,7 +89,7 @@ pub fn write_capture(
                     settings,
                     control,
                     &mut |rows| {
-                        let started = std::time::Instant::now();
+                        let started = web_time::Instant::now();
                         stream
                             .write_all(rows)
                             .map_err(|e| write_error(e.to_string()))?;
@@ -99,11 +99,11 @@ pub fn write_capture(
                     &mut times,
                 )?;
                 times.encode += encode;
-                let started = std::time::Instant::now();
+                let started = web_time::Instant::now();
                 stream.finish().map_err(|e| write_error(e.to_string()))?;
                 times.encode += started.elapsed().as_secs_f64();
             }
-            let started = std::time::Instant::now();
+            let started = web_time::Instant::now();
             file.commit()?;
             times.write = started.elapsed().as_secs_f64();
             Ok((times, metadata))
@@ -156,7 +156,7 @@ fn write_exr(
                 settings,
                 control,
                 &mut |band| {
-                    let started = std::time::Instant::now();
+                    let started = web_time::Instant::now();
                     rows(band)?;
                     encode += started.elapsed().as_secs_f64();
                     Ok(())
@@ -167,7 +167,7 @@ fn write_exr(
         encode_error,
     )?;
     times.encode += encode;
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     file.commit()?;
     times.write = started.elapsed().as_secs_f64();
     Ok(times)
@@ -232,7 +232,7 @@ fn write_whole(
         path: path.display().to_string(),
         message: e.to_string(),
     };
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let bytes = match format {
         ImageFormat::Png => png_bytes(image, metadata).map_err(|e| encode_error(&e))?,
         ImageFormat::Jpeg { quality } => {
@@ -241,7 +241,7 @@ fn write_whole(
         ImageFormat::Exr { .. } => return Err(exr_of_one_capture(path)),
     };
     let encoded = started.elapsed().as_secs_f64();
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     crate::output::write_atomically(path, &bytes)?;
     Ok([encoded, started.elapsed().as_secs_f64()])
 }
@@ -306,7 +306,7 @@ pub fn save_copy(
             Ok(())
         }
         ImageFormat::Png => {
-            let mut source = std::fs::File::open(file).map_err(|e| PictureError::File {
+            let mut source = crate::limits::open_file(file).map_err(|e| PictureError::File {
                 path: file.display().to_string(),
                 message: format!("cannot read it: {e}"),
             })?;
@@ -360,7 +360,7 @@ pub fn check_jpeg_size(width: u32, height: u32) -> Result<(), limits::TooLargeFo
 /// Reads the metadata a capture carries. A PNG without it, a truncated file or an oversized
 /// chunk is an error that says so.
 pub fn read_metadata(path: &Path) -> Result<Metadata, PictureError> {
-    let file = std::fs::File::open(path).map_err(|e| PictureError::File {
+    let file = crate::limits::open_file(path).map_err(|e| PictureError::File {
         path: path.display().to_string(),
         message: format!("cannot read it: {e}"),
     })?;

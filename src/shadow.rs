@@ -419,10 +419,10 @@ pub enum Diagnosis {
 impl Lookup {
     /// The diagnostic view's reading of this lookup (the shader's `shadow_diagnosis`).
     pub fn diagnosis(&self) -> Diagnosis {
-        // Nearer than a texel's width of its own slope, what stands in front is the surface.
-        let in_front = self.depth - self.map_depth;
-        let own = self.own_slope + OWN_DEPTH;
-        match (!self.centre_lit, in_front > own && !self.grazing) {
+        // Nearer than a texel's width of its own slope, what stands in front is the surface
+        // (said as the shader compares it: the map's depth against the nearest the surface's).
+        let in_front = self.map_depth < self.depth - (self.own_slope + OWN_DEPTH);
+        match (!self.centre_lit, in_front && !self.grazing) {
             (true, false) => Diagnosis::Acne,
             (true, true) => Diagnosis::InShadow,
             (false, true) => Diagnosis::PeterPanning,

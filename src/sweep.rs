@@ -72,6 +72,12 @@ pub fn render_sheet(
     settings.check()?;
     let mut sheet = blank_sheet(&font, &layout, &cells);
 
+    // The page has one thread and cannot wait for the GPU: its sweeps are still to come.
+    if cfg!(target_arch = "wasm32") {
+        return Err(SweepError::Spec(
+            crate::render::RenderError::PageCannotWait.to_string(),
+        ));
+    }
     let workers = jobs.clamp(1, cells.len());
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
@@ -91,7 +97,7 @@ pub fn render_sheet(
                     if index >= cells.len() || stop.load(Ordering::Relaxed) {
                         return;
                     }
-                    let started = std::time::Instant::now();
+                    let started = web_time::Instant::now();
                     let image = capture::capture_image(
                         &mut renderer,
                         &cells[index].scene,

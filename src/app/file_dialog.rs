@@ -1,6 +1,8 @@
 //! Lightbench's own file dialog, drawn in the window: used where the desktop's cannot be shown
 //! (no XDG portal, no zenity). Browse folders, click or type a name, choose the file type (a
 //! name's ending chooses it too), confirm before replacing a file.
+// The web page asks the browser: lightbench's own dialog go unused there.
+#![cfg_attr(target_arch = "wasm32", allow(dead_code))]
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};

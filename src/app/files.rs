@@ -1,6 +1,8 @@
 //! Choosing files: the desktop's dialog where it can be shown, lightbench's own in the window
 //! where it cannot. Each [`FileRequest`] is one purpose (its dialog's title, filters and kind);
 //! what is done with the file chosen is the workbench's (`Workbench::file_chosen`).
+// The web page asks the browser: the desktop's dialogs and lightbench's own go unused there.
+#![cfg_attr(target_arch = "wasm32", allow(dead_code))]
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -34,6 +36,7 @@ pub trait FileDialogs {
 /// shown is told from one cancelled.
 pub struct NativeDialogs;
 
+#[cfg(not(target_arch = "wasm32"))]
 impl FileDialogs for NativeDialogs {
     fn ask(&mut self, spec: &DialogSpec, folder: &Path) -> Answer {
         let mut dialog = rfd::FileDialog::new()
@@ -62,6 +65,14 @@ impl FileDialogs for NativeDialogs {
             (None, Some(why)) => Answer::CannotShow(why),
             (None, None) => Answer::Cancelled,
         }
+    }
+}
+
+/// No desktop dialog (the web page): lightbench's own is used.
+#[cfg(target_arch = "wasm32")]
+impl FileDialogs for NativeDialogs {
+    fn ask(&mut self, _: &DialogSpec, _: &Path) -> Answer {
+        Answer::CannotShow("the web page has no desktop dialog".into())
     }
 }
 
@@ -105,12 +116,18 @@ pub struct Files {
     own: Option<OwnDialog>,
     /// Where the last file of each kind was chosen (its dialogs start there).
     last_folders: HashMap<FileKind, PathBuf>,
+    /// The web page's: the browser's file picker is open for this request.
+    #[cfg(target_arch = "wasm32")]
+    picking: Option<(FileRequest, super::web::Picked)>,
 }
 
 /// How asking for a file ended.
 pub enum Ended {
     Chosen(FileRequest, PathBuf),
     Cancelled,
+    /// The web page's: the browser's picker could not be shown (why).
+    #[cfg(target_arch = "wasm32")]
+    Failed(String),
 }
 
 /// What asking for a file did at once.
@@ -118,6 +135,9 @@ pub enum Asked {
     Now(Ended),
     /// Lightbench's own dialog is open: what to say the first time it is used instead.
     OwnDialog(Option<String>),
+    /// The web page's: the browser's picker is open, with what to say about it.
+    #[cfg(target_arch = "wasm32")]
+    Browser(String),
 }
 
 impl Files {
@@ -127,11 +147,14 @@ impl Files {
             native_failed: false,
             own: None,
             last_folders: HashMap::new(),
+            #[cfg(target_arch = "wasm32")]
+            picking: None,
         }
     }
 
     /// Asks for a file for `request`, starting in the folder the last file of its kind was
     /// chosen in (else `near`'s folder, else the working folder).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn ask(&mut self, request: FileRequest, near: Option<&Path>) -> Asked {
         let spec = request.spec();
         let kind = request.kind();
@@ -157,8 +180,49 @@ impl Files {
         Asked::OwnDialog(first)
     }
 
+    /// The web page's: a file to open is picked in the browser's picker; a file saved is a
+    /// download (the browser asks where, or puts it in its downloads folder).
+    #[cfg(target_arch = "wasm32")]
+    pub fn ask(&mut self, request: FileRequest, ctx: &egui::Context) -> Asked {
+        use crate::page_files::DOWNLOADS;
+        let spec = request.spec();
+        match spec.pick {
+            Pick::Open => {
+                let extensions: Vec<&str> = spec
+                    .filters
+                    .iter()
+                    .flat_map(|f| f.extensions.iter().copied())
+                    .collect();
+                match super::web::pick_files(&extensions, ctx) {
+                    Ok(picked) => {
+                        self.picking = Some((request, picked));
+                        Asked::Browser(format!(
+                            "{}: pick the file, with the files it names (several at once)",
+                            spec.title
+                        ))
+                    }
+                    Err(e) => Asked::Now(Ended::Failed(e)),
+                }
+            }
+            Pick::Save => {
+                let name = spec.suggested.unwrap_or_else(|| "lightbench".into());
+                Asked::Now(Ended::Chosen(request, Path::new(DOWNLOADS).join(name)))
+            }
+            Pick::Folder => Asked::Now(Ended::Chosen(request, PathBuf::from(DOWNLOADS))),
+        }
+    }
+
     /// Lightbench's own dialog, while it is open: the request and file once one is chosen.
     pub fn show(&mut self, ctx: &egui::Context) -> Option<Ended> {
+        #[cfg(target_arch = "wasm32")]
+        if let Some((_, picked)) = &self.picking {
+            let answer = picked.lock().unwrap_or_else(|p| p.into_inner()).take()?;
+            let (request, _) = self.picking.take()?;
+            return Some(match answer {
+                Some(path) => Ended::Chosen(request, path),
+                None => Ended::Cancelled,
+            });
+        }
         let end = self.own.as_mut()?.show(ctx)?;
         let own = self.own.take()?;
         let own_pick = own.spec().pick;
@@ -203,10 +267,16 @@ impl Workbench {
     /// Asks for the file `request` needs: what it is for is done once one is chosen (now, or
     /// in a later frame with lightbench's own dialog).
     pub(super) fn ask_for_file(&mut self, request: FileRequest) {
-        match self.files.ask(request, self.document.path.as_deref()) {
+        #[cfg(not(target_arch = "wasm32"))]
+        let asked = self.files.ask(request, self.document.path.as_deref());
+        #[cfg(target_arch = "wasm32")]
+        let asked = self.files.ask(request, &self.ctx);
+        match asked {
             Asked::Now(ended) => self.file_ended(ended),
             Asked::OwnDialog(Some(first)) => self.report(Ok(first)),
             Asked::OwnDialog(None) => {}
+            #[cfg(target_arch = "wasm32")]
+            Asked::Browser(said) => self.report(Ok(said)),
         }
     }
 
@@ -214,6 +284,8 @@ impl Workbench {
         let (request, path) = match ended {
             Ended::Chosen(request, path) => (request, path),
             Ended::Cancelled => return self.report(Ok(NO_FILE_CHOSEN.into())),
+            #[cfg(target_arch = "wasm32")]
+            Ended::Failed(why) => return self.report(Err(why)),
         };
         match request {
             FileRequest::OpenScene => self.open_scene(&path),
@@ -238,6 +310,11 @@ impl Workbench {
                     self.report(Err(e));
                 }
             }
+            #[cfg(target_arch = "wasm32")]
+            FileRequest::ShaderFolder => self.report(Err(
+                "The web page cannot edit shaders in a folder: the desktop lightbench can".into(),
+            )),
+            #[cfg(not(target_arch = "wasm32"))]
             FileRequest::ShaderFolder => {
                 if let Some(gpu) = self.gpu.clone() {
                     let ctx = self.ctx.clone();

@@ -2,7 +2,7 @@
 //! each frame's stages. Frames per second come first on the line, as scripts read them.
 
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use web_time::Instant;
 
 /// What the viewport's callbacks measure, shared with the window.
 #[derive(Clone, Default)]

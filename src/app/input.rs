@@ -1,5 +1,6 @@
 //! Input that is not a widget's: keyboard shortcuts, and files dropped on the window.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::path::PathBuf;
 
 use egui::{Key, KeyboardShortcut, Modifiers};
@@ -40,6 +41,7 @@ impl Workbench {
     /// Files dropped on the window: a scene opens; a mesh is added; an image becomes the
     /// selected object's texture. Each file is read once.
     pub(super) fn dropped_files(&mut self, ctx: &egui::Context) {
+        #[cfg(not(target_arch = "wasm32"))]
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files
@@ -48,6 +50,22 @@ impl Workbench {
                 .filter(|p| !p.as_os_str().is_empty())
                 .collect()
         });
+        // The browser reads dropped files in the background: they are handled once read.
+        #[cfg(target_arch = "wasm32")]
+        let dropped = {
+            let new = ctx.input(|i| i.raw.dropped_files.clone());
+            if !new.is_empty() {
+                super::web::read_dropped(new, ctx);
+            }
+            let mut read = Vec::new();
+            for file in super::web::dropped() {
+                match file {
+                    Ok(path) => read.push(path),
+                    Err(e) => self.report(Err(e)),
+                }
+            }
+            read
+        };
         for path in dropped {
             let extension = path
                 .extension()

@@ -30,11 +30,13 @@ pub mod sweep_dialog;
 mod toolbar;
 pub mod view;
 pub mod viewport;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 mod window;
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use web_time::Instant;
 
 use serde::{Deserialize, Serialize};
 
@@ -43,7 +45,9 @@ pub use file_request::{DialogSpec, Pick};
 pub use files::{Answer, FileDialogs, NativeDialogs, NotingDialogErrors};
 pub use gallery::{Gallery, PictureSettings, PictureSize, Shot};
 pub use view::{Hover, View};
-pub use window::{repair_session_file, run, wgpu_configuration};
+#[cfg(not(target_arch = "wasm32"))]
+pub use window::run;
+pub use window::{repair_session_file, wgpu_configuration};
 
 use crate::compare::{self, Compare};
 use crate::mesh::Meshes;
@@ -137,7 +141,7 @@ pub struct Workbench {
     /// The scene being opened at start-up: once it is, undo starts there.
     forget_history_when_open: bool,
     /// Making the pipelines at start (warm start), on a thread of its own.
-    warm_up: Option<std::thread::JoinHandle<()>>,
+    warm_up: Option<crate::guard::Work<()>>,
     /// Where the Lights [0] and Objects [1] add buttons were when an item was added: the
     /// panels scroll so that they stay there (what opens above would push them down, and put
     /// another button under the pointer).

@@ -6,7 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+use web_time::Instant;
 
 use crate::render::GpuCache;
 use crate::render::shaders::{self, COMPOSITE_FILE, SCENE_FILE, ShaderError};
@@ -37,7 +38,7 @@ pub struct ShaderLab {
     pub last_reload: Option<Duration>,
     /// A save seen and its reload not done yet: the frame after it is the new image.
     pub reloading: bool,
-    watcher: Option<notify::RecommendedWatcher>,
+    watcher: Option<FolderWatch>,
     saves: Option<Receiver<Instant>>,
     results: Option<(Sender<Reloaded>, Receiver<Reloaded>)>,
     /// Another save came while a reload ran: one more after it.
@@ -54,7 +55,6 @@ impl ShaderLab {
         cache: &Arc<GpuCache>,
         ctx: &egui::Context,
     ) {
-        use notify::Watcher;
         self.stop_watching();
         if write && let Err(e) = shaders::write_builtin(folder) {
             self.error = Some(ShaderError {
@@ -65,32 +65,8 @@ impl ShaderLab {
             return;
         }
         let (send, saves) = channel();
-        let wake = ctx.clone();
         let folder = &std::path::absolute(folder).unwrap_or_else(|_| folder.to_path_buf());
-        let itself = folder.clone();
-        let watched = notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
-            let Ok(event) = event else { return };
-            // The shaders, or the folder itself (made again after it was deleted: its watch
-            // went with it, and `poll` watches it again).
-            let ours = event.paths.iter().any(|p| {
-                *p == itself
-                    || p.file_name()
-                        .is_some_and(|n| n == SCENE_FILE || n == COMPOSITE_FILE)
-            });
-            // Reads do not change a file; everything else (a save, an editor's rename) may.
-            if ours && !matches!(event.kind, notify::EventKind::Access(_)) {
-                let _ = send.send(Instant::now());
-                wake.request_repaint();
-            }
-        })
-        .and_then(|mut w| {
-            w.watch(folder, notify::RecursiveMode::NonRecursive)?;
-            // Its parent too, to see the folder come back after it is deleted.
-            if let Some(parent) = folder.parent().filter(|p| p.is_dir()) {
-                let _ = w.watch(parent, notify::RecursiveMode::NonRecursive);
-            }
-            Ok(w)
-        });
+        let watched = FolderWatch::start(folder, send, ctx.clone());
         match watched {
             Ok(watcher) => self.watcher = Some(watcher),
             // Still used, read once: the error says it will not follow saves.
@@ -203,8 +179,7 @@ impl ShaderLab {
             if let (Some(watcher), Some(folder)) = (&mut self.watcher, &self.folder)
                 && folder.is_dir()
             {
-                use notify::Watcher;
-                let _ = watcher.watch(folder, notify::RecursiveMode::NonRecursive);
+                watcher.again(folder);
             }
             self.reload(cache, ctx, saved);
         }
@@ -358,4 +333,59 @@ impl super::Workbench {
             None => {}
         }
     }
+}
+
+/// A folder watched for saves of the shaders while this is held.
+#[cfg(not(target_arch = "wasm32"))]
+struct FolderWatch(notify::RecommendedWatcher);
+
+#[cfg(not(target_arch = "wasm32"))]
+impl FolderWatch {
+    /// Watches `folder`: each save is sent, and `wake` asked to repaint.
+    fn start(folder: &Path, send: Sender<Instant>, wake: egui::Context) -> notify::Result<Self> {
+        use notify::Watcher;
+        let itself = folder.to_path_buf();
+        notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
+            let Ok(event) = event else { return };
+            // The shaders, or the folder itself (made again after it was deleted: its watch
+            // went with it, and `poll` watches it again).
+            let ours = event.paths.iter().any(|p| {
+                *p == itself
+                    || p.file_name()
+                        .is_some_and(|n| n == SCENE_FILE || n == COMPOSITE_FILE)
+            });
+            // Reads do not change a file; everything else (a save, an editor's rename) may.
+            if ours && !matches!(event.kind, notify::EventKind::Access(_)) {
+                let _ = send.send(Instant::now());
+                wake.request_repaint();
+            }
+        })
+        .and_then(|mut w| {
+            w.watch(folder, notify::RecursiveMode::NonRecursive)?;
+            // Its parent too, to see the folder come back after it is deleted.
+            if let Some(parent) = folder.parent().filter(|p| p.is_dir()) {
+                let _ = w.watch(parent, notify::RecursiveMode::NonRecursive);
+            }
+            Ok(FolderWatch(w))
+        })
+    }
+
+    /// Watches `folder` again (made again after it was deleted, it lost its watch).
+    fn again(&mut self, folder: &Path) {
+        use notify::Watcher;
+        let _ = self.0.watch(folder, notify::RecursiveMode::NonRecursive);
+    }
+}
+
+/// The page has no folders to watch: its shader lab is an editor.
+#[cfg(target_arch = "wasm32")]
+struct FolderWatch;
+
+#[cfg(target_arch = "wasm32")]
+impl FolderWatch {
+    fn start(_: &Path, _: Sender<Instant>, _: egui::Context) -> Result<Self, &'static str> {
+        Err("the web page cannot watch a folder")
+    }
+
+    fn again(&mut self, _: &Path) {}
 }

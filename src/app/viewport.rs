@@ -410,7 +410,7 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         let Some(viewport) = resources.get_mut::<ViewportResources>() else {
             return Vec::new();
         };
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         if let Some(seconds) = viewport
             .pane(self.pane)
             .timer

@@ -1,19 +1,17 @@
 //! Opening the window: eframe's options and the wgpu setup it is given.
 
-use std::path::PathBuf;
 use std::sync::Arc;
 
-use super::{NativeDialogs, Options, Workbench};
-
 /// Opens the workbench window and returns when it closes.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(
-    scene: Option<PathBuf>,
+    scene: Option<std::path::PathBuf>,
     stats: bool,
     quality: Option<super::quality::ViewportQuality>,
-    shaders: Option<PathBuf>,
+    shaders: Option<std::path::PathBuf>,
     meshes: crate::mesh::Meshes,
 ) -> Result<(), String> {
-    let launched = std::time::Instant::now();
+    let launched = web_time::Instant::now();
     // A session file that cannot be used never stops the window from opening.
     if let Some(file) = eframe::storage_dir("lightbench").map(|d| d.join("app.ron"))
         && let Some(said) = repair_session_file(&file)
@@ -32,11 +30,11 @@ pub fn run(
         "lightbench",
         options,
         Box::new(move |cc| {
-            Ok(Box::new(Workbench::new(
+            Ok(Box::new(super::Workbench::new(
                 cc,
-                Options {
+                super::Options {
                     scene,
-                    dialogs: Box::new(NativeDialogs),
+                    dialogs: Box::new(super::NativeDialogs),
                     stats,
                     quality,
                     launched,

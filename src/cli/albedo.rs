@@ -138,7 +138,7 @@ pub(super) fn albedo(args: &AlbedoArgs) -> Result<String, CliError> {
     if args.stats {
         let mut times: Vec<f64> = (0..21)
             .map(|_| {
-                let start = std::time::Instant::now();
+                let start = web_time::Instant::now();
                 std::hint::black_box(brdf::albedo_curve(&lobe, ks, &brdf::plot_angles()));
                 start.elapsed().as_secs_f64() * 1000.0
             })

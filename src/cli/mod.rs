@@ -163,7 +163,7 @@ fn window_scene(path: &std::path::Path) -> Result<(Scene, crate::picture::Asks),
     Ok((Scene::load(path)?, Default::default()))
 }
 
-#[cfg(feature = "window")]
+#[cfg(all(feature = "window", not(target_arch = "wasm32")))]
 fn open_window(
     scene: Option<PathBuf>,
     stats: bool,
@@ -179,7 +179,7 @@ fn open_window(
     crate::app::run(scene, stats, quality, shaders, meshes).map_err(CliError::Window)
 }
 
-#[cfg(not(feature = "window"))]
+#[cfg(not(all(feature = "window", not(target_arch = "wasm32"))))]
 fn open_window(
     _scene: Option<PathBuf>,
     _stats: bool,

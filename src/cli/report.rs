@@ -1,7 +1,8 @@
 //! What a command prints while it works: the time of each stage (`--stats`) and a progress
 //! bar on a terminal.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+use web_time::Instant;
 
 /// Times each stage of a render for `--stats`.
 pub(super) struct Stages(pub(super) Vec<(&'static str, Duration)>, Instant);
@@ -31,7 +32,7 @@ impl Stages {
 /// A progress bar on a terminal for work that has taken longer than [`PROGRESS_AFTER`];
 /// silent when stderr is not a terminal.
 pub(super) struct Progress {
-    started: std::time::Instant,
+    started: web_time::Instant,
     shown: bool,
     enabled: bool,
 }
@@ -44,7 +45,7 @@ impl Progress {
     pub(super) fn on_terminal() -> Progress {
         use std::io::IsTerminal;
         Progress {
-            started: std::time::Instant::now(),
+            started: web_time::Instant::now(),
             shown: false,
             enabled: std::io::stderr().is_terminal(),
         }

@@ -41,7 +41,7 @@ pub fn preview_from_file(path: &Path, max: u32) -> Result<RgbaImage, PictureErro
         path: path.display().to_string(),
         message,
     };
-    let file = std::fs::File::open(path).map_err(|e| error(format!("cannot read it: {e}")))?;
+    let file = crate::limits::open_file(path).map_err(|e| error(format!("cannot read it: {e}")))?;
     let mut reader = ::png::Decoder::new(std::io::BufReader::new(file))
         .read_info()
         .map_err(|e| error(format!("not a readable PNG ({e})")))?;

@@ -80,9 +80,10 @@ pub const FRAME: [Slot; 6] = [
     },
 ];
 
-/// Group 1, an object's: its material, its texture and its relief map (half floats, read
-/// with `textureLoad`).
-pub const OBJECT: [Slot; 3] = [
+/// Group 1, an object's: its material, its texture, its relief map (half floats, read with
+/// `textureLoad`), and its texture again for the repeat sampler (OpenGL, WebGL 2's too, pairs
+/// each texture binding with one sampler).
+pub const OBJECT: [Slot; 4] = [
     Slot {
         binding: 0,
         resource: Resource::Uniform(size_of::<ObjectUniform>()),
@@ -93,6 +94,10 @@ pub const OBJECT: [Slot; 3] = [
     },
     Slot {
         binding: 2,
+        resource: Resource::Texture,
+    },
+    Slot {
+        binding: 3,
         resource: Resource::Texture,
     },
 ];

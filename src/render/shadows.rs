@@ -335,12 +335,19 @@ fn make_array(
     side: u32,
     layers: u32,
 ) -> (wgpu::Texture, wgpu::TextureView, Vec<wgpu::TextureView>) {
+    // OpenGL (WebGL 2 in a browser) takes a texture of one layer for a plain 2D one, which the
+    // array view then fails on: there the array has a spare layer.
+    let allocated = if device.adapter_info().backend == wgpu::Backend::Gl {
+        layers.max(2)
+    } else {
+        layers
+    };
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("shadow maps"),
         size: wgpu::Extent3d {
             width: side,
             height: side,
-            depth_or_array_layers: layers,
+            depth_or_array_layers: allocated,
         },
         mip_level_count: 1,
         sample_count: 1,

@@ -120,7 +120,7 @@ fn devices_pipes_and_huge_files_are_refused_before_reading() {
     let fifo = dir.path().join("pipe.json");
     let made = std::process::Command::new("mkfifo").arg(&fifo).status();
     if made.is_ok_and(|s| s.success()) {
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         let out = lightbench(
             &["render", "--scene", "pipe.json", "--out", "o.png"],
             dir.path(),
@@ -530,7 +530,7 @@ fn a_render_stopped_by_a_signal_leaves_nothing_behind() {
                 .flatten()
                 .any(|e| e.file_name().to_string_lossy().ends_with(".part"))
         };
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         while !part() && started.elapsed().as_secs() < 60 {
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
@@ -831,7 +831,7 @@ fn a_later_run_removes_the_parts_a_stopped_one_left() {
         let mut child = start_big_render(dir.path());
         let pid = child.id();
         let own = format!(".lightbench-{pid}-");
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         while !parts().iter().any(|p| p.starts_with(&own)) && started.elapsed().as_secs() < 60 {
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
@@ -1280,7 +1280,7 @@ fn a_pictures_shader_runs_only_with_the_users_say_so_and_within_a_time() {
         ..Metadata::of_capture(&Scene::default(), dir.path(), &settings())
     };
     write_picture(&dir.path().join("loop.png"), &metadata);
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let out = lightbench(
         &["render", "--from", "loop.png", "--out", "a.png"],
         dir.path(),
@@ -1307,7 +1307,7 @@ fn a_pictures_shader_runs_only_with_the_users_say_so_and_within_a_time() {
     assert!(out.status.success());
 
     // Trusted, it loops: abandoned after the time allowed (2 s here), and the process ends.
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_lightbench"))
         .args([
             "render",
@@ -1415,7 +1415,7 @@ fn a_pictures_capture_size_is_checked_against_its_cost() {
     };
     let metadata = Metadata::of_capture(&Scene::default(), dir.path(), &huge);
     write_picture(&dir.path().join("huge.png"), &metadata);
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let out = lightbench(
         &["render", "--from", "huge.png", "--out", "out.png"],
         dir.path(),
@@ -1446,7 +1446,7 @@ fn a_sweep_has_at_most_1024_cells() {
     let values: Vec<String> = (1..=64).map(|n| n.to_string()).collect();
     let across = format!("exponent={}", values.join(","));
     let down = format!("fov_y_deg={}", values.join(","));
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let out = lightbench(
         &[
             "sweep", "--vary", &across, "--vary", &down, "--cell", "16x16", "--out", "s.png",
@@ -1497,7 +1497,7 @@ fn smooth_normals_are_linear_in_the_faces_that_meet_at_a_point() {
         r#"{"objects": [{"kind": "mesh", "path": "fan.obj", "normals": "smooth"}]}"#,
     )
     .unwrap();
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let out = lightbench(
         &[
             "render", "--scene", "fan.json", "--size", "32x24", "--out", "fan.png",
@@ -1573,7 +1573,7 @@ fn meshes_too_big_for_the_memory_left_are_refused_with_the_numbers() {
 #[test]
 fn pictures_made_whole_are_refused_when_they_would_not_fit_in_memory() {
     let dir = tempfile::tempdir().unwrap();
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let out = lightbench_capped(
         2 << 20,
         &["render", "--size", "16384x16384", "--out", "big.jpg"],

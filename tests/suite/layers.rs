@@ -550,3 +550,60 @@ fn the_layering_check_finds_a_planted_import_and_a_circle() {
         "{found:?}"
     );
 }
+
+/// What compiles for the web page but panics there (wasm32 has no clock, no threads and no
+/// temporary folder in std): the source names none of it but where it is kept from the page.
+const PANICS_IN_THE_PAGE: [(&str, &str); 6] = [
+    ("std::time::Instant", "web_time::Instant"),
+    ("SystemTime::now", "web_time::SystemTime::now"),
+    (
+        "std::env::temp_dir",
+        "a folder of the page's files (page_files)",
+    ),
+    ("thread::Builder", "crate::guard::spawn"),
+    ("thread::scope", "crate::guard::spawn"),
+    ("thread::spawn", "crate::guard::spawn"),
+];
+
+/// Where a name of [`PANICS_IN_THE_PAGE`] stands in `text`, outside comments, as lines.
+fn panicking_uses(file: &str, text: &str, allowed: &[(&str, &str)]) -> Vec<String> {
+    let mut found = Vec::new();
+    for (number, line) in text.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or("");
+        for (name, instead) in PANICS_IN_THE_PAGE {
+            if code.contains(name) && !allowed.contains(&(file, name)) {
+                found.push(format!(
+                    "src/{file}:{}: {name} panics in the web page: use {instead}",
+                    number + 1
+                ));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn the_library_names_nothing_that_panics_in_the_web_page() {
+    // guard.rs starts the desktop's threads, and a sweep's workers are threads: both kept from
+    // the page (a cfg; a sweep says the page cannot make one yet).
+    let allowed = [
+        ("guard.rs", "thread::Builder"),
+        ("sweep.rs", "thread::scope"),
+    ];
+    let mut files = Vec::new();
+    rust_files(&src(), &mut files);
+    let mut found = Vec::new();
+    for path in &files {
+        let file = path
+            .strip_prefix(src())
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        let text = std::fs::read_to_string(path).unwrap();
+        found.extend(panicking_uses(&file, &text, &allowed));
+    }
+    assert!(found.is_empty(), "{}", found.join("\n"));
+    // The check sees a use, and not one in a comment.
+    let planted = "let t = std::time::Instant::now(); // not std::env::temp_dir\n";
+    assert_eq!(panicking_uses("x.rs", planted, &allowed).len(), 1);
+}

@@ -81,7 +81,7 @@ fn workbench_sized(
                     dialogs: Box::new(dialogs),
                     stats: false,
                     quality: None,
-                    launched: std::time::Instant::now(),
+                    launched: web_time::Instant::now(),
                     meshes: Default::default(),
                     captures_dir,
                     shaders: None,
@@ -720,7 +720,7 @@ fn a_collapsed_viewport_draws_nothing_and_survives() {
 
 /// Runs frames until the background work (a capture, a save) is done.
 fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     while started.elapsed().as_secs() < HANG_SECONDS {
         harness.step();
         if !harness.state().busy() {
@@ -734,7 +734,7 @@ fn wait_for_picture(harness: &mut Harness<'static, Workbench>) {
 
 /// Runs frames until a scene opening in the background has opened (or failed).
 fn wait_for_opening(harness: &mut Harness<'static, Workbench>) {
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     while started.elapsed().as_secs() < HANG_SECONDS {
         if !harness.state().opening() {
             break;
@@ -2410,7 +2410,7 @@ const HANG_SECONDS: u64 = 120;
 
 /// Steps the window until `done` holds (a file event and a reload on a thread).
 fn step_until(harness: &mut Harness<'static, Workbench>, done: impl Fn(&Workbench) -> bool) {
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     while !done(harness.state()) {
         let lab = harness.state().shader_lab();
         assert!(

@@ -155,6 +155,15 @@ impl Gallery {
                     )
                 })
             }
+            // The page keeps its captures among its files, in memory.
+            #[cfg(target_arch = "wasm32")]
+            None => {
+                gallery.folder = PathBuf::from("/captures");
+                gallery.not_kept =
+                    Some("the page keeps them until it is closed or reloaded".into());
+                None
+            }
+            #[cfg(not(target_arch = "wasm32"))]
             None => match tempfile::Builder::new()
                 .prefix("lightbench-captures-")
                 .tempdir()
@@ -340,7 +349,10 @@ impl Gallery {
     pub fn delete_shot(&mut self, index: usize) {
         if index < self.shots.len() {
             let shot = self.shots.remove(index);
+            #[cfg(not(target_arch = "wasm32"))]
             let _ = std::fs::remove_file(&shot.file);
+            #[cfg(target_arch = "wasm32")]
+            crate::page_files::remove(&shot.file);
             self.viewing = None;
         }
     }
