@@ -72,13 +72,12 @@ pub fn render_sheet(
     settings.check()?;
     let mut sheet = blank_sheet(&font, &layout, &cells);
 
-    // The page has one thread and cannot wait for the GPU: its sweeps are still to come.
-    if cfg!(target_arch = "wasm32") {
-        return Err(SweepError::Spec(
-            crate::render::RenderError::PageCannotWait.to_string(),
-        ));
-    }
-    let workers = jobs.clamp(1, cells.len());
+    // The web page has one thread: one worker, run before its cells are placed.
+    let workers = if cfg!(target_arch = "wasm32") {
+        1
+    } else {
+        jobs.clamp(1, cells.len())
+    };
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let (sender, receiver) = mpsc::channel();
@@ -86,32 +85,23 @@ pub fn render_sheet(
         cells: 0.0,
         workers,
     };
-    let outcome = std::thread::scope(|scope| {
-        for _ in 0..workers {
-            let sender = sender.clone();
-            let (cells, next, stop, settings) = (&cells, &next, &stop, &settings);
-            scope.spawn(move || {
-                let mut renderer = Renderer::on(cache);
-                loop {
-                    let index = next.fetch_add(1, Ordering::Relaxed);
-                    if index >= cells.len() || stop.load(Ordering::Relaxed) {
-                        return;
-                    }
-                    let started = web_time::Instant::now();
-                    let image = capture::capture_image(
-                        &mut renderer,
-                        &cells[index].scene,
-                        base_dir,
-                        settings,
-                    );
-                    let seconds = started.elapsed().as_secs_f64();
-                    if sender.send((index, image, seconds)).is_err() {
-                        return;
-                    }
-                }
-            });
+    let work = |sender: mpsc::Sender<_>| {
+        let mut renderer = Renderer::on(cache);
+        loop {
+            let index = next.fetch_add(1, Ordering::Relaxed);
+            if index >= cells.len() || stop.load(Ordering::Relaxed) {
+                return;
+            }
+            let started = web_time::Instant::now();
+            let image =
+                capture::capture_image(&mut renderer, &cells[index].scene, base_dir, &settings);
+            let seconds = started.elapsed().as_secs_f64();
+            if sender.send((index, image, seconds)).is_err() {
+                return;
+            }
         }
-        drop(sender);
+    };
+    let mut place = |receiver: mpsc::Receiver<(usize, Result<RgbaImage, _>, f64)>| {
         let mut done = 0;
         for (index, image, seconds) in receiver.iter() {
             let image = match image {
@@ -133,7 +123,21 @@ pub fn render_sheet(
             }
         }
         Ok(())
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    let outcome = std::thread::scope(|scope| {
+        for _ in 0..workers {
+            let (sender, work) = (sender.clone(), &work);
+            scope.spawn(move || work(sender));
+        }
+        drop(sender);
+        place(receiver)
     });
+    #[cfg(target_arch = "wasm32")]
+    let outcome = {
+        work(sender);
+        place(receiver)
+    };
     outcome?;
     Ok((sheet, times))
 }

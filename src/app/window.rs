@@ -51,6 +51,16 @@ pub fn run(
 /// egui's wgpu setup, asking for the adapter's own limits (large textures for captures).
 pub fn wgpu_configuration() -> egui_wgpu::WgpuConfiguration {
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    // The web page draws with WebGL 2, whose fences say the GPU is done only between the
+    // page's tasks: told they are done at once, a readback (a picture, the inspector's GPU
+    // column) is read in the same step, WebGL's reading waiting for the GPU itself. WebGPU
+    // reads back only asynchronously, which the pictures' work does not yet do.
+    #[cfg(target_arch = "wasm32")]
+    {
+        setup.instance_descriptor.backends = wgpu::Backends::GL;
+        setup.instance_descriptor.backend_options.gl.fence_behavior =
+            wgpu::GlFenceBehavior::AutoFinish;
+    }
     setup.device_descriptor = Arc::new(|adapter| wgpu::DeviceDescriptor {
         label: Some("lightbench workbench"),
         required_limits: adapter.limits(),

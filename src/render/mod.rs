@@ -94,18 +94,10 @@ pub enum RenderError {
         "a draw took longer than {seconds} s and was abandoned (a shader that loops? a smaller --size or --tile draws less at once; LIGHTBENCH_DRAW_SECONDS allows more)"
     )]
     TooSlow { seconds: u64 },
-    #[error(
-        "the web page cannot read the GPU's pixels back yet (pictures, sweeps and the inspector's GPU column): the desktop lightbench can"
-    )]
-    PageCannotWait,
 }
 
-/// Waits for the GPU's work so far, at most [`crate::limits::draw_seconds`]. A web page cannot
-/// wait: WebGL says the GPU is done only between the page's tasks.
+/// Waits for the GPU's work so far, at most [`crate::limits::draw_seconds`].
 fn wait(device: &wgpu::Device) -> Result<(), RenderError> {
-    if cfg!(target_arch = "wasm32") {
-        return Err(RenderError::PageCannotWait);
-    }
     let seconds = crate::limits::draw_seconds();
     match device.poll(wgpu::PollType::Wait {
         submission_index: None,

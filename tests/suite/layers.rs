@@ -585,7 +585,7 @@ fn panicking_uses(file: &str, text: &str, allowed: &[(&str, &str)]) -> Vec<Strin
 #[test]
 fn the_library_names_nothing_that_panics_in_the_web_page() {
     // guard.rs starts the desktop's threads, and a sweep's workers are threads: both kept from
-    // the page (a cfg; a sweep says the page cannot make one yet).
+    // the page by a cfg (there a sweep runs its one worker itself).
     let allowed = [
         ("guard.rs", "thread::Builder"),
         ("sweep.rs", "thread::scope"),
