@@ -4,15 +4,13 @@
 //! browser as a download as well.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-/// Where the files the user gives the page are: one folder, so a scene finds the textures and
-/// meshes given with it by their names.
-pub const GIVEN: &str = "/given";
 /// Where a file is saved to be downloaded: the browser asks where, or puts it in its own
-/// downloads folder.
-pub const DOWNLOADS: &str = "/downloads";
+/// downloads folder. The files the user gives the page (picked or dropped) are at the top, by
+/// name, so a scene finds the textures and meshes given with it.
+pub const DOWNLOADS: &str = "downloads";
 
 static FILES: Mutex<BTreeMap<PathBuf, Arc<[u8]>>> = Mutex::new(BTreeMap::new());
 
@@ -20,13 +18,21 @@ fn files() -> std::sync::MutexGuard<'static, BTreeMap<PathBuf, Arc<[u8]>>> {
     FILES.lock().unwrap_or_else(|p| p.into_inner())
 }
 
+/// Where `path` is among the page's files: `./a`, `/a` and `a` are one file.
+fn key(path: &Path) -> PathBuf {
+    path.components()
+        .filter(|c| matches!(c, Component::Normal(_) | Component::ParentDir))
+        .collect()
+}
+
 /// The file at `path`, if the page has one there.
 pub fn get(path: &Path) -> Option<Arc<[u8]>> {
-    files().get(path).cloned()
+    files().get(&key(path)).cloned()
 }
 
 /// Keeps `bytes` as the file at `path` (a download too, where `path` is in [`DOWNLOADS`]).
 pub fn put(path: &Path, bytes: Arc<[u8]>) -> Result<(), String> {
+    let path = key(path);
     if path.parent() == Some(Path::new(DOWNLOADS)) {
         let name = path
             .file_name()
@@ -34,39 +40,28 @@ pub fn put(path: &Path, bytes: Arc<[u8]>) -> Result<(), String> {
             .unwrap_or("lightbench");
         download(name, &bytes)?;
     }
-    files().insert(path.to_path_buf(), bytes);
+    files().insert(path, bytes);
     Ok(())
 }
 
 /// Keeps a file the user gave the page, by its name; its path.
 pub fn give(name: &str, bytes: Arc<[u8]>) -> PathBuf {
     // Only the name: a browser gives no folders, and a name never leads out of the page's.
-    let name = Path::new(name)
-        .file_name()
-        .map_or("file".into(), |n| n.to_os_string());
-    let path = Path::new(GIVEN).join(name);
+    let path = PathBuf::from(Path::new(name).file_name().unwrap_or("file".as_ref()));
     files().insert(path.clone(), bytes);
     path
 }
 
 pub fn remove(path: &Path) {
-    files().remove(path);
+    files().remove(&key(path));
 }
 
-/// Whether the page has a folder at `path`: one of its own, or one holding files.
+/// Whether the page has a folder at `path`: the top, its downloads, or one holding files.
 pub fn is_folder(path: &Path) -> bool {
-    path == Path::new(GIVEN)
+    let path = key(path);
+    path.as_os_str().is_empty()
         || path == Path::new(DOWNLOADS)
-        || files().keys().any(|f| f.parent() == Some(path))
-}
-
-/// The files directly in `folder`.
-pub fn list(folder: &Path) -> Vec<PathBuf> {
-    files()
-        .keys()
-        .filter(|f| f.parent() == Some(folder))
-        .cloned()
-        .collect()
+        || files().keys().any(|f| f.parent() == Some(&path))
 }
 
 /// Hands `bytes` to the browser as a download called `name`.

@@ -502,6 +502,13 @@ impl eframe::App for Workbench {
             ctx.request_repaint();
         }
         self.count_frame(started, render, frame.info().cpu_usage);
+        #[cfg(target_arch = "wasm32")]
+        web::tell_page(&web::PageState {
+            renders: self.viewport_renders().unwrap_or(0),
+            status: self.status.as_ref().map(|s| (s.text.as_str(), s.is_error)),
+            viewport: self.view.viewport_rect,
+            pixels_per_point: ctx.pixels_per_point(),
+        });
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -166,3 +166,38 @@ pub fn read_dropped(
 pub fn dropped() -> Vec<Result<std::path::PathBuf, String>> {
     std::mem::take(&mut *DROPPED.lock().unwrap_or_else(|p| p.into_inner()))
 }
+
+/// What the page says of itself to scripts (a course page's, a test's) after each frame, as
+/// `window.lightbench`: `renders` (scenes the viewport has drawn), `status` and `error` (the
+/// status line), `viewport` (`[x, y, width, height]` in CSS pixels) and `pixelsPerPoint`.
+pub struct PageState<'a> {
+    pub renders: u64,
+    pub status: Option<(&'a str, bool)>,
+    pub viewport: Option<egui::Rect>,
+    pub pixels_per_point: f32,
+}
+
+pub fn tell_page(state: &PageState<'_>) {
+    use eframe::wasm_bindgen::JsValue;
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let told = js_sys::Object::new();
+    let set = |key: &str, value: JsValue| {
+        let _ = js_sys::Reflect::set(&told, &key.into(), &value);
+    };
+    set("renders", JsValue::from_f64(state.renders as f64));
+    let (status, error) = state.status.unwrap_or(("", false));
+    set("status", status.into());
+    set("error", error.into());
+    if let Some(r) = state.viewport {
+        let numbers =
+            [r.min.x, r.min.y, r.width(), r.height()].map(|v| JsValue::from_f64(v.into()));
+        set("viewport", js_sys::Array::from_iter(numbers).into());
+    }
+    set(
+        "pixelsPerPoint",
+        JsValue::from_f64(state.pixels_per_point.into()),
+    );
+    let _ = js_sys::Reflect::set(&window, &"lightbench".into(), &told);
+}

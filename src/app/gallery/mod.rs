@@ -158,7 +158,7 @@ impl Gallery {
             // The page keeps its captures among its files, in memory.
             #[cfg(target_arch = "wasm32")]
             None => {
-                gallery.folder = PathBuf::from("/captures");
+                gallery.folder = PathBuf::from("captures");
                 gallery.not_kept =
                     Some("the page keeps them until it is closed or reloaded".into());
                 None
