@@ -232,6 +232,12 @@ impl Gallery {
                     let message = format!("Captured {}", shot.describe());
                     self.shots.push(shot);
                     match &self.not_kept {
+                        // The page never keeps them, and says so once in the strip: not an
+                        // error each time.
+                        Some(why) if cfg!(target_arch = "wasm32") => {
+                            self.viewing = Some(self.shots.len() - 1);
+                            Ok(format!("{message} ({why}: Save… downloads it)"))
+                        }
                         // Shown large at once, its Save… a click away.
                         Some(why) => {
                             self.viewing = Some(self.shots.len() - 1);
