@@ -118,7 +118,7 @@ pub struct Files {
     last_folders: HashMap<FileKind, PathBuf>,
     /// The web page's: the browser's file picker is open for this request.
     #[cfg(target_arch = "wasm32")]
-    picking: Option<(FileRequest, super::web::Picked)>,
+    picking: Option<(FileRequest, super::page::Picked)>,
 }
 
 /// How asking for a file ended.
@@ -193,7 +193,7 @@ impl Files {
                     .iter()
                     .flat_map(|f| f.extensions.iter().copied())
                     .collect();
-                match super::web::pick_files(&extensions, ctx) {
+                match super::page::pick_files(&extensions, ctx) {
                     Ok(picked) => {
                         self.picking = Some((request, picked));
                         Asked::Browser(format!(

@@ -55,10 +55,10 @@ impl Workbench {
         let dropped = {
             let new = ctx.input(|i| i.raw.dropped_files.clone());
             if !new.is_empty() {
-                super::web::read_dropped(new, ctx);
+                super::page::read_dropped(new, ctx);
             }
             let mut read = Vec::new();
-            for file in super::web::dropped() {
+            for file in super::page::dropped() {
                 match file {
                     Ok(path) => read.push(path),
                     Err(e) => self.report(Err(e)),

@@ -21,6 +21,8 @@ mod layout;
 mod loading;
 pub mod lobe;
 mod navigation;
+#[cfg(target_arch = "wasm32")]
+mod page;
 mod panels;
 mod pictures;
 pub mod quality;
@@ -503,7 +505,7 @@ impl eframe::App for Workbench {
         }
         self.count_frame(started, render, frame.info().cpu_usage);
         #[cfg(target_arch = "wasm32")]
-        web::tell_page(&web::PageState {
+        page::tell_page(&page::PageState {
             renders: self.viewport_renders().unwrap_or(0),
             status: self.status.as_ref().map(|s| (s.text.as_str(), s.is_error)),
             viewport: self.view.viewport_rect,

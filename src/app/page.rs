@@ -1,0 +1,141 @@
+//! The web page's side of the browser: its file picker, the files dropped on it, and what it
+//! tells scripts after each frame. Wasm only; used by the parts of the window that differ in
+//! the page (`files.rs`, `input.rs`, the frame's end), and using none of them.
+
+use eframe::wasm_bindgen::JsCast;
+use eframe::web_sys;
+
+/// The browser's answer to [`pick_files`]: the file chosen (kept in the page's files), or
+/// None where the picker was cancelled. Empty until it answers.
+pub type Picked = std::sync::Arc<std::sync::Mutex<Option<Option<std::path::PathBuf>>>>;
+
+/// Shows the browser's file picker for files with `extensions` (several may be given at once:
+/// a scene with its textures, a mesh with its materials). Every file given is kept in the
+/// page's files; the answer is the first with one of `extensions` (else the first).
+pub fn pick_files(extensions: &[&str], ctx: &egui::Context) -> Result<Picked, String> {
+    use eframe::wasm_bindgen::closure::Closure;
+    let failed =
+        |e: eframe::wasm_bindgen::JsValue| format!("the browser's file picker failed: {e:?}");
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("the page has no document")?;
+    let input: web_sys::HtmlInputElement = document
+        .create_element("input")
+        .map_err(failed)?
+        .dyn_into()
+        .map_err(|_| "the page cannot make a file picker".to_string())?;
+    input.set_type("file");
+    input.set_multiple(true);
+    let accept: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+    input.set_accept(&accept.join(","));
+    let picked: Picked = Default::default();
+    let wanted: Vec<String> = extensions.iter().map(|e| e.to_string()).collect();
+    let (answer, wake, chosen) = (picked.clone(), ctx.clone(), input.clone());
+    let on_change = Closure::<dyn FnMut()>::new(move || {
+        let (answer, wake, wanted) = (answer.clone(), wake.clone(), wanted.clone());
+        let files = chosen.files();
+        wasm_bindgen_futures::spawn_local(async move {
+            let mut given = Vec::new();
+            for file in
+                (0..files.as_ref().map_or(0, |f| f.length())).filter_map(|i| files.as_ref()?.get(i))
+            {
+                let Ok(buffer) = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await
+                else {
+                    continue;
+                };
+                let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
+                given.push(crate::page_files::give(&file.name(), bytes.into()));
+            }
+            let first_wanted = given.iter().find(|p| {
+                p.extension()
+                    .and_then(|e| e.to_str())
+                    .is_some_and(|e| wanted.iter().any(|w| w.eq_ignore_ascii_case(e)))
+            });
+            let chosen = first_wanted.or(given.first()).cloned();
+            *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(chosen);
+            wake.request_repaint();
+        });
+    });
+    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+    on_change.forget();
+    let (answer, wake) = (picked.clone(), ctx.clone());
+    let on_cancel = Closure::<dyn FnMut()>::new(move || {
+        *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(None);
+        wake.request_repaint();
+    });
+    input
+        .add_event_listener_with_callback("cancel", on_cancel.as_ref().unchecked_ref())
+        .map_err(failed)?;
+    on_cancel.forget();
+    input.click();
+    Ok(picked)
+}
+
+/// Files dropped on the page and read, by their paths in the page's files, or why one could not
+/// be read.
+static DROPPED: std::sync::Mutex<Vec<Result<std::path::PathBuf, String>>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// Reads the files dropped together into the page's files (the browser reads them
+/// asynchronously); [`dropped`] has them once all are read.
+pub fn read_dropped(
+    files: Vec<std::sync::Arc<dyn egui::DroppedFile + Send + Sync>>,
+    ctx: &egui::Context,
+) {
+    let wake = ctx.clone();
+    wasm_bindgen_futures::spawn_local(async move {
+        let mut given = Vec::new();
+        for file in &files {
+            let name = file.path().to_string_lossy().into_owned();
+            match file.bytes_async().await {
+                Ok(bytes) => given.push(Ok(crate::page_files::give(&name, bytes.into()))),
+                Err(e) => given.push(Err(format!("{name}: the browser cannot read it: {e}"))),
+            }
+        }
+        DROPPED
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .extend(given);
+        wake.request_repaint();
+    });
+}
+
+/// The files dropped and read since the last call.
+pub fn dropped() -> Vec<Result<std::path::PathBuf, String>> {
+    std::mem::take(&mut *DROPPED.lock().unwrap_or_else(|p| p.into_inner()))
+}
+
+/// What the page says of itself to scripts (a course page's, a test's) after each frame, as
+/// `window.lightbench`: `renders` (scenes the viewport has drawn), `status` and `error` (the
+/// status line), `viewport` (`[x, y, width, height]` in CSS pixels) and `pixelsPerPoint`.
+pub struct PageState<'a> {
+    pub renders: u64,
+    pub status: Option<(&'a str, bool)>,
+    pub viewport: Option<egui::Rect>,
+    pub pixels_per_point: f32,
+}
+
+pub fn tell_page(state: &PageState<'_>) {
+    use eframe::wasm_bindgen::JsValue;
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let told = js_sys::Object::new();
+    let set = |key: &str, value: JsValue| {
+        let _ = js_sys::Reflect::set(&told, &key.into(), &value);
+    };
+    set("renders", JsValue::from_f64(state.renders as f64));
+    let (status, error) = state.status.unwrap_or(("", false));
+    set("status", status.into());
+    set("error", error.into());
+    if let Some(r) = state.viewport {
+        let numbers =
+            [r.min.x, r.min.y, r.width(), r.height()].map(|v| JsValue::from_f64(v.into()));
+        set("viewport", js_sys::Array::from_iter(numbers).into());
+    }
+    set(
+        "pixelsPerPoint",
+        JsValue::from_f64(state.pixels_per_point.into()),
+    );
+    let _ = js_sys::Reflect::set(&window, &"lightbench".into(), &told);
+}
