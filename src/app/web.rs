@@ -39,12 +39,22 @@ pub fn start() {
                     }),
                 )
                 .await
-                .map_err(|e| format!("lightbench could not start: {e:?}")),
+                .map_err(|e| {
+                    let why = e.as_string().unwrap_or_else(|| format!("{e:?}"));
+                    if why.contains("webgl2 not available") {
+                        "lightbench needs WebGL 2, which this browser does not give the page: turn on its hardware acceleration, or open the page in another browser".to_string()
+                    } else {
+                        format!("lightbench could not start: {why}")
+                    }
+                }),
             Err(e) => Err(e),
         };
-        if let Err(e) = said {
-            log::error!("{e}");
-            say_on_page(&e);
+        match said {
+            Ok(()) => say_on_page(None),
+            Err(e) => {
+                log::error!("{e}");
+                say_on_page(Some(&e));
+            }
         }
     });
 }
@@ -57,12 +67,17 @@ fn canvas() -> Result<web_sys::HtmlCanvasElement, String> {
         .ok_or_else(|| format!("the page has no canvas with the id \"{CANVAS_ID}\""))
 }
 
-/// Puts `text` in the page's status line (its element `status`), where the workbench could not.
-fn say_on_page(text: &str) {
-    if let Some(element) = web_sys::window()
+/// Puts `text` in the page's own status line (its element `status`: "Loading…" until then),
+/// where the workbench cannot start; None takes the line away, the workbench drawing.
+fn say_on_page(text: Option<&str>) {
+    let Some(element) = web_sys::window()
         .and_then(|w| w.document())
         .and_then(|d| d.get_element_by_id("status"))
-    {
-        element.set_text_content(Some(text));
+    else {
+        return;
+    };
+    match text {
+        Some(text) => element.set_text_content(Some(text)),
+        None => element.remove(),
     }
 }
