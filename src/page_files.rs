@@ -66,24 +66,28 @@ pub fn is_folder(path: &Path) -> bool {
 
 /// Hands `bytes` to the browser as a download called `name`.
 fn download(name: &str, bytes: &[u8]) -> Result<(), String> {
-    use wasm_bindgen::JsCast;
     let failed = |e: wasm_bindgen::JsValue| format!("the browser refused the download: {e:?}");
     let array = js_sys::Uint8Array::from(bytes);
     let parts = js_sys::Array::of1(&array);
     let blob = web_sys::Blob::new_with_u8_array_sequence(&parts).map_err(failed)?;
     let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(failed)?;
-    let document = web_sys::window()
-        .and_then(|w| w.document())
-        .ok_or("the page has no document")?;
-    let link: web_sys::HtmlAnchorElement = document
-        .create_element("a")
-        .map_err(failed)?
-        .dyn_into()
-        .map_err(|_| "the page cannot make a link".to_string())?;
+    let link: web_sys::HtmlAnchorElement = new_element("a")?;
     link.set_href(&url);
     link.set_download(name);
     link.click();
     // The browser has the blob once the click is handled; the URL can go after.
     let _ = web_sys::Url::revoke_object_url(&url);
     Ok(())
+}
+
+/// A new element `tag` of the page's document, as the type `T` it is (a link, an input).
+pub fn new_element<T: wasm_bindgen::JsCast>(tag: &str) -> Result<T, String> {
+    use wasm_bindgen::JsCast;
+    web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("the page has no document")?
+        .create_element(tag)
+        .map_err(|e| format!("the page cannot make a <{tag}>: {e:?}"))?
+        .dyn_into()
+        .map_err(|_| format!("the page's <{tag}> is not the element expected"))
 }

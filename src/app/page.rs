@@ -16,14 +16,7 @@ pub fn pick_files(extensions: &[&str], ctx: &egui::Context) -> Result<Picked, St
     use eframe::wasm_bindgen::closure::Closure;
     let failed =
         |e: eframe::wasm_bindgen::JsValue| format!("the browser's file picker failed: {e:?}");
-    let document = web_sys::window()
-        .and_then(|w| w.document())
-        .ok_or("the page has no document")?;
-    let input: web_sys::HtmlInputElement = document
-        .create_element("input")
-        .map_err(failed)?
-        .dyn_into()
-        .map_err(|_| "the page cannot make a file picker".to_string())?;
+    let input: web_sys::HtmlInputElement = crate::page_files::new_element("input")?;
     input.set_type("file");
     input.set_multiple(true);
     let accept: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
