@@ -92,6 +92,9 @@ struct Session {
     /// Whether the gallery's strip shows its thumbnails.
     #[serde(default = "shown")]
     gallery_open: bool,
+    /// The shader lab editor's texts, applied or not (not drawn at the start: Apply does).
+    #[serde(default)]
+    shader_edits: Option<shader_lab::Edits>,
 }
 
 fn shown() -> bool {
@@ -183,9 +186,11 @@ impl Workbench {
         };
         let mut view = View::default();
         let mut gallery_open = true;
+        let mut shader_lab = shader_lab::ShaderLab::default();
         let document = match saved.filter(|s| s.scene.validate().is_ok()) {
             Some(session) => {
                 gallery_open = session.gallery_open;
+                shader_lab.edits = session.shader_edits;
                 view.msaa = if session.msaa == 1 { 1 } else { 4 };
                 view.quality.setting = session.quality;
                 view.show_frame_time = session.show_frame_time;
@@ -236,7 +241,7 @@ impl Workbench {
                 .stats
                 .then(|| frame_stats::FrameStats::new(options.launched)),
             times,
-            shader_lab: Default::default(),
+            shader_lab,
             shadow_map: Default::default(),
         };
         if let (Some(folder), Some(gpu)) = (&options.shaders, &app.gpu) {
@@ -528,6 +533,7 @@ impl eframe::App for Workbench {
             quality: self.view.quality.setting,
             show_frame_time: self.view.show_frame_time,
             gallery_open: self.gallery.strip_open,
+            shader_edits: self.shader_lab.edits.clone(),
         };
         eframe::set_value(storage, SESSION_KEY, &session);
     }

@@ -1,7 +1,8 @@
-//! The shader lab: the workbench draws with the WGSL of a folder the user edits, reloaded on
-//! every save. The folder is watched (`notify`: the system's file events, no polling); a save
-//! is checked with naga and the pipelines are made again on a thread; an error is shown with
-//! its line and a caret while the last good shader keeps drawing.
+//! The shader lab: the workbench draws with WGSL the user edits, in a folder (reloaded on
+//! every save) or in the lab's own editor (drawn on Apply; the web page's only way). The folder
+//! is watched (`notify`: the system's file events, no polling); a save or an Apply is checked
+//! with naga and the pipelines are made again on a thread; an error is shown with its line and
+//! a caret while the last good shader keeps drawing.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -9,8 +10,12 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Duration;
 use web_time::Instant;
 
+use serde::{Deserialize, Serialize};
+
 use crate::render::GpuCache;
-use crate::render::shaders::{self, COMPOSITE_FILE, SCENE_FILE, ShaderError};
+use crate::render::shaders::{
+    self, COMPOSITE_FILE, COMPOSITE_WGSL, CustomShader, SCENE_FILE, SCENE_WGSL, ShaderError,
+};
 
 /// What a reload on the thread gives back.
 struct Reloaded {
@@ -43,6 +48,59 @@ pub struct ShaderLab {
     results: Option<(Sender<Reloaded>, Receiver<Reloaded>)>,
     /// Another save came while a reload ran: one more after it.
     again: Option<Instant>,
+    /// The editor's texts (kept in the session), once it has been opened.
+    pub edits: Option<Edits>,
+    /// The editor is shown in the lab's window.
+    pub editing: bool,
+    /// The editor's texts draw (its last Apply that passed).
+    pub from_editor: bool,
+    /// An Apply's error just came: the editor shows its line once.
+    show_error_line: bool,
+}
+
+/// Which of the two shaders the editor shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum EditedFile {
+    #[default]
+    Scene,
+    Composite,
+}
+
+impl EditedFile {
+    pub fn name(self) -> &'static str {
+        match self {
+            EditedFile::Scene => SCENE_FILE,
+            EditedFile::Composite => COMPOSITE_FILE,
+        }
+    }
+}
+
+/// The shaders as typed in the lab's editor; the session keeps them, applied or not.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Edits {
+    pub scene: String,
+    pub composite: String,
+    #[serde(default)]
+    pub showing: EditedFile,
+}
+
+impl Default for Edits {
+    fn default() -> Self {
+        Edits {
+            scene: SCENE_WGSL.into(),
+            composite: COMPOSITE_WGSL.into(),
+            showing: EditedFile::Scene,
+        }
+    }
+}
+
+impl Edits {
+    pub fn text_mut(&mut self, file: EditedFile) -> &mut String {
+        match file {
+            EditedFile::Scene => &mut self.scene,
+            EditedFile::Composite => &mut self.composite,
+        }
+    }
 }
 
 impl ShaderLab {
@@ -79,6 +137,7 @@ impl ShaderLab {
         }
         self.saves = Some(saves);
         self.folder = Some(folder.to_path_buf());
+        self.from_editor = false;
         self.reload(cache, ctx, Instant::now());
     }
 
@@ -99,17 +158,76 @@ impl ShaderLab {
     ) {
         self.stop_watching();
         self.folder = None;
+        self.from_editor = false;
         self.picture = Some(picture.to_path_buf());
+        let cache_for_work = cache.clone();
+        self.start(ctx, Instant::now(), move || {
+            (cache_for_work.set_scene_shader(Some(shader)), None)
+        });
+    }
+
+    /// Opens the editor (its texts, once: what draws now, the folder's or the picture's
+    /// shader or the built-in ones) or closes it, keeping what was typed.
+    pub fn toggle_editor(&mut self, cache: &GpuCache) {
+        self.editing = !self.editing;
+        if self.edits.is_some() {
+            return;
+        }
+        let mut edits = Edits::default();
+        if let Some(custom) = cache.custom_shader() {
+            edits.scene = custom.source;
+        }
+        if let Some(Ok(composite)) = self
+            .folder
+            .as_ref()
+            .map(|f| shaders::read(f, COMPOSITE_FILE))
+        {
+            edits.composite = composite;
+        }
+        self.edits = Some(edits);
+    }
+
+    /// Draws with the editor's texts: both checked with naga, the scene's pipelines made on a
+    /// thread; an error keeps the shader in use. The folder, if any, is watched no more.
+    pub fn apply_edits(&mut self, cache: &Arc<GpuCache>, ctx: &egui::Context) {
+        let Some(edits) = self.edits.clone() else {
+            return;
+        };
+        if self.reloading {
+            return;
+        }
+        self.stop_watching();
+        self.folder = None;
+        self.picture = None;
+        self.from_editor = true;
+        let cache_for_work = cache.clone();
+        self.start(ctx, Instant::now(), move || {
+            let scene = cache_for_work.set_scene_shader(Some(CustomShader::edited(edits.scene)));
+            let composite =
+                shaders::check(COMPOSITE_FILE, &edits.composite).map(|_| edits.composite);
+            (scene, Some(composite))
+        });
+    }
+
+    /// Makes a shader on a thread (`make`: the scene's result, and the composite's text
+    /// checked where there is one); `poll` takes it in.
+    fn start(
+        &mut self,
+        ctx: &egui::Context,
+        saved: Instant,
+        make: impl FnOnce() -> (Result<(), ShaderError>, Option<Result<String, ShaderError>>)
+        + Send
+        + 'static,
+    ) {
         self.reloading = true;
         let (send, _) = self.results.get_or_insert_with(channel);
         let send = send.clone();
-        let (cache, ctx) = (cache.clone(), ctx.clone());
-        let saved = Instant::now();
+        let ctx = ctx.clone();
         crate::guard::spawn(move || {
-            let scene = cache.set_scene_shader(Some(shader));
+            let (scene, composite) = make();
             let _ = send.send(Reloaded {
                 scene,
-                composite: None,
+                composite,
                 saved,
             });
             ctx.request_repaint();
@@ -125,6 +243,7 @@ impl ShaderLab {
         self.stop_watching();
         self.folder = None;
         self.picture = None;
+        self.from_editor = false;
         self.error = None;
         self.said = Some("the built-in shaders".into());
         if let Err(e) = cache.set_scene_shader(None) {
@@ -143,22 +262,15 @@ impl ShaderLab {
             self.again = Some(saved);
             return;
         }
-        self.reloading = true;
-        let (send, _) = self.results.get_or_insert_with(channel);
-        let send = send.clone();
-        let (cache, ctx) = (cache.clone(), ctx.clone());
-        crate::guard::spawn(move || {
-            let scene = shaders::custom_from(&folder).and_then(|c| cache.set_scene_shader(Some(c)));
+        let cache_for_work = cache.clone();
+        self.start(ctx, saved, move || {
+            let scene = shaders::custom_from(&folder)
+                .and_then(|c| cache_for_work.set_scene_shader(Some(c)));
             let composite = folder
                 .join(COMPOSITE_FILE)
                 .exists()
                 .then(|| shaders::read(&folder, COMPOSITE_FILE));
-            let _ = send.send(Reloaded {
-                scene,
-                composite,
-                saved,
-            });
-            ctx.request_repaint();
+            (scene, composite)
         });
     }
 
@@ -203,6 +315,7 @@ impl ShaderLab {
         if error.is_none() {
             self.last_reload = Some(took);
         }
+        self.show_error_line = self.from_editor && error.is_some();
         self.error = error;
         if let Some(saved) = self.again.take() {
             self.reload(cache, ctx, saved);
@@ -214,9 +327,15 @@ impl ShaderLab {
     pub fn window(&mut self, ctx: &egui::Context) -> Option<LabAction> {
         let mut action = None;
         let mut open = self.open;
+        // With the editor a window of its own size (egui keeps a window's size once shown).
+        let (id, size) = match self.editing {
+            true => ("shader lab, editing", [680.0, 620.0]),
+            false => ("shader lab", [460.0, 0.0]),
+        };
         egui::Window::new("Shader lab")
+            .id(egui::Id::unique(id))
             .open(&mut open)
-            .default_width(460.0)
+            .default_size(size)
             .default_pos([16.0, 48.0])
             .show(ctx, |ui| {
                 match (&self.folder, &self.picture) {
@@ -230,25 +349,41 @@ impl ShaderLab {
                             picture.display()
                         ));
                     }
+                    (None, None) if self.from_editor => {
+                        ui.label("Drawing with the editor's shaders.");
+                        ui.weak("Apply draws what is typed; the built-in formula's predictions (the inspector) no longer describe what is drawn.");
+                    }
                     (None, None) => {
                         ui.label("Drawing with the built-in shaders.");
                     }
                 }
                 ui.horizontal(|ui| {
                     if ui
-                        .button("Edit in folder…")
+                        .selectable_label(self.editing, "Edit here")
                         .on_hover_text(format!(
-                            "Write {SCENE_FILE} and {COMPOSITE_FILE} into a folder (keeping any there) and draw with them; every save reloads"
+                            "Edit {SCENE_FILE} and {COMPOSITE_FILE} in this window; Apply (Ctrl+Enter) checks and draws them"
                         ))
                         .clicked()
+                    {
+                        action = Some(LabAction::ToggleEditor);
+                    }
+                    // The page has no folders: its editor is its lab.
+                    if cfg!(not(target_arch = "wasm32"))
+                        && ui
+                            .button("Edit in folder…")
+                            .on_hover_text(format!(
+                                "Write {SCENE_FILE} and {COMPOSITE_FILE} into a folder (keeping any there) and draw with them; every save reloads"
+                            ))
+                            .clicked()
                     {
                         action = Some(LabAction::EditInFolder);
                     }
                     if ui
                         .add_enabled(
-                            self.folder.is_some() || self.picture.is_some(),
+                            self.folder.is_some() || self.picture.is_some() || self.from_editor,
                             egui::Button::new("Back to built-in"),
                         )
+                        .on_hover_text("Draw with the built-in shaders (the editor keeps its text)")
                         .clicked()
                     {
                         action = Some(LabAction::BackToBuiltIn);
@@ -258,7 +393,7 @@ impl ShaderLab {
                     ui.weak(said);
                 }
                 if let Some(error) = &self.error {
-                    ui.colored_label(egui::Color32::from_rgb(255, 110, 100), error.to_string());
+                    ui.colored_label(ERROR_COLOUR, error.to_string());
                     if let Some(caret) = error.caret() {
                         ui.label(
                             egui::RichText::new(caret)
@@ -267,14 +402,166 @@ impl ShaderLab {
                         );
                     }
                 }
+                if let (true, Some(edits)) = (self.editing, &mut self.edits) {
+                    ui.separator();
+                    let marked = self.error.as_ref().filter(|_| self.from_editor);
+                    let show = std::mem::take(&mut self.show_error_line);
+                    if editor(ui, edits, marked, show, self.reloading) {
+                        action = Some(LabAction::Apply);
+                    }
+                }
             });
         self.open = open;
         action
     }
 }
 
+const ERROR_COLOUR: egui::Color32 = egui::Color32::from_rgb(255, 110, 100);
+
+/// The editor: a tab for each shader, Apply, and the text with its line numbers, the line of
+/// `error` marked (and scrolled to, with its file's tab, where `show_error`). Whether Apply was
+/// asked for (its button or Ctrl+Enter).
+fn editor(
+    ui: &mut egui::Ui,
+    edits: &mut Edits,
+    error: Option<&ShaderError>,
+    show_error: bool,
+    busy: bool,
+) -> bool {
+    if show_error
+        && let Some(error) = error
+        && let Some(file) = [EditedFile::Scene, EditedFile::Composite]
+            .into_iter()
+            .find(|f| error.file.ends_with(f.name()))
+    {
+        edits.showing = file;
+    }
+    let mut apply = false;
+    // The tab of the file shown names the text box (for screen readers).
+    let mut tab = None;
+    ui.horizontal(|ui| {
+        for file in [EditedFile::Scene, EditedFile::Composite] {
+            let response = ui.selectable_value(&mut edits.showing, file, file.name());
+            if edits.showing == file {
+                tab = Some(response.id);
+            }
+        }
+        ui.separator();
+        apply |= ui
+            .add_enabled(!busy, egui::Button::new("Apply").shortcut_text("Ctrl+Enter"))
+            .on_hover_text("Check both shaders with naga and draw with them; on an error the last good shader keeps drawing")
+            .clicked();
+        if busy {
+            ui.spinner();
+            ui.weak("making the pipelines…");
+        }
+    });
+    let id = ui.make_persistent_id("shader lab editor");
+    if !busy
+        && ui.memory(|m| m.has_focus(id))
+        && ui.input_mut(|i| i.consume_key(egui::Modifiers::COMMAND, egui::Key::Enter))
+    {
+        apply = true;
+    }
+    let file = edits.showing;
+    let marked = error
+        .filter(|e| e.file.ends_with(file.name()))
+        .and_then(|e| e.at.as_ref())
+        .map(|at| at.0 as usize);
+    let text = edits.text_mut(file);
+    let font = egui::TextStyle::Monospace.resolve(ui.style());
+    let lines = text.split('\n').count();
+    let weak = ui.visuals().weak_text_color();
+    let mut numbers = egui::text::LayoutJob::default();
+    for n in 1..=lines {
+        let color = if Some(n) == marked {
+            ERROR_COLOUR
+        } else {
+            weak
+        };
+        numbers.append(
+            &format!("{n:>4}\n"),
+            0.0,
+            egui::TextFormat::simple(font.clone(), color),
+        );
+    }
+    let mut layouter = |ui: &egui::Ui, buf: &dyn egui::TextBuffer, _wrap: f32| {
+        let job = marked_lines(buf.as_str(), marked, &font, ui.visuals());
+        ui.fonts_mut(|f| f.layout_job(job))
+    };
+    egui::ScrollArea::both()
+        .id_salt(("shader lab editor", file))
+        .auto_shrink(false)
+        .show(ui, |ui| {
+            ui.horizontal_top(|ui| {
+                let numbers = ui.vertical(|ui| {
+                    // Level with the text edit's rows (its inner margin).
+                    ui.add_space(2.0);
+                    ui.add(egui::Label::new(numbers).selectable(false)).rect
+                });
+                if let (true, Some(line)) = (show_error, marked) {
+                    let rows = numbers.inner;
+                    let row = rows.height() / lines as f32;
+                    let top = rows.top() + row * (line - 1) as f32;
+                    let at = egui::Rect::from_x_y_ranges(rows.x_range(), top..=top + row);
+                    ui.scroll_to_rect(at, Some(egui::Align::Center));
+                }
+                let response = ui.add(
+                    egui::TextEdit::multiline(text)
+                        .id(id)
+                        .code_editor()
+                        .lock_focus(true)
+                        .desired_rows(24)
+                        .desired_width(f32::INFINITY)
+                        .layouter(&mut layouter),
+                );
+                if let Some(tab) = tab {
+                    response.labelled_by(tab);
+                }
+            });
+        });
+    apply
+}
+
+/// `text` unwrapped (a row a line, as the numbers are), the 1-based line `marked` on red.
+fn marked_lines(
+    text: &str,
+    marked: Option<usize>,
+    font: &egui::FontId,
+    visuals: &egui::Visuals,
+) -> egui::text::LayoutJob {
+    let mut job = egui::text::LayoutJob::default();
+    job.wrap.max_width = f32::INFINITY;
+    let plain = egui::TextFormat::simple(font.clone(), visuals.text_color());
+    let Some(marked) = marked else {
+        job.append(text, 0.0, plain);
+        return job;
+    };
+    // Three sections: before the marked line, the line, after it.
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(marked - 1)
+        .map(str::len)
+        .sum();
+    let start = start.min(text.len());
+    let end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+    job.append(&text[..start], 0.0, plain.clone());
+    job.append(
+        &text[start..end],
+        0.0,
+        egui::TextFormat {
+            background: egui::Color32::from_rgb(110, 30, 30),
+            ..plain.clone()
+        },
+    );
+    job.append(&text[end..], 0.0, plain);
+    job
+}
+
 /// What the lab's window asks the workbench to do.
 pub enum LabAction {
+    ToggleEditor,
+    Apply,
     EditInFolder,
     BackToBuiltIn,
 }
@@ -324,6 +611,8 @@ impl super::Workbench {
             return;
         }
         match self.shader_lab.window(ctx) {
+            Some(LabAction::ToggleEditor) => self.shader_lab.toggle_editor(&gpu),
+            Some(LabAction::Apply) => self.shader_lab.apply_edits(&gpu, ctx),
             Some(LabAction::EditInFolder) => {
                 self.ask_for_file(super::file_request::FileRequest::ShaderFolder)
             }

@@ -147,7 +147,7 @@ pub(super) fn open_picture(
             "note: {} was drawn with a shader of its own (from {}); drawing with the built-in \
              one (--trust-picture draws with the picture's)",
             path.display(),
-            shader.folder.display()
+            shader.origin()
         );
     }
     Ok(metadata)

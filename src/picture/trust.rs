@@ -38,7 +38,7 @@ impl Asks {
             lines.push(format!(
                 "it was drawn with a shader of its own (from {}), which is code that runs on \
                  this GPU",
-                shader.folder.display()
+                shader.origin()
             ));
         }
         for file in &self.outside {

@@ -34,6 +34,25 @@ pub struct CustomShader {
     pub source: String,
 }
 
+impl CustomShader {
+    /// A shader typed in the shader lab's editor, read from no folder.
+    pub fn edited(source: String) -> Self {
+        CustomShader {
+            folder: PathBuf::new(),
+            source,
+        }
+    }
+
+    /// Where it came from, for a person: its folder, or the lab's editor.
+    pub fn origin(&self) -> String {
+        if self.folder.as_os_str().is_empty() {
+            "the shader lab's editor".into()
+        } else {
+            self.folder.display().to_string()
+        }
+    }
+}
+
 /// A shader that cannot be used, said as `scene.wgsl:LINE:COL: message` where naga knows the
 /// place.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]

@@ -2542,6 +2542,108 @@ fn the_shader_lab_reloads_each_save_shows_errors_and_keeps_the_last_good_shader(
 }
 
 #[test]
+fn the_shader_lab_s_editor_draws_what_is_typed_marks_the_error_s_line_and_keeps_its_text() {
+    use eframe::App;
+    let mut harness = workbench(Scripted::default());
+    let builtin = viewport_image(&mut harness);
+    harness.get_by_label("Shaders…").click();
+    harness.run();
+    harness.get_by_label("Edit here").click();
+    harness.run();
+    // It opens on what draws: the built-in shaders.
+    let edits = harness.state().shader_lab().edits.clone().unwrap();
+    assert_eq!(edits.scene, lightbench::render::SCENE_WGSL);
+    assert_eq!(edits.composite, lightbench::render::shaders::COMPOSITE_WGSL);
+    let lines = edits.scene.split('\n').count();
+
+    // A line typed at the end that naga refuses, applied by Ctrl+Enter: the error names the
+    // editor's file, its line and column; the image stays.
+    let text_box = harness.get_by_role(egui::accesskit::Role::MultilineTextInput);
+    text_box.focus();
+    harness.run();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::End);
+    harness.run();
+    harness
+        .get_by_role(egui::accesskit::Role::MultilineTextInput)
+        .type_text("\nfn broken( {");
+    harness.run();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Enter);
+    step_until(&mut harness, |w| w.shader_lab().error.is_some());
+    let error = harness.state().shader_lab().error.clone().unwrap();
+    assert_eq!(error.file, "scene.wgsl", "{error}");
+    assert_eq!(
+        error.at.as_ref().map(|a| a.0 as usize),
+        Some(lines + 1),
+        "{error}"
+    );
+    harness.get_by_label(&error.to_string());
+    // The error's line number in the margin, and what was typed kept.
+    harness.get_by_label_contains(&format!("{:>4}", lines + 1));
+    assert!(
+        harness
+            .state()
+            .shader_lab()
+            .edits
+            .as_ref()
+            .unwrap()
+            .scene
+            .ends_with("\nfn broken( {")
+    );
+    assert_eq!(
+        max_difference(&viewport_under_lab(&mut harness), &builtin),
+        0
+    );
+
+    // The whole text replaced by one without the specular term, applied by the button: drawn,
+    // and a picture records it as the editor's.
+    let without_specular = lightbench::render::SCENE_WGSL.replace(
+        "working = t.ambient * c + t.diffuse * c + t.specular;",
+        "working = t.ambient * c + t.diffuse * c + t.specular * 0.0;",
+    );
+    let text_box = harness.get_by_role(egui::accesskit::Role::MultilineTextInput);
+    text_box.focus();
+    harness.run();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness
+        .get_by_role(egui::accesskit::Role::MultilineTextInput)
+        .type_text(&without_specular);
+    harness.run();
+    let renders = harness.state().viewport_renders().unwrap();
+    harness.get_by_label_contains("Ctrl+Enter").click();
+    step_until(&mut harness, |w| {
+        !w.shader_lab().reloading && w.viewport_renders().unwrap() > renders
+    });
+    assert_eq!(harness.state().shader_lab().error, None);
+    assert!(harness.state().shader_lab().from_editor);
+    harness.get_by_label("Drawing with the editor's shaders.");
+    let image = viewport_under_lab(&mut harness);
+    assert!(highlight_pixels(&builtin) > 50);
+    assert_eq!(highlight_pixels(&image), 0);
+    harness.get_by_label("Take a picture").click();
+    wait_for_picture(&mut harness);
+    let shot = harness.state().gallery().shots.last().unwrap();
+    let custom = shot.metadata.shader.clone().unwrap();
+    assert_eq!(custom.source, without_specular);
+    assert_eq!(custom.origin(), "the shader lab's editor");
+
+    // The next session has the text in the editor, not drawn until applied.
+    let mut storage = MemoryStorage::default();
+    harness.state_mut().save(&mut storage);
+    let storage: &'static MemoryStorage = Box::leak(Box::new(storage));
+    let mut again = workbench_with(Scripted::default(), None, Some(storage));
+    again.run();
+    let lab = again.state().shader_lab();
+    assert_eq!(lab.edits.as_ref().unwrap().scene, without_specular);
+    assert!(!lab.from_editor);
+
+    // Back to built-in: what `lightbench render` draws.
+    harness.get_by_label("Back to built-in").click();
+    harness.run();
+    let image = viewport_under_lab(&mut harness);
+    assert_viewport_is_render(&harness, &image, "back to built-in from the editor");
+}
+
+#[test]
 fn holding_i_inspects_while_it_is_held() {
     let mut harness = workbench(Scripted::default());
     let rect = harness.state().view().viewport_rect.unwrap();
