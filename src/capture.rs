@@ -216,16 +216,24 @@ pub struct Control<'a> {
     pub progress: &'a mut dyn FnMut(f32),
     /// Sees every finished band of output rows (straight RGBA), e.g. to make a preview.
     pub tap: &'a mut dyn FnMut(&[u8]),
+    /// Where the web page draws between tiles, cells and panes (its one thread).
+    pub pace: crate::guard::Pace,
 }
 
 impl Control<'_> {
-    /// Not cancellable, reporting nothing.
+    /// Not cancellable, reporting nothing, never waiting.
     pub fn quiet<R>(work: impl FnOnce(&mut Control<'_>) -> R) -> R {
         work(&mut Control {
             cancel: &AtomicBool::new(false),
             progress: &mut |_| {},
             tap: &mut |_| {},
+            pace: crate::guard::Pace::never(),
         })
+    }
+
+    /// Between two steps of the work: see [`crate::guard::Pace`].
+    pub async fn breathe(&mut self) {
+        self.pace.breathe().await
     }
 }
 
@@ -242,8 +250,9 @@ pub struct CaptureTimes {
 /// Renders `scene` as `settings` say and hands each finished band of output rows (RGBA,
 /// `settings.width` wide: bytes with straight alpha, or premultiplied radiance, as
 /// [`Sample::finish`] says) to `rows`, top to bottom.
-/// `rows` may fail with an error of its own (writing a file, say).
-pub fn render_bands<T: Sample, E: From<CaptureError>>(
+/// `rows` may fail with an error of its own (writing a file, say). A step a tile: the web
+/// page draws between them ([`Control::breathe`]).
+pub async fn render_bands<T: Sample, E: From<CaptureError>>(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
@@ -327,6 +336,7 @@ pub fn render_bands<T: Sample, E: From<CaptureError>>(
             done += 1;
             times.tiles += 1;
             (control.progress)(done as f32 / total as f32);
+            control.breathe().await;
         }
         T::finish(&mut band_pixels, control.tap);
         rows(&band_pixels)?;
@@ -341,11 +351,15 @@ pub fn capture_image(
     base_dir: &Path,
     settings: &CaptureSettings,
 ) -> Result<RgbaImage, CaptureError> {
-    Control::quiet(|control| capture_image_with(renderer, scene, base_dir, settings, control))
+    Control::quiet(|control| {
+        crate::guard::at_once(capture_image_with(
+            renderer, scene, base_dir, settings, control,
+        ))
+    })
 }
 
-/// As [`capture_image`], followed and cancellable (the window's captures).
-pub fn capture_image_with(
+/// As [`capture_image`], followed and cancellable (the window's captures), in steps.
+pub async fn capture_image_with(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
@@ -371,6 +385,7 @@ pub fn capture_image_with(
             Ok(())
         },
         &mut CaptureTimes::default(),
-    )?;
+    )
+    .await?;
     Ok(RgbaImage::from_raw(settings.width, settings.height, pixels).expect("every row arrived"))
 }

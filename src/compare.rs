@@ -243,7 +243,7 @@ impl Compare {
 
 /// A picture of every pane, `settings`' size in all, each pane labelled in its colour in its
 /// top-left corner (text drawn by lightbench, sized to the picture).
-pub fn render_picture(
+pub async fn render_picture(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &std::path::Path,
@@ -288,6 +288,7 @@ pub fn render_picture(
         if control.cancel.load(std::sync::atomic::Ordering::Relaxed) {
             return Err(CaptureError::Cancelled);
         }
+        control.breathe().await;
     }
     Ok(picture)
 }

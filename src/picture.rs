@@ -35,8 +35,9 @@ use metadata::{metadata_json, metadata_of};
 /// Renders a capture straight into a file: a PNG or an EXR streamed band by band with the
 /// metadata embedded (memory stays at one band of tiles), or a JPEG. Written whole or not at
 /// all.
-/// Returns what each stage took and the metadata written.
-pub fn write_capture(
+/// Returns what each stage took and the metadata written. In steps (a tile each); the command
+/// line runs it [`crate::guard::at_once`].
+pub async fn write_capture(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
@@ -54,7 +55,8 @@ pub fn write_capture(
     match format {
         ImageFormat::Jpeg { .. } => {
             check_jpeg_size(settings.width, settings.height)?;
-            let image = capture::capture_image_with(renderer, scene, base_dir, settings, control)?;
+            let image =
+                capture::capture_image_with(renderer, scene, base_dir, settings, control).await?;
             [times.encode, times.write] = write_whole(&image, &metadata, path, format)?;
             Ok((times, metadata))
         }
@@ -97,7 +99,8 @@ pub fn write_capture(
                         Ok(())
                     },
                     &mut times,
-                )?;
+                )
+                .await?;
                 times.encode += encode;
                 let started = web_time::Instant::now();
                 stream.finish().map_err(|e| write_error(e.to_string()))?;
@@ -149,7 +152,10 @@ fn write_exr(
         float,
         &json,
         |rows| {
-            capture::render_bands::<half::f16, PictureError>(
+            // Inside the EXR writer's own loop, which cannot wait: done at once (the web page
+            // writes no EXR).
+            let pace = std::mem::replace(&mut control.pace, crate::guard::Pace::never());
+            let written = crate::guard::at_once(capture::render_bands::<half::f16, PictureError>(
                 renderer,
                 scene,
                 base_dir,
@@ -162,7 +168,9 @@ fn write_exr(
                     Ok(())
                 },
                 &mut times,
-            )
+            ));
+            control.pace = pace;
+            written
         },
         encode_error,
     )?;
@@ -174,9 +182,10 @@ fn write_exr(
 }
 
 /// A picture of compare mode's panes, written as one PNG (with the panes in its metadata) or
-/// JPEG; the picture (the gallery previews it) and its metadata are returned.
+/// JPEG; the picture (the gallery previews it) and its metadata are returned. In steps (a pane
+/// each).
 #[allow(clippy::too_many_arguments)]
-pub fn write_compare(
+pub async fn write_compare(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
@@ -191,7 +200,8 @@ pub fn write_compare(
         return Err(exr_of_one_capture(path));
     }
     let image =
-        crate::compare::render_picture(renderer, scene, base_dir, compare, settings, control)?;
+        crate::compare::render_picture(renderer, scene, base_dir, compare, settings, control)
+            .await?;
     let metadata = Metadata {
         shader: renderer.cache().custom_shader(),
         ..Metadata::of_compare(scene, base_dir, compare, settings)
@@ -201,8 +211,8 @@ pub fn write_compare(
 }
 
 /// A contact sheet rendered on `jobs` workers sharing `cache`, written as a PNG that carries
-/// its sweep and scene.
-pub fn write_sweep(
+/// its sweep and scene. In steps (a cell each, in the web page).
+pub async fn write_sweep(
     cache: &Arc<GpuCache>,
     scene: &Scene,
     base_dir: &Path,
@@ -211,7 +221,8 @@ pub fn write_sweep(
     path: &Path,
     control: &mut Control<'_>,
 ) -> Result<(RgbaImage, SweepTimes, Metadata), PictureError> {
-    let (sheet, times) = crate::sweep::render_sheet(cache, scene, base_dir, spec, jobs, control)?;
+    let (sheet, times) =
+        crate::sweep::render_sheet(cache, scene, base_dir, spec, jobs, control).await?;
     let metadata = Metadata {
         shader: cache.custom_shader(),
         ..Metadata::of_sweep(scene, base_dir, spec)
@@ -294,7 +305,7 @@ pub fn save_copy(
             };
             let mut renderer = Renderer::on(&cache);
             let base_dir = file.parent().unwrap_or(Path::new("."));
-            write_capture(
+            crate::guard::at_once(write_capture(
                 &mut renderer,
                 &metadata.scene,
                 base_dir,
@@ -302,7 +313,7 @@ pub fn save_copy(
                 to,
                 exr,
                 control,
-            )?;
+            ))?;
             Ok(())
         }
         ImageFormat::Png => {

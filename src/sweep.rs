@@ -14,8 +14,7 @@ mod sheet;
 mod spec;
 
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
+use std::sync::atomic::Ordering;
 
 use image::RgbaImage;
 
@@ -45,8 +44,9 @@ pub struct SweepTimes {
 }
 
 /// Renders every cell (on `jobs` worker threads, each a view on the shared `cache`) and
-/// composes the sheet. `control` sees the share of cells done and may cancel.
-pub fn render_sheet(
+/// composes the sheet. `control` sees the share of cells done and may cancel. The web page,
+/// with one thread, renders the cells itself, a step each.
+pub async fn render_sheet(
     cache: &std::sync::Arc<GpuCache>,
     scene: &Scene,
     base_dir: &Path,
@@ -72,72 +72,78 @@ pub fn render_sheet(
     settings.check()?;
     let mut sheet = blank_sheet(&font, &layout, &cells);
 
-    // The web page has one thread: one worker, run before its cells are placed.
-    let workers = if cfg!(target_arch = "wasm32") {
-        1
-    } else {
-        jobs.clamp(1, cells.len())
-    };
-    let next = AtomicUsize::new(0);
-    let stop = AtomicBool::new(false);
-    let (sender, receiver) = mpsc::channel();
     let mut times = SweepTimes {
         cells: 0.0,
-        workers,
+        workers: 1,
     };
-    let work = |sender: mpsc::Sender<_>| {
-        let mut renderer = Renderer::on(cache);
-        loop {
-            let index = next.fetch_add(1, Ordering::Relaxed);
-            if index >= cells.len() || stop.load(Ordering::Relaxed) {
-                return;
-            }
-            let started = web_time::Instant::now();
-            let image =
-                capture::capture_image(&mut renderer, &cells[index].scene, base_dir, &settings);
-            let seconds = started.elapsed().as_secs_f64();
-            if sender.send((index, image, seconds)).is_err() {
-                return;
-            }
+    let mut done = 0;
+    // Each cell rendered placed in the sheet; an error or a cancel stops the sheet.
+    let mut place = |index: usize,
+                     image: Result<RgbaImage, CaptureError>,
+                     seconds: f64,
+                     control: &mut Control<'_>| {
+        let image = image?;
+        let cell = &cells[index];
+        let (x, y) = layout.cell_origin(cell.column, cell.row);
+        image::imageops::replace(&mut sheet, &image, x as i64, y as i64);
+        times.cells += seconds;
+        done += 1;
+        (control.progress)(done as f32 / cells.len() as f32);
+        if control.cancel.load(Ordering::Relaxed) {
+            return Err(SweepError::Capture(CaptureError::Cancelled));
         }
-    };
-    let mut place = |receiver: mpsc::Receiver<(usize, Result<RgbaImage, _>, f64)>| {
-        let mut done = 0;
-        for (index, image, seconds) in receiver.iter() {
-            let image = match image {
-                Ok(image) => image,
-                Err(e) => {
-                    stop.store(true, Ordering::Relaxed);
-                    return Err(SweepError::from(e));
-                }
-            };
-            let cell = &cells[index];
-            let (x, y) = layout.cell_origin(cell.column, cell.row);
-            image::imageops::replace(&mut sheet, &image, x as i64, y as i64);
-            times.cells += seconds;
-            done += 1;
-            (control.progress)(done as f32 / cells.len() as f32);
-            if control.cancel.load(Ordering::Relaxed) {
-                stop.store(true, Ordering::Relaxed);
-                return Err(SweepError::Capture(CaptureError::Cancelled));
-            }
-        }
-        Ok(())
+        Ok::<(), SweepError>(())
     };
     #[cfg(not(target_arch = "wasm32"))]
-    let outcome = std::thread::scope(|scope| {
-        for _ in 0..workers {
-            let (sender, work) = (sender.clone(), &work);
-            scope.spawn(move || work(sender));
-        }
-        drop(sender);
-        place(receiver)
-    });
+    {
+        use std::sync::atomic::{AtomicBool, AtomicUsize};
+        use std::sync::mpsc;
+        let workers = jobs.clamp(1, cells.len());
+        let next = AtomicUsize::new(0);
+        let stop = AtomicBool::new(false);
+        let (sender, receiver) = mpsc::channel();
+        let work = |sender: mpsc::Sender<_>| {
+            let mut renderer = Renderer::on(cache);
+            loop {
+                let index = next.fetch_add(1, Ordering::Relaxed);
+                if index >= cells.len() || stop.load(Ordering::Relaxed) {
+                    return;
+                }
+                let started = web_time::Instant::now();
+                let image =
+                    capture::capture_image(&mut renderer, &cells[index].scene, base_dir, &settings);
+                let seconds = started.elapsed().as_secs_f64();
+                if sender.send((index, image, seconds)).is_err() {
+                    return;
+                }
+            }
+        };
+        std::thread::scope(|scope| {
+            for _ in 0..workers {
+                let (sender, work) = (sender.clone(), &work);
+                scope.spawn(move || work(sender));
+            }
+            drop(sender);
+            for (index, image, seconds) in receiver.iter() {
+                if let Err(e) = place(index, image, seconds, control) {
+                    stop.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+            }
+            Ok(())
+        })?;
+        times.workers = workers;
+    }
     #[cfg(target_arch = "wasm32")]
-    let outcome = {
-        work(sender);
-        place(receiver)
-    };
-    outcome?;
+    {
+        let _ = jobs;
+        let mut renderer = Renderer::on(cache);
+        for (index, cell) in cells.iter().enumerate() {
+            let started = web_time::Instant::now();
+            let image = capture::capture_image(&mut renderer, &cell.scene, base_dir, &settings);
+            place(index, image, started.elapsed().as_secs_f64(), control)?;
+            control.breathe().await;
+        }
+    }
     Ok((sheet, times))
 }

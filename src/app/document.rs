@@ -321,8 +321,14 @@ impl Opened {
     }
 
     /// Reads each mesh file into `meshes` and decodes each texture once into the GPU cache,
-    /// so drawing reads nothing again. The first that fails is the error.
-    pub fn load_assets(&self, gpu: Option<&Arc<GpuCache>>, meshes: &Meshes) -> Result<(), String> {
+    /// so drawing reads nothing again. The first that fails is the error. A step a file (the web
+    /// page draws between them: `pace`).
+    pub async fn load_assets(
+        &self,
+        gpu: Option<&Arc<GpuCache>>,
+        meshes: &Meshes,
+        pace: &mut crate::guard::Pace,
+    ) -> Result<(), String> {
         let dir = self.path.parent().unwrap_or(Path::new("."));
         let normals = self.scene.normals;
         for (i, object) in self.scene.objects.iter().enumerate() {
@@ -335,11 +341,13 @@ impl Opened {
                         self.path.display()
                     )
                 })?;
+                pace.breathe().await;
             }
         }
         for (i, source, role) in self.textures() {
             load_texture(i, &source, role, gpu)
                 .map_err(|e| format!("Cannot open the scene: {}: {e}", self.path.display()))?;
+            pace.breathe().await;
         }
         Ok(())
     }
@@ -361,9 +369,9 @@ impl Opening {
     ) -> Opening {
         let (sender, result) = std::sync::mpsc::channel();
         let path = opened.path.clone();
-        crate::guard::spawn(move || {
-            let outcome = opened.load_assets(gpu.as_ref(), &meshes).map(|()| opened);
-            let _ = sender.send(outcome);
+        crate::guard::spawn_in_steps(move |mut pace| async move {
+            let loaded = opened.load_assets(gpu.as_ref(), &meshes, &mut pace).await;
+            let _ = sender.send(loaded.map(|()| opened));
             ctx.request_repaint();
         });
         Opening { path, result }

@@ -236,9 +236,12 @@ impl Workbench {
             ));
             return self.report(Ok(message));
         }
-        let outcome = opened
-            .load_assets(self.gpu.as_ref(), &self.meshes)
-            .map(|()| opened);
+        let loaded = crate::guard::at_once(opened.load_assets(
+            self.gpu.as_ref(),
+            &self.meshes,
+            &mut crate::guard::Pace::never(),
+        ));
+        let outcome = loaded.map(|()| opened);
         self.adopt(outcome);
     }
 

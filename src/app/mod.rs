@@ -448,6 +448,10 @@ impl eframe::App for Workbench {
         };
         let render = self.times.take_render();
         let ctx = ui.ctx().clone();
+        // The page's work started last frame (it has one thread), done now that its progress
+        // bar is on the page.
+        #[cfg(target_arch = "wasm32")]
+        crate::guard::run_started();
         let selection = (self.view.selected, self.view.selected_light);
         self.shortcuts(&ctx);
         self.dropped_files(&ctx);
@@ -509,6 +513,10 @@ impl eframe::App for Workbench {
             ctx.request_repaint();
         }
         self.count_frame(started, render, frame.info().cpu_usage);
+        #[cfg(target_arch = "wasm32")]
+        if crate::guard::waiting() {
+            ctx.request_repaint();
+        }
         #[cfg(target_arch = "wasm32")]
         page::tell_page(&page::PageState {
             renders: self.viewport_renders().unwrap_or(0),

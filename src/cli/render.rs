@@ -216,10 +216,11 @@ pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
         cancel: &cancel,
         progress: &mut show,
         tap: &mut |_| {},
+        pace: crate::guard::Pace::never(),
     };
     if let Some(compare) = compare {
         // A compare picture again: every pane, labelled, one image.
-        let written = crate::picture::write_compare(
+        let written = crate::guard::at_once(crate::picture::write_compare(
             &mut renderer,
             &scene,
             &base_dir,
@@ -228,7 +229,7 @@ pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
             &args.out,
             format,
             &mut control,
-        );
+        ));
         progress.clear();
         written?;
         renderer.cache().save_pipeline_cache();
@@ -243,7 +244,7 @@ pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
         }
         return Ok(());
     }
-    let times = crate::picture::write_capture(
+    let times = crate::guard::at_once(crate::picture::write_capture(
         &mut renderer,
         &scene,
         &base_dir,
@@ -251,7 +252,7 @@ pub(super) fn render(args: &RenderArgs) -> Result<(), CliError> {
         &args.out,
         format,
         &mut control,
-    );
+    ));
     progress.clear();
     let (times, _) = times?;
     // The pipelines compiled, for the next run (after the output: it is not in its way).

@@ -141,7 +141,7 @@ pub(super) fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let mut progress = Progress::on_terminal();
     let cache = GpuCache::new(&gpu.device, &gpu.queue);
     use_shader(&cache, None, stored_shader, spec.msaa, &scene)?;
-    let sheet = crate::picture::write_sweep(
+    let sheet = crate::guard::at_once(crate::picture::write_sweep(
         &cache,
         &scene,
         &base_dir,
@@ -152,8 +152,9 @@ pub(super) fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             cancel: &AtomicBool::new(false),
             progress: &mut |share| progress.show(share),
             tap: &mut |_| {},
+            pace: crate::guard::Pace::never(),
         },
-    );
+    ));
     progress.clear();
     let (sheet, times, _) = sheet?;
     cache.save_pipeline_cache();

@@ -205,7 +205,7 @@ fn a_png_carries_its_scene_and_settings() {
         ..settings(64, 48)
     };
     let out = dir.path().join("capture.png");
-    lightbench::picture::write_capture(
+    lightbench::guard::at_once(lightbench::picture::write_capture(
         &mut renderer,
         &scene,
         dir.path(),
@@ -216,8 +216,9 @@ fn a_png_carries_its_scene_and_settings() {
             cancel: &Default::default(),
             progress: &mut |_| {},
             tap: &mut |_| {},
+            pace: lightbench::guard::Pace::never(),
         },
-    )
+    ))
     .unwrap();
     let metadata = lightbench::picture::read_metadata(&out).unwrap();
     assert_eq!(metadata.capture, settings);

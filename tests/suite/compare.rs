@@ -125,14 +125,14 @@ fn a_compare_picture_is_each_pane_rendered_and_labelled() {
         tile: capture::DEFAULT_TILE,
     };
     let picture = Control::quiet(|control| {
-        lightbench::compare::render_picture(
+        lightbench::guard::at_once(lightbench::compare::render_picture(
             &mut renderer,
             &scene,
             Path::new("."),
             &compare,
             &settings,
             control,
-        )
+        ))
     })
     .unwrap();
     assert_eq!(picture.dimensions(), (300, 120));
@@ -196,14 +196,14 @@ fn a_compare_picture_fills_the_empty_place_and_refuses_impossible_sizes() {
     };
     let mut picture = |settings: &CaptureSettings| {
         Control::quiet(|control| {
-            lightbench::compare::render_picture(
+            lightbench::guard::at_once(lightbench::compare::render_picture(
                 &mut renderer,
                 &Scene::default(),
                 Path::new("."),
                 &compare,
                 settings,
                 control,
-            )
+            ))
         })
     };
     let opaque = picture(&settings).unwrap();

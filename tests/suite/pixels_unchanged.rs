@@ -186,14 +186,14 @@ fn compare_picture(compare: &Compare) -> image::RgbaImage {
         tile: 2048,
     };
     Control::quiet(|control| {
-        lightbench::compare::render_picture(
+        lightbench::guard::at_once(lightbench::compare::render_picture(
             &mut renderer,
             &course_before_planks(),
             Path::new("."),
             compare,
             &settings,
             control,
-        )
+        ))
     })
     .expect("the compare picture renders")
 }
@@ -379,7 +379,7 @@ fn pictures_made_before_materials_and_lights_render_the_same_pixels() {
             tile: 2048,
         };
         Control::quiet(|control| {
-            lightbench::picture::write_compare(
+            lightbench::guard::at_once(lightbench::picture::write_compare(
                 &mut renderer,
                 &scene,
                 dir.path(),
@@ -388,7 +388,7 @@ fn pictures_made_before_materials_and_lights_render_the_same_pixels() {
                 &fixtures.join("compare.png"),
                 lightbench::output::ImageFormat::Png,
                 control,
-            )
+            ))
         })
         .expect("the compare picture is written");
     }
@@ -438,14 +438,14 @@ fn pictures_made_before_materials_and_lights_render_the_same_pixels() {
     let gpu = common::gpu();
     let mut renderer = lightbench::render::Renderer::new(&gpu.device, &gpu.queue);
     let again = Control::quiet(|control| {
-        lightbench::compare::render_picture(
+        lightbench::guard::at_once(lightbench::compare::render_picture(
             &mut renderer,
             &metadata.scene,
             Path::new("."),
             &compare,
             &metadata.capture,
             control,
-        )
+        ))
     })
     .expect("the compare picture renders again");
     assert!(again == decoded(&picture), "compare.png");
@@ -490,13 +490,13 @@ fn render_from_a_compare_picture_renders_its_panes_and_single_its_scene() {
     let gpu = common::gpu();
     let mut renderer = lightbench::render::Renderer::new(&gpu.device, &gpu.queue);
     let alone = lightbench::capture::Control::quiet(|control| {
-        lightbench::capture::capture_image_with(
+        lightbench::guard::at_once(lightbench::capture::capture_image_with(
             &mut renderer,
             &metadata.scene,
             Path::new("."),
             &metadata.capture,
             control,
-        )
+        ))
     })
     .unwrap();
     assert!(

@@ -27,14 +27,14 @@ fn spec(across: &str, down: Option<&str>, cell: [u32; 2]) -> SweepSpec {
 
 fn sheet(gpu: &Gpu, spec: &SweepSpec, jobs: usize) -> RgbaImage {
     Control::quiet(|control| {
-        sweep::render_sheet(
+        lightbench::guard::at_once(sweep::render_sheet(
             &lightbench::render::GpuCache::new(&gpu.device, &gpu.queue),
             &Scene::default(),
             Path::new("."),
             spec,
             jobs,
             control,
-        )
+        ))
     })
     .unwrap()
     .0

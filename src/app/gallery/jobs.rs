@@ -60,7 +60,7 @@ impl Job {
         let is_sweep = matches!(work, Work::Sweep { .. });
         let (thread_cancel, thread_progress, thread_file) =
             (cancel.clone(), progress.clone(), file.clone());
-        crate::guard::spawn(move || {
+        crate::guard::spawn_in_steps(move |pace| async move {
             let mut report = |share: f32| {
                 *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) = share;
                 ctx.request_repaint();
@@ -72,7 +72,9 @@ impl Job {
                 &thread_file,
                 &thread_cancel,
                 &mut report,
-            );
+                pace,
+            )
+            .await;
             let _ = sender.send(outcome);
             ctx.request_repaint();
         });
@@ -99,14 +101,16 @@ impl Job {
     }
 }
 
-/// Does a job's work: the preview and metadata of the PNG written to `file`.
-fn run(
+/// Does a job's work: the preview and metadata of the PNG written to `file`. In steps (see
+/// [`crate::guard::Pace`]).
+async fn run(
     cache: &Arc<GpuCache>,
     work: Work,
     base_dir: &Path,
     file: &Path,
     cancel: &AtomicBool,
     report: &mut dyn FnMut(f32),
+    pace: crate::guard::Pace,
 ) -> Outcome {
     let mut renderer = Renderer::on(cache);
     // A capture streams into its file: its preview is made from the rows as they pass. The
@@ -126,6 +130,7 @@ fn run(
         cancel,
         progress: report,
         tap: &mut tap,
+        pace,
     };
     let (whole, metadata) = match work {
         Work::Capture { scene, settings } => {
@@ -137,7 +142,8 @@ fn run(
                 file,
                 ImageFormat::Png,
                 &mut control,
-            )?;
+            )
+            .await?;
             (None, metadata)
         }
         Work::Compare {
@@ -154,13 +160,15 @@ fn run(
                 file,
                 ImageFormat::Png,
                 &mut control,
-            )?;
+            )
+            .await?;
             (Some(image), metadata)
         }
         Work::Sweep { scene, spec } => {
             let jobs = crate::sweep::default_jobs();
             let (sheet, _, metadata) =
-                picture::write_sweep(cache, &scene, base_dir, &spec, jobs, file, &mut control)?;
+                picture::write_sweep(cache, &scene, base_dir, &spec, jobs, file, &mut control)
+                    .await?;
             (Some(sheet), metadata)
         }
     };
@@ -206,6 +214,7 @@ impl SaveTask {
                         cancel: &thread_cancel,
                         progress: &mut report,
                         tap: &mut |_| {},
+                        pace: crate::guard::Pace::never(),
                     };
                     let outcome =
                         picture::save_copy(&file, &to, jpeg_quality, cache.as_ref(), &mut control)
