@@ -66,12 +66,25 @@ impl Workbench {
             }
             read
         };
-        for path in dropped {
-            let extension = path
-                .extension()
+        let extension = |path: &std::path::Path| {
+            path.extension()
                 .and_then(|e| e.to_str())
-                .map(str::to_ascii_lowercase);
+                .map(str::to_ascii_lowercase)
+        };
+        // Dropped with a scene or a mesh, an image or an MTL or glTF buffer is the file's own
+        // (its texture, its materials), found by its name: nothing of its own to do.
+        let companions = dropped.iter().any(|p| {
+            matches!(
+                extension(p).as_deref(),
+                Some("json" | "obj" | "gltf" | "glb")
+            )
+        });
+        for path in dropped {
+            let extension = extension(&path);
             match extension.as_deref() {
+                Some("mtl" | "bin") if companions => {}
+                Some("png" | "jpg" | "jpeg")
+                    if companions && crate::picture::read_metadata(&path).is_err() => {}
                 Some("json") => self.open_scene(&path),
                 Some("obj" | "gltf" | "glb") => self.add_mesh(&path),
                 // A lightbench capture brings its scene back.

@@ -684,6 +684,34 @@ fn dropped_files_open_scenes_and_give_textures() {
         "the sphere is red now ({red_pixels} pixels)"
     );
 
+    // An OBJ dropped with its MTL and a picture: the mesh is added, and the others are its
+    // own (no error, the selected sphere keeps its texture).
+    for file in ["cube.obj", "cube.mtl"] {
+        harness
+            .input_mut()
+            .dropped_files
+            .push(Arc::new(Dropped(mesh_fixture(file))));
+    }
+    let blue = dir.path().join("blue.png");
+    RgbaImage::from_pixel(8, 8, image::Rgba([0, 0, 255, 255]))
+        .save(&blue)
+        .unwrap();
+    harness
+        .input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(blue)));
+    harness.step();
+    wait_for_opening(&mut harness);
+    let status = harness.state().status().cloned().unwrap();
+    assert!(
+        !status.is_error && status.text.starts_with("Added cube.obj"),
+        "{status:?}"
+    );
+    assert!(matches!(
+        &harness.state().scene().objects[1].material.surface,
+        lightbench::scene::Surface::Texture(path) if path.ends_with("red.png")
+    ));
+
     let scene = dir.path().join("dropped.json");
     std::fs::write(&scene, r#"{"shading": "normals"}"#).unwrap();
     drop_file(&mut harness, &scene);
