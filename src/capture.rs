@@ -72,6 +72,15 @@ impl CaptureSettings {
         if !matches!(self.msaa, 1 | 4) {
             return Err(CaptureError::Msaa(self.msaa));
         }
+        // The page writes a PNG into its memory: it is a picture held whole there.
+        #[cfg(target_arch = "wasm32")]
+        crate::limits::check_in_memory(
+            self.width,
+            self.height,
+            crate::limits::RGBA_BYTES_PER_PIXEL,
+            "picture in the web page",
+            "take a smaller one (the page keeps its files in its memory), or use lightbench on the desktop",
+        )?;
         Ok(())
     }
 }

@@ -7,7 +7,18 @@ pub const MAX_PICTURE_SIDE: u32 = 65_536;
 /// The most pixels a picture made whole in memory may have (a JPEG, a compare picture, a
 /// contact sheet): 2^28 pixels, 1 GiB of RGBA. A PNG capture is streamed in tiles and not
 /// bound by it.
+#[cfg(not(target_arch = "wasm32"))]
 pub const MAX_IN_MEMORY_PIXELS: u64 = 1 << 28;
+/// In the web page, 2^26 pixels (8192 × 8192), 256 MiB of RGBA, any picture: the page's memory
+/// is WebAssembly's (4 GiB at most, a browser may give a tab less) and holds every file the
+/// page has, a PNG it writes too.
+#[cfg(target_arch = "wasm32")]
+pub const MAX_IN_MEMORY_PIXELS: u64 = 1 << 26;
+
+/// The web page's files (those given to it and those it wrote: pictures, downloads) are in its
+/// memory: at most 1 GiB of them together (kept by `page_files`, the layer below).
+#[cfg(target_arch = "wasm32")]
+pub use crate::page_files::MAX_FILES_BYTES as MAX_PAGE_FILES_BYTES;
 
 /// The largest image put on the clipboard, in pixels (it is copied whole, twice).
 pub const MAX_CLIPBOARD_PIXELS: u64 = 8192 * 8192;

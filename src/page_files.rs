@@ -12,6 +12,9 @@ use std::sync::{Arc, Mutex};
 /// name, so a scene finds the textures and meshes given with it.
 pub const DOWNLOADS: &str = "downloads";
 
+/// The most bytes of files the page keeps, together: 1 GiB (`limits::MAX_PAGE_FILES_BYTES`).
+pub const MAX_FILES_BYTES: u64 = 1 << 30;
+
 static FILES: Mutex<BTreeMap<PathBuf, Arc<[u8]>>> = Mutex::new(BTreeMap::new());
 
 fn files() -> std::sync::MutexGuard<'static, BTreeMap<PathBuf, Arc<[u8]>>> {
@@ -30,9 +33,29 @@ pub fn get(path: &Path) -> Option<Arc<[u8]>> {
     files().get(&key(path)).cloned()
 }
 
+/// Whether `bytes` more fit in the page's memory for files ([`MAX_FILES_BYTES`]), with the
+/// file at `path` (if there is one) replaced; why not, in words after the file's name.
+pub fn room_for(path: &Path, bytes: u64) -> Result<(), String> {
+    let max = MAX_FILES_BYTES;
+    let files = files();
+    let replaced = files.get(&key(path)).map_or(0, |b| b.len() as u64);
+    let held = files.values().map(|b| b.len() as u64).sum::<u64>() - replaced;
+    if held + bytes <= max {
+        return Ok(());
+    }
+    let mib = |b: u64| b.div_ceil(1 << 20);
+    Err(format!(
+        "{} MiB, and the page holds {} MiB of files already, more than the {} MiB it keeps in its memory: delete pictures from the gallery, or reload the page",
+        mib(bytes),
+        mib(held),
+        mib(max)
+    ))
+}
+
 /// Keeps `bytes` as the file at `path` (a download too, where `path` is in [`DOWNLOADS`]).
 pub fn put(path: &Path, bytes: Arc<[u8]>) -> Result<(), String> {
     let path = key(path);
+    room_for(&path, bytes.len() as u64).map_err(|e| format!("it is {e}"))?;
     if path.parent() == Some(Path::new(DOWNLOADS)) {
         let name = path
             .file_name()
@@ -44,12 +67,19 @@ pub fn put(path: &Path, bytes: Arc<[u8]>) -> Result<(), String> {
     Ok(())
 }
 
-/// Keeps a file the user gave the page, by its name; its path.
-pub fn give(name: &str, bytes: Arc<[u8]>) -> PathBuf {
-    // Only the name: a browser gives no folders, and a name never leads out of the page's.
-    let path = PathBuf::from(Path::new(name).file_name().unwrap_or("file".as_ref()));
+/// Where a file the user gives the page is kept: by its name alone (a browser gives no
+/// folders, and a name never leads out of the page's).
+pub fn given_path(name: &str) -> PathBuf {
+    PathBuf::from(Path::new(name).file_name().unwrap_or("file".as_ref()))
+}
+
+/// Keeps a file the user gave the page, by its name; its path, or why it is not kept (a line
+/// that names it).
+pub fn give(name: &str, bytes: Arc<[u8]>) -> Result<PathBuf, String> {
+    let path = given_path(name);
+    room_for(&path, bytes.len() as u64).map_err(|e| format!("{name} is {e}"))?;
     files().insert(path.clone(), bytes);
-    path
+    Ok(path)
 }
 
 pub fn remove(path: &Path) {

@@ -48,6 +48,8 @@ pub struct OwnDialog {
     new_folder: Option<String>,
     /// The Home button's folder, if there is one.
     home: Option<PathBuf>,
+    /// The web page's: no folders, the file is a download (the browser says where it goes).
+    download: bool,
 }
 
 impl OwnDialog {
@@ -69,8 +71,19 @@ impl OwnDialog {
             focus_name: true,
             new_folder: None,
             home: std::env::var_os("HOME").map(PathBuf::from),
+            download: false,
         };
         dialog.go(folder);
+        dialog
+    }
+
+    /// The web page's Save: a name typed (its ending, or the type chosen, is the format) for a
+    /// file in `folder` that the browser is handed as a download.
+    #[cfg(target_arch = "wasm32")]
+    pub fn download(request: FileRequest, spec: DialogSpec, folder: PathBuf) -> OwnDialog {
+        let mut dialog = OwnDialog::new(request, spec, PathBuf::new());
+        dialog.download = true;
+        dialog.folder = folder;
         dialog
     }
 
@@ -89,13 +102,18 @@ impl OwnDialog {
         egui::Modal::new(egui::Id::unique("lightbench file dialog")).show(ctx, |ui| {
             ui.set_width(560.0);
             ui.heading(self.spec.title);
-            self.folder_row(ui);
-            let double_clicked = self.entries(ui);
+            let double_clicked = !self.download && {
+                self.folder_row(ui);
+                self.entries(ui)
+            };
+            if self.download {
+                ui.label("A download: the browser puts it in its downloads folder, or asks where.");
+            }
             if let Some(problem) = &self.problem {
                 ui.colored_label(Color32::from_rgb(255, 110, 100), problem.as_str());
             }
             let typed_enter = self.name_row(ui);
-            if self.spec.pick != Pick::Open {
+            if self.spec.pick != Pick::Open && !self.download {
                 self.new_folder_row(ui);
             }
             ui.separator();
@@ -295,10 +313,11 @@ impl OwnDialog {
                 self.type_choice(ui);
             });
         }
-        if ui
-            .checkbox(&mut self.show_hidden, "Show hidden files")
-            .on_hover_text("Files and folders whose names start with a dot")
-            .changed()
+        if !self.download
+            && ui
+                .checkbox(&mut self.show_hidden, "Show hidden files")
+                .on_hover_text("Files and folders whose names start with a dot")
+                .changed()
         {
             self.relist();
         }
@@ -359,6 +378,7 @@ impl OwnDialog {
         ui.horizontal(|ui| {
             let verb = match self.spec.pick {
                 Pick::Open => "Open",
+                Pick::Save if self.download => "Download",
                 Pick::Save => "Save",
                 Pick::Folder => "Choose this folder",
             };
@@ -377,6 +397,23 @@ impl OwnDialog {
     fn confirm(&mut self) -> Option<DialogEnd> {
         self.problem = None;
         let typed = self.name.trim();
+        if self.download {
+            let named = self.folder.join(typed);
+            let result = if typed.is_empty() {
+                Err("Type a name for the file".to_string())
+            } else if typed.contains(['/', '\\']) {
+                Err("A download's name has no folder in it: the browser says where it goes".into())
+            } else {
+                self.save_path(named)
+            };
+            return match result {
+                Ok(path) => Some(DialogEnd::Chosen(path)),
+                Err(problem) => {
+                    self.problem = Some(problem);
+                    None
+                }
+            };
+        }
         let named = match &self.clicked {
             Some(clicked) if clicked.to_string_lossy() == typed => self.folder.join(clicked),
             _ => self.folder.join(typed),
@@ -441,6 +478,7 @@ impl OwnDialog {
             },
         };
         match path.parent() {
+            _ if self.download => Ok(path),
             _ if path.is_dir() => Err(format!("{} is a folder", path.display())),
             Some(parent) if !parent.is_dir() => {
                 Err(format!("There is no folder {}", parent.display()))

@@ -205,8 +205,8 @@ impl Files {
                 }
             }
             Pick::Save => {
-                let name = spec.suggested.unwrap_or_else(|| "lightbench".into());
-                Asked::Now(Ended::Chosen(request, Path::new(DOWNLOADS).join(name)))
+                self.own = Some(OwnDialog::download(request, spec, PathBuf::from(DOWNLOADS)));
+                Asked::OwnDialog(None)
             }
             Pick::Folder => Asked::Now(Ended::Chosen(request, PathBuf::from(DOWNLOADS))),
         }
@@ -219,8 +219,9 @@ impl Files {
             let answer = picked.lock().unwrap_or_else(|p| p.into_inner()).take()?;
             let (request, _) = self.picking.take()?;
             return Some(match answer {
-                Some(path) => Ended::Chosen(request, path),
-                None => Ended::Cancelled,
+                Ok(Some(path)) => Ended::Chosen(request, path),
+                Ok(None) => Ended::Cancelled,
+                Err(why) => Ended::Failed(why),
             });
         }
         let end = self.own.as_mut()?.show(ctx)?;
@@ -239,6 +240,12 @@ impl Files {
     /// Whether lightbench's own dialog is open (it takes the keyboard).
     pub fn showing(&self) -> bool {
         self.own.is_some()
+    }
+
+    /// The title of lightbench's own dialog, while it is open.
+    #[cfg(target_arch = "wasm32")]
+    pub fn dialog_title(&self) -> Option<&'static str> {
+        self.own.as_ref().map(|own| own.spec().title)
     }
 
     fn start_folder(&self, kind: FileKind, near: Option<&Path>) -> PathBuf {

@@ -523,6 +523,9 @@ impl eframe::App for Workbench {
             status: self.status.as_ref().map(|s| (s.text.as_str(), s.is_error)),
             viewport: self.view.viewport_rect,
             pixels_per_point: ctx.pixels_per_point(),
+            shader_error: self.shader_lab.error.as_ref().map(ToString::to_string),
+            editing: self.shader_lab.open && self.shader_lab.editing,
+            dialog: self.files.dialog_title(),
         });
     }
 

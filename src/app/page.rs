@@ -5,9 +5,23 @@
 use eframe::wasm_bindgen::JsCast;
 use eframe::web_sys;
 
-/// The browser's answer to [`pick_files`]: the file chosen (kept in the page's files), or
-/// None where the picker was cancelled. Empty until it answers.
-pub type Picked = std::sync::Arc<std::sync::Mutex<Option<Option<std::path::PathBuf>>>>;
+/// The browser's answer to [`pick_files`]: the file chosen (kept in the page's files), None
+/// where the picker was cancelled, or why a file given could not be kept. Empty until it
+/// answers.
+pub type Picked =
+    std::sync::Arc<std::sync::Mutex<Option<Result<Option<std::path::PathBuf>, String>>>>;
+
+/// Reads a file the browser gives into the page's files, unless it would not fit there (told
+/// before it is read).
+async fn keep(file: &web_sys::File) -> Result<std::path::PathBuf, String> {
+    let name = file.name();
+    crate::page_files::room_for(&crate::page_files::given_path(&name), file.size() as u64)
+        .map_err(|e| format!("{name} is {e}"))?;
+    let buffer = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
+        .await
+        .map_err(|e| format!("{name}: the browser cannot read it: {e:?}"))?;
+    crate::page_files::give(&name, js_sys::Uint8Array::new(&buffer).to_vec().into())
+}
 
 /// Shows the browser's file picker for files with `extensions` (several may be given at once:
 /// a scene with its textures, a mesh with its materials). Every file given is kept in the
@@ -29,22 +43,27 @@ pub fn pick_files(extensions: &[&str], ctx: &egui::Context) -> Result<Picked, St
         let files = chosen.files();
         wasm_bindgen_futures::spawn_local(async move {
             let mut given = Vec::new();
+            let mut refused = None;
             for file in
                 (0..files.as_ref().map_or(0, |f| f.length())).filter_map(|i| files.as_ref()?.get(i))
             {
-                let Ok(buffer) = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await
-                else {
-                    continue;
-                };
-                let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
-                given.push(crate::page_files::give(&file.name(), bytes.into()));
+                match keep(&file).await {
+                    Ok(path) => given.push(path),
+                    Err(e) => refused = refused.or(Some(e)),
+                }
             }
             let first_wanted = given.iter().find(|p| {
                 p.extension()
                     .and_then(|e| e.to_str())
                     .is_some_and(|e| wanted.iter().any(|w| w.eq_ignore_ascii_case(e)))
             });
-            let chosen = first_wanted.or(given.first()).cloned();
+            let chosen = match (first_wanted.or(given.first()), refused) {
+                // The file asked for, even where a file given with it was refused: that
+                // file's own error comes when it is looked for.
+                (Some(path), _) => Ok(Some(path.clone())),
+                (None, Some(why)) => Err(why),
+                (None, None) => Ok(None),
+            };
             *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(chosen);
             wake.request_repaint();
         });
@@ -53,7 +72,7 @@ pub fn pick_files(extensions: &[&str], ctx: &egui::Context) -> Result<Picked, St
     on_change.forget();
     let (answer, wake) = (picked.clone(), ctx.clone());
     let on_cancel = Closure::<dyn FnMut()>::new(move || {
-        *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(None);
+        *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(Ok(None));
         wake.request_repaint();
     });
     input
@@ -80,10 +99,13 @@ pub fn read_dropped(
         let mut given = Vec::new();
         for file in &files {
             let name = file.path().to_string_lossy().into_owned();
-            match file.bytes_async().await {
-                Ok(bytes) => given.push(Ok(crate::page_files::give(&name, bytes.into()))),
-                Err(e) => given.push(Err(format!("{name}: the browser cannot read it: {e}"))),
-            }
+            given.push(match file.web_file() {
+                Some(file) => keep(file).await,
+                None => match file.bytes_async().await {
+                    Ok(bytes) => crate::page_files::give(&name, bytes.into()),
+                    Err(e) => Err(format!("{name}: the browser cannot read it: {e}")),
+                },
+            });
         }
         DROPPED
             .lock()
@@ -100,12 +122,19 @@ pub fn dropped() -> Vec<Result<std::path::PathBuf, String>> {
 
 /// What the page says of itself to scripts (a course page's, a test's) after each frame, as
 /// `window.lightbench`: `renders` (scenes the viewport has drawn), `status` and `error` (the
-/// status line), `viewport` (`[x, y, width, height]` in CSS pixels) and `pixelsPerPoint`.
+/// status line), `viewport` (`[x, y, width, height]` in CSS pixels), `pixelsPerPoint`,
+/// `shaderError`, `editing` and `dialog`.
 pub struct PageState<'a> {
     pub renders: u64,
     pub status: Option<(&'a str, bool)>,
     pub viewport: Option<egui::Rect>,
     pub pixels_per_point: f32,
+    /// The shader lab's error, as its window says it.
+    pub shader_error: Option<String>,
+    /// The shader lab's editor is shown.
+    pub editing: bool,
+    /// The title of the dialog open over the page (a download's name asked), if one is.
+    pub dialog: Option<&'a str>,
 }
 
 pub fn tell_page(state: &PageState<'_>) {
@@ -130,5 +159,14 @@ pub fn tell_page(state: &PageState<'_>) {
         "pixelsPerPoint",
         JsValue::from_f64(state.pixels_per_point.into()),
     );
+    set(
+        "shaderError",
+        state
+            .shader_error
+            .as_deref()
+            .map_or(JsValue::NULL, JsValue::from),
+    );
+    set("editing", state.editing.into());
+    set("dialog", state.dialog.map_or(JsValue::NULL, JsValue::from));
     let _ = js_sys::Reflect::set(&window, &"lightbench".into(), &told);
 }

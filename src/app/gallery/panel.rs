@@ -55,6 +55,11 @@ impl Gallery {
                 settings.size = PictureSize::Fixed(w, h);
             }
         });
+        #[cfg(target_arch = "wasm32")]
+        ui.weak(format!(
+            "In the page at most {} megapixels (8192 × 8192): it keeps its files in its memory",
+            crate::limits::MAX_IN_MEMORY_PIXELS >> 20
+        ));
         ui.horizontal(|ui| {
             ui.label("Supersample")
                 .on_hover_text("Render larger and filter down, on top of MSAA");
