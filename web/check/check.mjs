@@ -3,6 +3,10 @@
 //  - compares the viewport with `lightbench render` of the same scene at the same size,
 //  - drags the exponent slider and sees the highlight change (and counts the frames drawn),
 //  - takes a picture, saves it (a download) and has `lightbench render --from` draw it again,
+//    then saves it as a JPEG and an EXR by the name typed,
+//  - takes a long picture (six tiles), counting the frames the page draws meanwhile, and one
+//    larger than the page allows,
+//  - types a mistake in the shader lab's editor and applies it, then the fix,
 //  - opens a scene by the file picker, drops an OBJ with its MTL, and drops a damaged scene,
 //    whose one-line error the status line must show.
 // Prints one line a check and the numbers; exits 1 when a check fails.
@@ -121,10 +125,32 @@ try {
   await page.mouse.click(398, 12);
   await until("the picture", (s) => s.status.startsWith("Captured"));
   await sleep(500);
-  await page.mouse.click(49, 108);
+  // Save… asks for the download's name, the one suggested typed in: Enter takes it.
+  const saveAs = async (x, y) => {
+    await page.mouse.click(x, y);
+    await until("the download's name asked", (s) => s.dialog === "Save capture", 30);
+  };
+  await saveAs(49, 108);
+  await page.keyboard.press("Enter");
   const picture = path.join(downloads, "capture-001.png");
-  for (let i = 0; i < 100 && !fs.existsSync(picture); i++) await sleep(100);
-  check(fs.existsSync(picture), "Save… in the picture's window downloads capture-001.png");
+  const downloaded = async (file) => {
+    for (let i = 0; i < 300 && !fs.existsSync(file); i++) await sleep(100);
+    await sleep(300);
+    return fs.existsSync(file) ? fs.readFileSync(file) : null;
+  };
+  check((await downloaded(picture)) !== null, "Save… in the picture's window downloads capture-001.png");
+  // Another name, another format: its ending chooses it.
+  for (const [name, magic] of [["shot.jpg", "ffd8ff"], ["shot.exr", "762f3101"]]) {
+    await saveAs(49, 126); // Save…, below the line that says where it was saved
+    await page.keyboard.down("Control");
+    await page.keyboard.press("a");
+    await page.keyboard.up("Control");
+    await page.keyboard.type(name);
+    await page.keyboard.press("Enter");
+    const bytes = await downloaded(path.join(downloads, name));
+    const head = bytes ? bytes.subarray(0, magic.length / 2).toString("hex") : "nothing";
+    check(head === magic, `the picture saved as ${name} downloads that format (it starts ${head}, ${bytes ? bytes.length : 0} bytes)`);
+  }
   if (fs.existsSync(picture)) {
     const again = path.join(work, "again.png");
     execFileSync(lightbench, ["render", "--from", picture, "--out", again]);
@@ -132,21 +158,99 @@ try {
     check(same.mean <= 2, `lightbench render --from the downloaded picture draws it again: ${same.mean.toFixed(4)}/255 mean, ${same.max}/255 at most`);
   }
 
-  // 4. A scene opened by the browser's file picker.
   await page.mouse.click(1048, 34); // the picture's window closed
+  // 4. A long capture (the viewport's size supersampled 4 × 4: several tiles) is made in steps:
+  // the page keeps drawing, its progress bar moving, instead of freezing until it is done.
   await settled();
-  const [chooser] = await Promise.all([page.waitForFileChooser(), page.mouse.click(56, 12)]);
+  // The side panel scrolled to its end: the Capture panel above the gallery's strip.
+  for (let i = 0; i < 6; i++) {
+    await page.mouse.move(1200, 600);
+    await page.mouse.wheel({ deltaY: 400 });
+    await sleep(300);
+  }
+  await page.mouse.click(1265, 601); // Supersample 4 × 4, in the Capture panel
+  await sleep(500);
+  await page.evaluate(() => {
+    // The gaps between the frames the browser shows, from the page's own clock.
+    const frames = (window.framesSeen = { count: 0, longest: 0, last: performance.now() });
+    const tick = (now) => {
+      frames.longest = Math.max(frames.longest, now - frames.last);
+      frames.last = now;
+      frames.count++;
+      if (!frames.stop) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  const captureStarted = Date.now();
+  await page.mouse.click(398, 12);
+  await until("the long picture", (s) => s.status.startsWith("Captured") || s.error, 300);
+  const captureSeconds = (Date.now() - captureStarted) / 1000;
+  const frames = await page.evaluate(() => {
+    window.framesSeen.stop = true;
+    return window.framesSeen;
+  });
+  check(
+    frames.count >= 4 && frames.longest < (captureSeconds * 1000) / 2,
+    `a ${captureSeconds.toFixed(1)} s capture (4 × 4 supersampled) lets the page draw: ${frames.count} frames, the longest gap ${(frames.longest / 1000).toFixed(2)} s`,
+  );
+  await page.screenshot({ path: path.join(os.tmpdir(), "lightbench-web-long.png") });
+  await page.mouse.click(1048, 34); // its window closed
+
+  // A picture larger than the page makes: one line that says its limit, and the page goes on.
+  for (const x of [1151, 1214]) {
+    await page.mouse.click(x, 545); // Typed: W, then H
+    await sleep(300);
+    await page.keyboard.down("Control");
+    await page.keyboard.press("a");
+    await page.keyboard.up("Control");
+    await page.keyboard.type("9000");
+    await page.keyboard.press("Enter");
+    await sleep(300);
+  }
+  await page.mouse.click(398, 12);
+  const tooLarge = await until("the picture refused", (s) => s.error, 30);
+  check(/9000x9000 .*64 megapixels/.test(tooLarge.status) && !tooLarge.status.includes("\n"), `a 9000x9000 picture is refused in one line: "${tooLarge.status}"`);
+
+  // 5. The shader lab's editor: a line that naga refuses, typed at the end and applied with
+  // Ctrl+Enter, is said with its line; the fix (the line taken away again) draws.
+  await page.mouse.click(592, 12); // Shaders…
+  await sleep(1000);
+  await page.mouse.click(55, 117); // Edit here
+  await until("the shader lab's editor", (s) => s.editing, 30);
+  await sleep(500);
+  await page.mouse.click(400, 400); // in the text
+  await page.keyboard.down("Control");
+  await page.keyboard.press("End");
+  await page.keyboard.up("Control");
+  await page.keyboard.type("\nfn broken( {");
+  await page.keyboard.down("Control");
+  await page.keyboard.press("Enter");
+  await page.keyboard.up("Control");
+  const refusedShader = await until("the shader's error", (s) => s.shaderError, 60);
+  check(/^scene\.wgsl:\d+:12: expected/.test(refusedShader.shaderError), `the shader lab's editor says a mistake with its line and column: "${refusedShader.shaderError}"`);
+  for (let i = 0; i < 13; i++) await page.keyboard.press("Backspace");
+  await page.keyboard.down("Control");
+  await page.keyboard.press("Enter");
+  await page.keyboard.up("Control");
+  const fixed = await until("the shader fixed", (s) => !s.shaderError, 60);
+  check(!fixed.shaderError, "the fix, applied, draws with no error");
+  await page.mouse.click(592, 12); // the lab closed
+  await until("the shader lab closed", (s) => !s.editing, 30);
+
+  // 6. A scene opened by the browser's file picker.
+  await settled();
+  const [chooser] = await Promise.all([page.waitForFileChooser().catch(async (e) => { await page.screenshot({ path: path.join(os.tmpdir(), `dbg-open2.png`) }); console.log(JSON.stringify(await state())); throw e; }), page.mouse.click(56, 12)]);
   await chooser.accept([path.join(root, "docs/teapot.json")]);
   const opened = await until("the scene opened", (s) => s.status.startsWith("Opened") || s.error, 60);
   check(!opened.error && opened.status.includes("teapot.json"), `Open scene… opens a scene picked in the browser: "${opened.status}"`);
 
-  // 5. An OBJ dropped with its MTL: the mesh is added.
+  // 7. An OBJ dropped with its MTL: the mesh is added.
   const mesh = path.join(root, "tests/fixtures/meshes");
   await drop(page, [path.join(mesh, "cube.obj"), path.join(mesh, "cube.mtl")]);
-  const added = await until("the mesh added", (s) => /cube/.test(s.status) || s.error, 60);
+  const added = await until("the mesh added", (s) => s.status.startsWith("Added cube.obj") || s.error, 60);
   check(!added.error, `an OBJ dropped with its MTL is added: "${added.status}"`);
 
-  // 6. A damaged scene dropped: one line in the status line, and the scene stays.
+  // 8. A damaged scene dropped: one line in the status line, and the scene stays.
   const damaged = path.join(work, "damaged.json");
   fs.writeFileSync(damaged, '{"camera": {"eye": [0, 1');
   await drop(page, [damaged]);
