@@ -151,6 +151,18 @@ try {
     const head = bytes ? bytes.subarray(0, magic.length / 2).toString("hex") : "nothing";
     check(head === magic, `the picture saved as ${name} downloads that format (it starts ${head}, ${bytes ? bytes.length : 0} bytes)`);
   }
+  // A format the page does not write: the dialog stays, saying which endings it takes.
+  await saveAs(49, 126);
+  await page.keyboard.down("Control");
+  await page.keyboard.press("a");
+  await page.keyboard.up("Control");
+  await page.keyboard.type("shot.gif");
+  await page.keyboard.press("Enter");
+  await sleep(1000);
+  const asked = (await state()).dialog;
+  await page.keyboard.press("Escape");
+  await until("the dialog closed", (s) => !s.dialog, 30);
+  check(asked === "Save capture" && !fs.existsSync(path.join(downloads, "shot.gif")), "a name ending .gif downloads nothing and the dialog stays until Esc");
   if (fs.existsSync(picture)) {
     const again = path.join(work, "again.png");
     execFileSync(lightbench, ["render", "--from", picture, "--out", again]);
