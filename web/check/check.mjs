@@ -141,7 +141,7 @@ try {
   check((await downloaded(picture)) !== null, "Save… in the picture's window downloads capture-001.png");
   // Another name, another format: its ending chooses it.
   for (const [name, magic] of [["shot.jpg", "ffd8ff"], ["shot.exr", "762f3101"]]) {
-    await saveAs(49, 126); // Save…, below the line that says where it was saved
+    await saveAs(49, 108);
     await page.keyboard.down("Control");
     await page.keyboard.press("a");
     await page.keyboard.up("Control");
@@ -152,7 +152,7 @@ try {
     check(head === magic, `the picture saved as ${name} downloads that format (it starts ${head}, ${bytes ? bytes.length : 0} bytes)`);
   }
   // A format the page does not write: the dialog stays, saying which endings it takes.
-  await saveAs(49, 126);
+  await saveAs(49, 108);
   await page.keyboard.down("Control");
   await page.keyboard.press("a");
   await page.keyboard.up("Control");

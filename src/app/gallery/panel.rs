@@ -240,14 +240,12 @@ impl Gallery {
                     {
                         ui.ctx().copy_text(file);
                     }
+                    // On the same line: the buttons below stay where they were.
+                    if let Some(saved) = shot.saved_to.as_ref().filter(|_| !shot.kept_elsewhere()) {
+                        ui.separator();
+                        ui.weak(format!("saved as {}", saved.display()));
+                    }
                 });
-                if let Some(saved) = self.shots[i]
-                    .saved_to
-                    .as_ref()
-                    .filter(|_| !self.shots[i].kept_elsewhere())
-                {
-                    ui.weak(format!("saved as {}", saved.display()));
-                }
                 ui.horizontal(|ui| {
                     for &what in ShotAction::ALL {
                         if ui.button(what.label()).clicked() {
