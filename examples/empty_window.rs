@@ -1,6 +1,7 @@
 //! The baseline for the workbench's frame rate: an eframe window of the same size with one
 //! slider and no scene. `cargo run --release --example empty_window` prints frames per second
-//! while something moves.
+//! while something moves. `bench/window_floor` is the same window drawn by eframe's glow
+//! renderer or its wgpu one.
 
 use web_time::Instant;
 
@@ -17,7 +18,7 @@ impl eframe::App for Empty {
         egui::Panel::right("panel")
             .exact_size(342.0)
             .show(ui, |ui| {
-                ui.add_space(297.0);
+                ui.add_space(343.0);
                 ui.horizontal(|ui| {
                     ui.label("Shininess n");
                     ui.add(egui::Slider::new(&mut self.value, 1.0..=1024.0).logarithmic(true));
@@ -35,9 +36,14 @@ impl eframe::App for Empty {
 }
 
 fn main() -> eframe::Result {
+    run(eframe::NativeOptions::default())
+}
+
+/// The window, with `options`' renderer (bench/window_floor runs it with glow's too).
+pub fn run(options: eframe::NativeOptions) -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size([1400.0, 900.0]),
-        ..Default::default()
+        ..options
     };
     eframe::run_native(
         "empty window",
