@@ -41,6 +41,7 @@ pub fn pick_files(extensions: &[&str], ctx: &egui::Context) -> Result<Picked, St
     let on_change = Closure::<dyn FnMut()>::new(move || {
         let (answer, wake, wanted) = (answer.clone(), wake.clone(), wanted.clone());
         let files = chosen.files();
+        chosen.remove();
         wasm_bindgen_futures::spawn_local(async move {
             let mut given = Vec::new();
             let mut refused = None;
@@ -70,8 +71,9 @@ pub fn pick_files(extensions: &[&str], ctx: &egui::Context) -> Result<Picked, St
     });
     input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
     on_change.forget();
-    let (answer, wake) = (picked.clone(), ctx.clone());
+    let (answer, wake, cancelled) = (picked.clone(), ctx.clone(), input.clone());
     let on_cancel = Closure::<dyn FnMut()>::new(move || {
+        cancelled.remove();
         *answer.lock().unwrap_or_else(|p| p.into_inner()) = Some(Ok(None));
         wake.request_repaint();
     });
@@ -79,6 +81,15 @@ pub fn pick_files(extensions: &[&str], ctx: &egui::Context) -> Result<Picked, St
         .add_event_listener_with_callback("cancel", on_cancel.as_ref().unchecked_ref())
         .map_err(failed)?;
     on_cancel.forget();
+    // In the document, hidden, while the picker is open: some browsers open one only for an
+    // input that is in the page, and a test's browser finds the picker by that element.
+    input.set_hidden(true);
+    web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.body())
+        .ok_or("the page has no body to put its file picker in")?
+        .append_child(&input)
+        .map_err(failed)?;
     input.click();
     Ok(picked)
 }

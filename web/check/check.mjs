@@ -251,10 +251,20 @@ try {
 
   // 6. A scene opened by the browser's file picker.
   await settled();
-  const [chooser] = await Promise.all([page.waitForFileChooser().catch(async (e) => { await page.screenshot({ path: path.join(os.tmpdir(), `dbg-open2.png`) }); console.log(JSON.stringify(await state())); throw e; }), page.mouse.click(56, 12)]);
-  await chooser.accept([path.join(root, "docs/teapot.json")]);
-  const opened = await until("the scene opened", (s) => s.status.startsWith("Opened") || s.error, 60);
-  check(!opened.error && opened.status.includes("teapot.json"), `Open scene… opens a scene picked in the browser: "${opened.status}"`);
+  // (A second click where the first one's picker was not seen, saying so: the picker is the
+  // browser's, and a picker it cancels by itself has been seen in CI.)
+  let [chooser, clicks, first] = [null, 0, ""];
+  while (!chooser && clicks < 2) {
+    clicks++;
+    [chooser] = await Promise.all([page.waitForFileChooser({ timeout: 20000 }).catch(() => null), page.mouse.click(56, 12)]);
+    if (!chooser) first = (await state()).status;
+  }
+  check(chooser !== null, `Open scene… shows the browser's file picker${clicks > 1 ? ` at the second click (after the first: "${first}")` : ""}`);
+  if (chooser) {
+    await chooser.accept([path.join(root, "docs/teapot.json")]);
+    const opened = await until("the scene opened", (s) => s.status.startsWith("Opened") || s.error, 60);
+    check(!opened.error && opened.status.includes("teapot.json"), `Open scene… opens a scene picked in the browser: "${opened.status}"`);
+  }
 
   // 7. An OBJ dropped with its MTL: the mesh is added.
   const mesh = path.join(root, "tests/fixtures/meshes");
