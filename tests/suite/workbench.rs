@@ -3750,6 +3750,14 @@ fn the_shader_lab_follows_its_folder_made_again_and_survives_a_pipeline_the_gpu_
             && w.shader_lab().error.is_none()
             && w.shader_lab().last_reload.is_some()
     });
+    // One write can be seen as several saves (the file made, then written): the later ones
+    // reload it again. Wait until they are done, so that the mode is switched on a shader
+    // that has settled (a reload after the switch says the GPU refuses it, without the mode).
+    for _ in 0..40 {
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    step_until(&mut harness, |w| !w.shader_lab().reloading);
     harness.state_mut().scene_mut().shading = Shading::Gouraud;
     step_until(&mut harness, |w| w.shader_lab().error.is_some());
     let error = harness
