@@ -57,6 +57,8 @@ const browser = await puppeteer.launch({
   args: ["--no-sandbox", "--use-angle=gl-egl", "--ignore-gpu-blocklist", "--enable-webgl", `--window-size=${WIDTH},${HEIGHT}`],
 });
 const sleep = (ms) => new Promise((done) => setTimeout(done, ms));
+// Ctrl with `key` (select all, the text's end, the shader lab's Apply); set once the page is open.
+let chord;
 try {
   const page = await browser.newPage();
   page.on("pageerror", (e) => check(false, `the page raised no error (${e.message.split("\n")[0]})`));
@@ -64,6 +66,11 @@ try {
   const downloads = path.join(work, "downloads");
   const cdp = await page.createCDPSession();
   await cdp.send("Browser.setDownloadBehavior", { behavior: "allow", downloadPath: downloads });
+  chord = async (key) => {
+    await page.keyboard.down("Control");
+    await page.keyboard.press(key);
+    await page.keyboard.up("Control");
+  };
   const state = () => page.evaluate(() => window.lightbench);
   const until = async (what, test, seconds = 120) => {
     const started = Date.now();
@@ -142,9 +149,7 @@ try {
   // Another name, another format: its ending chooses it.
   for (const [name, magic] of [["shot.jpg", "ffd8ff"], ["shot.exr", "762f3101"]]) {
     await saveAs(49, 108);
-    await page.keyboard.down("Control");
-    await page.keyboard.press("a");
-    await page.keyboard.up("Control");
+    await chord("a");
     await page.keyboard.type(name);
     await page.keyboard.press("Enter");
     const bytes = await downloaded(path.join(downloads, name));
@@ -153,9 +158,7 @@ try {
   }
   // A format the page does not write: the dialog stays, saying which endings it takes.
   await saveAs(49, 108);
-  await page.keyboard.down("Control");
-  await page.keyboard.press("a");
-  await page.keyboard.up("Control");
+  await chord("a");
   await page.keyboard.type("shot.gif");
   await page.keyboard.press("Enter");
   await sleep(1000);
@@ -212,9 +215,7 @@ try {
   for (const x of [1151, 1214]) {
     await page.mouse.click(x, 545); // Typed: W, then H
     await sleep(300);
-    await page.keyboard.down("Control");
-    await page.keyboard.press("a");
-    await page.keyboard.up("Control");
+    await chord("a");
     await page.keyboard.type("9000");
     await page.keyboard.press("Enter");
     await sleep(300);
@@ -231,19 +232,13 @@ try {
   await until("the shader lab's editor", (s) => s.editing, 30);
   await sleep(500);
   await page.mouse.click(400, 400); // in the text
-  await page.keyboard.down("Control");
-  await page.keyboard.press("End");
-  await page.keyboard.up("Control");
+  await chord("End");
   await page.keyboard.type("\nfn broken( {");
-  await page.keyboard.down("Control");
-  await page.keyboard.press("Enter");
-  await page.keyboard.up("Control");
+  await chord("Enter");
   const refusedShader = await until("the shader's error", (s) => s.shaderError, 60);
   check(/^scene\.wgsl:\d+:12: expected/.test(refusedShader.shaderError), `the shader lab's editor says a mistake with its line and column: "${refusedShader.shaderError}"`);
   for (let i = 0; i < 13; i++) await page.keyboard.press("Backspace");
-  await page.keyboard.down("Control");
-  await page.keyboard.press("Enter");
-  await page.keyboard.up("Control");
+  await chord("Enter");
   const fixed = await until("the shader fixed", (s) => !s.shaderError, 60);
   check(!fixed.shaderError, "the fix, applied, draws with no error");
   await page.mouse.click(592, 12); // the lab closed
