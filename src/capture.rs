@@ -131,7 +131,10 @@ pub trait Sample: Copy + Default {
     /// What a box of samples sums into.
     type Sum: Copy + Default + std::ops::AddAssign;
     /// The target's samples as rendered (premultiplied), RGBA, row after row.
-    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<Self>, RenderError>;
+    fn read(
+        renderer: &Renderer,
+        target: &Target,
+    ) -> impl std::future::Future<Output = Result<Vec<Self>, RenderError>>;
     fn widen(self) -> Self::Sum;
     fn mean(sum: Self::Sum, count: u32) -> Self;
     /// A finished band, before it is handed on: bytes become straight alpha (what PNG files
@@ -142,8 +145,8 @@ pub trait Sample: Copy + Default {
 impl Sample for u8 {
     const PIXELS: Pixels = Pixels::Display;
     type Sum = u32;
-    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<u8>, RenderError> {
-        Ok(renderer.read_premultiplied(target)?.into_raw())
+    async fn read(renderer: &Renderer, target: &Target) -> Result<Vec<u8>, RenderError> {
+        Ok(renderer.read_premultiplied(target).await?.into_raw())
     }
     fn widen(self) -> u32 {
         self as u32
@@ -160,8 +163,8 @@ impl Sample for u8 {
 impl Sample for half::f16 {
     const PIXELS: Pixels = Pixels::Radiance;
     type Sum = f32;
-    fn read(renderer: &Renderer, target: &Target) -> Result<Vec<half::f16>, RenderError> {
-        renderer.read_radiance(target)
+    async fn read(renderer: &Renderer, target: &Target) -> Result<Vec<half::f16>, RenderError> {
+        renderer.read_radiance(target).await
     }
     fn widen(self) -> f32 {
         self.to_f32()
@@ -329,7 +332,9 @@ pub async fn render_bands<T: Sample, E: From<CaptureError>>(
                 .map_err(CaptureError::from)?;
             times.render += started.elapsed().as_secs_f64();
             let started = web_time::Instant::now();
-            let pixels = T::read(renderer, target).map_err(CaptureError::from)?;
+            let pixels = T::read(renderer, target)
+                .await
+                .map_err(CaptureError::from)?;
             let pixels = if m == 0 {
                 pixels
             } else {
@@ -353,21 +358,35 @@ pub async fn render_bands<T: Sample, E: From<CaptureError>>(
     Ok(())
 }
 
-/// Renders a capture into memory (for JPEG and tests).
+/// Renders a capture into memory (compare's panes, sweeps' cells): not followed, not
+/// cancellable, and drawing nowhere between its tiles.
+pub async fn capture_quietly(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    base_dir: &Path,
+    settings: &CaptureSettings,
+) -> Result<RgbaImage, CaptureError> {
+    let mut control = Control {
+        cancel: &AtomicBool::new(false),
+        progress: &mut |_| {},
+        tap: &mut |_| {},
+        pace: crate::guard::Pace::never(),
+    };
+    capture_image_with(renderer, scene, base_dir, settings, &mut control).await
+}
+
+/// [`capture_quietly`] done at once: the command line's and the tests' way.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn capture_image(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
     settings: &CaptureSettings,
 ) -> Result<RgbaImage, CaptureError> {
-    Control::quiet(|control| {
-        crate::guard::at_once(capture_image_with(
-            renderer, scene, base_dir, settings, control,
-        ))
-    })
+    crate::guard::at_once(capture_quietly(renderer, scene, base_dir, settings))
 }
 
-/// As [`capture_image`], followed and cancellable (the window's captures), in steps.
+/// As [`capture_quietly`], followed and cancellable (the window's captures), in steps.
 pub async fn capture_image_with(
     renderer: &mut Renderer,
     scene: &Scene,

@@ -275,12 +275,13 @@ pub async fn render_picture(
             height: *h,
             ..settings.clone()
         };
-        let mut image = capture::capture_image(
+        let mut image = capture::capture_quietly(
             renderer,
             &compare.framed_scene(i, scene, [settings.width, settings.height]),
             base_dir,
             &pane_settings,
-        )?;
+        )
+        .await?;
         // Drawn on the pane's own image: a label longer than the pane is cut at its edge.
         draw_label(&font, &mut image, px, &pane.label(i), COLOURS[i]);
         image::imageops::replace(&mut picture, &image, *x as i64, *y as i64);

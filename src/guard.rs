@@ -189,3 +189,51 @@ where
         Work { done }
     }
 }
+
+/// Work that a frame starts and a later frame takes up, the frame never waiting for it: the
+/// GPU's readbacks for the panels (the inspector's pixel, a shadow map's picture). Done at once
+/// on the desktop (wgpu waits for the GPU there) and with WebGL; the browser's WebGPU hands a
+/// readback over only after the page yields, so there the page goes on drawing and `wake` is
+/// called once the work is done.
+pub enum Soon<T> {
+    Done(Option<T>),
+    #[cfg(target_arch = "wasm32")]
+    Waiting(std::rc::Rc<std::cell::RefCell<Option<T>>>),
+}
+
+impl<T: 'static> Soon<T> {
+    pub fn start(
+        work: impl std::future::Future<Output = T> + 'static,
+        wake: impl FnOnce() + 'static,
+    ) -> Soon<T> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = wake;
+            Soon::Done(Some(at_once(work)))
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let mut work = Box::pin(work);
+            let mut context = std::task::Context::from_waker(std::task::Waker::noop());
+            if let std::task::Poll::Ready(done) = work.as_mut().poll(&mut context) {
+                return Soon::Done(Some(done));
+            }
+            let slot = std::rc::Rc::new(std::cell::RefCell::new(None));
+            let done = slot.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                *done.borrow_mut() = Some(work.await);
+                wake();
+            });
+            Soon::Waiting(slot)
+        }
+    }
+
+    /// What the work gave, once (None before it is done, and after it was taken).
+    pub fn take(&mut self) -> Option<T> {
+        match self {
+            Soon::Done(done) => done.take(),
+            #[cfg(target_arch = "wasm32")]
+            Soon::Waiting(slot) => slot.borrow_mut().take(),
+        }
+    }
+}

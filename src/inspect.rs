@@ -516,7 +516,7 @@ fn normal_source(scene: &Scene, object: &crate::scene::Object) -> String {
 /// The stored pixel `pixel` of `scene` rendered at `size` with `msaa` samples, as a file
 /// would hold it: only that pixel is drawn (a one-pixel tile of the whole image's view, which
 /// covers the same samples as the whole render).
-pub fn gpu_pixel(
+pub async fn gpu_pixel(
     renderer: &mut crate::render::Renderer,
     scene: &Scene,
     base_dir: &Path,
@@ -529,12 +529,12 @@ pub fn gpu_pixel(
     let origin = [pixel[0] as i32, pixel[1] as i32];
     let view = uniforms::View::tile(scene, size[0], size[1], origin, [1, 1]);
     renderer.submit_render_view(scene, &target, &view)?;
-    Ok(renderer.read(&target)?.get_pixel(0, 0).0)
+    Ok(renderer.read(&target).await?.get_pixel(0, 0).0)
 }
 
 /// [`inspect`] with the GPU's own pixel and its sample of the surface (an unlit render of
 /// the same pixel): what `lightbench inspect` prints. None where no object is.
-pub fn inspect_on_gpu(
+pub async fn inspect_on_gpu(
     renderer: &mut crate::render::Renderer,
     scene: &Scene,
     base_dir: &Path,
@@ -542,19 +542,20 @@ pub fn inspect_on_gpu(
     msaa: u32,
     pixel: [u32; 2],
 ) -> Result<(Option<Inspection>, [u8; 4]), crate::render::RenderError> {
-    let drawn = gpu_pixel(renderer, scene, base_dir, size, msaa, pixel)?;
+    let drawn = gpu_pixel(renderer, scene, base_dir, size, msaa, pixel).await?;
     let unlit = Scene {
         shading: Shading::Unlit,
         ..scene.clone()
     };
-    let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel)?;
+    let surface = gpu_pixel(renderer, &unlit, base_dir, size, msaa, pixel).await?;
     let models = renderer.cache().meshes().of_scene(scene, base_dir, true);
     let custom = renderer.cache().has_custom_shader();
     let inspection = match inspect(scene, &models, base_dir, size, pixel, Some(surface)) {
         Some(i) => Some(
             i.with_gpu(drawn)
                 .drawn_by_custom_shader(custom)
-                .with_shadow_maps(renderer, scene)?,
+                .with_shadow_maps(renderer, scene)
+                .await?,
         ),
         None => None,
     };
@@ -564,7 +565,7 @@ pub fn inspect_on_gpu(
 impl Inspection {
     /// Reads the shadow maps `renderer` last drew for `scene` (render it first) and adds each
     /// shadowed light's answer at this pixel beside the exact one.
-    pub fn with_shadow_maps(
+    pub async fn with_shadow_maps(
         mut self,
         renderer: &crate::render::Renderer,
         scene: &Scene,
@@ -584,7 +585,10 @@ impl Inspection {
             // Only the layer the point falls in (a point light's cube face).
             // The surface's own normal places the lookup, as in the shader.
             let moved = self.position + self.surface_normal * light.shadow.normal_bias;
-            let Some(depths) = renderer.read_shadow_map(place, Some(view.layer_of(moved)))? else {
+            let Some(depths) = renderer
+                .read_shadow_map(place, Some(view.layer_of(moved)))
+                .await?
+            else {
                 continue;
             };
             let found = crate::shadow::look_up(

@@ -63,7 +63,8 @@ pub async fn write_capture(
         ImageFormat::Exr { float } => {
             times = write_exr(
                 renderer, scene, base_dir, settings, path, float, &metadata, control,
-            )?;
+            )
+            .await?;
             Ok((times, metadata))
         }
         ImageFormat::Png => {
@@ -117,7 +118,7 @@ pub async fn write_capture(
 /// Renders a capture's radiance into an EXR of `float`s, a block of lines at a time as the
 /// bands arrive. Returns what each stage took.
 #[allow(clippy::too_many_arguments)]
-fn write_exr(
+async fn write_exr(
     renderer: &mut Renderer,
     scene: &Scene,
     base_dir: &Path,
@@ -146,16 +147,44 @@ fn write_exr(
         })
     };
     let mut encode = 0.0;
+    // The page renders the whole capture first: the EXR writer's loop cannot wait for the GPU,
+    // which the page's WebGPU answers only after it yields (a picture in the page is whole in
+    // its memory anyway: `crate::limits`).
+    #[cfg(target_arch = "wasm32")]
+    let whole = {
+        let mut whole = Vec::new();
+        capture::render_bands::<half::f16, PictureError>(
+            renderer,
+            scene,
+            base_dir,
+            settings,
+            control,
+            &mut |band| {
+                whole.extend_from_slice(band);
+                Ok(())
+            },
+            &mut times,
+        )
+        .await?;
+        whole
+    };
     openexr::write(
         std::io::BufWriter::new(file.as_file_mut()),
         [settings.width, settings.height],
         float,
         &json,
         |rows| {
-            // Inside the EXR writer's own loop, which cannot wait: done at once (the web page
-            // writes no EXR).
-            let pace = std::mem::replace(&mut control.pace, crate::guard::Pace::never());
-            let written = crate::guard::at_once(capture::render_bands::<half::f16, PictureError>(
+            #[cfg(target_arch = "wasm32")]
+            {
+                let started = web_time::Instant::now();
+                rows(&whole)?;
+                encode += started.elapsed().as_secs_f64();
+                Ok(())
+            }
+            // Inside the EXR writer's own loop, which cannot wait: done at once, a block of
+            // lines at a time as the bands arrive.
+            #[cfg(not(target_arch = "wasm32"))]
+            crate::guard::at_once(capture::render_bands::<half::f16, PictureError>(
                 renderer,
                 scene,
                 base_dir,
@@ -168,9 +197,7 @@ fn write_exr(
                     Ok(())
                 },
                 &mut times,
-            ));
-            control.pace = pace;
-            written
+            ))
         },
         encode_error,
     )?;
@@ -270,8 +297,8 @@ fn exr_of_one_capture(path: &Path) -> PictureError {
 
 /// Writes picture `file` to `to`: PNG (a copy, metadata included), JPEG, or EXR (the capture
 /// rendered again from its metadata on `cache`'s device, followed by `control`), by the
-/// extension. Written whole or not at all.
-pub fn save_copy(
+/// extension. Written whole or not at all. In steps (an EXR's tiles).
+pub async fn save_copy(
     file: &Path,
     to: &Path,
     jpeg_quality: u8,
@@ -305,7 +332,7 @@ pub fn save_copy(
             };
             let mut renderer = Renderer::on(&cache);
             let base_dir = file.parent().unwrap_or(Path::new("."));
-            crate::guard::at_once(write_capture(
+            write_capture(
                 &mut renderer,
                 &metadata.scene,
                 base_dir,
@@ -313,7 +340,8 @@ pub fn save_copy(
                 to,
                 exr,
                 control,
-            ))?;
+            )
+            .await?;
             Ok(())
         }
         ImageFormat::Png => {

@@ -140,7 +140,8 @@ pub async fn render_sheet(
         let mut renderer = Renderer::on(cache);
         for (index, cell) in cells.iter().enumerate() {
             let started = web_time::Instant::now();
-            let image = capture::capture_image(&mut renderer, &cell.scene, base_dir, &settings);
+            let image =
+                capture::capture_quietly(&mut renderer, &cell.scene, base_dir, &settings).await;
             place(index, image, started.elapsed().as_secs_f64(), control)?;
             control.breathe().await;
         }

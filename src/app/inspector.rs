@@ -45,7 +45,7 @@ pub struct PinView {
     pub inspection: Option<Inspection>,
     /// What it was worked out for (with the scene shader's generation): a change of any of
     /// these works it out again.
-    key: Option<(Scene, [u32; 2], [u32; 2], u64)>,
+    key: Option<ViewKey>,
     /// Whether the GPU's pixel and surface sample are in (they are read once the view is
     /// still: a frame drawn while moving is not the full-quality image).
     gpu_read: bool,
@@ -65,12 +65,40 @@ pub struct Inspector {
     /// The pointer's readout: the pixel under it.
     pub hover: Option<Inspection>,
     hover_key: Option<(Scene, [u32; 2], [u32; 2])>,
-    /// Draws the GPU's pixels for the panel: a view of the window's GPU cache.
+    /// Draws the GPU's pixels for the panel: a view of the window's GPU cache (away in
+    /// `reading` while a pixel is being read).
     renderer: Option<Renderer>,
+    /// The GPU's pixel being read (one at a time), for the pin and pane named and what it was
+    /// read for (the view's key).
+    reading: Option<Reading>,
     /// Each pane's arrows as last drawn, and what they were made for (casting their points'
     /// visibility is not redone for a frame that changes nothing).
     pub drawn: Vec<(usize, Vec<Arrow>)>,
     drawn_for: Vec<(Scene, Rect, Vec<Option<Vec3>>)>,
+}
+
+/// What a view's values were made for: the scene, the image's size, the pixel and the shader's
+/// generation.
+type ViewKey = (Scene, [u32; 2], [u32; 2], u64);
+
+/// The GPU's values of a pin's pixel as they are read ([`crate::guard::Soon`]: at once but on
+/// the browser's WebGPU), the renderer coming back with them.
+struct Reading {
+    pin: usize,
+    pane: usize,
+    key: ViewKey,
+    soon: crate::guard::Soon<(Renderer, GpuInspection)>,
+}
+
+type GpuInspection = Result<(Option<Inspection>, [u8; 4]), crate::render::RenderError>;
+
+/// The GPU's values of `view`'s pixel, read.
+fn take_up(view: &mut PinView, read: GpuInspection) {
+    view.gpu_read = true;
+    match read {
+        Ok((inspection, _)) => view.inspection = inspection,
+        Err(e) => log::warn!("inspector: the GPU's pixel: {e}"),
+    }
 }
 
 /// One arrow from a pinned surface point, as drawn.
@@ -156,7 +184,8 @@ impl Inspector {
     /// Works out what changed since the last frame: each pin in each pane (`panes`: scene,
     /// rect, image size) and the pointer's pixel. The GPU's pixels are read only when `still`
     /// (the viewport shows its full-quality image), through `cache`. True when a pin's values
-    /// changed (the panel, drawn before the viewport, then needs another frame).
+    /// changed (the panel, drawn before the viewport, then needs another frame). `wake` draws
+    /// a frame when a pixel read meanwhile comes in ([`crate::guard::Soon`]).
     #[allow(clippy::too_many_arguments)]
     pub fn update(
         &mut self,
@@ -167,6 +196,7 @@ impl Inspector {
         msaa: u32,
         still: bool,
         pointer: Option<(usize, Pos2)>,
+        wake: &egui::Context,
     ) -> bool {
         let mut changed = self.views.len() != self.pins.len() * panes.len();
         let custom = cache.is_some_and(|c| c.has_custom_shader());
@@ -174,6 +204,20 @@ impl Inspector {
             .iter()
             .map(|(scene, _, _)| meshes.of_scene(scene, base_dir, false))
             .collect();
+        // A pixel read since the last frame: its renderer comes back, and its values are its
+        // view's if the view still shows what they were read for (else it is read again).
+        if let Some((renderer, read)) = self.reading.as_mut().and_then(|r| r.soon.take()) {
+            let reading = self.reading.take().expect("looked at above");
+            self.renderer = Some(renderer);
+            if let Some(view) = self.views.iter_mut().find(|v| {
+                v.pin == reading.pin
+                    && v.pane == reading.pane
+                    && v.key.as_ref() == Some(&reading.key)
+            }) {
+                take_up(view, read);
+                changed = true;
+            }
+        }
         let mut views = Vec::new();
         for pin in &self.pins {
             for (pane, (scene, rect, size)) in panes.iter().enumerate() {
@@ -202,21 +246,48 @@ impl Inspector {
                     view.key = key;
                     view.gpu_read = false;
                 }
-                if still && !view.gpu_read {
-                    match (cache, view.pixel) {
-                        (Some(cache), Some(pixel)) => {
-                            let renderer = self.renderer.get_or_insert_with(|| Renderer::on(cache));
+                if still && !view.gpu_read && self.reading.is_none() {
+                    match (cache, view.pixel, view.key.clone()) {
+                        (Some(cache), Some(pixel), Some(key)) => {
+                            let mut renderer =
+                                self.renderer.take().unwrap_or_else(|| Renderer::on(cache));
                             // A mesh file still being read is not read here, on the UI thread:
                             // the pixel is read in a frame after it has come in.
                             if renderer.ready(scene, base_dir) {
-                                view.gpu_read = true;
+                                let (scene, base_dir, size) =
+                                    (scene.clone(), base_dir.to_path_buf(), *size);
+                                let wake = wake.clone();
+                                let work = async move {
+                                    let read = inspect::inspect_on_gpu(
+                                        &mut renderer,
+                                        &scene,
+                                        &base_dir,
+                                        size,
+                                        msaa,
+                                        pixel,
+                                    )
+                                    .await;
+                                    (renderer, read)
+                                };
+                                let mut soon =
+                                    crate::guard::Soon::start(work, move || wake.request_repaint());
                                 changed = true;
-                                match inspect::inspect_on_gpu(
-                                    renderer, scene, base_dir, *size, msaa, pixel,
-                                ) {
-                                    Ok((inspection, _)) => view.inspection = inspection,
-                                    Err(e) => log::warn!("inspector: the GPU's pixel: {e}"),
+                                match soon.take() {
+                                    Some((renderer, read)) => {
+                                        self.renderer = Some(renderer);
+                                        take_up(&mut view, read);
+                                    }
+                                    None => {
+                                        self.reading = Some(Reading {
+                                            pin: pin.number,
+                                            pane,
+                                            key,
+                                            soon,
+                                        })
+                                    }
                                 }
+                            } else {
+                                self.renderer = Some(renderer);
                             }
                         }
                         _ => view.gpu_read = true,

@@ -220,6 +220,11 @@ impl Workbench {
         if let Some(e) = failed {
             self.report(Err(e.to_string()));
         }
+        // The browser's WebGPU says its errors after the page has gone on (`render::say_late`).
+        #[cfg(target_arch = "wasm32")]
+        for e in crate::render::late_errors() {
+            self.report(Err(format!("the GPU failed: {e}")));
+        }
         // An error shown long enough goes with the next frame: it is not about what is done now.
         let now = ui.input(|i| i.time);
         if self.status.as_ref().is_some_and(|s| s.is_error)

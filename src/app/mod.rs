@@ -167,6 +167,8 @@ impl Workbench {
     pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Workbench {
         let mut times = frame_stats::ViewportTimes::default();
         let gpu = cc.wgpu_render_state.as_ref().map(|render_state| {
+            #[cfg(target_arch = "wasm32")]
+            crate::render::say_uncaptured(&render_state.device);
             let cache = GpuCache::with_meshes(
                 &render_state.device,
                 &render_state.queue,
@@ -519,6 +521,7 @@ impl eframe::App for Workbench {
         }
         #[cfg(target_arch = "wasm32")]
         page::tell_page(&page::PageState {
+            frames: ctx.cumulative_frame_nr(),
             renders: self.viewport_renders().unwrap_or(0),
             status: self.status.as_ref().map(|s| (s.text.as_str(), s.is_error)),
             viewport: self.view.viewport_rect,
@@ -526,6 +529,13 @@ impl eframe::App for Workbench {
             shader_error: self.shader_lab.error.as_ref().map(ToString::to_string),
             editing: self.shader_lab.open && self.shader_lab.editing,
             dialog: self.files.dialog_title(),
+            backend: self
+                .render_state
+                .as_ref()
+                .map(|r| r.adapter.get_info().backend),
+            pins_read: (self.view.inspector.views.iter())
+                .filter(|v| v.inspection.as_ref().is_some_and(|i| i.gpu.is_some()))
+                .count(),
         });
     }
 

@@ -132,10 +132,12 @@ pub fn dropped() -> Vec<Result<std::path::PathBuf, String>> {
 }
 
 /// What the page says of itself to scripts (a course page's, a test's) after each frame, as
-/// `window.lightbench`: `renders` (scenes the viewport has drawn), `status` and `error` (the
-/// status line), `viewport` (`[x, y, width, height]` in CSS pixels), `pixelsPerPoint`,
-/// `shaderError`, `editing` and `dialog`.
+/// `window.lightbench`: `frames` (the page's frames drawn), `renders` (scenes the viewport has
+/// drawn), `status` and `error` (the status line), `viewport` (`[x, y, width, height]` in CSS
+/// pixels), `pixelsPerPoint`, `shaderError`, `editing`, `dialog`, `backend` ("WebGPU" or
+/// "WebGL 2") and `pinsRead` (the inspector's pins whose GPU column is in).
 pub struct PageState<'a> {
+    pub frames: u64,
     pub renders: u64,
     pub status: Option<(&'a str, bool)>,
     pub viewport: Option<egui::Rect>,
@@ -146,6 +148,10 @@ pub struct PageState<'a> {
     pub editing: bool,
     /// The title of the dialog open over the page (a download's name asked), if one is.
     pub dialog: Option<&'a str>,
+    /// What draws the page: the browser's WebGPU, or WebGL 2 where it has none.
+    pub backend: Option<wgpu::Backend>,
+    /// The inspector's pins (in each pane) whose GPU pixel has been read.
+    pub pins_read: usize,
 }
 
 pub fn tell_page(state: &PageState<'_>) {
@@ -157,6 +163,7 @@ pub fn tell_page(state: &PageState<'_>) {
     let set = |key: &str, value: JsValue| {
         let _ = js_sys::Reflect::set(&told, &key.into(), &value);
     };
+    set("frames", JsValue::from_f64(state.frames as f64));
     set("renders", JsValue::from_f64(state.renders as f64));
     let (status, error) = state.status.unwrap_or(("", false));
     set("status", status.into());
@@ -179,5 +186,12 @@ pub fn tell_page(state: &PageState<'_>) {
     );
     set("editing", state.editing.into());
     set("dialog", state.dialog.map_or(JsValue::NULL, JsValue::from));
+    let backend = match state.backend {
+        Some(wgpu::Backend::BrowserWebGpu) => "WebGPU",
+        Some(wgpu::Backend::Gl) => "WebGL 2",
+        _ => "none",
+    };
+    set("backend", backend.into());
+    set("pinsRead", JsValue::from_f64(state.pins_read as f64));
     let _ = js_sys::Reflect::set(&window, &"lightbench".into(), &told);
 }

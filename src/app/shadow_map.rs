@@ -23,6 +23,20 @@ pub struct ShadowMapView {
     scene: Option<Scene>,
     /// Why there is no picture, in a person's words.
     pub message: Option<String>,
+    /// The map being read ([`crate::guard::Soon`]: at once but on the browser's WebGPU), the
+    /// renderer coming back with it.
+    reading: Option<Reading>,
+}
+
+/// A map being read, for the picture's key, of a light of `kind` with maps of `size`.
+struct Reading {
+    key: (usize, u32, u64),
+    size: u32,
+    kind: LightKind,
+    soon: crate::guard::Soon<(
+        Renderer,
+        Result<Option<ShadowMapDepths>, crate::render::RenderError>,
+    )>,
 }
 
 impl ShadowMapView {
@@ -45,6 +59,17 @@ impl ShadowMapView {
             self.message = Some("Only the first 8 lights that are on are drawn".into());
             return None;
         };
+        if let Some(reading) = &mut self.reading {
+            match reading.soon.take() {
+                Some((renderer, read)) => {
+                    let reading = self.reading.take().expect("looked at above");
+                    self.renderer = Some(renderer);
+                    self.take_up(ctx, &reading, read);
+                }
+                // The picture before stands while the map is read.
+                None => return self.texture.as_ref(),
+            }
+        }
         // Nothing changed since the last frame: the picture stands.
         if self.scene.as_ref() == Some(scene) && self.key.is_some_and(|k| k.0 == light) {
             return self.texture.as_ref();
@@ -65,23 +90,50 @@ impl ShadowMapView {
         }
         let key = (light, on.shadow.map_size, renderer.shadow_passes());
         if self.key != Some(key) || self.texture.is_none() {
-            match renderer.read_shadow_map(place, None) {
-                Ok(Some(depths)) => {
-                    let size = on.shadow.map_size;
-                    let image = picture(&depths, size, on.kind);
-                    self.texture =
-                        Some(ctx.load_texture("shadow map", image, egui::TextureOptions::NEAREST));
-                    self.message = None;
+            let renderer = self.renderer.take().expect("made above");
+            let work = async move {
+                let read = renderer.read_shadow_map(place, None).await;
+                (renderer, read)
+            };
+            let wake = ctx.clone();
+            let mut reading = Reading {
+                key,
+                size: on.shadow.map_size,
+                kind: on.kind,
+                soon: crate::guard::Soon::start(work, move || wake.request_repaint()),
+            };
+            match reading.soon.take() {
+                Some((renderer, read)) => {
+                    self.renderer = Some(renderer);
+                    self.take_up(ctx, &reading, read);
                 }
-                Ok(None) => self.texture = None,
-                Err(e) => {
-                    self.message = Some(format!("the map cannot be read: {e}"));
-                    self.texture = None;
-                }
+                None => self.reading = Some(reading),
             }
-            self.key = Some(key);
         }
         self.texture.as_ref()
+    }
+
+    /// The picture of a map read.
+    fn take_up(
+        &mut self,
+        ctx: &egui::Context,
+        reading: &Reading,
+        read: Result<Option<ShadowMapDepths>, crate::render::RenderError>,
+    ) {
+        match read {
+            Ok(Some(depths)) => {
+                let image = picture(&depths, reading.size, reading.kind);
+                self.texture =
+                    Some(ctx.load_texture("shadow map", image, egui::TextureOptions::NEAREST));
+                self.message = None;
+            }
+            Ok(None) => self.texture = None,
+            Err(e) => {
+                self.message = Some(format!("the map cannot be read: {e}"));
+                self.texture = None;
+            }
+        }
+        self.key = Some(reading.key);
     }
 }
 

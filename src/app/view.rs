@@ -272,6 +272,7 @@ impl View {
                 self.msaa,
                 level == super::quality::Level::FULL,
                 pointer,
+                ui.ctx(),
             );
             if changed {
                 ui.ctx().request_repaint();

@@ -103,16 +103,14 @@ impl ViewportResources {
     pub fn set_composite(&mut self, source: Option<&str>) -> Result<(), ShaderError> {
         let source = source.unwrap_or(COMPOSITE_WGSL);
         crate::render::shaders::check(COMPOSITE_FILE, source)?;
-        let device = self.cache.device().clone();
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let pipeline = composite_pipeline(&self.cache, &self.layout, self.surface_format, source);
-        if let Some(error) = pollster::block_on(scope.pop()) {
-            return Err(ShaderError {
-                file: COMPOSITE_FILE.into(),
-                at: None,
-                message: format!("the GPU refuses it: {error}"),
-            });
-        }
+        let pipeline = crate::render::guarded(self.cache.device(), || {
+            composite_pipeline(&self.cache, &self.layout, self.surface_format, source)
+        })
+        .map_err(|error| ShaderError {
+            file: COMPOSITE_FILE.into(),
+            at: None,
+            message: format!("the GPU refuses it: {error}"),
+        })?;
         self.pipeline = pipeline;
         Ok(())
     }

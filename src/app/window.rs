@@ -51,13 +51,14 @@ pub fn run(
 /// egui's wgpu setup, asking for the adapter's own limits (large textures for captures).
 pub fn wgpu_configuration() -> egui_wgpu::WgpuConfiguration {
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
-    // The web page draws with WebGL 2, whose fences say the GPU is done only between the
-    // page's tasks: told they are done at once, a readback (a picture, the inspector's GPU
-    // column) is read in the same step, WebGL's reading waiting for the GPU itself. WebGPU
-    // reads back only asynchronously, which the pictures' work does not yet do.
+    // The web page draws with the browser's WebGPU where it has an adapter, else with WebGL 2.
+    // WebGL's fences say the GPU is done only between the page's tasks: told they are done at
+    // once, a readback (a picture, the inspector's pixel) is read in the same step, WebGL's
+    // reading waiting for the GPU itself. WebGPU's readbacks come after the page yields, and
+    // the work that waits for them is written as steps (`guard::spawn_in_steps`, `Soon`).
     #[cfg(target_arch = "wasm32")]
     {
-        setup.instance_descriptor.backends = wgpu::Backends::GL;
+        setup.instance_descriptor.backends = wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL;
         setup.instance_descriptor.backend_options.gl.fence_behavior =
             wgpu::GlFenceBehavior::AutoFinish;
     }

@@ -76,14 +76,14 @@ pub(super) fn inspect(args: &InspectArgs) -> Result<String, CliError> {
         msaa,
         &scene,
     )?;
-    let (inspection, drawn) = crate::inspect::inspect_on_gpu(
+    let (inspection, drawn) = crate::guard::at_once(crate::inspect::inspect_on_gpu(
         &mut renderer,
         &scene,
         &base_dir,
         [width, height],
         msaa,
         [x, y],
-    )?;
+    ))?;
     // In the order the struct has (the panel's order), not sorted.
     let text = match inspection {
         Some(inspection) => serde_json::to_string_pretty(&inspection),

@@ -168,16 +168,91 @@ fn error_chain(error: &wgpu::Error) -> String {
         .join(" ")
 }
 
-/// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
-fn guarded<T>(device: &wgpu::Device, work: impl FnOnce() -> T) -> Result<T, String> {
-    let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+/// GPU out-of-memory and validation errors, caught while they are open.
+struct Scopes {
+    oom: wgpu::ErrorScopeGuard,
+    validation: wgpu::ErrorScopeGuard,
+}
+
+impl Scopes {
+    fn push(device: &wgpu::Device) -> Scopes {
+        Scopes {
+            oom: device.push_error_scope(wgpu::ErrorFilter::OutOfMemory),
+            validation: device.push_error_scope(wgpu::ErrorFilter::Validation),
+        }
+    }
+
+    /// Closes the scopes now; what they caught comes once the GPU says (at once on wgpu's own
+    /// backends, the desktop's and WebGL's; after the page yields on the browser's WebGPU).
+    fn pop(self) -> impl std::future::Future<Output = Option<String>> {
+        let validation = self.validation.pop();
+        let oom = self.oom.pop();
+        async move {
+            let validation = validation.await;
+            // Running out of memory comes first: validation errors follow from it.
+            oom.await.or(validation).map(|e| error_chain(&e))
+        }
+    }
+}
+
+/// What `caught` says, where it is said at once. The browser's WebGPU says it only after the
+/// page yields: the work goes on as if nothing was caught, and an error, if one comes, is said
+/// later ([`late_errors`]).
+fn now(caught: impl std::future::Future<Output = Option<String>> + 'static) -> Option<String> {
+    #[cfg(not(target_arch = "wasm32"))]
+    return pollster::block_on(caught);
+    #[cfg(target_arch = "wasm32")]
+    {
+        let mut caught = Box::pin(caught);
+        let mut context = std::task::Context::from_waker(std::task::Waker::noop());
+        match caught.as_mut().poll(&mut context) {
+            std::task::Poll::Ready(error) => error,
+            std::task::Poll::Pending => {
+                wasm_bindgen_futures::spawn_local(async move {
+                    if let Some(error) = caught.await {
+                        say_late(error);
+                    }
+                });
+                None
+            }
+        }
+    }
+}
+
+/// GPU errors that came after the work that made them went on (the browser's WebGPU says them
+/// only after the page yields; also those no scope caught there): the window shows them.
+#[cfg(target_arch = "wasm32")]
+static LATE: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// Keeps `error` for the window to say ([`late_errors`]).
+#[cfg(target_arch = "wasm32")]
+pub fn say_late(error: String) {
+    log::warn!("the GPU said: {error}");
+    LATE.lock().unwrap_or_else(|p| p.into_inner()).push(error);
+}
+
+/// Has the page say the GPU errors no scope catches, as those said late (wgpu's own answer to
+/// them ends the page).
+#[cfg(target_arch = "wasm32")]
+pub fn say_uncaptured(device: &wgpu::Device) {
+    device.on_uncaptured_error(std::sync::Arc::new(|error: wgpu::Error| {
+        say_late(error_chain(&error))
+    }));
+}
+
+/// The GPU errors said late since the last call, oldest first (see [`say_late`]).
+#[cfg(target_arch = "wasm32")]
+pub fn late_errors() -> Vec<String> {
+    std::mem::take(&mut *LATE.lock().unwrap_or_else(|p| p.into_inner()))
+}
+
+/// Runs `work` with GPU out-of-memory and validation errors caught, as their message (see
+/// [`now`] for the browser's WebGPU).
+pub fn guarded<T>(device: &wgpu::Device, work: impl FnOnce() -> T) -> Result<T, String> {
+    let scopes = Scopes::push(device);
     let value = work();
-    let validation = pollster::block_on(validation.pop());
-    // Running out of memory comes first: validation errors follow from it.
-    let errors = [pollster::block_on(oom.pop()), validation];
-    match errors.into_iter().flatten().next() {
-        Some(error) => Err(error_chain(&error)),
+    match now(scopes.pop()) {
+        Some(error) => Err(error),
         None => Ok(value),
     }
 }

@@ -468,12 +468,12 @@ impl Renderer {
     /// on) as last drawn: each of its layers (a point light's six; with `only`, that one
     /// alone, the others left empty), a row of the array's side after another; None where it
     /// casts no shadows.
-    pub fn read_shadow_map(
+    pub async fn read_shadow_map(
         &self,
         light: usize,
         only: Option<usize>,
     ) -> Result<Option<ShadowMapDepths>, RenderError> {
-        self.shadows.read(&self.cache, light, only)
+        self.shadows.read(&self.cache, light, only).await
     }
 
     /// How many layer passes of shadow maps this view has drawn.
@@ -501,7 +501,9 @@ impl Renderer {
         }
     }
 
-    /// Renders `scene` at `width`×`height` and reads the image back: the whole headless path.
+    /// Renders `scene` at `width`×`height` and reads the image back: the whole headless path
+    /// (the command line's and the tests'; the page reads back only by awaiting).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn render_image(
         &mut self,
         scene: &Scene,
@@ -513,7 +515,7 @@ impl Renderer {
         self.prepare(scene, base_dir)?;
         let target = self.new_target(width, height, msaa, Pixels::Display)?;
         self.submit_render(scene, &target)?;
-        self.read(&target)
+        crate::guard::at_once(self.read(&target))
     }
 
     /// A target on this renderer's device; GPU out-of-memory is an error, not a panic.
@@ -563,34 +565,32 @@ impl Renderer {
         let mut encoder = device.create_command_encoder(&Default::default());
         self.render_view(scene, target, view, &mut encoder);
         queue.submit([encoder.finish()]);
-        if let Some(error) = pollster::block_on(scope.pop()) {
-            return Err(RenderError::Gpu(error_chain(&error)));
+        let caught = scope.pop();
+        if let Some(error) = super::now(async move { caught.await.map(|e| error_chain(&e)) }) {
+            return Err(RenderError::Gpu(error));
         }
         super::wait(&device)
     }
 
     /// The target's image with straight alpha, as files want it.
-    pub fn read(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
-        let mut image = self.read_premultiplied(target)?;
+    pub async fn read(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
+        let mut image = self.read_premultiplied(target).await?;
         unpremultiply(&mut image);
         Ok(image)
     }
 
     /// The target's image as rendered: premultiplied alpha.
-    pub fn read_premultiplied(&self, target: &Target) -> Result<image::RgbaImage, RenderError> {
-        let cache = &self.cache;
-        cache
-            .guarded(|| read_pixels(&cache.device, &cache.queue, &target.color))
-            .map_err(|e| RenderError::Gpu(format!("reading the image back: {e}")))?
+    pub async fn read_premultiplied(
+        &self,
+        target: &Target,
+    ) -> Result<image::RgbaImage, RenderError> {
+        read_pixels(&self.cache.device, &self.cache.queue, &target.color).await
     }
 
     /// A [`Pixels::Radiance`] target's values as rendered (premultiplied alpha, as EXR files
     /// keep them): RGBA half floats, a row after another.
-    pub fn read_radiance(&self, target: &Target) -> Result<Vec<half::f16>, RenderError> {
-        let cache = &self.cache;
-        cache
-            .guarded(|| read_radiance(&cache.device, &cache.queue, &target.color))
-            .map_err(|e| RenderError::Gpu(format!("reading the image back: {e}")))?
+    pub async fn read_radiance(&self, target: &Target) -> Result<Vec<half::f16>, RenderError> {
+        read_radiance(&self.cache.device, &self.cache.queue, &target.color).await
     }
 }
 

@@ -145,7 +145,7 @@ impl ShadowMaps {
 
     /// Light `light`'s layers as last drawn (by its place among the lights drawn; with `only`,
     /// that layer alone, the others left empty); None where it casts no shadows.
-    pub(super) fn read(
+    pub(super) async fn read(
         &self,
         cache: &GpuCache,
         light: usize,
@@ -155,23 +155,20 @@ impl ShadowMaps {
         else {
             return Ok(None);
         };
-        let layers = (0..view.clip_from_world.len())
-            .map(|k| {
-                if only.is_some_and(|only| only != k) {
-                    return Ok(Vec::new());
-                }
-                cache
-                    .guarded(|| {
-                        super::target::read_depth_layer(
-                            &cache.device,
-                            &cache.queue,
-                            &self.texture,
-                            first + k as u32,
-                        )
-                    })
-                    .map_err(|e| RenderError::Gpu(format!("reading a shadow map back: {e}")))?
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let mut layers = Vec::new();
+        for k in 0..view.clip_from_world.len() {
+            layers.push(if only.is_some_and(|only| only != k) {
+                Vec::new()
+            } else {
+                super::target::read_depth_layer(
+                    &cache.device,
+                    &cache.queue,
+                    &self.texture,
+                    first + k as u32,
+                )
+                .await?
+            });
+        }
         Ok(Some(ShadowMapDepths {
             side: self.side,
             layers,

@@ -182,24 +182,24 @@ fn padded_row(bytes: u32) -> u32 {
 }
 
 /// Copies the whole colour texture of `target` (bytes) back to the CPU.
-pub fn read_pixels(
+pub async fn read_pixels(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<image::RgbaImage, RenderError> {
     let (width, height) = (texture.width(), texture.height());
-    let pixels = read_texture(device, queue, texture, 4, 0)?;
+    let pixels = read_texture(device, queue, texture, 4, 0, "the image").await?;
     Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the buffer holds every row"))
 }
 
 /// Copies the whole colour texture of a [`Pixels::Radiance`] target back to the CPU: RGBA
 /// half floats, a row after another.
-pub fn read_radiance(
+pub async fn read_radiance(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<Vec<half::f16>, RenderError> {
-    let halves = read_texture(device, queue, texture, 8, 0)?;
+    let halves = read_texture(device, queue, texture, 8, 0, "the image").await?;
     Ok(halves
         .chunks_exact(2)
         .map(|h| half::f16::from_le_bytes([h[0], h[1]]))
@@ -207,26 +207,38 @@ pub fn read_radiance(
 }
 
 /// Layer `layer` of a depth texture of floats (a shadow map), a row after another.
-pub fn read_depth_layer(
+pub async fn read_depth_layer(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
     layer: u32,
 ) -> Result<Vec<f32>, RenderError> {
-    let bytes = read_texture(device, queue, texture, 4, layer)?;
+    let bytes = read_texture(device, queue, texture, 4, layer, "a shadow map").await?;
     Ok(bytemuck::pod_collect_to_vec(&bytes))
 }
 
-/// Layer `layer` of the texture's bytes, `pixel_bytes` a pixel, rows without padding.
-fn read_texture(
+/// A readback's mapping: its result once the GPU has given it, and who waits for it.
+#[derive(Default)]
+struct Mapping {
+    result: Option<Result<(), wgpu::BufferAsyncError>>,
+    waker: Option<std::task::Waker>,
+}
+
+/// Layer `layer` of the texture's bytes, `pixel_bytes` a pixel, rows without padding; errors
+/// say they happened reading `what` back. At once
+/// on wgpu's own backends (the GPU is waited for here); on the browser's WebGPU the mapping
+/// comes after the page yields, so the page draws meanwhile.
+async fn read_texture(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
     pixel_bytes: u32,
     layer: u32,
+    what: &str,
 ) -> Result<Vec<u8>, RenderError> {
     let (width, height) = (texture.width(), texture.height());
     let row_bytes = padded_row(width * pixel_bytes);
+    let scopes = super::Scopes::push(device);
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: row_bytes as u64 * height as u64,
@@ -257,16 +269,33 @@ fn read_texture(
         },
     );
     queue.submit([encoder.finish()]);
+    let caught = scopes.pop();
     let slice = buffer.slice(..);
-    let (sender, receiver) = std::sync::mpsc::channel();
+    let mapping = std::sync::Arc::new(std::sync::Mutex::new(Mapping::default()));
+    let answer = mapping.clone();
     slice.map_async(wgpu::MapMode::Read, move |result| {
-        let _ = sender.send(result);
+        let mut answer = answer.lock().unwrap_or_else(|p| p.into_inner());
+        answer.result = Some(result);
+        if let Some(waker) = answer.waker.take() {
+            waker.wake();
+        }
     });
     super::wait(device)?;
-    receiver
-        .recv()
-        .map_err(|_| RenderError::Gpu("the readback was dropped".into()))?
-        .map_err(|e| RenderError::Gpu(format!("mapping the readback: {e}")))?;
+    if let Some(error) = caught.await {
+        return Err(RenderError::Gpu(format!("reading {what} back: {error}")));
+    }
+    std::future::poll_fn(|context| {
+        let mut mapping = mapping.lock().unwrap_or_else(|p| p.into_inner());
+        match mapping.result.take() {
+            Some(result) => std::task::Poll::Ready(result),
+            None => {
+                mapping.waker = Some(context.waker().clone());
+                std::task::Poll::Pending
+            }
+        }
+    })
+    .await
+    .map_err(|e| RenderError::Gpu(format!("mapping the readback: {e}")))?;
     let mapped = slice
         .get_mapped_range()
         .map_err(|e| RenderError::Gpu(format!("reading the readback: {e}")))?;

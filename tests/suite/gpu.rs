@@ -1177,7 +1177,7 @@ fn the_radiance_target_holds_the_cpu_formulas_value_unclamped() {
                 .new_target(width, height, 1, Pixels::Radiance)
                 .unwrap();
             renderer.submit_render(&scene, &target).unwrap();
-            let values = renderer.read_radiance(&target).unwrap();
+            let values = lightbench::guard::at_once(renderer.read_radiance(&target)).unwrap();
             let output = shading::Output::radiance(&scene);
             let expected = expected_pixels(&scene, &output, &view, texel);
             let (mut compared, mut worst) = (0, (0.0f32, 0, 0, 0.0, 0.0));

@@ -172,9 +172,15 @@ fn inspect_prints_the_inspection_as_json() {
     };
     std::fs::write(dir.path().join("scene.json"), scene.to_json()).unwrap();
     for pixel in [[320, 250], [200, 300]] {
-        let (expected, _) =
-            inspect::inspect_on_gpu(&mut renderer, &scene, dir.path(), [640, 360], 4, pixel)
-                .unwrap();
+        let (expected, _) = lightbench::guard::at_once(inspect::inspect_on_gpu(
+            &mut renderer,
+            &scene,
+            dir.path(),
+            [640, 360],
+            4,
+            pixel,
+        ))
+        .unwrap();
         let expected = expected.expect("an object at the pixel");
         assert!(expected.difference <= Some(1), "{expected:?}");
         assert!(expected.lights.iter().all(|l| l.mirror_name == "H"));

@@ -268,14 +268,14 @@ fn the_inspector_says_the_value_before_and_after_exposure_and_tone_mapping() {
         scene.false_colour = false_colour;
         // Pixels on and off the stripes.
         for pixel in [[8, 8], [9, 8], [10, 8]] {
-            let (i, drawn) = lightbench::inspect::inspect_on_gpu(
+            let (i, drawn) = lightbench::guard::at_once(lightbench::inspect::inspect_on_gpu(
                 &mut renderer,
                 &scene,
                 dir.path(),
                 [16, 16],
                 1,
                 pixel,
-            )
+            ))
             .unwrap();
             let i = i.expect("the plane fills the picture").with_gpu(drawn);
             assert!(

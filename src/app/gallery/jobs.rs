@@ -179,7 +179,8 @@ async fn run(
     Ok((preview, metadata))
 }
 
-/// Saving captures, on a thread of its own: the file names saved, or why not. An EXR is the
+/// Saving captures, on a thread of its own (in steps in the page): the file names saved, or
+/// why not. An EXR is the
 /// capture rendered again (on the window's device), so a save follows and can stop.
 pub struct SaveTask {
     cancel: Arc<AtomicBool>,
@@ -199,30 +200,30 @@ impl SaveTask {
         let cancel = Arc::new(AtomicBool::new(false));
         let progress = Arc::new(Mutex::new(0.0));
         let (thread_cancel, thread_progress) = (cancel.clone(), progress.clone());
-        crate::guard::spawn(move || {
+        crate::guard::spawn_in_steps(move |pace| async move {
             let count = pairs.len().max(1) as f32;
-            let outcomes = pairs
-                .into_iter()
-                .enumerate()
-                .map(|(i, (file, to))| {
-                    let mut report = |share: f32| {
-                        *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) =
-                            (i as f32 + share) / count;
-                        ctx.request_repaint();
-                    };
-                    let mut control = Control {
-                        cancel: &thread_cancel,
-                        progress: &mut report,
-                        tap: &mut |_| {},
-                        pace: crate::guard::Pace::never(),
-                    };
-                    let outcome =
-                        picture::save_copy(&file, &to, jpeg_quality, cache.as_ref(), &mut control)
-                            .map(|()| to)
-                            .map_err(|e| e.to_string());
-                    (file, outcome)
-                })
-                .collect();
+            let mut outcomes = Vec::new();
+            let mut pace = Some(pace);
+            for (i, (file, to)) in pairs.into_iter().enumerate() {
+                let mut report = |share: f32| {
+                    *thread_progress.lock().unwrap_or_else(|p| p.into_inner()) =
+                        (i as f32 + share) / count;
+                    ctx.request_repaint();
+                };
+                let mut control = Control {
+                    cancel: &thread_cancel,
+                    progress: &mut report,
+                    tap: &mut |_| {},
+                    pace: pace.take().unwrap_or_else(crate::guard::Pace::never),
+                };
+                let outcome =
+                    picture::save_copy(&file, &to, jpeg_quality, cache.as_ref(), &mut control)
+                        .await
+                        .map(|()| to)
+                        .map_err(|e| e.to_string());
+                pace = Some(control.pace);
+                outcomes.push((file, outcome));
+            }
             let _ = sender.send(outcomes);
             ctx.request_repaint();
         });
