@@ -8,11 +8,14 @@
 //    larger than the page allows,
 //  - types a mistake in the shader lab's editor and applies it, then the fix,
 //  - opens a scene by the file picker, drops an OBJ with its MTL, and drops a damaged scene,
-//    whose one-line error the status line must show.
+//    whose one-line error the status line must show,
+//  - pins a pixel in the inspector and waits for its GPU column.
 // Prints one line a check and the numbers; exits 1 when a check fails.
 //
 //   web/build && (cd web/check && npm install) && node web/check/check.mjs
 //   LIGHTBENCH=path/to/lightbench (default target/release/lightbench, else target/debug/...)
+//   WEBGPU=1: the browser is given WebGPU (SwiftShader's, here), and the page must draw with it;
+//   without, the browser has none and the page must draw with WebGL 2.
 
 import { execFileSync } from "node:child_process";
 import fs from "node:fs";
@@ -30,6 +33,7 @@ const lightbench = process.env.LIGHTBENCH ||
 const [WIDTH, HEIGHT] = [1400, 900];
 const work = fs.mkdtempSync(path.join(os.tmpdir(), "lightbench-web-"));
 const failures = [];
+const backend = process.env.WEBGPU ? "WebGPU" : "WebGL 2";
 
 function check(ok, what) {
   console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
@@ -54,13 +58,15 @@ const url = `http://127.0.0.1:${server.address().port}/`;
 const browser = await puppeteer.launch({
   executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
   headless: true,
-  args: ["--no-sandbox", "--use-angle=gl-egl", "--ignore-gpu-blocklist", "--enable-webgl", `--window-size=${WIDTH},${HEIGHT}`],
+  args: ["--no-sandbox", "--use-angle=gl-egl", "--ignore-gpu-blocklist", "--enable-webgl", `--window-size=${WIDTH},${HEIGHT}`,
+    ...(process.env.WEBGPU ? ["--enable-unsafe-webgpu"] : [])],
 });
 const sleep = (ms) => new Promise((done) => setTimeout(done, ms));
 // Ctrl with `key` (select all, the text's end, the shader lab's Apply); set once the page is open.
 let chord;
+let page;
 try {
-  const page = await browser.newPage();
+  page = await browser.newPage();
   page.on("pageerror", (e) => check(false, `the page raised no error (${e.message.split("\n")[0]})`));
   await page.setViewport({ width: WIDTH, height: HEIGHT });
   const downloads = path.join(work, "downloads");
@@ -81,6 +87,20 @@ try {
     }
     throw new Error(`timed out after ${seconds} s waiting for ${what}; the page says ${JSON.stringify(await state())}`);
   };
+  // Does `action` (an input) and waits until the page has drawn a frame after it: a slow page
+  // (WebGPU on SwiftShader draws about 3 frames a second here) has then taken it in.
+  const act = async (what, action) => {
+    const before = (await state()).frames;
+    await action();
+    await until(`a frame after ${what}`, (s) => s.frames > before, 30);
+  };
+  // A click where the pointer was moved first and a frame drawn: it comes to what that frame
+  // laid out (not to a dialog the frame before closed, nor before a window is drawn whole);
+  // done when a frame after it is drawn.
+  const click = async (x, y, what) => {
+    await act(`the pointer moved onto ${what}`, () => page.mouse.move(x + 2, y));
+    await act(`a click on ${what}`, () => page.mouse.click(x, y));
+  };
   const settled = async () => {
     // Still frames are drawn in full once the view stops changing: wait until none comes.
     let last = -1;
@@ -96,6 +116,8 @@ try {
   await page.goto(url);
   await until("the first frame", (s) => s.renders >= 1);
   console.log(`first frame ${Date.now() - loaded} ms after the page was asked for`);
+  const drawnWith = (await state()).backend;
+  check(drawnWith === backend, `the page draws with ${backend}: ${drawnWith}`);
   // Markers off: the viewport shows the scene alone, as `lightbench render` draws it.
   await page.mouse.click(718, 12);
   await settled();
@@ -134,7 +156,7 @@ try {
   await sleep(500);
   // Save… asks for the download's name, the one suggested typed in: Enter takes it.
   const saveAs = async (x, y) => {
-    await page.mouse.click(x, y);
+    await click(x, y, "Save…");
     await until("the download's name asked", (s) => s.dialog === "Save capture", 30);
   };
   await saveAs(49, 108);
@@ -226,14 +248,12 @@ try {
 
   // 5. The shader lab's editor: a line that naga refuses, typed at the end and applied with
   // Ctrl+Enter, is said with its line; the fix (the line taken away again) draws.
-  await page.mouse.click(592, 12); // Shaders…
-  await sleep(1000);
-  await page.mouse.click(55, 117); // Edit here
+  await click(592, 12, "Shaders…");
+  await click(55, 117, "Edit here");
   await until("the shader lab's editor", (s) => s.editing, 30);
-  await sleep(500);
-  await page.mouse.click(400, 400); // in the text
-  await chord("End");
-  await page.keyboard.type("\nfn broken( {");
+  await click(400, 400, "the editor's text");
+  await act("Ctrl+End", () => chord("End"));
+  await act("the mistake typed", () => page.keyboard.type("\nfn broken( {"));
   await chord("Enter");
   const refusedShader = await until("the shader's error", (s) => s.shaderError, 60);
   check(/^scene\.wgsl:\d+:12: expected/.test(refusedShader.shaderError), `the shader lab's editor says a mistake with its line and column: "${refusedShader.shaderError}"`);
@@ -251,7 +271,11 @@ try {
   let [chooser, clicks, first] = [null, 0, ""];
   while (!chooser && clicks < 2) {
     clicks++;
-    [chooser] = await Promise.all([page.waitForFileChooser({ timeout: 20000 }).catch(() => null), page.mouse.click(56, 12)]);
+    // The browser is told to hand its picker over before the click is made.
+    const asked = page.waitForFileChooser({ timeout: 20000 }).catch(() => null);
+    await sleep(500);
+    await click(56, 12, "Open scene…");
+    chooser = await asked;
     if (!chooser) first = (await state()).status;
   }
   check(chooser !== null, `Open scene… shows the browser's file picker${clicks > 1 ? ` at the second click (after the first: "${first}")` : ""}`);
@@ -273,8 +297,19 @@ try {
   await drop(page, [damaged]);
   const refused = await until("the error", (s) => s.error, 30);
   check(!refused.status.includes("\n") && refused.status.includes("damaged.json"), `a damaged scene dropped is one line in the status line: "${refused.status}"`);
+
+  // 9. The inspector: a pixel pinned on the teapot has its GPU column (the GPU's own pixel,
+  // read back: with WebGPU, in a frame after the one that asked).
+  await settled();
+  await click(666, 12, "Inspect");
+  await click(525, 400, "the teapot");
+  const pinned = await until("the pin's GPU column", (s) => s.pinsRead >= 1, 60);
+  check(pinned.pinsRead === 1, `a pin on the teapot has the GPU's pixel in the inspector (${pinned.pinsRead} pin read)`);
+  await page.screenshot({ path: path.join(os.tmpdir(), "lightbench-web-inspector.png") });
 } catch (e) {
   check(false, e.message);
+  const seen = path.join(os.tmpdir(), "lightbench-web-failed.png");
+  if (page && (await page.screenshot({ path: seen }).then(() => true, () => false))) console.log(`the page as it was: ${seen}`);
 } finally {
   await browser.close();
   server.close();
