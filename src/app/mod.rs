@@ -536,6 +536,7 @@ impl eframe::App for Workbench {
             pins_read: (self.view.inspector.views.iter())
                 .filter(|v| v.inspection.as_ref().is_some_and(|i| i.gpu.is_some()))
                 .count(),
+            typing: ctx.egui_wants_keyboard_input(),
         });
     }
 

@@ -135,7 +135,8 @@ pub fn dropped() -> Vec<Result<std::path::PathBuf, String>> {
 /// `window.lightbench`: `frames` (the page's frames drawn), `renders` (scenes the viewport has
 /// drawn), `status` and `error` (the status line), `viewport` (`[x, y, width, height]` in CSS
 /// pixels), `pixelsPerPoint`, `shaderError`, `editing`, `dialog`, `backend` ("WebGPU" or
-/// "WebGL 2") and `pinsRead` (the inspector's pins whose GPU column is in).
+/// "WebGL 2"), `pinsRead` (the inspector's pins whose GPU column is in) and `typing` (a text
+/// field has the keyboard).
 pub struct PageState<'a> {
     pub frames: u64,
     pub renders: u64,
@@ -152,6 +153,8 @@ pub struct PageState<'a> {
     pub backend: Option<wgpu::Backend>,
     /// The inspector's pins (in each pane) whose GPU pixel has been read.
     pub pins_read: usize,
+    /// A text field has the keyboard.
+    pub typing: bool,
 }
 
 pub fn tell_page(state: &PageState<'_>) {
@@ -193,5 +196,6 @@ pub fn tell_page(state: &PageState<'_>) {
     };
     set("backend", backend.into());
     set("pinsRead", JsValue::from_f64(state.pins_read as f64));
+    set("typing", state.typing.into());
     let _ = js_sys::Reflect::set(&window, &"lightbench".into(), &told);
 }

@@ -251,7 +251,17 @@ try {
   await click(592, 12, "Shaders…");
   await click(55, 117, "Edit here");
   await until("the shader lab's editor", (s) => s.editing, 30);
-  await click(400, 400, "the editor's text");
+  // The lab's window grows to hold the editor over a frame or two: a click before lands on the
+  // scene behind it. Three frames drawn first (the pointer moved for each).
+  for (let i = 0; i < 3; i++) await act("the pointer moved", () => page.mouse.move(300 + 10 * i, 450));
+  // (A second click where the first did not give the text the keyboard, saying so.)
+  let textClicks = 0;
+  while (textClicks < 2 && !(await state()).typing) {
+    textClicks++;
+    await click(400, 400, "the editor's text");
+    await until("the text to have the keyboard", (s) => s.typing, 5).catch(() => null);
+  }
+  check((await state()).typing, `a click in the editor's text gives it the keyboard${textClicks > 1 ? " at the second click" : ""}`);
   await act("Ctrl+End", () => chord("End"));
   await act("the mistake typed", () => page.keyboard.type("\nfn broken( {"));
   await chord("Enter");
