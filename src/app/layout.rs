@@ -221,7 +221,6 @@ impl Workbench {
             self.report(Err(e.to_string()));
         }
         // The browser's WebGPU says its errors after the page has gone on (`render::say_late`).
-        #[cfg(target_arch = "wasm32")]
         for e in crate::render::late_errors() {
             self.report(Err(format!("the GPU failed: {e}")));
         }

@@ -424,7 +424,6 @@ impl GpuCache {
         self.pipelines.take_failure()
     }
 
-    /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
     /// The pipeline that draws a layer of a shadow map: depth only, both faces, with the
     /// built-in shader's `vs_shadow` and `fs_shadow` (a scene shader of the shader lab draws
     /// the scene, not the maps).
@@ -475,6 +474,7 @@ impl GpuCache {
         })
     }
 
+    /// Runs `work` with GPU out-of-memory and validation errors caught, as their message.
     pub(super) fn guarded<T>(&self, work: impl FnOnce() -> T) -> Result<T, String> {
         guarded(&self.device, work)
     }

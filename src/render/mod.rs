@@ -196,11 +196,17 @@ impl Scopes {
 }
 
 /// What `caught` says, where it is said at once. The browser's WebGPU says it only after the
-/// page yields: the work goes on as if nothing was caught, and an error, if one comes, is said
-/// later ([`late_errors`]).
-fn now(caught: impl std::future::Future<Output = Option<String>> + 'static) -> Option<String> {
+/// page yields: the work goes on as if nothing was caught, and an error, if one comes, goes to
+/// `late` then (for most work [`say_late`], the status line's).
+fn now(
+    caught: impl std::future::Future<Output = Option<String>> + 'static,
+    late: impl FnOnce(String) + 'static,
+) -> Option<String> {
     #[cfg(not(target_arch = "wasm32"))]
-    return pollster::block_on(caught);
+    {
+        let _ = late;
+        pollster::block_on(caught)
+    }
     #[cfg(target_arch = "wasm32")]
     {
         let mut caught = Box::pin(caught);
@@ -210,7 +216,7 @@ fn now(caught: impl std::future::Future<Output = Option<String>> + 'static) -> O
             std::task::Poll::Pending => {
                 wasm_bindgen_futures::spawn_local(async move {
                     if let Some(error) = caught.await {
-                        say_late(error);
+                        late(error);
                     }
                 });
                 None
@@ -220,12 +226,11 @@ fn now(caught: impl std::future::Future<Output = Option<String>> + 'static) -> O
 }
 
 /// GPU errors that came after the work that made them went on (the browser's WebGPU says them
-/// only after the page yields; also those no scope caught there): the window shows them.
-#[cfg(target_arch = "wasm32")]
+/// only after the page yields; also those no scope caught there): the window shows them. The
+/// desktop's wgpu says every error at once: there are none there.
 static LATE: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
 /// Keeps `error` for the window to say ([`late_errors`]).
-#[cfg(target_arch = "wasm32")]
 pub fn say_late(error: String) {
     log::warn!("the GPU said: {error}");
     LATE.lock().unwrap_or_else(|p| p.into_inner()).push(error);
@@ -241,17 +246,25 @@ pub fn say_uncaptured(device: &wgpu::Device) {
 }
 
 /// The GPU errors said late since the last call, oldest first (see [`say_late`]).
-#[cfg(target_arch = "wasm32")]
 pub fn late_errors() -> Vec<String> {
     std::mem::take(&mut *LATE.lock().unwrap_or_else(|p| p.into_inner()))
 }
 
 /// Runs `work` with GPU out-of-memory and validation errors caught, as their message (see
-/// [`now`] for the browser's WebGPU).
+/// [`now`] for the browser's WebGPU: there an error comes in the status line, later).
 pub fn guarded<T>(device: &wgpu::Device, work: impl FnOnce() -> T) -> Result<T, String> {
+    guarded_else(device, work, say_late)
+}
+
+/// As [`guarded`], an error the browser's WebGPU says only later going to `late`.
+fn guarded_else<T>(
+    device: &wgpu::Device,
+    work: impl FnOnce() -> T,
+    late: impl FnOnce(String) + 'static,
+) -> Result<T, String> {
     let scopes = Scopes::push(device);
     let value = work();
-    match now(scopes.pop()) {
+    match now(scopes.pop(), late) {
         Some(error) => Err(error),
         None => Ok(value),
     }

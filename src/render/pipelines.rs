@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex, RwLock};
 
 use super::interface::{self, FRAGMENT_ENTRY, OPTIONAL_CONSTANTS, PER_VERTEX_ENTRY, VERTEX_ENTRY};
 use super::shaders::{self, SCENE_WGSL};
-use super::{DEPTH_FORMAT, Pixels, guarded, uniforms};
+use super::{DEPTH_FORMAT, Pixels, guarded_else, uniforms};
 use crate::scene::Scene;
 
 /// What a pair of scene pipelines is made for: the sample count, what the target's pixels
@@ -75,6 +75,10 @@ pub struct ScenePipelines {
     /// Why a shader the checks passed was refused later by the GPU for a pipeline it had not
     /// made yet (the built-in one draws since): for the shader lab to show.
     failure: Mutex<Option<shaders::ShaderError>>,
+    /// Refusals the browser's WebGPU said after the pipelines were taken, with the generation
+    /// of the shader they refuse: at the next pipelines asked for, the built-in shader draws
+    /// and [`ScenePipelines::take_failure`] says why, as where the GPU says it at once.
+    late: Arc<Mutex<Vec<(u64, shaders::ShaderError)>>>,
     /// The driver's compiled pipelines, kept between runs where the device can (Vulkan): a
     /// second start makes its pipelines faster than the first.
     cache: Option<(wgpu::PipelineCache, PathBuf)>,
@@ -157,6 +161,7 @@ impl ScenePipelines {
             builtin: module,
             made: Mutex::default(),
             failure: Mutex::default(),
+            late: Arc::default(),
             cache: open_pipeline_cache(device),
         }
     }
@@ -207,28 +212,31 @@ impl ScenePipelines {
     /// shader from a folder or a picture for this key, the built-in one draws from now on and
     /// [`ScenePipelines::take_failure`] says why.
     pub fn get(&self, key: PipelineKey) -> Arc<Pipelines> {
+        self.take_late();
         if let Some(p) = self.made().pipelines.get(&key) {
             return p.clone();
         }
         let shader = self.shader();
-        let made = guarded(&self.device, || {
-            self.make(&shader.module, &shader.fitted, key)
-        });
+        let refusal = |message: String| shaders::ShaderError {
+            file: (shader.custom.as_ref())
+                .map(|c| c.folder.join(shaders::SCENE_FILE).display().to_string())
+                .unwrap_or_else(|| shaders::SCENE_FILE.into()),
+            at: None,
+            message: format!(
+                "the GPU refuses it for {}: {message}",
+                key.variant.describe()
+            ),
+        };
+        let late = self.refused_later(shader.generation, refusal(String::new()));
+        let made = guarded_else(
+            &self.device,
+            || self.make(&shader.module, &shader.fitted, key),
+            late,
+        );
         let pipelines = match (made, &shader.custom) {
             (Ok(pipelines), _) => Arc::new(pipelines),
-            (Err(message), Some(custom)) => {
-                let failure = shaders::ShaderError {
-                    file: custom
-                        .folder
-                        .join(shaders::SCENE_FILE)
-                        .display()
-                        .to_string(),
-                    at: None,
-                    message: format!(
-                        "the GPU refuses it for {}: {message}",
-                        key.variant.describe()
-                    ),
-                };
+            (Err(message), Some(_)) => {
+                let failure = refusal(message);
                 drop(shader);
                 self.fall_back(failure);
                 return self.get(key);
@@ -263,8 +271,45 @@ impl ScenePipelines {
         *self.failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(failure);
     }
 
-    /// Why the GPU refused the shader in use after it was set, once.
+    /// Where the browser's WebGPU refuses a pipeline only later: `refusal` (its message
+    /// without the GPU's words) for the shader of `generation`, kept for [`Self::take_late`].
+    fn refused_later(
+        &self,
+        generation: u64,
+        refusal: shaders::ShaderError,
+    ) -> impl FnOnce(String) + 'static {
+        let late = self.late.clone();
+        move |message| {
+            let failure = shaders::ShaderError {
+                message: format!("{}{message}", refusal.message),
+                ..refusal
+            };
+            late.lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .push((generation, failure));
+        }
+    }
+
+    /// Takes up the refusals said later: a shader other than the built-in one that is still
+    /// in use gives way to it.
+    fn take_late(&self) {
+        let late = std::mem::take(&mut *self.late.lock().unwrap_or_else(|p| p.into_inner()));
+        for (generation, failure) in late {
+            let shader = self.shader();
+            let current = shader.generation == generation && shader.custom.is_some();
+            drop(shader);
+            if current {
+                self.fall_back(failure);
+            } else {
+                log::warn!("{failure}");
+            }
+        }
+    }
+
+    /// Why the GPU refused the shader in use after it was set, once (the shader lab asks each
+    /// frame: a refusal said later is taken up here too).
     pub fn take_failure(&self) -> Option<shaders::ShaderError> {
+        self.take_late();
         self.failure
             .lock()
             .unwrap_or_else(|p| p.into_inner())
@@ -310,22 +355,35 @@ impl ScenePipelines {
         };
         let fitted = interface::check_scene(&file, source)?;
         let keys: Vec<PipelineKey> = self.made().pipelines.keys().copied().collect();
-        let made = guarded(&self.device, || {
-            let module = self
-                .device
-                .create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("scene.wgsl"),
-                    source: wgpu::ShaderSource::Wgsl(source.into()),
-                });
-            let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
-                .iter()
-                .map(|&key| {
-                    let made = self.make(&module, &fitted, key);
-                    (key, Arc::new(made))
-                })
-                .collect();
-            (module, pipelines)
-        });
+        // The generation it will have once it is taken.
+        let late = self.refused_later(
+            self.generation() + 1,
+            shaders::ShaderError {
+                file: file.clone(),
+                at: None,
+                message: "the GPU refuses it: ".into(),
+            },
+        );
+        let made = guarded_else(
+            &self.device,
+            || {
+                let module = self
+                    .device
+                    .create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some("scene.wgsl"),
+                        source: wgpu::ShaderSource::Wgsl(source.into()),
+                    });
+                let pipelines: HashMap<PipelineKey, Arc<Pipelines>> = keys
+                    .iter()
+                    .map(|&key| {
+                        let made = self.make(&module, &fitted, key);
+                        (key, Arc::new(made))
+                    })
+                    .collect();
+                (module, pipelines)
+            },
+            late,
+        );
         let (module, pipelines) = made.map_err(|message| shaders::ShaderError {
             file,
             at: None,

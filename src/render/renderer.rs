@@ -566,7 +566,8 @@ impl Renderer {
         self.render_view(scene, target, view, &mut encoder);
         queue.submit([encoder.finish()]);
         let caught = scope.pop();
-        if let Some(error) = super::now(async move { caught.await.map(|e| error_chain(&e)) }) {
+        let caught = async move { caught.await.map(|e| error_chain(&e)) };
+        if let Some(error) = super::now(caught, super::say_late) {
             return Err(RenderError::Gpu(error));
         }
         super::wait(&device)

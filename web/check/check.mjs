@@ -6,7 +6,8 @@
 //    then saves it as a JPEG and an EXR by the name typed,
 //  - takes a long picture (six tiles), counting the frames the page draws meanwhile, and one
 //    larger than the page allows,
-//  - types a mistake in the shader lab's editor and applies it, then the fix,
+//  - types a mistake in the shader lab's editor and applies it, then the fix, then pastes a
+//    shader the GPU refuses (its refusal must be said in the lab),
 //  - opens a scene by the file picker, drops an OBJ with its MTL, and drops a damaged scene,
 //    whose one-line error the status line must show,
 //  - pins a pixel in the inspector and waits for its GPU column.
@@ -16,6 +17,7 @@
 //   LIGHTBENCH=path/to/lightbench (default target/release/lightbench, else target/debug/...)
 //   WEBGPU=1: the browser is given WebGPU (SwiftShader's, here), and the page must draw with it;
 //   without, the browser has none and the page must draw with WebGL 2.
+//   CONSOLE=1: the page's console too.
 
 import { execFileSync } from "node:child_process";
 import fs from "node:fs";
@@ -68,6 +70,7 @@ let page;
 try {
   page = await browser.newPage();
   page.on("pageerror", (e) => check(false, `the page raised no error (${e.message.split("\n")[0]})`));
+  if (process.env.CONSOLE) page.on("console", (m) => console.log(`console ${m.type()}: ${m.text().slice(0, 300)}`));
   await page.setViewport({ width: WIDTH, height: HEIGHT });
   const downloads = path.join(work, "downloads");
   const cdp = await page.createCDPSession();
@@ -271,6 +274,26 @@ try {
   await chord("Enter");
   const fixed = await until("the shader fixed", (s) => !s.shaderError, 60);
   check(!fixed.shaderError, "the fix, applied, draws with no error");
+  // A shader naga takes whose pipelines the GPU refuses (its vertex stage hands on 34 values
+  // more than any GPU passes between stages), pasted over the text: the GPU's words in the lab
+  // (with WebGPU, as soon as it says them).
+  const vsMain = "@vertex\nfn vs_main(in: VertexIn) -> VertexOut {\n    return placed(in);\n}";
+  const extra = Array.from({ length: 34 }, (_, k) => `    @location(${k + 6}) extra${k + 6}: vec4<f32>,\n`).join("");
+  const wideMain = "struct WideOut {\n    @builtin(position) clip_position: vec4<f32>,\n    @location(0) world_position: vec3<f32>,\n" +
+    "    @location(1) normal: vec3<f32>,\n    @location(2) uv: vec2<f32>,\n    @location(3) vertex_diffuse: vec3<f32>,\n" +
+    `    @location(4) vertex_specular: vec3<f32>,\n    @location(5) tangent: vec4<f32>,\n${extra}}\n` +
+    "@vertex\nfn vs_main(in: VertexIn) -> WideOut {\n    var wide: WideOut;\n    wide.clip_position = placed(in).clip_position;\n    return wide;\n}";
+  const builtin = fs.readFileSync(path.join(root, "shaders/scene.wgsl"), "utf8");
+  if (!builtin.includes(vsMain)) throw new Error("shaders/scene.wgsl's vs_main is not the one this check widens");
+  await act("all the text selected", () => chord("a"));
+  await act("the wide shader pasted", () => page.evaluate((text) => {
+    const data = new DataTransfer();
+    data.setData("text", text);
+    document.dispatchEvent(new ClipboardEvent("paste", { clipboardData: data, bubbles: true }));
+  }, builtin.replace(vsMain, wideMain)));
+  await chord("Enter");
+  const refusedByGpu = await until("the GPU's refusal", (s) => s.shaderError && s.shaderError.includes("GPU refuses"), 60);
+  check(/GPU refuses it/.test(refusedByGpu.shaderError), `a shader the GPU refuses is said in the lab: "${refusedByGpu.shaderError.slice(0, 100)}…"`);
   await page.mouse.click(592, 12); // the lab closed
   await until("the shader lab closed", (s) => !s.editing, 30);
 
