@@ -213,18 +213,16 @@ impl<T: 'static> Soon<T> {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            let mut work = Box::pin(work);
-            let mut context = std::task::Context::from_waker(std::task::Waker::noop());
-            if let std::task::Poll::Ready(done) = work.as_mut().poll(&mut context) {
-                return Soon::Done(Some(done));
-            }
             let slot = std::rc::Rc::new(std::cell::RefCell::new(None));
             let done = slot.clone();
-            wasm_bindgen_futures::spawn_local(async move {
-                *done.borrow_mut() = Some(work.await);
+            let later = move |value| {
+                *done.borrow_mut() = Some(value);
                 wake();
-            });
-            Soon::Waiting(slot)
+            };
+            match now_or_later(work, later) {
+                Some(value) => Soon::Done(Some(value)),
+                None => Soon::Waiting(slot),
+            }
         }
     }
 
@@ -234,6 +232,32 @@ impl<T: 'static> Soon<T> {
             Soon::Done(done) => done.take(),
             #[cfg(target_arch = "wasm32")]
             Soon::Waiting(slot) => slot.borrow_mut().take(),
+        }
+    }
+}
+
+/// `work`'s outcome if it is done at once (always, off the web: it is run to its end there);
+/// else, in the web page, None now, and `later` is given the outcome once the browser has
+/// answered what the work waits for (the GPU's WebGPU answers only after the page yields).
+pub fn now_or_later<T: 'static>(
+    work: impl std::future::Future<Output = T> + 'static,
+    later: impl FnOnce(T) + 'static,
+) -> Option<T> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = later;
+        Some(at_once(work))
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let mut work = Box::pin(work);
+        let mut context = std::task::Context::from_waker(std::task::Waker::noop());
+        match work.as_mut().poll(&mut context) {
+            std::task::Poll::Ready(done) => Some(done),
+            std::task::Poll::Pending => {
+                wasm_bindgen_futures::spawn_local(async move { later(work.await) });
+                None
+            }
         }
     }
 }

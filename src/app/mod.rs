@@ -168,7 +168,12 @@ impl Workbench {
         let mut times = frame_stats::ViewportTimes::default();
         let gpu = cc.wgpu_render_state.as_ref().map(|render_state| {
             #[cfg(target_arch = "wasm32")]
-            crate::render::say_uncaptured(&render_state.device);
+            {
+                let wake = cc.egui_ctx.clone();
+                crate::render::say_late_errors(&render_state.device, move || {
+                    wake.request_repaint()
+                });
+            }
             let cache = GpuCache::with_meshes(
                 &render_state.device,
                 &render_state.queue,

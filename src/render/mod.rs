@@ -202,27 +202,12 @@ fn now(
     caught: impl std::future::Future<Output = Option<String>> + 'static,
     late: impl FnOnce(String) + 'static,
 ) -> Option<String> {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let _ = late;
-        pollster::block_on(caught)
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
-        let mut caught = Box::pin(caught);
-        let mut context = std::task::Context::from_waker(std::task::Waker::noop());
-        match caught.as_mut().poll(&mut context) {
-            std::task::Poll::Ready(error) => error,
-            std::task::Poll::Pending => {
-                wasm_bindgen_futures::spawn_local(async move {
-                    if let Some(error) = caught.await {
-                        late(error);
-                    }
-                });
-                None
-            }
+    let late = |error: Option<String>| {
+        if let Some(error) = error {
+            late(error)
         }
-    }
+    };
+    crate::guard::now_or_later(caught, late).flatten()
 }
 
 /// GPU errors that came after the work that made them went on (the browser's WebGPU says them
@@ -230,16 +215,27 @@ fn now(
 /// desktop's wgpu says every error at once: there are none there.
 static LATE: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
-/// Keeps `error` for the window to say ([`late_errors`]).
+/// Keeps `error` for the window to say ([`late_errors`]), and draws a frame to say it.
 pub fn say_late(error: String) {
     log::warn!("the GPU said: {error}");
     LATE.lock().unwrap_or_else(|p| p.into_inner()).push(error);
+    wake();
 }
 
-/// Has the page say the GPU errors no scope catches, as those said late (wgpu's own answer to
-/// them ends the page).
+/// What draws the page's next frame, where a late error comes while it is still.
+static WAKE: std::sync::OnceLock<Box<dyn Fn() + Send + Sync>> = std::sync::OnceLock::new();
+
+fn wake() {
+    if let Some(wake) = WAKE.get() {
+        wake()
+    }
+}
+
+/// Has the page say its late GPU errors: those no scope catches too (wgpu's own answer to them
+/// ends the page), each with a frame drawn by `wake`.
 #[cfg(target_arch = "wasm32")]
-pub fn say_uncaptured(device: &wgpu::Device) {
+pub fn say_late_errors(device: &wgpu::Device, wake: impl Fn() + Send + Sync + 'static) {
+    let _ = WAKE.set(Box::new(wake));
     device.on_uncaptured_error(std::sync::Arc::new(|error: wgpu::Error| {
         say_late(error_chain(&error))
     }));

@@ -76,8 +76,8 @@ pub struct ScenePipelines {
     /// made yet (the built-in one draws since): for the shader lab to show.
     failure: Mutex<Option<shaders::ShaderError>>,
     /// Refusals the browser's WebGPU said after the pipelines were taken, with the generation
-    /// of the shader they refuse: at the next pipelines asked for, the built-in shader draws
-    /// and [`ScenePipelines::take_failure`] says why, as where the GPU says it at once.
+    /// of the shader they refuse: when the shader lab next asks ([`ScenePipelines::take_failure`],
+    /// each frame), the built-in shader draws and the lab is told why.
     late: Arc<Mutex<Vec<(u64, shaders::ShaderError)>>>,
     /// The driver's compiled pipelines, kept between runs where the device can (Vulkan): a
     /// second start makes its pipelines faster than the first.
@@ -212,7 +212,6 @@ impl ScenePipelines {
     /// shader from a folder or a picture for this key, the built-in one draws from now on and
     /// [`ScenePipelines::take_failure`] says why.
     pub fn get(&self, key: PipelineKey) -> Arc<Pipelines> {
-        self.take_late();
         if let Some(p) = self.made().pipelines.get(&key) {
             return p.clone();
         }
@@ -287,6 +286,7 @@ impl ScenePipelines {
             late.lock()
                 .unwrap_or_else(|p| p.into_inner())
                 .push((generation, failure));
+            super::wake();
         }
     }
 

@@ -10,9 +10,7 @@ use super::cache::{GpuMesh, TextureUse};
 use super::pipelines::PipelineKey;
 use super::shadows::{self, ShadowMapDepths, ShadowMaps};
 use super::uniforms::{self, FrameUniform, ObjectUniform};
-use super::{
-    GpuCache, Pixels, RenderError, ResourceCounts, Target, error_chain, read_pixels, read_radiance,
-};
+use super::{GpuCache, Pixels, RenderError, ResourceCounts, Target, read_pixels, read_radiance};
 use crate::scene::Role;
 use crate::scene::{Material, Scene};
 
@@ -561,15 +559,12 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         let device = self.cache.device.clone();
         let queue = self.cache.queue.clone();
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let mut encoder = device.create_command_encoder(&Default::default());
-        self.render_view(scene, target, view, &mut encoder);
-        queue.submit([encoder.finish()]);
-        let caught = scope.pop();
-        let caught = async move { caught.await.map(|e| error_chain(&e)) };
-        if let Some(error) = super::now(caught, super::say_late) {
-            return Err(RenderError::Gpu(error));
-        }
+        super::guarded(&device, || {
+            let mut encoder = device.create_command_encoder(&Default::default());
+            self.render_view(scene, target, view, &mut encoder);
+            queue.submit([encoder.finish()]);
+        })
+        .map_err(RenderError::Gpu)?;
         super::wait(&device)
     }
 
