@@ -46,8 +46,13 @@ fn main() -> ExitCode {
     }
 }
 
-/// The web page (web/build): the workbench on the page's canvas.
+/// The web page (web/build): the workbench on the page's canvas; started in the page's mesh
+/// worker (web/mesh_worker.js), that worker's reading.
 #[cfg(all(target_arch = "wasm32", feature = "window"))]
 fn main() {
-    lightbench::app::web::start();
+    if lightbench::mesh::worker::in_worker() {
+        lightbench::mesh::worker::serve();
+    } else {
+        lightbench::app::web::start();
+    }
 }

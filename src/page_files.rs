@@ -28,9 +28,42 @@ fn key(path: &Path) -> PathBuf {
         .collect()
 }
 
+/// Paths asked for that the page did not have, the latest [`MAX_MISSED`] ([`take_missed`]).
+static MISSED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+const MAX_MISSED: usize = 64;
+
 /// The file at `path`, if the page has one there.
 pub fn get(path: &Path) -> Option<Arc<[u8]>> {
-    files().get(&key(path)).cloned()
+    let path = key(path);
+    let found = files().get(&path).cloned();
+    if found.is_none() {
+        let mut missed = MISSED.lock().unwrap_or_else(|p| p.into_inner());
+        if missed.len() == MAX_MISSED {
+            missed.remove(0);
+        }
+        missed.push(path);
+    }
+    found
+}
+
+/// The paths asked for since the last call that the page did not have: the mesh worker's
+/// (`mesh::worker`), which is handed a file's companions (an OBJ's MTL, a glTF's buffers)
+/// once it has found them missing.
+pub fn take_missed() -> Vec<PathBuf> {
+    std::mem::take(&mut *MISSED.lock().unwrap_or_else(|p| p.into_inner()))
+}
+
+/// Every file the page has, by path.
+pub fn all() -> Vec<(PathBuf, Arc<[u8]>)> {
+    files()
+        .iter()
+        .map(|(p, b)| (p.clone(), b.clone()))
+        .collect()
+}
+
+/// The page's files made exactly `given` (the mesh worker's, for one file's reading).
+pub fn replace_all(given: Vec<(PathBuf, Arc<[u8]>)>) {
+    *files() = given.into_iter().map(|(p, b)| (key(&p), b)).collect();
 }
 
 /// Whether `bytes` more fit in the page's memory for files ([`MAX_FILES_BYTES`]), with the

@@ -335,7 +335,8 @@ impl Opened {
             if object.shape.mesh_file().is_some() {
                 // Opened again: a file that failed before may be fixed now.
                 meshes.forget_failure(object, normals, dir);
-                meshes.get(object, normals, dir).map_err(|e| {
+                let read = meshes.read(object, normals, dir, |_| {}).await;
+                read.map_err(|e| {
                     format!(
                         "Cannot open the scene: {}: objects[{i}].path: {e}",
                         self.path.display()

@@ -52,12 +52,14 @@ impl MeshLoad {
             ctx.clone(),
         );
         let shared = progress.clone();
-        crate::guard::spawn(move || {
-            let tell = |share: f32| {
+        // On a thread of its own; in the web page by its mesh worker, the page drawing.
+        crate::guard::spawn_in_steps(move |_| async move {
+            let asking = ctx.clone();
+            let tell = move |share: f32| {
                 shared.store((share.clamp(0.0, 1.0) * 1e6) as u32, Ordering::Relaxed);
-                ctx.request_repaint();
+                asking.request_repaint();
             };
-            let outcome = meshes.get_with_progress(&object, normals, &base_dir, &tell);
+            let outcome = meshes.read(&object, normals, &base_dir, tell).await;
             let _ = sender.send(outcome);
             ctx.request_repaint();
         });

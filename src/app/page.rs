@@ -135,8 +135,8 @@ pub fn dropped() -> Vec<Result<std::path::PathBuf, String>> {
 /// `window.lightbench`: `frames` (the page's frames drawn), `renders` (scenes the viewport has
 /// drawn), `status` and `error` (the status line), `viewport` (`[x, y, width, height]` in CSS
 /// pixels), `pixelsPerPoint`, `shaderError`, `editing`, `dialog`, `backend` ("WebGPU" or
-/// "WebGL 2"), `pinsRead` (the inspector's pins whose GPU column is in) and `typing` (a text
-/// field has the keyboard).
+/// "WebGL 2"), `pinsRead` (the inspector's pins whose GPU column is in), `typing` (a text
+/// field has the keyboard) and `meshesInWorker` (the mesh worker's answers: `mesh::worker`).
 pub struct PageState<'a> {
     pub frames: u64,
     pub renders: u64,
@@ -167,6 +167,10 @@ pub fn tell_page(state: &PageState<'_>) {
         let _ = js_sys::Reflect::set(&told, &key.into(), &value);
     };
     set("frames", JsValue::from_f64(state.frames as f64));
+    set(
+        "meshesInWorker",
+        JsValue::from_f64(crate::mesh::worker::answered() as f64),
+    );
     set("renders", JsValue::from_f64(state.renders as f64));
     let (status, error) = state.status.unwrap_or(("", false));
     set("status", status.into());

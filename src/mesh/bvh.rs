@@ -9,7 +9,8 @@ use super::Mesh;
 /// Triangles a leaf holds at most.
 const LEAF: usize = 4;
 
-#[derive(Clone, Copy, Debug)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct Node {
     min: Vec3,
     max: Vec3,
@@ -26,6 +27,8 @@ pub struct Bvh {
     order: Vec<u32>,
 }
 
+const _: () = assert!(std::mem::size_of::<Node>() == 32);
+
 fn bounds(mesh: &Mesh, triangles: &[u32]) -> (Vec3, Vec3) {
     let mut min = Vec3::splat(f32::INFINITY);
     let mut max = Vec3::splat(f32::NEG_INFINITY);
@@ -40,6 +43,32 @@ fn bounds(mesh: &Mesh, triangles: &[u32]) -> (Vec3, Vec3) {
 }
 
 impl Bvh {
+    /// Its nodes' and its order's bytes, for [`Bvh::from_bytes`] (`mesh::packed`).
+    pub(super) fn as_bytes(&self) -> [&[u8]; 2] {
+        [
+            bytemuck::cast_slice(&self.nodes),
+            bytemuck::cast_slice(&self.order),
+        ]
+    }
+
+    /// The BVH of `mesh` whose bytes [`Bvh::as_bytes`] gave; None where they cannot be one
+    /// (a node past the nodes or the triangles).
+    pub(super) fn from_bytes(nodes: &[u8], order: &[u8], mesh: &Mesh) -> Option<Bvh> {
+        let size = |b: &[u8], of: usize| b.len().is_multiple_of(of).then_some(b.len() / of);
+        let (count, triangles) = (size(nodes, 32)?, size(order, 4)?);
+        let bvh = Bvh {
+            nodes: bytemuck::pod_collect_to_vec(nodes),
+            order: bytemuck::pod_collect_to_vec(order),
+        };
+        let fits = triangles == mesh.indices.len() / 3
+            && bvh.order.iter().all(|&t| (t as usize) < triangles)
+            && bvh.nodes.iter().enumerate().all(|(i, n)| match n.count {
+                0 => (n.first as usize) < count && n.first as usize > i + 1,
+                c => n.first as usize + c as usize <= triangles,
+            });
+        fits.then_some(bvh)
+    }
+
     /// Built by splitting at the median centre along the longest side, down to leaves of 4.
     pub fn new(mesh: &Mesh) -> Bvh {
         let triangles = mesh.indices.len() / 3;

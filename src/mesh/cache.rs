@@ -172,25 +172,64 @@ impl Meshes {
         progress: &dyn Fn(f32),
     ) -> Result<Arc<Model>, MeshFileError> {
         let key = MeshKey::of(object, normals, base_dir);
-        {
-            let mut kept = self.lock();
-            if let Some(i) = kept.models.iter().position(|(k, _)| *k == key) {
-                let entry = kept.models.remove(i);
-                let model = entry.1.clone();
-                kept.models.insert(0, entry);
-                return Ok(model);
-            }
-            if let Some((_, e)) = kept.failed.iter().find(|(k, _)| *k == key) {
-                return Err(e.clone());
-            }
+        if let Some(kept) = self.take_kept(&key) {
+            return kept;
         }
         // Made outside the lock: other threads keep using the meshes they have.
         let made = match &object.shape {
             Shape::Mesh(mesh) => file::load(&base_dir.join(&mesh.path), mesh, progress),
             _ => Ok(Model::whole(object_mesh(object, normals))),
         };
+        self.keep(key, made)
+    }
+
+    /// As [`Meshes::get_with_progress`], a file read where the page's work does not hold it:
+    /// in the web page by its mesh worker (`mesh::worker`), the page drawing meanwhile; at
+    /// once elsewhere.
+    pub async fn read(
+        &self,
+        object: &Object,
+        normals: NormalSource,
+        base_dir: &Path,
+        progress: impl Fn(f32) + 'static,
+    ) -> Result<Arc<Model>, MeshFileError> {
+        let key = MeshKey::of(object, normals, base_dir);
+        if let Some(kept) = self.take_kept(&key) {
+            return kept;
+        }
+        let made = match &object.shape {
+            #[cfg(target_arch = "wasm32")]
+            Shape::Mesh(mesh) => {
+                super::worker::read(&base_dir.join(&mesh.path), mesh, progress).await
+            }
+            #[cfg(not(target_arch = "wasm32"))]
+            Shape::Mesh(mesh) => file::load(&base_dir.join(&mesh.path), mesh, &progress),
+            _ => Ok(Model::whole(object_mesh(object, normals))),
+        };
+        self.keep(key, made)
+    }
+
+    /// The model kept for `key` (now the most recently used), or why its file failed.
+    fn take_kept(&self, key: &MeshKey) -> Option<Result<Arc<Model>, MeshFileError>> {
+        let mut kept = self.lock();
+        if let Some(i) = kept.models.iter().position(|(k, _)| k == key) {
+            let entry = kept.models.remove(i);
+            let model = entry.1.clone();
+            kept.models.insert(0, entry);
+            return Some(Ok(model));
+        }
+        let failed = kept.failed.iter().find(|(k, _)| k == key);
+        failed.map(|(_, e)| Err(e.clone()))
+    }
+
+    /// Keeps what was made for `key`: the model, or why its file failed.
+    fn keep(
+        &self,
+        key: MeshKey,
+        made: Result<Model, MeshFileError>,
+    ) -> Result<Arc<Model>, MeshFileError> {
         // A file's ray casts are ready when it is (its thread, not the first pointer move).
-        if let (Ok(model), Some(_)) = (&made, object.shape.mesh_file()) {
+        if let (Ok(model), MeshKey::File { .. }) = (&made, &key) {
             model.prepare_ray_casts();
         }
         let mut kept = self.lock();

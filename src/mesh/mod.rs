@@ -15,8 +15,11 @@ pub mod bvh;
 mod cache;
 pub mod file;
 mod model;
+pub mod packed;
 mod ray;
 pub mod teapot;
+#[cfg(target_arch = "wasm32")]
+pub mod worker;
 
 use glam::DVec3;
 

@@ -134,8 +134,13 @@ impl Model {
             .cast(&self.mesh, world_from_object, origin, dir, faces)
     }
 
-    fn bvh(&self) -> &super::bvh::Bvh {
+    pub(super) fn bvh(&self) -> &super::bvh::Bvh {
         self.bvh.get_or_init(|| super::bvh::Bvh::new(&self.mesh))
+    }
+
+    /// Its BVH, made elsewhere from its mesh (`mesh::packed`).
+    pub(super) fn set_bvh(&self, bvh: super::bvh::Bvh) {
+        let _ = self.bvh.set(bvh);
     }
 
     /// The bounds of its triangles in object space (the BVH's, made the first time); None

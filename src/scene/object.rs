@@ -94,6 +94,10 @@ pub enum MeshNormals {
     Flat,
 }
 
+impl MeshNormals {
+    pub const ALL: &'static [MeshNormals] = <MeshNormals as strum::VariantArray>::VARIANTS;
+}
+
 /// Smooth normals keep edges sharper than this hard by default (a cube stays a cube).
 pub const DEFAULT_CREASE_DEG: f32 = 60.0;
 

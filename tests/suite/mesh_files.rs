@@ -6,7 +6,7 @@ use crate::common;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use lightbench::mesh::{Meshes, Model};
+use lightbench::mesh::{Faces, Meshes, Model};
 use lightbench::render::Renderer;
 use lightbench::scene::{
     MeshFile, MeshNormals, NormalSource, Object, Scene, Shading, Shape, ShapeKind, Srgb, Surface,
@@ -694,4 +694,122 @@ fn compare_panes_set_their_values_over_a_meshs_own_materials() {
     assert!(differ(&own, &panes[1]) > 500, "n 3 shows");
     assert!(differ(&panes[0], &panes[1]) > 500, "the panes differ");
     assert!(differ(&panes[0], &panes[2]) > 500, "gold's Ka, Kd, Ks show");
+}
+
+/// The web page's mesh worker hands the page each model packed (`mesh::packed`): what comes
+/// out is the model that went in (its vertices to the bit, its parts and their file
+/// materials, warnings, the images inside its file, and its BVH, which casts the same rays),
+/// and bytes cut short anywhere or made up are refused, never a panic.
+#[test]
+fn a_model_packed_for_the_page_unpacks_to_the_same_model() {
+    use lightbench::mesh::{FileMaterial, Part, packed};
+    use lightbench::scene::{Checker, NormalY, Relief, ReliefKind};
+    let dir = tempfile::tempdir().unwrap();
+    let quads: Vec<Object> = [true, false]
+        .map(|with_uvs| {
+            let path = dir.path().join(format!("quad{with_uvs}.gltf"));
+            std::fs::write(&path, textured_quad_gltf(with_uvs)).unwrap();
+            mesh_object(&path, MeshNormals::File, 60.0)
+        })
+        .into();
+    let mut models: Vec<Model> = [&mesh_object(
+        &fixture("cube.obj"),
+        MeshNormals::Smooth,
+        30.0,
+    )]
+    .into_iter()
+    .chain(&quads)
+    .map(|o| (*load(o)).clone())
+    .collect();
+    // Every kind of surface and relief a file material can have, beside the teapot's mesh.
+    let teapot = Object::new(ShapeKind::Teapot, Vec3::ZERO, Surface::default());
+    let mesh = lightbench::mesh::object_mesh(&teapot, NormalSource::default());
+    let third = (mesh.indices.len() / 9 * 3) as u32;
+    let material = |surface, relief| {
+        Some(FileMaterial {
+            name: "m".into(),
+            surface: Some(surface),
+            ambient: Some(Vec3::new(0.1, 0.2, 0.3)),
+            diffuse: None,
+            specular: Some(Vec3::ONE),
+            shininess: Some(77.5),
+            relief,
+        })
+    };
+    let parts = vec![
+        Part {
+            indices: 0..third,
+            material: material(Surface::Checker(Checker::default()), None),
+        },
+        Part {
+            indices: third..2 * third,
+            material: material(
+                Surface::Texture("a b.png".into()),
+                Some(Relief {
+                    map: "n.png".into(),
+                    kind: ReliefKind::Normal(NormalY::Down),
+                    strength: 0.5,
+                }),
+            ),
+        },
+        Part {
+            indices: 2 * third..mesh.indices.len() as u32,
+            material: material(
+                Surface::Color(Srgb([1, 2, 3])),
+                Some(Relief {
+                    map: "h.png".into(),
+                    kind: ReliefKind::Bump,
+                    strength: 9.0,
+                }),
+            ),
+        },
+    ];
+    let images = vec![
+        (0, Ok(std::sync::Arc::from(&b"\x89PNG"[..]))),
+        (3, Err("gone".into())),
+    ];
+    models.push(Model::new(mesh, parts, vec!["a warning".into()], images));
+    for model in &models {
+        let bytes = packed::pack(model);
+        let back = packed::unpack(&bytes).unwrap();
+        assert_eq!(back.mesh.vertices, model.mesh.vertices);
+        assert_eq!(back.mesh.indices, model.mesh.indices);
+        assert_eq!(back.parts, model.parts);
+        assert_eq!(back.warnings, model.warnings);
+        assert_eq!(back.images, model.images);
+        assert_eq!(back.bounds(), model.bounds());
+        let mut met = 0;
+        for k in 0..40 {
+            let a = k as f64 * 0.7;
+            let origin = glam::DVec3::new(3.0 * a.cos(), 0.4 * (a * 1.3).sin(), 3.0 * a.sin());
+            let dir = -origin + glam::DVec3::new(0.1, 0.05 * a.cos(), 0.0);
+            let hit = |m: &Model| m.ray_hit(glam::DMat4::IDENTITY, origin, dir, Faces::Both);
+            assert_eq!(hit(&back), hit(model), "ray {k}");
+            met += hit(model).is_some() as usize;
+        }
+        assert!(met >= 10, "only {met} of the 40 rays meet the model");
+    }
+    let small = packed::pack(&models[0]);
+    for cut in 0..small.len() {
+        assert!(packed::unpack(&small[..cut]).is_err(), "cut at {cut}");
+    }
+    for made_up in [
+        &[0xffu8; 64][..],
+        &[7; 3],
+        &small.iter().map(|b| b ^ 0x5a).collect::<Vec<_>>(),
+    ] {
+        assert!(packed::unpack(made_up).is_err());
+    }
+    let options = MeshFile {
+        path: "dir/m.obj".into(),
+        normals: MeshNormals::Flat,
+        crease_deg: 12.5,
+        fit: false,
+        ..Default::default()
+    };
+    let back = packed::unpack_options(&packed::pack_options(&options)).unwrap();
+    assert_eq!(
+        (back.path, back.normals, back.crease_deg, back.fit),
+        ("dir/m.obj".to_string(), MeshNormals::Flat, 12.5, false)
+    );
 }

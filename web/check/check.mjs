@@ -8,8 +8,8 @@
 //    larger than the page allows,
 //  - types a mistake in the shader lab's editor and applies it, then the fix, then pastes a
 //    shader the GPU refuses (its refusal must be said in the lab),
-//  - opens a scene by the file picker, drops an OBJ with its MTL, and drops a damaged scene,
-//    whose one-line error the status line must show,
+//  - opens a scene by the file picker, drops an OBJ with its MTL (read by the page's mesh
+//    worker), and drops a damaged scene, whose one-line error the status line must show,
 //  - pins a pixel in the inspector and waits for its GPU column.
 // Prints one line a check and the numbers; exits 1 when a check fails.
 //
@@ -211,9 +211,12 @@ try {
   await page.mouse.click(1265, 601); // Supersample 4 × 4, in the Capture panel
   await sleep(500);
   await page.evaluate(() => {
-    // The gaps between the frames the browser shows, from the page's own clock.
+    // The gaps between the frames the browser shows, from the page's own clock when each
+    // frame's callback runs (the time the browser hands it is when the frame was due, which
+    // hides a frame held up).
     const frames = (window.framesSeen = { count: 0, longest: 0, last: performance.now() });
-    const tick = (now) => {
+    const tick = () => {
+      const now = performance.now();
       frames.longest = Math.max(frames.longest, now - frames.last);
       frames.last = now;
       frames.count++;
@@ -318,11 +321,13 @@ try {
     check(!opened.error && opened.status.includes("teapot.json"), `Open scene… opens a scene picked in the browser: "${opened.status}"`);
   }
 
-  // 7. An OBJ dropped with its MTL: the mesh is added.
+  // 7. An OBJ dropped with its MTL: the mesh is added, read by the page's mesh worker (the
+  // page draws meanwhile), which was handed the MTL (the file's material is used).
   const mesh = path.join(root, "tests/fixtures/meshes");
   await drop(page, [path.join(mesh, "cube.obj"), path.join(mesh, "cube.mtl")]);
   const added = await until("the mesh added", (s) => s.status.startsWith("Added cube.obj") || s.error, 60);
-  check(!added.error, `an OBJ dropped with its MTL is added: "${added.status}"`);
+  check(!added.error && /its file's material|materials from its file/.test(added.status), `an OBJ dropped with its MTL is added with its file's material: "${added.status}"`);
+  check(added.meshesInWorker >= 1, `the page's mesh worker read it (answers: ${added.meshesInWorker})`);
 
   // 8. A damaged scene dropped: one line in the status line, and the scene stays.
   const damaged = path.join(work, "damaged.json");
