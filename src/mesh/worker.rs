@@ -10,7 +10,8 @@
 //! Where the browser cannot start the worker (its script missing, a browser without module
 //! workers) the page reads the file itself, holding still meanwhile, as before it had one. A
 //! reader that gives up on a damaged file ends the worker's instance (WebAssembly cannot
-//! unwind): that file is answered as damaged, and the next one gets a new worker.
+//! unwind): that file is answered as damaged, and the next one gets a new worker. A worker
+//! ends once it has nothing to read, giving its memory back.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -268,6 +269,12 @@ fn heard(data: JsValue) {
             let _ = waiting.answer.call1(&JsValue::NULL, &data);
         }
     });
+    // Nothing more to read: the worker goes, and its memory (as large as the largest file's
+    // reading: WebAssembly's memory only grows) with it. The next read starts a new one.
+    let idle = PAGE.with_borrow(|p| p.as_ref().is_some_and(|p| p.ready && p.waiting.is_empty()));
+    if idle && let Some(page) = PAGE.take() {
+        page.worker.terminate();
+    }
 }
 
 /// The worker has ended (an error it did not catch): before it served, the browser cannot

@@ -813,3 +813,24 @@ fn a_model_packed_for_the_page_unpacks_to_the_same_model() {
         ("dir/m.obj".to_string(), MeshNormals::Flat, 12.5, false)
     );
 }
+
+/// An OBJ whose MTL is missing is read with the object's material, and the warning names the
+/// MTL and why (not the parser's "open file failed").
+#[test]
+fn an_obj_whose_mtl_is_missing_says_which_and_uses_the_objects_material() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("alone.obj");
+    let cube = std::fs::read_to_string(fixture("cube.obj")).unwrap();
+    std::fs::write(&path, cube.replace("cube.mtl", "gone.mtl")).unwrap();
+    let model = load(&mesh_object(&path, MeshNormals::File, 60.0));
+    assert!(model.parts.iter().all(|p| p.material.is_none()));
+    let [warning] = &model.warnings[..] else {
+        panic!("{:?}", model.warnings)
+    };
+    assert!(
+        warning.starts_with("its materials (MTL) could not be read (")
+            && warning.contains("gone.mtl: ")
+            && warning.ends_with("): the object's material is used"),
+        "{warning}"
+    );
+}

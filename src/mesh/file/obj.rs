@@ -83,13 +83,17 @@ pub(super) fn read_obj(bytes: &[u8], dir: &Path, progress: &dyn Fn(f32)) -> Resu
         Default::default();
     let defined = std::cell::Cell::new(0usize);
     let too_many_materials: std::cell::RefCell<Option<String>> = Default::default();
+    // The parser says only that a file failed: which, and why, in words.
+    let unread: std::cell::RefCell<Option<String>> = Default::default();
     let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| {
         let file = dir.join(mtl);
         if !read.borrow_mut().insert(file.clone()) || too_many_materials.borrow().is_some() {
             return Ok((Vec::new(), Default::default()));
         }
-        let text = crate::limits::read_file(&file, MAX_MESH_FILE_BYTES)
-            .map_err(|_| tobj::LoadError::OpenFileFailed)?;
+        let text = crate::limits::read_file(&file, MAX_MESH_FILE_BYTES).map_err(|e| {
+            *unread.borrow_mut() = Some(format!("{}: {e}", file.display()));
+            tobj::LoadError::OpenFileFailed
+        })?;
         defined.set(defined.get() + mtl_materials(&text));
         if defined.get() > MAX_MTL_MATERIALS {
             *too_many_materials.borrow_mut() = Some(format!(
@@ -110,8 +114,9 @@ pub(super) fn read_obj(bytes: &[u8], dir: &Path, progress: &dyn Fn(f32)) -> Resu
     let materials = match materials {
         Ok(materials) => materials,
         Err(e) => {
+            let why = unread.into_inner().unwrap_or_else(|| e.to_string());
             soup.warnings.push(format!(
-                "its materials (MTL) could not be read ({e}): the object's material is used"
+                "its materials (MTL) could not be read ({why}): the object's material is used"
             ));
             Vec::new()
         }
