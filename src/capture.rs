@@ -16,6 +16,15 @@ use crate::scene::Scene;
 /// The default side of a tile, in rendered pixels (before supersampling is filtered down).
 pub const DEFAULT_TILE: u32 = 2048;
 
+/// The side of the window's pictures' tiles: the default; a quarter of its pixels in the web
+/// page, where a tile's draw holds the page (one thread: 0.5 s for 2048 on llvmpipe). The
+/// picture keeps its tile, so `render --from` splits it the same way.
+pub const WINDOW_TILE: u32 = if cfg!(target_arch = "wasm32") {
+    1024
+} else {
+    DEFAULT_TILE
+};
+
 /// How a capture is made.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -4,7 +4,7 @@
 //  - drags the exponent slider and sees the highlight change (and counts the frames drawn),
 //  - takes a picture, saves it (a download) and has `lightbench render --from` draw it again,
 //    then saves it as a JPEG and an EXR by the name typed,
-//  - takes a long picture (six tiles), counting the frames the page draws meanwhile, and one
+//  - takes a long picture (15 tiles), counting the frames the page draws meanwhile, and one
 //    larger than the page allows,
 //  - types a mistake in the shader lab's editor and applies it, then the fix, then pastes a
 //    shader the GPU refuses (its refusal must be said in the lab),

@@ -194,7 +194,7 @@ impl Gallery {
             supersample: self.settings.supersample,
             msaa,
             transparent: self.settings.transparent,
-            tile: crate::capture::DEFAULT_TILE,
+            tile: crate::capture::WINDOW_TILE,
         }
     }
 
