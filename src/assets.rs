@@ -44,12 +44,14 @@ pub fn dimensions(source: &TextureSource) -> Option<(u32, u32)> {
                 .into_dimensions()
                 .ok()
         }
-        TextureSource::File(file) => image::ImageReader::open(file)
-            .ok()?
-            .with_guessed_format()
-            .ok()?
-            .into_dimensions()
-            .ok(),
+        // From the page's files in the web page.
+        TextureSource::File(file) => image::ImageReader::new(std::io::BufReader::new(
+            crate::limits::open_file(file).ok()?,
+        ))
+        .with_guessed_format()
+        .ok()?
+        .into_dimensions()
+        .ok(),
         TextureSource::Embedded { .. } => None,
     }
 }

@@ -15,7 +15,9 @@
 //! every file's paths and fails on one that uses a later module, or on files that use one
 //! another).
 //!
-//! - `page_files` (the web page's only): the files a page has, in memory.
+//! - `page_files` (the web page's only): the files a page has, in memory; `page_worker` (the
+//!   page's only): its worker, a second instance of its WebAssembly that does the jobs no steps
+//!   can cut (a mesh file read, a picture decoded) while the page draws.
 //! - [`limits`]: every limit on time and memory, stated once; [`color`]: sRGB bytes and the
 //!   sRGB curve, once; [`guard`]: decoders that panic on damaged input, answered as damaged;
 //!   [`output`]: writing files whole or not at all; [`text`]: the labels lightbench draws.
@@ -57,6 +59,8 @@ pub mod mesh;
 pub mod output;
 #[cfg(target_arch = "wasm32")]
 pub mod page_files;
+#[cfg(target_arch = "wasm32")]
+pub mod page_worker;
 pub mod picture;
 pub mod relief;
 pub mod render;
@@ -70,6 +74,7 @@ pub mod tone;
 /// The library's modules, lowest first: each may use only those before it.
 pub const LAYERS: &[&str] = &[
     "page_files",
+    "page_worker",
     "limits",
     "color",
     "guard",

@@ -46,12 +46,16 @@ fn main() -> ExitCode {
     }
 }
 
-/// The web page (web/build): the workbench on the page's canvas; started in the page's mesh
-/// worker (web/mesh_worker.js), that worker's reading.
+/// The web page (web/build): the workbench on the page's canvas; started in the page's worker
+/// (web/page_worker.js), the jobs it does: mesh files read, pictures decoded.
 #[cfg(all(target_arch = "wasm32", feature = "window"))]
 fn main() {
-    if lightbench::mesh::worker::in_worker() {
-        lightbench::mesh::worker::serve();
+    if lightbench::page_worker::in_worker() {
+        lightbench::page_worker::serve(|job, input, progress| match job {
+            lightbench::mesh::worker::JOB => lightbench::mesh::worker::answer(input, progress),
+            lightbench::render::PICTURE_JOB => lightbench::render::answer_picture(input),
+            _ => Err(format!("the page's worker has no job called {job}")),
+        });
     } else {
         lightbench::app::web::start();
     }

@@ -290,7 +290,7 @@ impl Opened {
         &self.path
     }
 
-    fn textures(&self) -> impl Iterator<Item = (usize, TextureSource, Role)> + '_ {
+    pub(super) fn textures(&self) -> impl Iterator<Item = (usize, TextureSource, Role)> + '_ {
         let dir = self.path.parent().unwrap_or(Path::new(".")).to_path_buf();
         self.scene
             .objects
@@ -346,7 +346,8 @@ impl Opened {
             }
         }
         for (i, source, role) in self.textures() {
-            load_texture(i, &source, role, gpu)
+            load_texture_off_page(i, &source, role, gpu)
+                .await
                 .map_err(|e| format!("Cannot open the scene: {}: {e}", self.path.display()))?;
             pace.breathe().await;
         }
@@ -401,12 +402,39 @@ fn load_texture(
     role: Role,
     gpu: Option<&Arc<GpuCache>>,
 ) -> Result<(u32, u32), RenderError> {
-    let decoded =
-        crate::render::decode(source, role, None).map_err(|source| RenderError::Texture {
-            object,
-            field: role.field(),
-            source,
-        })?;
+    keep_texture(
+        object,
+        source,
+        role,
+        crate::render::decode(source, role, None),
+        gpu,
+    )
+}
+
+/// As [`load_texture`], a file decoded where it does not hold the page (its worker).
+async fn load_texture_off_page(
+    object: usize,
+    source: &TextureSource,
+    role: Role,
+    gpu: Option<&Arc<GpuCache>>,
+) -> Result<(u32, u32), RenderError> {
+    let decoded = crate::render::decode_off_page(source, role).await;
+    keep_texture(object, source, role, decoded, gpu)
+}
+
+/// Hands a texture decoded (or why not) to the GPU cache (if there is one): its size.
+fn keep_texture(
+    object: usize,
+    source: &TextureSource,
+    role: Role,
+    decoded: Result<crate::render::Decoded, crate::assets::TextureError>,
+    gpu: Option<&Arc<GpuCache>>,
+) -> Result<(u32, u32), RenderError> {
+    let decoded = decoded.map_err(|source| RenderError::Texture {
+        object,
+        field: role.field(),
+        source,
+    })?;
     if let Some(gpu) = gpu {
         gpu.add_texture(object, source, role, &decoded)?;
     }

@@ -222,7 +222,10 @@ impl Workbench {
             self.asking = Some(opened);
             return;
         }
-        let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS;
+        // In the web page every scene with textures: its large pictures are decoded by its
+        // worker, which is waited for, never at once.
+        let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS
+            || cfg!(target_arch = "wasm32") && opened.textures().next().is_some();
         if large || opened.has_meshes() {
             let what = match (opened.has_meshes(), large) {
                 (true, true) => "reading its meshes, decoding its textures",

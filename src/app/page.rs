@@ -136,7 +136,7 @@ pub fn dropped() -> Vec<Result<std::path::PathBuf, String>> {
 /// drawn), `status` and `error` (the status line), `viewport` (`[x, y, width, height]` in CSS
 /// pixels), `pixelsPerPoint`, `shaderError`, `editing`, `dialog`, `backend` ("WebGPU" or
 /// "WebGL 2"), `pinsRead` (the inspector's pins whose GPU column is in), `typing` (a text
-/// field has the keyboard) and `meshesInWorker` (the mesh worker's answers: `mesh::worker`).
+/// field has the keyboard) and `workerAnswers` (the page worker's answers: `page_worker`).
 pub struct PageState<'a> {
     pub frames: u64,
     pub renders: u64,
@@ -168,8 +168,8 @@ pub fn tell_page(state: &PageState<'_>) {
     };
     set("frames", JsValue::from_f64(state.frames as f64));
     set(
-        "meshesInWorker",
-        JsValue::from_f64(crate::mesh::worker::answered() as f64),
+        "workerAnswers",
+        JsValue::from_f64(crate::page_worker::answered() as f64),
     );
     set("renders", JsValue::from_f64(state.renders as f64));
     let (status, error) = state.status.unwrap_or(("", false));

@@ -18,7 +18,6 @@ mod model;
 pub mod packed;
 mod ray;
 pub mod teapot;
-#[cfg(target_arch = "wasm32")]
 pub mod worker;
 
 use glam::DVec3;

@@ -147,7 +147,7 @@ impl GpuCache {
         let white = upload_texture(
             device,
             queue,
-            &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
+            &[image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4]))],
         );
         let flat = upload_relief(device, queue, &ReliefMap::flat());
         Arc::new(GpuCache {
@@ -249,7 +249,7 @@ impl GpuCache {
     ) -> Result<(), RenderError> {
         let view = self
             .guarded(|| match decoded {
-                Decoded::Colour(image) => upload_texture(&self.device, &self.queue, image),
+                Decoded::Colour(levels) => upload_texture(&self.device, &self.queue, levels),
                 Decoded::Relief(map) => upload_relief(&self.device, &self.queue, map),
             })
             .map_err(|cause| RenderError::GpuMemory {
@@ -548,47 +548,34 @@ fn upload_relief(device: &wgpu::Device, queue: &wgpu::Queue, map: &ReliefMap) ->
     texture.create_view(&Default::default())
 }
 
-/// Uploads an RGBA8 image with its full mip chain (filtered on the CPU) as stored bytes; the
-/// shader decodes sRGB when the scene lights in linear.
+/// Uploads an RGBA8 image's mip chain ([`super::decode::mip_chain`]: the image, then each
+/// level below it) as stored bytes; the shader decodes sRGB when the scene lights in linear.
 fn upload_texture(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
-    image: &image::RgbaImage,
+    levels: &[image::RgbaImage],
 ) -> wgpu::TextureView {
-    let levels = 32 - image.width().max(image.height()).leading_zeros();
+    let (width, height) = levels.first().map_or((1, 1), |l| l.dimensions());
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("surface texture"),
         size: wgpu::Extent3d {
-            width: image.width(),
-            height: image.height(),
+            width,
+            height,
             depth_or_array_layers: 1,
         },
-        mip_level_count: levels,
+        mip_level_count: levels.len().max(1) as u32,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba8Unorm,
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    let mut level_image = std::borrow::Cow::Borrowed(image);
-    for level in 0..levels {
-        if level > 0 {
-            let (w, h) = (
-                (level_image.width() / 2).max(1),
-                (level_image.height() / 2).max(1),
-            );
-            level_image = std::borrow::Cow::Owned(image::imageops::resize(
-                level_image.as_ref(),
-                w,
-                h,
-                image::imageops::FilterType::Triangle,
-            ));
-        }
+    for (level, level_image) in levels.iter().enumerate() {
         let (w, h) = level_image.dimensions();
         queue.write_texture(
             wgpu::TexelCopyTextureInfo {
                 texture: &texture,
-                mip_level: level,
+                mip_level: level as u32,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
             },

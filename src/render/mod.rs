@@ -18,7 +18,10 @@ use crate::assets::TextureError;
 use crate::mesh;
 
 pub use cache::GpuCache;
-pub use decode::{Decoded, decode, decode_texture, relief_map};
+pub use decode::{
+    Decoded, PICTURE_JOB, answer_picture, decode, decode_off_page, decode_texture, relief_map,
+    unpack_picture,
+};
 pub use gpu::Gpu;
 pub use pipelines::cache_dir;
 pub use renderer::{Renderer, unpremultiply};

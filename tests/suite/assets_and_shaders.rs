@@ -193,3 +193,63 @@ fn every_object_kind_names_itself_and_makes_its_default_shape() {
         assert_eq!(kind.label().to_lowercase(), kind.name());
     }
 }
+
+/// The web page's worker decodes large pictures (`render::answer_picture`) and the page takes
+/// its answer in (`render::unpack_picture`): the same pixels, or relief texels, as decoding
+/// in the page, the same error for a file that is missing or damaged, and a made-up answer
+/// refused.
+#[test]
+fn a_picture_decoded_by_the_pages_worker_is_the_one_decoded_in_the_page() {
+    use lightbench::render::{Decoded, answer_picture, decode, unpack_picture};
+    use lightbench::scene::Role;
+    let dir = tempfile::tempdir().unwrap();
+    let picture = dir.path().join("p.png");
+    image::RgbaImage::from_fn(37, 21, |x, y| {
+        image::Rgba([x as u8 * 6, y as u8 * 11, 200, 255])
+    })
+    .save(&picture)
+    .unwrap();
+    let damaged = dir.path().join("d.png");
+    std::fs::write(&damaged, b"\x89PNG\r\n\x1a\nnot a png at all").unwrap();
+    let tag = |role| match role {
+        Role::Colour => 0u8,
+        Role::Normals => 1,
+        Role::Heights => 2,
+    };
+    for path in [picture, damaged, dir.path().join("gone.png")] {
+        for role in [Role::Colour, Role::Normals, Role::Heights] {
+            let source = TextureSource::File(path.clone());
+            let input = [&[tag(role)], path.display().to_string().as_bytes()].concat();
+            let answer = answer_picture(&input).unwrap();
+            let case = format!("{} as {role:?}", path.display());
+            match (
+                unpack_picture(&source, role, &answer),
+                decode(&source, role, None),
+            ) {
+                (Ok(Decoded::Colour(a)), Ok(Decoded::Colour(b))) => assert_eq!(a, b, "{case}"),
+                (Ok(Decoded::Relief(a)), Ok(Decoded::Relief(b))) => {
+                    assert_eq!(
+                        (a.width, a.height, &a.texels),
+                        (b.width, b.height, &b.texels),
+                        "{case}"
+                    )
+                }
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{case}"),
+                _ => panic!("{case}: the worker's answer and the page's decoding differ"),
+            }
+        }
+    }
+    assert!(answer_picture(&[9, b'x']).is_err());
+    let source = TextureSource::File("p.png".into());
+    for made_up in [
+        &[][..],
+        &[0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 2, 3],
+        &[1, 0],
+        &[2, 9, 9, 9, 9],
+    ] {
+        assert!(
+            unpack_picture(&source, Role::Colour, made_up).is_err(),
+            "{made_up:?}"
+        );
+    }
+}

@@ -812,6 +812,33 @@ fn a_model_packed_for_the_page_unpacks_to_the_same_model() {
         (back.path, back.normals, back.crease_deg, back.fit),
         ("dir/m.obj".to_string(), MeshNormals::Flat, 12.5, false)
     );
+    // The worker's job: the file its options name, read as they say, packed; or why not.
+    let options = MeshFile {
+        path: fixture("cube.obj").display().to_string(),
+        normals: MeshNormals::Smooth,
+        crease_deg: 30.0,
+        ..Default::default()
+    };
+    let job = lightbench::mesh::worker::answer(&packed::pack_options(&options), &|_| {});
+    let answered = packed::unpack(&job.unwrap()).unwrap();
+    assert_eq!(answered.mesh.vertices, models[0].mesh.vertices);
+    assert_eq!(answered.parts, models[0].parts);
+    let gone = MeshFile {
+        path: dir.path().join("gone.obj").display().to_string(),
+        ..Default::default()
+    };
+    let why = lightbench::mesh::worker::answer(&packed::pack_options(&gone), &|_| {});
+    let direct = load_error(&gone);
+    assert_eq!(why.unwrap_err(), direct);
+}
+
+fn load_error(options: &MeshFile) -> String {
+    let mut object = Object::new(ShapeKind::Mesh, Vec3::ZERO, Surface::default());
+    object.shape = Shape::Mesh(options.clone());
+    let e = Meshes::default()
+        .get(&object, NormalSource::default(), Path::new("."))
+        .unwrap_err();
+    e.message
 }
 
 /// An OBJ whose MTL is missing is read with the object's material, and the warning names the

@@ -8,9 +8,10 @@
 //    larger than the page allows,
 //  - types a mistake in the shader lab's editor and applies it, then the fix, then pastes a
 //    shader the GPU refuses (its refusal must be said in the lab),
-//  - opens a scene by the file picker, drops an OBJ with its MTL (read by the page's mesh
+//  - opens a scene by the file picker, drops an OBJ with its MTL (read by the page's
 //    worker), and drops a damaged scene, whose one-line error the status line must show,
-//  - pins a pixel in the inspector and waits for its GPU column.
+//  - pins a pixel in the inspector and waits for its GPU column,
+//  - drops a scene with a texture of more than a megapixel (decoded by the page's worker).
 // Prints one line a check and the numbers; exits 1 when a check fails.
 //
 //   web/build && (cd web/check && npm install) && node web/check/check.mjs
@@ -321,13 +322,13 @@ try {
     check(!opened.error && opened.status.includes("teapot.json"), `Open scene… opens a scene picked in the browser: "${opened.status}"`);
   }
 
-  // 7. An OBJ dropped with its MTL: the mesh is added, read by the page's mesh worker (the
+  // 7. An OBJ dropped with its MTL: the mesh is added, read by the page's worker (the
   // page draws meanwhile), which was handed the MTL (the file's material is used).
   const mesh = path.join(root, "tests/fixtures/meshes");
   await drop(page, [path.join(mesh, "cube.obj"), path.join(mesh, "cube.mtl")]);
   const added = await until("the mesh added", (s) => s.status.startsWith("Added cube.obj") || s.error, 60);
   check(!added.error && /its file's material|materials from its file/.test(added.status), `an OBJ dropped with its MTL is added with its file's material: "${added.status}"`);
-  check(added.meshesInWorker >= 1, `the page's mesh worker read it (answers: ${added.meshesInWorker})`);
+  check(added.workerAnswers >= 1, `the page's worker read it (its answers: ${added.workerAnswers})`);
 
   // 8. A damaged scene dropped: one line in the status line, and the scene stays.
   const damaged = path.join(work, "damaged.json");
@@ -344,6 +345,17 @@ try {
   const pinned = await until("the pin's GPU column", (s) => s.pinsRead >= 1, 60);
   check(pinned.pinsRead === 1, `a pin on the teapot has the GPU's pixel in the inspector (${pinned.pinsRead} pin read)`);
   await page.screenshot({ path: path.join(os.tmpdir(), "lightbench-web-inspector.png") });
+
+  // 10. A scene with a picture of more than a megapixel dropped with it: the page's worker
+  // decodes the picture, and the scene opens.
+  const large = new PNG({ width: 1200, height: 1000 });
+  for (let i = 0; i < large.data.length; i += 4) large.data.set([(i >> 4) & 255, (i >> 10) & 255, 90, 255], i);
+  fs.writeFileSync(path.join(work, "large.png"), PNG.sync.write(large));
+  fs.writeFileSync(path.join(work, "textured.json"), JSON.stringify({ objects: [{ kind: "sphere", material: { texture: "large.png" } }] }));
+  const answersBefore = (await state()).workerAnswers;
+  await drop(page, [path.join(work, "textured.json"), path.join(work, "large.png")]);
+  const textured = await until("the textured scene", (s) => s.status.includes("textured.json") && !s.status.startsWith("Opening"), 60);
+  check(!textured.error && textured.workerAnswers > answersBefore, `a scene with a 1200x1000 texture opens, its picture decoded by the page's worker: "${textured.status}" (its answers: ${answersBefore} before, ${textured.workerAnswers} after)`);
 } catch (e) {
   check(false, e.message);
   const seen = path.join(os.tmpdir(), "lightbench-web-failed.png");
