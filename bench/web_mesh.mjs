@@ -8,6 +8,7 @@
 //   web/build && (cd web/check && npm install)    # the page, and puppeteer-core
 //   node bench/web_mesh.mjs [QUADS] [ROUNDS]        # 400, 3
 //   WEBGPU=1: the browser is given WebGPU (SwiftShader's, here). CONSOLE=1: the page's console.
+//   SHOT=FILE: a picture of the page a second or so after the drop, while the mesh is read.
 
 import fs from "node:fs";
 import http from "node:http";
@@ -81,6 +82,8 @@ try {
     await page.goto(url);
     await page.waitForFunction(() => window.lightbench && window.lightbench.renders >= 1, { timeout: 120000, polling: 100 });
     await sleep(1000);
+    // SHOT=FILE: a picture of the page a second after the drop (the mesh being read).
+    if (process.env.SHOT) setTimeout(() => page.screenshot({ path: process.env.SHOT }).catch(() => {}), 1300);
     const seen = await page.evaluate(async () => {
       const bytes = await (await fetch("/grid.obj")).arrayBuffer();
       const transfer = new DataTransfer();

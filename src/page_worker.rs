@@ -12,8 +12,8 @@
 //! missing, a browser without module workers), [`run`] says so and the job is done in the page.
 //! A parser that gives up on damaged input ends the worker's instance (WebAssembly cannot
 //! unwind): that job is answered as given up, and the next gets a new worker. A worker ends
-//! once it has nothing to do, and its memory (as large as its largest job's: WebAssembly's
-//! memory only grows) with it.
+//! once it has had nothing to do for a few seconds, and its memory (as large as its largest
+//! job's: WebAssembly's memory only grows) with it.
 
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
@@ -272,12 +272,30 @@ fn heard(data: JsValue) {
             let _ = waiting.answer.call1(&JsValue::NULL, &data);
         }
     });
-    // Nothing more to do: the worker goes, and its memory with it.
-    let idle = PAGE.with_borrow(|p| p.as_ref().is_some_and(|p| p.ready && p.waiting.is_empty()));
-    if idle && let Some(page) = PAGE.take() {
-        page.worker.terminate();
+    // Nothing more to do: the worker goes a while later if nothing more comes (a scene's
+    // pictures come one after another), and its memory with it.
+    let asked = PAGE.with_borrow(|p| p.as_ref().map(|p| (p.next, p.waiting.is_empty())));
+    if let Some((asked, true)) = asked {
+        let later = Closure::once_into_js(move || {
+            let idle = PAGE.with_borrow(|p| {
+                p.as_ref()
+                    .is_some_and(|p| p.next == asked && p.waiting.is_empty())
+            });
+            if idle && let Some(page) = PAGE.take() {
+                page.worker.terminate();
+            }
+        });
+        if let Some(window) = web_sys::window() {
+            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(
+                later.unchecked_ref(),
+                IDLE_MS,
+            );
+        }
     }
 }
+
+/// How long a worker with nothing to do waits for more before it ends.
+const IDLE_MS: i32 = 3000;
 
 /// The worker has ended (an error it did not catch): before it served, the browser cannot
 /// start it, and the page does its jobs itself; after, a parser gave up on the job it was

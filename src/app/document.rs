@@ -100,22 +100,33 @@ impl Document {
         }
     }
 
-    /// Gives object `index` the texture at `path`, if it loads.
+    /// How the picture at `path` is named in the scene (absolute, where the system says) and
+    /// the source the renderer resolves that name to: what it is decoded and kept as.
+    pub fn picture_source(&self, path: &Path) -> (String, TextureSource) {
+        let spec = std::path::absolute(path)
+            .unwrap_or(path.to_path_buf())
+            .display()
+            .to_string();
+        let source = TextureSource::resolve(&spec, &self.base_dir());
+        (spec, source)
+    }
+
+    /// Gives object `index` the texture at `path` (`decoded`: [`PictureLoad`]'s), if it
+    /// loaded.
     pub fn set_texture(
         &mut self,
         index: usize,
         path: &Path,
+        decoded: Decoding,
         gpu: Option<&Arc<GpuCache>>,
     ) -> Outcome {
         if index >= self.scene.objects.len() {
             return Err(format!("There is no object {}", index + 1));
         }
-        let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
-        let source = TextureSource::File(absolute.clone());
+        let (spec, source) = self.picture_source(path);
         let (width, height) =
-            load_texture(index, &source, Role::Colour, gpu).map_err(of_the_selected)?;
-        self.scene.objects[index].material.surface =
-            Surface::Texture(absolute.display().to_string());
+            keep_texture(index, &source, Role::Colour, decoded, gpu).map_err(of_the_selected)?;
+        self.scene.objects[index].material.surface = Surface::Texture(spec);
         Ok(format!("Texture {} ({width}x{height})", path.display()))
     }
 
@@ -127,13 +138,13 @@ impl Document {
         index: usize,
         path: &Path,
         bump: bool,
+        decoded: Decoding,
         gpu: Option<&Arc<GpuCache>>,
     ) -> Outcome {
         if index >= self.scene.objects.len() {
             return Err(format!("There is no object {}", index + 1));
         }
-        let absolute = std::path::absolute(path).unwrap_or(path.to_path_buf());
-        let map = absolute.display().to_string();
+        let (map, source) = self.picture_source(path);
         let new = if bump {
             Relief::bump(map)
         } else {
@@ -147,8 +158,8 @@ impl Document {
             _ => new,
         };
         let role = relief.kind.role();
-        let (width, height) = load_texture(index, &TextureSource::File(absolute), role, gpu)
-            .map_err(of_the_selected)?;
+        let (width, height) =
+            keep_texture(index, &source, role, decoded, gpu).map_err(of_the_selected)?;
         let what = if bump { "Bump map" } else { "Normal map" };
         self.scene.objects[index].material.relief = Some(relief);
         Ok(format!("{what} {} ({width}x{height})", path.display()))
@@ -346,7 +357,7 @@ impl Opened {
             }
         }
         for (i, source, role) in self.textures() {
-            load_texture_off_page(i, &source, role, gpu)
+            load_texture(i, &source, role, gpu)
                 .await
                 .map_err(|e| format!("Cannot open the scene: {}: {e}", self.path.display()))?;
             pace.breathe().await;
@@ -394,25 +405,9 @@ fn of_the_selected(e: RenderError) -> String {
     }
 }
 
-/// Decodes the texture of `source` once and hands it to the GPU cache (if there is one); its
-/// size, or why not.
-fn load_texture(
-    object: usize,
-    source: &TextureSource,
-    role: Role,
-    gpu: Option<&Arc<GpuCache>>,
-) -> Result<(u32, u32), RenderError> {
-    keep_texture(
-        object,
-        source,
-        role,
-        crate::render::decode(source, role, None),
-        gpu,
-    )
-}
-
-/// As [`load_texture`], a file decoded where it does not hold the page (its worker).
-async fn load_texture_off_page(
+/// Decodes the texture of `source` once (in the web page a large file by its worker) and
+/// hands it to the GPU cache (if there is one); its size, or why not.
+async fn load_texture(
     object: usize,
     source: &TextureSource,
     role: Role,
@@ -422,12 +417,69 @@ async fn load_texture_off_page(
     keep_texture(object, source, role, decoded, gpu)
 }
 
+/// A picture decoded, or why not.
+pub type Decoding = Result<crate::render::Decoded, crate::assets::TextureError>;
+
+/// A picture given to an object (Load texture…, Load map…, one dropped on it) being decoded
+/// where it does not hold the window: on a thread of its own; in the web page by its worker
+/// where it is large.
+pub struct PictureLoad {
+    pub object: usize,
+    pub path: PathBuf,
+    /// None: the object's texture; Some(bump): its bump map (true) or normal map.
+    pub relief: Option<bool>,
+    result: std::sync::mpsc::Receiver<Decoding>,
+}
+
+impl PictureLoad {
+    /// Starts decoding the picture at `path` for object `object` of `document`.
+    pub fn start(
+        document: &Document,
+        object: usize,
+        path: &Path,
+        relief: Option<bool>,
+        ctx: &egui::Context,
+    ) -> Self {
+        let role = match relief {
+            None => Role::Colour,
+            Some(true) => Role::Heights,
+            Some(false) => Role::Normals,
+        };
+        let (_, source) = document.picture_source(path);
+        let (sender, result) = std::sync::mpsc::channel();
+        let ctx = ctx.clone();
+        crate::guard::spawn_in_steps(move |_| async move {
+            let _ = sender.send(crate::render::decode_off_page(&source, role).await);
+            ctx.request_repaint();
+        });
+        PictureLoad {
+            object,
+            path: path.to_path_buf(),
+            relief,
+            result,
+        }
+    }
+
+    /// The picture decoded (or why not), once it is.
+    pub fn poll(&self) -> Option<Decoding> {
+        use std::sync::mpsc::TryRecvError;
+        match self.result.try_recv() {
+            Ok(decoded) => Some(decoded),
+            Err(TryRecvError::Empty) => None,
+            Err(TryRecvError::Disconnected) => Some(Err(crate::assets::TextureError::Decode {
+                path: self.path.display().to_string(),
+                message: "decoding it stopped unexpectedly".into(),
+            })),
+        }
+    }
+}
+
 /// Hands a texture decoded (or why not) to the GPU cache (if there is one): its size.
 fn keep_texture(
     object: usize,
     source: &TextureSource,
     role: Role,
-    decoded: Result<crate::render::Decoded, crate::assets::TextureError>,
+    decoded: Decoding,
     gpu: Option<&Arc<GpuCache>>,
 ) -> Result<(u32, u32), RenderError> {
     let decoded = decoded.map_err(|source| RenderError::Texture {

@@ -258,9 +258,9 @@ impl Workbench {
         self.report(outcome);
     }
 
-    /// Whether a scene is being opened, or a mesh read, in the background.
+    /// Whether a scene is being opened, a mesh read or a picture decoded, in the background.
     pub fn opening(&self) -> bool {
-        self.opening.is_some() || self.mesh_load.is_some()
+        self.opening.is_some() || self.mesh_load.is_some() || self.picture_load.is_some()
     }
 
     /// A scene opened in the background that has come in, made the current one.

@@ -143,6 +143,8 @@ pub struct Workbench {
     asking: Option<document::Opened>,
     /// A mesh file being read in the background.
     mesh_load: Option<loading::MeshLoad>,
+    /// A picture being decoded for an object.
+    picture_load: Option<document::PictureLoad>,
     /// The scene being opened at start-up: once it is, undo starts there.
     forget_history_when_open: bool,
     /// Making the pipelines at start (warm start), on a thread of its own.
@@ -239,6 +241,7 @@ impl Workbench {
             gpu,
             opening: None,
             mesh_load: None,
+            picture_load: None,
             forget_history_when_open: false,
             asking: None,
             warm_up: None,
@@ -399,17 +402,46 @@ impl Workbench {
         self.report(outcome);
     }
 
-    /// Gives object `index` the texture at `path`, if it loads.
+    /// Gives object `index` the texture at `path` once it is decoded, if it loads.
     pub fn set_texture(&mut self, index: usize, path: &std::path::Path) {
-        let outcome = self.document.set_texture(index, path, self.gpu.as_ref());
-        self.report(outcome);
+        self.load_picture(index, path, None);
     }
 
-    /// Gives object `index` the normal map (or bump map) at `path`, if it loads.
+    /// Gives object `index` the normal map (or bump map) at `path` once it is decoded, if it
+    /// loads.
     pub fn set_relief(&mut self, index: usize, path: &std::path::Path, bump: bool) {
-        let outcome = self
-            .document
-            .set_relief(index, path, bump, self.gpu.as_ref());
+        self.load_picture(index, path, Some(bump));
+    }
+
+    /// Decodes a picture for object `index` off the UI thread (a later one given meanwhile
+    /// takes its place); [`Workbench::picture_loads`] gives it to the object.
+    fn load_picture(&mut self, index: usize, path: &std::path::Path, relief: Option<bool>) {
+        self.picture_load = Some(document::PictureLoad::start(
+            &self.document,
+            index,
+            path,
+            relief,
+            &self.ctx,
+        ));
+        let name = path.file_name().map_or(path, std::path::Path::new);
+        self.report(Ok(format!("Decoding {}…", name.display())));
+    }
+
+    /// A picture decoded for an object, given to it (or why not said).
+    fn picture_loads(&mut self) {
+        let Some(decoded) = self.picture_load.as_ref().and_then(|l| l.poll()) else {
+            return;
+        };
+        let load = self.picture_load.take().expect("polled above");
+        let gpu = self.gpu.as_ref();
+        let outcome = match load.relief {
+            None => self
+                .document
+                .set_texture(load.object, &load.path, decoded, gpu),
+            Some(bump) => self
+                .document
+                .set_relief(load.object, &load.path, bump, decoded, gpu),
+        };
         self.report(outcome);
     }
 
@@ -468,6 +500,7 @@ impl eframe::App for Workbench {
         }
         self.scene_opened();
         self.mesh_loads();
+        self.picture_loads();
         egui::Panel::bottom("status").show(ui, |ui| self.status_line(ui));
         if !self.gallery.shots.is_empty() {
             let (said, request) = egui::Panel::bottom("gallery")

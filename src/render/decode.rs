@@ -147,19 +147,12 @@ pub fn relief_map(
 /// decoding holds the page for a second or more (a 4096×4096 JPEG: 1.4 s), in one call.
 pub const PICTURE_JOB: &str = "picture";
 
-/// Pictures with more pixels than this go to the page's worker; a smaller one is decoded
-/// sooner than a worker starts (a 1024×1024 JPEG: about 0.1 s in the page).
-#[cfg(target_arch = "wasm32")]
-const OFF_PAGE_PIXELS: u64 = 1024 * 1024;
-
-/// As [`decode`] for a picture outside a mesh file; in the web page a large file is decoded by
-/// its worker, the page drawing meanwhile (by the page itself where there is no worker).
+/// As [`decode`] for a picture outside a mesh file; in the web page a file is decoded by its
+/// worker, the page drawing meanwhile (and a decoder's panic on a damaged file ending the
+/// worker, not the page); by the page itself where there is no worker.
 pub async fn decode_off_page(source: &TextureSource, role: Role) -> Result<Decoded, TextureError> {
     #[cfg(target_arch = "wasm32")]
-    if let TextureSource::File(path) = source
-        && crate::assets::dimensions(source)
-            .is_some_and(|(w, h)| w as u64 * h as u64 > OFF_PAGE_PIXELS)
-    {
+    if let TextureSource::File(path) = source {
         use crate::page_worker::Outcome;
         let failed = |message: String| TextureError::Decode {
             path: source.to_string(),

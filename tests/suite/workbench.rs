@@ -469,7 +469,9 @@ fn a_broken_texture_is_refused_with_a_message() {
     assert_eq!(harness.state().view().selected, Some(1));
     dialogs.answer(Some(corrupt));
     scroll_and_click(&mut harness, "Load texture…");
-    harness.run();
+    harness.step();
+    // Decoded off the UI thread, then said.
+    wait_for_opening(&mut harness);
     assert_eq!(*dialogs.asked.lock().unwrap(), ["Load texture"]);
     let status = harness.state().status().cloned().unwrap();
     assert!(
@@ -508,7 +510,8 @@ fn a_normal_map_from_the_panel_is_drawn_and_a_broken_one_is_refused() {
 
     dialogs.answer(Some(corrupt));
     scroll_and_click(&mut harness, "Load map…");
-    harness.run();
+    harness.step();
+    wait_for_opening(&mut harness);
     assert_eq!(*dialogs.asked.lock().unwrap(), ["Load normal map"]);
     let status = harness.state().status().cloned().unwrap();
     assert!(
@@ -643,12 +646,15 @@ impl egui::DroppedFile for Dropped {
     }
 }
 
+/// Drops a file on the window, and waits for what it starts (a picture decoded, a scene
+/// opened) to be done.
 fn drop_file(harness: &mut Harness<'static, Workbench>, path: &Path) {
     harness
         .input_mut()
         .dropped_files
         .push(Arc::new(Dropped(path.to_path_buf())));
-    harness.run();
+    harness.step();
+    wait_for_opening(harness);
 }
 
 #[test]

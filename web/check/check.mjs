@@ -11,7 +11,8 @@
 //  - opens a scene by the file picker, drops an OBJ with its MTL (read by the page's
 //    worker), and drops a damaged scene, whose one-line error the status line must show,
 //  - pins a pixel in the inspector and waits for its GPU column,
-//  - drops a scene with a texture of more than a megapixel (decoded by the page's worker).
+//  - drops a scene with a texture of more than a megapixel (decoded by the page's worker), and
+//    one whose texture panics its decoder (the worker ends, the page goes on).
 // Prints one line a check and the numbers; exits 1 when a check fails.
 //
 //   web/build && (cd web/check && npm install) && node web/check/check.mjs
@@ -356,6 +357,17 @@ try {
   await drop(page, [path.join(work, "textured.json"), path.join(work, "large.png")]);
   const textured = await until("the textured scene", (s) => s.status.includes("textured.json") && !s.status.startsWith("Opening"), 60);
   check(!textured.error && textured.workerAnswers > answersBefore, `a scene with a 1200x1000 texture opens, its picture decoded by the page's worker: "${textured.status}" (its answers: ${answersBefore} before, ${textured.workerAnswers} after)`);
+
+  // 11. A scene whose texture panics its decoder (a PNG the fuzz target found): in the page's
+  // worker, which it ends; the page says the picture is damaged and goes on drawing.
+  fs.copyFileSync(path.join(root, "tests/fixtures/fuzz/texture-two-image-data-runs.png"), path.join(work, "bad.png"));
+  fs.writeFileSync(path.join(work, "badtexture.json"), JSON.stringify({ objects: [{ kind: "sphere", material: { texture: "bad.png" } }] }));
+  await drop(page, [path.join(work, "badtexture.json"), path.join(work, "bad.png")]);
+  const gaveUp = await until("the damaged texture's error", (s) => s.status.includes("badtexture.json") && !s.status.startsWith("Opening"), 60);
+  const framesThen = gaveUp.frames;
+  await act("a click after it", () => page.mouse.click(700, 600));
+  check(gaveUp.error && gaveUp.status.includes("bad.png") && gaveUp.status.includes("damaged") && (await state()).frames > framesThen,
+    `a texture that panics its decoder is refused as damaged, and the page goes on: "${gaveUp.status}"`);
 } catch (e) {
   check(false, e.message);
   const seen = path.join(os.tmpdir(), "lightbench-web-failed.png");
