@@ -11,7 +11,6 @@
 //   SHOT=FILE: a picture of the page a second or so after the drop, while the mesh is read.
 
 import fs from "node:fs";
-import http from "node:http";
 import { createRequire } from "node:module";
 import os from "node:os";
 import path from "node:path";
@@ -21,6 +20,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 // web/check's puppeteer-core (its npm install), not a copy of it here.
 const require = createRequire(path.join(root, "web/check/package.json"));
 const { default: puppeteer } = await import(pathToFileURL(require.resolve("puppeteer-core")));
+const { serve } = await import(pathToFileURL(path.join(root, "web/check/serve.mjs")));
 const dist = path.join(root, "web/dist");
 const quads = Number(process.argv[2] || 400);
 const rounds = Number(process.argv[3] || 3);
@@ -49,19 +49,7 @@ const mesh = path.join(work, "grid.obj");
 fs.writeFileSync(mesh, grid(quads));
 const megabytes = fs.statSync(mesh).size / 1e6;
 
-const types = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm" };
-const server = http.createServer((request, response) => {
-  const name = decodeURIComponent(new URL(request.url, "http://x").pathname).replace(/^\/$/, "/index.html");
-  const file = name === "/grid.obj" ? mesh : path.join(dist, path.normalize(name));
-  if (!file.startsWith(dist) && file !== mesh || !fs.existsSync(file)) {
-    response.writeHead(404).end();
-    return;
-  }
-  response.writeHead(200, { "Content-Type": types[path.extname(file)] || "application/octet-stream" });
-  fs.createReadStream(file).pipe(response);
-});
-await new Promise((done) => server.listen(0, "127.0.0.1", done));
-const url = `http://127.0.0.1:${server.address().port}/`;
+const { server, url } = await serve(dist, { "/grid.obj": mesh });
 const launch = () => puppeteer.launch({
   executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
   headless: true,
