@@ -61,17 +61,18 @@ pub fn answered() -> u64 {
     ANSWERED.get()
 }
 
-/// Asks the worker to do `job` on `input`, handing it the file at `file` (if the page has one)
-/// and the page's files named near that file's start; files it finds missing are handed over
-/// and it is asked again. `progress` hears the share done, 0 to 1.
+/// The page's files a job reads, by path ([`file`], [`file_and_named`]).
+pub type Files = Vec<(PathBuf, Arc<[u8]>)>;
+
+/// Asks the worker to do `job` on `input`, handing it `files`; files it finds missing are
+/// handed over and it is asked again. `progress` hears the share done, 0 to 1.
 pub async fn run(
     job: &'static str,
     input: &[u8],
-    file: &Path,
+    mut files: Files,
     progress: impl Fn(f32) + 'static,
 ) -> Outcome {
     let progress: Rc<dyn Fn(f32)> = Rc::new(progress);
-    let mut files = first_files(file);
     for _ in 0..MAX_ROUNDS {
         let Some(answer) = Page::ask(job, input, &files, progress.clone()) else {
             return Outcome::NoWorker;
@@ -89,7 +90,7 @@ pub async fn run(
         let get = |name: &str| js_sys::Reflect::get(&answer, &name.into()).unwrap_or_default();
         // Files the worker missed that the page has and had not handed over: again, with them.
         let missed = js_sys::Array::from(&get("missing"));
-        let more: Vec<(PathBuf, Arc<[u8]>)> = missed
+        let more: Files = missed
             .iter()
             .filter_map(|p| p.as_string().map(PathBuf::from))
             .filter(|p| !files.iter().any(|(given, _)| given == p))
@@ -109,8 +110,15 @@ pub async fn run(
     )))
 }
 
-/// The file at `path` and the page's files whose names are near its start.
-fn first_files(path: &Path) -> Vec<(PathBuf, Arc<[u8]>)> {
+/// The file at `path`, if the page has it.
+pub fn file(path: &Path) -> Files {
+    let bytes = crate::page_files::get(path);
+    bytes.map(|b| (path.to_path_buf(), b)).into_iter().collect()
+}
+
+/// The file at `path` and the page's files whose names are near its start (a mesh's
+/// companions, most likely).
+pub fn file_and_named(path: &Path) -> Files {
     let Some(bytes) = crate::page_files::get(path) else {
         return Vec::new();
     };

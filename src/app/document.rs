@@ -111,7 +111,7 @@ impl Document {
         (spec, source)
     }
 
-    /// Gives object `index` the texture at `path` (`decoded`: [`PictureLoad`]'s), if it
+    /// Gives object `index` the texture at `path` (`decoded`: [`super::loading::PictureLoad`]'s), if it
     /// loaded.
     pub fn set_texture(
         &mut self,
@@ -419,60 +419,6 @@ async fn load_texture(
 
 /// A picture decoded, or why not.
 pub type Decoding = Result<crate::render::Decoded, crate::assets::TextureError>;
-
-/// A picture given to an object (Load texture…, Load map…, one dropped on it) being decoded
-/// where it does not hold the window: on a thread of its own; in the web page by its worker
-/// where it is large.
-pub struct PictureLoad {
-    pub object: usize,
-    pub path: PathBuf,
-    /// None: the object's texture; Some(bump): its bump map (true) or normal map.
-    pub relief: Option<bool>,
-    result: std::sync::mpsc::Receiver<Decoding>,
-}
-
-impl PictureLoad {
-    /// Starts decoding the picture at `path` for object `object` of `document`.
-    pub fn start(
-        document: &Document,
-        object: usize,
-        path: &Path,
-        relief: Option<bool>,
-        ctx: &egui::Context,
-    ) -> Self {
-        let role = match relief {
-            None => Role::Colour,
-            Some(true) => Role::Heights,
-            Some(false) => Role::Normals,
-        };
-        let (_, source) = document.picture_source(path);
-        let (sender, result) = std::sync::mpsc::channel();
-        let ctx = ctx.clone();
-        crate::guard::spawn_in_steps(move |_| async move {
-            let _ = sender.send(crate::render::decode_off_page(&source, role).await);
-            ctx.request_repaint();
-        });
-        PictureLoad {
-            object,
-            path: path.to_path_buf(),
-            relief,
-            result,
-        }
-    }
-
-    /// The picture decoded (or why not), once it is.
-    pub fn poll(&self) -> Option<Decoding> {
-        use std::sync::mpsc::TryRecvError;
-        match self.result.try_recv() {
-            Ok(decoded) => Some(decoded),
-            Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(Err(crate::assets::TextureError::Decode {
-                path: self.path.display().to_string(),
-                message: "decoding it stopped unexpectedly".into(),
-            })),
-        }
-    }
-}
 
 /// Hands a texture decoded (or why not) to the GPU cache (if there is one): its size.
 fn keep_texture(

@@ -1,7 +1,7 @@
 //! What the window reads in the background so that it keeps drawing: a scene being opened
-//! (with its meshes and large textures), and mesh files, with progress: one being added, or one
-//! the scene needs and the mesh cache does not hold (an edited normals setting, an undo back to
-//! a mesh read long ago).
+//! (with its meshes and large textures), mesh files, with progress (one being added, or one the
+//! scene needs and the mesh cache does not hold: an edited normals setting, an undo back to a
+//! mesh read long ago), and a picture given to an object.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -97,6 +97,59 @@ impl MeshLoad {
     }
 }
 
+/// A picture given to an object (Load texture…, Load map…, one dropped on it) being decoded
+/// where it does not hold the window: on a thread of its own; in the web page by its worker.
+pub struct PictureLoad {
+    pub object: usize,
+    pub path: PathBuf,
+    /// None: the object's texture; Some(bump): its bump map (true) or normal map.
+    pub relief: Option<bool>,
+    result: std::sync::mpsc::Receiver<super::document::Decoding>,
+}
+
+impl PictureLoad {
+    /// Starts decoding the picture at `path` for object `object` of `document`.
+    pub fn start(
+        document: &super::document::Document,
+        object: usize,
+        path: &Path,
+        relief: Option<bool>,
+        ctx: &egui::Context,
+    ) -> Self {
+        let role = match relief {
+            None => crate::scene::Role::Colour,
+            Some(true) => crate::scene::Role::Heights,
+            Some(false) => crate::scene::Role::Normals,
+        };
+        let (_, source) = document.picture_source(path);
+        let (sender, result) = std::sync::mpsc::channel();
+        let ctx = ctx.clone();
+        crate::guard::spawn_in_steps(move |_| async move {
+            let _ = sender.send(crate::render::decode_off_page(&source, role).await);
+            ctx.request_repaint();
+        });
+        PictureLoad {
+            object,
+            path: path.to_path_buf(),
+            relief,
+            result,
+        }
+    }
+
+    /// The picture decoded (or why not), once it is.
+    pub fn poll(&self) -> Option<super::document::Decoding> {
+        use std::sync::mpsc::TryRecvError;
+        match self.result.try_recv() {
+            Ok(decoded) => Some(decoded),
+            Err(TryRecvError::Empty) => None,
+            Err(TryRecvError::Disconnected) => Some(Err(crate::assets::TextureError::Decode {
+                path: self.path.display().to_string(),
+                message: "decoding it stopped unexpectedly".into(),
+            })),
+        }
+    }
+}
+
 /// Adding meshes, and reading those the scene needs, on the window's side.
 impl Workbench {
     /// Reads the mesh file at `path` in the background, then adds it to the scene; or says
@@ -171,6 +224,43 @@ impl Workbench {
         }
     }
 
+    /// Decodes a picture for object `index` off the UI thread (a later one given meanwhile
+    /// takes its place); [`Workbench::picture_loads`] gives it to the object.
+    pub(super) fn load_picture(
+        &mut self,
+        index: usize,
+        path: &std::path::Path,
+        relief: Option<bool>,
+    ) {
+        self.picture_load = Some(PictureLoad::start(
+            &self.document,
+            index,
+            path,
+            relief,
+            &self.ctx,
+        ));
+        let name = path.file_name().map_or(path, std::path::Path::new);
+        self.report(Ok(format!("Decoding {}…", name.display())));
+    }
+
+    /// A picture decoded for an object, given to it (or why not said).
+    pub(super) fn picture_loads(&mut self) {
+        let Some(decoded) = self.picture_load.as_ref().and_then(|l| l.poll()) else {
+            return;
+        };
+        let load = self.picture_load.take().expect("polled above");
+        let gpu = self.gpu.as_ref();
+        let outcome = match load.relief {
+            None => self
+                .document
+                .set_texture(load.object, &load.path, decoded, gpu),
+            Some(bump) => self
+                .document
+                .set_relief(load.object, &load.path, bump, decoded, gpu),
+        };
+        self.report(outcome);
+    }
+
     /// Adds a mesh object whose file has been read, with the file's materials if it has any.
     fn adopt_mesh(&mut self, mut object: Object, model: &Model) {
         let materials = model.parts.iter().filter(|p| p.material.is_some()).count();
@@ -222,12 +312,12 @@ impl Workbench {
             self.asking = Some(opened);
             return;
         }
-        // In the web page every scene with textures: its large pictures are decoded by its
-        // worker, which is waited for, never at once.
-        let large = opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS
-            || cfg!(target_arch = "wasm32") && opened.textures().next().is_some();
-        if large || opened.has_meshes() {
-            let what = match (opened.has_meshes(), large) {
+        // In the web page every scene with textures: its pictures are decoded by its worker,
+        // which is waited for, never at once (their headers need not be read first).
+        let textures_apart = cfg!(target_arch = "wasm32") && opened.textures().next().is_some()
+            || opened.texture_pixels() > crate::limits::DECODE_IN_BACKGROUND_PIXELS;
+        if textures_apart || opened.has_meshes() {
+            let what = match (opened.has_meshes(), textures_apart) {
                 (true, true) => "reading its meshes, decoding its textures",
                 (true, false) => "reading its meshes",
                 _ => "decoding its textures",

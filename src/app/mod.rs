@@ -144,7 +144,7 @@ pub struct Workbench {
     /// A mesh file being read in the background.
     mesh_load: Option<loading::MeshLoad>,
     /// A picture being decoded for an object.
-    picture_load: Option<document::PictureLoad>,
+    picture_load: Option<loading::PictureLoad>,
     /// The scene being opened at start-up: once it is, undo starts there.
     forget_history_when_open: bool,
     /// Making the pipelines at start (warm start), on a thread of its own.
@@ -411,38 +411,6 @@ impl Workbench {
     /// loads.
     pub fn set_relief(&mut self, index: usize, path: &std::path::Path, bump: bool) {
         self.load_picture(index, path, Some(bump));
-    }
-
-    /// Decodes a picture for object `index` off the UI thread (a later one given meanwhile
-    /// takes its place); [`Workbench::picture_loads`] gives it to the object.
-    fn load_picture(&mut self, index: usize, path: &std::path::Path, relief: Option<bool>) {
-        self.picture_load = Some(document::PictureLoad::start(
-            &self.document,
-            index,
-            path,
-            relief,
-            &self.ctx,
-        ));
-        let name = path.file_name().map_or(path, std::path::Path::new);
-        self.report(Ok(format!("Decoding {}…", name.display())));
-    }
-
-    /// A picture decoded for an object, given to it (or why not said).
-    fn picture_loads(&mut self) {
-        let Some(decoded) = self.picture_load.as_ref().and_then(|l| l.poll()) else {
-            return;
-        };
-        let load = self.picture_load.take().expect("polled above");
-        let gpu = self.gpu.as_ref();
-        let outcome = match load.relief {
-            None => self
-                .document
-                .set_texture(load.object, &load.path, decoded, gpu),
-            Some(bump) => self
-                .document
-                .set_relief(load.object, &load.path, bump, decoded, gpu),
-        };
-        self.report(outcome);
     }
 
     /// Takes back the last edit, and says what it was.

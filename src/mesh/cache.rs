@@ -106,7 +106,16 @@ impl Meshes {
         normals: NormalSource,
         base_dir: &Path,
     ) -> Result<Arc<Model>, MeshFileError> {
-        self.get_with_progress(object, normals, base_dir, &|_| {})
+        let key = MeshKey::of(object, normals, base_dir);
+        if let Some(kept) = self.take_kept(&key) {
+            return kept;
+        }
+        // Made outside the lock: other threads keep using the meshes they have.
+        let made = match &object.shape {
+            Shape::Mesh(mesh) => file::load(&base_dir.join(&mesh.path), mesh, &|_| {}),
+            _ => Ok(Model::whole(object_mesh(object, normals))),
+        };
+        self.keep(key, made)
     }
 
     /// The kept model of `object`, if it is kept: nothing is read or tessellated.
@@ -163,29 +172,9 @@ impl Meshes {
         self.0.lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    /// As [`Meshes::get`], telling `progress` how far a file being read is (0 to 1).
-    pub fn get_with_progress(
-        &self,
-        object: &Object,
-        normals: NormalSource,
-        base_dir: &Path,
-        progress: &dyn Fn(f32),
-    ) -> Result<Arc<Model>, MeshFileError> {
-        let key = MeshKey::of(object, normals, base_dir);
-        if let Some(kept) = self.take_kept(&key) {
-            return kept;
-        }
-        // Made outside the lock: other threads keep using the meshes they have.
-        let made = match &object.shape {
-            Shape::Mesh(mesh) => file::load(&base_dir.join(&mesh.path), mesh, progress),
-            _ => Ok(Model::whole(object_mesh(object, normals))),
-        };
-        self.keep(key, made)
-    }
-
-    /// As [`Meshes::get_with_progress`], a file read where the page's work does not hold it:
-    /// in the web page by its mesh worker (`mesh::worker`), the page drawing meanwhile; at
-    /// once elsewhere.
+    /// As [`Meshes::get`], telling `progress` how far a file being read is (0 to 1), and a
+    /// file read where it does not hold the web page: there by the page's worker
+    /// (`mesh::worker`), the page drawing meanwhile; at once elsewhere.
     pub async fn read(
         &self,
         object: &Object,

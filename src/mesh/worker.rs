@@ -30,7 +30,8 @@ pub async fn read(
     let progress = std::rc::Rc::new(progress);
     let told = progress.clone();
     let input = packed::pack_options(&asked);
-    match crate::page_worker::run(JOB, &input, path, move |share| told(share)).await {
+    let files = crate::page_worker::file_and_named(path);
+    match crate::page_worker::run(JOB, &input, files, move |share| told(share)).await {
         Outcome::Answer(Ok(model)) => packed::unpack(&model).map_err(fail),
         Outcome::Answer(Err(message)) => Err(fail(message)),
         Outcome::GaveUp => Err(fail("it is damaged (its reader gave up on it)".into())),

@@ -8,6 +8,7 @@ use std::time::SystemTime;
 
 use crate::assets::TextureError;
 use crate::mesh::Model;
+use crate::mesh::packed::{Reader, Writer};
 use crate::relief::ReliefMap;
 use crate::scene::{ReliefKind, Role, TextureSource};
 
@@ -137,10 +138,15 @@ pub fn relief_map(
         });
     }
     let map = Arc::new(ReliefMap::new(&image, kind));
-    let mut memo = memo();
-    memo.retain(|_, (_, map)| map.strong_count() > 0);
-    memo.insert(key, (modified, Arc::downgrade(&map)));
+    remember_relief(key, modified, &map);
     Ok(map)
+}
+
+/// Keeps `map` for the inspector's later asks ([`relief_map`]), while something holds it.
+fn remember_relief(key: (TextureSource, Role), modified: Option<SystemTime>, map: &Arc<ReliefMap>) {
+    let mut memo = RELIEF_MAPS.lock().unwrap_or_else(|e| e.into_inner());
+    memo.retain(|_, (_, map)| map.strong_count() > 0);
+    memo.insert(key, (modified, Arc::downgrade(map)));
 }
 
 /// The web page's worker's job that decodes a picture file (`page_worker`): a large picture's
@@ -159,7 +165,8 @@ pub async fn decode_off_page(source: &TextureSource, role: Role) -> Result<Decod
             message,
         };
         let input = [&[role_tag(role)], path.display().to_string().as_bytes()].concat();
-        match crate::page_worker::run(PICTURE_JOB, &input, path, |_| {}).await {
+        let files = crate::page_worker::file(path);
+        match crate::page_worker::run(PICTURE_JOB, &input, files, |_| {}).await {
             Outcome::Answer(Ok(output)) => return unpack_picture(source, role, &output),
             Outcome::Answer(Err(message)) => return Err(failed(message)),
             Outcome::GaveUp => return Err(failed("it is damaged (its decoder gave up)".into())),
@@ -193,29 +200,42 @@ pub fn answer_picture(input: &[u8]) -> Result<Vec<u8>, String> {
     Ok(pack_decoded(decode(&source, role, None)))
 }
 
-/// A decoded picture (or why not) as bytes: its kind, then its size and pixels (or the path
-/// and the message).
+/// A decoded picture (or why not) as bytes: its kind, then its levels' sizes and pixels (or
+/// the path and the message).
 fn pack_decoded(decoded: Result<Decoded, TextureError>) -> Vec<u8> {
-    let sized = |kind: u8, (w, h): (u32, u32), pixels: &[u8]| {
-        [&[kind], &w.to_le_bytes()[..], &h.to_le_bytes(), pixels].concat()
-    };
-    let error = |kind: u8, path: &str, message: &str| {
-        let length = (path.len() as u32).to_le_bytes();
-        [&[kind], &length[..], path.as_bytes(), message.as_bytes()].concat()
+    let mut out = Writer::default();
+    let sized = |out: &mut Writer, (w, h): (u32, u32), pixels: &[u8]| {
+        out.u32(w);
+        out.u32(h);
+        out.bytes(pixels);
     };
     match decoded {
-        Ok(Decoded::Colour(levels)) => levels
-            .iter()
-            .flat_map(|l| sized(0, l.dimensions(), l.as_raw()))
-            .collect(),
-        Ok(Decoded::Relief(map)) => sized(
-            1,
-            (map.width, map.height),
-            bytemuck::cast_slice(&map.texels),
-        ),
-        Err(TextureError::Read { path, message }) => error(2, &path, &message),
-        Err(TextureError::Decode { path, message }) => error(3, &path, &message),
+        Ok(Decoded::Colour(levels)) => {
+            out.u32(0);
+            out.u32(levels.len() as u32);
+            for level in &levels {
+                sized(&mut out, level.dimensions(), level.as_raw());
+            }
+        }
+        Ok(Decoded::Relief(map)) => {
+            out.u32(1);
+            sized(
+                &mut out,
+                (map.width, map.height),
+                bytemuck::cast_slice(&map.texels),
+            );
+        }
+        Err(e) => {
+            let (kind, path, message) = match e {
+                TextureError::Read { path, message } => (2, path, message),
+                TextureError::Decode { path, message } => (3, path, message),
+            };
+            out.u32(kind);
+            out.text(&path);
+            out.text(&message);
+        }
     }
+    out.finish()
 }
 
 /// The decoded picture of `source` (or why not) that [`answer_picture`] gave as `bytes`; a
@@ -225,60 +245,52 @@ pub fn unpack_picture(
     role: Role,
     bytes: &[u8],
 ) -> Result<Decoded, TextureError> {
-    let damaged = || TextureError::Decode {
-        path: source.to_string(),
-        message: DAMAGED.into(),
+    let read = |r: &mut Reader| -> Option<Result<Decoded, TextureError>> {
+        Some(match r.u32()? {
+            0 => {
+                let levels = r.list(|r| {
+                    let (w, h) = (r.u32()?, r.u32()?);
+                    let pixels = r.bytes()?;
+                    let size = (w as usize).checked_mul(h as usize)?.checked_mul(4)?;
+                    (pixels.len() == size).then_some(())?;
+                    image::RgbaImage::from_raw(w, h, pixels.to_vec())
+                })?;
+                (!levels.is_empty()).then_some(())?;
+                Ok(Decoded::Colour(levels))
+            }
+            1 => {
+                let (width, height) = (r.u32()?, r.u32()?);
+                let texels = r.bytes()?;
+                let size = (width as usize)
+                    .checked_mul(height as usize)?
+                    .checked_mul(8)?;
+                (texels.len() == size).then_some(())?;
+                let texels = bytemuck::pod_collect_to_vec(texels);
+                let map = Arc::new(ReliefMap {
+                    width,
+                    height,
+                    texels,
+                });
+                remember_relief((source.clone(), role), None, &map);
+                Ok(Decoded::Relief(map))
+            }
+            2 => Err(TextureError::Read {
+                path: r.text()?,
+                message: r.text()?,
+            }),
+            3 => Err(TextureError::Decode {
+                path: r.text()?,
+                message: r.text()?,
+            }),
+            _ => return None,
+        })
     };
-    let (&kind, rest) = bytes.split_first().ok_or_else(damaged)?;
-    let word = |at: usize| -> Option<u32> {
-        Some(u32::from_le_bytes(rest.get(at..at + 4)?.try_into().ok()?))
-    };
-    if kind >= 2 {
-        let length = word(0).ok_or_else(damaged)? as usize;
-        let path = rest.get(4..4 + length).ok_or_else(damaged)?;
-        let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-        let (path, message) = (text(path), text(&rest[4 + length..]));
-        return Err(match kind {
-            2 => TextureError::Read { path, message },
-            _ => TextureError::Decode { path, message },
-        });
+    let mut r = Reader::new(bytes);
+    match read(&mut r) {
+        Some(outcome) if r.done() => outcome,
+        _ => Err(TextureError::Decode {
+            path: source.to_string(),
+            message: DAMAGED.into(),
+        }),
     }
-    if kind == 0 {
-        // Level after level, each its kind, size and pixels.
-        let mut levels = Vec::new();
-        let mut bytes = bytes;
-        while let Some((0, rest)) = bytes.split_first() {
-            let word = |at: usize| -> Option<usize> {
-                Some(u32::from_le_bytes(rest.get(at..at + 4)?.try_into().ok()?) as usize)
-            };
-            let (w, h) = (word(0).ok_or_else(damaged)?, word(4).ok_or_else(damaged)?);
-            let end = w
-                .checked_mul(h)
-                .and_then(|n| n.checked_mul(4)?.checked_add(8))
-                .ok_or_else(damaged)?;
-            let pixels = rest.get(8..end).ok_or_else(damaged)?;
-            let level = image::RgbaImage::from_raw(w as u32, h as u32, pixels.to_vec());
-            levels.push(level.ok_or_else(damaged)?);
-            bytes = &rest[end..];
-        }
-        if !bytes.is_empty() || levels.is_empty() {
-            return Err(damaged());
-        }
-        return Ok(Decoded::Colour(levels));
-    }
-    let (width, height) = (word(0).ok_or_else(damaged)?, word(4).ok_or_else(damaged)?);
-    let pixels = &rest[8..];
-    let texels = (width as usize).checked_mul(height as usize);
-    if texels.and_then(|n| n.checked_mul(8)) != Some(pixels.len()) {
-        return Err(damaged());
-    }
-    let map = Arc::new(ReliefMap {
-        width,
-        height,
-        texels: bytemuck::pod_collect_to_vec(pixels),
-    });
-    let mut memo = RELIEF_MAPS.lock().unwrap_or_else(|e| e.into_inner());
-    memo.retain(|_, (_, map)| map.strong_count() > 0);
-    memo.insert((source.clone(), role), (None, Arc::downgrade(&map)));
-    Ok(Decoded::Relief(map))
 }
